@@ -1,0 +1,156 @@
+"""Keplerian elements <-> Cartesian state, and Milankovitch vectors.
+
+Units: km, km/s, rad. Elements are (a, e, i, raan, argp, M) — osculating, in
+the primary's equatorial frame. Elliptic orbits only (0 <= e < 1).
+
+Singular cases, decided once (docs/decisions.md):
+* i < ``ANGLE_EPS``: the node is undefined; raan = 0 and the argument of
+  periapsis is measured from +x (longitude of periapsis).
+* e < ``ECC_EPS``: periapsis is undefined; argp = 0 and the mean anomaly is
+  measured from the node (argument of latitude), or from +x when i = 0 too.
+The round trip elements -> state -> elements is exact in those conventions,
+and state -> elements -> state is exact for every orbit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = [
+    "solve_kepler",
+    "true_from_mean",
+    "mean_from_true",
+    "kepler_to_cartesian",
+    "cartesian_to_kepler",
+    "milankovitch",
+    "validate_elements",
+    "ECC_EPS",
+    "ANGLE_EPS",
+]
+
+ECC_EPS = 1e-11
+ANGLE_EPS = 1e-11
+
+
+def solve_kepler(M, e, tol: float = 1e-15, maxiter: int = 50):
+    """Eccentric anomaly E from M = E - e sin E (vectorised Newton-Raphson, e < 1)."""
+    M = np.asarray(M, float)
+    e = np.asarray(e, float)
+    Mr = np.remainder(M + np.pi, 2 * np.pi) - np.pi
+    E = np.where(e < 0.8, Mr + e * np.sin(Mr), np.pi + 0 * Mr)
+    for _ in range(maxiter):
+        f = E - e * np.sin(E) - Mr
+        dE = f / (1 - e * np.cos(E))
+        E = E - dE
+        if np.all(np.abs(dE) <= tol * (1 + np.abs(E))):
+            break
+    return E + (M - Mr)
+
+
+def true_from_mean(M, e):
+    """True anomaly nu from mean anomaly M [rad]."""
+    E = solve_kepler(M, e)
+    e = np.asarray(e, float)
+    return 2 * np.arctan2(np.sqrt(1 + e) * np.sin(E / 2), np.sqrt(1 - e) * np.cos(E / 2))
+
+
+def mean_from_true(nu, e):
+    """Mean anomaly M from true anomaly nu [rad]."""
+    nu = np.asarray(nu, float)
+    e = np.asarray(e, float)
+    E = 2 * np.arctan2(np.sqrt(1 - e) * np.sin(nu / 2), np.sqrt(1 + e) * np.cos(nu / 2))
+    return E - e * np.sin(E)
+
+
+def validate_elements(a_km: float, e: float, i_rad: float, radius_km: float | None = None) -> None:
+    """Raise :class:`InputError` for non-elliptic, non-finite or sub-surface orbits."""
+    for name, v in (("a_km", a_km), ("e", e), ("i", i_rad)):
+        if not np.isfinite(v):
+            raise InputError(f"orbit element {name} must be a finite number, got {v!r}")
+    if a_km <= 0:
+        raise InputError(f"semi-major axis must be positive, got a = {a_km} km")
+    if not (0 <= e < 1):
+        raise InputError(f"eccentricity must satisfy 0 <= e < 1 (elliptic orbits), got e = {e}")
+    if not (0 <= i_rad <= np.pi + 1e-12):
+        raise InputError(f"inclination must lie in [0, 180] deg, got {np.degrees(i_rad)} deg")
+    if radius_km is not None and a_km * (1 - e) <= radius_km:
+        raise InputError(
+            f"periapsis radius a(1-e) = {a_km * (1 - e):.3f} km is below the surface (R = {radius_km} km)"
+        )
+
+
+def _pqw_basis(i, raan, argp):
+    ci, si = np.cos(i), np.sin(i)
+    cO, sO = np.cos(raan), np.sin(raan)
+    cw, sw = np.cos(argp), np.sin(argp)
+    P = np.stack([cO * cw - sO * sw * ci, sO * cw + cO * sw * ci, sw * si], axis=-1)
+    Q = np.stack([-cO * sw - sO * cw * ci, -sO * sw + cO * cw * ci, cw * si], axis=-1)
+    return P, Q
+
+
+def kepler_to_cartesian(a, e, i, raan, argp, M, mu: float):
+    """Cartesian (r [km], v [km/s]) from Keplerian elements; vectorised, shapes (..., 3)."""
+    a, e, i, raan, argp, M = (np.asarray(x, float) for x in (a, e, i, raan, argp, M))
+    E = solve_kepler(M, e)
+    cE, sE = np.cos(E), np.sin(E)
+    b = np.sqrt(1 - e * e)
+    n = np.sqrt(mu / a**3)
+    xp = a * (cE - e)
+    yp = a * b * sE
+    vxp = -a * n * sE / (1 - e * cE)
+    vyp = a * n * b * cE / (1 - e * cE)
+    P, Q = _pqw_basis(i, raan, argp)
+    r = xp[..., None] * P + yp[..., None] * Q
+    v = vxp[..., None] * P + vyp[..., None] * Q
+    return r, v
+
+
+def milankovitch(r, v, mu: float):
+    """Milankovitch vectors: specific angular momentum H = r x v [km^2/s] and
+    eccentricity vector e = v x H / mu - r/|r|; shapes (..., 3)."""
+    r = np.asarray(r, float)
+    v = np.asarray(v, float)
+    H = np.cross(r, v)
+    ev = np.cross(v, H) / mu - r / np.linalg.norm(r, axis=-1, keepdims=True)
+    return H, ev
+
+
+def cartesian_to_kepler(r, v, mu: float):
+    """Osculating (a, e, i, raan, argp, M) from Cartesian state; vectorised.
+
+    Uses the Milankovitch vectors and atan2 throughout, with the conventions of
+    the module docstring at e -> 0 and i -> 0. Angles in [0, 2 pi).
+    """
+    r = np.asarray(r, float)
+    v = np.asarray(v, float)
+    H, ev = milankovitch(r, v, mu)
+    rn = np.linalg.norm(r, axis=-1)
+    v2 = np.sum(v * v, axis=-1)
+    a = 1.0 / (2.0 / rn - v2 / mu)
+    e = np.linalg.norm(ev, axis=-1)
+    Hn = np.linalg.norm(H, axis=-1)
+    k = H / Hn[..., None]
+    i = np.arctan2(np.hypot(k[..., 0], k[..., 1]), k[..., 2])
+    # node vector N = z x k
+    N = np.stack([-k[..., 1], k[..., 0], np.zeros_like(k[..., 0])], axis=-1)
+    Nn = np.linalg.norm(N, axis=-1)
+    equatorial = Nn < ANGLE_EPS
+    raan = np.where(equatorial, 0.0, np.arctan2(N[..., 1], N[..., 0]))
+    # in-plane reference direction: node line (or +x for equatorial orbits)
+    ref = np.where(equatorial[..., None], np.array([1.0, 0.0, 0.0]),
+                   N / np.where(Nn > 0, Nn, 1.0)[..., None])
+    # a +x reference for retrograde equatorial orbits must still be in the plane: it is.
+    ref_perp = np.cross(k, ref)
+
+    def angle_in_plane(x):
+        return np.arctan2(np.sum(x * ref_perp, axis=-1), np.sum(x * ref, axis=-1))
+
+    circular = e < ECC_EPS
+    argp = np.where(circular, 0.0, angle_in_plane(ev))
+    u_lat = angle_in_plane(r)  # argument of latitude (true longitude if equatorial)
+    nu = u_lat - argp
+    M = mean_from_true(nu, np.where(circular, 0.0, e))
+    two_pi = 2 * np.pi
+    return (a, e, i, np.remainder(raan, two_pi), np.remainder(argp, two_pi), np.remainder(M, two_pi))

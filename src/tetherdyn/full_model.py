@@ -1,0 +1,208 @@
+"""Full (unaveraged) roto-translational model as heyoka expressions (PHYSICS.md 2).
+
+State (12 numbers): CoM position r [km], velocity v [km/s], rod direction u
+(unit, m1 -> m2) and its rate w = du/dt [rad/s]:
+
+    dr/dt = v
+    dv/dt = sum_j f_j g(r + s_j u, t)                      (force / M)
+    du/dt = w
+    dw/dt = (T / I) x u - |w|^2 u,  T = sum_j m_j s_j u x g  (torque)
+
+g = zonal field of any degree + perturber tide. The point-mass mode is the
+same code with a single node at s = 0 and no rotational state (the L -> 0
+limit). Every physical constant is a runtime parameter (``heyoka.par``), so
+one compiled integrator serves every scenario of the same *structure*
+(zonal degree, node count, perturber on/off): see :class:`ModelStructure`.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+from dataclasses import dataclass
+
+import heyoka as hy
+import numpy as np
+
+from .bodies import System
+from .gravity import tidal_acceleration, zonal_acceleration
+from .tether import Tether
+from .tether_loads import end_tensions_per_mass, rod_angular_acceleration, tether_acceleration_and_torque
+
+__all__ = ["ModelStructure", "ParameterLayout", "build_equations", "parameter_values", "compiled_integrator"]
+
+
+@dataclass(frozen=True)
+class ModelStructure:
+    """What the compiled code depends on; everything else is a parameter."""
+
+    n_zonal: int  # number of zonal coefficients (J2..J_{n_zonal+1})
+    n_nodes: int  # mass nodes along the rod (1 for a point mass)
+    perturber: bool
+    tether: bool  # False: point-mass mode (6 state variables)
+
+    @property
+    def n_state(self) -> int:
+        return 12 if self.tether else 6
+
+
+class ParameterLayout:
+    """Indices of the runtime parameters (``heyoka.par[k]``) of a structure."""
+
+    def __init__(self, st: ModelStructure):
+        k = 0
+
+        def take(n):
+            nonlocal k
+            sl = list(range(k, k + n))
+            k += n
+            return sl
+
+        self.mu, self.radius = take(1)[0], take(1)[0]
+        self.zonal = take(st.n_zonal)
+        self.inertia = take(1)[0]
+        self.s = take(st.n_nodes)
+        self.f = take(st.n_nodes)
+        self.perturber = take(10) if st.perturber else []  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
+        self.size = k
+
+
+def structure_of(system: System, tether: Tether | None, n_cable: int | None = None) -> ModelStructure:
+    nz = len(system.primary.zonal)
+    if tether is None:
+        return ModelStructure(nz, 1, system.perturber is not None, False)
+    s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
+    return ModelStructure(nz, len(s), system.perturber is not None, True)
+
+
+def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
+                     n_cable: int | None = None) -> np.ndarray:
+    """Numerical parameter vector for :func:`build_equations` of structure ``st``."""
+    lay = ParameterLayout(st)
+    p = np.zeros(lay.size)
+    pr = system.primary
+    p[lay.mu] = pr.mu_km3_s2
+    p[lay.radius] = pr.radius_km
+    p[lay.zonal] = pr.zonal
+    if tether is None:
+        p[lay.inertia] = 1.0
+        p[lay.s] = [0.0]
+        p[lay.f] = [1.0]
+    else:
+        s, f = tether.mass_nodes(n_cable=n_cable, r_min_km=pr.radius_km)
+        p[lay.inertia] = tether.inertia_per_mass_km2
+        p[lay.s] = s
+        p[lay.f] = f
+    if st.perturber:
+        pt = system.perturber
+        e1, e2, _ = pt.basis()
+        p[lay.perturber] = [pt.mu_km3_s2, pt.distance_km, pt.mean_motion_rad_s, pt.phase_rad, *e1, *e2]
+    return p
+
+
+def _field(st: ModelStructure, lay: ParameterLayout):
+    par = hy.par
+    mu, R = par[lay.mu], par[lay.radius]
+    J = [par[k] for k in lay.zonal]
+    if st.perturber:
+        mp, rp, n_p, ph, e1x, e1y, e1z, e2x, e2y, e2z = (par[k] for k in lay.perturber)
+        th = n_p * hy.time + ph
+        c, s = hy.cos(th), hy.sin(th)
+        px, py, pz = rp * (c * e1x + s * e2x), rp * (c * e1y + s * e2y), rp * (c * e1z + s * e2z)
+
+    def field(x, y, z):
+        g = zonal_acceleration(x, y, z, mu, R, J, sqrt=hy.sqrt)
+        if st.perturber:
+            gp = tidal_acceleration(x, y, z, px, py, pz, mp, sqrt=hy.sqrt)
+            g = (g[0] + gp[0], g[1] + gp[1], g[2] + gp[2])
+        return g
+
+    return field
+
+
+def build_equations(st: ModelStructure):
+    """(variables, system of (var, rhs) pairs, event expressions) for structure ``st``.
+
+    Events: ``impact_ends`` |r + s_j u|^2 - R^2 at the two ends, ``impact_mid``
+    |r|^2 - (r.u)^2 - R^2 (the rod's closest point when it lies inside the
+    segment), ``slack`` the two end tensions per unit end mass.
+    """
+    lay = ParameterLayout(st)
+    par = hy.par
+    names = ["x", "y", "z", "vx", "vy", "vz"] + (["ux", "uy", "uz", "wx", "wy", "wz"] if st.tether else [])
+    V = hy.make_vars(*names)
+    r, v = V[0:3], V[3:6]
+    field = _field(st, lay)
+    R = par[lay.radius]
+    if not st.tether:
+        g = field(*r)
+        rhs = list(v) + list(g)
+        events = {"impact_ends": [r[0] ** 2 + r[1] ** 2 + r[2] ** 2 - R * R], "impact_mid": [], "slack": []}
+        return V, list(zip(V, rhs)), events
+    u, w = V[6:9], V[9:12]
+    s_nodes = [par[k] for k in lay.s]
+    f_nodes = [par[k] for k in lay.f]
+    a, tq, g_nodes = tether_acceleration_and_torque(r, u, s_nodes, f_nodes, field)
+    dw = rod_angular_acceleration(u, w, tq, par[lay.inertia])
+    rhs = list(v) + list(a) + list(w) + list(dw)
+    # events (nodes 0 and 1 are the end masses m1, m2)
+    ends = []
+    for j in (0, 1):
+        s = s_nodes[j]
+        p = [r[k] + s * u[k] for k in range(3)]
+        ends.append(p[0] ** 2 + p[1] ** 2 + p[2] ** 2 - R * R)
+    ru = r[0] * u[0] + r[1] * u[1] + r[2] * u[2]
+    mid = r[0] ** 2 + r[1] ** 2 + r[2] ** 2 - ru * ru - R * R
+    t1, t2 = end_tensions_per_mass(u, w, s_nodes[0], s_nodes[1], g_nodes[0], g_nodes[1], a)
+    events = {"impact_ends": ends, "impact_mid": [mid], "slack": [t1, t2]}
+    return V, list(zip(V, rhs)), events
+
+
+class _MidImpact:
+    """Terminal-event callback: stop only if the closest point lies on the rod."""
+
+    def __init__(self, i_s1: int, i_s2: int):
+        self.i_s1, self.i_s2 = i_s1, i_s2
+        self.fired = False
+
+    def __call__(self, ta, d_sgn) -> bool:
+        st = ta.state
+        r, u = st[0:3], st[6:9]
+        s_star = -float(np.dot(r, u)) / float(np.dot(u, u))
+        s1, s2 = ta.pars[self.i_s1], ta.pars[self.i_s2]
+        if min(s1, s2) < s_star < max(s1, s2):
+            self.fired = True
+            return False
+        return True
+
+
+#: event kinds in the order they are passed to heyoka (index -> name)
+def event_names(st: ModelStructure) -> list[str]:
+    if not st.tether:
+        return ["impact"]
+    return ["impact", "impact", "impact", "slack", "slack"]
+
+
+@functools.lru_cache(maxsize=32)
+def _template(st: ModelStructure, tol: float, compact: bool):
+    V, sys_, ev = build_equations(st)
+    lay = ParameterLayout(st)
+    neg = hy.event_direction.negative
+    t_events = [hy.t_event(e, direction=neg) for e in ev["impact_ends"]]
+    if ev["impact_mid"]:
+        t_events.append(hy.t_event(ev["impact_mid"][0], direction=neg,
+                                   callback=_MidImpact(lay.s[0], lay.s[1])))
+    t_events += [hy.t_event(e, direction=neg) for e in ev["slack"]]
+    ta = hy.taylor_adaptive(sys_, [0.0] * st.n_state, pars=[0.0] * lay.size, tol=tol,
+                            compact_mode=compact, t_events=t_events)
+    return ta
+
+
+def compiled_integrator(st: ModelStructure, tol: float):
+    """A fresh heyoka Taylor integrator for ``st`` at tolerance ``tol``.
+
+    The compiled template is cached per (structure, tolerance) in the process;
+    each call returns an independent deep copy (no recompilation).
+    """
+    compact = st.n_nodes * max(st.n_zonal, 1) > 60
+    return copy.deepcopy(_template(st, float(tol), compact))

@@ -1,0 +1,212 @@
+"""Propagators: initial states and the full-model propagator (Orekit-like interface).
+
+``FullPropagator(system, tether, rtol).propagate(state0, t_grid)`` integrates
+the full model (:mod:`tetherdyn.full_model`) with heyoka's adaptive Taylor
+method (order set by the tolerance) and returns a :class:`Trajectory` sampled
+on ``t_grid`` by the integrator's dense output. Terminal events: impact of any
+point of the rod, slack cable, end time. Ctrl-C returns what was computed
+(``termination = "interrupted"``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .attitude import rod_state, spin_axis
+from .bodies import System
+from .elements import kepler_to_cartesian, validate_elements
+from .errors import InputError, TetherdynError
+from .full_model import compiled_integrator, event_names, parameter_values, structure_of
+from .tether import Tether, cable_nodes_needed
+from .trajectory import Trajectory
+
+__all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """CoM state and, for a tether, rod direction u and rate w = du/dt at t = 0.
+
+    r_km, v_km_s: (3,) arrays; u: unit (3,), w: (3,) [rad/s], u . w = 0.
+    """
+
+    r_km: np.ndarray
+    v_km_s: np.ndarray
+    u: np.ndarray | None = None
+    w: np.ndarray | None = None
+
+    @property
+    def h(self) -> np.ndarray | None:
+        if self.u is None:
+            return None
+        c = np.cross(self.u, self.w)
+        return c / np.linalg.norm(c)
+
+
+def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad: float, argp_rad: float,
+                  mean_anomaly_rad: float, tether: Tether | None = None, phi1_rad: float = 0.0,
+                  phi2_rad: float = 0.0, phi3_rad: float = 0.0) -> InitialState:
+    """State from osculating elements (primary equatorial frame) and Tait-Bryan angles.
+
+    Checks that the orbit is elliptic and its periapsis above the surface.
+    """
+    validate_elements(a_km, e, i_rad, system.primary.radius_km)
+    for name, v in (("raan", raan_rad), ("argp", argp_rad), ("mean anomaly", mean_anomaly_rad),
+                    ("phi1", phi1_rad), ("phi2", phi2_rad), ("phi3", phi3_rad)):
+        if not math.isfinite(v):
+            raise InputError(f"{name} must be a finite angle, got {v!r}")
+    r, v = kepler_to_cartesian(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, system.primary.mu_km3_s2)
+    if tether is None:
+        return InitialState(np.asarray(r), np.asarray(v))
+    if a_km * (1 - e) - tether.length_km <= system.primary.radius_km:
+        raise InputError(
+            f"the tether (L = {tether.length_km} km) may reach below the surface at periapsis "
+            f"(a(1-e) = {a_km * (1 - e):.3f} km, R = {system.primary.radius_km} km)")
+    u, w = rod_state(phi1_rad, phi2_rad, phi3_rad, tether.spin_rate_rad_s)
+    return InitialState(np.asarray(r), np.asarray(v), u, w)
+
+
+def output_grid(duration_s: float, step_s: float) -> np.ndarray:
+    """0, step, 2 step, ..., duration (the end time always included)."""
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise InputError(f"duration must be positive, got {duration_s!r} s")
+    if not (math.isfinite(step_s) and step_s > 0):
+        raise InputError(f"output step must be positive, got {step_s!r} s")
+    n = int(math.floor(duration_s / step_s + 1e-9))
+    grid = step_s * np.arange(n + 1)
+    if duration_s - grid[-1] > 1e-9 * duration_s:
+        grid = np.append(grid, duration_s)
+    return grid
+
+
+class FullPropagator:
+    """Full 6-DOF roto-translational propagator (PHYSICS.md 2).
+
+    Parameters
+    ----------
+    system : primary (+ perturber).
+    tether : the tether, or None for the point-mass mode (same code path, one node at s = 0).
+    rtol : integrator tolerance (heyoka's ``tol``: relative and absolute on the Taylor
+        coefficients; 1e-10..1e-15).
+    n_cable : Gauss-Legendre nodes on a massive cable (default: converged to 1e-17).
+    """
+
+    model_name = "full"
+
+    def __init__(self, system: System, tether: Tether | None = None, rtol: float = 1e-12,
+                 n_cable: int | None = None):
+        if not (1e-16 <= rtol <= 1e-3):
+            raise InputError(f"rtol must lie in [1e-16, 1e-3], got {rtol}")
+        self.system = system
+        self.tether = tether
+        self.rtol = float(rtol)
+        if tether is not None and tether.cable_mass_kg > 0 and n_cable is None:
+            n_cable = cable_nodes_needed(tether.length_km, system.primary.radius_km)
+        self.n_cable = n_cable
+        self.structure = structure_of(system, tether, n_cable)
+        self.pars = parameter_values(self.structure, system, tether, n_cable)
+
+    def integrator(self, state0: InitialState):
+        ta = compiled_integrator(self.structure, self.rtol)
+        x0 = [*state0.r_km, *state0.v_km_s]
+        if self.tether is not None:
+            if state0.u is None:
+                raise InputError("a tether propagation needs the rod state (u, w)")
+            x0 += [*state0.u, *state0.w]
+        ta.state[:] = x0
+        ta.pars[:] = self.pars
+        ta.time = 0.0
+        return ta
+
+    def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
+        """Integrate from t = 0 and sample on ``t_grid`` [s] (increasing, starting at 0)."""
+        t_grid = np.asarray(t_grid, dtype=float)
+        if t_grid.ndim != 1 or len(t_grid) < 1 or t_grid[0] != 0.0 or np.any(np.diff(t_grid) <= 0):
+            raise InputError("the output grid must be increasing and start at t = 0")
+        ta = self.integrator(state0)
+        names = event_names(self.structure)
+        ns = self.structure.n_state
+        out = np.empty((len(t_grid), ns))
+        out[0] = ta.state
+        filled = 1
+        termination, t_event, event_state = "end", None, None
+        nsteps = 0
+        wall0 = time.perf_counter()
+        n_chunks = min(200, max(1, len(t_grid) - 1))
+        edges = np.unique(np.linspace(0, len(t_grid) - 1, n_chunks + 1).astype(int))
+        bar = _progress_bar(progress, t_grid[-1])
+        try:
+            for k0, k1 in zip(edges[:-1], edges[1:]):
+                res = ta.propagate_grid(t_grid[k0:k1 + 1])
+                outcome, nst, states = res[0], res[3], res[5]
+                nsteps += int(nst)
+                if -(2**32) < int(outcome) < 0:
+                    # terminal event i gives outcome -(i + 1); heyoka returns the grid rows before it
+                    n_ok = len(states)
+                    out[k0 + 1:k0 + n_ok] = states[1:n_ok]
+                    filled = k0 + n_ok
+                    idx = -int(outcome) - 1
+                    termination = names[idx] if idx < len(names) else "event"
+                    t_event, event_state = float(ta.time), np.array(ta.state)
+                    break
+                if not _is_time_limit(outcome):
+                    raise TetherdynError(f"integration failed at t = {ta.time} s ({outcome})")
+                out[k0 + 1:k1 + 1] = states[1:]
+                filled = k1 + 1
+                if not np.all(np.isfinite(ta.state)):
+                    raise TetherdynError(f"the state became non-finite at t = {ta.time} s")
+                bar.update(float(t_grid[k1]) - bar.n)
+        except KeyboardInterrupt:
+            termination = "interrupted"
+        finally:
+            bar.close()
+        wall = time.perf_counter() - wall0
+        t = t_grid[:filled]
+        X = out[:filled]
+        if event_state is not None:
+            t = np.append(t, t_event)
+            X = np.vstack([X, event_state])
+        return self._trajectory(t, X, termination, t_event,
+                                {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order,
+                                 "n_cable": self.n_cable if self.n_cable is not None else 0})
+
+    def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
+        kw = {}
+        if self.tether is not None:
+            u, w = X[:, 6:9], X[:, 9:12]
+            hv = np.cross(u, w)
+            kw = dict(u=u, w=w, h=hv / np.linalg.norm(hv, axis=1, keepdims=True),
+                      spin_rate_rad_s=np.linalg.norm(hv, axis=1) / np.sum(u * u, axis=1))
+        if stats.get("n_cable") == 0:
+            stats["n_cable"] = None
+        return Trajectory(t_s=t, r_km=X[:, 0:3], v_km_s=X[:, 3:6], model=self.model_name, system=self.system,
+                          tether=self.tether, termination=termination, t_event_s=t_event, stats=stats, **kw)
+
+
+def _is_time_limit(outcome) -> bool:
+    import heyoka as hy
+
+    return outcome == hy.taylor_outcome.time_limit
+
+
+class _NoBar:
+    n = 0.0
+
+    def update(self, x):
+        self.n += x
+
+    def close(self):
+        pass
+
+
+def _progress_bar(enabled: bool, total: float):
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=float(total), unit="s", unit_scale=True, desc="propagating", mininterval=1.0,
+                delay=2.0, leave=False)
