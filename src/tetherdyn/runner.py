@@ -1,0 +1,54 @@
+"""Run a :class:`~tetherdyn.scenario.Scenario` with the model it names.
+
+The one place where a scenario becomes a propagator call: the CLI, sweeps and
+the paper reproduction all go through :func:`run_scenario`.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .propagator import FullPropagator, InitialState, initial_state, output_grid
+from .scenario import Scenario
+from .trajectory import Trajectory
+
+__all__ = ["run_scenario", "make_propagator", "scenario_initial_state"]
+
+
+def scenario_initial_state(sc: Scenario) -> InitialState:
+    """Cartesian initial state from the scenario's elements and Tait-Bryan angles."""
+    o, t = sc.orbit, sc.tether
+    rad = math.radians
+    kw = {}
+    if t is not None:
+        kw = dict(tether=sc.make_tether(), phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg),
+                  phi3_rad=rad(t.phi3_deg))
+    return initial_state(sc.system, o.a_km, o.e, rad(o.i_deg), rad(o.raan_deg), rad(o.argp_deg),
+                         rad(o.mean_anomaly_deg), **kw)
+
+
+def make_propagator(sc: Scenario):
+    """The propagator object for ``sc.propagation.model``."""
+    model = sc.propagation.model
+    if model == "full":
+        return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol)
+    from .averaged import make_averaged_propagator
+
+    return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
+                                    attitude=sc.propagation.attitude)
+
+
+def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
+    """Propagate ``sc`` on its output grid and return the trajectory.
+
+    For averaged models the ``[orbit]`` elements are converted from osculating
+    to mean first unless ``kind = "mean"`` (see :mod:`tetherdyn.averaged`).
+    """
+    prop = make_propagator(sc)
+    s0 = scenario_initial_state(sc)
+    if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
+        from .averaged import osculating_to_mean
+
+        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0)
+    grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
+    return prop.propagate(s0, grid, progress=progress)

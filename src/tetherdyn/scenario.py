@@ -1,0 +1,317 @@
+"""Scenario files (TOML): load, validate, save, and set parameters by dotted path.
+
+A scenario is what a run needs: ``[primary]``, ``[perturber]``, ``[orbit]``,
+``[tether]`` (omit for a point mass) and ``[propagation]``. Unknown sections
+or keys, wrong types and out-of-range values raise :class:`InputError` with a
+one-line message naming the key. ``save`` writes every value explicitly, so
+``load(save(load(f)))`` equals ``load(f)``.
+
+Example::
+
+    [primary]
+    preset = "moon"            # optional: mu_km3_s2, radius_km, zonal = [J2, J3, ...]
+    [perturber]
+    preset = "earth"           # or "none"; optional: mu_km3_s2, distance_km, phase_deg, normal
+    [orbit]
+    a_km = 3476.0
+    e = 0.1
+    i_deg = 51.601812
+    raan_deg = 0.0
+    argp_deg = 90.0
+    mean_anomaly_deg = 0.0
+    kind = "osculating"        # or "mean"
+    [tether]
+    length_km = 40.0
+    mass1_kg = 500.0
+    mass2_kg = 500.0
+    cable_mass_kg = 0.0
+    spin_period_s = 600.0
+    phi1_deg = 0.0
+    phi2_deg = 0.0
+    phi3_deg = 0.0
+    [propagation]
+    model = "full"             # "spin-averaged" | "orbit-averaged" | "perturber-averaged"
+    duration_days = 30.0
+    output_step_s = 600.0
+    rtol = 1e-12
+    attitude = "free"          # "fixed": h held at its initial direction (averaged models)
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any
+
+import numpy as np
+
+from .bodies import Perturber, Primary, System, perturber_preset, primary_preset
+from .errors import InputError
+from .tether import Tether
+
+__all__ = ["Scenario", "OrbitSpec", "TetherSpec", "PropagationSpec", "load", "loads", "save", "dumps",
+           "MODELS"]
+
+MODELS = ("full", "spin-averaged", "orbit-averaged", "perturber-averaged")
+
+
+@dataclass(frozen=True)
+class OrbitSpec:
+    """Initial orbit of the CoM, primary equatorial frame [km, deg]."""
+
+    a_km: float
+    e: float
+    i_deg: float
+    raan_deg: float = 0.0
+    argp_deg: float = 0.0
+    mean_anomaly_deg: float = 0.0
+    kind: str = "osculating"
+
+
+@dataclass(frozen=True)
+class TetherSpec:
+    """Tether data as written in a scenario [km, kg, s, deg]."""
+
+    length_km: float
+    mass1_kg: float = 500.0
+    mass2_kg: float = 500.0
+    cable_mass_kg: float = 0.0
+    spin_period_s: float = 600.0
+    phi1_deg: float = 0.0
+    phi2_deg: float = 0.0
+    phi3_deg: float = 0.0
+
+    def tether(self) -> Tether:
+        return Tether.from_period(self.length_km, self.spin_period_s, mass1_kg=self.mass1_kg,
+                                  mass2_kg=self.mass2_kg, cable_mass_kg=self.cable_mass_kg)
+
+
+@dataclass(frozen=True)
+class PropagationSpec:
+    model: str = "full"
+    duration_days: float = 1.0
+    output_step_s: float = 600.0
+    rtol: float = 1e-12
+    attitude: str = "free"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    primary: Primary
+    perturber: Perturber | None
+    orbit: OrbitSpec
+    tether: TetherSpec | None = None
+    propagation: PropagationSpec = field(default_factory=PropagationSpec)
+    primary_preset: str = "moon"
+    perturber_preset: str = "earth"
+
+    @property
+    def system(self) -> System:
+        return System(self.primary, self.perturber)
+
+    def make_tether(self) -> Tether | None:
+        return self.tether.tether() if self.tether else None
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict in the TOML layout, every value explicit."""
+        p = self.primary
+        d: dict[str, Any] = {
+            "primary": {"preset": self.primary_preset, "mu_km3_s2": p.mu_km3_s2, "radius_km": p.radius_km,
+                        "zonal": list(p.zonal)},
+        }
+        if self.perturber is None:
+            d["perturber"] = {"preset": "none"}
+        else:
+            q = self.perturber
+            d["perturber"] = {"preset": self.perturber_preset, "mu_km3_s2": q.mu_km3_s2,
+                              "distance_km": q.distance_km, "phase_deg": math.degrees(q.phase_rad),
+                              "normal": list(q.normal)}
+        d["orbit"] = asdict(self.orbit)
+        if self.tether is not None:
+            d["tether"] = asdict(self.tether)
+        d["propagation"] = asdict(self.propagation)
+        return d
+
+    def with_value(self, path: str, value) -> "Scenario":
+        """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``."""
+        d = self.to_dict()
+        try:
+            sec, key = path.split(".")
+        except ValueError:
+            raise InputError(f"parameter path must look like 'section.key', got {path!r}") from None
+        if sec == "tether" and "tether" not in d:
+            raise InputError(f"{path}: the scenario has no [tether]")
+        d.setdefault(sec, {})[key] = value
+        return from_dict(d)
+
+
+# ----------------------------------------------------------------------------- parsing
+
+_ALLOWED = {
+    "primary": {"preset", "mu_km3_s2", "radius_km", "zonal"},
+    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal"},
+    "orbit": {f.name for f in fields(OrbitSpec)},
+    "tether": {f.name for f in fields(TetherSpec)},
+    "propagation": {f.name for f in fields(PropagationSpec)},
+}
+
+
+def _num(sec: str, key: str, v) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise InputError(f"[{sec}] {key} must be a number, got {v!r}")
+    v = float(v)
+    if not math.isfinite(v):
+        raise InputError(f"[{sec}] {key} must be finite, got {v!r}")
+    return v
+
+
+def _str(sec: str, key: str, v, choices=None) -> str:
+    if not isinstance(v, str):
+        raise InputError(f"[{sec}] {key} must be a string, got {v!r}")
+    if choices is not None and v not in choices:
+        raise InputError(f"[{sec}] {key} must be one of {list(choices)}, got {v!r}")
+    return v
+
+
+def _section(d: dict, name: str, required: bool) -> dict:
+    if name not in d:
+        if required:
+            raise InputError(f"scenario has no [{name}] section")
+        return {}
+    sec = d[name]
+    if not isinstance(sec, dict):
+        raise InputError(f"[{name}] must be a table")
+    unknown = set(sec) - _ALLOWED[name]
+    if unknown:
+        raise InputError(f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; "
+                         f"allowed: {', '.join(sorted(_ALLOWED[name]))}")
+    return sec
+
+
+def from_dict(d: dict) -> Scenario:
+    """Validate a TOML-layout dict and build a :class:`Scenario`."""
+    if not isinstance(d, dict):
+        raise InputError("scenario must be a table")
+    unknown = set(d) - set(_ALLOWED)
+    if unknown:
+        raise InputError(f"unknown section(s): {', '.join(sorted(unknown))}; allowed: {', '.join(_ALLOWED)}")
+    # primary
+    ps = _section(d, "primary", False)
+    pname = _str("primary", "preset", ps.get("preset", "moon"))
+    prim = primary_preset(pname)
+    over = {}
+    if "mu_km3_s2" in ps:
+        over["mu_km3_s2"] = _num("primary", "mu_km3_s2", ps["mu_km3_s2"])
+    if "radius_km" in ps:
+        over["radius_km"] = _num("primary", "radius_km", ps["radius_km"])
+    if "zonal" in ps:
+        z = ps["zonal"]
+        if not isinstance(z, list):
+            raise InputError("[primary] zonal must be a list [J2, J3, ...]")
+        over["zonal"] = tuple(_num("primary", "zonal", x) for x in z)
+    prim = replace(prim, **over)
+    # perturber
+    qs = _section(d, "perturber", False)
+    qname = _str("perturber", "preset", qs.get("preset", "default"))
+    pert = perturber_preset(qname, prim)
+    if pert is not None:
+        over = {"primary_mu_km3_s2": prim.mu_km3_s2}
+        if "mu_km3_s2" in qs:
+            over["mu_km3_s2"] = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"])
+        if "distance_km" in qs:
+            over["distance_km"] = _num("perturber", "distance_km", qs["distance_km"])
+        if "phase_deg" in qs:
+            over["phase_rad"] = math.radians(_num("perturber", "phase_deg", qs["phase_deg"]))
+        if "normal" in qs:
+            n = qs["normal"]
+            if not (isinstance(n, list) and len(n) == 3):
+                raise InputError("[perturber] normal must be a list of 3 numbers")
+            over["normal"] = tuple(_num("perturber", "normal", x) for x in n)
+        pert = replace(pert, **over)
+    elif set(qs) - {"preset"}:
+        raise InputError("[perturber] preset = \"none\" takes no other keys")
+    # orbit
+    os_ = _section(d, "orbit", True)
+    for k in ("a_km", "e", "i_deg"):
+        if k not in os_:
+            raise InputError(f"[orbit] needs {k}")
+    ok = {k: (_str("orbit", k, v, ("osculating", "mean")) if k == "kind" else _num("orbit", k, v))
+          for k, v in os_.items()}
+    orbit = OrbitSpec(**ok)
+    if not (0 <= orbit.e < 1):
+        raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
+    if orbit.a_km <= 0:
+        raise InputError(f"[orbit] a_km must be positive, got {orbit.a_km}")
+    if not (0 <= orbit.i_deg <= 180):
+        raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
+    if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
+        raise InputError(f"[orbit] periapsis radius a(1-e) = {orbit.a_km * (1 - orbit.e):.3f} km is below "
+                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+    # tether
+    teth = None
+    if "tether" in d:
+        ts = _section(d, "tether", True)
+        if "length_km" not in ts:
+            raise InputError("[tether] needs length_km")
+        teth = TetherSpec(**{k: _num("tether", k, v) for k, v in ts.items()})
+        teth.tether()  # validates masses, length, spin
+    # propagation
+    gs = _section(d, "propagation", False)
+    gk = {}
+    for k, v in gs.items():
+        if k == "model":
+            gk[k] = _str("propagation", k, v, MODELS)
+        elif k == "attitude":
+            gk[k] = _str("propagation", k, v, ("free", "fixed"))
+        else:
+            gk[k] = _num("propagation", k, v)
+    prop = PropagationSpec(**gk)
+    if prop.duration_days <= 0:
+        raise InputError(f"[propagation] duration_days must be positive, got {prop.duration_days}")
+    if prop.output_step_s <= 0:
+        raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
+    if not (1e-16 <= prop.rtol <= 1e-3):
+        raise InputError(f"[propagation] rtol must lie in [1e-16, 1e-3], got {prop.rtol}")
+    if prop.duration_days * 86400 / prop.output_step_s > 5e7:
+        raise InputError("[propagation] more than 5e7 output samples: raise output_step_s")
+    return Scenario(prim, pert, orbit, teth, prop, pname, qname)
+
+
+def loads(text: str) -> Scenario:
+    """Parse scenario TOML text."""
+    try:
+        d = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"malformed TOML: {exc}") from None
+    return from_dict(d)
+
+
+def load(path) -> Scenario:
+    """Read and validate a scenario file."""
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read()
+    except OSError as exc:
+        raise InputError(f"cannot read scenario {path}: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"scenario {path} is not UTF-8 text") from None
+    try:
+        return loads(text)
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
+
+
+def dumps(sc: Scenario) -> str:
+    import tomli_w
+
+    return tomli_w.dumps(sc.to_dict())
+
+
+def save(sc: Scenario, path) -> None:
+    from .trajectory import atomic_write
+
+    text = dumps(sc)
+    atomic_write(path, lambda fh: fh.write(text))
