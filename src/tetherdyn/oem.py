@@ -1,0 +1,344 @@
+"""CCSDS Orbit Ephemeris Message (OEM 2.0, KVN) export and a small reader.
+
+:func:`write_oem` writes the centre-of-mass states of any :class:`Trajectory`
+as one OEM segment per CCSDS 502.0-B-2/-B-3 (header, ``META_START``..``META_STOP``,
+data lines ``EPOCH X Y Z X_DOT Y_DOT Z_DOT`` in km and km/s, no covariance).
+:func:`read_oem` parses such a file back (for round-trip tests and users).
+
+Choices (see also docs/decisions.md, "OEM export"):
+
+* **Frame.** Our states are in the primary-centred inertial frame whose z axis
+  is the primary's mean spin axis and whose x axis is the model's reference
+  direction (where the perturber is at t = 0 for phase 0). No SANA-registered
+  ``REF_FRAME`` value names that frame (``ICRF``/``EME2000`` have Earth-equator
+  axes, ``MOON_ME``/``MOON_PA``/``IAU_*`` rotate with the body), so by default
+  (``frame="native"``) ``REF_FRAME = <BODY>_MEAN_EQUATOR_INERTIAL`` (e.g.
+  ``MOON_MEAN_EQUATOR_INERTIAL``), an ICD-defined name as CCSDS 502.0 allows,
+  with ``COMMENT`` lines that define the axes; states are written unrotated
+  and round-trip bit-exactly. Readers that map ``REF_FRAME`` to a frame object
+  (Orekit, GMAT) accept the file's data but need the user to supply that frame.
+  With ``frame="ICRF"`` and ``rotation`` = the 3x3 matrix from our axes to ICRF
+  axes (e.g. :func:`pole_rotation` from the body's IAU pole right ascension and
+  declination at the epoch), states are rotated and labelled ``REF_FRAME = ICRF``
+  with ``CENTER_NAME`` the body: a registered frame that Orekit and GMAT resolve.
+* **Time.** ``TIME_SYSTEM = TDB`` by default: model time is a uniform
+  dynamical time with no leap seconds, so ``epoch + t_s`` is exact. Time tags
+  are ``epoch + repr(t_s)`` in exact decimal arithmetic, so ``t_s`` is
+  recovered bit-exactly. ``time_system="UTC"`` (or the ``epoch_utc`` keyword)
+  labels the tags UTC; leap seconds inside the span are then ignored.
+* **Precision.** Every state component is printed with ``repr`` (the shortest
+  decimal that reads back to the same double, <= 17 significant digits).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import re
+from dataclasses import dataclass, field
+from decimal import Decimal
+from typing import Iterable
+
+import numpy as np
+
+from .errors import InputError
+from .trajectory import Trajectory, atomic_write
+
+__all__ = ["write_oem", "format_oem", "read_oem", "parse_oem", "OemSegment", "OemFile", "pole_rotation",
+           "native_frame_name", "DEFAULT_EPOCH"]
+
+#: Default epoch of t = 0 (time system TDB unless stated otherwise).
+DEFAULT_EPOCH = "2030-01-01T00:00:00.000"
+
+_EPOCH_RE = re.compile(
+    r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$|^(\d{4})-(\d{3})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$")
+_TIME_SYSTEMS = ("TDB", "UTC", "TT", "TAI")
+
+
+def native_frame_name(body: str) -> str:
+    """``REF_FRAME`` value of the body's mean-equator inertial frame, e.g. ``MOON_MEAN_EQUATOR_INERTIAL``."""
+    return f"{body.upper()}_MEAN_EQUATOR_INERTIAL"
+
+
+def pole_rotation(pole_ra_deg: float, pole_dec_deg: float) -> np.ndarray:
+    """3x3 matrix from body mean-equator axes to ICRF axes, x along the IAU node.
+
+    The body's z axis is its pole (right ascension ``pole_ra_deg``, declination
+    ``pole_dec_deg`` in ICRF); its x axis is the ascending node of the body
+    equator on the ICRF equator, ``Q = z_ICRF x pole`` (IAU/WGCCRE convention).
+    Columns are the body axes expressed in ICRF: ``r_icrf = R @ r_body``.
+    """
+    a, d = math.radians(pole_ra_deg), math.radians(pole_dec_deg)
+    z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
+    x = np.array([-math.sin(a), math.cos(a), 0.0])  # = z_ICRF x pole / |.| (alpha + 90 deg on the equator)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z])
+
+
+# ----------------------------------------------------------------------------- time tags
+
+
+def _parse_epoch(text: str) -> tuple[int, Decimal]:
+    """(proleptic Gregorian ordinal day, seconds of day as exact Decimal) of a CCSDS epoch."""
+    m = _EPOCH_RE.match(text.strip())
+    if not m:
+        raise InputError(f"epoch must look like YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], got {text!r}")
+    try:
+        if m.group(1):
+            day = _dt.date(int(m.group(1)), int(m.group(2)), int(m.group(3))).toordinal()
+            hh, mm, ss = int(m.group(4)), int(m.group(5)), Decimal(m.group(6))
+        else:
+            day = _dt.date(int(m.group(7)), 1, 1).toordinal() + int(m.group(8)) - 1
+            if int(m.group(8)) < 1 or _dt.date.fromordinal(day).year != int(m.group(7)):
+                raise ValueError("day of year out of range")
+            hh, mm, ss = int(m.group(9)), int(m.group(10)), Decimal(m.group(11))
+    except ValueError as exc:
+        raise InputError(f"invalid epoch {text!r}: {exc}") from None
+    if hh > 23 or mm > 59 or ss >= 60:
+        raise InputError(f"invalid time of day in epoch {text!r}")
+    return day, hh * 3600 + mm * 60 + ss
+
+
+def _format_epoch(day: int, sod: Decimal, min_frac: int = 3) -> str:
+    """CCSDS calendar epoch from ordinal day and exact seconds of day (all digits kept)."""
+    extra, sod = divmod(sod, Decimal(86400))
+    d = _dt.date.fromordinal(day + int(extra))
+    hh, rem = divmod(sod, 3600)
+    mm, ss = divmod(rem, 60)
+    whole = int(ss)
+    frac = format(ss - whole, "f")[2:] if ss != whole else ""
+    frac = frac.rstrip("0").ljust(min_frac, "0")
+    return f"{d.isoformat()}T{int(hh):02d}:{int(mm):02d}:{whole:02d}.{frac}"
+
+
+def epoch_plus(epoch: str, t_s: float) -> str:
+    """Time tag ``epoch + t_s`` with ``t_s`` taken as the decimal ``repr(t_s)`` (exact, uniform time)."""
+    day, sod = _parse_epoch(epoch)
+    return _format_epoch(day, sod + Decimal(repr(float(t_s))))
+
+
+def seconds_between(epoch0: str, epoch1: str) -> float:
+    """``epoch1 - epoch0`` [s] in uniform time, correctly rounded to a double."""
+    d0, s0 = _parse_epoch(epoch0)
+    d1, s1 = _parse_epoch(epoch1)
+    return float((d1 - d0) * Decimal(86400) + (s1 - s0))
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def _kv(key: str, value) -> str:
+    return f"{key:<20} = {value}"
+
+
+def _comment(text: str) -> list[str]:
+    return [f"COMMENT {line}".rstrip() for line in text.splitlines()]
+
+
+def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | None = None,
+               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
+               frame: str = "native", rotation=None, originator: str = "TETHERDYN",
+               creation_date: str | None = None, interpolation_degree: int = 7) -> str:
+    """OEM 2.0 KVN text of ``traj`` (pure; see :func:`write_oem` for the arguments)."""
+    if epoch_utc is not None:
+        if epoch is not None:
+            raise InputError("give either epoch or epoch_utc, not both")
+        epoch, time_system = epoch_utc, "UTC"
+    epoch = DEFAULT_EPOCH if epoch is None else epoch
+    _parse_epoch(epoch)
+    time_system = time_system.upper()
+    if time_system not in _TIME_SYSTEMS:
+        raise InputError(f"time_system must be one of {list(_TIME_SYSTEMS)}, got {time_system!r}")
+    body = traj.system.primary.name.upper()
+    t = np.asarray(traj.t_s, dtype=float)
+    r = np.asarray(traj.r_km, dtype=float)
+    v = np.asarray(traj.v_km_s, dtype=float)
+    if len(t) == 0:
+        raise InputError("cannot write an OEM of an empty trajectory")
+    keep = np.concatenate([[True], np.diff(t) > 0])  # OEM epochs must increase: drop repeated times
+    t, r, v = t[keep], r[keep], v[keep]
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(v)) and np.all(np.isfinite(t))):
+        raise InputError("the trajectory holds non-finite states; an OEM cannot carry them")
+    frame_up = frame.upper()
+    if frame_up == "NATIVE":
+        if rotation is not None:
+            raise InputError("rotation is only used with frame='ICRF'")
+        ref_frame = native_frame_name(body)
+        frame_note = (f"REF_FRAME {ref_frame} (not SANA-registered, defined here): inertial, origin the centre of\n"
+                      f"{body}, z axis along the mean spin axis of {body} (normal to its mean equator), x axis the\n"
+                      "model reference direction in that equator (the perturber's direction at t = 0 for phase 0).")
+    elif frame_up == "ICRF":
+        if rotation is None:
+            raise InputError("frame='ICRF' needs rotation, the 3x3 matrix from the body's mean-equator axes to "
+                             "ICRF axes (see tetherdyn.oem.pole_rotation)")
+        R = np.asarray(rotation, dtype=float)
+        if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
+            raise InputError("rotation must be a proper 3x3 rotation matrix")
+        r, v = r @ R.T, v @ R.T
+        ref_frame = "ICRF"
+        frame_note = (f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
+                      f"centred on {body} with the user-supplied rotation matrix (rows):\n"
+                      + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R))
+    else:
+        raise InputError(f"frame must be 'native' or 'ICRF', got {frame!r}")
+    if creation_date is None:
+        creation_date = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
+    tether = traj.tether
+    if object_name is None:
+        object_name = "TETHERDYN TETHER" if tether is not None else "TETHERDYN POINT MASS"
+    if object_id is None:
+        object_id = "TETHERDYN-1"
+    for name, val in (("object_name", object_name), ("object_id", object_id), ("originator", originator)):
+        if not val or "\n" in val or "=" in val:
+            raise InputError(f"{name} must be a non-empty one-line string without '=', got {val!r}")
+    tags = [epoch_plus(epoch, x) for x in t]
+    desc = f"tetherdyn {traj.model} propagation, termination: {traj.termination}"
+    if tether is not None:
+        desc += f"; centre of mass of a {tether.length_km} km tether"
+    lines = [_kv("CCSDS_OEM_VERS", "2.0"), *_comment(desc), _kv("CREATION_DATE", creation_date),
+             _kv("ORIGINATOR", originator), "", "META_START", _kv("OBJECT_NAME", object_name),
+             _kv("OBJECT_ID", object_id), _kv("CENTER_NAME", body), _kv("REF_FRAME", ref_frame),
+             _kv("TIME_SYSTEM", time_system), _kv("START_TIME", tags[0]), _kv("STOP_TIME", tags[-1])]
+    if len(t) >= 2:
+        deg = int(min(interpolation_degree, 2 * len(t) - 1))
+        lines += [_kv("INTERPOLATION", "HERMITE"), _kv("INTERPOLATION_DEGREE", deg)]
+    lines += ["META_STOP", "", *_comment(frame_note),
+              *_comment(f"t = 0 of the propagation is {epoch} {time_system}; units km and km/s.")]
+    for tag, rr, vv in zip(tags, r, v):
+        lines.append(" ".join([tag, *(repr(float(c)) for c in rr), *(repr(float(c)) for c in vv)]))
+    return "\n".join(lines) + "\n"
+
+
+def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str | None = None,
+              object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
+              frame: str = "native", rotation=None, originator: str = "TETHERDYN",
+              creation_date: str | None = None, interpolation_degree: int = 7) -> None:
+    """Write ``traj``'s CoM states as a CCSDS OEM 2.0 (KVN) file, atomically.
+
+    Parameters
+    ----------
+    traj : any trajectory (full, averaged or point-mass model).
+    path : output file.
+    epoch : calendar epoch of t = 0 in ``time_system`` (default 2030-01-01T00:00:00.000).
+    object_name, object_id : OEM metadata (defaults: "TETHERDYN TETHER"/"... POINT MASS", "TETHERDYN-1").
+    epoch_utc : alternative to ``epoch`` that also sets ``time_system = "UTC"``.
+    time_system : "TDB" (default), "UTC", "TT" or "TAI".
+    frame : "native" (body mean-equator inertial, unrotated) or "ICRF" (with ``rotation``).
+    rotation : 3x3 matrix from body mean-equator axes to ICRF axes (``frame="ICRF"`` only).
+    interpolation_degree : advertised Hermite degree (capped by the number of states).
+    """
+    text = format_oem(traj, epoch, object_name, object_id, epoch_utc=epoch_utc, time_system=time_system,
+                      frame=frame, rotation=rotation, originator=originator, creation_date=creation_date,
+                      interpolation_degree=interpolation_degree)
+    atomic_write(path, lambda fh: fh.write(text))
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+@dataclass
+class OemSegment:
+    """One META/DATA segment: metadata, time tags, t_s from the first tag [s], states [km, km/s]."""
+
+    metadata: dict[str, str]
+    epochs: list[str]
+    states: np.ndarray  # (N, 6) or (N, 9) [km, km/s, km/s^2]
+    comments: list[str] = field(default_factory=list)
+
+    @property
+    def t_s(self) -> np.ndarray:
+        """Seconds since the first data epoch (uniform time) [s]."""
+        return self.seconds_since(self.epochs[0])
+
+    def seconds_since(self, epoch: str) -> np.ndarray:
+        """Time tags as seconds since ``epoch`` (same time system) [s]."""
+        return np.array([seconds_between(epoch, e) for e in self.epochs])
+
+    @property
+    def r_km(self) -> np.ndarray:
+        return self.states[:, 0:3]
+
+    @property
+    def v_km_s(self) -> np.ndarray:
+        return self.states[:, 3:6]
+
+
+@dataclass
+class OemFile:
+    """A parsed OEM: header keywords and its segments."""
+
+    header: dict[str, str]
+    segments: list[OemSegment]
+
+
+_META_REQUIRED = ("OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_SYSTEM", "START_TIME", "STOP_TIME")
+
+
+def parse_oem(lines: Iterable[str]) -> OemFile:
+    """Parse OEM KVN text (no covariance blocks in tetherdyn's own files, but they are skipped)."""
+    header: dict[str, str] = {}
+    segments: list[OemSegment] = []
+    mode = "header"
+    meta: dict[str, str] = {}
+    rows: list[list[float]] = []
+
+    def close() -> None:
+        if segments:
+            segments[-1].states = np.array(rows, dtype=float).reshape(len(rows), -1 if rows else 6)
+    for n, raw in enumerate(lines, 1):
+        line = raw.strip()
+        if not line:
+            continue
+        if line.startswith("COMMENT"):
+            if segments and mode == "data":
+                segments[-1].comments.append(line[7:].strip())
+            continue
+        if line == "META_START":
+            close()
+            mode, meta, rows = "meta", {}, []
+            continue
+        if line == "META_STOP":
+            missing = [k for k in _META_REQUIRED if k not in meta]
+            if missing:
+                raise InputError(f"OEM line {n}: metadata lacks {', '.join(missing)}")
+            segments.append(OemSegment(meta, [], np.empty((0, 6))))
+            mode = "data"
+            continue
+        if line == "COVARIANCE_START":
+            mode = "cov"
+            continue
+        if line == "COVARIANCE_STOP":
+            mode = "data"
+            continue
+        if mode == "cov":
+            continue
+        if mode in ("header", "meta"):
+            key, eq, val = line.partition("=")
+            if not eq:
+                raise InputError(f"OEM line {n}: expected KEY = VALUE, got {line!r}")
+            (header if mode == "header" else meta)[key.strip()] = val.strip()
+            continue
+        parts = line.split()
+        if len(parts) not in (7, 10):
+            raise InputError(f"OEM line {n}: a data line has an epoch and 6 or 9 numbers, got {line!r}")
+        if rows and len(rows[0]) != len(parts) - 1:
+            raise InputError(f"OEM line {n}: data lines mix 6 and 9 values")
+        _parse_epoch(parts[0])
+        try:
+            rows.append([float(x) for x in parts[1:]])
+        except ValueError:
+            raise InputError(f"OEM line {n}: malformed number in {line!r}") from None
+        segments[-1].epochs.append(parts[0])
+    close()
+    if "CCSDS_OEM_VERS" not in header:
+        raise InputError("not an OEM: no CCSDS_OEM_VERS in the header")
+    return OemFile(header, segments)
+
+
+def read_oem(path) -> OemFile:
+    """Read an OEM KVN file (see :func:`parse_oem`)."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return parse_oem(fh.read().splitlines())
+    except OSError as exc:
+        raise InputError(f"cannot read OEM {path}: {exc.strerror}") from None
