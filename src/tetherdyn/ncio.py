@@ -1,0 +1,30 @@
+"""netCDF writing helpers shared by sweeps and tests: engine choice and atomic writes.
+
+xarray needs a backend to write netCDF: ``h5netcdf`` (which, from h5netcdf 1.8,
+writes only when ``h5py`` is installed), ``netCDF4``, or SciPy's netCDF-3
+writer. :func:`netcdf_engine` picks the first that can write here, so sweep
+results can always be saved; every engine reads back the same values.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+from .trajectory import atomic_write
+
+__all__ = ["netcdf_engine", "write_dataset"]
+
+
+def netcdf_engine() -> str:
+    """First writable xarray netCDF engine: "h5netcdf" (with h5py), "netcdf4", else "scipy"."""
+    if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
+        return "h5netcdf"
+    if importlib.util.find_spec("netCDF4"):
+        return "netcdf4"
+    return "scipy"
+
+
+def write_dataset(ds, path, engine: str | None = None) -> None:
+    """Write an xarray Dataset to ``path`` atomically (temporary file + rename)."""
+    eng = engine or netcdf_engine()
+    atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=eng), text=False, pass_path=True)
