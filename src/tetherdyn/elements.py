@@ -39,7 +39,7 @@ def solve_kepler(M, e, tol: float = 1e-15, maxiter: int = 50):
     M = np.asarray(M, float)
     e = np.asarray(e, float)
     Mr = np.remainder(M + np.pi, 2 * np.pi) - np.pi
-    E = np.where(e < 0.8, Mr + e * np.sin(Mr), np.pi + 0 * Mr)
+    E = Mr + 0.85 * e * np.sign(np.sin(Mr))  # Danby's starter: converges for all e < 1
     for _ in range(maxiter):
         f = E - e * np.sin(E) - Mr
         dE = f / (1 - e * np.cos(E))

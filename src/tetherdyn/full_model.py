@@ -193,8 +193,9 @@ def _template(st: ModelStructure, tol: float, compact: bool):
         t_events.append(hy.t_event(ev["impact_mid"][0], direction=neg,
                                    callback=_MidImpact(lay.s[0], lay.s[1])))
     t_events += [hy.t_event(e, direction=neg) for e in ev["slack"]]
-    ta = hy.taylor_adaptive(sys_, [0.0] * st.n_state, pars=[0.0] * lay.size, tol=tol,
-                            compact_mode=compact, t_events=t_events)
+    # heyoka sizes the parameter array from the highest index it sees: unused trailing
+    # parameters (e.g. the inertia in point-mass mode) are simply not passed
+    ta = hy.taylor_adaptive(sys_, [0.0] * st.n_state, tol=tol, compact_mode=compact, t_events=t_events)
     return ta
 
 
@@ -204,5 +205,7 @@ def compiled_integrator(st: ModelStructure, tol: float):
     The compiled template is cached per (structure, tolerance) in the process;
     each call returns an independent deep copy (no recompilation).
     """
-    compact = st.n_nodes * max(st.n_zonal, 1) > 60
+    # compact mode compiles ~30x faster for many nodes and runs ~1.5x slower (measured,
+    # docs/decisions.md): used for massive cables and high degrees only
+    compact = st.n_nodes > 2 or st.n_zonal > 12
     return copy.deepcopy(_template(st, float(tol), compact))

@@ -118,7 +118,7 @@ class FullPropagator:
                 raise InputError("a tether propagation needs the rod state (u, w)")
             x0 += [*state0.u, *state0.w]
         ta.state[:] = x0
-        ta.pars[:] = self.pars
+        ta.pars[:] = self.pars[: len(ta.pars)]
         ta.time = 0.0
         return ta
 
@@ -128,6 +128,7 @@ class FullPropagator:
         if t_grid.ndim != 1 or len(t_grid) < 1 or t_grid[0] != 0.0 or np.any(np.diff(t_grid) <= 0):
             raise InputError("the output grid must be increasing and start at t = 0")
         ta = self.integrator(state0)
+        self._check_initial(state0)
         names = event_names(self.structure)
         ns = self.structure.n_state
         out = np.empty((len(t_grid), ns))
@@ -173,6 +174,28 @@ class FullPropagator:
         return self._trajectory(t, X, termination, t_event,
                                 {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order,
                                  "n_cable": self.n_cable if self.n_cable is not None else 0})
+
+    def _check_initial(self, state0: InitialState) -> None:
+        """Refuse a start with a slack cable or with part of the rod below the surface."""
+        tr = self._trajectory(np.zeros(1), np.concatenate([state0.r_km, state0.v_km_s,
+                                                           *(() if self.tether is None else (state0.u, state0.w))])[None],
+                              "end", None, {"n_cable": self.n_cable})
+        R = self.system.primary.radius_km
+        if self.tether is None:
+            if np.linalg.norm(state0.r_km) <= R:
+                raise InputError(f"the initial position is below the surface (R = {R} km)")
+            return
+        u = np.asarray(state0.u, float)
+        if abs(np.linalg.norm(u) - 1) > 1e-9 or abs(np.dot(u, state0.w)) > 1e-9 * np.linalg.norm(state0.w):
+            raise InputError("the rod state needs a unit u and w perpendicular to it")
+        s1, s2 = self.tether.end_offsets_km
+        lowest = min(np.linalg.norm(state0.r_km + s * u) for s in np.linspace(s1, s2, 201))
+        if lowest <= R:
+            raise InputError(f"part of the tether starts below the surface (R = {R} km)")
+        T1, T2 = tr.tensions_n()
+        if min(T1[0], T2[0]) <= 0:
+            raise InputError(f"the cable is slack at t = 0 (tensions {T1[0]:.4g} N, {T2[0]:.4g} N): "
+                             "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)")
 
     def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
         kw = {}

@@ -1,0 +1,354 @@
+"""Quadrupole closed forms of the three averages (PHYSICS.md 3; paper eqs. 1-4, 9-13).
+
+Every function here works on 3-tuples of components, so the same formula
+serves NumPy arrays (any shape, ``sqrt=np.sqrt``) and heyoka expressions
+(``sqrt=heyoka.sqrt``) -- the compiled averaged models and the NumPy reference
+share one source, as :mod:`tetherdyn.gravity` does for the full model.
+:func:`vec` / :func:`arr` convert between ``(..., 3)`` arrays and tuples.
+
+Notation (units km, s, rad)
+---------------------------
+mu      primary's gravitational parameter [km^3/s^2]
+c_t     I/M = sigma L^2, the tether's inertia per unit mass [km^2]
+Omega   spin rate Omega_perp [rad/s]
+tid     perturber tidal strength mu_p / rho_p^3 [1/s^2]
+H       specific orbital angular momentum r x v [km^2/s]; k = H/|H|
+e       eccentricity vector (Milankovitch); a is constant in every averaged model
+j       H / sqrt(mu a), |j|^2 = 1 - e^2
+h       unit spin axis of the tether (rotation-plane normal)
+
+Derivations (quadrupole order: leading order in L/r and r/rho_p)
+----------------------------------------------------------------
+Spin average (phi3): expanding 1/|r + s u| to second order in s and using
+sum f s = 0, sum f s^2 = c_t, <u u^T> = (1 - h h^T)/2 over phi3:
+
+    <V_t> = + mu c_t P2(h . r_hat) / (2 r^3)                       (PHYSICS.md 3)
+    <a_t> = -grad <V_t> = -(3 mu c_t / (4 r^5)) [2 (h.r) h + (1 - 5 (h.r_hat)^2) r]
+    <T>/M = (3 mu c_t / (2 r^3)) (h . r_hat) (r_hat x h),  dh/dt = <T>/(I Omega_perp)
+
+(|h| and Omega_perp constant: paper eq. 4). A perturber's quadrupole tide acts
+on the rod in the same way with (mu, r) -> (mu_p, rho_p) (the tidal potential
+is quadratic, so it exerts a torque but no net force on the rod's quadrupole).
+
+Orbit average (mean anomaly), with <.> = (1/2pi) INT . dM:
+
+    <r_hat r_hat^T / r^3> = (1 - k k^T) / (2 a^3 (1-e^2)^(3/2))
+    <r r^T> = (a^2/2) [(1-e^2)(1 - k k^T) + 5 e e^T]
+
+hence for any axis s and coefficient C (C = mu J2 R^2 for the primary with
+s = z; C = mu c_t / 2 for the tether with s = h):
+
+    Phi_axis = C <P2(s . r_hat) / r^3> = -C P2(s . k) / (2 a^3 (1-e^2)^(3/2))
+
+and for the perturber (perturber fixed at direction n = rho_hat during the
+orbit: A = -mu_p a^2 / (4 rho_p^3); averaged over its circular orbit, n = k_p:
+A = +mu_p a^2 / (8 rho_p^3)):
+
+    Phi_p = A [1 - 6 e^2 - 3 (j . n)^2 + 15 (e . n)^2]
+
+(for n = k_p this is minus the disturbing function of PHYSICS.md 3).
+
+Milankovitch equations of an averaged potential Phi(H, e) (a constant; any
+extension of Phi off the constraint |j|^2 + |e|^2 = 1, j . e = 0 gives the
+same rates):
+
+    dH/dt = -(H x dPhi/dH + e x dPhi/de)
+    de/dt = -(H x dPhi/de) / (mu a) - e x dPhi/dH
+
+Non-singular at e -> 0 and i -> 0. The tether's own equation follows from the
+same potential, I Omega dh/dt = -M h x dPhi_t/dh, which makes the orbital plus
+spin angular momentum an exact invariant without a perturber. Result:
+
+    dh/dt = -(3 n^2 / (4 Omega (1-e^2)^(3/2))) (k . h)(k x h)               (orbit)
+            -(3 tid / (4 Omega)) (k_p . h)(k_p x h)    [triply averaged]     (perturber)
+            +(3 tid / (2 Omega)) (rho_hat . h)(rho_hat x h)  [doubly averaged]
+
+Mean anomaly (needed only to place the mean orbit in space): from Lagrange's
+equation dM/dt = n - (1-e^2)/(n a^2 e) dR/de - 2/(n a) dR/da, R = -Phi:
+
+    axis term:      dM/dt - n = -3 Phi_axis / (n a^2)
+    perturber term: dM/dt - n = (A/(n a^2)) [-8 - 12 e^2 - 6 (j.n)^2 + 60 (e.n)^2
+                                             + 30 (1-e^2) (e.n)^2 / e^2]
+
+Mean-anomaly drifts from zonal degrees > 2 are not modelled (documented in
+docs/averaged.md): they only shift the reported position along the orbit.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+__all__ = [
+    "vec", "arr", "dot", "cross",
+    "spin_averaged_tether_potential", "spin_averaged_tether_acceleration", "spin_averaged_torque_per_mass",
+    "spin_averaged_attitude_rate", "tidal_attitude_rate",
+    "orbit_average_inverse_cube_tensor", "orbit_average_rr_tensor",
+    "axis_quadrupole_potential", "axis_quadrupole_rates", "axis_quadrupole_mean_anomaly_rate",
+    "orbit_averaged_attitude_rate", "perturber_averaged_attitude_rate",
+    "perturber_quadrupole_potential", "perturber_quadrupole_rates", "perturber_quadrupole_mean_anomaly_rate",
+    "QuadParams", "orbit_averaged_rates", "perturber_averaged_rates", "orbit_averaged_potential",
+    "perturber_averaged_potential", "classical_element_rates",
+]
+
+
+# ----------------------------------------------------------------------------- tuple vectors
+def vec(x) -> tuple:
+    """(..., 3) array -> tuple of three (...) arrays."""
+    x = np.asarray(x, float)
+    return (x[..., 0], x[..., 1], x[..., 2])
+
+
+def arr(t) -> np.ndarray:
+    """Tuple of three arrays -> (..., 3) array."""
+    return np.stack(np.broadcast_arrays(*t), axis=-1)
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _lin(*terms):
+    """sum of c * v for (c, v) pairs of scalar and tuple vector."""
+    out = [0.0, 0.0, 0.0]
+    for c, v in terms:
+        for q in range(3):
+            out[q] = out[q] + c * v[q]
+    return tuple(out)
+
+
+# ----------------------------------------------------------------------------- spin average
+def spin_averaged_tether_potential(r, h, mu, c_t, sqrt: Callable = np.sqrt):
+    """<V_t> = mu c_t P2(h . r_hat) / (2 r^3) [km^2/s^2] (PHYSICS.md 3), extra to -mu/r."""
+    r2 = dot(r, r)
+    r1 = sqrt(r2)
+    hr = dot(h, r)
+    return mu * c_t * (1.5 * hr * hr / r2 - 0.5) / (2.0 * r2 * r1)
+
+
+def spin_averaged_tether_acceleration(r, h, mu, c_t, sqrt: Callable = np.sqrt):
+    """<a_t> = -(3 mu c_t/(4 r^5)) [2 (h.r) h + (1 - 5 (h.r_hat)^2) r] [km/s^2]."""
+    r2 = dot(r, r)
+    r5 = r2 * r2 * sqrt(r2)
+    hr = dot(h, r)
+    f = -0.75 * mu * c_t / r5
+    return _lin((f * 2.0 * hr, h), (f * (1.0 - 5.0 * hr * hr / r2), r))
+
+
+def spin_averaged_torque_per_mass(r, h, mu, c_t, sqrt: Callable = np.sqrt):
+    """<T>/M = (3 mu c_t/(2 r^5)) (h.r) (r x h) [km^2/s^2] (PHYSICS.md 3)."""
+    r2 = dot(r, r)
+    r5 = r2 * r2 * sqrt(r2)
+    c = 1.5 * mu * c_t * dot(h, r) / r5
+    rxh = cross(r, h)
+    return (c * rxh[0], c * rxh[1], c * rxh[2])
+
+
+def spin_averaged_attitude_rate(r, h, mu, omega, sqrt: Callable = np.sqrt):
+    """dh/dt = (3 mu/(2 Omega r^5)) (h.r)(r x h) [1/s] (spin-averaged torque / (I Omega))."""
+    r2 = dot(r, r)
+    r5 = r2 * r2 * sqrt(r2)
+    c = 1.5 * mu * dot(h, r) / (omega * r5)
+    rxh = cross(r, h)
+    return (c * rxh[0], c * rxh[1], c * rxh[2])
+
+
+def tidal_attitude_rate(d_hat, h, tid, omega):
+    """dh/dt = (3 tid/(2 Omega)) (h.d)(d x h) from a perturber in unit direction d_hat, tid = mu_p/rho_p^3."""
+    c = 1.5 * tid * dot(h, d_hat) / omega
+    dxh = cross(d_hat, h)
+    return (c * dxh[0], c * dxh[1], c * dxh[2])
+
+
+# ----------------------------------------------------------------------------- orbit average
+def orbit_average_inverse_cube_tensor(k, a_km: float, e: float) -> np.ndarray:
+    """<r_hat r_hat^T / r^3> = (1 - k k^T) / (2 a^3 (1-e^2)^(3/2)) [1/km^3] (NumPy, k: (3,))."""
+    k = np.asarray(k, float)
+    return (np.eye(3) - np.outer(k, k)) / (2.0 * a_km**3 * (1.0 - e * e) ** 1.5)
+
+
+def orbit_average_rr_tensor(k, evec, a_km: float) -> np.ndarray:
+    """<r r^T> = (a^2/2) [(1-e^2)(1 - k k^T) + 5 e e^T] [km^2] (NumPy)."""
+    k, ev = np.asarray(k, float), np.asarray(evec, float)
+    e2 = float(ev @ ev)
+    return 0.5 * a_km**2 * ((1.0 - e2) * (np.eye(3) - np.outer(k, k)) + 5.0 * np.outer(ev, ev))
+
+
+def axis_quadrupole_potential(H, s, C, mu, a, sqrt: Callable = np.sqrt):
+    """Phi = -C P2(s.k)/(2 a^3 (1-e^2)^(3/2)) = -K (3 (H.s)^2 / H^5 - 1/H^3), K = C (mu a)^(3/2)/(4 a^3)."""
+    K = C * (mu * a) ** 1.5 / (4.0 * a**3)
+    H2 = dot(H, H)
+    H3 = H2 * sqrt(H2)
+    Hs = dot(H, s)
+    return -K * (3.0 * Hs * Hs / (H3 * H2) - 1.0 / H3)
+
+
+def axis_quadrupole_rates(H, e, s, C, mu, a, sqrt: Callable = np.sqrt):
+    """(dH/dt, de/dt) of :func:`axis_quadrupole_potential` (Milankovitch equations).
+
+    dH/dt = 6 K (H.s) (H x s) / H^5
+    de/dt = K e x [6 (H.s) s / H^5 + (3/H^5 - 15 (H.s)^2/H^7) H]
+    """
+    K = C * (mu * a) ** 1.5 / (4.0 * a**3)
+    H2 = dot(H, H)
+    H5 = H2 * H2 * sqrt(H2)
+    Hs = dot(H, s)
+    dH = cross(H, s)
+    c1 = 6.0 * K * Hs / H5
+    dH = (c1 * dH[0], c1 * dH[1], c1 * dH[2])
+    g = _lin((6.0 * Hs / H5, s), (3.0 / H5 - 15.0 * Hs * Hs / (H5 * H2), H))
+    de = cross(e, g)
+    return dH, (K * de[0], K * de[1], K * de[2])
+
+
+def axis_quadrupole_mean_anomaly_rate(H, s, C, mu, a, sqrt: Callable = np.sqrt):
+    """dM/dt - n = -3 Phi_axis / (n a^2) [rad/s] (Lagrange's equation; classical J2 formula for s = z)."""
+    n = sqrt(mu / a**3) if not isinstance(a, float) else math.sqrt(mu / a**3)
+    return -3.0 * axis_quadrupole_potential(H, s, C, mu, a, sqrt) / (n * a * a)
+
+
+def orbit_averaged_attitude_rate(H, h, mu, a, omega, sqrt: Callable = np.sqrt):
+    """dh/dt = (3 mu (mu a)^(3/2) / (4 a^3 Omega)) (h.H)(h x H)/H^5
+    = -(3 n^2/(4 Omega (1-e^2)^(3/2))) (k.h)(k x h) [1/s] (PHYSICS.md 3; paper eqs. 1-3)."""
+    H2 = dot(H, H)
+    H5 = H2 * H2 * sqrt(H2)
+    c = 0.75 * mu * (mu * a) ** 1.5 / (a**3 * omega) * dot(h, H) / H5
+    hxH = cross(h, H)
+    return (c * hxH[0], c * hxH[1], c * hxH[2])
+
+
+def perturber_averaged_attitude_rate(kp, h, tid, omega):
+    """dh/dt = -(3 tid/(4 Omega)) (k_p.h)(k_p x h) [1/s] (perturber averaged over its circular orbit)."""
+    c = -0.75 * tid * dot(kp, h) / omega
+    kxh = cross(kp, h)
+    return (c * kxh[0], c * kxh[1], c * kxh[2])
+
+
+def perturber_quadrupole_potential(H, e, nvec, A, mu, a):
+    """Phi_p = A [1 - 6 e^2 - 3 (H.n)^2/(mu a) + 15 (e.n)^2] [km^2/s^2]."""
+    Hn, en = dot(H, nvec), dot(e, nvec)
+    return A * (1.0 - 6.0 * dot(e, e) - 3.0 * Hn * Hn / (mu * a) + 15.0 * en * en)
+
+
+def perturber_quadrupole_rates(H, e, nvec, A, mu, a):
+    """(dH/dt, de/dt) of :func:`perturber_quadrupole_potential`.
+
+    dH/dt = 6 A (H.n)(H x n)/(mu a) - 30 A (e.n)(e x n)
+    de/dt = (A/(mu a)) [12 H x e - 30 (e.n)(H x n) + 6 (H.n)(e x n)]
+    """
+    Hn, en = dot(H, nvec), dot(e, nvec)
+    ma = mu * a
+    Hxn, exn, Hxe = cross(H, nvec), cross(e, nvec), cross(H, e)
+    dH = _lin((6.0 * A * Hn / ma, Hxn), (-30.0 * A * en, exn))
+    de = _lin((12.0 * A / ma, Hxe), (-30.0 * A * en / ma, Hxn), (6.0 * A * Hn / ma, exn))
+    return dH, de
+
+
+def perturber_quadrupole_mean_anomaly_rate(H, e, nvec, A, mu, a, sqrt: Callable = np.sqrt, tiny: float = 1e-300):
+    """dM/dt - n of :func:`perturber_quadrupole_potential` (Lagrange; the (e.n)^2/e^2 term is bounded)."""
+    n = sqrt(mu / a**3) if not isinstance(a, float) else math.sqrt(mu / a**3)
+    Hn, en = dot(H, nvec), dot(e, nvec)
+    e2 = dot(e, e)
+    ma = mu * a
+    return A / (n * a * a) * (-8.0 - 12.0 * e2 - 6.0 * Hn * Hn / ma + 60.0 * en * en
+                              + 30.0 * (1.0 - e2) * en * en / (e2 + tiny))
+
+
+# ----------------------------------------------------------------------------- assembled models
+class QuadParams:
+    """Constants of the quadrupole averaged models (numbers or heyoka expressions).
+
+    mu [km^3/s^2], a [km], J2R2 = J2 R^2 [km^2], c_t = I/M [km^2], omega [rad/s],
+    tid = mu_p/rho_p^3 [1/s^2] (0 without perturber), kp: perturber orbit normal (tuple).
+    """
+
+    def __init__(self, mu, a, J2R2, c_t, omega, tid=0.0, kp=(0.0, 0.0, 1.0)):
+        self.mu, self.a, self.J2R2, self.c_t, self.omega, self.tid, self.kp = mu, a, J2R2, c_t, omega, tid, kp
+
+
+Z_AXIS = (0.0, 0.0, 1.0)
+
+
+def _common(H, e, h, p: QuadParams, sqrt, attitude: bool):
+    dH1, de1 = axis_quadrupole_rates(H, e, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
+    dH2, de2 = axis_quadrupole_rates(H, e, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
+    dM = (axis_quadrupole_mean_anomaly_rate(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
+          + axis_quadrupole_mean_anomaly_rate(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
+    dh = orbit_averaged_attitude_rate(H, h, p.mu, p.a, p.omega, sqrt) if attitude else (0.0, 0.0, 0.0)
+    return _lin((1.0, dH1), (1.0, dH2)), _lin((1.0, de1), (1.0, de2)), dh, dM
+
+
+def orbit_averaged_rates(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True,
+                         perturber: bool = True):
+    """Doubly averaged (dH, de, dh, dM - n): J2 + tether + perturber fixed at direction rho_hat."""
+    dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
+    if perturber:
+        A = -p.tid * p.a * p.a / 4.0
+        dHp, dep = perturber_quadrupole_rates(H, e, rho_hat, A, p.mu, p.a)
+        dH, de = _lin((1.0, dH), (1.0, dHp)), _lin((1.0, de), (1.0, dep))
+        dM = dM + perturber_quadrupole_mean_anomaly_rate(H, e, rho_hat, A, p.mu, p.a, sqrt)
+        if attitude:
+            dh = _lin((1.0, dh), (1.0, tidal_attitude_rate(rho_hat, h, p.tid, p.omega)))
+    return dH, de, dh, dM
+
+
+def perturber_averaged_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True,
+                             perturber: bool = True):
+    """Triply averaged (dH, de, dh, dM - n): the paper's eqs. (1)-(4), (9)-(13) for any h and k_p."""
+    dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
+    if perturber:
+        A = p.tid * p.a * p.a / 8.0
+        dHp, dep = perturber_quadrupole_rates(H, e, p.kp, A, p.mu, p.a)
+        dH, de = _lin((1.0, dH), (1.0, dHp)), _lin((1.0, de), (1.0, dep))
+        dM = dM + perturber_quadrupole_mean_anomaly_rate(H, e, p.kp, A, p.mu, p.a, sqrt)
+        if attitude:
+            dh = _lin((1.0, dh), (1.0, perturber_averaged_attitude_rate(p.kp, h, p.tid, p.omega)))
+    return dH, de, dh, dM
+
+
+def orbit_averaged_potential(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Doubly averaged perturbing potential per unit mass [km^2/s^2] (orbit part + tether-perturber part)."""
+    V = (axis_quadrupole_potential(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
+         + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
+    V = V + perturber_quadrupole_potential(H, e, rho_hat, -p.tid * p.a * p.a / 4.0, p.mu, p.a)
+    hd = dot(h, rho_hat)
+    return V + 0.5 * p.tid * p.c_t * (1.5 * hd * hd - 0.5)
+
+
+def perturber_averaged_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Triply averaged perturbing potential per unit mass [km^2/s^2]."""
+    V = (axis_quadrupole_potential(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
+         + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
+    V = V + perturber_quadrupole_potential(H, e, p.kp, p.tid * p.a * p.a / 8.0, p.mu, p.a)
+    hk = dot(h, p.kp)
+    return V - 0.25 * p.tid * p.c_t * (1.5 * hk * hk - 0.5)
+
+
+# ----------------------------------------------------------------------------- classical element form
+def classical_element_rates(a, e, i, argp, mu, J2R2, c_t, tid):
+    """Element rates for h = z, k_p = z: the paper's eqs. (9)-(13) as restated in PHYSICS.md 3.
+
+    Textbook secular J2 rates (Vallado, "Fundamentals of Astrodynamics", sec. 9.6) with
+    J2 R^2 -> J2 R^2 + c_t/2, plus the quadrupole third-body rates of a circular
+    perturber (Kozai 1962; paper eqs. 10-13). Returns dict of da, de, di, dargp,
+    draan, dM (dM excludes n) [per s].
+    """
+    n = math.sqrt(mu / a**3)
+    eta = math.sqrt(1 - e * e)
+    Jeff = J2R2 + 0.5 * c_t
+    p = a * (1 - e * e)
+    ci, si = math.cos(i), math.sin(i)
+    s2w, sw = math.sin(2 * argp), math.sin(argp)
+    q = tid / n
+    de = 15.0 / 8.0 * q * e * eta * s2w * si * si
+    di = -15.0 / 16.0 * q * e * e * s2w * math.sin(2 * i) / eta
+    dargp = 0.75 * n * Jeff / p**2 * (5 * ci * ci - 1) + 0.75 * q / eta * (2 * (1 - e * e) + 5 * sw * sw * (e * e - si * si))
+    draan = -1.5 * n * Jeff / p**2 * ci - 0.75 * q * ci / eta * (1 - e * e + 5 * e * e * sw * sw)
+    dM = 0.75 * n * Jeff / p**2 * eta * (3 * ci * ci - 1)
+    return {"da": 0.0, "de": de, "di": di, "dargp": dargp, "draan": draan, "dM": dM}

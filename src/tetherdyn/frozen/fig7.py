@@ -1,0 +1,49 @@
+"""The nominal frozen orbit of the paper's Fig. 7 and its sensitivity to the cable mass.
+
+Fig. 7: omega = pi/2, e = 0.1, a = 2 R, L = 40 km; the paper gives
+i = 51.601812 deg. Here i solves (F90) of :mod:`.families` with the default
+Moon preset (LP165P mu, R, J2; Earth mu_p = 398600.4418 km^3/s^2 at
+rho_p = 384400 km) and sigma from the tether's masses (1/4 for equal end masses
+on a massless cable). Units: km, kg, deg.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..bodies import system_preset
+from ..tether import Tether
+from .families import SecularModel, solve
+
+__all__ = ["PAPER_FIG7_I_DEG", "fig7_nominal", "cable_mass_sensitivity"]
+
+#: the paper's nominal inclination (Fig. 7 caption) [deg]
+PAPER_FIG7_I_DEG = 51.601812
+
+
+def fig7_nominal(preset: str = "moon", length_km: float = 40.0, e: float = 0.1, a_over_r: float = 2.0,
+                 mass1_kg: float = 500.0, mass2_kg: float = 500.0, cable_mass_kg: float = 0.0) -> dict:
+    """Nominal Fig. 7 frozen orbit: solves (F90) for i (prograde root).
+
+    Returns a dict with a_km, e, i_deg, argp_deg (= 90), length_km, sigma and the
+    difference to the paper's 51.601812 deg.
+    """
+    system = system_preset(preset)
+    tether = Tether(length_km, mass1_kg, mass2_kg, cable_mass_kg)
+    model = SecularModel.from_system(system, tether=tether)
+    a = a_over_r * model.radius_km
+    i = float(solve("omega90", model, a_km=a, e=e, length_km=length_km)[0])
+    i_deg = math.degrees(i)
+    return {"a_km": a, "e": e, "i_deg": i_deg, "argp_deg": 90.0, "length_km": length_km,
+            "sigma": tether.sigma, "mass1_kg": mass1_kg, "mass2_kg": mass2_kg, "cable_mass_kg": cable_mass_kg,
+            "paper_i_deg": PAPER_FIG7_I_DEG, "delta_deg": i_deg - PAPER_FIG7_I_DEG}
+
+
+def cable_mass_sensitivity(cable_mass_kg=None, end_mass_kg: float = 500.0, **kw) -> list[dict]:
+    """Fig. 7 nominal inclination for a range of cable masses (default 0 .. 2 x end mass)."""
+    if cable_mass_kg is None:
+        cable_mass_kg = np.array([0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0]) * end_mass_kg
+    return [fig7_nominal(mass1_kg=end_mass_kg, mass2_kg=end_mass_kg, cable_mass_kg=float(mc), **kw)
+            for mc in np.atleast_1d(cable_mass_kg)]
