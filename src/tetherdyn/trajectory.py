@@ -239,8 +239,10 @@ class Trajectory:
         atomic_write(path, write)
 
     def to_netcdf(self, path) -> None:
-        ds = self.to_dataset()
-        atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"), text=False, pass_path=True)
+        """netCDF-4 file of :meth:`to_dataset`, written atomically."""
+        from .ncio import write_dataset
+
+        write_dataset(self.to_dataset(), path)
 
 
 def atomic_write(path, writer, text: bool = True, pass_path: bool = False) -> None:

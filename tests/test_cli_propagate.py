@@ -1,0 +1,119 @@
+"""`tetherdyn propagate`: outputs, one-line errors with exit code 2, interrupted runs keep their data."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from tetherdyn.trajectory import CSV_COLUMNS
+
+BASE = """
+[primary]
+preset = "moon"
+[perturber]
+preset = "earth"
+[orbit]
+a_km = 3476.0
+e = 0.1
+i_deg = 51.601812
+argp_deg = 90.0
+[tether]
+length_km = 40.0
+mass1_kg = 500.0
+mass2_kg = 500.0
+spin_period_s = 600.0
+phi1_deg = 10.0
+[propagation]
+model = "full"
+duration_days = 0.5
+output_step_s = 600.0
+rtol = 1e-12
+"""
+
+
+def run_cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "tetherdyn", *args], capture_output=True, text=True,
+                          timeout=300, **kw)
+
+
+def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
+    sc = tmp_path / "s.toml"
+    sc.write_text(BASE)
+    r = run_cli("propagate", str(sc), "--out", str(tmp_path / "run.nc"), "--csv", str(tmp_path / "run.csv"))
+    assert r.returncode == 0, r.stderr
+    ds = xr.open_dataset(tmp_path / "run.nc")
+    assert ds.sizes["time"] == 73 and ds.attrs["termination"] == "end"
+    lines = (tmp_path / "run.csv").read_text().splitlines()
+    assert lines[0].split(",") == CSV_COLUMNS
+    table = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    # full double precision: the CSV gives back the netCDF values bit for bit
+    assert np.array_equal(table[:, 1:4], ds["r"].values)
+    assert np.array_equal(table[:, CSV_COLUMNS.index("e")], ds["e"].values)
+    assert table[0, CSV_COLUMNS.index("phi1_deg")] == pytest.approx(10.0, abs=1e-9)
+    assert np.all(table[:, CSV_COLUMNS.index("tension1_n")] > 0)
+
+
+BAD = {
+    "e >= 1": BASE.replace("e = 0.1", "e = 1.2"),
+    "periapsis below surface": BASE.replace("a_km = 3476.0", "a_km = 1800.0"),
+    "non-positive mass": BASE.replace("mass1_kg = 500.0", "mass1_kg = 0.0"),
+    "negative length": BASE.replace("length_km = 40.0", "length_km = -4.0"),
+    "zero spin": BASE.replace("spin_period_s = 600.0", "spin_period_s = 0.0"),
+    "unknown preset": BASE.replace('preset = "moon"', 'preset = "pluto"'),
+    "unknown perturber": BASE.replace('preset = "earth"', 'preset = "sun"'),
+    "malformed TOML": BASE.replace("[orbit]", "[orbit"),
+    "unknown key": BASE.replace("a_km = 3476.0", "a_km = 3476.0\nsma = 3"),
+    "unknown section": BASE + "\n[thrust]\nf = 1\n",
+    "wrong type": BASE.replace("e = 0.1", 'e = "small"'),
+    "unknown model": BASE.replace('model = "full"', 'model = "magic"'),
+    "missing orbit key": BASE.replace("i_deg = 51.601812\n", ""),
+    "slack at start": BASE.replace("spin_period_s = 600.0", "spin_period_s = 600000.0"),
+    "tether below the surface": BASE.replace("a_km = 3476.0", "a_km = 1950.0").replace("length_km = 40.0",
+                                                                                      "length_km = 900.0"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_input_gives_one_line_and_exit_2(tmp_path, case):
+    sc = tmp_path / "bad.toml"
+    sc.write_text(BAD[case])
+    r = run_cli("propagate", str(sc), "--out", str(tmp_path / "x.nc"))
+    assert r.returncode == 2, (case, r.stdout, r.stderr)
+    assert "Traceback" not in r.stderr
+    err = r.stderr.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("tetherdyn: error:"), err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_missing_file_and_bad_arguments(tmp_path):
+    r = run_cli("propagate", str(tmp_path / "nope.toml"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    r = run_cli("propagate")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
+    sc = tmp_path / "long.toml"
+    sc.write_text(BASE.replace("duration_days = 0.5", "duration_days = 2000.0").replace(
+        "output_step_s = 600.0", "output_step_s = 3600.0"))
+    out = tmp_path / "long.nc"
+    p = subprocess.Popen([sys.executable, "-m", "tetherdyn", "propagate", str(sc), "--out", str(out),
+                          "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(12.0)
+    assert p.poll() is None, "the run should still be going"
+    p.send_signal(sig)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    ds = xr.open_dataset(out)
+    assert ds.attrs["termination"] == "interrupted"
+    t = ds["time"].values
+    assert len(t) > 10 and np.all(np.diff(t) > 0) and t[-1] < 2000 * 86400
+    assert np.all(np.isfinite(ds["r"].values))
+    assert not [f for f in os.listdir(tmp_path) if f.startswith(".tmp-")]
