@@ -1,0 +1,45 @@
+"""``tetherdyn sweep SWEEP.toml [--out sweep.nc] [--workers N] [--scheduler tcp://host:port]``."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sweep", help="run a parameter sweep (grid of scenarios) into one netCDF",
+                       description="Run the cartesian product of the sweep file's [grid] over its base scenario. "
+                                   "Each finished point is saved in OUT.parts/ at once; rerunning the same "
+                                   "command resumes an interrupted sweep without recomputing finished points.")
+    p.add_argument("sweep", help="sweep TOML file")
+    p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
+    p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def run(args) -> int:
+    from ..sweep import load_sweep, parts_dir_for, run_sweep
+
+    spec = load_sweep(args.sweep)
+    out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
+    old = signal.signal(signal.SIGTERM, _raise_interrupt)  # SIGTERM stops cleanly like Ctrl-C
+    try:
+        _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
+                          progress=not args.no_progress and sys.stderr.isatty(),
+                          log=lambda m: print(m, flush=True))
+    except KeyboardInterrupt:
+        print(f"tetherdyn: sweep interrupted; finished points are kept in {parts_dir_for(out)} "
+              "(run the same command again to resume)", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    print(f"sweep: {st.n_points} points ({st.n_reused} reused, {st.n_computed} computed, {st.n_errors} errors) "
+          f"in {st.wall_s:.1f} s with {st.executor} -> {out}", flush=True)
+    return 0
