@@ -1,0 +1,217 @@
+"""Frozen-orbit loci (paper Figs. 5 and 6) as xarray data and matplotlib plots.
+
+* :func:`locus_fixed_length`: a(e, i) for a fixed tether length L (Fig. 5/6 left);
+* :func:`locus_fixed_a`: L(e, i) for a fixed semi-major axis (Fig. 5/6 right);
+* :func:`eccentricity_curves`: e(i) at fixed a for several L (the explorer's view);
+* :func:`inclination_ranges`: where each family exists, as a function of L;
+* :func:`section_v_checks`: the claims of section V checked numerically.
+
+All computations call the vectorised :func:`.families.solve`. Units: km, deg
+(coordinates), rad inside. Files: netCDF (engine ``h5netcdf`` when h5py is installed, else
+netCDF4, via :func:`tetherdyn.ncio.netcdf_engine`) and CSV.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import xarray as xr
+
+from .families import SecularModel, solve
+
+__all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_ranges",
+           "section_v_checks", "save_dataset", "plot_loci", "plot_ranges"]
+
+FAMILY_LABEL = {"omega0": "ω = 0, π", "omega90": "ω = π/2, 3π/2"}
+
+
+def _attrs(model: SecularModel, family: str) -> dict:
+    return {"family": family, "mu_km3_s2": model.mu_km3_s2, "radius_km": model.radius_km, "J2": model.j2,
+            "sigma": model.sigma, "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
+            "perturber_distance_km": model.perturber_distance_km,
+            "model": "triply averaged, h = z, k_p = z (PHYSICS.md 4, eqs. F0/F90 of tetherdyn.frozen.families)"}
+
+
+def _grids(e, i_deg, n_e=101, n_i=181):
+    e = np.linspace(0.0, 0.95, n_e) if e is None else np.asarray(e, float)
+    i_deg = np.linspace(0.0, 180.0, n_i) if i_deg is None else np.asarray(i_deg, float)
+    return e, i_deg
+
+
+def locus_fixed_length(family: str, model: SecularModel, length_km: float, e=None, i_deg=None) -> xr.Dataset:
+    """a_km(e, i_deg) on the family for a fixed L [km] (NaN: no frozen orbit)."""
+    e, i_deg = _grids(e, i_deg)
+    a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[..., 0]
+    ds = xr.Dataset({"a_km": (("e", "i_deg"), a), "periapsis_alt_km": (("e", "i_deg"), a * (1 - e[:, None]) - model.radius_km)},
+                    coords={"e": e, "i_deg": i_deg}, attrs={**_attrs(model, family), "length_km": float(length_km)})
+    ds["a_km"].attrs.update(units="km", long_name="semi-major axis")
+    ds["periapsis_alt_km"].attrs.update(units="km", long_name="periapsis altitude")
+    ds["i_deg"].attrs.update(units="deg", long_name="inclination")
+    ds["e"].attrs.update(units="1", long_name="eccentricity")
+    return ds
+
+
+def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=None) -> xr.Dataset:
+    """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit)."""
+    e, i_deg = _grids(e, i_deg)
+    L = solve(family, model, a_km=a_km, e=e[:, None], i_rad=np.radians(i_deg)[None, :])[..., 0]
+    ds = xr.Dataset({"length_km": (("e", "i_deg"), L)}, coords={"e": e, "i_deg": i_deg},
+                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds["length_km"].attrs.update(units="km", long_name="tether length")
+    ds["i_deg"].attrs.update(units="deg", long_name="inclination")
+    ds["e"].attrs.update(units="1", long_name="eccentricity")
+    return ds
+
+
+def eccentricity_curves(family: str, model: SecularModel, a_km: float, lengths_km, i_deg=None) -> xr.Dataset:
+    """e(length_km, i_deg, root) on the family at fixed a (up to two roots per point)."""
+    i_deg = np.linspace(0.0, 180.0, 721) if i_deg is None else np.asarray(i_deg, float)
+    L = np.asarray(lengths_km, float)
+    e = solve(family, model, a_km=a_km, i_rad=np.radians(i_deg)[None, :], length_km=L[:, None])
+    ds = xr.Dataset({"e": (("length_km", "i_deg", "root"), e)},
+                    coords={"length_km": L, "i_deg": i_deg, "root": [0, 1]},
+                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds["e"].attrs.update(units="1", long_name="eccentricity of the frozen orbit")
+    return ds
+
+
+def inclination_ranges(model: SecularModel, lengths_km, a_max_km: float | None = None, e_max: float = 0.95,
+                       n_a: int = 400, n_e: int = 400) -> xr.Dataset:
+    """Prograde inclination range [i_min, i_max] (deg) where each family has frozen orbits
+    with R < a <= a_max (default 4 R), 0 <= e <= e_max and periapsis above the surface,
+    as a function of L. The retrograde range is its mirror 180 - i."""
+    R = model.radius_km
+    a_max_km = 4 * R if a_max_km is None else a_max_km
+    L = np.asarray(lengths_km, float)
+    # grid uniform in periapsis radius rp = a (1 - e) in (R, a]: every admissible point
+    a = np.linspace(R, a_max_km, n_a)[:, None]
+    u = np.linspace(0, 1, n_e)[None, :]
+    e = np.minimum(u * (1 - R / a), e_max)
+    out = {}
+    for fam in ("omega0", "omega90"):
+        lo, hi = [], []
+        for Lk in L:
+            i = solve(fam, model, a_km=a, e=e, length_km=Lk)[..., 0]
+            i = np.degrees(i[np.isfinite(i)])
+            i = i[i <= 90.0]
+            lo.append(i.min() if i.size else np.nan)
+            hi.append(i.max() if i.size else np.nan)
+        out[f"{fam}_i_min_deg"] = ("length_km", np.array(lo))
+        out[f"{fam}_i_max_deg"] = ("length_km", np.array(hi))
+    ds = xr.Dataset(out, coords={"length_km": L},
+                    attrs={**_attrs(model, "both"), "a_max_km": a_max_km, "e_max": e_max})
+    for v in ds.data_vars:
+        ds[v].attrs["units"] = "deg"
+    return ds
+
+
+def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160.0)) -> dict:
+    """Section V's claims, checked on the families (each entry: bool and the numbers).
+
+    I   (omega0) the inclination range broadens with L: i_min(L) decreases;
+    II  e of the frozen orbit drops with L at fixed (a, i) (both families; low-e root);
+    III a of the frozen orbit rises with L at fixed (e, i) (both families);
+    IV  (omega90) the inclination rises slightly with L at fixed (a, e);
+    plus the ranges themselves (about 63-117 deg for omega0, about 40-63 deg for omega90).
+    """
+    R = model.radius_km
+    L = np.asarray(lengths_km, float)
+    rng = inclination_ranges(model, L, n_a=200, n_e=200)
+    res: dict = {"lengths_km": L.tolist()}
+    i0 = rng["omega0_i_min_deg"].values
+    res["I_omega0_range_broadens"] = bool(np.all(np.diff(i0) < 0))
+    res["omega0_range_deg"] = [[float(a), float(180 - a)] for a in i0]
+    res["omega90_range_deg"] = [[float(a), float(b)] for a, b in zip(rng["omega90_i_min_deg"].values,
+                                                                     rng["omega90_i_max_deg"].values)]
+    cases = {"omega0": [(2.0 * R, 70.0), (2.0 * R, 90.0), (2.5 * R, 85.0)],
+             "omega90": [(2.0 * R, 52.0), (1.5 * R, 58.0), (3.0 * R, 45.0)]}
+    ok_e, ev = True, {}
+    Le = np.linspace(0.0, 160.0, 9)
+    res["II_lengths_km"] = Le.tolist()
+    for fam, pts in cases.items():
+        for a, i in pts:
+            e = solve(fam, model, a_km=a, i_rad=math.radians(i), length_km=Le)[:, 0]
+            f = np.isfinite(e)
+            ok_e &= bool(f.sum() >= 2 and np.all(np.diff(e[f]) < 0))
+            ev[f"{fam} a={a / R:g}R i={i:g}"] = e.tolist()
+    res["II_e_drops"] = ok_e
+    res["II_values"] = ev
+    ok_a, av = True, {}
+    for fam, pts in {"omega0": [(0.1, 75.0), (0.3, 100.0)], "omega90": [(0.1, 50.0), (0.3, 55.0)]}.items():
+        for e, i in pts:
+            a = solve(fam, model, e=e, i_rad=math.radians(i), length_km=L)[:, 0]
+            f = np.isfinite(a)
+            ok_a &= bool(f.sum() >= 2 and np.all(np.diff(a[f]) > 0))
+            av[f"{fam} e={e:g} i={i:g}"] = (a / R).tolist()
+    res["III_a_rises"] = ok_a
+    res["III_values_a_over_R"] = av
+    i90 = np.degrees(solve("omega90", model, a_km=2 * R, e=0.1, length_km=L)[:, 0])
+    res["IV_omega90_i_rises"] = bool(np.all(np.diff(i90) > 0))
+    res["IV_values_deg"] = i90.tolist()
+    return res
+
+
+def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
+    """Write ``prefix.nc`` (h5netcdf) and ``prefix.csv``; returns the paths."""
+    d = os.path.dirname(os.path.abspath(prefix))
+    os.makedirs(d, exist_ok=True)
+    from ..ncio import netcdf_engine
+
+    nc, csv = prefix + ".nc", prefix + ".csv"
+    ds.to_netcdf(nc, engine=netcdf_engine())
+    ds.to_dataframe().reset_index().to_csv(csv, index=False, float_format="%.17g")
+    return [nc, csv]
+
+
+def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: str | None = None) -> str:
+    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a (filled contours)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    R = fixed_length.attrs["radius_km"]
+    fam = fixed_length.attrs["family"]
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True)
+    A = fixed_length["a_km"].values / R
+    cs = ax[0].contourf(fixed_length["i_deg"], fixed_length["e"], np.where(A <= 6, A, np.nan), levels=20, cmap="viridis")
+    fig.colorbar(cs, ax=ax[0], label="semi-major axis a / R")
+    ax[0].set_title(f"{FAMILY_LABEL.get(fam, fam)}: fixed L = {fixed_length.attrs['length_km']:g} km")
+    Lv = fixed_a["length_km"].values
+    cs2 = ax[1].contourf(fixed_a["i_deg"], fixed_a["e"], np.where(Lv <= 500, Lv, np.nan), levels=20, cmap="magma")
+    fig.colorbar(cs2, ax=ax[1], label="tether length L [km]")
+    ax[1].set_title(f"{FAMILY_LABEL.get(fam, fam)}: fixed a = {fixed_a.attrs['a_km'] / R:g} R")
+    for a_ in ax:
+        a_.set_xlabel("inclination i [deg]")
+        a_.set_ylabel("eccentricity e [-]")
+        a_.plot([], [], " ", label="blank: no frozen orbit")
+        a_.legend(loc="upper right", fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_ranges(ranges: xr.Dataset, path: str) -> str:
+    """Inclination ranges of both families versus L."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    L = ranges["length_km"]
+    for fam, c in (("omega0", "C0"), ("omega90", "C1")):
+        ax.fill_between(L, ranges[f"{fam}_i_min_deg"], ranges[f"{fam}_i_max_deg"], color=c, alpha=0.35,
+                        label=FAMILY_LABEL[fam])
+    ax.axhline(math.degrees(math.acos(1 / math.sqrt(5))), color="k", ls="--", lw=0.8, label="critical inclination 63.43°")
+    ax.set_xlabel("tether length L [km]")
+    ax.set_ylabel("inclination i [deg] (prograde; retrograde = 180° − i)")
+    ax.set_title(f"Where frozen orbits exist (a ≤ {ranges.attrs['a_max_km'] / ranges.attrs['radius_km']:g} R)")
+    ax.legend()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
