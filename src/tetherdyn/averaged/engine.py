@@ -102,12 +102,12 @@ class QuadrupoleRodModel:
 
     def __call__(self, r, u, rho):
         mu, c_t = self.mu, self.c_t
-        x, y, z = _unstack(r)
-        g = zonal_acceleration(x, y, z, mu, self.R, (self.J2,))
-        a = _stack(g) - _kepler_mu(r, mu)
         r2 = np.sum(r * r, axis=-1, keepdims=True)
         ur = np.sum(u * r, axis=-1, keepdims=True)
         r5 = r2 * r2 * np.sqrt(r2)
+        # J2 written out (no subtraction of the Kepler term): -grad(mu J2 R^2 P2(z/r)/r^3)
+        z = r[..., 2:3]
+        a = 1.5 * mu * self.J2 * self.R**2 / r5 * ((5 * z * z / r2 - 1) * r - 2 * z * np.array([0.0, 0.0, 1.0]))
         a = a + 0.5 * mu * c_t * (6 * ur * u / r5 + (3 - 15 * ur * ur / r2) * r / r5)
         T = 3 * mu * c_t * ur * np.cross(u, r) / r5
         if self.pt is not None and rho is not None:
