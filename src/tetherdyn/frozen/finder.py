@@ -1,0 +1,151 @@
+"""General frozen-orbit finder in non-singular variables, any zonal degree, tilted spin axis.
+
+Built on the numerical averaging engine :mod:`tetherdyn.averaged.engine` (averaged
+Milankovitch rates dH/dt, de/dt over the spin angle, the mean anomaly and the
+perturber's phase; zonal field of the system's full degree, e.g. LP165P J2..J7,
+exact tide, spin-averaged tether quadrupole about an arbitrary fixed axis h).
+``backend="closed"`` uses the closed-form J2 + J3 rates of :mod:`.secular` instead.
+
+Variables (xi, zeta) = e (cos w, sin w) at fixed a and i; a frozen orbit solves
+dxi/dt = dzeta/dt = 0 (then di/dt = 0 too, eqs. (N1)-(N3)), which includes
+near-circular orbits (e -> 0) that the classical (e, w) cannot treat. The node
+Omega is cyclic for an axisymmetric problem (h = z, k_p = z) and circulates.
+The element rates are obtained from the engine's (dH/dt, de/dt) by central
+differences of the map (H, e) -> (xi, zeta, i, Omega) along the rate direction.
+Units: km, s, rad.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+
+from ..bodies import System
+from ..errors import InputError
+from ..tether import Tether
+from .families import SecularModel
+from .secular import rates_ns
+
+__all__ = ["FrozenOrbit", "vectors_from_ns", "ns_from_vectors", "EngineRates", "find_frozen"]
+
+
+@dataclass(frozen=True)
+class FrozenOrbit:
+    a_km: float
+    e: float
+    i_deg: float
+    argp_deg: float
+    length_km: float
+    residual: float  # |(dxi/dt, dzeta/dt)| / rate scale at the solution [-]
+
+
+def vectors_from_ns(mu: float, a_km, xi, zeta, i_rad, raan_rad=0.0):
+    """Milankovitch vectors H [km^2/s], e from (a, xi, zeta, i, Omega)."""
+    a, xi, zeta, i, O = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, xi, zeta, i_rad, raan_rad)))
+    N = np.stack([np.cos(O), np.sin(O), 0 * O], -1)
+    k = np.stack([np.sin(O) * np.sin(i), -np.cos(O) * np.sin(i), np.cos(i)], -1)
+    Mv = np.cross(k, N)
+    ev = xi[..., None] * N + zeta[..., None] * Mv
+    H = np.sqrt(mu * a * (1 - xi**2 - zeta**2))[..., None] * k
+    return H, ev
+
+
+def ns_from_vectors(H, ev):
+    """(xi, zeta, i, Omega) from Milankovitch vectors (w measured from the ascending node)."""
+    H, ev = np.asarray(H, float), np.asarray(ev, float)
+    k = H / np.linalg.norm(H, axis=-1, keepdims=True)
+    i = np.arccos(np.clip(k[..., 2], -1, 1))
+    N = np.stack([-k[..., 1], k[..., 0], 0 * k[..., 0]], -1)  # z x k
+    N = N / np.linalg.norm(N, axis=-1, keepdims=True)
+    O = np.arctan2(N[..., 1], N[..., 0])
+    Mv = np.cross(k, N)
+    return np.sum(ev * N, -1), np.sum(ev * Mv, -1), i, O
+
+
+class EngineRates:
+    """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) from the averaging engine (spin-averaged loads,
+    h fixed, attitude not evolved)."""
+
+    def __init__(self, system: System, tether: Tether, h=(0.0, 0.0, 1.0), **engine_kw):
+        from ..averaged.engine import engine_for
+
+        self.engine = engine_for(system, tether, kind="spin-averaged", **engine_kw)
+        self.mu = system.primary.mu_km3_s2
+        h = np.asarray(h, float)
+        self.h = h / np.linalg.norm(h)
+
+    def __call__(self, a_km, xi, zeta, i_rad):
+        H, ev = vectors_from_ns(self.mu, a_km, xi, zeta, i_rad)
+        dH, de, _ = self.engine.perturber_averaged_rates(H, ev, np.broadcast_to(self.h, H.shape), attitude=False)
+        scale = np.maximum(np.linalg.norm(dH, axis=-1) / np.linalg.norm(H, axis=-1), np.linalg.norm(de, axis=-1))
+        eps = (1e-7 / np.maximum(scale, 1e-300))[..., None]
+        p = ns_from_vectors(H + eps * dH, ev + eps * de)
+        m = ns_from_vectors(H - eps * dH, ev - eps * de)
+        return tuple((pp - mm) / (2 * eps[..., 0]) for pp, mm in zip(p, m))
+
+
+def find_frozen(a_km: float, i_rad: float, length_km: float, *, system: System, tether: Tether | None = None,
+                backend: str = "engine", h=(0.0, 0.0, 1.0), e_max: float | None = None,
+                starts=None, tol: float = 1e-9) -> list[FrozenOrbit]:
+    """Every frozen orbit found at (a, i, L) from a spread of starts (xi, zeta).
+
+    ``backend``: ``"engine"`` (numerical averaging, full zonal degree of ``system``,
+    spin axis ``h``) or ``"closed"`` (J2 + J3 closed forms, h = z). Returns the distinct
+    converged solutions with periapsis above the surface, sorted by e.
+    """
+    R = system.primary.radius_km
+    if not a_km > R:
+        raise InputError(f"a = {a_km} km must exceed the radius {R} km")
+    if not 0 < i_rad < math.pi:
+        raise InputError("the finder needs 0 < i < 180 deg (w is undefined at i = 0, 180)")
+    e_max = (1 - R / a_km) * 0.999 if e_max is None else e_max
+    tether = tether if tether is not None else Tether(max(length_km, 1e-9))
+    tether = tether.with_length(max(length_km, 1e-9))
+    if backend == "engine":
+        rates = EngineRates(system, tether, h=h)
+    elif backend == "closed":
+        if np.linalg.norm(np.cross(np.asarray(h, float), [0, 0, 1.0])) > 1e-12:
+            raise InputError("the closed-form backend needs h = z")
+        model = SecularModel.from_system(system, tether=tether, include_j3=True)
+
+        def rates(a, xi, ze, i):
+            return rates_ns(model, a, xi, ze, i, length_km)
+    else:
+        raise InputError(f"unknown backend {backend!r} (engine, closed)")
+    mu = system.primary.mu_km3_s2
+    n = math.sqrt(mu / a_km**3)
+    pt = system.perturber
+    tp = pt.tidal_strength_s2 if pt is not None else 0.0
+    scale = 1.5 * n * abs(system.primary.J2) * (R / a_km) ** 2 + 0.75 * tp / n + 1e-30
+
+    def F(y):
+        if y[0] ** 2 + y[1] ** 2 >= 0.999999:
+            return np.array([1e3, 1e3]) * (1 + np.abs(y))
+        with np.errstate(all="ignore"):
+            r = rates(a_km, y[0], y[1], i_rad)
+        return np.array([r[0], r[1]], dtype=float) / scale
+
+    if starts is None:
+        starts = [(0.0, 0.0)] + [(e * math.cos(w), e * math.sin(w)) for e in (0.01, 0.05, 0.15, 0.3, 0.5)
+                                 for w in (0, math.pi / 2, math.pi, 1.5 * math.pi) if e < e_max]
+    found: list[FrozenOrbit] = []
+    for s in starts:
+        try:
+            sol = root(F, np.asarray(s, float), method="hybr", tol=1e-13)
+        except (ValueError, FloatingPointError):
+            continue
+        xi, ze = sol.x
+        e = math.hypot(xi, ze)
+        if not np.all(np.isfinite(sol.x)) or e >= e_max:
+            continue
+        resid = float(np.linalg.norm(F(sol.x)))
+        if resid > tol:
+            continue
+        w = math.degrees(math.atan2(ze, xi)) % 360.0
+        if any(abs(f.e - e) < 1e-7 and (abs(f.argp_deg - w) % 360 < 1e-3 or e < 1e-7) for f in found):
+            continue
+        found.append(FrozenOrbit(a_km, e, math.degrees(i_rad), w, length_km, resid))
+    return sorted(found, key=lambda f: f.e)

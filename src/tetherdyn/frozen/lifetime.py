@@ -1,0 +1,90 @@
+"""Orbital lifetime (time to impact, periapsis a (1 - e) < R) with the triply averaged model.
+
+Integrates the non-singular secular equations (N1)-(N4) of :mod:`.secular`
+(J2, optional J3, tether with h = z, perturber) with SciPy's ``solve_ivp`` (DOP853)
+and a terminal event at a (1 - e) = R. Lifetime maps over (i, L) integrate every
+grid point in ONE vectorised DOP853 run (points that have impacted are frozen)
+and locate each impact on the dense output. Units: km, s, rad; lifetimes in days.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from ..errors import InputError
+from .families import SecularModel
+from .secular import rates_ns
+
+__all__ = ["lifetime_days", "lifetime_map"]
+
+DAY = 86400.0
+
+
+def _check(model, a_km, e, i_rad):
+    if not (a_km > model.radius_km and 0 <= e < 1 and a_km * (1 - e) > model.radius_km):
+        raise InputError("initial orbit must have 0 <= e < 1 and periapsis above the surface")
+    if not 0 < i_rad < math.pi:
+        raise InputError("inclination must be strictly between 0 and 180 deg")
+
+
+def lifetime_days(model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float, length_km: float,
+                  max_days: float = 3650.0, rtol: float = 1e-10) -> float:
+    """Days until the periapsis reaches the surface (inf if not within ``max_days``)."""
+    _check(model, a_km, e, i_rad)
+    R = model.radius_km
+
+    def f(t, y):
+        return np.array(rates_ns(model, a_km, y[0], y[1], y[2], length_km), dtype=float) * DAY
+
+    def impact(t, y):
+        return a_km * (1 - math.hypot(y[0], y[1])) - R
+
+    impact.terminal = True
+    impact.direction = -1
+    y0 = [e * math.cos(argp_rad), e * math.sin(argp_rad), i_rad, 0.0]
+    sol = solve_ivp(f, (0.0, max_days), y0, method="DOP853", rtol=rtol, atol=1e-12, events=impact)
+    if sol.t_events[0].size:
+        return float(sol.t_events[0][0])
+    return math.inf
+
+
+def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_deg, lengths_km,
+                 max_days: float = 3650.0, rtol: float = 1e-9) -> xr.Dataset:
+    """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``."""
+    R = model.radius_km
+    i = np.radians(np.asarray(i_deg, float))
+    L = np.asarray(lengths_km, float)
+    for ii in i:
+        _check(model, a_km, e, ii)
+    I, LL = np.meshgrid(i, L, indexing="ij")
+    I, LL = I.ravel(), LL.ravel()
+    N = I.size
+    y0 = np.concatenate([np.full(N, e * math.cos(argp_rad)), np.full(N, e * math.sin(argp_rad)), I])
+
+    def f(t, y):
+        xi, ze, ii = y[:N], y[N:2 * N], y[2 * N:]
+        alive = a_km * (1 - np.hypot(xi, ze)) > R
+        xs, zs = np.where(alive, xi, 0.0), np.where(alive, ze, 0.0)
+        d = rates_ns(model, a_km, xs, zs, ii, LL)
+        return np.concatenate([np.where(alive, d[k], 0.0) for k in range(3)]) * DAY
+
+    sol = solve_ivp(f, (0.0, max_days), y0, method="DOP853", rtol=rtol, atol=1e-12, dense_output=True)
+    rp = a_km * (1 - np.hypot(sol.y[:N], sol.y[N:2 * N])) - R  # (N, nt)
+    out = np.full(N, np.inf)
+    for k in range(N):
+        below = np.nonzero(rp[k] <= 0)[0]
+        if below.size:
+            j = below[0]
+            g = lambda t: a_km * (1 - np.hypot(*sol.sol(t)[[k, N + k]])) - R  # noqa: E731
+            out[k] = brentq(g, sol.t[j - 1], sol.t[j], xtol=1e-9) if j > 0 else 0.0
+    ds = xr.Dataset({"lifetime_days": (("i_deg", "length_km"), out.reshape(len(i), len(L)))},
+                    coords={"i_deg": np.degrees(i), "length_km": L},
+                    attrs={"a_km": a_km, "e0": e, "argp0_deg": math.degrees(argp_rad), "max_days": max_days,
+                           "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else "")})
+    ds["lifetime_days"].attrs.update(units="day", long_name="time to impact (periapsis below the surface)")
+    return ds
