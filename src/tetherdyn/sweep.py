@@ -437,8 +437,9 @@ def _dask(points, spec, address: str) -> Iterator[tuple[Point, dict]]:
         futs = [client.submit(run_point, p.scenario, spec.quantities, spec.stats, key=f"tetherdyn-{p.key}",
                               pure=False) for p in points]
         owner = {f.key: p for f, p in zip(futs, points)}
-        for f in as_completed(futs):
-            yield owner[f.key], f.result()
+        with client.as_current():
+            for f in as_completed(futs):
+                yield owner[f.key], f.result()
     finally:
         if futs:
             client.cancel(futs)
