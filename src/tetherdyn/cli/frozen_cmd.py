@@ -1,0 +1,261 @@
+"""``tetherdyn frozen {solve,locus,find,design,lifetime}``: frozen orbits with the tether length as a knob.
+
+``solve`` takes exactly three of --a-km, --e, --i-deg, --length-km and prints every
+solution of the fourth (``--json``: one JSON object, the unknown's key holds a list).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+
+from ..errors import InputError
+
+
+def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
+    if argp:
+        p.add_argument("--argp-deg", type=float, required=True, choices=[0.0, 90.0, 180.0, 270.0],
+                       help="family: argument of periapsis 0/180 (omega = 0, pi) or 90/270 (omega = pi/2, 3pi/2)")
+    p.add_argument("--preset", default="moon", help="primary preset (default moon, with its default perturber)")
+    p.add_argument("--perturber", default="default", help="perturber preset or 'none'")
+    p.add_argument("--mass1-kg", type=float, default=500.0, help="end mass m1 [kg] (default 500)")
+    p.add_argument("--mass2-kg", type=float, default=500.0, help="end mass m2 [kg] (default 500)")
+    p.add_argument("--cable-mass-kg", type=float, default=0.0, help="cable mass [kg] (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("frozen", help="frozen orbits (families, loci, finder, design, lifetime)",
+                       description="Frozen orbits of the triply averaged problem with the tether length as a design parameter.")
+    fs = p.add_subparsers(dest="frozen_command", metavar="ACTION")
+
+    s = fs.add_parser("solve", help="solve the family equation for the one of a, e, i, L left out")
+    _common(s)
+    s.add_argument("--a-km", type=float, help="semi-major axis [km]")
+    s.add_argument("--e", type=float, help="eccentricity")
+    s.add_argument("--i-deg", type=float, help="inclination [deg]")
+    s.add_argument("--length-km", type=float, help="tether length L [km]")
+    s.set_defaults(func=run_solve)
+
+    lo = fs.add_parser("locus", help="locus of a family for a fixed L and a fixed a (CSV, netCDF, PNG)")
+    _common(lo)
+    lo.add_argument("--length-km", type=float, default=40.0, help="fixed tether length [km] (default 40)")
+    lo.add_argument("--a-km", type=float, help="fixed semi-major axis [km] (default 2 R)")
+    lo.add_argument("--out", default="frozen_locus", help="output prefix (PREFIX_fixed_length.{nc,csv}, ..., PREFIX.png)")
+    lo.set_defaults(func=run_locus)
+
+    fd = fs.add_parser("find", help="general finder (non-singular, any zonal degree) at given a, i, L")
+    _common(fd, argp=False)
+    fd.add_argument("--a-km", type=float, required=True)
+    fd.add_argument("--i-deg", type=float, required=True)
+    fd.add_argument("--length-km", type=float, default=0.0)
+    fd.add_argument("--backend", choices=["engine", "closed"], default="engine",
+                    help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms")
+    fd.add_argument("--zonal-degree", type=int, help="truncate the zonal field at this degree")
+    fd.set_defaults(func=run_find)
+
+    dg = fs.add_parser("design", help="tether length for the lowest / a required e, or periapsis above h")
+    _common(dg)
+    dg.add_argument("--a-km", type=float, required=True)
+    dg.add_argument("--i-deg", type=float, required=True)
+    dg.add_argument("--e-target", type=float)
+    dg.add_argument("--min-periapsis-alt-km", type=float)
+    dg.add_argument("--length-max-km", type=float, default=500.0)
+    dg.set_defaults(func=run_design)
+
+    lt = fs.add_parser("lifetime", help="time to impact with the averaged model; --map for a (i, L) map")
+    _common(lt, argp=False)
+    lt.add_argument("--a-km", type=float, required=True)
+    lt.add_argument("--e", type=float, required=True)
+    lt.add_argument("--argp-deg", type=float, default=0.0)
+    lt.add_argument("--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map")
+    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0])
+    lt.add_argument("--max-days", type=float, default=3650.0)
+    lt.add_argument("--j3", action="store_true", help="include the primary's J3")
+    lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
+    lt.set_defaults(func=run_lifetime)
+
+    p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
+
+
+def _system(args):
+    from ..bodies import system_preset
+
+    return system_preset(args.preset, args.perturber)
+
+
+def _tether(args, length_km: float = 1.0):
+    from ..tether import Tether
+
+    return Tether(max(length_km, 1e-9), args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
+
+
+def _model(args, include_j3: bool = False):
+    from ..frozen import SecularModel
+
+    return SecularModel.from_system(_system(args), tether=_tether(args), include_j3=include_j3)
+
+
+def _check_finite(name, v):
+    if v is not None and not math.isfinite(v):
+        raise InputError(f"--{name} must be a finite number")
+
+
+def run_solve(args) -> int:
+    from ..frozen import family_for_argp, solve
+
+    fam = family_for_argp(args.argp_deg)
+    vals = {"a_km": args.a_km, "e": args.e, "i_deg": args.i_deg, "length_km": args.length_km}
+    for k, v in vals.items():
+        _check_finite(k.replace("_", "-"), v)
+    missing = [k for k, v in vals.items() if v is None]
+    if len(missing) != 1:
+        raise InputError(f"give exactly three of --a-km, --e, --i-deg, --length-km (left out: {', '.join(missing) or 'none'})")
+    model = _model(args)
+    R = model.radius_km
+    if args.a_km is not None and not args.a_km > R:
+        raise InputError(f"--a-km must exceed the radius {R} km")
+    if args.e is not None and not 0 <= args.e < 1:
+        raise InputError("--e must be in [0, 1)")
+    if args.a_km is not None and args.e is not None and not args.a_km * (1 - args.e) > R:
+        raise InputError("periapsis a (1 - e) is below the surface")
+    if args.i_deg is not None and not 0 <= args.i_deg <= 180:
+        raise InputError("--i-deg must be in [0, 180]")
+    if args.length_km is not None and args.length_km < 0:
+        raise InputError("--length-km must be >= 0")
+    unknown = missing[0]
+    kw = {"a_km": args.a_km, "e": args.e, "length_km": args.length_km,
+          "i_rad": None if args.i_deg is None else math.radians(args.i_deg)}
+    roots = solve(fam, model, **kw)
+    roots = [float(r) for r in roots if math.isfinite(r)]
+    if unknown == "i_deg":
+        roots = [math.degrees(r) for r in roots]
+    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset, "perturber": args.perturber,
+           "mass1_kg": args.mass1_kg, "mass2_kg": args.mass2_kg, "cable_mass_kg": args.cable_mass_kg,
+           "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown}
+    out.update({k: v for k, v in vals.items() if v is not None})
+    out[unknown] = roots
+    if args.json:
+        print(json.dumps(out))
+    else:
+        given = ", ".join(f"{k} = {v:g}" for k, v in vals.items() if v is not None)
+        print(f"{fam} (argp {args.argp_deg:g} deg), {given}, sigma = {model.sigma:.6g}:")
+        if not roots:
+            print(f"  no frozen orbit: no {unknown} in its physical range")
+        for r in roots:
+            print(f"  {unknown} = {r:.10g}")
+    return 0
+
+
+def run_locus(args) -> int:
+    from ..frozen import family_for_argp
+    from ..frozen.loci import locus_fixed_a, locus_fixed_length, plot_loci, save_dataset
+
+    fam = family_for_argp(args.argp_deg)
+    model = _model(args)
+    a = args.a_km if args.a_km is not None else 2 * model.radius_km
+    if not a > model.radius_km or args.length_km < 0:
+        raise InputError("need --a-km > R and --length-km >= 0")
+    d = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(d):
+        raise InputError(f"output folder {d} does not exist")
+    A = locus_fixed_length(fam, model, args.length_km)
+    B = locus_fixed_a(fam, model, a)
+    files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
+    files.append(plot_loci(A, B, args.out + ".png"))
+    if args.json:
+        print(json.dumps({"family": fam, "files": files}))
+    else:
+        print("wrote " + ", ".join(files))
+    return 0
+
+
+def run_find(args) -> int:
+    import dataclasses
+
+    from ..frozen.finder import find_frozen
+
+    system = _system(args)
+    if args.zonal_degree is not None:
+        if args.zonal_degree < 2:
+            raise InputError("--zonal-degree must be >= 2")
+        system = dataclasses.replace(system, primary=system.primary.with_zonal(system.primary.zonal[: args.zonal_degree - 1]))
+    if not 0 < args.i_deg < 180:
+        raise InputError("--i-deg must be strictly between 0 and 180")
+    if args.length_km < 0:
+        raise InputError("--length-km must be >= 0")
+    sols = find_frozen(args.a_km, math.radians(args.i_deg), args.length_km, system=system,
+                       tether=_tether(args, args.length_km), backend=args.backend)
+    rows = [dataclasses.asdict(s) for s in sols]
+    if args.json:
+        print(json.dumps({"a_km": args.a_km, "i_deg": args.i_deg, "length_km": args.length_km,
+                          "zonal_degree": system.primary.degree, "backend": args.backend, "orbits": rows}))
+    else:
+        print(f"{len(rows)} frozen orbit(s) at a = {args.a_km:g} km, i = {args.i_deg:g} deg, L = {args.length_km:g} km"
+              f" (zonal degree {system.primary.degree}, {args.backend}):")
+        for r in rows:
+            print(f"  e = {r['e']:.8g}, argp = {r['argp_deg']:.6g} deg (residual {r['residual']:.1e})")
+    return 0
+
+
+def run_design(args) -> int:
+    from ..frozen import family_for_argp
+    from ..frozen.design import design_length
+
+    fam = family_for_argp(args.argp_deg)
+    if not 0 < args.i_deg < 180:
+        raise InputError("--i-deg must be strictly between 0 and 180")
+    res = design_length(fam, _model(args), args.a_km, math.radians(args.i_deg), e_target=args.e_target,
+                        min_periapsis_alt_km=args.min_periapsis_alt_km, length_max_km=args.length_max_km)
+    if args.json:
+        print(json.dumps(res))
+    else:
+        low = res["lowest"]
+        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg:")
+        print("  lowest e: " + (f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low else "no frozen orbit for L in range"))
+        if "for_e_target" in res:
+            print(f"  e = {args.e_target:g} needs L = {res['for_e_target']['length_km']} km")
+        if "periapsis_ok_km" in res:
+            print(f"  periapsis altitude >= {args.min_periapsis_alt_km:g} km for L in "
+                  f"{res['periapsis_ok_km']['length_intervals_km']} km")
+    return 0
+
+
+def run_lifetime(args) -> int:
+    from ..frozen.lifetime import lifetime_days, lifetime_map
+
+    model = _model(args, include_j3=args.j3)
+    w = math.radians(args.argp_deg)
+    if args.map:
+        from ..frozen.loci import save_dataset
+
+        ds = lifetime_map(model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days)
+        files = save_dataset(ds, args.map)
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+
+        fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+        v = ds["lifetime_days"].values
+        m = ax.pcolormesh(ds["length_km"], ds["i_deg"], np.where(np.isfinite(v), v, np.nan), shading="auto")
+        fig.colorbar(m, ax=ax, label=f"lifetime [days] (blank: > {args.max_days:g})")
+        ax.set_xlabel("tether length L [km]")
+        ax.set_ylabel("inclination i [deg]")
+        ax.set_title(f"Time to impact, a = {args.a_km:g} km, e0 = {args.e:g}")
+        fig.savefig(args.map + ".png", dpi=110)
+        plt.close(fig)
+        files.append(args.map + ".png")
+        print(json.dumps({"files": files}) if args.json else "wrote " + ", ".join(files))
+        return 0
+    if len(args.i_deg) != 1 or len(args.length_km) != 1:
+        raise InputError("give one --i-deg and one --length-km (or --map)")
+    t = lifetime_days(model, args.a_km, args.e, math.radians(args.i_deg[0]), w, args.length_km[0], max_days=args.max_days)
+    if args.json:
+        print(json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days}))
+    else:
+        print(f"lifetime: {'> %g' % args.max_days if math.isinf(t) else '%.3f' % t} days")
+    return 0
