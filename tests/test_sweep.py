@@ -76,7 +76,9 @@ def _strip(ds: xr.Dataset) -> xr.Dataset:
 
 
 def _open(path) -> xr.Dataset:
-    with xr.open_dataset(path) as ds:
+    from tetherdyn.ncio import netcdf_engine
+
+    with xr.open_dataset(path, engine=netcdf_engine()) as ds:
         return ds.load()
 
 
@@ -298,3 +300,12 @@ class _noop:
 
     def __exit__(self, *a):
         return False
+
+
+def test_example_sweep_is_valid():
+    from tetherdyn.sweep import expand
+
+    spec = load_sweep(Path(__file__).parent.parent / "examples" / "sweep_inclination_length.toml")
+    assert spec.shape == (7, 5) and spec.dims == ("orbit_i_deg", "tether_length_km")
+    pts = expand(spec)
+    assert len(pts) == 35 and len({p.key for p in pts}) == 35
