@@ -13,11 +13,12 @@ from __future__ import annotations
 __all__ = ["make_averaged_propagator", "osculating_to_mean"]
 
 
-def make_averaged_propagator(model: str, system, tether, rtol: float = 1e-10, attitude: str = "free"):
-    """Propagator for ``model`` in ``"spin-averaged" | "orbit-averaged" | "perturber-averaged"``."""
+def make_averaged_propagator(model: str, system, tether, rtol: float = 1e-10, attitude: str = "free", **kw):
+    """Propagator for ``model`` in ``"spin-averaged" | "orbit-averaged" | "perturber-averaged"``
+    (extra keywords: ``frozen_elements``, ``method``; see :mod:`.propagators`)."""
     from .propagators import make_averaged_propagator as _make
 
-    return _make(model, system, tether, rtol=rtol, attitude=attitude)
+    return _make(model, system, tether, rtol=rtol, attitude=attitude, **kw)
 
 
 def osculating_to_mean(model: str, system, tether, state0):

@@ -167,12 +167,12 @@ def _spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool):
 def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float):
     if kind == "spin-averaged":
         V, rhs, ev = _spin_equations(n_zonal, free, frozen, perturber)
-        npar = 2 + n_zonal + 3 + 10
     else:
         V, rhs, ev = _mean_equations(kind, free, frozen, perturber)
-        npar = len(_MEAN_PARS)
     events = [] if frozen else [hy.t_event(ev, direction=hy.event_direction.negative)]
-    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), pars=[0.0] * npar, tol=tol, t_events=events)
+    # parameters not referenced by the equations (e.g. the impact radius in frozen mode) are
+    # dropped by heyoka: the integrator holds the leading ones only (see integrator())
+    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events)
 
 
 def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float):
@@ -232,7 +232,8 @@ class _AveragedBase:
         ta = compiled_averaged_integrator(self.model_name, self.attitude == "free", self.frozen,
                                           self.system.perturber is not None, self._n_zonal(), self.rtol)
         ta.state[:] = y0
-        ta.pars[:] = self.parameters(y0)
+        p = self.parameters(y0)
+        ta.pars[:] = p[: len(ta.pars)]
         ta.time = 0.0
         return ta
 

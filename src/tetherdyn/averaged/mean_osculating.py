@@ -1,0 +1,175 @@
+"""Mean <-> osculating conversion by numerical filtering of the full model.
+
+Decision (docs/averaged.md, docs/decisions.md): instead of first-order short-period
+formulas (which would be needed for J2..Jn, the tether and the perturber, each to
+be derived and kept in step with the models), the *mean* state is defined
+operationally as the running average of the full model over one period of the
+fast angle that the model removes:
+
+* orbit-/perturber-averaged models: window W = one osculating orbital period,
+  K >= 256 uniform samples (and >= 8 per spin period, so the spin-period motion
+  of h is resolved); the K-sample mean of the Milankovitch vectors H, e and of h
+  cancels every harmonic of the orbital frequency exactly, and represents the
+  state at the window centre t_c = (K-1) W/(2K);
+* spin-averaged model: window W = one spin period; h is averaged, r and v are
+  taken at t_c (their spin-period motion is O((L/r)^2 (n/Omega)^2), negligible).
+
+The averaged state at t_c is then carried back to t = 0 with the averaged
+model's own equations (DOP853), so the result is the mean state at the epoch.
+The mean anomaly is the osculating position at t_c measured from the mean
+periapsis in the mean plane (its short-period part, O(J2 (R/a)^2) rad, is not
+filtered). The same filter, :func:`filter_trajectory`, turns a full-model run into
+mean elements for comparisons. :func:`mean_to_osculating` inverts the map by
+fixed-point iteration.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..attitude import spin_axis_angles
+from ..bodies import System
+from ..elements import cartesian_to_kepler, mean_from_true
+from ..propagator import FullPropagator, InitialState
+from ..tether import Tether
+from ..trajectory import Trajectory
+from .engine import in_plane_basis
+from .propagators import make_averaged_propagator, mean_to_cartesian
+
+__all__ = ["osculating_to_mean", "mean_to_osculating", "filter_trajectory", "moving_average", "rod_for_axis",
+           "window_samples"]
+
+
+def rod_for_axis(h, spin_rate_rad_s: float, u_hint=None) -> tuple[np.ndarray, np.ndarray]:
+    """(u, w) of a rod spinning at Omega about the unit axis h (u from u_hint projected, if given)."""
+    h = np.asarray(h, float) / np.linalg.norm(h)
+    if u_hint is not None:
+        u = np.asarray(u_hint, float) - np.dot(u_hint, h) * h
+        if np.linalg.norm(u) < 1e-8:
+            u = in_plane_basis(h)[0]
+    else:
+        u = in_plane_basis(h)[0]
+    u = u / np.linalg.norm(u)
+    return u, spin_rate_rad_s * np.cross(h, u)
+
+
+def moving_average(x: np.ndarray, K: int) -> np.ndarray:
+    """K-sample running mean along axis 0 (output length N - K + 1), via cumulative sums."""
+    c = np.cumsum(np.concatenate([np.zeros((1,) + x.shape[1:]), x], axis=0), axis=0)
+    return (c[K:] - c[:-K]) / K
+
+
+def window_samples(window_s: float, tether: Tether | None, k_min: int = 256) -> int:
+    """Samples per filter window: >= k_min and >= 8 per spin period."""
+    k = k_min
+    if tether is not None:
+        k = max(k, int(math.ceil(8 * window_s / tether.spin_period_s)))
+    return k
+
+
+def filter_trajectory(tr: Trajectory, window_s: float) -> dict[str, np.ndarray]:
+    """Running mean over ``window_s`` [s] of H, e and h of a trajectory on a uniform grid whose
+    step divides the window. Returns t (window centres) [s], H, e, h, a, e_norm ('ecc'), i,
+    raan, argp [rad], phi1, phi2 [rad]."""
+    t = tr.t_s
+    dt = t[1] - t[0]
+    K = int(round(window_s / dt))
+    if K < 2 or abs(K * dt - window_s) > 1e-6 * window_s or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * dt:
+        raise ValueError("filter_trajectory needs a uniform grid whose step divides the window")
+    mu = tr.system.primary.mu_km3_s2
+    H = np.cross(tr.r_km, tr.v_km_s)
+    ev = np.cross(tr.v_km_s, H) / mu - tr.r_km / np.linalg.norm(tr.r_km, axis=1, keepdims=True)
+    Hm, em = moving_average(H, K), moving_average(ev, K)
+    out = {"t": t[: len(Hm)] + 0.5 * (K - 1) * dt, "H": Hm, "e": em}
+    out.update(_elements_of(Hm, em, mu))
+    if tr.h is not None:
+        hm = moving_average(tr.h, K)
+        hm /= np.linalg.norm(hm, axis=1, keepdims=True)
+        out["h"] = hm
+        out["phi1"], out["phi2"] = spin_axis_angles(hm)
+    return out
+
+
+def _elements_of(H, ev, mu):
+    Hn = np.linalg.norm(H, axis=-1)
+    en = np.linalg.norm(ev, axis=-1)
+    a = Hn**2 / (mu * (1 - en**2))
+    r, v = mean_to_cartesian(H, ev, np.zeros(len(np.atleast_1d(en))), mu, a)
+    _, _, i, O, w, _ = cartesian_to_kepler(r, v, mu)
+    return {"a": a, "ecc": en, "i": i, "raan": O, "argp": w}
+
+
+def osculating_to_mean(model: str, system: System, tether: Tether, state0: InitialState,
+                       rtol: float = 1e-12) -> InitialState:
+    """Mean initial state of ``model`` from the osculating ``state0`` (module docstring)."""
+    mu = system.primary.mu_km3_s2
+    r0, v0 = np.asarray(state0.r_km, float), np.asarray(state0.v_km_s, float)
+    Om = float(np.linalg.norm(np.cross(state0.u, state0.w)) / np.dot(state0.u, state0.u))
+    if model == "spin-averaged":
+        W = 2 * math.pi / Om
+        K = 64
+    else:
+        a_osc = 1.0 / (2.0 / np.linalg.norm(r0) - np.dot(v0, v0) / mu)
+        W = 2 * math.pi * math.sqrt(a_osc**3 / mu)
+        K = window_samples(W, tether)
+    grid = W * np.arange(K) / K
+    full = FullPropagator(system, tether, rtol=rtol).propagate(state0, grid)
+    if full.termination != "end":
+        raise ValueError(f"the full model stopped ({full.termination}) within the first filter window")
+    tc = 0.5 * (K - 1) * W / K
+    hm = full.h.mean(axis=0)
+    hm /= np.linalg.norm(hm)
+    prop = make_averaged_propagator(model, system, tether, rtol=1e-10, attitude="free")
+    if model == "spin-averaged":
+        # r, v at the window centre (exact from the dense output: K even -> interpolate two samples' states)
+        c = full_state_at(system, tether, state0, tc, rtol)
+        y = np.concatenate([c[0], c[1], hm])
+        sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14)
+        y0 = sol.y[:, -1]
+        u, w = rod_for_axis(y0[6:9], Om, state0.u)
+        return InitialState(y0[0:3], y0[3:6], u, w)
+    H = np.cross(full.r_km, full.v_km_s)
+    ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(full.r_km, axis=1, keepdims=True)
+    Hm, em = H.mean(axis=0), ev.mean(axis=0)
+    rc, vc = full_state_at(system, tether, state0, tc, rtol)[:2]
+    Mc = _mean_anomaly_in_mean_orbit(rc, Hm, em)
+    y = np.concatenate([Hm, em, hm, [Mc]])
+    prop.a_km = float(Hm @ Hm / (mu * (1 - em @ em)))
+    sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14 * np.abs(y).max())
+    y0 = sol.y[:, -1]
+    r, v = mean_to_cartesian(y0[0:3], y0[3:6], y0[9], mu, prop.a_km)
+    u, w = rod_for_axis(y0[6:9], Om, state0.u)
+    return InitialState(r[0], v[0], u, w)
+
+
+def full_state_at(system, tether, state0, t_s, rtol):
+    """Full-model (r, v, u, w) at time t_s [s]."""
+    tr = FullPropagator(system, tether, rtol=rtol).propagate(state0, np.array([0.0, t_s]))
+    return tr.r_km[-1], tr.v_km_s[-1], tr.u[-1], tr.w[-1]
+
+
+def _mean_anomaly_in_mean_orbit(r, H, ev) -> float:
+    """Mean anomaly of the direction of r in the mean orbit (H, e)."""
+    k = H / np.linalg.norm(H)
+    e = float(np.linalg.norm(ev))
+    P, Q = in_plane_basis(k, ev if e > 1e-11 else None)
+    nu = math.atan2(float(r @ Q), float(r @ P))
+    return float(mean_from_true(nu, e))
+
+
+def mean_to_osculating(model: str, system: System, tether: Tether, mean_state: InitialState,
+                       iterations: int = 4) -> InitialState:
+    """Osculating state whose :func:`osculating_to_mean` is ``mean_state`` (fixed-point iteration
+    on r, v and h; converges linearly with ratio O(J2, n/Omega))."""
+    osc = mean_state
+    Om = float(np.linalg.norm(np.cross(mean_state.u, mean_state.w)))
+    for _ in range(iterations):
+        m = osculating_to_mean(model, system, tether, osc)
+        dh = mean_state.h - m.h
+        h = osc.h + dh
+        u, w = rod_for_axis(h, Om, osc.u)
+        osc = InitialState(osc.r_km + (mean_state.r_km - m.r_km), osc.v_km_s + (mean_state.v_km_s - m.v_km_s), u, w)
+    return osc
