@@ -72,12 +72,12 @@ def test_dataset_roundtrip_exact(traj, tmp_path, engine):
 
 
 def test_trajectory_to_netcdf(traj, tmp_path):
-    """Trajectory.to_netcdf itself (engine h5netcdf)."""
-    pytest.importorskip("h5py", reason="h5netcdf >= 1.8 writes only with h5py (missing dependency, reported)")
+    """Trajectory.to_netcdf itself, read back with the default engine and with ours."""
     p = tmp_path / "run.nc"
     traj.to_netcdf(p)
-    with xr.open_dataset(p, engine="h5netcdf") as back:
-        assert back.load().identical(traj.to_dataset())
+    for engine in (None, netcdf_engine()):
+        with xr.open_dataset(p, engine=engine) as back:
+            assert back.load().identical(traj.to_dataset())
 
 
 def test_csv_full_precision(traj, tmp_path):

@@ -158,8 +158,6 @@ def test_non_finite_states_rejected():
 
 
 def test_cli_propagate_oem(tmp_path):
-    # `propagate` always writes netCDF with engine h5netcdf, which (h5netcdf >= 1.8) needs h5py to write
-    pytest.importorskip("h5py", reason="h5netcdf needs h5py to write netCDF (missing dependency, reported)")
     from tetherdyn.cli import main
 
     sc = tmp_path / "pm.toml"
@@ -169,7 +167,9 @@ def test_cli_propagate_oem(tmp_path):
     assert main(["propagate", str(sc), "--out", str(out), "--oem", str(oemp), "--no-progress"]) == 0
     import xarray as xr
 
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    from tetherdyn.ncio import netcdf_engine
+
+    with xr.open_dataset(out, engine=netcdf_engine()) as ds:
         seg = read_oem(oemp).segments[0]
         assert np.array_equal(seg.r_km, ds["r"].values)
         assert np.array_equal(seg.seconds_since(DEFAULT_EPOCH), ds["time"].values)

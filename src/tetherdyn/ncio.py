@@ -1,9 +1,10 @@
 """netCDF writing helpers shared by sweeps and tests: engine choice and atomic writes.
 
-xarray needs a backend to write netCDF: ``h5netcdf`` (which, from h5netcdf 1.8,
-writes only when ``h5py`` is installed), ``netCDF4``, or SciPy's netCDF-3
-writer. :func:`netcdf_engine` picks the first that can write here, so sweep
-results can always be saved; every engine reads back the same values.
+xarray needs a backend to write netCDF: ``netCDF4`` (a dependency, the
+reference library's binding), ``h5netcdf`` (which, from h5netcdf 1.8, writes
+only when ``h5py`` is installed) or SciPy's netCDF-3 writer.
+:func:`netcdf_engine` picks the first that can write here, so results can
+always be saved; every engine reads back the same values (tests/test_netcdf.py).
 """
 
 from __future__ import annotations
@@ -16,11 +17,11 @@ __all__ = ["netcdf_engine", "write_dataset"]
 
 
 def netcdf_engine() -> str:
-    """First writable xarray netCDF engine: "h5netcdf" (with h5py), "netcdf4", else "scipy"."""
-    if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
-        return "h5netcdf"
+    """First writable xarray netCDF engine: "netcdf4", "h5netcdf" (with h5py), else "scipy"."""
     if importlib.util.find_spec("netCDF4"):
         return "netcdf4"
+    if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
+        return "h5netcdf"
     return "scipy"
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import signal
 import sys
 
 
@@ -20,17 +19,12 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _raise_interrupt(signum, frame):
-    raise KeyboardInterrupt
-
-
 def run(args) -> int:
     from ..sweep import load_sweep, parts_dir_for, run_sweep
 
     spec = load_sweep(args.sweep)
     out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
-    old = signal.signal(signal.SIGTERM, _raise_interrupt)  # SIGTERM stops cleanly like Ctrl-C
-    try:
+    try:  # SIGTERM arrives as KeyboardInterrupt too (tetherdyn.cli.main)
         _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.no_progress and sys.stderr.isatty(),
                           log=lambda m: print(m, flush=True))
@@ -38,8 +32,6 @@ def run(args) -> int:
         print(f"tetherdyn: sweep interrupted; finished points are kept in {parts_dir_for(out)} "
               "(run the same command again to resume)", file=sys.stderr)
         return 130
-    finally:
-        signal.signal(signal.SIGTERM, old)
     print(f"sweep: {st.n_points} points ({st.n_reused} reused, {st.n_computed} computed, {st.n_errors} errors) "
           f"in {st.wall_s:.1f} s with {st.executor} -> {out}", flush=True)
     return 0
