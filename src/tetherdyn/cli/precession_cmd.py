@@ -1,0 +1,213 @@
+"""``tetherdyn precession rate|field|period ...``: precession of the rotation plane (paper section IV).
+
+* ``rate``: precession rate and period of h about the orbit normal for one case;
+* ``field``: direction field dphi2/dphi1 on a (phi1, phi2) grid for an inclination (Fig. 3a-c);
+* ``period``: attitude period versus the spin period, i.e. versus Omega/n (Fig. 2b).
+
+Data go to CSV (``--csv``) or netCDF (``--out``); ``--plot`` writes a PNG (matplotlib, Agg).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("precession", help="precession of the tether's rotation plane (rates, fields, periods)",
+                       description="Attitude analysis of the averaged attitude equations (paper section IV).")
+    ps = p.add_subparsers(dest="precession_command", metavar="WHAT")
+
+    def common(q):
+        q.add_argument("--primary", default="moon", help="primary preset (default moon)")
+        q.add_argument("--a-km", type=float, default=3476.0, help="semi-major axis [km]")
+        q.add_argument("--e", type=float, default=0.1, help="eccentricity")
+        q.add_argument("--i-deg", type=float, default=51.601812, help="inclination [deg]")
+        q.add_argument("--raan-deg", type=float, default=0.0, help="node [deg]")
+        q.add_argument("--csv", help="CSV output")
+        q.add_argument("--out", help="netCDF output")
+        q.add_argument("--plot", help="PNG plot")
+
+    r = ps.add_parser("rate", help="precession rate and period for one case")
+    common(r)
+    r.add_argument("--spin-period-s", type=float, default=600.0)
+    r.add_argument("--phi1-deg", type=float, default=0.0)
+    r.add_argument("--phi2-deg", type=float, default=0.0)
+    r.set_defaults(func=run_rate)
+    f = ps.add_parser("field", help="direction field dphi2/dphi1 (Fig. 3)")
+    common(f)
+    f.add_argument("--n", type=int, default=41, help="grid points per axis")
+    f.set_defaults(func=run_field)
+    q = ps.add_parser("period", help="attitude period versus spin period (Fig. 2b)")
+    common(q)
+    q.add_argument("--phi1-deg", type=float, default=0.0)
+    q.add_argument("--phi2-deg", type=float, default=0.0)
+    q.add_argument("--spin-period-min-s", type=float, default=60.0)
+    q.add_argument("--spin-period-max-s", type=float, default=1200.0)
+    q.add_argument("--n", type=int, default=20)
+    q.set_defaults(func=run_period)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _orbit(args):
+    from ..bodies import primary_preset
+
+    pr = primary_preset(args.primary)
+    for name in ("a_km", "e", "i_deg", "raan_deg"):
+        if not math.isfinite(getattr(args, name)):
+            raise InputError(f"--{name.replace('_', '-')} must be finite")
+    if args.a_km <= pr.radius_km:
+        raise InputError(f"--a-km must exceed the radius of {pr.name} ({pr.radius_km} km)")
+    if not (0 <= args.e < 1):
+        raise InputError("--e must satisfy 0 <= e < 1")
+    if not (0 <= args.i_deg <= 180):
+        raise InputError("--i-deg must lie in [0, 180]")
+    n = math.sqrt(pr.mu_km3_s2 / args.a_km**3)
+    return pr, n
+
+
+def _check_out(args):
+    import os
+
+    for path in filter(None, (args.csv, args.out, args.plot)):
+        d = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(d):
+            raise InputError(f"output folder {d} does not exist")
+
+
+def _write(args, columns: dict, attrs: dict, dims=None):
+    from ..trajectory import atomic_write
+
+    if args.csv:
+        keys = list(columns)
+        table = np.column_stack([np.ravel(columns[k]) for k in keys])
+
+        def w(fh):
+            fh.write(",".join(keys) + "\n")
+            for row in table:
+                fh.write(",".join(repr(float(x)) for x in row) + "\n")
+
+        atomic_write(args.csv, w)
+    if args.out:
+        import xarray as xr
+
+        if dims is None:
+            ds = xr.Dataset({k: ("row", np.ravel(v)) for k, v in columns.items()}, attrs=attrs)
+        else:
+            ds = xr.Dataset({k: (dims, v) for k, v in columns.items() if np.ndim(v) == len(dims)}, attrs=attrs)
+        atomic_write(args.out, lambda tmp: ds.to_netcdf(tmp), text=False, pass_path=True)
+
+
+def _fig():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _spin(period):
+    if not (math.isfinite(period) and period > 0):
+        raise InputError("spin periods must be positive numbers of seconds")
+    return 2 * math.pi / period
+
+
+def run_rate(args) -> int:
+    from .. import precession as pc
+
+    pr, n = _orbit(args)
+    _check_out(args)
+    om = _spin(args.spin_period_s)
+    i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
+    p1, p2 = math.radians(args.phi1_deg), math.radians(args.phi2_deg)
+    cphi = float(pc.cos_precession_angle(p1, p2, i, O))
+    rate = float(pc.precession_rate(n, om, cphi, args.e))
+    per = float(pc.precession_period(n, om, cphi, args.e))
+    d1, d2, _ = pc.tait_bryan_rates(p1, p2, i, O, args.e, n / om)
+    cols = {"n_over_omega": n / om, "cos_Phi": cphi, "rate_rad_s": rate, "period_s": per,
+            "period_days": per / 86400, "dphi1_dtau": float(d1), "dphi2_dtau": float(d2)}
+    print(", ".join(f"{k} = {v:.6g}" for k, v in cols.items()))
+    _write(args, {k: np.array([v]) for k, v in cols.items()}, {"title": "tetherdyn precession rate"})
+    if args.plot:
+        plt = _fig()
+        tau = np.linspace(0, 2 * abs(per) * n if math.isfinite(per) else 100.0, 400)
+        from scipy.integrate import solve_ivp
+
+        sol = solve_ivp(lambda t, y: pc.tait_bryan_rates(y[0], y[1], i, O, args.e, n / om)[:2], (0, tau[-1]),
+                        [p1, p2], t_eval=tau, rtol=1e-10, atol=1e-12)
+        fig, ax = plt.subplots()
+        ax.plot(sol.t / n / 86400, np.degrees(sol.y[0]), label="phi1")
+        ax.plot(sol.t / n / 86400, np.degrees(sol.y[1]), label="phi2")
+        ax.set_xlabel("time [days]")
+        ax.set_ylabel("angle [deg]")
+        ax.legend()
+        fig.savefig(args.plot, dpi=100)
+        plt.close(fig)
+    return 0
+
+
+def run_field(args) -> int:
+    from .. import precession as pc
+
+    _orbit(args)
+    _check_out(args)
+    if args.n < 3 or args.n > 2001:
+        raise InputError("--n must lie in [3, 2001]")
+    g1 = np.linspace(-math.pi, math.pi, args.n)
+    g2 = np.linspace(-0.45 * math.pi, 0.45 * math.pi, args.n)
+    P1, P2 = np.meshgrid(g1, g2, indexing="ij")
+    i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
+    d1, d2, slope = pc.direction_field(i, P1, P2, O, args.e)
+    cols = {"phi1_rad": P1, "phi2_rad": P2, "dphi1": d1, "dphi2": d2, "slope": slope,
+            "cos_Phi": pc.cos_precession_angle(P1, P2, i, O)}
+    _write(args, cols, {"title": "tetherdyn precession direction field", "i_deg": args.i_deg},
+           dims=("phi1", "phi2"))
+    if args.plot:
+        plt = _fig()
+        fig, ax = plt.subplots()
+        m = np.hypot(d1, d2)
+        m = np.where(m > 0, m, 1.0)
+        ax.quiver(np.degrees(P1), np.degrees(P2), d1 / m, d2 / m, angles="xy", pivot="mid", scale=60)
+        ax.contour(np.degrees(P1), np.degrees(P2), cols["cos_Phi"], levels=11, linewidths=0.6)
+        ax.set_xlabel("phi1 [deg]")
+        ax.set_ylabel("phi2 [deg]")
+        ax.set_title(f"dphi2/dphi1, i = {args.i_deg:g} deg")
+        fig.savefig(args.plot, dpi=100)
+        plt.close(fig)
+    print(f"direction field on {args.n} x {args.n} grid, i = {args.i_deg:g} deg")
+    return 0
+
+
+def run_period(args) -> int:
+    from .. import precession as pc
+
+    _, n = _orbit(args)
+    _check_out(args)
+    if args.n < 2 or args.n > 100000:
+        raise InputError("--n must lie in [2, 100000]")
+    lo, hi = args.spin_period_min_s, args.spin_period_max_s
+    _spin(lo), _spin(hi)
+    if lo >= hi:
+        raise InputError("--spin-period-min-s must be below --spin-period-max-s")
+    i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
+    cphi = float(pc.cos_precession_angle(math.radians(args.phi1_deg), math.radians(args.phi2_deg), i, O))
+    P = np.linspace(lo, hi, args.n)
+    om = 2 * np.pi / P
+    per = pc.precession_period(n, om, cphi, args.e)
+    cols = {"spin_period_s": P, "omega_over_n": om / n, "attitude_period_days": per / 86400,
+            "attitude_period_orbits": per * n / (2 * np.pi)}
+    _write(args, cols, {"title": "tetherdyn attitude period vs spin rate", "cos_Phi": cphi})
+    if args.plot:
+        plt = _fig()
+        fig, ax = plt.subplots()
+        ax.plot(om / n, per / 86400)
+        ax.set_xlabel("Omega_perp / n")
+        ax.set_ylabel("attitude period [days]")
+        fig.savefig(args.plot, dpi=100)
+        plt.close(fig)
+    print(f"attitude period from {per[-1] / 86400:.3g} to {per[0] / 86400:.3g} days (cos Phi = {cphi:.4g})")
+    return 0
