@@ -1,0 +1,36 @@
+"""``tetherdyn explore --out explorer.html``: the self-contained design explorer page."""
+
+from __future__ import annotations
+
+
+def register(sub) -> None:
+    p = sub.add_parser("explore", help="write the frozen-orbit design explorer (one offline HTML page)",
+                       description="Frozen-orbit loci e(i) of both families with a tether-length slider.")
+    p.add_argument("--out", default="explorer.html", help="output HTML file (default explorer.html)")
+    p.add_argument("--preset", default="moon", help="primary preset (default moon)")
+    p.add_argument("--a-km", type=float, help="semi-major axis [km] (default 2 R)")
+    p.add_argument("--length-max-km", type=float, default=200.0, help="largest tether length on the slider [km]")
+    p.add_argument("--length-step-km", type=float, default=10.0, help="slider step [km]")
+    p.add_argument("--mass1-kg", type=float, default=500.0)
+    p.add_argument("--mass2-kg", type=float, default=500.0)
+    p.add_argument("--cable-mass-kg", type=float, default=0.0)
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from ..bodies import system_preset
+    from ..errors import InputError
+    from ..explore import write_explorer
+    from ..frozen import SecularModel
+    from ..tether import Tether
+
+    if not (args.length_step_km > 0 and args.length_max_km >= 0):
+        raise InputError("--length-step-km must be > 0 and --length-max-km >= 0")
+    t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
+    model = SecularModel.from_system(system_preset(args.preset), tether=t)
+    L = np.arange(0.0, args.length_max_km + 0.5 * args.length_step_km, args.length_step_km)
+    write_explorer(args.out, model=model, a_km=args.a_km, lengths_km=L)
+    print(f"wrote {args.out} ({len(L)} tether lengths; open it in any browser, no server needed)")
+    return 0
