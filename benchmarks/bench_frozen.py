@@ -1,0 +1,63 @@
+"""Benchmark: 10^5 frozen-orbit locus points, vectorised vs a plain Python loop of brentq.
+
+Locus: omega = pi/2 family, e on a grid for fixed (a, i, L) points, i.e. the
+quintic-in-eta case (the hardest: two monotone brackets, vectorised bisection),
+plus the closed-form unknowns (i, a, L). The loop baseline solves the same e
+problems one by one with scipy.optimize.brentq on the same brackets (timed on a
+subset and scaled). Run: python benchmarks/bench_frozen.py
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.optimize import brentq
+
+from tetherdyn.frozen import SecularModel, residual, solve
+
+N = 100_000
+
+
+def main() -> None:
+    m = SecularModel.moon()
+    R = m.radius_km
+    rng = np.random.default_rng(1)
+    a = R * rng.uniform(1.2, 4.0, N)
+    i = np.radians(rng.uniform(35.0, 65.0, N))
+    L = rng.uniform(0.0, 150.0, N)
+    solve("omega90", m, a_km=a[:10], i_rad=i[:10], length_km=L[:10])  # warm-up
+    t0 = time.perf_counter()
+    e = solve("omega90", m, a_km=a, i_rad=i, length_km=L)
+    t_vec = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    solve("omega90", m, a_km=a, e=np.minimum(0.1, 0.5 * (1 - R / a)), length_km=L)
+    t_i = time.perf_counter() - t0
+
+    # baseline: Python loop, brentq on each bracket of the same residual (subset, scaled)
+    n_loop = 5000
+    t0 = time.perf_counter()
+    loop = np.full((n_loop, 2), np.nan)
+    for k in range(n_loop):
+        emax = 1 - R / a[k]
+        c = math.cos(i[k])
+        e_split = math.sqrt(max(0.0, 1 - c * c))  # eta = |cos i|  <->  e = sin i
+        f = lambda ee: float(residual("omega90", m, a[k], ee, i[k], L[k]))  # noqa: E731
+        roots = []
+        for lo, hi in ((0.0, min(e_split, emax)), (min(e_split, emax), emax)):
+            if hi > lo and f(lo) * f(hi) < 0:
+                roots.append(brentq(f, lo, hi, xtol=1e-15))
+        loop[k, : len(roots)] = sorted(roots)
+    t_loop = (time.perf_counter() - t0) * N / n_loop
+    agree = np.nanmax(np.abs(np.where(np.isfinite(loop), loop, 0) - np.where(np.isfinite(e[:n_loop]), e[:n_loop], 0)))
+    found = int(np.isfinite(e).sum())
+    print(f"vectorised e-solve, {N} locus points ({found} roots): {t_vec:.3f} s")
+    print(f"vectorised i-solve (closed form), {N} points: {t_i:.4f} s")
+    print(f"Python loop of brentq, extrapolated to {N} points from {n_loop}: {t_loop:.1f} s")
+    print(f"speed-up: {t_loop / t_vec:.0f}x; max |e_vec - e_brentq| = {agree:.1e}")
+    assert t_vec < 1.0, "10^5 locus points must take < 1 s"
+
+
+if __name__ == "__main__":
+    main()
