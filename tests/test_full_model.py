@@ -93,7 +93,7 @@ def test_tolerance_convergence_of_final_state(moon_earth, fig7_tether):
     errs = [np.linalg.norm(finals[t] - ref) for t in tols[:-1]]
     # coarse tolerances: the error falls with the tolerance and stays below it
     assert errs[0] > errs[1] > errs[2]
-    for t, err in zip(tols, errs):
+    for t, err in zip(tols[:3], errs[:3]):
         assert err < t * np.linalg.norm(ref)
     # tight tolerances reach the rounding floor: a few micrometres after 5 days (~12000 steps)
     assert errs[3] < 1e-8

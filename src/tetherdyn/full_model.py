@@ -40,6 +40,7 @@ class ModelStructure:
     n_nodes: int  # mass nodes along the rod (1 for a point mass)
     perturber: bool
     tether: bool  # False: point-mass mode (6 state variables)
+    ephemeris_degree: int = 0  # > 0: perturber position from a Chebyshev series per segment (DE421)
 
     @property
     def n_state(self) -> int:
@@ -63,16 +64,34 @@ class ParameterLayout:
         self.inertia = take(1)[0]
         self.s = take(st.n_nodes)
         self.f = take(st.n_nodes)
-        self.perturber = take(10) if st.perturber else []  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
+        if st.perturber and st.ephemeris_degree > 0:
+            # mu_p, t_mid, half width, then Chebyshev coefficients x(0..d), y(0..d), z(0..d)
+            self.perturber = take(3 + 3 * (st.ephemeris_degree + 1))
+        else:
+            self.perturber = take(10) if st.perturber else []  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
         self.size = k
+
+
+def _ephemeris_degree(system: System) -> int:
+    from .ephemeris import EphemerisPerturber
+
+    return system.perturber.degree if isinstance(system.perturber, EphemerisPerturber) else 0
 
 
 def structure_of(system: System, tether: Tether | None, n_cable: int | None = None) -> ModelStructure:
     nz = len(system.primary.zonal)
+    has_p, deg = system.perturber is not None, _ephemeris_degree(system)
     if tether is None:
-        return ModelStructure(nz, 1, system.perturber is not None, False)
+        return ModelStructure(nz, 1, has_p, False, deg)
     s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
-    return ModelStructure(nz, len(s), system.perturber is not None, True)
+    return ModelStructure(nz, len(s), has_p, True, deg)
+
+
+def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.ndarray, k: int) -> None:
+    """Write segment ``k``'s Chebyshev coefficients of the ephemeris perturber into ``pars`` (in place)."""
+    lay = ParameterLayout(st)
+    t_mid, half, c = system.perturber.segment_coefficients(k)
+    pars[lay.perturber] = [system.perturber.mu_km3_s2, t_mid, half, *c.ravel()]
 
 
 def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
@@ -93,18 +112,34 @@ def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
         p[lay.inertia] = tether.inertia_per_mass_km2
         p[lay.s] = s
         p[lay.f] = f
-    if st.perturber:
+    if st.perturber and st.ephemeris_degree > 0:
+        ephemeris_segment_parameters(st, system, p, 0)
+    elif st.perturber:
         pt = system.perturber
         e1, e2, _ = pt.basis()
         p[lay.perturber] = [pt.mu_km3_s2, pt.distance_km, pt.mean_motion_rad_s, pt.phase_rad, *e1, *e2]
     return p
 
 
+def _chebyshev_series(x, c):
+    """sum_k c_k T_k(x) by Clenshaw's recurrence (any backend)."""
+    b1 = b2 = 0.0
+    for ck in c[:0:-1]:
+        b1, b2 = 2.0 * x * b1 - b2 + ck, b1
+    return x * b1 - b2 + c[0]
+
+
 def _field(st: ModelStructure, lay: ParameterLayout):
     par = hy.par
     mu, R = par[lay.mu], par[lay.radius]
     J = [par[k] for k in lay.zonal]
-    if st.perturber:
+    if st.perturber and st.ephemeris_degree > 0:
+        d = st.ephemeris_degree
+        mp, t_mid, half = (par[k] for k in lay.perturber[:3])
+        tau = (hy.time - t_mid) / half
+        coef = [par[k] for k in lay.perturber[3:]]
+        px, py, pz = (_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3))
+    elif st.perturber:
         mp, rp, n_p, ph, e1x, e1y, e1z, e2x, e2y, e2z = (par[k] for k in lay.perturber)
         th = n_p * hy.time + ph
         c, s = hy.cos(th), hy.sin(th)

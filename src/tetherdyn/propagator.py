@@ -20,7 +20,8 @@ from .attitude import rod_state, spin_axis
 from .bodies import System
 from .elements import kepler_to_cartesian, validate_elements
 from .errors import InputError, TetherdynError
-from .full_model import compiled_integrator, event_names, parameter_values, structure_of
+from .full_model import (compiled_integrator, ephemeris_segment_parameters, event_names, parameter_values,
+                         structure_of)
 from .tether import Tether, cable_nodes_needed
 from .trajectory import Trajectory
 
@@ -137,30 +138,36 @@ class FullPropagator:
         termination, t_event, event_state = "end", None, None
         nsteps = 0
         wall0 = time.perf_counter()
-        n_chunks = min(200, max(1, len(t_grid) - 1))
-        edges = np.unique(np.linspace(0, len(t_grid) - 1, n_chunks + 1).astype(int))
+        pieces = self._pieces(t_grid)
         bar = _progress_bar(progress, t_grid[-1])
         try:
-            for k0, k1 in zip(edges[:-1], edges[1:]):
-                res = ta.propagate_grid(t_grid[k0:k1 + 1])
+            for t_a, t_b, seg in pieces:
+                if seg is not None:
+                    ephemeris_segment_parameters(self.structure, self.system, ta.pars, seg)
+                lo = int(np.searchsorted(t_grid, t_a, side="right"))
+                hi = int(np.searchsorted(t_grid, t_b, side="right"))
+                local = np.concatenate([[t_a], t_grid[lo:hi]])
+                if local[-1] != t_b:
+                    local = np.append(local, t_b)
+                res = ta.propagate_grid(local)
                 outcome, nst, states = res[0], res[3], res[5]
                 nsteps += int(nst)
                 if -(2**32) < int(outcome) < 0:
                     # terminal event i gives outcome -(i + 1); heyoka returns the grid rows before it
-                    n_ok = len(states)
-                    out[k0 + 1:k0 + n_ok] = states[1:n_ok]
-                    filled = k0 + n_ok
+                    n_ok = min(len(states) - 1, hi - lo)
+                    out[lo:lo + n_ok] = states[1:1 + n_ok]
+                    filled = lo + n_ok
                     idx = -int(outcome) - 1
                     termination = names[idx] if idx < len(names) else "event"
                     t_event, event_state = float(ta.time), np.array(ta.state)
                     break
                 if not _is_time_limit(outcome):
                     raise TetherdynError(f"integration failed at t = {ta.time} s ({outcome})")
-                out[k0 + 1:k1 + 1] = states[1:]
-                filled = k1 + 1
+                out[lo:hi] = states[1:1 + hi - lo]
+                filled = hi
                 if not np.all(np.isfinite(ta.state)):
                     raise TetherdynError(f"the state became non-finite at t = {ta.time} s")
-                bar.update(float(t_grid[k1]) - bar.n)
+                bar.update(float(t_b) - bar.n)
         except KeyboardInterrupt:
             termination = "interrupted"
         finally:
@@ -174,6 +181,22 @@ class FullPropagator:
         return self._trajectory(t, X, termination, t_event,
                                 {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order,
                                  "n_cable": self.n_cable if self.n_cable is not None else 0})
+
+    def _pieces(self, t_grid: np.ndarray) -> list[tuple[float, float, int | None]]:
+        """Integration pieces (t_a, t_b, ephemeris segment or None): ~200 chunks of the output grid
+        (progress and Ctrl-C are handled between them), also cut at ephemeris segment boundaries."""
+        n_chunks = min(200, max(1, len(t_grid) - 1))
+        idx = np.unique(np.linspace(0, len(t_grid) - 1, n_chunks + 1).astype(int))
+        cuts = set(t_grid[idx].tolist())
+        eph = self.structure.ephemeris_degree > 0
+        if eph:
+            step = self.system.perturber.segment_s
+            cuts |= set((step * np.arange(1, int(t_grid[-1] // step) + 1)).tolist())
+        cuts = sorted(c for c in cuts if 0.0 <= c <= t_grid[-1])
+        if len(cuts) == 1:
+            return []
+        return [(a, b, self.system.perturber.segment_index(0.5 * (a + b)) if eph else None)
+                for a, b in zip(cuts[:-1], cuts[1:])]
 
     def _check_initial(self, state0: InitialState) -> None:
         """Refuse a start with a slack cable or with part of the rod below the surface."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from .propagator import FullPropagator, InitialState, initial_state, output_grid
+from .errors import InputError
 from .scenario import Scenario
 from .trajectory import Trajectory
 
@@ -33,6 +34,10 @@ def make_propagator(sc: Scenario):
     if model == "full":
         return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol)
     from .averaged import make_averaged_propagator
+    from .ephemeris import EphemerisPerturber
+
+    if isinstance(sc.perturber, EphemerisPerturber):
+        raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
 
     return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
                                     attitude=sc.propagation.attitude)

@@ -12,6 +12,8 @@ Example::
     preset = "moon"            # optional: mu_km3_s2, radius_km, zonal = [J2, J3, ...]
     [perturber]
     preset = "earth"           # or "none"; optional: mu_km3_s2, distance_km, phase_deg, normal
+    # ephemeris = "de421"      # the Earth from JPL DE421 instead of a circular orbit (full model)
+    # epoch = "2030-01-01T00:00:00"   # TDB epoch of t = 0
     [orbit]
     a_km = 3476.0
     e = 0.1
@@ -120,8 +122,14 @@ class Scenario:
             "primary": {"preset": self.primary_preset, "mu_km3_s2": p.mu_km3_s2, "radius_km": p.radius_km,
                         "zonal": list(p.zonal)},
         }
+        from .ephemeris import EphemerisPerturber
+
         if self.perturber is None:
             d["perturber"] = {"preset": "none"}
+        elif isinstance(self.perturber, EphemerisPerturber):
+            q = self.perturber
+            d["perturber"] = {"preset": self.perturber_preset, "ephemeris": "de421", "epoch": q.epoch,
+                              "mu_km3_s2": q.mu_km3_s2}
         else:
             q = self.perturber
             d["perturber"] = {"preset": self.perturber_preset, "mu_km3_s2": q.mu_km3_s2,
@@ -150,7 +158,7 @@ class Scenario:
 
 _ALLOWED = {
     "primary": {"preset", "mu_km3_s2", "radius_km", "zonal"},
-    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal"},
+    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal", "ephemeris", "epoch"},
     "orbit": {f.name for f in fields(OrbitSpec)},
     "tether": {f.name for f in fields(TetherSpec)},
     "propagation": {f.name for f in fields(PropagationSpec)},
@@ -215,7 +223,9 @@ def from_dict(d: dict) -> Scenario:
     qs = _section(d, "perturber", False)
     qname = _str("perturber", "preset", qs.get("preset", "default"))
     pert = perturber_preset(qname, prim)
-    if pert is not None:
+    if "ephemeris" in qs or "epoch" in qs:
+        pert = _ephemeris_perturber(qs, prim, pert)
+    elif pert is not None:
         over = {"primary_mu_km3_s2": prim.mu_km3_s2}
         if "mu_km3_s2" in qs:
             over["mu_km3_s2"] = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"])
@@ -276,6 +286,21 @@ def from_dict(d: dict) -> Scenario:
     if prop.duration_days * 86400 / prop.output_step_s > 5e7:
         raise InputError("[propagation] more than 5e7 output samples: raise output_step_s")
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
+
+
+def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
+    from .ephemeris import EphemerisPerturber
+
+    eph = _str("perturber", "ephemeris", qs.get("ephemeris", "de421"), ("de421",))
+    del eph
+    if prim.name != "moon" or circular is None or circular.name != "earth":
+        raise InputError("[perturber] ephemeris = \"de421\" is available for the Earth perturbing the Moon")
+    extra = set(qs) - {"preset", "ephemeris", "epoch", "mu_km3_s2"}
+    if extra:
+        raise InputError(f"[perturber] with an ephemeris takes no {', '.join(sorted(extra))}")
+    mu = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
+    epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
+    return EphemerisPerturber(epoch=epoch, mu_km3_s2=mu)
 
 
 def loads(text: str) -> Scenario:

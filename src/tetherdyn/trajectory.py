@@ -200,7 +200,12 @@ class Trajectory:
             "perturber": pt.name if pt else "none",
         }
         if pt:
-            attrs.update(perturber_mu_km3_s2=pt.mu_km3_s2, perturber_distance_km=pt.distance_km)
+            attrs["perturber_mu_km3_s2"] = pt.mu_km3_s2
+            if hasattr(pt, "distance_km"):
+                attrs["perturber_distance_km"] = pt.distance_km
+            if hasattr(pt, "epoch"):
+                attrs["perturber_ephemeris"] = "JPL DE421"
+                attrs["epoch_tdb"] = pt.epoch
         if self.tether:
             tt = self.tether
             attrs.update(tether_length_km=tt.length_km, tether_mass1_kg=tt.mass1_kg, tether_mass2_kg=tt.mass2_kg,

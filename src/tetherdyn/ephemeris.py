@@ -1,0 +1,134 @@
+"""The Earth as a perturber from the JPL DE421 ephemeris (jplephem + the ``de421`` package).
+
+The compiled full model needs the perturber's position as an expression of
+time, so the ephemeris is cut into segments (1 day by default) and each
+segment is fitted with a Chebyshev series (degree 12 by default; the fit error
+is checked against jplephem itself, < 1 mm). The propagator swaps the
+coefficients (runtime parameters) at segment boundaries.
+
+Frame: the model's inertial frame is the Moon's *mean equator*: z along the
+IAU/WGCCRE mean lunar pole (constant terms alpha0 = 269.9949 deg,
+delta0 = 66.5392 deg in ICRF; Archinal et al. 2011, Celest. Mech. Dyn. Astr.
+109), x along the ascending node of that equator on the ICRF equator. Time:
+seconds of TDB from ``epoch``; DE421 covers 1899-12-04 to 2200-02-01.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km"]
+
+J2000_JD = 2451545.0
+DE421_SPAN_JD = (2414992.5, 2524624.5)
+
+
+def moon_mean_equator_matrix(alpha0_deg: float = 269.9949, delta0_deg: float = 66.5392) -> np.ndarray:
+    """Rotation matrix M with x_moon_equator = M @ x_icrf (rows: the frame's axes in ICRF)."""
+    a, d = math.radians(alpha0_deg), math.radians(delta0_deg)
+    z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
+    x = np.cross([0.0, 0.0, 1.0], z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return np.vstack([x, y, z])
+
+
+def julian_date_tdb(epoch: str) -> float:
+    """Julian date of an ISO 8601 epoch ``YYYY-MM-DDTHH:MM:SS[.fff]`` read on the TDB scale."""
+    try:
+        t = _dt.datetime.fromisoformat(epoch.replace("Z", ""))
+    except (ValueError, AttributeError):
+        raise InputError(f"epoch must be an ISO 8601 date-time like 2030-01-01T00:00:00, got {epoch!r}") from None
+    if t.tzinfo is not None:
+        raise InputError("epoch is read on the TDB scale: give it without a time zone")
+    j2000 = _dt.datetime(2000, 1, 1, 12, 0, 0)
+    return J2000_JD + (t - j2000).total_seconds() / 86400.0
+
+
+@functools.lru_cache(maxsize=1)
+def _ephemeris():
+    try:
+        import de421
+        from jplephem import Ephemeris
+    except ImportError as exc:  # pragma: no cover - both are dependencies
+        raise InputError(f"the DE421 ephemeris needs jplephem and de421: {exc}") from None
+    return Ephemeris(de421)
+
+
+def earth_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
+    """Earth's position relative to the Moon at JD ``jd_tdb + days`` (TDB), ICRF axes [km], shape (..., 3).
+
+    The date is passed to jplephem in two parts so that the fraction keeps full precision.
+    """
+    d = np.atleast_1d(np.asarray(days, float))
+    if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
+        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
+    moon_geo = _ephemeris().position("moon", np.full_like(d, jd_tdb), d)  # (3, N): the Moon from the Earth
+    out = -np.asarray(moon_geo).T
+    return out.reshape(np.shape(days) + (3,))
+
+
+@dataclass(frozen=True)
+class EphemerisPerturber:
+    """The Earth seen from the Moon, from DE421, in the Moon's mean-equator frame.
+
+    Attributes
+    ----------
+    epoch : ISO 8601 date-time (TDB) of t = 0.
+    mu_km3_s2 : Earth's gravitational parameter [km^3/s^2].
+    segment_s : length of a Chebyshev segment [s].
+    degree : Chebyshev degree per segment.
+    """
+
+    epoch: str = "2030-01-01T00:00:00"
+    mu_km3_s2: float = 398600.4418
+    name: str = "earth"
+    segment_s: float = 86400.0
+    degree: int = 12
+
+    def __post_init__(self) -> None:
+        julian_date_tdb(self.epoch)
+        if not (self.mu_km3_s2 > 0 and math.isfinite(self.mu_km3_s2)):
+            raise InputError(f"perturber mu must be positive, got {self.mu_km3_s2}")
+
+    @property
+    def epoch_jd_tdb(self) -> float:
+        return julian_date_tdb(self.epoch)
+
+    def position_km(self, t_s) -> np.ndarray:
+        """Exact (jplephem) Earth position at ``t_s`` seconds after the epoch, Moon mean equator [km]."""
+        t = np.asarray(t_s, float)
+        p = earth_from_moon_icrf_km(self.epoch_jd_tdb, t / 86400.0)
+        return p @ moon_mean_equator_matrix().T
+
+    def segment_index(self, t_s: float) -> int:
+        return int(math.floor(t_s / self.segment_s))
+
+    def segment_coefficients(self, k: int) -> tuple[float, float, np.ndarray]:
+        """(t_mid [s], half width [s], Chebyshev coefficients (3, degree+1) [km]) of segment k."""
+        return _segment_fit(self, k)
+
+    def fit_error_km(self, k: int, n_check: int = 97) -> float:
+        """Largest distance between the Chebyshev fit and jplephem on segment k [km]."""
+        t_mid, half, c = self.segment_coefficients(k)
+        t = np.linspace(t_mid - half, t_mid + half, n_check)
+        fit = np.stack([np.polynomial.chebyshev.chebval((t - t_mid) / half, c[j]) for j in range(3)], axis=-1)
+        return float(np.max(np.linalg.norm(fit - self.position_km(t), axis=-1)))
+
+
+@functools.lru_cache(maxsize=4096)
+def _segment_fit(pert: EphemerisPerturber, k: int):
+    half = 0.5 * pert.segment_s
+    t_mid = (k + 0.5) * pert.segment_s
+    n = pert.degree + 1
+    x = np.cos(np.pi * (np.arange(n) + 0.5) / n)  # Chebyshev nodes
+    P = pert.position_km(t_mid + half * x)
+    c = np.stack([np.polynomial.chebyshev.chebfit(x, P[:, j], pert.degree) for j in range(3)])
+    return t_mid, half, c
