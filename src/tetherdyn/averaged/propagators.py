@@ -61,14 +61,45 @@ def impact_radius_km(system: System, tether: Tether | None) -> float:
 
 
 def mean_state_from_initial(state0: InitialState, mu: float) -> np.ndarray:
-    """y = (H, e, h, M) of a (mean) Cartesian initial state (M from the eccentricity vector)."""
+    """y = (H, e, h, M) of a (mean) Cartesian initial state.
+
+    M is measured from the periapsis (the eccentricity vector); for e < 1e-11 from the
+    reference direction of :func:`tetherdyn.averaged.engine.in_plane_basis` -- the same
+    conventions as :func:`mean_to_cartesian`, so the round trip is exact.
+    """
     r, v = np.asarray(state0.r_km, float), np.asarray(state0.v_km_s, float)
     H = np.cross(r, v)
-    ev = np.cross(v, H) / mu - r / np.linalg.norm(r)
+    rn = float(np.linalg.norm(r))
+    ev = np.cross(v, H) / mu - r / rn
     h = state0.h if state0.h is not None else H / np.linalg.norm(H)
-    M = cartesian_to_kepler(r, v, mu)[5]
-    # M is measured from the periapsis when e > ECC_EPS (the same convention as mean_to_cartesian)
-    return np.concatenate([H, ev, h, [float(M)]])
+    e = float(np.linalg.norm(ev))
+    a = 1.0 / (2.0 / rn - float(v @ v) / mu)
+    if e > 1e-11:
+        E = math.atan2(float(r @ v) / math.sqrt(mu * a), 1.0 - rn / a)
+        M = E - e * math.sin(E)
+    else:
+        P, Q = in_plane_basis(H / np.linalg.norm(H))
+        M = math.atan2(float(r @ Q), float(r @ P))
+    return np.concatenate([H, ev, h, [M % (2 * math.pi)]])
+
+
+def elements_from_milankovitch(H, ev, M, mu: float) -> dict[str, np.ndarray]:
+    """Keplerian elements (a, e, i, raan, argp, M) [km, rad] of (N, 3) Milankovitch vectors;
+    node 0 for equatorial orbits (argp then from +x), argp 0 for e < 1e-11 (elements.py conventions)."""
+    Hn = np.linalg.norm(H, axis=1)
+    en = np.linalg.norm(ev, axis=1)
+    k = H / Hn[:, None]
+    i = np.arctan2(np.hypot(k[:, 0], k[:, 1]), k[:, 2])
+    Nn = np.hypot(k[:, 0], k[:, 1])
+    eq = Nn < 1e-11
+    raan = np.where(eq, 0.0, np.arctan2(k[:, 0], -k[:, 1]))
+    ref = np.where(eq[:, None], np.array([1.0, 0.0, 0.0]),
+                   np.column_stack([-k[:, 1], k[:, 0], np.zeros(len(k))]) / np.where(eq, 1.0, Nn)[:, None])
+    perp = np.cross(k, ref)
+    argp = np.where(en < 1e-11, 0.0, np.arctan2(np.sum(ev * perp, axis=1), np.sum(ev * ref, axis=1)))
+    a = Hn**2 / (mu * (1 - en**2))
+    tp = 2 * np.pi
+    return {"a": a, "e": en, "i": i, "raan": raan % tp, "argp": argp % tp, "M": np.asarray(M) % tp}
 
 
 def mean_to_cartesian(H, ev, M, mu: float, a=None):
@@ -229,8 +260,14 @@ class _AveragedBase:
 
     # -- heyoka path
     def integrator(self, y0):
-        ta = compiled_averaged_integrator(self.model_name, self.attitude == "free", self.frozen,
-                                          self.system.perturber is not None, self._n_zonal(), self.rtol)
+        """The compiled integrator set to y0 at t = 0 (one private copy per propagator, reused)."""
+        ta = getattr(self, "_ta", None)
+        if ta is None:
+            ta = self._ta = compiled_averaged_integrator(self.model_name, self.attitude == "free", self.frozen,
+                                                         self.system.perturber is not None, self._n_zonal(),
+                                                         self.rtol)
+        else:
+            ta.reset_cooldowns()
         ta.state[:] = y0
         p = self.parameters(y0)
         ta.pars[:] = p[: len(ta.pars)]
@@ -332,9 +369,8 @@ class _MeanElementBase(_AveragedBase):
     def _trajectory(self, t, Y, term, t_ev, stats) -> Trajectory:
         H, e, h, M = Y[:, 0:3], Y[:, 3:6], _unit(Y[:, 6:9]), Y[:, 9]
         r, v = mean_to_cartesian(H, e, M, self.mu, self.a_km)
-        a, ee, i, O, w, MM = cartesian_to_kepler(r, v, self.mu)
-        me = {"a": a, "e": ee, "i": i, "raan": O, "argp": w, "M": MM,
-              "Hx": H[:, 0], "Hy": H[:, 1], "Hz": H[:, 2], "ex": e[:, 0], "ey": e[:, 1], "ez": e[:, 2]}
+        me = elements_from_milankovitch(H, e, M, self.mu)
+        me.update({"Hx": H[:, 0], "Hy": H[:, 1], "Hz": H[:, 2], "ex": e[:, 0], "ey": e[:, 1], "ez": e[:, 2]})
         spin = np.full(len(t), self.tether.spin_rate_rad_s)
         stats.setdefault("n_cable", None)
         return Trajectory(t_s=t, r_km=r, v_km_s=v, model=self.model_name, system=self.system, tether=self.tether,

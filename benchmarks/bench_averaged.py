@@ -1,0 +1,97 @@
+"""Benchmark: perturber-averaged model vs full model on the paper's Fig. 7 case (one run).
+
+Prints: the perturber-averaged model's wall time for 38 months after warm-up (h fixed and
+h free), the full model's wall time for 30 days scaled linearly to 38 months (said so in the
+output), their ratio (required >= 1e4), and the numerical averaging engine's cost per
+averaged derivative. Run: /tmp/venv/bin/python benchmarks/bench_averaged.py
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from tetherdyn import FullPropagator, Tether, initial_state, system_preset
+from tetherdyn.averaged.engine import AveragingEngine, RodModel, SpinAveragedModel
+from tetherdyn.averaged.propagators import PerturberAveragedPropagator
+
+DAY = 86400.0
+MONTHS38 = 38 * 30.4375 * DAY
+
+
+def best_of(f, n=5):
+    best = math.inf
+    for _ in range(n):
+        t0 = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def main() -> None:
+    moon = system_preset("moon")
+    system = replace(moon, primary=moon.primary.with_zonal((moon.primary.J2,)))  # the paper keeps J2 only
+    tether = Tether.from_period(40.0, 600.0)
+    s0 = initial_state(system, 2 * 1738.0, 0.1, math.radians(51.601812), 0.0, math.radians(90.0), 0.0, tether=tether)
+    grid = np.linspace(0.0, MONTHS38, 167)  # weekly output (Fig. 7 resolution)
+    res = {}
+    # rtol 1e-8: the averaging error against the full model (~1e-3 relative over 60 days, see
+    # tests/test_averaged_models.py) dominates integration errors far above this tolerance.
+    for att in ("fixed", "free"):
+        prop = PerturberAveragedPropagator(system, tether, rtol=1e-8, attitude=att)
+        tr = prop.propagate(s0, grid)  # warm-up: compiles (or fetches) the heyoka template
+        res[att] = best_of(lambda: prop.propagate(s0, grid))
+        tr = prop.propagate(s0, grid)
+        print(f"perturber-averaged, attitude={att}, rtol=1e-8: 38 months in {1e3 * res[att]:.2f} ms per propagate() call "
+              f"(best of 5, after warm-up; integration alone {1e3 * tr.stats['wall_s']:.2f} ms, "
+              f"{tr.stats['nsteps']} Taylor steps, {len(grid)} weekly samples); "
+              f"final e = {tr.mean_elements['e'][-1]:.4f}, i = {math.degrees(tr.mean_elements['i'][-1]):.3f} deg")
+    full = FullPropagator(system, tether, rtol=1e-12)
+    full.propagate(s0, np.array([0.0, 600.0]))  # warm-up
+    days = 30.0
+    t0 = time.perf_counter()
+    tr = full.propagate(s0, np.linspace(0.0, days * DAY, 721))
+    wfull = time.perf_counter() - t0
+    w38 = wfull * MONTHS38 / (days * DAY)
+    print(f"full model: {days:g} days in {wfull:.2f} s ({tr.stats['nsteps']} steps); scaled linearly to 38 months: "
+          f"{w38:.1f} s (ESTIMATE, not measured over 38 months)")
+    for att in ("fixed", "free"):
+        print(f"speed-up full / perturber-averaged ({att}): {w38 / res[att]:.3g}  (required >= 1e4)")
+    # engine cost per averaged derivative
+    rng = np.random.default_rng(0)
+    H = np.cross(s0.r_km, s0.v_km_s)
+    ev = np.cross(s0.v_km_s, H) / system.primary.mu_km3_s2 - s0.r_km / np.linalg.norm(s0.r_km)
+    h = s0.h
+    for label, model, sysm, kw in (
+            ("spin-averaged loads, Moon J2..J7, orbit-averaged", SpinAveragedModel(moon, tether), moon, {}),
+            ("spin-averaged loads, Moon J2..J7, perturber-averaged (8 phases)", SpinAveragedModel(moon, tether), moon,
+             {"triple": True}),
+            ("full rod loads (8 spin nodes), Moon J2..J7, orbit-averaged", RodModel(moon, tether), moon, {})):
+        eng = AveragingEngine(model, sysm.primary.mu_km3_s2, tether.inertia_per_mass_km2, tether.spin_rate_rad_s,
+                              sysm.perturber, degree=sysm.primary.degree)
+        rho = sysm.perturber.position_km(0.0)
+        f = (lambda: eng.perturber_averaged_rates(H, ev, h)) if kw.get("triple") else \
+            (lambda: eng.orbit_averaged_rates(H, ev, h, rho))
+        f()
+        n = 50
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f()
+        dt = (time.perf_counter() - t0) / n
+        print(f"engine, {label}: {1e6 * dt:.0f} us per averaged derivative (n_orbit auto)")
+        # batched: 64 states at once
+        Hb, eb, hb = (np.broadcast_to(x, (64, 3)) for x in (H, ev, h))
+        g = (lambda: eng.perturber_averaged_rates(Hb, eb, hb)) if kw.get("triple") else \
+            (lambda: eng.orbit_averaged_rates(Hb, eb, hb, rho))
+        g()
+        t0 = time.perf_counter()
+        for _ in range(5):
+            g()
+        print(f"        batched x64: {1e6 * (time.perf_counter() - t0) / 5 / 64:.0f} us per derivative")
+
+
+if __name__ == "__main__":
+    main()
