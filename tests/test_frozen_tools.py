@@ -218,3 +218,20 @@ def test_cli_locus_and_tools(tmp_path):
     assert r.returncode == 0 and json.loads(r.stdout)["for_e_target"]["length_km"]
     r = _cli("lifetime", "--a-km", "5214", "--e", "0.05", "--i-deg", "80", "--json")
     assert r.returncode == 0 and json.loads(r.stdout)["lifetime_days"] > 100
+
+
+def test_continuation_in_length_follows_closed_form(m):
+    """Continuation of the Fig. 7 orbit in L (closed-form backend, J3 = 0 system) follows
+    the family's closed-form e(L) at fixed (a, i)."""
+    from tetherdyn.frozen.finder import continue_in_length
+
+    s = system_preset("moon")
+    s2 = dataclasses.replace(s, primary=s.primary.with_zonal(s.primary.zonal[:1]))
+    a = 2 * R
+    i = solve("omega90", m, a_km=a, e=0.1, length_km=40.0)[0]
+    Ls = np.linspace(40.0, 30.0, 6)
+    branch = continue_in_length(a, i, Ls, (0.0, 0.1), system=s2, backend="closed")
+    assert len(branch) == len(Ls)
+    ref = solve("omega90", m, a_km=a, i_rad=i, length_km=Ls)[:, 0]
+    np.testing.assert_allclose([b["e"] for b in branch], ref, atol=1e-9)
+    assert all(b["stability"] == "centre" for b in branch)

@@ -29,7 +29,7 @@ from ..tether import Tether
 from .families import SecularModel
 from .secular import rates_ns
 
-__all__ = ["FrozenOrbit", "vectors_from_ns", "ns_from_vectors", "EngineRates", "find_frozen"]
+__all__ = ["FrozenOrbit", "vectors_from_ns", "ns_from_vectors", "EngineRates", "find_frozen", "continue_in_length"]
 
 
 @dataclass(frozen=True)
@@ -149,3 +149,38 @@ def find_frozen(a_km: float, i_rad: float, length_km: float, *, system: System, 
             continue
         found.append(FrozenOrbit(a_km, e, math.degrees(i_rad), w, length_km, resid))
     return sorted(found, key=lambda f: f.e)
+
+
+def continue_in_length(a_km: float, i_rad: float, lengths_km, start: tuple[float, float], *, system: System,
+                       tether: Tether | None = None, backend: str = "engine", h=(0.0, 0.0, 1.0)) -> list[dict]:
+    """Natural-parameter continuation of one frozen orbit in L: at each length the root
+    search starts from the previous solution (xi, zeta); each point gets its linear
+    stability (:mod:`.stability`, Jacobian of the same rates). Stops when the branch is lost
+    (no convergence, or e leaves the physical range)."""
+    from .stability import jacobian_ns, stability
+
+    out: list[dict] = []
+    guess = tuple(start)
+    for L in np.asarray(lengths_km, float):
+        sols = find_frozen(a_km, i_rad, float(L), system=system, tether=tether, backend=backend, h=h,
+                           starts=[guess])
+        if not sols:
+            break
+        s = sols[0]
+        w = math.radians(s.argp_deg)
+        guess = (s.e * math.cos(w), s.e * math.sin(w))
+        t = (tether or Tether(1.0)).with_length(max(float(L), 1e-9))
+        if backend == "engine":
+            er = EngineRates(system, t, h=h)
+
+            def r3(y, er=er):
+                return np.array(er(a_km, y[0], y[1], y[2])[:3], dtype=float)
+        else:
+            model = SecularModel.from_system(system, tether=t, include_j3=True)
+
+            def r3(y, model=model, L=float(L)):
+                return np.array(rates_ns(model, a_km, y[0], y[1], y[2], L)[:3], dtype=float)
+        st = stability(jacobian_ns(None, a_km, guess[0], guess[1], i_rad, float(L), rates=r3))
+        out.append({"length_km": float(L), "e": s.e, "argp_deg": s.argp_deg, "stability": st.kind,
+                    "libration_period_days": st.libration_period_days, "growth_rate_s": st.growth_rate_s})
+    return out
