@@ -171,3 +171,22 @@ def test_fast_spin_tension_is_centrifugal():
     assert tr.termination == "end"
     assert np.allclose(T1, fast.centrifugal_tension_n()[0], rtol=0.01)
     assert np.allclose(T2, fast.centrifugal_tension_n()[1], rtol=0.01)
+
+
+def test_fixed_attitude_mode_holds_the_rotation_plane(moon_earth, fig7_tether):
+    """attitude = "fixed": h and |w| constant; the same forces (equal to the free run at t = 0+)."""
+    s0 = initial_state(moon_earth, *fig7_elements(), fig7_tether, phi1_rad=0.3, phi2_rad=0.1)
+    grid = output_grid(10 * DAY, 3600.0)
+    fixed = FullPropagator(moon_earth, fig7_tether, rtol=1e-13, attitude="fixed").propagate(s0, grid)
+    free = FullPropagator(moon_earth, fig7_tether, rtol=1e-13).propagate(s0, grid)
+    assert fixed.termination == "end"
+    assert np.max(np.linalg.norm(fixed.h - fixed.h[0], axis=1)) < 1e-14
+    assert np.allclose(fixed.spin_rate_rad_s, fig7_tether.spin_rate_rad_s, rtol=1e-14)
+    # the free rotation plane precesses (paper section IV), the fixed one does not
+    assert np.degrees(np.arccos(np.clip(free.h @ free.h[0], -1, 1))).max() > 5.0
+    # over the first hour both runs see the same forces: the orbits agree to metres
+    short = output_grid(3600.0, 600.0)
+    a = FullPropagator(moon_earth, fig7_tether, rtol=1e-13, attitude="fixed").propagate(s0, short)
+    b = FullPropagator(moon_earth, fig7_tether, rtol=1e-13).propagate(s0, short)
+    assert np.max(np.linalg.norm(a.r_km - b.r_km, axis=1)) < 1e-3
+    assert np.allclose(a.u, b.u, atol=0.02)  # the free plane has precessed ~0.5 deg in an hour

@@ -41,10 +41,11 @@ class ModelStructure:
     perturber: bool
     tether: bool  # False: point-mass mode (6 state variables)
     ephemeris_degree: int = 0  # > 0: perturber position from a Chebyshev series per segment (DE421)
+    kinematic: bool = False  # tether attitude prescribed: spin at constant rate in a fixed plane
 
     @property
     def n_state(self) -> int:
-        return 12 if self.tether else 6
+        return 12 if self.tether and not self.kinematic else 6
 
 
 class ParameterLayout:
@@ -62,6 +63,7 @@ class ParameterLayout:
         self.mu, self.radius = take(1)[0], take(1)[0]
         self.zonal = take(st.n_zonal)
         self.inertia = take(1)[0]
+        self.kin = take(8) if st.kinematic else []  # Omega, phase, e1(3), e2(3)
         self.s = take(st.n_nodes)
         self.f = take(st.n_nodes)
         if st.perturber and st.ephemeris_degree > 0:
@@ -78,13 +80,33 @@ def _ephemeris_degree(system: System) -> int:
     return system.perturber.degree if isinstance(system.perturber, EphemerisPerturber) else 0
 
 
-def structure_of(system: System, tether: Tether | None, n_cable: int | None = None) -> ModelStructure:
+def structure_of(system: System, tether: Tether | None, n_cable: int | None = None,
+                 kinematic: bool = False) -> ModelStructure:
     nz = len(system.primary.zonal)
     has_p, deg = system.perturber is not None, _ephemeris_degree(system)
     if tether is None:
         return ModelStructure(nz, 1, has_p, False, deg)
     s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
-    return ModelStructure(nz, len(s), has_p, True, deg)
+    return ModelStructure(nz, len(s), has_p, True, deg, kinematic)
+
+
+def kinematic_parameters(st: ModelStructure, pars: np.ndarray, u0, w0) -> None:
+    """Prescribed attitude u(t) = cos(Omega t) u0 + sin(Omega t) w0/|w0| (in place in ``pars``)."""
+    lay = ParameterLayout(st)
+    u0, w0 = np.asarray(u0, float), np.asarray(w0, float)
+    om = float(np.linalg.norm(w0))
+    pars[lay.kin] = [om, 0.0, *u0, *(w0 / om)]
+
+
+def kinematic_rod(t, pars, lay: "ParameterLayout", cos=np.cos, sin=np.sin):
+    """(u, w) of the prescribed attitude at time t (any backend)."""
+    om, ph = pars[lay.kin[0]], pars[lay.kin[1]]
+    e1 = [pars[k] for k in lay.kin[2:5]]
+    e2 = [pars[k] for k in lay.kin[5:8]]
+    c, s = cos(om * t + ph), sin(om * t + ph)
+    u = [c * e1[q] + s * e2[q] for q in range(3)]
+    w = [om * (c * e2[q] - s * e1[q]) for q in range(3)]
+    return u, w
 
 
 def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.ndarray, k: int) -> None:
@@ -164,7 +186,7 @@ def build_equations(st: ModelStructure):
     """
     lay = ParameterLayout(st)
     par = hy.par
-    names = ["x", "y", "z", "vx", "vy", "vz"] + (["ux", "uy", "uz", "wx", "wy", "wz"] if st.tether else [])
+    names = ["x", "y", "z", "vx", "vy", "vz"] + (["ux", "uy", "uz", "wx", "wy", "wz"] if st.n_state == 12 else [])
     V = hy.make_vars(*names)
     r, v = V[0:3], V[3:6]
     field = _field(st, lay)
@@ -174,12 +196,18 @@ def build_equations(st: ModelStructure):
         rhs = list(v) + list(g)
         events = {"impact_ends": [r[0] ** 2 + r[1] ** 2 + r[2] ** 2 - R * R], "impact_mid": [], "slack": []}
         return V, list(zip(V, rhs)), events
-    u, w = V[6:9], V[9:12]
     s_nodes = [par[k] for k in lay.s]
     f_nodes = [par[k] for k in lay.f]
-    a, tq, g_nodes = tether_acceleration_and_torque(r, u, s_nodes, f_nodes, field)
-    dw = rod_angular_acceleration(u, w, tq, par[lay.inertia])
-    rhs = list(v) + list(a) + list(w) + list(dw)
+    if st.kinematic:
+        # attitude held by control torques: the rod spins at constant rate in a fixed plane
+        u, w = kinematic_rod(hy.time, par, lay, cos=hy.cos, sin=hy.sin)
+        a, tq, g_nodes = tether_acceleration_and_torque(r, u, s_nodes, f_nodes, field)
+        rhs = list(v) + list(a)
+    else:
+        u, w = V[6:9], V[9:12]
+        a, tq, g_nodes = tether_acceleration_and_torque(r, u, s_nodes, f_nodes, field)
+        dw = rod_angular_acceleration(u, w, tq, par[lay.inertia])
+        rhs = list(v) + list(a) + list(w) + list(dw)
     # events (nodes 0 and 1 are the end masses m1, m2)
     ends = []
     for j in (0, 1):
@@ -196,13 +224,18 @@ def build_equations(st: ModelStructure):
 class _MidImpact:
     """Terminal-event callback: stop only if the closest point lies on the rod."""
 
-    def __init__(self, i_s1: int, i_s2: int):
+    def __init__(self, i_s1: int, i_s2: int, layout: "ParameterLayout | None" = None):
         self.i_s1, self.i_s2 = i_s1, i_s2
+        self.layout = layout  # set for a prescribed (kinematic) attitude
         self.fired = False
 
     def __call__(self, ta, d_sgn) -> bool:
         st = ta.state
-        r, u = st[0:3], st[6:9]
+        r = st[0:3]
+        if self.layout is None:
+            u = st[6:9]
+        else:
+            u = np.asarray(kinematic_rod(ta.time, ta.pars, self.layout)[0])
         s_star = -float(np.dot(r, u)) / float(np.dot(u, u))
         s1, s2 = ta.pars[self.i_s1], ta.pars[self.i_s2]
         if min(s1, s2) < s_star < max(s1, s2):
@@ -226,7 +259,7 @@ def _template(st: ModelStructure, tol: float, compact: bool):
     t_events = [hy.t_event(e, direction=neg) for e in ev["impact_ends"]]
     if ev["impact_mid"]:
         t_events.append(hy.t_event(ev["impact_mid"][0], direction=neg,
-                                   callback=_MidImpact(lay.s[0], lay.s[1])))
+                                   callback=_MidImpact(lay.s[0], lay.s[1], lay if st.kinematic else None)))
     t_events += [hy.t_event(e, direction=neg) for e in ev["slack"]]
     # heyoka sizes the parameter array from the highest index it sees: unused trailing
     # parameters (e.g. the inertia in point-mass mode) are simply not passed

@@ -20,8 +20,8 @@ from .attitude import rod_state, spin_axis
 from .bodies import System
 from .elements import kepler_to_cartesian, validate_elements
 from .errors import InputError, TetherdynError
-from .full_model import (compiled_integrator, ephemeris_segment_parameters, event_names, parameter_values,
-                         structure_of)
+from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment_parameters, event_names,
+                         kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
 from .trajectory import Trajectory
 
@@ -91,6 +91,9 @@ class FullPropagator:
     ----------
     system : primary (+ perturber).
     tether : the tether, or None for the point-mass mode (same code path, one node at s = 0).
+    attitude : ``"free"`` (rotational dynamics integrated) or ``"fixed"``: the rod spins at its
+        initial rate in its initial plane (attitude held by control torques; the paper's
+        "phi1 = phi2 = 0 forced" strategy of Fig. 7), forces still integrated along the rod.
     rtol : integrator tolerance (heyoka's ``tol``: relative and absolute on the Taylor
         coefficients; 1e-10..1e-15).
     n_cable : Gauss-Legendre nodes on a massive cable (default: converged to 1e-17).
@@ -99,16 +102,19 @@ class FullPropagator:
     model_name = "full"
 
     def __init__(self, system: System, tether: Tether | None = None, rtol: float = 1e-12,
-                 n_cable: int | None = None):
+                 n_cable: int | None = None, attitude: str = "free"):
         if not (1e-16 <= rtol <= 1e-3):
             raise InputError(f"rtol must lie in [1e-16, 1e-3], got {rtol}")
+        if attitude not in ("free", "fixed"):
+            raise InputError(f"attitude must be 'free' or 'fixed', got {attitude!r}")
+        self.attitude = attitude
         self.system = system
         self.tether = tether
         self.rtol = float(rtol)
         if tether is not None and tether.cable_mass_kg > 0 and n_cable is None:
             n_cable = cable_nodes_needed(tether.length_km, system.primary.radius_km)
         self.n_cable = n_cable
-        self.structure = structure_of(system, tether, n_cable)
+        self.structure = structure_of(system, tether, n_cable, kinematic=tether is not None and attitude == "fixed")
         self.pars = parameter_values(self.structure, system, tether, n_cable)
 
     def integrator(self, state0: InitialState):
@@ -117,7 +123,10 @@ class FullPropagator:
         if self.tether is not None:
             if state0.u is None:
                 raise InputError("a tether propagation needs the rod state (u, w)")
-            x0 += [*state0.u, *state0.w]
+            if self.structure.kinematic:
+                kinematic_parameters(self.structure, self.pars, state0.u, state0.w)
+            else:
+                x0 += [*state0.u, *state0.w]
         ta.state[:] = x0
         ta.pars[:] = self.pars[: len(ta.pars)]
         ta.time = 0.0
@@ -222,6 +231,9 @@ class FullPropagator:
 
     def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
         kw = {}
+        if self.tether is not None and self.structure.kinematic and X.shape[1] == 6:
+            u, w = (np.stack(c, axis=-1) for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure)))
+            X = np.hstack([X, u, w])
         if self.tether is not None:
             u, w = X[:, 6:9], X[:, 9:12]
             hv = np.cross(u, w)

@@ -32,7 +32,7 @@ def make_propagator(sc: Scenario):
     """The propagator object for ``sc.propagation.model``."""
     model = sc.propagation.model
     if model == "full":
-        return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol)
+        return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol, attitude=sc.propagation.attitude)
     from .averaged import make_averaged_propagator
     from .ephemeris import EphemerisPerturber
 
