@@ -189,4 +189,5 @@ def test_fixed_attitude_mode_holds_the_rotation_plane(moon_earth, fig7_tether):
     a = FullPropagator(moon_earth, fig7_tether, rtol=1e-13, attitude="fixed").propagate(s0, short)
     b = FullPropagator(moon_earth, fig7_tether, rtol=1e-13).propagate(s0, short)
     assert np.max(np.linalg.norm(a.r_km - b.r_km, axis=1)) < 1e-3
-    assert np.allclose(a.u, b.u, atol=0.02)  # the free plane has precessed ~0.5 deg in an hour
+    # the free plane precesses at ~(3/2) n^2/Omega ~ 1.7e-5 rad/s: ~3 deg in the hour
+    assert np.max(np.arccos(np.clip(np.sum(a.h * b.h, axis=1), -1, 1))) < 0.1
