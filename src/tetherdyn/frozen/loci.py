@@ -165,8 +165,11 @@ def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
     return [nc, csv]
 
 
-def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: str | None = None) -> str:
-    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a (filled contours)."""
+def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: str | None = None,
+              savefig=None) -> str:
+    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a (filled contours).
+
+    ``savefig(fig, path)``, if given, saves (and closes) the figure instead of the default."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,6 +193,9 @@ def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: s
         a_.legend(loc="upper right", fontsize=8)
     if title:
         fig.suptitle(title)
+    if savefig is not None:
+        savefig(fig, path)
+        return path
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
