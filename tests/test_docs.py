@@ -1,0 +1,112 @@
+"""The docs cannot rot: the API reference builds, physics.md names real functions, and every
+CLI command shown in the user guide parses with the real argument parser."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+#: pages the API reference must contain (relative to its output folder)
+KEY_PAGES = [
+    "index.html", "tetherdyn.html", "tetherdyn/scenario.html", "tetherdyn/propagator.html",
+    "tetherdyn/trajectory.html", "tetherdyn/full_model.html", "tetherdyn/gravity.html",
+    "tetherdyn/tether_loads.html", "tetherdyn/tether.html", "tetherdyn/attitude.html",
+    "tetherdyn/precession.html", "tetherdyn/averaged/closed_forms.html", "tetherdyn/averaged/engine.html",
+    "tetherdyn/averaged/propagators.html", "tetherdyn/frozen/families.html", "tetherdyn/sweep.html",
+    "tetherdyn/oem.html",
+]
+
+
+def _load_build_api():
+    spec = importlib.util.spec_from_file_location("build_api", DOCS / "build_api.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_api_reference_builds(tmp_path):
+    pytest.importorskip("pdoc")
+    out, mods, failed = _load_build_api().build(tmp_path / "api")
+    assert not failed, f"modules that do not import: {failed}"
+    missing = [p for p in KEY_PAGES if not (out / p).is_file()]
+    assert not missing, f"API pages not generated: {missing}"
+    page = (out / "tetherdyn/gravity.html").read_text(encoding="utf-8")
+    assert "zonal_acceleration" in page  # docstrings made it in
+
+
+def _resolve(dotted: str):
+    """Import the longest importable module prefix of ``dotted`` and getattr the rest."""
+    parts = dotted.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:k]))
+        except ModuleNotFoundError:
+            continue
+        for name in parts[k:]:
+            obj = getattr(obj, name)  # AttributeError: the name does not exist
+        return obj
+    raise ModuleNotFoundError(dotted)
+
+
+def physics_names() -> list[str]:
+    text = (DOCS / "physics.md").read_text(encoding="utf-8")
+    return sorted(set(re.findall(r"`(tetherdyn(?:\.[A-Za-z_]\w*)+)`", text)))
+
+
+def test_physics_page_names_exist():
+    names = physics_names()
+    assert len(names) > 50  # the page is the map of the code
+    bad = []
+    for n in names:
+        try:
+            _resolve(n)
+        except (ImportError, AttributeError) as exc:
+            bad.append(f"{n}: {type(exc).__name__}: {exc}")
+    assert not bad, "physics.md names that do not exist:\n" + "\n".join(bad)
+
+
+def guide_commands() -> list[tuple[int, str, bool]]:
+    """(line number, command, expected to fail) for every line starting with ``tetherdyn `` inside
+    a fenced code block of guide.md. A trailing ``# parse error`` comment marks a command that
+    must be rejected by the parser (an example of an error message)."""
+    out, fenced = [], False
+    for n, line in enumerate((DOCS / "guide.md").read_text(encoding="utf-8").splitlines(), 1):
+        s = line.strip()
+        if s.startswith("```"):
+            fenced = not fenced
+            continue
+        if fenced and s.startswith("tetherdyn "):
+            out.append((n, s, s.endswith("# parse error")))
+    return out
+
+
+def test_guide_commands_parse():
+    from tetherdyn.cli import build_parser
+
+    cmds = guide_commands()
+    assert len(cmds) >= 20
+    seen = set()
+    bad = []
+    for n, cmd, must_fail in cmds:
+        words = shlex.split(cmd, comments=True)[1:]
+        try:
+            args = build_parser().parse_args(words)
+            ok = getattr(args, "func", None) is not None
+        except SystemExit:
+            ok = False
+        if ok == must_fail:
+            bad.append(f"guide.md:{n}: {cmd}" + (" (parsed, but is marked as a parse error)" if must_fail else ""))
+        if ok:
+            seen.add(words[0] + (" " + words[1] if words[0] in ("frozen", "precession") else ""))
+    assert not bad, "guide.md commands the CLI rejects:\n" + "\n".join(bad)
+    # the guide shows every subcommand the brief asks for
+    for c in ("propagate", "precession rate", "precession field", "precession period", "frozen solve",
+              "frozen locus", "frozen find", "frozen design", "frozen lifetime", "sweep", "explore"):
+        assert c in seen, f"guide.md shows no '{c}' command"
