@@ -46,7 +46,7 @@ def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
     sc.write_text(BASE)
     r = run_cli("propagate", str(sc), "--out", str(tmp_path / "run.nc"), "--csv", str(tmp_path / "run.csv"))
     assert r.returncode == 0, r.stderr
-    ds = xr.open_dataset(tmp_path / "run.nc")
+    ds = xr.open_dataset(tmp_path / "run.nc", decode_times=False)
     assert ds.sizes["time"] == 73 and ds.attrs["termination"] == "end"
     lines = (tmp_path / "run.csv").read_text().splitlines()
     assert lines[0].split(",") == CSV_COLUMNS
@@ -111,7 +111,7 @@ def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
     stdout, stderr = p.communicate(timeout=120)
     assert p.returncode == 130, stderr
     assert "Traceback" not in stderr
-    ds = xr.open_dataset(out)
+    ds = xr.open_dataset(out, decode_times=False)
     assert ds.attrs["termination"] == "interrupted"
     t = ds["time"].values
     assert len(t) > 10 and np.all(np.diff(t) > 0) and t[-1] < 2000 * 86400

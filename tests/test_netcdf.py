@@ -48,7 +48,7 @@ def _check_attrs(ds: xr.Dataset, tether: bool) -> None:
     assert ds.attrs["Conventions"].startswith("CF-")
     for key in ("title", "source", "model", "termination", "frame", "primary"):
         assert ds.attrs.get(key), key
-    assert ds["time"].attrs["units"] == "s" and ds["time"].attrs["standard_name"] == "time"
+    assert ds["time"].attrs["units"].startswith("seconds since ") and ds["time"].attrs["standard_name"] == "time"
     for name, var in ds.data_vars.items():
         assert var.attrs.get("long_name"), f"{name} has no long_name"
         assert var.attrs.get("units") == EXPECTED_UNITS[name], f"{name}: units {var.attrs.get('units')!r}"
@@ -62,7 +62,7 @@ def test_dataset_roundtrip_exact(traj, tmp_path, engine):
     _check_attrs(ds, traj.tether is not None)
     p = tmp_path / f"run-{engine}.nc"
     write_dataset(ds, p, engine=engine)
-    with xr.open_dataset(p, engine=engine) as back:
+    with xr.open_dataset(p, engine=engine, decode_times=False) as back:
         back.load()
     assert back.identical(ds)  # values (NaNs included), dims, coords and variable attributes
     _check_attrs(back, traj.tether is not None)
@@ -76,7 +76,7 @@ def test_trajectory_to_netcdf(traj, tmp_path):
     p = tmp_path / "run.nc"
     traj.to_netcdf(p)
     for engine in (None, netcdf_engine()):
-        with xr.open_dataset(p, engine=engine) as back:
+        with xr.open_dataset(p, engine=engine, decode_times=False) as back:
             assert back.load().identical(traj.to_dataset())
 
 
@@ -91,7 +91,12 @@ def test_engine_choice_is_writable():
     assert netcdf_engine() in _engines()
 
 
-@pytest.mark.xfail(reason="CF wants 'seconds since <epoch>' on a standard_name=time coordinate; "
-                          "Trajectory writes units 's' (reported to the owner of trajectory.py)", strict=False)
-def test_time_units_cf_since(traj):
-    assert " since " in traj.to_dataset()["time"].attrs["units"]
+def test_time_units_cf_since(traj, tmp_path):
+    """CF time coordinate: 'seconds since <epoch>'; CF readers (xarray's decoder) get calendar dates."""
+    assert traj.to_dataset()["time"].attrs["units"] == "seconds since 2030-01-01 00:00:00"
+    p = tmp_path / "t.nc"
+    write_dataset(traj.to_dataset(), p)
+    with xr.open_dataset(p) as back:
+        t = back["time"].values
+    assert t[0] == np.datetime64("2030-01-01T00:00:00")
+    assert np.allclose((t - t[0]) / np.timedelta64(1, "s"), traj.t_s - traj.t_s[0], atol=1e-6)

@@ -169,7 +169,7 @@ def test_cli_propagate_oem(tmp_path):
 
     from tetherdyn.ncio import netcdf_engine
 
-    with xr.open_dataset(out, engine=netcdf_engine()) as ds:
+    with xr.open_dataset(out, engine=netcdf_engine(), decode_times=False) as ds:
         seg = read_oem(oemp).segments[0]
         assert np.array_equal(seg.r_km, ds["r"].values)
         assert np.array_equal(seg.seconds_since(DEFAULT_EPOCH), ds["time"].values)

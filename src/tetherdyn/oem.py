@@ -144,7 +144,10 @@ def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | No
         if epoch is not None:
             raise InputError("give either epoch or epoch_utc, not both")
         epoch, time_system = epoch_utc, "UTC"
-    epoch = DEFAULT_EPOCH if epoch is None else epoch
+    if epoch is None:
+        epoch = traj.epoch if hasattr(traj, "epoch") else DEFAULT_EPOCH
+        if "." not in epoch:
+            epoch += ".000"
     _parse_epoch(epoch)
     time_system = time_system.upper()
     if time_system not in _TIME_SYSTEMS:
@@ -219,7 +222,8 @@ def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str
     ----------
     traj : any trajectory (full, averaged or point-mass model).
     path : output file.
-    epoch : calendar epoch of t = 0 in ``time_system`` (default 2030-01-01T00:00:00.000).
+    epoch : calendar epoch of t = 0 in ``time_system`` (default: the trajectory's epoch, i.e. the DE421
+        perturber's epoch or 2030-01-01T00:00:00.000).
     object_name, object_id : OEM metadata (defaults: "TETHERDYN TETHER"/"... POINT MASS", "TETHERDYN-1").
     epoch_utc : alternative to ``epoch`` that also sets ``time_system = "UTC"``.
     time_system : "TDB" (default), "UTC", "TT" or "TAI".

@@ -22,7 +22,13 @@ from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zo
 from .tether import Tether
 from .tether_loads import end_tensions_per_mass, tether_acceleration_and_torque
 
-__all__ = ["Trajectory", "CSV_COLUMNS", "atomic_write"]
+__all__ = ["Trajectory", "CSV_COLUMNS", "atomic_write", "DEFAULT_EPOCH"]
+
+#: epoch of t = 0 when the model has none of its own (TDB); the OEM export uses the same
+DEFAULT_EPOCH = "2030-01-01T00:00:00"
+
+_MEAN_UNITS = {"a": "km", "e": "1", "i": "rad", "raan": "rad", "argp": "rad", "M": "rad",
+               "Hx": "km2 s-1", "Hy": "km2 s-1", "Hz": "km2 s-1", "ex": "1", "ey": "1", "ez": "1"}
 
 #: CSV columns, in order (issue 2).
 CSV_COLUMNS = [
@@ -69,6 +75,12 @@ class Trajectory:
 
     def __len__(self) -> int:
         return len(self.t_s)
+
+    @property
+    def epoch(self) -> str:
+        """Calendar epoch of t = 0 (TDB, ISO 8601): the ephemeris perturber's, else the default
+        2030-01-01T00:00:00 (the circular-perturber models have no calendar; docs/decisions.md)."""
+        return getattr(self.system.perturber, "epoch", DEFAULT_EPOCH)
 
     # ------------------------------------------------------------------ derived
     def elements(self) -> dict[str, np.ndarray]:
@@ -184,10 +196,11 @@ class Trajectory:
             vars_["w"] = (("time", "xyz"), self.w, {"units": "s-1", "long_name": "rod direction rate"})
         if self.mean_elements:
             for k, val in self.mean_elements.items():
-                vars_[f"mean_{k}"] = ("time", val, {"long_name": f"mean {k}"})
+                vars_[f"mean_{k}"] = ("time", val, {"long_name": f"mean {k}", "units": _MEAN_UNITS.get(k, "1")})
         pr, pt = self.system.primary, self.system.perturber
         attrs = {
             "Conventions": "CF-1.10",
+            "epoch_tdb": self.epoch,
             "title": f"tetherdyn {self.model} propagation",
             "source": "tetherdyn",
             "model": self.model,
@@ -205,7 +218,6 @@ class Trajectory:
                 attrs["perturber_distance_km"] = pt.distance_km
             if hasattr(pt, "epoch"):
                 attrs["perturber_ephemeris"] = "JPL DE421"
-                attrs["epoch_tdb"] = pt.epoch
         if self.tether:
             tt = self.tether
             attrs.update(tether_length_km=tt.length_km, tether_mass1_kg=tt.mass1_kg, tether_mass2_kg=tt.mass2_kg,
@@ -215,7 +227,10 @@ class Trajectory:
         for k, val in self.stats.items():
             if isinstance(val, (int, float, str)):
                 attrs[f"stats_{k}"] = val
-        ds = xr.Dataset(vars_, coords={"time": ("time", self.t_s, {"units": "s", "long_name": "time since epoch",
+        since = self.epoch.replace("T", " ")
+        ds = xr.Dataset(vars_, coords={"time": ("time", self.t_s, {"units": f"seconds since {since}",
+                                                                    "calendar": "proleptic_gregorian",
+                                                                    "long_name": "time since epoch (TDB)",
                                                                     "standard_name": "time"}),
                                        "xyz": ["x", "y", "z"]}, attrs=attrs)
         return ds

@@ -341,6 +341,12 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
     _savefig(fig, png)
     files = [png]
     res = {"i_nominal_deg": i_nom, "days": days}
+    free = runs["fig7_free"]
+    tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))
+    first = free.t_s <= 28 * DAY
+    res["h_tilt_max_28d_deg"] = float(np.max(tilt[first]))
+    res["h_tilt_first_90_day"] = (float(free.t_s[np.argmax(tilt >= 90.0)] / DAY) if np.any(tilt >= 90.0)
+                                  else None)
     for name, (t, e, i) in curves.items():
         ds = xr.Dataset({"e": ("time", e), "i_deg": ("time", i)}, coords={"time": ("time", t, {"units": "s"})},
                         attrs={"curve": name})

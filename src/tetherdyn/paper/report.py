@@ -48,8 +48,10 @@ def write_report(path: str, r: dict) -> None:
          f"full model forced: e in [{f7['full_fixed']['e_min']:.5f}, {f7['full_fixed']['e_max']:.5f}], "
          f"free: e in [{f7['full_free']['e_min']:.5f}, {f7['full_free']['e_max']:.5f}] over {f7['days']:g} days"),
         ("IV", "the rotation plane can drift by 90 deg or more in a few weeks",
-         f"phi1 swings by up to {f2a['phi1_swing_deg']:.1f} deg within {f2a['days']:g} days (full model, "
-         "spin period 600 s, phi1(0) = 20 deg)"),
+         f"full model, Fig. 7 orbit, h = z at t = 0, spin period 600 s: h tilts up to {f7['h_tilt_max_28d_deg']:.1f} deg "
+         f"from z within 28 days" + (f", first past 90 deg after {f7['h_tilt_first_90_day']:.1f} days"
+                                      if f7.get('h_tilt_first_90_day') is not None else "")
+         + f"; in Fig. 2a phi1 swings by {f2a['phi1_swing_deg']:.1f} deg"),
         ("Fig. 2a", "the averaged attitude equations follow the unaveraged solution without its short-period wiggles",
          f"full model (orbit-filtered) vs averaged with varying elements: RMS {f2a['rms_full_vs_averaged_deg']:.3f} deg, "
          f"max {f2a['max_full_vs_averaged_deg']:.3f} deg over {f2a['days']:g} days"),
