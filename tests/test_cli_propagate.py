@@ -117,3 +117,23 @@ def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
     assert len(t) > 10 and np.all(np.diff(t) > 0) and t[-1] < 2000 * 86400
     assert np.all(np.isfinite(ds["r"].values))
     assert not [f for f in os.listdir(tmp_path) if f.startswith(".tmp-")]
+
+
+def test_full_model_from_mean_elements_has_the_mean_orbit_average(tmp_path):
+    """kind = "mean" with the full model: the one-orbit average of the run starts at the given elements."""
+    import math
+
+    from tetherdyn import scenario as scn
+    from tetherdyn.averaged.mean_osculating import filter_trajectory
+    from tetherdyn.runner import run_scenario
+
+    sc = scn.loads(BASE.replace("argp_deg = 90.0", "argp_deg = 90.0\nkind = \"mean\"").replace(
+        "duration_days = 0.5", "duration_days = 0.6").replace("output_step_s = 600.0", "output_step_s = 60.0"))
+    tr = run_scenario(sc)
+    T = 2 * math.pi * math.sqrt(3476.0**3 / sc.primary.mu_km3_s2)
+    f = filter_trajectory(tr, 60.0 * round(T / 60.0))
+    osc_e0 = tr.elements()["e"][0]
+    assert abs(f["ecc"][0] - 0.1) < 0.1 * abs(osc_e0 - 0.1)  # the mean start is much closer than the osculating one
+    with pytest.raises(Exception, match="needs a \\[tether\\]"):
+        run_scenario(scn.loads(BASE.split("[tether]")[0] + "[propagation]\nmodel = \"full\"\n").with_value(
+            "orbit.kind", "mean"))

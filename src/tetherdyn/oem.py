@@ -169,7 +169,9 @@ def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | No
         ref_frame = native_frame_name(body)
         frame_note = (f"REF_FRAME {ref_frame} (not SANA-registered, defined here): inertial, origin the centre of\n"
                       f"{body}, z axis along the mean spin axis of {body} (normal to its mean equator), x axis the\n"
-                      "model reference direction in that equator (the perturber's direction at t = 0 for phase 0).")
+                      + ("the ascending node of that equator on the ICRF equator (IAU mean lunar pole; DE421 Earth)."
+                         if hasattr(traj.system.perturber, "epoch") else
+                         "model reference direction in that equator (the perturber's direction at t = 0 for phase 0)."))
     elif frame_up == "ICRF":
         if rotation is None:
             raise InputError("frame='ICRF' needs rotation, the 3x3 matrix from the body's mean-equator axes to "

@@ -63,9 +63,11 @@ def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad:
     r, v = kepler_to_cartesian(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, system.primary.mu_km3_s2)
     if tether is None:
         return InitialState(np.asarray(r), np.asarray(v))
-    if a_km * (1 - e) - tether.length_km <= system.primary.radius_km:
+    reach = max(abs(s) for s in tether.end_offsets_km)  # farthest end from the CoM
+    if a_km * (1 - e) - reach <= system.primary.radius_km:
         raise InputError(
-            f"the tether (L = {tether.length_km} km) may reach below the surface at periapsis "
+            f"the tether (L = {tether.length_km} km, ends up to {reach:.3f} km from the CoM) may reach below the "
+            f"surface at periapsis "
             f"(a(1-e) = {a_km * (1 - e):.3f} km, R = {system.primary.radius_km} km)")
     u, w = rod_state(phi1_rad, phi2_rad, phi3_rad, tether.spin_rate_rad_s)
     return InitialState(np.asarray(r), np.asarray(v), u, w)

@@ -47,10 +47,24 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     """Propagate ``sc`` on its output grid and return the trajectory.
 
     For averaged models the ``[orbit]`` elements are converted from osculating
-    to mean first unless ``kind = "mean"`` (see :mod:`tetherdyn.averaged`).
+    to mean first unless ``kind = "mean"``; for the full model, ``kind = "mean"``
+    elements are converted to the osculating start whose orbit average they are
+    (see :mod:`tetherdyn.averaged.mean_osculating`).
     """
     prop = make_propagator(sc)
     s0 = scenario_initial_state(sc)
+    if sc.propagation.model == "full" and sc.orbit.kind == "mean":
+        if sc.tether is None:
+            raise InputError("[orbit] kind = \"mean\" needs a [tether] (the mean <-> osculating conversion of "
+                             "tetherdyn.averaged); give osculating elements for a point mass")
+        from .ephemeris import EphemerisPerturber
+
+        if isinstance(sc.perturber, EphemerisPerturber):
+            raise InputError("[orbit] kind = \"mean\" is not available with the DE421 perturber")
+        from .averaged.mean_osculating import mean_to_osculating
+
+        # mean (orbit-averaged) elements -> the osculating start whose one-orbit average they are
+        s0 = mean_to_osculating("orbit-averaged", sc.system, sc.make_tether(), s0)
     if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
         from .averaged import osculating_to_mean
 

@@ -255,7 +255,9 @@ class _AveragedBase:
         else:
             t, Y, term, t_ev, nsteps = self._run_scipy(y0, t_grid)
         wall = time.perf_counter() - wall0
-        return self._trajectory(t, Y, term, t_ev, {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol,
+        # the SciPy path counts right-hand-side evaluations, not steps: report them as such
+        count = {"nsteps": nsteps} if self.method == "closed" else {"nfev": nsteps}
+        return self._trajectory(t, Y, term, t_ev, {**count, "wall_s": wall, "rtol": self.rtol,
                                                    "method": self.method})
 
     # -- heyoka path

@@ -11,9 +11,9 @@ def register(sub) -> None:
     p.add_argument("--a-km", type=float, help="semi-major axis [km] (default 2 R)")
     p.add_argument("--length-max-km", type=float, default=200.0, help="largest tether length on the slider [km]")
     p.add_argument("--length-step-km", type=float, default=10.0, help="slider step [km]")
-    p.add_argument("--mass1-kg", type=float, default=500.0)
-    p.add_argument("--mass2-kg", type=float, default=500.0)
-    p.add_argument("--cable-mass-kg", type=float, default=0.0)
+    p.add_argument("--mass1-kg", type=float, default=500.0, help="end mass m1 [kg] (default 500)")
+    p.add_argument("--mass2-kg", type=float, default=500.0, help="end mass m2 [kg] (default 500)")
+    p.add_argument("--cable-mass-kg", type=float, default=0.0, help="cable mass [kg] (default 0; sets sigma)")
     p.set_defaults(func=run)
 
 

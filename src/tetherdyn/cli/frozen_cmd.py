@@ -189,12 +189,13 @@ def run_find(args) -> int:
     sols = find_frozen(args.a_km, math.radians(args.i_deg), args.length_km, system=system,
                        tether=_tether(args, args.length_km), backend=args.backend)
     rows = [dataclasses.asdict(s) for s in sols]
+    degree = system.primary.degree if args.backend == "engine" else min(system.primary.degree, 3)
     if args.json:
         print(json.dumps({"a_km": args.a_km, "i_deg": args.i_deg, "length_km": args.length_km,
-                          "zonal_degree": system.primary.degree, "backend": args.backend, "orbits": rows}))
+                          "zonal_degree": degree, "backend": args.backend, "orbits": rows}))
     else:
         print(f"{len(rows)} frozen orbit(s) at a = {args.a_km:g} km, i = {args.i_deg:g} deg, L = {args.length_km:g} km"
-              f" (zonal degree {system.primary.degree}, {args.backend}):")
+              f" (zonal degree {degree}, {args.backend}):")
         for r in rows:
             print(f"  e = {r['e']:.8g}, argp = {r['argp_deg']:.6g} deg (residual {r['residual']:.1e})")
     return 0

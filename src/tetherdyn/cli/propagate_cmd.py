@@ -45,7 +45,9 @@ def run(args) -> int:
 
         write_oem(tr, args.oem)
     msg = (f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s, termination: {tr.termination}"
-           f", steps: {tr.stats.get('nsteps', '?')}, wall: {tr.stats.get('wall_s', float('nan')):.2f} s -> {out}")
+           + (f", steps: {tr.stats['nsteps']}" if "nsteps" in tr.stats else
+              f", RHS evaluations: {tr.stats.get('nfev', '?')}")
+           + f", wall: {tr.stats.get('wall_s', float('nan')):.2f} s -> {out}")
     print(msg)
     if tr.termination == "interrupted":
         print("tetherdyn: interrupted; the samples computed so far were written", file=sys.stderr)
