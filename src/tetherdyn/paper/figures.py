@@ -341,6 +341,13 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
     _savefig(fig, png)
     files = [png]
     res = {"i_nominal_deg": i_nom, "days": days}
+    from ..tether import Tether
+
+    heavy = SecularModel.from_system(system, tether=Tether(40.0, 500.0, 500.0, 100.0))
+    R = system.primary.radius_km
+    res["i_nominal_cable100_deg"] = math.degrees(float(solve("omega90", heavy, a_km=FIG7["a_over_R"] * R, e=FIG7["e"],
+                                                             length_km=FIG7["length_km"])[0]))
+    res["sigma_cable100"] = heavy.sigma
     free = runs["fig7_free"]
     tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))
     first = free.t_s <= 28 * DAY

@@ -37,7 +37,9 @@ def write_report(path: str, r: dict) -> None:
          + " -> ".join(f"{x:.3f}" for x in sv["IV_values_deg"]) + " deg (a = 2R, e = 0.1)"),
         ("Fig. 7", f"nominal frozen inclination i = {FIG7['i_deg']} deg (omega = pi/2, e = 0.1, a = 2R, L = 40 km)",
          f"{f7['i_nominal_deg']:.6f} deg (J2 = LP165P, sigma = 1/4: difference "
-         f"{f7['i_nominal_deg'] - FIG7['i_deg']:+.4f} deg; see docs/frozen.md for the cable-mass sensitivity)"),
+         f"{f7['i_nominal_deg'] - FIG7['i_deg']:+.4f} deg); with a 100 kg cable between the 500 kg end masses "
+         f"(sigma = {f7['sigma_cable100']:.4f}): {f7['i_nominal_cable100_deg']:.8f} deg "
+         f"({f7['i_nominal_cable100_deg'] - FIG7['i_deg']:+.1e} deg; docs/frozen.md tabulates the cable mass)"),
         ("Fig. 7", "with phi1 = phi2 = 0 forced the orbit stays frozen; free precession changes e and i",
          f"forced (averaged): e in [{f7['perturber_fixed']['e_min']:.5f}, {f7['perturber_fixed']['e_max']:.5f}], "
          f"i in [{f7['perturber_fixed']['i_min_deg']:.4f}, {f7['perturber_fixed']['i_max_deg']:.4f}] deg; "
