@@ -1,14 +1,15 @@
 """Benchmark: perturber-averaged model vs full model on the paper's Fig. 7 case (one run).
 
 Prints: the perturber-averaged model's wall time for 38 months after warm-up (h fixed and
-h free), the full model's wall time for 30 days scaled linearly to 38 months (said so in the
-output), their ratio (required >= 1e4), and the numerical averaging engine's cost per
-averaged derivative. Run: /tmp/venv/bin/python benchmarks/bench_averaged.py
+h free), the full model's wall time for the same 38 months (h held / free; ``--quick``: 30 days
+scaled linearly, said so in the output), their ratio (required >= 1e4), and the numerical
+averaging engine's cost per averaged derivative. Run: python benchmarks/bench_averaged.py
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import time
 from dataclasses import replace
 
@@ -38,28 +39,38 @@ def main() -> None:
     s0 = initial_state(system, 2 * 1738.0, 0.1, math.radians(51.601812), 0.0, math.radians(90.0), 0.0, tether=tether)
     grid = np.linspace(0.0, MONTHS38, 167)  # weekly output (Fig. 7 resolution)
     res = {}
-    # rtol 1e-8: the averaging error against the full model (~1e-3 relative over 60 days, see
-    # tests/test_averaged_models.py) dominates integration errors far above this tolerance.
+    # rtol 1e-7: the averaging error against the full model (~1e-3 relative over 60 days, see
+    # tests/test_averaged_models.py) dominates; the integration error at 1e-7 is measured below
+    # against a rtol 1e-14 run (e to ~1e-9, i to ~1e-8 rad, h to ~1e-5 over 38 months).
+    RTOL = 1e-7
     for att in ("fixed", "free"):
-        prop = PerturberAveragedPropagator(system, tether, rtol=1e-8, attitude=att)
+        prop = PerturberAveragedPropagator(system, tether, rtol=RTOL, attitude=att)
         tr = prop.propagate(s0, grid)  # warm-up: compiles (or fetches) the heyoka template
         res[att] = best_of(lambda: prop.propagate(s0, grid))
         tr = prop.propagate(s0, grid)
-        print(f"perturber-averaged, attitude={att}, rtol=1e-8: 38 months in {1e3 * res[att]:.2f} ms per propagate() call "
-              f"(best of 5, after warm-up; integration alone {1e3 * tr.stats['wall_s']:.2f} ms, "
-              f"{tr.stats['nsteps']} Taylor steps, {len(grid)} weekly samples); "
-              f"final e = {tr.mean_elements['e'][-1]:.4f}, i = {math.degrees(tr.mean_elements['i'][-1]):.3f} deg")
-    full = FullPropagator(system, tether, rtol=1e-12)
-    full.propagate(s0, np.array([0.0, 600.0]))  # warm-up
-    days = 30.0
-    t0 = time.perf_counter()
-    tr = full.propagate(s0, np.linspace(0.0, days * DAY, 721))
-    wfull = time.perf_counter() - t0
-    w38 = wfull * MONTHS38 / (days * DAY)
-    print(f"full model: {days:g} days in {wfull:.2f} s ({tr.stats['nsteps']} steps); scaled linearly to 38 months: "
-          f"{w38:.1f} s (ESTIMATE, not measured over 38 months)")
+        ref = PerturberAveragedPropagator(system, tether, rtol=1e-14, attitude=att).propagate(s0, grid)
+        err_e = np.max(np.abs(tr.mean_elements["e"] - ref.mean_elements["e"]))
+        err_i = np.max(np.abs(tr.mean_elements["i"] - ref.mean_elements["i"]))
+        err_h = np.max(np.linalg.norm(tr.h - ref.h, axis=1))
+        print(f"perturber-averaged, attitude={att}, rtol={RTOL:g}: 38 months in {1e3 * res[att]:.2f} ms per propagate() "
+              f"call (best of 5, after warm-up; integration alone {1e3 * tr.stats['wall_s']:.2f} ms, "
+              f"{tr.stats['nsteps']} Taylor steps, {len(grid)} weekly samples); final e = {tr.mean_elements['e'][-1]:.4f}, "
+              f"i = {math.degrees(tr.mean_elements['i'][-1]):.3f} deg; error vs rtol 1e-14: e {err_e:.1e}, "
+              f"i {err_i:.1e} rad, h {err_h:.1e}")
+    # the full model on the same case, measured over the whole 38 months (attitude held: the rod
+    # spins in its initial plane; free: rotational dynamics integrated); --quick scales 30 days
+    quick = "--quick" in sys.argv
+    days = 30.0 if quick else MONTHS38 / DAY
     for att in ("fixed", "free"):
-        print(f"speed-up full / perturber-averaged ({att}): {w38 / res[att]:.3g}  (required >= 1e4)")
+        full = FullPropagator(system, tether, rtol=1e-12, attitude=att)
+        full.propagate(s0, np.array([0.0, 600.0]))  # warm-up (compilation)
+        t0 = time.perf_counter()
+        tr = full.propagate(s0, np.linspace(0.0, days * DAY, 167))
+        wfull = time.perf_counter() - t0
+        w38 = wfull * MONTHS38 / (days * DAY)
+        how = "ESTIMATE scaled from 30 days (--quick)" if quick else "measured"
+        print(f"full model, attitude={att}, rtol=1e-12: 38 months in {w38:.1f} s ({how}; {tr.stats['nsteps']} steps)")
+        print(f"RATIO full / perturber-averaged ({att}): {w38 / res[att]:.3g}  (required >= 1e4)")
     # engine cost per averaged derivative
     rng = np.random.default_rng(0)
     H = np.cross(s0.r_km, s0.v_km_s)
