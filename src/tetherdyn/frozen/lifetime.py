@@ -83,7 +83,7 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
             g = lambda t: a_km * (1 - np.hypot(*sol.sol(t)[[k, N + k]])) - R  # noqa: E731
             out[k] = brentq(g, sol.t[j - 1], sol.t[j], xtol=1e-9) if j > 0 else 0.0
     ds = xr.Dataset({"lifetime_days": (("i_deg", "length_km"), out.reshape(len(i), len(L)))},
-                    coords={"i_deg": np.degrees(i), "length_km": L},
+                    coords={"i_deg": np.asarray(i_deg, float), "length_km": L},
                     attrs={"a_km": a_km, "e0": e, "argp0_deg": math.degrees(argp_rad), "max_days": max_days,
                            "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else "")})
     ds["lifetime_days"].attrs.update(units="day", long_name="time to impact (periapsis below the surface)")
