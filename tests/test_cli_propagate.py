@@ -137,3 +137,16 @@ def test_full_model_from_mean_elements_has_the_mean_orbit_average(tmp_path):
     with pytest.raises(Exception, match="needs a \\[tether\\]"):
         run_scenario(scn.loads(BASE.split("[tether]")[0] + "[propagation]\nmodel = \"full\"\n").with_value(
             "orbit.kind", "mean"))
+
+
+def test_outputs_have_the_usual_file_mode(tmp_path):
+    import stat
+
+    from tetherdyn.trajectory import atomic_write
+
+    old = os.umask(0o022)
+    try:
+        atomic_write(tmp_path / "x.txt", lambda fh: fh.write("x"))
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(tmp_path / "x.txt").st_mode) == 0o644

@@ -265,6 +265,12 @@ class Trajectory:
         write_dataset(self.to_dataset(), path)
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write(path, writer, text: bool = True, pass_path: bool = False) -> None:
     """Write via a temporary file in the same folder, then rename: never a half-written file."""
     path = os.fspath(path)
@@ -278,6 +284,7 @@ def atomic_write(path, writer, text: bool = True, pass_path: bool = False) -> No
         else:
             with os.fdopen(fd, "w" if text else "wb") as fh:
                 writer(fh)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
