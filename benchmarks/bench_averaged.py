@@ -3,7 +3,8 @@
 Prints: the perturber-averaged model's wall time for 38 months after warm-up (h fixed and
 h free), the full model's wall time for the same 38 months (h held / free; ``--quick``: 30 days
 scaled linearly, said so in the output), their ratio (required >= 1e4), and the numerical
-averaging engine's cost per averaged derivative. Run: python benchmarks/bench_averaged.py
+averaging engine's cost per averaged derivative; with the full LP165P field, the compiled
+quadrature path (``method="compiled"``) against the engine path. Run: python benchmarks/bench_averaged.py
 """
 
 from __future__ import annotations
@@ -57,6 +58,21 @@ def main() -> None:
               f"{tr.stats['nsteps']} Taylor steps, {len(grid)} weekly samples); final e = {tr.mean_elements['e'][-1]:.4f}, "
               f"i = {math.degrees(tr.mean_elements['i'][-1]):.3f} deg; error vs rtol 1e-14: e {err_e:.1e}, "
               f"i {err_i:.1e} rad, h {err_h:.1e}")
+    # full LP165P field (J2..J7), perturber-averaged, h free: compiled quadrature (38 months
+    # measured) vs the NumPy engine in DOP853 (30 days measured, scaled linearly to 38 months)
+    pc = PerturberAveragedPropagator(moon, tether, rtol=RTOL, method="compiled")
+    t0 = time.perf_counter()
+    pc.propagate(s0, grid[:2])  # compiles (or fetches) the quadrature template
+    wcomp = time.perf_counter() - t0
+    wc = best_of(lambda: pc.propagate(s0, grid), 3)
+    g30 = np.linspace(0.0, 30 * DAY, 6)
+    pe = PerturberAveragedPropagator(moon, tether, rtol=RTOL, method="engine")
+    t0 = time.perf_counter()
+    pe.propagate(s0, g30)
+    we = (time.perf_counter() - t0) * MONTHS38 / (30 * DAY)
+    print(f"perturber-averaged, Moon J2..J7, attitude=free, rtol={RTOL:g}: 38 months compiled "
+          f"{1e3 * wc:.1f} ms (measured, K = {pc._quad_structure()[1]} orbit nodes, first call incl. compilation "
+          f"{wcomp:.1f} s) vs engine {we:.1f} s (ESTIMATE scaled from 30 days): {we / wc:.3g}x")
     # the full model on the same case, measured over the whole 38 months (attitude held: the rod
     # spins in its initial plane; free: rotational dynamics integrated); --quick scales 30 days
     quick = "--quick" in sys.argv

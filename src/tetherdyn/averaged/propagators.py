@@ -18,11 +18,13 @@ State vectors (always the same length; "fixed"/"frozen" parts get zero rates):
 ``frozen_elements=True`` runs the attitude alone with the elements frozen (Fig. 2a
 green curve; for the spin-averaged model the CoM then follows the Kepler orbit).
 
-Quadrupole models (zonal degree <= 2) are compiled with heyoka (one template per
-structure, cached like :func:`tetherdyn.full_model.compiled_integrator`); higher
-zonal degrees use the numerical averaging engine (:mod:`.engine`) with SciPy's DOP853
-(``method="engine"`` forces it). The mean anomaly drift is the closed-form J2 +
-tether + perturber-quadrupole one in both paths.
+Quadrupole models (zonal degree <= 2) are compiled with heyoka (``method="closed"``; one
+template per structure, cached like :func:`tetherdyn.full_model.compiled_integrator`).
+Higher zonal degrees (orbit-/perturber-averaged) run the numerical averaging engine
+(:mod:`.engine`) with SciPy's DOP853 under ``method="auto"``/``"engine"``; ``method="compiled"``
+runs the same model compiled: the closed forms plus J3..Jn and the tide beyond the quadrupole
+averaged by a fixed quadrature written as heyoka expressions (:mod:`.compiled_quadrature`). The mean anomaly drift is the closed-form J2 + tether +
+perturber-quadrupole one in every path.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from ..tether import Tether
 from ..trajectory import Trajectory
 from ..gravity import tidal_acceleration, zonal_acceleration
 from . import closed_forms as cf
+from . import compiled_quadrature as cq
 from .engine import AveragingEngine, SpinAveragedModel, in_plane_basis
 
 __all__ = ["SpinAveragedPropagator", "OrbitAveragedPropagator", "PerturberAveragedPropagator",
@@ -132,7 +135,7 @@ def _unit(x):
 
 
 # ----------------------------------------------------------------------------- heyoka templates
-def _mean_equations(kind: str, free: bool, frozen: bool, perturber: bool):
+def _mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=None):
     par = hy.par
     V = hy.make_vars("Hx", "Hy", "Hz", "ex", "ey", "ez", "hx", "hy", "hz", "M")
     H, e, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
@@ -148,6 +151,10 @@ def _mean_equations(kind: str, free: bool, frozen: bool, perturber: bool):
     else:
         dH, de, dh, dM = cf.perturber_averaged_rates(H, e, h, p, sqrt=hy.sqrt, attitude=free,
                                                      perturber=perturber)
+    if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"
+        dHq, deq = cq.heyoka_terms(kind, H, e, P, len(_MEAN_PARS), *quad, perturber)
+        dH = tuple(dH[i] + dHq[i] for i in range(3))
+        de = tuple(de[i] + deq[i] for i in range(3))
     n = hy.sqrt(P["mu"] / (P["a"] * P["a"] * P["a"]))
     zero = hy.expression(0.0)
     if frozen:
@@ -195,20 +202,24 @@ def _spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool):
 
 
 @functools.lru_cache(maxsize=32)
-def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float):
+def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float, quad=None):
     if kind == "spin-averaged":
         V, rhs, ev = _spin_equations(n_zonal, free, frozen, perturber)
     else:
-        V, rhs, ev = _mean_equations(kind, free, frozen, perturber)
+        V, rhs, ev = _mean_equations(kind, free, frozen, perturber, quad)
     events = [] if frozen else [hy.t_event(ev, direction=hy.event_direction.negative)]
     # parameters not referenced by the equations (e.g. the impact radius in frozen mode) are
-    # dropped by heyoka: the integrator holds the leading ones only (see integrator())
-    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events)
+    # dropped by heyoka: the integrator holds the leading ones only (see integrator()).
+    # The quadrature templates are large: compact mode compiles them ~10x faster.
+    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events,
+                              compact_mode=quad is not None)
 
 
-def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float):
+def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float,
+                                 quad=None):
     """A fresh copy of the cached compiled template of this structure (no recompilation)."""
-    return copy.deepcopy(_template(kind, bool(free), bool(frozen), bool(perturber), int(n_zonal), float(tol)))
+    quad = None if quad is None else tuple(int(x) for x in quad)
+    return copy.deepcopy(_template(kind, bool(free), bool(frozen), bool(perturber), int(n_zonal), float(tol), quad))
 
 
 # ----------------------------------------------------------------------------- base class
@@ -223,13 +234,15 @@ class _AveragedBase:
             raise InputError(f"attitude must be 'free' or 'fixed', got {attitude!r}")
         if not (1e-16 <= rtol <= 1e-3):
             raise InputError(f"rtol must lie in [1e-16, 1e-3], got {rtol}")
-        if method not in ("auto", "closed", "engine"):
-            raise InputError(f"method must be 'auto', 'closed' or 'engine', got {method!r}")
+        if method not in ("auto", "closed", "engine", "compiled"):
+            raise InputError(f"method must be 'auto', 'closed', 'compiled' or 'engine', got {method!r}")
         self.system, self.tether, self.rtol = system, tether, float(rtol)
         self.attitude, self.frozen = attitude, bool(frozen_elements)
         pr = system.primary
         if method == "auto":
             method = "closed" if len(pr.zonal) <= 1 or self.model_name == "spin-averaged" else "engine"
+        if self.model_name == "spin-averaged" and method == "compiled":
+            method = "closed"  # the spin-averaged template already carries the zonal field of any degree
         self.method = method
         self.mu = pr.mu_km3_s2
         self.r_imp = impact_radius_km(system, tether)
@@ -250,13 +263,13 @@ class _AveragedBase:
             raise InputError("an averaged propagation needs the rod state (u, w) for the spin axis")
         y0 = self.initial_vector(state0)
         wall0 = time.perf_counter()
-        if self.method == "closed":
+        if self.method in ("closed", "compiled"):
             t, Y, term, t_ev, nsteps = self._run_heyoka(y0, t_grid)
         else:
             t, Y, term, t_ev, nsteps = self._run_scipy(y0, t_grid)
         wall = time.perf_counter() - wall0
         # the SciPy path counts right-hand-side evaluations, not steps: report them as such
-        count = {"nsteps": nsteps} if self.method == "closed" else {"nfev": nsteps}
+        count = {"nfev": nsteps} if self.method == "engine" else {"nsteps": nsteps}
         return self._trajectory(t, Y, term, t_ev, {**count, "wall_s": wall, "rtol": self.rtol,
                                                    "method": self.method})
 
@@ -267,7 +280,7 @@ class _AveragedBase:
         if ta is None:
             ta = self._ta = compiled_averaged_integrator(self.model_name, self.attitude == "free", self.frozen,
                                                          self.system.perturber is not None, self._n_zonal(),
-                                                         self.rtol)
+                                                         self.rtol, self._quad_structure())
         else:
             ta.reset_cooldowns()
         ta.state[:] = y0
@@ -314,6 +327,9 @@ class _AveragedBase:
     def _n_zonal(self) -> int:
         return 0
 
+    def _quad_structure(self):
+        return None
+
 
 # ----------------------------------------------------------------------------- mean-element models
 class _MeanElementBase(_AveragedBase):
@@ -323,6 +339,14 @@ class _MeanElementBase(_AveragedBase):
         if self.a_km * (1 - np.linalg.norm(y[3:6])) <= self.r_imp:
             raise InputError("the mean periapsis minus the tether half-length is below the surface")
         return y
+
+    def _quad_structure(self):
+        """(number of J3..Jn, orbit nodes K, perturber phases) of the compiled quadrature, or None."""
+        if self.method != "compiled" or self.frozen:
+            return None
+        n_high = max(len(self.system.primary.zonal) - 1, 0)
+        K = cq.compiled_orbit_nodes(self.a_km, self.r_imp, self.system.primary.degree)
+        return (n_high, K, self.engine.n_perturber)
 
     def quad_params(self, a_km: float) -> cf.QuadParams:
         pr, pt = self.system.primary, self.system.perturber
@@ -344,6 +368,8 @@ class _MeanElementBase(_AveragedBase):
             p[[_MP["e20"], _MP["e21"], _MP["e22"]]] = e2
             p[_MP["n_p"]], p[_MP["phase"]] = pt.mean_motion_rad_s, pt.phase_rad
         p[_MP["r_imp"]] = self.r_imp
+        if self._quad_structure() is not None:
+            p = np.concatenate([p, cq.extra_parameters(self.system, y0[0:3])])
         return p
 
     def impact_function(self, y) -> float:
