@@ -110,12 +110,13 @@ def test_tilted_spin_axis_moon_field_engine_path():
     tether = Tether.from_period(40.0, 600.0)
     s0 = initial_state(MOON, tether=tether, phi1_rad=math.radians(30), phi2_rad=math.radians(20), **FIG7)
     filt, T, _ = run_full(MOON, tether, s0, 60.0)
-    err, tr = compare(MOON, tether, s0, filt, "orbit-averaged")
-    print("tilted-h orbit-averaged (engine, J2..J7) residuals over 60 d:", err)
-    assert tr.stats["method"] == "engine"
-    assert err["ecc"] < 1e-4 and err["i"] < 5e-4 and err["raan"] < 5e-4 and err["argp"] < 3e-3
-    # second-order (n/Omega)^2 precession-rate error accumulates: ~0.23 rad after ~5 turns of h
-    assert err["phi1"] < 0.3 and err["phi2"] < 0.3
+    for method in ("engine", "auto"):  # auto: the compiled quadrature path for J3..J7
+        err, tr = compare(MOON, tether, s0, filt, "orbit-averaged", method=method)
+        print(f"tilted-h orbit-averaged ({tr.stats['method']}, J2..J7) residuals over 60 d:", err)
+        assert tr.stats["method"] == ("engine" if method == "engine" else "compiled")
+        assert err["ecc"] < 1e-4 and err["i"] < 5e-4 and err["raan"] < 5e-4 and err["argp"] < 3e-3
+        # second-order (n/Omega)^2 precession-rate error accumulates: ~0.23 rad after ~5 turns of h
+        assert err["phi1"] < 0.3 and err["phi2"] < 0.3
 
 
 def test_attitude_error_shrinks_with_n_over_omega():

@@ -240,7 +240,7 @@ class _AveragedBase:
         self.attitude, self.frozen = attitude, bool(frozen_elements)
         pr = system.primary
         if method == "auto":
-            method = "closed" if len(pr.zonal) <= 1 or self.model_name == "spin-averaged" else "engine"
+            method = "closed" if len(pr.zonal) <= 1 or self.model_name == "spin-averaged" else "compiled"
         if self.model_name == "spin-averaged" and method == "compiled":
             method = "closed"  # the spin-averaged template already carries the zonal field of any degree
         self.method = method
