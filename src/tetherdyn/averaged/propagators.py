@@ -20,11 +20,11 @@ green curve; for the spin-averaged model the CoM then follows the Kepler orbit).
 
 Quadrupole models (zonal degree <= 2) are compiled with heyoka (``method="closed"``; one
 template per structure, cached like :func:`tetherdyn.full_model.compiled_integrator`).
-Higher zonal degrees (orbit-/perturber-averaged) run the numerical averaging engine
-(:mod:`.engine`) with SciPy's DOP853 under ``method="auto"``/``"engine"``; ``method="compiled"``
-runs the same model compiled: the closed forms plus J3..Jn and the tide beyond the quadrupole
-averaged by a fixed quadrature written as heyoka expressions (:mod:`.compiled_quadrature`). The mean anomaly drift is the closed-form J2 + tether +
-perturber-quadrupole one in every path.
+Higher zonal degrees (orbit-/perturber-averaged) run, under ``method="auto"``/``"compiled"``,
+the engine's model compiled: the closed forms plus J3..Jn and the tide beyond the quadrupole
+averaged by a fixed quadrature written as heyoka expressions (:mod:`.compiled_quadrature`);
+``method="engine"`` runs the numerical averaging engine (:mod:`.engine`) with SciPy's DOP853.
+The mean anomaly drift is the closed-form J2 + tether + perturber-quadrupole one in every path.
 """
 
 from __future__ import annotations
