@@ -143,7 +143,7 @@ def test_epoch_arithmetic():
 
 
 @pytest.mark.parametrize("kw", [dict(epoch="2030-13-01T00:00:00"), dict(epoch="yesterday"),
-                                dict(frame="ICRF"), dict(frame="EME2000"), dict(time_system="GPS"),
+                                dict(frame="EME2000"), dict(time_system="GPS"),
                                 dict(object_id="A = B"), dict(epoch="2030-01-01T00:00:00", epoch_utc="2030-01-01T00:00:00")])
 def test_bad_arguments(kw):
     with pytest.raises(InputError):
@@ -173,3 +173,10 @@ def test_cli_propagate_oem(tmp_path):
         seg = read_oem(oemp).segments[0]
         assert np.array_equal(seg.r_km, ds["r"].values)
         assert np.array_equal(seg.seconds_since(DEFAULT_EPOCH), ds["time"].values)
+
+
+def test_icrf_export_defaults_to_the_iau_pole_of_the_preset_body():
+    tr = _random_traj(5)
+    explicit = format_oem(tr, frame="ICRF", rotation=pole_rotation(269.9949, 66.5392), creation_date="2030-01-01T00:00:00")
+    default = format_oem(tr, frame="ICRF", creation_date="2030-01-01T00:00:00")
+    assert tr.system.primary.name == "moon" and default == explicit

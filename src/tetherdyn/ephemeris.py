@@ -30,14 +30,12 @@ J2000_JD = 2451545.0
 DE421_SPAN_JD = (2414992.5, 2524624.5)
 
 
-def moon_mean_equator_matrix(alpha0_deg: float = 269.9949, delta0_deg: float = 66.5392) -> np.ndarray:
-    """Rotation matrix M with x_moon_equator = M @ x_icrf (rows: the frame's axes in ICRF)."""
-    a, d = math.radians(alpha0_deg), math.radians(delta0_deg)
-    z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
-    x = np.cross([0.0, 0.0, 1.0], z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    return np.vstack([x, y, z])
+def moon_mean_equator_matrix() -> np.ndarray:
+    """Rotation matrix M with x_moon_equator = M @ x_icrf (rows: the frame's axes in ICRF);
+    the transpose of :func:`tetherdyn.frames.mean_equator_to_icrf` for the Moon."""
+    from .frames import mean_equator_to_icrf
+
+    return mean_equator_to_icrf("moon").T
 
 
 def julian_date_tdb(epoch: str) -> float:

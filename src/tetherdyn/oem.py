@@ -18,8 +18,8 @@ Choices (see also docs/decisions.md, "OEM export"):
   and round-trip bit-exactly. Readers that map ``REF_FRAME`` to a frame object
   (Orekit, GMAT) accept the file's data but need the user to supply that frame.
   With ``frame="ICRF"`` and ``rotation`` = the 3x3 matrix from our axes to ICRF
-  axes (e.g. :func:`pole_rotation` from the body's IAU pole right ascension and
-  declination at the epoch), states are rotated and labelled ``REF_FRAME = ICRF``
+  axes (default: :func:`tetherdyn.frames.mean_equator_to_icrf`, the preset body's
+  IAU mean pole with x along the IAU node), states are rotated and labelled ``REF_FRAME = ICRF``
   with ``CENTER_NAME`` the body: a registered frame that Orekit and GMAT resolve.
 * **Time.** ``TIME_SYSTEM = TDB`` by default: model time is a uniform
   dynamical time with no leap seconds, so ``epoch + t_s`` is exact. Time tags
@@ -42,6 +42,7 @@ from typing import Iterable
 import numpy as np
 
 from .errors import InputError
+from .frames import mean_equator_to_icrf, pole_rotation  # noqa: F401  (pole_rotation re-exported)
 from .trajectory import Trajectory, atomic_write
 
 __all__ = ["write_oem", "format_oem", "read_oem", "parse_oem", "OemSegment", "OemFile", "pole_rotation",
@@ -58,21 +59,6 @@ _TIME_SYSTEMS = ("TDB", "UTC", "TT", "TAI")
 def native_frame_name(body: str) -> str:
     """``REF_FRAME`` value of the body's mean-equator inertial frame, e.g. ``MOON_MEAN_EQUATOR_INERTIAL``."""
     return f"{body.upper()}_MEAN_EQUATOR_INERTIAL"
-
-
-def pole_rotation(pole_ra_deg: float, pole_dec_deg: float) -> np.ndarray:
-    """3x3 matrix from body mean-equator axes to ICRF axes, x along the IAU node.
-
-    The body's z axis is its pole (right ascension ``pole_ra_deg``, declination
-    ``pole_dec_deg`` in ICRF); its x axis is the ascending node of the body
-    equator on the ICRF equator, ``Q = z_ICRF x pole`` (IAU/WGCCRE convention).
-    Columns are the body axes expressed in ICRF: ``r_icrf = R @ r_body``.
-    """
-    a, d = math.radians(pole_ra_deg), math.radians(pole_dec_deg)
-    z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
-    x = np.array([-math.sin(a), math.cos(a), 0.0])  # = z_ICRF x pole / |.| (alpha + 90 deg on the equator)
-    y = np.cross(z, x)
-    return np.column_stack([x, y, z])
 
 
 # ----------------------------------------------------------------------------- time tags
@@ -173,16 +159,15 @@ def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | No
                          if hasattr(traj.system.perturber, "epoch") else
                          "model reference direction in that equator (the perturber's direction at t = 0 for phase 0)."))
     elif frame_up == "ICRF":
-        if rotation is None:
-            raise InputError("frame='ICRF' needs rotation, the 3x3 matrix from the body's mean-equator axes to "
-                             "ICRF axes (see tetherdyn.oem.pole_rotation)")
+        if rotation is None:  # the preset body's IAU mean pole, x along the IAU node
+            rotation = mean_equator_to_icrf(traj.system.primary.name)
         R = np.asarray(rotation, dtype=float)
         if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
             raise InputError("rotation must be a proper 3x3 rotation matrix")
         r, v = r @ R.T, v @ R.T
         ref_frame = "ICRF"
         frame_note = (f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
-                      f"centred on {body} with the user-supplied rotation matrix (rows):\n"
+                      f"centred on {body} with the rotation matrix (rows; default: IAU mean pole of {body}):\n"
                       + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R))
     else:
         raise InputError(f"frame must be 'native' or 'ICRF', got {frame!r}")
@@ -229,8 +214,9 @@ def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str
     object_name, object_id : OEM metadata (defaults: "TETHERDYN TETHER"/"... POINT MASS", "TETHERDYN-1").
     epoch_utc : alternative to ``epoch`` that also sets ``time_system = "UTC"``.
     time_system : "TDB" (default), "UTC", "TT" or "TAI".
-    frame : "native" (body mean-equator inertial, unrotated) or "ICRF" (with ``rotation``).
-    rotation : 3x3 matrix from body mean-equator axes to ICRF axes (``frame="ICRF"`` only).
+    frame : "native" (body mean-equator inertial, unrotated) or "ICRF" (rotated by ``rotation``).
+    rotation : 3x3 matrix from body mean-equator axes to ICRF axes (``frame="ICRF"`` only; default
+        the preset body's IAU mean pole, :func:`tetherdyn.frames.mean_equator_to_icrf`).
     interpolation_degree : advertised Hermite degree (capped by the number of states).
     """
     text = format_oem(traj, epoch, object_name, object_id, epoch_utc=epoch_utc, time_system=time_system,

@@ -14,6 +14,9 @@ def register(sub) -> None:
     p.add_argument("--out", help="netCDF output (default: SCENARIO with .nc)")
     p.add_argument("--csv", help="CSV output (full double precision)")
     p.add_argument("--oem", help="CCSDS OEM 2.0 (KVN) ephemeris output")
+    p.add_argument("--oem-frame", choices=["native", "icrf"], default="native",
+                   help="OEM axes: the primary's mean-equator frame as integrated (native, default) or "
+                        "rotated to ICRF with the body's IAU mean pole (for Orekit/GMAT)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -43,7 +46,7 @@ def run(args) -> int:
     if args.oem:
         from ..oem import write_oem
 
-        write_oem(tr, args.oem)
+        write_oem(tr, args.oem, frame="ICRF" if args.oem_frame == "icrf" else "native")
     msg = (f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s, termination: {tr.termination}"
            + (f", steps: {tr.stats['nsteps']}" if "nsteps" in tr.stats else
               f", RHS evaluations: {tr.stats.get('nfev', '?')}")
