@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from tetherdyn import System, Tether, moon, system_preset
+from tetherdyn import System, Tether, system_preset
 
 R_MOON = 1738.0
 

@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from tetherdyn.attitude import (angles_from_vectors, rod_direction, rod_state, rotation_matrix, spin_axis,
                                 spin_axis_angles)

@@ -10,7 +10,7 @@ primary's mean equator, z along its spin axis.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 

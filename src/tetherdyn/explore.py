@@ -82,11 +82,9 @@ def _title(model: SecularModel, a_km: float, L: float) -> str:
 
 def write_explorer(path: str, **kw) -> str:
     """Write the explorer page to ``path`` (plotly.js embedded: opens offline)."""
-    import os
+    from .outputs import require_output_dirs
 
-    d = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(d):
-        raise InputError(f"output folder {d} does not exist")
+    require_output_dirs(path)
     fig = explorer_figure(**kw)
     fig.write_html(path, include_plotlyjs=True, full_html=True, div_id="explorer", auto_open=False)
     return path

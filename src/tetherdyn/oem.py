@@ -33,7 +33,6 @@ Choices (see also docs/decisions.md, "OEM export"):
 from __future__ import annotations
 
 import datetime as _dt
-import math
 import re
 from dataclasses import dataclass, field
 from decimal import Decimal

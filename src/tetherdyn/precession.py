@@ -26,7 +26,6 @@ Units: rad, s.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 

@@ -16,13 +16,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .attitude import rod_state, spin_axis
+from .attitude import rod_state
 from .bodies import System
 from .elements import kepler_to_cartesian, validate_elements
 from .errors import InputError, TetherdynError
 from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment_parameters, event_names,
                          kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
+from .outputs import progress_bar
 from .trajectory import Trajectory
 
 __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
@@ -150,7 +151,8 @@ class FullPropagator:
         nsteps = 0
         wall0 = time.perf_counter()
         pieces = self._pieces(t_grid)
-        bar = _progress_bar(progress, t_grid[-1])
+        bar = progress_bar(progress, total=float(t_grid[-1]), unit="s", unit_scale=True, desc="propagating",
+                           mininterval=1.0, delay=2.0, leave=False)
         try:
             for t_a, t_b, seg in pieces:
                 if seg is not None:
@@ -251,22 +253,3 @@ def _is_time_limit(outcome) -> bool:
     import heyoka as hy
 
     return outcome == hy.taylor_outcome.time_limit
-
-
-class _NoBar:
-    n = 0.0
-
-    def update(self, x):
-        self.n += x
-
-    def close(self):
-        pass
-
-
-def _progress_bar(enabled: bool, total: float):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=float(total), unit="s", unit_scale=True, desc="propagating", mininterval=1.0,
-                delay=2.0, leave=False)

@@ -46,7 +46,6 @@ import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
-import numpy as np
 
 from .bodies import Perturber, Primary, System, perturber_preset, primary_preset
 from .errors import InputError

@@ -39,7 +39,8 @@ import numpy as np
 
 from .errors import InputError, TetherdynError
 from .scenario import Scenario, from_dict
-from .trajectory import Trajectory, atomic_write
+from .outputs import atomic_write, progress_bar, require_output_dirs
+from .trajectory import Trajectory
 
 __all__ = ["SweepSpec", "Point", "SweepStats", "load_sweep", "loads_sweep", "expand", "summarize",
            "run_point", "run_sweep", "assemble", "parts_dir_for", "QUANTITIES", "STATS"]
@@ -459,9 +460,7 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
     t0 = time.perf_counter()
     points = expand(spec)
     parts = parts_dir_for(out_path)
-    out_dir = os.path.dirname(os.path.abspath(os.fspath(out_path)))
-    if not os.path.isdir(out_dir):
-        raise InputError(f"output folder {out_dir} does not exist")
+    require_output_dirs(out_path)
     os.makedirs(parts, exist_ok=True)
     done = _read_parts(parts, points)
     todo = [p for p in points if p.key not in done]
@@ -479,7 +478,7 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
     if log:
         log(f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
             f"({st.executor})")
-    bar = _bar(progress, len(points), st.n_reused)
+    bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="pt", desc="sweep", leave=False)
     try:
         if todo:
             for p, res in it:
@@ -499,20 +498,6 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
     return ds, st
 
 
-class _NoBar:
-    def update(self, n):
-        pass
-
-    def close(self):
-        pass
-
-
-def _bar(enabled: bool, total: int, initial: int):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, initial=initial, unit="pt", desc="sweep", leave=False)
 
 
 # ----------------------------------------------------------------------------- gathering

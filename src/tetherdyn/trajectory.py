@@ -8,8 +8,6 @@ osculating elements, Tait-Bryan angles, invariants, an :mod:`xarray` Dataset
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,6 +18,7 @@ from .bodies import System
 from .elements import cartesian_to_kepler
 from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zonal_potential
 from .tether import Tether
+from .outputs import atomic_write
 from .tether_loads import end_tensions_per_mass, tether_acceleration_and_torque
 
 __all__ = ["Trajectory", "CSV_COLUMNS", "atomic_write", "DEFAULT_EPOCH"]
@@ -263,30 +262,3 @@ class Trajectory:
         from .ncio import write_dataset
 
         write_dataset(self.to_dataset(), path)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write(path, writer, text: bool = True, pass_path: bool = False) -> None:
-    """Write via a temporary file in the same folder, then rename: never a half-written file."""
-    path = os.fspath(path)
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.splitext(path)[1], dir=d)
-    try:
-        if pass_path:
-            os.close(fd)
-            writer(tmp)
-        else:
-            with os.fdopen(fd, "w" if text else "wb") as fh:
-                writer(fh)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

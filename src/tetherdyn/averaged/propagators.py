@@ -38,7 +38,7 @@ import heyoka as hy
 import numpy as np
 
 from ..bodies import System
-from ..elements import cartesian_to_kepler, solve_kepler
+from ..elements import solve_kepler
 from ..errors import InputError, TetherdynError
 from ..propagator import InitialState
 from ..tether import Tether

@@ -9,9 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 
 from ..errors import InputError
+from ..outputs import require_output_dirs
 
 
 def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
@@ -158,9 +158,7 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
-    d = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(d):
-        raise InputError(f"output folder {d} does not exist")
+    require_output_dirs(args.out)
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")

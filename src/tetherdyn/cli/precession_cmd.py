@@ -70,12 +70,9 @@ def _orbit(args):
 
 
 def _check_out(args):
-    import os
+    from ..outputs import require_output_dirs
 
-    for path in filter(None, (args.csv, args.out, args.plot)):
-        d = os.path.dirname(os.path.abspath(path))
-        if not os.path.isdir(d):
-            raise InputError(f"output folder {d} does not exist")
+    require_output_dirs(args.csv, args.out, args.plot)
 
 
 def _write(args, columns: dict, attrs: dict, dims=None):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from ..errors import InputError
+from ..outputs import require_output_dirs
 
 
 def register(sub) -> None:
@@ -35,10 +35,7 @@ def run(args) -> int:
     if args.duration_days is not None:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"
-    for path in filter(None, (out, args.csv, args.oem)):
-        d = os.path.dirname(os.path.abspath(path))
-        if not os.path.isdir(d):
-            raise InputError(f"output folder {d} does not exist")
+    require_output_dirs(out, args.csv, args.oem)
     tr = run_scenario(sc, progress=not args.no_progress and sys.stderr.isatty())
     tr.to_netcdf(out)
     if args.csv:

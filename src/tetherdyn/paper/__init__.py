@@ -19,13 +19,14 @@ __all__ = ["reproduce"]
 
 def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: bool = False) -> dict:
     """Make every figure and the report in ``out_dir``; returns the measured numbers."""
+    from ..outputs import progress_bar
     from . import figures, report
     from .cases import full_run
 
     os.makedirs(out_dir, exist_ok=True)
     t0 = time.perf_counter()
     jobs = figures.full_jobs(quick)
-    bar = _bar(progress, total=len(jobs) + 5)
+    bar = progress_bar(progress, total=len(jobs) + 5, unit="step", desc="paper")
     results: dict = {}
     runs: dict = {}
     pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 else None
@@ -59,22 +60,3 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
         json.dump(results, fh, indent=1, default=float)
     bar.close()
     return results
-
-
-class _NoBar:
-    def set_description(self, s):
-        pass
-
-    def update(self, n):
-        pass
-
-    def close(self):
-        pass
-
-
-def _bar(enabled: bool, total: int):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="step", desc="paper")
