@@ -32,12 +32,12 @@ from scipy.integrate import solve_ivp
 
 from ..attitude import spin_axis_angles
 from ..bodies import System
-from ..elements import cartesian_to_kepler, mean_from_true
+from ..elements import mean_from_true
 from ..propagator import FullPropagator, InitialState
 from ..tether import Tether
 from ..trajectory import Trajectory
 from .engine import in_plane_basis
-from .propagators import make_averaged_propagator, mean_to_cartesian
+from .propagators import elements_from_milankovitch, make_averaged_propagator, mean_to_cartesian
 
 __all__ = ["osculating_to_mean", "mean_to_osculating", "filter_trajectory", "moving_average", "rod_for_axis",
            "window_samples"]
@@ -94,12 +94,8 @@ def filter_trajectory(tr: Trajectory, window_s: float) -> dict[str, np.ndarray]:
 
 
 def _elements_of(H, ev, mu):
-    Hn = np.linalg.norm(H, axis=-1)
-    en = np.linalg.norm(ev, axis=-1)
-    a = Hn**2 / (mu * (1 - en**2))
-    r, v = mean_to_cartesian(H, ev, np.zeros(len(np.atleast_1d(en))), mu, a)
-    _, _, i, O, w, _ = cartesian_to_kepler(r, v, mu)
-    return {"a": a, "ecc": en, "i": i, "raan": O, "argp": w}
+    el = elements_from_milankovitch(np.atleast_2d(H), np.atleast_2d(ev), np.zeros(len(np.atleast_2d(H))), mu)
+    return {"a": el["a"], "ecc": el["e"], "i": el["i"], "raan": el["raan"], "argp": el["argp"]}
 
 
 def osculating_to_mean(model: str, system: System, tether: Tether, state0: InitialState,
