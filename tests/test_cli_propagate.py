@@ -150,3 +150,21 @@ def test_outputs_have_the_usual_file_mode(tmp_path):
     finally:
         os.umask(old)
     assert stat.S_IMODE(os.stat(tmp_path / "x.txt").st_mode) == 0o644
+
+
+def test_python_api_entry_points(tmp_path):
+    """The top-level API runs a scenario file and writes every format."""
+    import tetherdyn as td
+
+    sc_path = tmp_path / "s.toml"
+    sc_path.write_text(BASE.replace("duration_days = 0.5", "duration_days = 0.1"))
+    sc = td.load_scenario(sc_path)
+    tr = td.run_scenario(sc)
+    tr.to_netcdf(tmp_path / "a.nc")
+    tr.to_csv(tmp_path / "a.csv")
+    tr.to_oem(tmp_path / "a.oem")
+    assert (tmp_path / "a.oem").read_text().split("\n")[0].split() == ["CCSDS_OEM_VERS", "=", "2.0"]
+    avg = td.make_averaged_propagator("perturber-averaged", sc.system, sc.make_tether(), attitude="fixed")
+    out = avg.propagate(td.initial_state(sc.system, 3476.0, 0.1, 0.9, 0.0, 1.5708, 0.0, sc.make_tether()),
+                        td.output_grid(86400.0 * 365, 86400.0 * 30))
+    assert out.termination == "end" and len(out) == 13

@@ -5,15 +5,40 @@ and frozen orbits with the tether length as a design parameter.
 """
 
 from .bodies import Perturber, Primary, System, earth, moon, system_preset
+from .ephemeris import EphemerisPerturber
 from .errors import InputError, TetherdynError
 from .propagator import FullPropagator, InitialState, initial_state, output_grid
 from .tether import Tether
 from .trajectory import Trajectory
+
+
+def make_averaged_propagator(model: str, system: System, tether: Tether, rtol: float = 1e-10,
+                             attitude: str = "free", **kw):
+    """Spin-, orbit- or perturber-averaged propagator (same interface as :class:`FullPropagator`);
+    see :mod:`tetherdyn.averaged`."""
+    from .averaged import make_averaged_propagator as _make
+
+    return _make(model, system, tether, rtol=rtol, attitude=attitude, **kw)
+
+
+def load_scenario(path):
+    """Read and validate a scenario TOML file (:mod:`tetherdyn.scenario`)."""
+    from .scenario import load
+
+    return load(path)
+
+
+def run_scenario(scenario, progress: bool = False) -> Trajectory:
+    """Propagate a :class:`~tetherdyn.scenario.Scenario` with the model it names."""
+    from .runner import run_scenario as _run
+
+    return _run(scenario, progress=progress)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Primary", "Perturber", "System", "moon", "earth", "system_preset",
     "Tether", "FullPropagator", "InitialState", "initial_state", "output_grid",
-    "Trajectory", "InputError", "TetherdynError", "__version__",
+    "Trajectory", "InputError", "TetherdynError", "__version__", "EphemerisPerturber",
+    "make_averaged_propagator", "load_scenario", "run_scenario",
 ]

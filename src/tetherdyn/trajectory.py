@@ -257,6 +257,12 @@ class Trajectory:
 
         atomic_write(path, write)
 
+    def to_oem(self, path, **kw) -> None:
+        """CCSDS OEM 2.0 (KVN) file of the CoM states (:func:`tetherdyn.oem.write_oem`)."""
+        from .oem import write_oem
+
+        write_oem(self, path, **kw)
+
     def to_netcdf(self, path) -> None:
         """netCDF-4 file of :meth:`to_dataset`, written atomically."""
         from .ncio import write_dataset
