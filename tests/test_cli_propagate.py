@@ -167,4 +167,4 @@ def test_python_api_entry_points(tmp_path):
     avg = td.make_averaged_propagator("perturber-averaged", sc.system, sc.make_tether(), attitude="fixed")
     out = avg.propagate(td.initial_state(sc.system, 3476.0, 0.1, 0.9, 0.0, 1.5708, 0.0, sc.make_tether()),
                         td.output_grid(86400.0 * 365, 86400.0 * 30))
-    assert out.termination == "end" and len(out) == 13
+    assert out.termination == "end" and len(out) == 14  # 0, 30, ..., 360 days and the end, 365 days
