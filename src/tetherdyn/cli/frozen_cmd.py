@@ -73,7 +73,10 @@ def register(sub) -> None:
     lt.add_argument("--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map")
     lt.add_argument("--length-km", type=float, nargs="+", default=[0.0])
     lt.add_argument("--max-days", type=float, default=3650.0)
-    lt.add_argument("--j3", action="store_true", help="include the primary's J3")
+    lt.add_argument("--j3", action="store_true", help="include the primary's J3 (secular model)")
+    lt.add_argument("--model", choices=["secular", "perturber-averaged"], default="secular",
+                    help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
+                         "perturber-averaged: the averaged propagator with the primary's whole zonal field")
     lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
     lt.set_defaults(func=run_lifetime)
 
@@ -227,6 +230,8 @@ def run_lifetime(args) -> int:
 
     model = _model(args, include_j3=args.j3)
     w = math.radians(args.argp_deg)
+    if args.map and args.model != "secular":
+        raise InputError("--map runs the vectorised secular model: drop --model or --map")
     if args.map:
         from ..frozen.loci import save_dataset
 
@@ -252,7 +257,16 @@ def run_lifetime(args) -> int:
         return 0
     if len(args.i_deg) != 1 or len(args.length_km) != 1:
         raise InputError("give one --i-deg and one --length-km (or --map)")
-    t = lifetime_days(model, args.a_km, args.e, math.radians(args.i_deg[0]), w, args.length_km[0], max_days=args.max_days)
+    if args.model == "perturber-averaged":
+        from ..frozen.lifetime import lifetime_days_averaged
+
+        L = args.length_km[0]
+        tether = _tether(args, L) if L > 0 else None
+        t = lifetime_days_averaged(_system(args), tether, args.a_km, args.e, math.radians(args.i_deg[0]), w,
+                                   max_days=args.max_days)
+    else:
+        t = lifetime_days(model, args.a_km, args.e, math.radians(args.i_deg[0]), w, args.length_km[0],
+                          max_days=args.max_days)
     if args.json:
         print(json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days}))
     else:

@@ -20,7 +20,7 @@ from ..errors import InputError
 from .families import SecularModel
 from .secular import rates_ns
 
-__all__ = ["lifetime_days", "lifetime_map"]
+__all__ = ["lifetime_days", "lifetime_map", "lifetime_days_averaged"]
 
 DAY = 86400.0
 
@@ -88,3 +88,29 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
                            "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else "")})
     ds["lifetime_days"].attrs.update(units="day", long_name="time to impact (periapsis below the surface)")
     return ds
+
+
+def lifetime_days_averaged(system, tether, a_km: float, e: float, i_rad: float, argp_rad: float,
+                           raan_rad: float = 0.0, max_days: float = 3650.0, rtol: float = 1e-9,
+                           attitude: str = "fixed") -> float:
+    """Days to impact with the perturber-averaged propagator of :mod:`tetherdyn.averaged`.
+
+    Unlike :func:`lifetime_days` this takes the primary's whole zonal field (e.g. LP165P J2..J7,
+    through the compiled quadrature path), any perturber orbit, and the spin axis h from the
+    tether's state (``attitude="fixed"``: h = z held; ``"free"``: h precesses from z). Impact: the
+    mean periapsis minus the farthest tether end below the radius. ``tether`` None means a tether
+    so short (1 m) that it changes nothing. inf if no impact within ``max_days``.
+    """
+    from ..averaged import make_averaged_propagator
+    from ..propagator import initial_state, output_grid
+    from ..tether import Tether
+
+    if tether is None:
+        tether = Tether(1e-3)
+    R = system.primary.radius_km
+    if not (a_km > R and 0 <= e < 1 and a_km * (1 - e) > R and 0 < i_rad < math.pi):
+        raise InputError("initial orbit must have 0 <= e < 1, periapsis above the surface and 0 < i < 180 deg")
+    s0 = initial_state(system, a_km, e, i_rad, raan_rad, argp_rad, 0.0, tether)
+    prop = make_averaged_propagator("perturber-averaged", system, tether, rtol=rtol, attitude=attitude)
+    tr = prop.propagate(s0, output_grid(max_days * DAY, max_days * DAY / 64))
+    return tr.t_event_s / DAY if tr.termination == "impact" else math.inf
