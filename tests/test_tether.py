@@ -40,6 +40,7 @@ def test_bad_tether(bad):
         Tether(**bad)
 
 
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")  # quad at its rounding floor
 def test_cable_quadrature_converged_against_adaptive_quad():
     """Force and torque of the cable by Gauss-Legendre vs SciPy's adaptive quad."""
     mu, R, J = 4902.801056, 1738.0, [2.03e-4, 8.5e-6, -9.6e-6, 7.2e-7, -1.36e-5, -2.18e-5]
