@@ -227,7 +227,6 @@ class _MidImpact:
     def __init__(self, i_s1: int, i_s2: int, layout: "ParameterLayout | None" = None):
         self.i_s1, self.i_s2 = i_s1, i_s2
         self.layout = layout  # set for a prescribed (kinematic) attitude
-        self.fired = False
 
     def __call__(self, ta, d_sgn) -> bool:
         st = ta.state
@@ -239,7 +238,6 @@ class _MidImpact:
         s_star = -float(np.dot(r, u)) / float(np.dot(u, u))
         s1, s2 = ta.pars[self.i_s1], ta.pars[self.i_s2]
         if min(s1, s2) < s_star < max(s1, s2):
-            self.fired = True
             return False
         return True
 

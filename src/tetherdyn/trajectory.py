@@ -99,7 +99,7 @@ class Trajectory:
         nan = np.full(n, np.nan)
         return {"phi1": nan, "phi2": nan.copy(), "phi3": nan.copy()}
 
-    def _node_fields(self, n_cable: int | None = None):
+    def _node_fields(self):
         pr = self.system.primary
         pt = self.system.perturber
         P = pt.position_km(self.t_s) if pt is not None else None
