@@ -133,7 +133,12 @@ class Perturber:
         n = np.asarray(self.normal, dtype=float)
         if n.shape != (3,) or not np.all(np.isfinite(n)) or np.linalg.norm(n) == 0:
             raise InputError("perturber orbit normal must be a non-zero 3-vector")
-        object.__setattr__(self, "normal", tuple(float(c) for c in n / np.linalg.norm(n)))
+        norm = float(np.linalg.norm(n))
+        # a vector that is already unit to rounding keeps its bits: normalising it again may move
+        # the last bit, and load -> save -> load of a scenario must be exact
+        if abs(norm - 1.0) > 4.0 * np.finfo(float).eps:
+            n = n / norm
+        object.__setattr__(self, "normal", tuple(float(c) for c in n))
 
     @property
     def mean_motion_rad_s(self) -> float:
