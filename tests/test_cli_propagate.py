@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tetherdyn.trajectory import CSV_COLUMNS
+from tetherdyn.trajectory_csv import CSV_COLUMNS, NUMERIC_COLUMNS
 
 BASE = """
 [primary]
@@ -50,12 +50,17 @@ def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
     assert ds.sizes["time"] == 73 and ds.attrs["termination"] == "end"
     lines = (tmp_path / "run.csv").read_text().splitlines()
     assert lines[0].split(",") == CSV_COLUMNS
-    table = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    rows = [ln.split(",") for ln in lines[1:]]
+    dates = [r.pop(1) for r in rows]
+    table = np.array([[float(x) for x in r] for r in rows])
     # full double precision: the CSV gives back the netCDF values bit for bit
     assert np.array_equal(table[:, 1:4], ds["r"].values)
-    assert np.array_equal(table[:, CSV_COLUMNS.index("e")], ds["e"].values)
-    assert table[0, CSV_COLUMNS.index("phi1_deg")] == pytest.approx(10.0, abs=1e-9)
-    assert np.all(table[:, CSV_COLUMNS.index("tension1_n")] > 0)
+    assert np.array_equal(table[:, NUMERIC_COLUMNS.index("e")], ds["e"].values)
+    assert table[0, NUMERIC_COLUMNS.index("phi1_deg")] == pytest.approx(10.0, abs=1e-9)
+    assert np.all(table[:, NUMERIC_COLUMNS.index("tension1_n")] > 0)
+    # the date beside the seconds: epoch 2030-01-01 TDB + t_s (600 s steps over half a day)
+    assert dates[0] == "2030-01-01T00:00:00.000" and dates[1] == "2030-01-01T00:10:00.000"
+    assert dates[-1] == "2030-01-01T12:00:00.000"
 
 
 BAD = {

@@ -33,7 +33,7 @@ def _random_traj(n: int = 50, primary: str = "moon", seed: int = 1) -> Trajector
 
 def test_roundtrip_own_reader_bit_exact(tether_traj, tmp_path):
     p = tmp_path / "run.oem"
-    write_oem(tether_traj, p)
+    write_oem(tether_traj, p, frame="native")
     f = read_oem(p)
     assert f.header["CCSDS_OEM_VERS"] == "2.0"
     assert len(f.segments) == 1
@@ -54,7 +54,7 @@ def test_roundtrip_own_reader_bit_exact(tether_traj, tmp_path):
 def test_roundtrip_random_times_and_states(tmp_path):
     tr = _random_traj()
     p = tmp_path / "rand.oem"
-    write_oem(tr, p, epoch="2031-02-28T23:59:58.125")
+    write_oem(tr, p, epoch="2031-02-28T23:59:58.125", frame="native")
     seg = read_oem(p).segments[0]
     assert np.array_equal(seg.states, np.hstack([tr.r_km, tr.v_km_s]))
     assert np.array_equal(seg.seconds_since("2031-02-28T23:59:58.125"), tr.t_s)
@@ -64,7 +64,7 @@ def test_roundtrip_random_times_and_states(tmp_path):
 def test_pypi_oem_reader(tether_traj, tmp_path):
     oem = pytest.importorskip("oem")
     p = tmp_path / "run.oem"
-    write_oem(tether_traj, p, object_name="TEST TETHER", object_id="2030-001A")
+    write_oem(tether_traj, p, object_name="TEST TETHER", object_id="2030-001A", frame="native")
     msg = oem.OrbitEphemerisMessage.open(str(p))
     assert msg.version == "2.0"
     (seg,) = msg.segments
@@ -84,7 +84,7 @@ def test_pypi_ccsds_ndm_reader(tether_traj, tmp_path):
     from ccsds_ndm.ndm_io import NdmIo
 
     p = tmp_path / "run.oem"
-    write_oem(tether_traj, p)
+    write_oem(tether_traj, p, frame="native")
     msg = NdmIo().from_path(str(p))
     assert str(msg.version) == "2.0"
     (seg,) = msg.body.segment
@@ -114,7 +114,7 @@ def test_icrf_frame_with_rotation(tmp_path):
 def test_other_primary_utc_and_metadata(tmp_path):
     tr = _random_traj(5, primary="europa")
     text = format_oem(tr, epoch_utc="2030-06-30T12:00:00", object_name="X", object_id="Y",
-                      creation_date="2030-01-01T00:00:00.000")
+                      creation_date="2030-01-01T00:00:00.000", frame="native")
     assert "CENTER_NAME          = EUROPA" in text
     assert "REF_FRAME            = EUROPA_MEAN_EQUATOR_INERTIAL" in text
     assert "TIME_SYSTEM          = UTC" in text
@@ -171,7 +171,9 @@ def test_cli_propagate_oem(tmp_path):
 
     with xr.open_dataset(out, engine=netcdf_engine(), decode_times=False) as ds:
         seg = read_oem(oemp).segments[0]
-        assert np.array_equal(seg.r_km, ds["r"].values)
+        assert seg.metadata["REF_FRAME"] == "ICRF"  # the CLI default: a frame other tools resolve
+        R = pole_rotation(269.9949, 66.5392)
+        assert np.max(np.abs(seg.r_km @ R - ds["r"].values)) < 1e-11
         assert np.array_equal(seg.seconds_since(DEFAULT_EPOCH), ds["time"].values)
 
 
@@ -180,3 +182,16 @@ def test_icrf_export_defaults_to_the_iau_pole_of_the_preset_body():
     explicit = format_oem(tr, frame="ICRF", rotation=pole_rotation(269.9949, 66.5392), creation_date="2030-01-01T00:00:00")
     default = format_oem(tr, frame="ICRF", creation_date="2030-01-01T00:00:00")
     assert tr.system.primary.name == "moon" and default == explicit
+
+
+def test_default_frame_is_icrf_and_rotates_back(tmp_path):
+    """The default OEM frame is ICRF centred on the body; rotating back gives our states to 1e-15."""
+    tr = _random_traj(20)
+    p = tmp_path / "default.oem"
+    write_oem(tr, p)
+    seg = read_oem(p).segments[0]
+    assert (seg.metadata["REF_FRAME"], seg.metadata["CENTER_NAME"]) == ("ICRF", "MOON")
+    R = pole_rotation(269.9949, 66.5392)
+    scale = np.max(np.abs(tr.r_km))
+    assert np.max(np.abs(seg.r_km @ R - tr.r_km)) < 4e-16 * scale
+    assert format_oem(tr, creation_date="x") == format_oem(tr, frame="ICRF", creation_date="x")

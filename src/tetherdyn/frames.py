@@ -15,7 +15,8 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["IAU_POLES_DEG", "pole_rotation", "mean_equator_to_icrf"]
+__all__ = ["IAU_POLES_DEG", "pole_rotation", "mean_equator_to_icrf", "export_rotation", "native_frame_name",
+           "to_integration_frame"]
 
 #: (right ascension, declination) of the mean pole in ICRF [deg]
 IAU_POLES_DEG = {
@@ -45,3 +46,69 @@ def mean_equator_to_icrf(body: str) -> np.ndarray:
         return pole_rotation(*IAU_POLES_DEG[body.lower()])
     except KeyError:
         raise InputError(f"no IAU pole for {body!r}; known: {sorted(IAU_POLES_DEG)} (give the rotation)") from None
+
+
+def native_frame_name(body: str) -> str:
+    """Label of the body's mean-equator inertial frame, e.g. ``MOON_MEAN_EQUATOR_INERTIAL``.
+
+    Not a CCSDS/SANA ``REF_FRAME`` value: tetherdyn defines it (files that carry it say so in
+    ``COMMENT`` lines); Orekit refuses it ("not valid in this CCSDS file context").
+    """
+    return f"{body.upper()}_MEAN_EQUATOR_INERTIAL"
+
+
+def export_rotation(body: str, frame: str = "ICRF", rotation=None) -> tuple[np.ndarray, str]:
+    """Rotation from the integration frame to an export frame, and that frame's name.
+
+    Parameters
+    ----------
+    body : primary name (``"moon"``, ...).
+    frame : ``"ICRF"`` (ICRF axes, centred on the body) or ``"native"`` (the body mean-equator
+        inertial frame we integrate in; returned rotation is the identity).
+    rotation : 3x3 matrix from mean-equator axes to ICRF axes (``frame="ICRF"`` only; default
+        :func:`mean_equator_to_icrf` of the preset body).
+
+    Returns
+    -------
+    (R, name) : ``r_export = R @ r_model``; name ``"ICRF"`` or :func:`native_frame_name`.
+
+    Raises
+    ------
+    InputError
+        Unknown frame, rotation with the native frame, or a rotation that is not proper.
+    """
+    f = str(frame).upper()
+    if f == "NATIVE":
+        if rotation is not None:
+            raise InputError("rotation is only used with frame='ICRF'")
+        return np.eye(3), native_frame_name(body)
+    if f != "ICRF":
+        raise InputError(f"frame must be 'ICRF' or 'native', got {frame!r}")
+    R = mean_equator_to_icrf(body) if rotation is None else np.asarray(rotation, dtype=float)
+    if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
+        raise InputError("rotation must be a proper 3x3 rotation matrix")
+    return R, "ICRF"
+
+
+def to_integration_frame(body: str, ref_frame: str, r_km, v_km_s) -> tuple[np.ndarray, np.ndarray]:
+    """A body-centred state given in ``ref_frame`` (``ICRF`` or the native name) in our frame.
+
+    Parameters
+    ----------
+    body : primary name; ref_frame : ``"ICRF"`` or :func:`native_frame_name` of the body.
+    r_km, v_km_s : position [km] and velocity [km/s] in ``ref_frame``.
+
+    Raises
+    ------
+    InputError
+        Any other frame (EME2000, body-fixed frames, ... are not converted).
+    """
+    r, v = np.asarray(r_km, dtype=float), np.asarray(v_km_s, dtype=float)
+    name = str(ref_frame).strip().upper()
+    if name == native_frame_name(body):
+        return r, v
+    if name == "ICRF":
+        R = mean_equator_to_icrf(body)
+        return R.T @ r, R.T @ v
+    raise InputError(f"frame {ref_frame!r} is not supported for {body}: give ICRF (centred on the body) "
+                     f"or {native_frame_name(body)}")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import importlib.util
 
-from .trajectory import atomic_write
+from .outputs import atomic_write
 
 __all__ = ["netcdf_engine", "write_dataset"]
 

@@ -1,29 +1,24 @@
 """CCSDS Orbit Ephemeris Message (OEM 2.0, KVN) export and a small reader.
 
-:func:`write_oem` writes the centre-of-mass states of any :class:`Trajectory`
+:func:`write_oem` writes the centre-of-mass states of any :class:`~tetherdyn.trajectory.Trajectory`
 as one OEM segment per CCSDS 502.0-B-2/-B-3 (header, ``META_START``..``META_STOP``,
 data lines ``EPOCH X Y Z X_DOT Y_DOT Z_DOT`` in km and km/s, no covariance).
-:func:`read_oem` parses such a file back (for round-trip tests and users).
+:func:`read_oem` parses such a file back (for round-trip tests, users and OEM input).
 
-Choices (see also docs/decisions.md, "OEM export"):
+Choices (see also docs/decisions.md, "OEM export" and "Interchange (issue 12)"):
 
-* **Frame.** Our states are in the primary-centred inertial frame whose z axis
-  is the primary's mean spin axis and whose x axis is the model's reference
-  direction (where the perturber is at t = 0 for phase 0). No SANA-registered
-  ``REF_FRAME`` value names that frame (``ICRF``/``EME2000`` have Earth-equator
-  axes, ``MOON_ME``/``MOON_PA``/``IAU_*`` rotate with the body), so by default
-  (``frame="native"``) ``REF_FRAME = <BODY>_MEAN_EQUATOR_INERTIAL`` (e.g.
-  ``MOON_MEAN_EQUATOR_INERTIAL``), an ICD-defined name as CCSDS 502.0 allows,
-  with ``COMMENT`` lines that define the axes; states are written unrotated
-  and round-trip bit-exactly. Readers that map ``REF_FRAME`` to a frame object
-  (Orekit, GMAT) accept the file's data but need the user to supply that frame.
-  With ``frame="ICRF"`` and ``rotation`` = the 3x3 matrix from our axes to ICRF
-  axes (default: :func:`tetherdyn.frames.mean_equator_to_icrf`, the preset body's
-  IAU mean pole with x along the IAU node), states are rotated and labelled ``REF_FRAME = ICRF``
-  with ``CENTER_NAME`` the body: a registered frame that Orekit and GMAT resolve.
+* **Frame.** By default (``frame="ICRF"``) states are rotated from the primary's mean-equator
+  inertial frame, in which tetherdyn integrates, to ICRF-aligned axes centred on the primary
+  (``REF_FRAME = ICRF``, ``CENTER_NAME = MOON``), a SANA-registered frame that Orekit, GMAT and
+  SPICE resolve. The rotation (:func:`tetherdyn.frames.export_rotation`) is the preset body's
+  IAU/WGCCRE mean pole with our x axis on the IAU node, the same frame as the DE421 perturber;
+  pass ``rotation`` for another pole. ``frame="native"`` writes the states unrotated with
+  ``REF_FRAME = <BODY>_MEAN_EQUATOR_INERTIAL``: not a CCSDS/SANA frame name (CCSDS 502.0 allows
+  an ICD-defined value, which Orekit refuses as "not valid in this CCSDS file context"), defined
+  in ``COMMENT`` lines, for readers that take the axes as they are.
 * **Time.** ``TIME_SYSTEM = TDB`` by default: model time is a uniform
   dynamical time with no leap seconds, so ``epoch + t_s`` is exact. Time tags
-  are ``epoch + repr(t_s)`` in exact decimal arithmetic, so ``t_s`` is
+  are ``epoch + repr(t_s)`` in exact decimal arithmetic (:mod:`tetherdyn.epochs`), so ``t_s`` is
   recovered bit-exactly. ``time_system="UTC"`` (or the ``epoch_utc`` keyword)
   labels the tags UTC; leap seconds inside the span are then ignored.
 * **Precision.** Every state component is printed with ``repr`` (the shortest
@@ -33,80 +28,26 @@ Choices (see also docs/decisions.md, "OEM export"):
 from __future__ import annotations
 
 import datetime as _dt
-import re
 from dataclasses import dataclass, field
-from decimal import Decimal
-from typing import Iterable
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 
+from .epochs import DEFAULT_EPOCH as _EPOCH0
+from .epochs import epoch_plus, parse_epoch as _parse_epoch, seconds_between
 from .errors import InputError
-from .frames import mean_equator_to_icrf, pole_rotation  # noqa: F401  (pole_rotation re-exported)
-from .trajectory import Trajectory, atomic_write
+from .frames import export_rotation, native_frame_name, pole_rotation  # noqa: F401  (re-exported)
+from .outputs import atomic_write
+
+if TYPE_CHECKING:  # the writer depends on the result type, never the reverse
+    from .trajectory import Trajectory
 
 __all__ = ["write_oem", "format_oem", "read_oem", "parse_oem", "OemSegment", "OemFile", "pole_rotation",
-           "native_frame_name", "DEFAULT_EPOCH"]
+           "native_frame_name", "DEFAULT_EPOCH", "epoch_plus", "seconds_between"]
 
-#: Default epoch of t = 0 (time system TDB unless stated otherwise).
-DEFAULT_EPOCH = "2030-01-01T00:00:00.000"
-
-_EPOCH_RE = re.compile(
-    r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$|^(\d{4})-(\d{3})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$")
+#: Default epoch of t = 0 as written in OEM tags (time system TDB unless stated otherwise).
+DEFAULT_EPOCH = _EPOCH0 + ".000"
 _TIME_SYSTEMS = ("TDB", "UTC", "TT", "TAI")
-
-
-def native_frame_name(body: str) -> str:
-    """``REF_FRAME`` value of the body's mean-equator inertial frame, e.g. ``MOON_MEAN_EQUATOR_INERTIAL``."""
-    return f"{body.upper()}_MEAN_EQUATOR_INERTIAL"
-
-
-# ----------------------------------------------------------------------------- time tags
-
-
-def _parse_epoch(text: str) -> tuple[int, Decimal]:
-    """(proleptic Gregorian ordinal day, seconds of day as exact Decimal) of a CCSDS epoch."""
-    m = _EPOCH_RE.match(text.strip())
-    if not m:
-        raise InputError(f"epoch must look like YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], got {text!r}")
-    try:
-        if m.group(1):
-            day = _dt.date(int(m.group(1)), int(m.group(2)), int(m.group(3))).toordinal()
-            hh, mm, ss = int(m.group(4)), int(m.group(5)), Decimal(m.group(6))
-        else:
-            day = _dt.date(int(m.group(7)), 1, 1).toordinal() + int(m.group(8)) - 1
-            if int(m.group(8)) < 1 or _dt.date.fromordinal(day).year != int(m.group(7)):
-                raise ValueError("day of year out of range")
-            hh, mm, ss = int(m.group(9)), int(m.group(10)), Decimal(m.group(11))
-    except ValueError as exc:
-        raise InputError(f"invalid epoch {text!r}: {exc}") from None
-    if hh > 23 or mm > 59 or ss >= 60:
-        raise InputError(f"invalid time of day in epoch {text!r}")
-    return day, hh * 3600 + mm * 60 + ss
-
-
-def _format_epoch(day: int, sod: Decimal, min_frac: int = 3) -> str:
-    """CCSDS calendar epoch from ordinal day and exact seconds of day (all digits kept)."""
-    extra, sod = divmod(sod, Decimal(86400))
-    d = _dt.date.fromordinal(day + int(extra))
-    hh, rem = divmod(sod, 3600)
-    mm, ss = divmod(rem, 60)
-    whole = int(ss)
-    frac = format(ss - whole, "f")[2:] if ss != whole else ""
-    frac = frac.rstrip("0").ljust(min_frac, "0")
-    return f"{d.isoformat()}T{int(hh):02d}:{int(mm):02d}:{whole:02d}.{frac}"
-
-
-def epoch_plus(epoch: str, t_s: float) -> str:
-    """Time tag ``epoch + t_s`` with ``t_s`` taken as the decimal ``repr(t_s)`` (exact, uniform time)."""
-    day, sod = _parse_epoch(epoch)
-    return _format_epoch(day, sod + Decimal(repr(float(t_s))))
-
-
-def seconds_between(epoch0: str, epoch1: str) -> float:
-    """``epoch1 - epoch0`` [s] in uniform time, correctly rounded to a double."""
-    d0, s0 = _parse_epoch(epoch0)
-    d1, s1 = _parse_epoch(epoch1)
-    return float((d1 - d0) * Decimal(86400) + (s1 - s0))
 
 
 # ----------------------------------------------------------------------------- writing
@@ -120,56 +61,66 @@ def _comment(text: str) -> list[str]:
     return [f"COMMENT {line}".rstrip() for line in text.splitlines()]
 
 
-def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | None = None,
-               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
-               frame: str = "native", rotation=None, originator: str = "TETHERDYN",
-               creation_date: str | None = None, interpolation_degree: int = 7) -> str:
-    """OEM 2.0 KVN text of ``traj`` (pure; see :func:`write_oem` for the arguments)."""
+def header_epoch(traj: "Trajectory", epoch: str | None, epoch_utc: str | None,
+                 time_system: str) -> tuple[str, str]:
+    """(epoch of t = 0, time system) for a CCSDS message of ``traj`` (shared by OEM and AEM)."""
     if epoch_utc is not None:
         if epoch is not None:
             raise InputError("give either epoch or epoch_utc, not both")
         epoch, time_system = epoch_utc, "UTC"
     if epoch is None:
-        epoch = traj.epoch if hasattr(traj, "epoch") else DEFAULT_EPOCH
+        epoch = traj.epoch
         if "." not in epoch:
             epoch += ".000"
     _parse_epoch(epoch)
     time_system = time_system.upper()
     if time_system not in _TIME_SYSTEMS:
         raise InputError(f"time_system must be one of {list(_TIME_SYSTEMS)}, got {time_system!r}")
+    return epoch, time_system
+
+
+def frame_comment(traj: "Trajectory", frame: str, R: np.ndarray) -> str:
+    """COMMENT text defining the axes of a CCSDS message of ``traj`` (OEM and AEM)."""
+    from .ephemeris import EphemerisPerturber
+
+    body = traj.system.primary.name.upper()
+    if frame.upper() == "NATIVE":
+        x_axis = ("the ascending node of that equator on the ICRF equator (IAU mean lunar pole; DE421 Earth)."
+                  if isinstance(traj.system.perturber, EphemerisPerturber) else
+                  "model reference direction in that equator (the perturber's direction at t = 0 for phase 0).")
+        return (f"REF_FRAME {native_frame_name(body)} (not a CCSDS/SANA frame name, defined here): inertial,\n"
+                f"origin the centre of {body}, z axis along the mean spin axis of {body} (normal to its mean\n"
+                f"equator), x axis the {x_axis}")
+    return (f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
+            f"centred on {body} with the rotation matrix (rows; default: IAU mean pole of {body}):\n"
+            + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R))
+
+
+def _unique_times(t: np.ndarray) -> np.ndarray:
+    """Mask keeping the first of repeated times (an event on a grid time): CCSDS epochs increase."""
+    return np.concatenate([[True], np.diff(t) > 0])
+
+
+def format_oem(traj: "Trajectory", epoch: str | None = None, object_name: str | None = None,
+               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
+               frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
+               creation_date: str | None = None, interpolation_degree: int = 7) -> str:
+    """OEM 2.0 KVN text of ``traj`` (pure; see :func:`write_oem` for the arguments)."""
+    epoch, time_system = header_epoch(traj, epoch, epoch_utc, time_system)
     body = traj.system.primary.name.upper()
     t = np.asarray(traj.t_s, dtype=float)
     r = np.asarray(traj.r_km, dtype=float)
     v = np.asarray(traj.v_km_s, dtype=float)
     if len(t) == 0:
         raise InputError("cannot write an OEM of an empty trajectory")
-    keep = np.concatenate([[True], np.diff(t) > 0])  # OEM epochs must increase: drop repeated times
+    keep = _unique_times(t)
     t, r, v = t[keep], r[keep], v[keep]
     if not (np.all(np.isfinite(r)) and np.all(np.isfinite(v)) and np.all(np.isfinite(t))):
         raise InputError("the trajectory holds non-finite states; an OEM cannot carry them")
-    frame_up = frame.upper()
-    if frame_up == "NATIVE":
-        if rotation is not None:
-            raise InputError("rotation is only used with frame='ICRF'")
-        ref_frame = native_frame_name(body)
-        frame_note = (f"REF_FRAME {ref_frame} (not SANA-registered, defined here): inertial, origin the centre of\n"
-                      f"{body}, z axis along the mean spin axis of {body} (normal to its mean equator), x axis the\n"
-                      + ("the ascending node of that equator on the ICRF equator (IAU mean lunar pole; DE421 Earth)."
-                         if hasattr(traj.system.perturber, "epoch") else
-                         "model reference direction in that equator (the perturber's direction at t = 0 for phase 0)."))
-    elif frame_up == "ICRF":
-        if rotation is None:  # the preset body's IAU mean pole, x along the IAU node
-            rotation = mean_equator_to_icrf(traj.system.primary.name)
-        R = np.asarray(rotation, dtype=float)
-        if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
-            raise InputError("rotation must be a proper 3x3 rotation matrix")
+    R, ref_frame = export_rotation(traj.system.primary.name, frame, rotation)
+    if frame.upper() != "NATIVE":
         r, v = r @ R.T, v @ R.T
-        ref_frame = "ICRF"
-        frame_note = (f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
-                      f"centred on {body} with the rotation matrix (rows; default: IAU mean pole of {body}):\n"
-                      + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R))
-    else:
-        raise InputError(f"frame must be 'native' or 'ICRF', got {frame!r}")
+    frame_note = frame_comment(traj, frame, R)
     if creation_date is None:
         creation_date = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
     tether = traj.tether
@@ -198,9 +149,9 @@ def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | No
     return "\n".join(lines) + "\n"
 
 
-def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str | None = None,
+def write_oem(traj: "Trajectory", path, epoch: str | None = None, object_name: str | None = None,
               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
-              frame: str = "native", rotation=None, originator: str = "TETHERDYN",
+              frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
               creation_date: str | None = None, interpolation_degree: int = 7) -> None:
     """Write ``traj``'s CoM states as a CCSDS OEM 2.0 (KVN) file, atomically.
 
@@ -213,9 +164,15 @@ def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str
     object_name, object_id : OEM metadata (defaults: "TETHERDYN TETHER"/"... POINT MASS", "TETHERDYN-1").
     epoch_utc : alternative to ``epoch`` that also sets ``time_system = "UTC"``.
     time_system : "TDB" (default), "UTC", "TT" or "TAI".
-    frame : "native" (body mean-equator inertial, unrotated) or "ICRF" (rotated by ``rotation``).
+    frame : "ICRF" (default: ICRF axes centred on the primary, rotated by ``rotation``) or "native"
+        (the body mean-equator inertial frame as integrated, unrotated; not a CCSDS frame name).
     rotation : 3x3 matrix from body mean-equator axes to ICRF axes (``frame="ICRF"`` only; default
         the preset body's IAU mean pole, :func:`tetherdyn.frames.mean_equator_to_icrf`).
+
+    Raises
+    ------
+    InputError
+        Bad epoch, time system, frame, rotation or names; empty or non-finite trajectory.
     interpolation_degree : advertised Hermite degree (capped by the number of states).
     """
     text = format_oem(traj, epoch, object_name, object_id, epoch_utc=epoch_utc, time_system=time_system,

@@ -192,8 +192,7 @@ class FullPropagator:
             t = np.append(t, t_event)
             X = np.vstack([X, event_state])
         return self._trajectory(t, X, termination, t_event,
-                                {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order,
-                                 "n_cable": self.n_cable if self.n_cable is not None else 0})
+                                {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order})
 
     def _pieces(self, t_grid: np.ndarray) -> list[tuple[float, float, int | None]]:
         """Integration pieces (t_a, t_b, ephemeris segment or None): ~200 chunks of the output grid
@@ -215,7 +214,7 @@ class FullPropagator:
         """Refuse a start with a slack cable or with part of the rod below the surface."""
         tr = self._trajectory(np.zeros(1), np.concatenate([state0.r_km, state0.v_km_s,
                                                            *(() if self.tether is None else (state0.u, state0.w))])[None],
-                              "end", None, {"n_cable": self.n_cable})
+                              "end", None, {})
         R = self.system.primary.radius_km
         if self.tether is None:
             if np.linalg.norm(state0.r_km) <= R:
@@ -243,10 +242,9 @@ class FullPropagator:
             hv = np.cross(u, w)
             kw = dict(u=u, w=w, h=hv / np.linalg.norm(hv, axis=1, keepdims=True),
                       spin_rate_rad_s=np.linalg.norm(hv, axis=1) / np.sum(u * u, axis=1))
-        if stats.get("n_cable") == 0:
-            stats["n_cable"] = None
         return Trajectory(t_s=t, r_km=X[:, 0:3], v_km_s=X[:, 3:6], model=self.model_name, system=self.system,
-                          tether=self.tether, termination=termination, t_event_s=t_event, stats=stats, **kw)
+                          tether=self.tether, termination=termination, t_event_s=t_event, stats=stats,
+                          n_cable=self.n_cable, **kw)
 
 
 def _is_time_limit(outcome) -> bool:

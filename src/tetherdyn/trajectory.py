@@ -1,9 +1,12 @@
 """The result type shared by every propagator, and its derived quantities.
 
 A :class:`Trajectory` holds sampled states (CoM position/velocity, spin axis,
-optionally the rod direction and rate) and knows how to turn them into
-osculating elements, Tait-Bryan angles, invariants, an :mod:`xarray` Dataset
-(netCDF) and CSV. Units: km, s, rad (degrees only in the ``*_deg`` outputs).
+optionally the rod direction and rate), the physical set-up and the run's typed settings, and
+derives osculating elements, Tait-Bryan angles, tensions and invariants from them. Units: km, s,
+rad. It writes nothing itself: the writers depend on it, never the reverse
+(:mod:`tetherdyn.trajectory_netcdf`, :mod:`tetherdyn.trajectory_csv`, :mod:`tetherdyn.oem`,
+:mod:`tetherdyn.aem`, :mod:`tetherdyn.spk`); ``to_netcdf``, ``to_csv``, ``to_oem``, ... are
+thin doors into them, imported when called.
 """
 
 from __future__ import annotations
@@ -18,24 +21,11 @@ from .bodies import System
 from .elements import cartesian_to_kepler
 from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zonal_potential
 from .tether import Tether
+from .epochs import DEFAULT_EPOCH, iso_tdb
 from .outputs import atomic_write
 from .tether_loads import end_tensions_per_mass, tether_acceleration_and_torque
 
-__all__ = ["Trajectory", "CSV_COLUMNS", "atomic_write", "DEFAULT_EPOCH"]
-
-#: epoch of t = 0 when the model has none of its own (TDB); the OEM export uses the same
-DEFAULT_EPOCH = "2030-01-01T00:00:00"
-
-_MEAN_UNITS = {"a": "km", "e": "1", "i": "rad", "raan": "rad", "argp": "rad", "M": "rad",
-               "Hx": "km2 s-1", "Hy": "km2 s-1", "Hz": "km2 s-1", "ex": "1", "ey": "1", "ez": "1"}
-
-#: CSV columns, in order (issue 2).
-CSV_COLUMNS = [
-    "t_s", "x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s",
-    "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg",
-    "phi1_deg", "phi2_deg", "phi3_deg", "spin_rate_rad_s",
-    "tension1_n", "tension2_n", "energy_km2_s2", "hz_km2_s",
-]
+__all__ = ["Trajectory", "atomic_write", "DEFAULT_EPOCH"]
 
 
 @dataclass
@@ -53,8 +43,12 @@ class Trajectory:
     spin_rate_rad_s : (N,) Omega_perp or None.
     termination : ``"end"``, ``"impact"``, ``"slack"`` or ``"interrupted"``.
     t_event_s : time at which a terminal event stopped the run, else None.
-    stats : integrator statistics (steps, wall time, ...).
+    stats : integrator statistics only (steps, wall time, rtol, ...), never physics settings.
     mean_elements : dict of (N,) mean elements for averaged models, else None.
+    n_cable : Gauss-Legendre nodes on the massive cable used by the model (None: a massless
+        cable, i.e. the two end masses only; the derived loads use the same nodes).
+    epoch_tdb : calendar epoch of t = 0 (ISO 8601, TDB) when the run has one of its own (a
+        state read from an OPM/OEM), else None (see :attr:`epoch`).
     """
 
     t_s: np.ndarray
@@ -71,15 +65,75 @@ class Trajectory:
     t_event_s: float | None = None
     stats: dict[str, Any] = field(default_factory=dict)
     mean_elements: dict[str, np.ndarray] | None = None
+    n_cable: int | None = None
+    epoch_tdb: str | None = None
 
     def __len__(self) -> int:
         return len(self.t_s)
 
     @property
     def epoch(self) -> str:
-        """Calendar epoch of t = 0 (TDB, ISO 8601): the ephemeris perturber's, else the default
-        2030-01-01T00:00:00 (the circular-perturber models have no calendar; docs/decisions.md)."""
-        return getattr(self.system.perturber, "epoch", DEFAULT_EPOCH)
+        """Calendar epoch of t = 0 (TDB, ISO 8601): :attr:`epoch_tdb` if set, else the ephemeris
+        perturber's, else the default 2030-01-01T00:00:00 (the circular-perturber models have no
+        calendar; docs/decisions.md)."""
+        from .ephemeris import EphemerisPerturber
+
+        if self.epoch_tdb is not None:
+            return self.epoch_tdb
+        if isinstance(self.system.perturber, EphemerisPerturber):
+            return self.system.perturber.epoch
+        return DEFAULT_EPOCH
+
+    def date_tdb(self, t_s: float, digits: int = 3) -> str:
+        """ISO 8601 date (TDB) of model time ``t_s`` [s], e.g. ``"2030-01-31T00:00:00.000"``."""
+        return iso_tdb(self.epoch, t_s, digits)
+
+    # ------------------------------------------------------------------ display
+    def __repr__(self) -> str:
+        n = len(self.t_s)
+        span = (f"t = 0 .. {self.t_s[-1]:.6g} s ({self.date_tdb(0.0, 0)} .. "
+                f"{self.date_tdb(self.t_s[-1], 0)} TDB)") if n else "empty"
+        who = "point mass" if self.tether is None else f"{self.tether.length_km:g} km tether"
+        pert = self.system.perturber.name if self.system.perturber is not None else "no perturber"
+        return (f"<Trajectory {self.model}: {who} about {self.system.primary.name} ({pert}), {n} samples, "
+                f"{span}, termination {self.termination}>")
+
+    def summary(self) -> str:
+        """Readable multi-line summary: model, set-up, span with dates, samples, termination,
+        and the range of each osculating element (degrees for angles, as in TOML/CSV)."""
+        n = len(self.t_s)
+        pr, pt = self.system.primary, self.system.perturber
+        lines = [f"Trajectory: {self.model} model, {pr.name} (mu {pr.mu_km3_s2:g} km3/s2, "
+                 f"R {pr.radius_km:g} km, zonal degree {pr.degree}), perturber "
+                 f"{pt.name if pt is not None else 'none'}"]
+        if self.tether is None:
+            lines.append("  body: point mass")
+        else:
+            t = self.tether
+            lines.append(f"  tether: L = {t.length_km:g} km, m1 = {t.mass1_kg:g} kg, m2 = {t.mass2_kg:g} kg, "
+                         f"cable {t.cable_mass_kg:g} kg"
+                         + (f" ({self.n_cable} cable nodes)" if self.n_cable is not None else ""))
+        if n == 0:
+            lines.append("  no samples")
+            return "\n".join(lines)
+        t0, t1 = float(self.t_s[0]), float(self.t_s[-1])
+        lines.append(f"  span: {t0:.6g} .. {t1:.6g} s = {t1 / 86400:.6g} days, {self.date_tdb(t0)} .. "
+                     f"{self.date_tdb(t1)} TDB; {n} samples")
+        term = self.termination + (f" at t = {self.t_event_s:.6g} s ({self.date_tdb(self.t_event_s)} TDB)"
+                                   if self.t_event_s is not None else "")
+        lines.append(f"  termination: {term}")
+        el = self.elements()
+        rows = [("a", "km", el["a"], 1.0), ("e", "", el["e"], 1.0), ("i", "deg", el["i"], 180 / np.pi),
+                ("raan", "deg", el["raan"], 180 / np.pi), ("argp", "deg", el["argp"], 180 / np.pi)]
+        an = self.angles()
+        if not np.all(np.isnan(an["phi1"])):
+            rows += [("phi1", "deg", an["phi1"], 180 / np.pi), ("phi2", "deg", an["phi2"], 180 / np.pi)]
+        lines.append("  osculating elements (first, min .. max, last):")
+        for name, unit, x, k in rows:
+            x = x * k
+            lines.append(f"    {name:<5} {x[0]:12.6f}  {np.nanmin(x):12.6f} .. {np.nanmax(x):12.6f}  "
+                         f"{x[-1]:12.6f} {unit}".rstrip())
+        return "\n".join(lines)
 
     # ------------------------------------------------------------------ derived
     def elements(self) -> dict[str, np.ndarray]:
@@ -120,10 +174,9 @@ class Trajectory:
         return field, potential
 
     def _nodes(self):
-        n_cable = self.stats.get("n_cable")
         if self.tether is None:
             return np.array([0.0]), np.array([1.0])
-        return self.tether.mass_nodes(n_cable=n_cable, r_min_km=self.system.primary.radius_km)
+        return self.tether.mass_nodes(n_cable=self.n_cable, r_min_km=self.system.primary.radius_km)
 
     def tensions_n(self) -> tuple[np.ndarray, np.ndarray]:
         """Cable tension at the m1 and m2 attachments [N] (NaN without rod state)."""
@@ -159,103 +212,30 @@ class Trajectory:
             H = H + self.tether.inertia_per_mass_km2 * np.cross(self.u, self.w)
         return H
 
-    # ------------------------------------------------------------------ output
+    # ------------------------------------------------------------------ thin doors to the writers
     def to_dataset(self):
-        """xarray Dataset with CF-style units and long names (netCDF-ready)."""
-        import xarray as xr
+        """CF-1.10 xarray Dataset (:func:`tetherdyn.trajectory_netcdf.trajectory_dataset`)."""
+        from .trajectory_netcdf import trajectory_dataset
 
-        el = self.elements()
-        an = self.angles()
-        t1, t2 = self.tensions_n()
-        H = self.angular_momentum_per_mass()
-        spin = self.spin_rate_rad_s if self.spin_rate_rad_s is not None else np.full(len(self), np.nan)
-        vars_ = {
-            "r": (("time", "xyz"), self.r_km, {"units": "km", "long_name": "centre-of-mass position"}),
-            "v": (("time", "xyz"), self.v_km_s, {"units": "km s-1", "long_name": "centre-of-mass velocity"}),
-            "a": ("time", el["a"], {"units": "km", "long_name": "osculating semi-major axis"}),
-            "e": ("time", el["e"], {"units": "1", "long_name": "osculating eccentricity"}),
-            "i": ("time", el["i"], {"units": "rad", "long_name": "osculating inclination"}),
-            "raan": ("time", el["raan"], {"units": "rad", "long_name": "right ascension of the ascending node"}),
-            "argp": ("time", el["argp"], {"units": "rad", "long_name": "argument of periapsis"}),
-            "mean_anomaly": ("time", el["M"], {"units": "rad", "long_name": "mean anomaly"}),
-            "phi1": ("time", an["phi1"], {"units": "rad", "long_name": "Tait-Bryan angle phi1 (about x)"}),
-            "phi2": ("time", an["phi2"], {"units": "rad", "long_name": "Tait-Bryan angle phi2 (about y')"}),
-            "phi3": ("time", an["phi3"], {"units": "rad", "long_name": "Tait-Bryan angle phi3 (spin phase)"}),
-            "spin_rate": ("time", spin, {"units": "rad s-1", "long_name": "spin rate Omega_perp"}),
-            "tension1": ("time", t1, {"units": "N", "long_name": "cable tension at m1"}),
-            "tension2": ("time", t2, {"units": "N", "long_name": "cable tension at m2"}),
-            "energy": ("time", self.energy_per_mass(), {"units": "km2 s-2", "long_name": "total energy per unit mass"}),
-            "angular_momentum": (("time", "xyz"), H, {"units": "km2 s-1",
-                                                      "long_name": "total angular momentum per unit mass"}),
-        }
-        if self.h is not None:
-            vars_["h"] = (("time", "xyz"), self.h, {"units": "1", "long_name": "unit spin axis"})
-        if self.u is not None:
-            vars_["u"] = (("time", "xyz"), self.u, {"units": "1", "long_name": "rod direction m1->m2"})
-            vars_["w"] = (("time", "xyz"), self.w, {"units": "s-1", "long_name": "rod direction rate"})
-        if self.mean_elements:
-            for k, val in self.mean_elements.items():
-                vars_[f"mean_{k}"] = ("time", val, {"long_name": f"mean {k}", "units": _MEAN_UNITS.get(k, "1")})
-        pr, pt = self.system.primary, self.system.perturber
-        attrs = {
-            "Conventions": "CF-1.10",
-            "epoch_tdb": self.epoch,
-            "title": f"tetherdyn {self.model} propagation",
-            "source": "tetherdyn",
-            "model": self.model,
-            "termination": self.termination,
-            "frame": f"{pr.name} centred, {pr.name} mean equator (z = spin axis), inertial",
-            "primary": pr.name,
-            "primary_mu_km3_s2": pr.mu_km3_s2,
-            "primary_radius_km": pr.radius_km,
-            "primary_zonal": np.asarray(pr.zonal if pr.zonal else [0.0]),
-            "perturber": pt.name if pt else "none",
-        }
-        if pt:
-            attrs["perturber_mu_km3_s2"] = pt.mu_km3_s2
-            if hasattr(pt, "distance_km"):
-                attrs["perturber_distance_km"] = pt.distance_km
-            if hasattr(pt, "epoch"):
-                attrs["perturber_ephemeris"] = "JPL DE421"
-        if self.tether:
-            tt = self.tether
-            attrs.update(tether_length_km=tt.length_km, tether_mass1_kg=tt.mass1_kg, tether_mass2_kg=tt.mass2_kg,
-                         tether_cable_mass_kg=tt.cable_mass_kg, tether_sigma=tt.sigma)
-        if self.t_event_s is not None:
-            attrs["t_event_s"] = self.t_event_s
-        for k, val in self.stats.items():
-            if isinstance(val, (int, float, str)):
-                attrs[f"stats_{k}"] = val
-        since = self.epoch.replace("T", " ")
-        ds = xr.Dataset(vars_, coords={"time": ("time", self.t_s, {"units": f"seconds since {since}",
-                                                                    "calendar": "proleptic_gregorian",
-                                                                    "long_name": "time since epoch (TDB)",
-                                                                    "standard_name": "time"}),
-                                       "xyz": ["x", "y", "z"]}, attrs=attrs)
-        return ds
+        return trajectory_dataset(self)
+
+    def to_netcdf(self, path) -> None:
+        """netCDF-4 file of :meth:`to_dataset`, written atomically."""
+        from .trajectory_netcdf import write_netcdf
+
+        write_netcdf(self, path)
 
     def csv_table(self) -> np.ndarray:
-        """(N, len(CSV_COLUMNS)) array of the CSV columns."""
-        el = self.elements()
-        an = self.angles()
-        t1, t2 = self.tensions_n()
-        spin = self.spin_rate_rad_s if self.spin_rate_rad_s is not None else np.full(len(self), np.nan)
-        deg = np.degrees
-        cols = [self.t_s, *self.r_km.T, *self.v_km_s.T, el["a"], el["e"], deg(el["i"]), deg(el["raan"]),
-                deg(el["argp"]), deg(el["M"]), deg(an["phi1"]), deg(an["phi2"]), deg(an["phi3"]), spin,
-                t1, t2, self.energy_per_mass(), self.angular_momentum_per_mass()[:, 2]]
-        return np.column_stack(cols)
+        """(N, columns) array of the numeric CSV columns (:mod:`tetherdyn.trajectory_csv`)."""
+        from .trajectory_csv import csv_table
+
+        return csv_table(self)
 
     def to_csv(self, path) -> None:
-        """CSV with a header row, every value at full double precision (repr, 17 digits)."""
-        table = self.csv_table()
+        """CSV file (:func:`tetherdyn.trajectory_csv.write_csv`)."""
+        from .trajectory_csv import write_csv
 
-        def write(fh):
-            fh.write(",".join(CSV_COLUMNS) + "\n")
-            for row in table:
-                fh.write(",".join(repr(float(x)) for x in row) + "\n")
-
-        atomic_write(path, write)
+        write_csv(self, path)
 
     def to_oem(self, path, **kw) -> None:
         """CCSDS OEM 2.0 (KVN) file of the CoM states (:func:`tetherdyn.oem.write_oem`)."""
@@ -263,8 +243,14 @@ class Trajectory:
 
         write_oem(self, path, **kw)
 
-    def to_netcdf(self, path) -> None:
-        """netCDF-4 file of :meth:`to_dataset`, written atomically."""
-        from .ncio import write_dataset
+    def to_aem(self, path, **kw) -> None:
+        """CCSDS AEM 1.0 (KVN) file of the rod attitude (:func:`tetherdyn.aem.write_aem`)."""
+        from .aem import write_aem
 
-        write_dataset(self.to_dataset(), path)
+        write_aem(self, path, **kw)
+
+    def to_spk(self, path, **kw) -> None:
+        """SPICE SPK (type 13) kernel of the CoM states (:func:`tetherdyn.spk.write_spk`)."""
+        from .spk import write_spk
+
+        write_spk(self, path, **kw)

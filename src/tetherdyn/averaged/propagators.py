@@ -400,7 +400,6 @@ class _MeanElementBase(_AveragedBase):
         me = elements_from_milankovitch(H, e, M, self.mu)
         me.update({"Hx": H[:, 0], "Hy": H[:, 1], "Hz": H[:, 2], "ex": e[:, 0], "ey": e[:, 1], "ez": e[:, 2]})
         spin = np.full(len(t), self.tether.spin_rate_rad_s)
-        stats.setdefault("n_cable", None)
         return Trajectory(t_s=t, r_km=r, v_km_s=v, model=self.model_name, system=self.system, tether=self.tether,
                           h=h, spin_rate_rad_s=spin, termination=term, t_event_s=t_ev, stats=stats,
                           mean_elements=me)
@@ -482,7 +481,6 @@ class SpinAveragedPropagator(_AveragedBase):
         return np.concatenate([v, a, dh])
 
     def _trajectory(self, t, Y, term, t_ev, stats) -> Trajectory:
-        stats.setdefault("n_cable", None)
         spin = np.full(len(t), self.tether.spin_rate_rad_s)
         return Trajectory(t_s=t, r_km=Y[:, 0:3], v_km_s=Y[:, 3:6], model=self.model_name, system=self.system,
                           tether=self.tether, h=_unit(Y[:, 6:9]), spin_rate_rad_s=spin, termination=term,

@@ -1,0 +1,115 @@
+"""Calendar epochs on the TDB scale: the one place for the default epoch and time-tag arithmetic.
+
+Model time ``t_s`` is seconds of a uniform dynamical time (TDB) since the epoch of t = 0. This
+module turns ``epoch + t_s`` into ISO 8601 / CCSDS calendar tags and back in exact decimal
+arithmetic (``t_s`` taken as the decimal ``repr(t_s)``), and gives ephemeris time (seconds of
+TDB past J2000 = 2000-01-01T12:00:00 TDB, SPICE's ET) for the SPK export. No leap seconds occur
+on a dynamical time scale, so every sum is exact.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import re
+from decimal import Decimal
+
+from .errors import InputError
+
+__all__ = ["DEFAULT_EPOCH", "J2000_EPOCH", "epoch_plus", "seconds_between", "iso_tdb",
+           "ephemeris_time_s", "check_epoch"]
+
+#: epoch of t = 0 (TDB) when the model has none of its own (the circular-perturber models)
+DEFAULT_EPOCH = "2030-01-01T00:00:00"
+
+#: J2000.0 on the TDB scale: ET = 0 in SPICE
+J2000_EPOCH = "2000-01-01T12:00:00"
+
+_EPOCH_RE = re.compile(
+    r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$"
+    r"|^(\d{4})-(\d{3})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$")
+
+
+def parse_epoch(text: str) -> tuple[int, Decimal]:
+    """(proleptic Gregorian ordinal day, exact seconds of day) of a calendar epoch.
+
+    Parameters
+    ----------
+    text : ``YYYY-MM-DDThh:mm:ss[.fff]`` or ``YYYY-DDDThh:mm:ss[.fff]`` (CCSDS ASCII time code A/B).
+
+    Raises
+    ------
+    InputError
+        If the text is not such an epoch.
+    """
+    m = _EPOCH_RE.match(text.strip()) if isinstance(text, str) else None
+    if not m:
+        raise InputError("epoch must look like YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], "
+                         f"got {text!r}")
+    try:
+        if m.group(1):
+            day = _dt.date(int(m.group(1)), int(m.group(2)), int(m.group(3))).toordinal()
+            hh, mm, ss = int(m.group(4)), int(m.group(5)), Decimal(m.group(6))
+        else:
+            day = _dt.date(int(m.group(7)), 1, 1).toordinal() + int(m.group(8)) - 1
+            if int(m.group(8)) < 1 or _dt.date.fromordinal(day).year != int(m.group(7)):
+                raise ValueError("day of year out of range")
+            hh, mm, ss = int(m.group(9)), int(m.group(10)), Decimal(m.group(11))
+    except ValueError as exc:
+        raise InputError(f"invalid epoch {text!r}: {exc}") from None
+    if hh > 23 or mm > 59 or ss >= 60:
+        raise InputError(f"invalid time of day in epoch {text!r}")
+    return day, hh * 3600 + mm * 60 + ss
+
+
+def check_epoch(text: str) -> str:
+    """Return ``text`` if it is a valid calendar epoch (see :func:`parse_epoch`), else raise."""
+    parse_epoch(text)
+    return text
+
+
+def format_epoch(day: int, sod: Decimal, min_frac: int = 3) -> str:
+    """Calendar epoch ``YYYY-MM-DDThh:mm:ss.fff...`` from ordinal day and exact seconds of day."""
+    extra, sod = divmod(sod, Decimal(86400))
+    d = _dt.date.fromordinal(day + int(extra))
+    hh, rem = divmod(sod, 3600)
+    mm, ss = divmod(rem, 60)
+    whole = int(ss)
+    frac = format(ss - whole, "f")[2:] if ss != whole else ""
+    frac = frac.rstrip("0").ljust(min_frac, "0")
+    return f"{d.isoformat()}T{int(hh):02d}:{int(mm):02d}:{whole:02d}.{frac}"
+
+
+def epoch_plus(epoch: str, t_s: float) -> str:
+    """Calendar tag of ``epoch + t_s`` [s], exact (``t_s`` read as the decimal ``repr(t_s)``)."""
+    day, sod = parse_epoch(epoch)
+    return format_epoch(day, sod + Decimal(repr(float(t_s))))
+
+
+def iso_tdb(epoch: str, t_s: float = 0.0, digits: int = 3) -> str:
+    """Short ISO 8601 date of ``epoch + t_s`` rounded to ``digits`` decimals of a second.
+
+    For display (console, CSV): e.g. ``"2030-01-31T00:00:00.000"``; the time scale is TDB.
+    """
+    day, sod = parse_epoch(epoch)
+    q = Decimal(1).scaleb(-digits)
+    sod = (sod + Decimal(repr(float(t_s)))).quantize(q)
+    text = format_epoch(day, sod, min_frac=digits)
+    return text[: len(text) - (len(text.split(".")[1]) - digits)] if digits else text.split(".")[0]
+
+
+def seconds_between(epoch0: str, epoch1: str) -> float:
+    """``epoch1 - epoch0`` [s] on a uniform time scale, correctly rounded to a double."""
+    d0, s0 = parse_epoch(epoch0)
+    d1, s1 = parse_epoch(epoch1)
+    return float((d1 - d0) * Decimal(86400) + (s1 - s0))
+
+
+def ephemeris_time_s(epoch: str, t_s=0.0):
+    """SPICE ephemeris time of ``epoch + t_s``: seconds of TDB past J2000 [s].
+
+    ``epoch - J2000`` is computed exactly, then ``t_s`` (scalar or array) is added in double
+    precision (rounding <= 1.2e-7 s near 2030).
+    """
+    import numpy as np
+
+    return seconds_between(J2000_EPOCH, epoch) + np.asarray(t_s, dtype=float)
