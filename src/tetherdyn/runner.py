@@ -24,6 +24,10 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
     if t is not None:
         kw = dict(tether=sc.make_tether(), phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg),
                   phi3_rad=rad(t.phi3_deg))
+    if o.state is not None:  # kind cartesian / opm / oem: the state as given, in our frame
+        from .state_input import cartesian_initial_state
+
+        return cartesian_initial_state(sc.system, *o.state.in_integration_frame(sc.primary.name), **kw)
     return initial_state(sc.system, o.a_km, o.e, rad(o.i_deg), rad(o.raan_deg), rad(o.argp_deg),
                          rad(o.mean_anomaly_deg), **kw)
 
@@ -65,9 +69,12 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
 
         # mean (orbit-averaged) elements -> the osculating start whose one-orbit average they are
         s0 = mean_to_osculating("orbit-averaged", sc.system, sc.make_tether(), s0)
-    if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
+    if sc.propagation.model != "full" and sc.orbit.kind != "mean":  # osculating elements or a state
         from .averaged import osculating_to_mean
 
         s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0)
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
-    return prop.propagate(s0, grid, progress=progress)
+    traj = prop.propagate(s0, grid, progress=progress)
+    if sc.orbit.state is not None and sc.orbit.state.epoch is not None:
+        traj.epoch_tdb = sc.orbit.state.epoch  # t = 0 is the epoch of the given state
+    return traj

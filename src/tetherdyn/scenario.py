@@ -21,7 +21,9 @@ Example::
     raan_deg = 0.0
     argp_deg = 90.0
     mean_anomaly_deg = 0.0
-    kind = "osculating"        # or "mean"
+    kind = "osculating"        # or "mean"; or a Cartesian start (tetherdyn.state_input):
+    # kind = "cartesian", r_km = [x, y, z], v_km_s = [vx, vy, vz], frame = "icrf" | "native"
+    # kind = "opm" | "oem", file = "state.opm"   (the OPM's state / the OEM's first state)
     [tether]
     length_km = 40.0
     mass1_kg = 500.0
@@ -42,6 +44,7 @@ Example::
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
@@ -57,9 +60,21 @@ __all__ = ["Scenario", "OrbitSpec", "TetherSpec", "PropagationSpec", "load", "lo
 MODELS = ("full", "spin-averaged", "orbit-averaged", "perturber-averaged")
 
 
+#: ``[orbit] kind`` values: elements (osculating or mean), or a Cartesian state (given or read)
+ORBIT_KINDS = ("osculating", "mean", "cartesian", "opm", "oem")
+_STATE_KINDS = ("cartesian", "opm", "oem")
+_ELEMENT_KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg")
+
+
 @dataclass(frozen=True)
 class OrbitSpec:
-    """Initial orbit of the CoM, primary equatorial frame [km, deg]."""
+    """Initial orbit of the CoM, primary equatorial frame [km, deg].
+
+    For ``kind`` "cartesian", "opm" or "oem" the start is the Cartesian ``state``
+    (:class:`tetherdyn.state_input.StateSpec`, given or read from ``file``), and the element
+    fields hold its osculating elements in the integration frame (derived, for display and
+    checks; ``save`` does not write them).
+    """
 
     a_km: float
     e: float
@@ -68,6 +83,20 @@ class OrbitSpec:
     argp_deg: float = 0.0
     mean_anomaly_deg: float = 0.0
     kind: str = "osculating"
+    state: Any = None
+    file: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[orbit]`` table as written in TOML."""
+        if self.kind in ("opm", "oem"):
+            return {"kind": self.kind, "file": self.file}
+        if self.kind == "cartesian":
+            d = {"kind": "cartesian", "r_km": list(self.state.r_km), "v_km_s": list(self.state.v_km_s),
+                 "frame": self.state.frame}
+            if self.state.epoch is not None:
+                d["epoch"] = self.state.epoch
+            return d
+        return {k: getattr(self, k) for k in (*_ELEMENT_KEYS, "kind")}
 
 
 @dataclass(frozen=True)
@@ -134,7 +163,7 @@ class Scenario:
             d["perturber"] = {"preset": self.perturber_preset, "mu_km3_s2": q.mu_km3_s2,
                               "distance_km": q.distance_km, "phase_deg": math.degrees(q.phase_rad),
                               "normal": list(q.normal)}
-        d["orbit"] = asdict(self.orbit)
+        d["orbit"] = self.orbit.to_dict()
         if self.tether is not None:
             d["tether"] = asdict(self.tether)
         d["propagation"] = asdict(self.propagation)
@@ -158,7 +187,7 @@ class Scenario:
 _ALLOWED = {
     "primary": {"preset", "mu_km3_s2", "radius_km", "zonal"},
     "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal", "ephemeris", "epoch"},
-    "orbit": {f.name for f in fields(OrbitSpec)},
+    "orbit": {*_ELEMENT_KEYS, "kind", "r_km", "v_km_s", "frame", "epoch", "file"},
     "tether": {f.name for f in fields(TetherSpec)},
     "propagation": {f.name for f in fields(PropagationSpec)},
 }
@@ -196,8 +225,9 @@ def _section(d: dict, name: str, required: bool) -> dict:
     return sec
 
 
-def from_dict(d: dict) -> Scenario:
-    """Validate a TOML-layout dict and build a :class:`Scenario`."""
+def from_dict(d: dict, base_dir=None) -> Scenario:
+    """Validate a TOML-layout dict and build a :class:`Scenario` (``[orbit] file`` relative to
+    ``base_dir``, default the current folder)."""
     if not isinstance(d, dict):
         raise InputError("scenario must be a table")
     unknown = set(d) - set(_ALLOWED)
@@ -242,21 +272,11 @@ def from_dict(d: dict) -> Scenario:
         raise InputError("[perturber] preset = \"none\" takes no other keys")
     # orbit
     os_ = _section(d, "orbit", True)
-    for k in ("a_km", "e", "i_deg"):
-        if k not in os_:
-            raise InputError(f"[orbit] needs {k}")
-    ok = {k: (_str("orbit", k, v, ("osculating", "mean")) if k == "kind" else _num("orbit", k, v))
-          for k, v in os_.items()}
-    orbit = OrbitSpec(**ok)
-    if not (0 <= orbit.e < 1):
-        raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
-    if orbit.a_km <= 0:
-        raise InputError(f"[orbit] a_km must be positive, got {orbit.a_km}")
-    if not (0 <= orbit.i_deg <= 180):
-        raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
-    if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
-        raise InputError(f"[orbit] periapsis radius a(1-e) = {orbit.a_km * (1 - orbit.e):.3f} km is below "
-                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+    if os_.get("kind") in _STATE_KINDS:
+        orbit = _state_orbit(os_, prim, base_dir)
+        pert = _epoch_from_state(orbit.state.epoch, qs, pert)
+    else:
+        orbit = _element_orbit(os_, prim)
     # tether
     teth = None
     if "tether" in d:
@@ -287,6 +307,79 @@ def from_dict(d: dict) -> Scenario:
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
 
 
+def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
+    """``[orbit]`` given by elements (kind osculating or mean)."""
+    for k in ("a_km", "e", "i_deg"):
+        if k not in os_:
+            raise InputError(f"[orbit] needs {k}")
+    extra = set(os_) - {*_ELEMENT_KEYS, "kind"}
+    if extra:
+        raise InputError(f"[orbit] {', '.join(sorted(extra))}: only with kind = \"cartesian\", \"opm\" or \"oem\"")
+    ok = {k: (_str("orbit", k, v, ORBIT_KINDS[:2]) if k == "kind" else _num("orbit", k, v))
+          for k, v in os_.items()}
+    orbit = OrbitSpec(**ok)
+    if not (0 <= orbit.e < 1):
+        raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
+    if orbit.a_km <= 0:
+        raise InputError(f"[orbit] a_km must be positive, got {orbit.a_km}")
+    if not (0 <= orbit.i_deg <= 180):
+        raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
+    if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
+        raise InputError(f"[orbit] periapsis radius a(1-e) = {orbit.a_km * (1 - orbit.e):.3f} km is below "
+                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+    return orbit
+
+
+def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
+    """``[orbit]`` of kind cartesian/opm/oem (:mod:`tetherdyn.state_input`)."""
+    from .elements import cartesian_to_kepler
+    from .state_input import FRAMES, StateSpec, normal_epoch, read_state_file
+
+    kind = os_["kind"]
+    if kind == "cartesian":
+        extra = set(os_) - {"kind", "r_km", "v_km_s", "frame", "epoch"}
+        vecs = []
+        for k in ("r_km", "v_km_s"):
+            x = os_.get(k)
+            if not (isinstance(x, list) and len(x) == 3):
+                raise InputError(f"[orbit] kind = \"cartesian\" needs {k} = [x, y, z]")
+            vecs.append(tuple(_num("orbit", k, c) for c in x))
+        frame = _str("orbit", "frame", os_.get("frame", "icrf"), FRAMES)
+        epoch = normal_epoch(_str("orbit", "epoch", os_["epoch"])) if "epoch" in os_ else None
+        state, file = StateSpec(vecs[0], vecs[1], frame, epoch), None
+    else:
+        extra = set(os_) - {"kind", "file"}
+        if "file" not in os_:
+            raise InputError(f"[orbit] kind = \"{kind}\" needs file = \"...\"")
+        file = _str("orbit", "file", os_["file"])
+        state = read_state_file(kind, file, prim.name, base_dir)
+        if base_dir is not None and not os.path.isabs(file):
+            file = os.path.join(os.fspath(base_dir), file)
+    if extra:
+        raise InputError(f"[orbit] kind = \"{kind}\" takes no {', '.join(sorted(extra))}")
+    r, v = state.in_integration_frame(prim.name)
+    if 0.5 * v @ v - prim.mu_km3_s2 / math.sqrt(r @ r) >= 0:
+        raise InputError("[orbit] the Cartesian state is not on an elliptic orbit (energy >= 0)")
+    a, e, i, O, w, M = (float(x) for x in cartesian_to_kepler(r, v, prim.mu_km3_s2))
+    if a * (1 - e) <= prim.radius_km:
+        raise InputError(f"[orbit] periapsis radius a(1-e) = {a * (1 - e):.3f} km is below "
+                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+    deg = math.degrees
+    return OrbitSpec(a, e, deg(i), deg(O), deg(w), deg(M), kind, state, file)
+
+
+def _epoch_from_state(epoch: str | None, qs: dict, pert):
+    """The DE421 perturber takes the state's epoch; an explicit, different [perturber] epoch is refused."""
+    from .ephemeris import EphemerisPerturber
+    from .epochs import seconds_between
+
+    if epoch is None or not isinstance(pert, EphemerisPerturber):
+        return pert
+    if "epoch" in qs and seconds_between(pert.epoch, epoch) != 0.0:
+        raise InputError(f"[perturber] epoch {pert.epoch} differs from the epoch of the [orbit] state {epoch}")
+    return replace(pert, epoch=epoch[:26])
+
+
 def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     from .ephemeris import EphemerisPerturber
 
@@ -302,13 +395,16 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     return EphemerisPerturber(epoch=epoch, mu_km3_s2=mu)
 
 
-def loads(text: str) -> Scenario:
-    """Parse scenario TOML text."""
+def _toml(text: str) -> dict:
     try:
-        d = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"malformed TOML: {exc}") from None
-    return from_dict(d)
+
+
+def loads(text: str, base_dir=None) -> Scenario:
+    """Parse scenario TOML text (``[orbit] file`` relative to ``base_dir``)."""
+    return from_dict(_toml(text), base_dir)
 
 
 def load(path) -> Scenario:
@@ -323,7 +419,7 @@ def load(path) -> Scenario:
     except UnicodeDecodeError:
         raise InputError(f"scenario {path} is not UTF-8 text") from None
     try:
-        return loads(text)
+        return from_dict(_toml(text), base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
 
