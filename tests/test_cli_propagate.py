@@ -61,6 +61,8 @@ def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
     # the date beside the seconds: epoch 2030-01-01 TDB + t_s (600 s steps over half a day)
     assert dates[0] == "2030-01-01T00:00:00.000" and dates[1] == "2030-01-01T00:10:00.000"
     assert dates[-1] == "2030-01-01T12:00:00.000"
+    # the console gives dates beside the seconds
+    assert "t = 43200.0 s (2030-01-01T12:00:00.000 TDB; t = 0 is 2030-01-01T00:00:00.000 TDB)" in r.stdout
 
 
 BAD = {

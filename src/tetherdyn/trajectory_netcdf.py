@@ -54,7 +54,7 @@ def trajectory_dataset(traj: "Trajectory"):
     from . import __version__
     from .bodies import Perturber
     from .ephemeris import EphemerisPerturber
-    from .frames import native_frame_name
+    from .frames import IAU_POLES_DEG, mean_equator_to_icrf, native_frame_name
 
     el = traj.elements()
     an = traj.angles()
@@ -109,6 +109,8 @@ def trajectory_dataset(traj: "Trajectory"):
         "frame": f"{frame}: centred on {pr.name}, inertial, z along the mean spin axis of {pr.name} "
                  f"(normal to its mean equator), x along {x_axis}",
         "frame_name": frame,
+        "frame_to_icrf": "r_icrf = R r with R = frame_rotation_to_icrf (row-major; the IAU/WGCCRE mean "
+                         "pole, x on the IAU node), as in the OEM, AEM and SPK exports",
         "time_scale": "TDB",
         "epoch_tdb": traj.epoch,
         "primary": pr.name,
@@ -118,6 +120,8 @@ def trajectory_dataset(traj: "Trajectory"):
         "perturber": pt.name if pt else "none",
         "angle_units": "rad (every angle variable; scenario TOML and CSV use degrees)",
     }
+    if pr.name.lower() in IAU_POLES_DEG:
+        attrs["frame_rotation_to_icrf"] = mean_equator_to_icrf(pr.name).ravel()
     if n:
         attrs["time_coverage_start"] = traj.date_tdb(float(traj.t_s[0]))
         attrs["time_coverage_end"] = traj.date_tdb(float(traj.t_s[-1]))
