@@ -20,8 +20,8 @@ from .orekit_oracle import orekit_or_skip
 
 #: the Moon's IAU mean pole (constant terms, Archinal et al. 2011): our axes -> ICRF axes
 R_ICRF = pole_rotation(269.9949, 66.5392)
-DENSE_S = 30.0      # output step of the reference run [s]
-EVERY = 4           # the exported files keep every 4th sample: 120 s (the spin period is 600 s)
+DENSE_S = 30.0  # output step of the reference run [s]
+EVERY = 4  # the exported files keep every 4th sample: 120 s (the spin period is 600 s)
 
 
 @pytest.fixture(scope="module")
@@ -29,16 +29,25 @@ def dense():
     """A full-model 20 km tether, 0.1 day sampled every 30 s (20 samples per spin period)."""
     sys_ = system_preset("moon")
     T = Tether.from_period(20.0, 600.0)
-    s0 = initial_state(sys_, 3476.0, 0.1, math.radians(50.0), 0.3, 1.0, 0.2, tether=T, phi1_rad=0.1,
-                       phi2_rad=0.2)
+    s0 = initial_state(
+        sys_, 3476.0, 0.1, math.radians(50.0), 0.3, 1.0, 0.2, tether=T, phi1_rad=0.1, phi2_rad=0.2
+    )
     return FullPropagator(sys_, T, rtol=1e-13).propagate(s0, output_grid(0.1 * 86400.0, DENSE_S))
 
 
 def _every(tr, k: int):
     n = (len(tr) - 1) // k * k + 1
     sl = slice(0, n, k)
-    return dataclasses.replace(tr, t_s=tr.t_s[sl], r_km=tr.r_km[sl], v_km_s=tr.v_km_s[sl], u=tr.u[sl],
-                               w=tr.w[sl], h=tr.h[sl], spin_rate_rad_s=tr.spin_rate_rad_s[sl])
+    return dataclasses.replace(
+        tr,
+        t_s=tr.t_s[sl],
+        r_km=tr.r_km[sl],
+        v_km_s=tr.v_km_s[sl],
+        u=tr.u[sl],
+        w=tr.w[sl],
+        h=tr.h[sl],
+        spin_rate_rad_s=tr.spin_rate_rad_s[sl],
+    )
 
 
 def _orekit_tdb(epoch: str):
@@ -77,8 +86,12 @@ def test_oem_default_frame_read_by_orekit(dense, tmp_path):
     lines = seg.getData().getEphemeridesDataLines()
     assert lines.size() == len(sub)
     t0 = _orekit_tdb(DEFAULT_EPOCH)
-    P = np.array([[c.getPosition().getX(), c.getPosition().getY(), c.getPosition().getZ()] for c in lines])
-    V = np.array([[c.getVelocity().getX(), c.getVelocity().getY(), c.getVelocity().getZ()] for c in lines])
+    P = np.array(
+        [[c.getPosition().getX(), c.getPosition().getY(), c.getPosition().getZ()] for c in lines]
+    )
+    V = np.array(
+        [[c.getVelocity().getX(), c.getVelocity().getY(), c.getVelocity().getZ()] for c in lines]
+    )
     t = np.array([_tdb_seconds(c.getDate(), t0) for c in lines])
     dr_m = np.max(np.linalg.norm(P - 1e3 * sub.r_km @ R_ICRF.T, axis=1))
     dv_m_s = np.max(np.linalg.norm(V - 1e3 * sub.v_km_s @ R_ICRF.T, axis=1))
@@ -146,12 +159,16 @@ def test_aem_round_trip_own_reader(dense, tmp_path):
         p = tmp_path / f"{frame}.aem"
         write_aem(dense, p, frame=frame)
         (seg,) = read_aem(p)
-        assert seg.metadata["REF_FRAME_B"] == "SC_BODY_1" and seg.metadata["QUATERNION_TYPE"] == "LAST"
+        assert (
+            seg.metadata["REF_FRAME_B"] == "SC_BODY_1" and seg.metadata["QUATERNION_TYPE"] == "LAST"
+        )
         C = quaternion_to_dcm(seg.quaternions)
         assert np.max(np.abs(C[:, 0] - dense.u @ R.T)) < 1e-15 * 4
         assert np.max(np.abs(C[:, 2] - dense.h @ R.T)) < 1e-15 * 4
         assert np.array_equal(seg.seconds_since(DEFAULT_EPOCH), dense.t_s)
-        assert np.all(np.sum(seg.quaternions[1:] * seg.quaternions[:-1], axis=1) >= 0)  # one hemisphere
+        assert np.all(
+            np.sum(seg.quaternions[1:] * seg.quaternions[:-1], axis=1) >= 0
+        )  # one hemisphere
 
 
 def test_aem_needs_the_rod():
@@ -164,8 +181,13 @@ def _every_point_mass():
     from tetherdyn import Trajectory
 
     t = np.arange(3) * 60.0
-    return Trajectory(t_s=t, r_km=np.ones((3, 3)) * 2000.0, v_km_s=np.ones((3, 3)), model="full",
-                      system=system_preset("moon"))
+    return Trajectory(
+        t_s=t,
+        r_km=np.ones((3, 3)) * 2000.0,
+        v_km_s=np.ones((3, 3)),
+        model="full",
+        system=system_preset("moon"),
+    )
 
 
 def test_spk_read_by_spiceypy(dense, tmp_path):
@@ -201,3 +223,77 @@ def test_spk_bad_arguments(dense, tmp_path):
     with pytest.raises(InputError):
         write_spk(dense, tmp_path / "x.bsp", naif_id=301)
     assert not (tmp_path / "x.bsp").exists()
+
+
+PM_TETHER = """
+[orbit]
+a_km = 3476.0
+e = 0.05
+i_deg = 40.0
+[tether]
+length_km = 10.0
+spin_period_s = 600.0
+[propagation]
+model = "{model}"
+duration_days = 0.05
+output_step_s = 60.0
+rtol = 1e-10
+"""
+
+
+def test_cli_oem_aem_spk_exactly_so(tmp_path, monkeypatch, capsys):
+    """`tetherdyn propagate S.toml --oem F.oem --aem F.aem --spk F.bsp`: the three files describe
+    the run in the netCDF (ICRF axes) and read back with our readers and spiceypy."""
+    import xarray as xr
+
+    from tetherdyn.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "S.toml").write_text(PM_TETHER.format(model="full"))
+    assert (
+        main(
+            [
+                "propagate",
+                "S.toml",
+                "--oem",
+                "F.oem",
+                "--aem",
+                "F.aem",
+                "--spk",
+                "F.bsp",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
+    with xr.open_dataset(tmp_path / "S.nc", decode_times=False) as ds:
+        r, u, t = ds["r"].values, ds["u"].values, ds["time"].values
+    seg = read_oem(tmp_path / "F.oem").segments[0]
+    assert np.max(np.abs(seg.r_km - r @ R_ICRF.T)) < 1e-11
+    (aseg,) = read_aem(tmp_path / "F.aem")
+    u_unit = u / np.linalg.norm(u, axis=1, keepdims=True)  # |u| = 1 to the integrator's rtol only
+    assert np.max(np.abs(quaternion_to_dcm(aseg.quaternions)[:, 0] - u_unit @ R_ICRF.T)) < 4e-15
+    sp = pytest.importorskip("spiceypy")
+    sp.furnsh(str(tmp_path / "F.bsp"))
+    try:
+        X = np.array(
+            [
+                sp.spkgeo(NAIF_ID_DEFAULT, float(e), "J2000", 301)[0]
+                for e in ephemeris_time_s(DEFAULT_EPOCH, t)
+            ]
+        )
+    finally:
+        sp.unload(str(tmp_path / "F.bsp"))
+    assert np.max(np.abs(X[:, :3] - r @ R_ICRF.T)) < 1e-9
+
+
+def test_cli_aem_refused_before_an_averaged_run(tmp_path, capsys):
+    from tetherdyn.cli import main
+
+    (tmp_path / "S.toml").write_text(PM_TETHER.format(model="spin-averaged"))
+    rc = main(
+        ["propagate", str(tmp_path / "S.toml"), "--aem", str(tmp_path / "F.aem"), "--no-progress"]
+    )
+    err = capsys.readouterr().err
+    assert rc == 2 and "--aem needs the rod's phase" in err and err.count("\n") == 1
+    assert not (tmp_path / "S.nc").exists() and not (tmp_path / "F.aem").exists()

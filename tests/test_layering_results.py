@@ -27,7 +27,8 @@ def _module_name(path: Path) -> str:
 def _is_type_checking(node: ast.If) -> bool:
     t = node.test
     return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or (
-        isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING")
+        isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING"
+    )
 
 
 def module_level_imports() -> dict[str, set[str]]:
@@ -74,7 +75,7 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
             if m not in graph:
                 continue
             if state.get(m) == 1:
-                out.append(stack[stack.index(m):] + [m])
+                out.append(stack[stack.index(m) :] + [m])
             elif m not in state:
                 visit(m)
         stack.pop()
@@ -104,17 +105,26 @@ def test_writers_do_not_import_the_result_type_at_run_time():
 
 def test_no_import_cycle_between_results_and_writers():
     g = module_level_imports()
-    mine = {"tetherdyn.trajectory", *(f"tetherdyn.{w}" for w in WRITERS), "tetherdyn.epochs",
-            "tetherdyn.frames", "tetherdyn.outputs"}
-    bad = [c for c in _cycles({k: _imports_pkg_init_only(v) for k, v in g.items()}) if set(c) & mine]
+    mine = {
+        "tetherdyn.trajectory",
+        *(f"tetherdyn.{w}" for w in WRITERS),
+        "tetherdyn.epochs",
+        "tetherdyn.frames",
+        "tetherdyn.outputs",
+    }
+    bad = [
+        c for c in _cycles({k: _imports_pkg_init_only(v) for k, v in g.items()}) if set(c) & mine
+    ]
     assert not bad, f"import cycles: {bad}"
 
 
 def test_each_writer_imports_first_in_a_fresh_interpreter():
-    code = ("import importlib, sys\n"
-            f"for m in {['tetherdyn.' + w for w in WRITERS] + ['tetherdyn.trajectory']!r}:\n"
-            "    for k in [k for k in sys.modules if k.startswith('tetherdyn')]:\n"
-            "        del sys.modules[k]\n"
-            "    importlib.import_module(m)\n")
+    code = (
+        "import importlib, sys\n"
+        f"for m in {['tetherdyn.' + w for w in WRITERS] + ['tetherdyn.trajectory']!r}:\n"
+        "    for k in [k for k in sys.modules if k.startswith('tetherdyn')]:\n"
+        "        del sys.modules[k]\n"
+        "    importlib.import_module(m)\n"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr

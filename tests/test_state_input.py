@@ -29,7 +29,10 @@ duration_days = 0.05
 output_step_s = 600.0
 rtol = 1e-12
 """
-ELEMENTS = 'a_km = 3476.0\ne = 0.1\ni_deg = 50.0\nraan_deg = 20.0\nargp_deg = 60.0\nmean_anomaly_deg = 30.0'
+ELEMENTS = (
+    "a_km = 3476.0\ne = 0.1\ni_deg = 50.0\n"
+    "raan_deg = 20.0\nargp_deg = 60.0\nmean_anomaly_deg = 30.0"
+)
 
 
 def _write(tmp_path, name, orbit, extra=""):
@@ -51,9 +54,14 @@ def test_oem_out_oem_in_same_start(tmp_path, frame):
     if frame == "native":
         assert np.array_equal(s1.r_km, s0.r_km) and np.array_equal(s1.v_km_s, s0.v_km_s)
     else:
-        assert np.max(np.abs(s1.r_km - s0.r_km)) < 2e-12 and np.max(np.abs(s1.v_km_s - s0.v_km_s)) < 2e-15
+        assert (
+            np.max(np.abs(s1.r_km - s0.r_km)) < 2e-12
+            and np.max(np.abs(s1.v_km_s - s0.v_km_s)) < 2e-15
+        )
     assert np.array_equal(s1.u, s0.u) and np.array_equal(s1.w, s0.w)
-    assert sc2.orbit.a_km == pytest.approx(3476.0, rel=1e-13) and sc2.orbit.i_deg == pytest.approx(50.0, abs=1e-11)
+    assert sc2.orbit.a_km == pytest.approx(3476.0, rel=1e-13) and sc2.orbit.i_deg == pytest.approx(
+        50.0, abs=1e-11
+    )
     tr2 = run_scenario(sc2)
     assert tr2.epoch.startswith("2030-01-01T00:00:00")
     assert np.max(np.abs(tr2.r_km - tr.r_km)) < 1e-6  # 1 mm after 0.05 days
@@ -61,10 +69,12 @@ def test_oem_out_oem_in_same_start(tmp_path, frame):
 
 def test_cartesian_frames(tmp_path):
     r, v = np.array([1200.0, -2500.5, 2100.25]), np.array([0.9, 0.6, -0.75])
-    orbit = f"kind = \"cartesian\"\nr_km = {r.tolist()}\nv_km_s = {v.tolist()}\nframe = \"native\""
+    orbit = f'kind = "cartesian"\nr_km = {r.tolist()}\nv_km_s = {v.tolist()}\nframe = "native"'
     s_nat = scenario_initial_state(load(_write(tmp_path, "n.toml", orbit)))
     assert np.array_equal(s_nat.r_km, r) and np.array_equal(s_nat.v_km_s, v)
-    s_icrf = scenario_initial_state(load(_write(tmp_path, "i.toml", orbit.replace("native", "icrf"))))
+    s_icrf = scenario_initial_state(
+        load(_write(tmp_path, "i.toml", orbit.replace("native", "icrf")))
+    )
     assert np.allclose(R_ICRF @ s_icrf.r_km, r, rtol=0, atol=1e-12)
     assert np.allclose(R_ICRF @ s_icrf.v_km_s, v, rtol=0, atol=1e-15)
     # saved and loaded again: the same scenario, the state as given (not converted) in the file
@@ -72,8 +82,12 @@ def test_cartesian_frames(tmp_path):
     assert loads(dumps(sc)) == sc
     import tomllib
 
-    assert tomllib.loads(dumps(sc))["orbit"] == {"kind": "cartesian", "r_km": r.tolist(), "v_km_s": v.tolist(),
-                                                 "frame": "icrf"}
+    assert tomllib.loads(dumps(sc))["orbit"] == {
+        "kind": "cartesian",
+        "r_km": r.tolist(),
+        "v_km_s": v.tolist(),
+        "frame": "icrf",
+    }
 
 
 OPM = """CCSDS_OPM_VERS = 2.0
@@ -132,29 +146,47 @@ def test_de421_takes_the_state_epoch(tmp_path):
         load(_write(tmp_path, "e.toml", 'kind = "opm"\nfile = "s.opm"', bad))
 
 
-@pytest.mark.parametrize("edit, message", [
-    (("CENTER_NAME = MOON", "CENTER_NAME = EARTH"), "not the primary"),
-    (("TIME_SYSTEM = TDB", "TIME_SYSTEM = UTC"), "not TDB"),
-    (("REF_FRAME = ICRF", "REF_FRAME = EME2000"), "not supported"),
-    (("X = 1.2000000000000000e+03 [km]", "X = 1200.0 [m]"), r"\[km\]"),
-    (("Z_DOT = -0.75 [km/s]\n", ""), "lacks Z_DOT"),
-    (("X_DOT = 0.9 [km/s]", "X_DOT = 9.0 [km/s]"), "elliptic"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (("CENTER_NAME = MOON", "CENTER_NAME = EARTH"), "not the primary"),
+        (("TIME_SYSTEM = TDB", "TIME_SYSTEM = UTC"), "not TDB"),
+        (("REF_FRAME = ICRF", "REF_FRAME = EME2000"), "not supported"),
+        (("X = 1.2000000000000000e+03 [km]", "X = 1200.0 [m]"), r"\[km\]"),
+        (("Z_DOT = -0.75 [km/s]\n", ""), "lacks Z_DOT"),
+        (("X_DOT = 0.9 [km/s]", "X_DOT = 9.0 [km/s]"), "elliptic"),
+    ],
+)
 def test_bad_opm(tmp_path, edit, message):
     (tmp_path / "s.opm").write_text(OPM.replace(*edit))
     with pytest.raises(InputError, match=message):
         load(_write(tmp_path, "o.toml", 'kind = "opm"\nfile = "s.opm"'))
 
 
-@pytest.mark.parametrize("orbit, message", [
-    ('kind = "opm"\nfile = "missing.opm"', "cannot read"),
-    ('kind = "oem"', "needs file"),
-    ('kind = "cartesian"\nr_km = [3000.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]', "r_km = \\[x, y, z\\]"),
-    ('kind = "cartesian"\nr_km = [3000.0, 0.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]\na_km = 3000.0', "takes no a_km"),
-    ('kind = "cartesian"\nr_km = [3000.0, 0.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]\nframe = "eme2000"', "frame"),
-    ('kind = "cartesian"\nr_km = [1000.0, 0.0, 0.0]\nv_km_s = [0.0, 2.2, 0.0]', "below"),
-    (ELEMENTS + '\nr_km = [3000.0, 0.0, 0.0]', "only with kind"),
-])
+CART = 'kind = "cartesian"\nr_km = [3000.0, 0.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]'
+
+
+@pytest.mark.parametrize(
+    "orbit, message",
+    [
+        ('kind = "opm"\nfile = "missing.opm"', "cannot read"),
+        ('kind = "oem"', "needs file"),
+        (
+            'kind = "cartesian"\nr_km = [3000.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]',
+            "r_km = \\[x, y, z\\]",
+        ),
+        (
+            CART + "\na_km = 3000.0",
+            "takes no a_km",
+        ),
+        (
+            CART + '\nframe = "eme2000"',
+            "frame",
+        ),
+        ('kind = "cartesian"\nr_km = [1000.0, 0.0, 0.0]\nv_km_s = [0.0, 2.2, 0.0]', "below"),
+        (ELEMENTS + "\nr_km = [3000.0, 0.0, 0.0]", "only with kind"),
+    ],
+)
 def test_bad_orbit_tables(tmp_path, orbit, message):
     with pytest.raises(InputError, match=message):
         load(_write(tmp_path, "x.toml", orbit))

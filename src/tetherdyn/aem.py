@@ -40,8 +40,15 @@ from .outputs import atomic_write
 if TYPE_CHECKING:
     from .trajectory import Trajectory
 
-__all__ = ["body_frame_dcm", "dcm_to_quaternion", "quaternion_to_dcm", "format_aem", "write_aem",
-           "read_aem", "AemSegment"]
+__all__ = [
+    "body_frame_dcm",
+    "dcm_to_quaternion",
+    "quaternion_to_dcm",
+    "format_aem",
+    "write_aem",
+    "read_aem",
+    "AemSegment",
+]
 
 
 def body_frame_dcm(u, h) -> np.ndarray:
@@ -91,7 +98,9 @@ def quaternion_to_dcm(q) -> np.ndarray:
     q = np.atleast_2d(np.asarray(q, dtype=float))
     q = q / np.linalg.norm(q, axis=1, keepdims=True)
     e, c = q[:, :3], q[:, 3]
-    C = (c**2 - np.sum(e * e, axis=1))[:, None, None] * np.eye(3) + 2 * e[:, :, None] * e[:, None, :]
+    C = (c**2 - np.sum(e * e, axis=1))[:, None, None] * np.eye(3) + 2 * e[:, :, None] * e[
+        :, None, :
+    ]
     cross = np.zeros_like(C)
     cross[:, 0, 1], cross[:, 0, 2], cross[:, 1, 2] = -e[:, 2], e[:, 1], -e[:, 0]
     cross[:, 1, 0], cross[:, 2, 0], cross[:, 2, 1] = e[:, 2], -e[:, 1], e[:, 0]
@@ -102,15 +111,26 @@ def _kv(key: str, value) -> str:
     return f"{key:<20} = {value}"
 
 
-def format_aem(traj: "Trajectory", epoch: str | None = None, object_name: str | None = None,
-               object_id: str | None = None, *, time_system: str = "TDB", frame: str = "ICRF",
-               rotation=None, originator: str = "TETHERDYN", creation_date: str | None = None,
-               interpolation_degree: int = 7) -> str:
+def format_aem(
+    traj: "Trajectory",
+    epoch: str | None = None,
+    object_name: str | None = None,
+    object_id: str | None = None,
+    *,
+    time_system: str = "TDB",
+    frame: str = "ICRF",
+    rotation=None,
+    originator: str = "TETHERDYN",
+    creation_date: str | None = None,
+    interpolation_degree: int = 7,
+) -> str:
     """AEM 1.0 KVN text of ``traj``'s body-frame attitude (pure; arguments of :func:`write_aem`)."""
     from .oem import frame_comment, header_epoch
 
     if traj.u is None or traj.h is None:
-        raise InputError("an AEM needs the rod direction and spin axis: a full-model tether trajectory")
+        raise InputError(
+            "an AEM needs the rod direction and spin axis: a full-model tether trajectory"
+        )
     epoch, time_system = header_epoch(traj, epoch, None, time_system)
     t = np.asarray(traj.t_s, dtype=float)
     keep = np.concatenate([[True], np.diff(t) > 0])
@@ -123,32 +143,64 @@ def format_aem(traj: "Trajectory", epoch: str | None = None, object_name: str | 
         creation_date = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
     body = traj.system.primary.name.upper()
     tags = [epoch_plus(epoch, x) for x in t]
-    note = (f"Attitude of the tether body frame SC_BODY_1: x = rod direction m1->m2, z = spin axis\n"
-            f"(normal of the rotation plane), y = z x x. Quaternion A2B from {ref_frame} to SC_BODY_1,\n"
-            f"scalar last; its direction cosine matrix has rows x, y, z in {ref_frame}.\n"
-            + frame_comment(traj, frame, R)
-            + f"\nt = 0 of the propagation is {epoch} {time_system}; tetherdyn {traj.model} model, "
-            f"{traj.tether.length_km} km tether.")
-    lines = [_kv("CCSDS_AEM_VERS", "1.0"), _kv("CREATION_DATE", creation_date), _kv("ORIGINATOR", originator),
-             "", "META_START",
-             _kv("OBJECT_NAME", object_name or "TETHERDYN TETHER"), _kv("OBJECT_ID", object_id or "TETHERDYN-1"),
-             _kv("CENTER_NAME", body), _kv("REF_FRAME_A", ref_frame), _kv("REF_FRAME_B", "SC_BODY_1"),
-             _kv("ATTITUDE_DIR", "A2B"), _kv("TIME_SYSTEM", time_system), _kv("START_TIME", tags[0]),
-             _kv("STOP_TIME", tags[-1]), _kv("ATTITUDE_TYPE", "QUATERNION"), _kv("QUATERNION_TYPE", "LAST")]
+    note = (
+        f"Attitude of the tether body frame SC_BODY_1: x = rod direction m1->m2, z = spin axis\n"
+        f"(normal of the rotation plane), y = z x x. Quaternion A2B from {ref_frame} to\n"
+        "SC_BODY_1,"
+        f"scalar last; its direction cosine matrix has rows x, y, z in {ref_frame}.\n"
+        + frame_comment(traj, frame, R)
+        + f"\nt = 0 of the propagation is {epoch} {time_system}; tetherdyn {traj.model} model, "
+        f"{traj.tether.length_km} km tether."
+    )
+    lines = [
+        _kv("CCSDS_AEM_VERS", "1.0"),
+        _kv("CREATION_DATE", creation_date),
+        _kv("ORIGINATOR", originator),
+        "",
+        "META_START",
+        _kv("OBJECT_NAME", object_name or "TETHERDYN TETHER"),
+        _kv("OBJECT_ID", object_id or "TETHERDYN-1"),
+        _kv("CENTER_NAME", body),
+        _kv("REF_FRAME_A", ref_frame),
+        _kv("REF_FRAME_B", "SC_BODY_1"),
+        _kv("ATTITUDE_DIR", "A2B"),
+        _kv("TIME_SYSTEM", time_system),
+        _kv("START_TIME", tags[0]),
+        _kv("STOP_TIME", tags[-1]),
+        _kv("ATTITUDE_TYPE", "QUATERNION"),
+        _kv("QUATERNION_TYPE", "LAST"),
+    ]
     if len(t) >= 2:
-        lines += [_kv("INTERPOLATION_METHOD", "LAGRANGE"),
-                  _kv("INTERPOLATION_DEGREE", int(min(interpolation_degree, len(t) - 1)))]
-    lines += ["META_STOP", "", "DATA_START", *[f"COMMENT {ln}".rstrip() for ln in note.splitlines()]]
+        lines += [
+            _kv("INTERPOLATION_METHOD", "LAGRANGE"),
+            _kv("INTERPOLATION_DEGREE", int(min(interpolation_degree, len(t) - 1))),
+        ]
+    lines += [
+        "META_STOP",
+        "",
+        "DATA_START",
+        *[f"COMMENT {ln}".rstrip() for ln in note.splitlines()],
+    ]
     for tag, qq in zip(tags, q):
         lines.append(" ".join([tag, *(repr(float(c)) for c in qq)]))
     lines.append("DATA_STOP")
     return "\n".join(lines) + "\n"
 
 
-def write_aem(traj: "Trajectory", path, epoch: str | None = None, object_name: str | None = None,
-              object_id: str | None = None, *, time_system: str = "TDB", frame: str = "ICRF",
-              rotation=None, originator: str = "TETHERDYN", creation_date: str | None = None,
-              interpolation_degree: int = 7) -> None:
+def write_aem(
+    traj: "Trajectory",
+    path,
+    epoch: str | None = None,
+    object_name: str | None = None,
+    object_id: str | None = None,
+    *,
+    time_system: str = "TDB",
+    frame: str = "ICRF",
+    rotation=None,
+    originator: str = "TETHERDYN",
+    creation_date: str | None = None,
+    interpolation_degree: int = 7,
+) -> None:
     """Write the tether's attitude as a CCSDS AEM 1.0 (KVN) file, atomically.
 
     Parameters
@@ -166,9 +218,18 @@ def write_aem(traj: "Trajectory", path, epoch: str | None = None, object_name: s
     InputError
         A trajectory without rod state (averaged model, point mass), bad epoch, frame or rotation.
     """
-    text = format_aem(traj, epoch, object_name, object_id, time_system=time_system, frame=frame,
-                      rotation=rotation, originator=originator, creation_date=creation_date,
-                      interpolation_degree=interpolation_degree)
+    text = format_aem(
+        traj,
+        epoch,
+        object_name,
+        object_id,
+        time_system=time_system,
+        frame=frame,
+        rotation=rotation,
+        originator=originator,
+        creation_date=creation_date,
+        interpolation_degree=interpolation_degree,
+    )
     atomic_write(path, lambda fh: fh.write(text))
 
 

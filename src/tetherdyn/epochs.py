@@ -15,8 +15,15 @@ from decimal import Decimal
 
 from .errors import InputError
 
-__all__ = ["DEFAULT_EPOCH", "J2000_EPOCH", "epoch_plus", "seconds_between", "iso_tdb",
-           "ephemeris_time_s", "check_epoch"]
+__all__ = [
+    "DEFAULT_EPOCH",
+    "J2000_EPOCH",
+    "epoch_plus",
+    "seconds_between",
+    "iso_tdb",
+    "ephemeris_time_s",
+    "check_epoch",
+]
 
 #: epoch of t = 0 (TDB) when the model has none of its own (the circular-perturber models)
 DEFAULT_EPOCH = "2030-01-01T00:00:00"
@@ -26,7 +33,8 @@ J2000_EPOCH = "2000-01-01T12:00:00"
 
 _EPOCH_RE = re.compile(
     r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$"
-    r"|^(\d{4})-(\d{3})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$")
+    r"|^(\d{4})-(\d{3})T(\d{2}):(\d{2}):(\d{2}(?:\.\d*)?)Z?$"
+)
 
 
 def parse_epoch(text: str) -> tuple[int, Decimal]:
@@ -43,8 +51,10 @@ def parse_epoch(text: str) -> tuple[int, Decimal]:
     """
     m = _EPOCH_RE.match(text.strip()) if isinstance(text, str) else None
     if not m:
-        raise InputError("epoch must look like YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], "
-                         f"got {text!r}")
+        raise InputError(
+            "epoch must look like YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], "
+            f"got {text!r}"
+        )
     try:
         if m.group(1):
             day = _dt.date(int(m.group(1)), int(m.group(2)), int(m.group(3))).toordinal()

@@ -44,8 +44,15 @@ NAIF_IDS = {"moon": 301, "europa": 502, "ganymede": 503, "enceladus": 602, "tita
 NAIF_ID_DEFAULT = -10001
 
 
-def write_spk(traj: "Trajectory", path, naif_id: int = NAIF_ID_DEFAULT, *, rotation=None,
-              degree: int = 7, segment_id: str | None = None) -> None:
+def write_spk(
+    traj: "Trajectory",
+    path,
+    naif_id: int = NAIF_ID_DEFAULT,
+    *,
+    rotation=None,
+    degree: int = 7,
+    segment_id: str | None = None,
+) -> None:
     """Write the CoM states of ``traj`` as a SPICE SPK file (one type 13 segment), atomically.
 
     Parameters
@@ -86,19 +93,33 @@ def write_spk(traj: "Trajectory", path, naif_id: int = NAIF_ID_DEFAULT, *, rotat
         raise InputError("sample times too close to be distinct in ephemeris time")
     degree = min(degree, 2 * len(t) - 1)
     segid = (segment_id or f"TETHERDYN {traj.model}")[:40]
-    comments = [f"tetherdyn {traj.model} propagation of a "
-                + ("point mass" if traj.tether is None else f"{traj.tether.length_km} km tether")
-                + f" about {body}; termination {traj.termination}.",
-                f"Object {naif_id} (centre of mass), centre {NAIF_IDS[body]} ({body}), frame J2000 (ICRF axes).",
-                f"t = 0 is {traj.epoch} TDB = ET {float(et[0])!r} s; type 13 Hermite, degree {degree}."]
+    comments = [
+        f"tetherdyn {traj.model} propagation of a "
+        + ("point mass" if traj.tether is None else f"{traj.tether.length_km} km tether")
+        + f" about {body}; termination {traj.termination}.",
+        f"Object {naif_id} (centre of mass), centre {NAIF_IDS[body]} ({body}), "
+        "frame J2000 (ICRF axes).",
+        f"t = 0 is {traj.epoch} TDB = ET {float(et[0])!r} s; type 13 Hermite, degree {degree}.",
+    ]
 
     def write(tmp: str) -> None:
         os.unlink(tmp)  # spkopn creates the file itself
         handle = sp.spkopn(tmp, "TETHERDYN", 1024)
         try:
             sp.dafac(handle, comments)
-            sp.spkw13(handle, naif_id, NAIF_IDS[body], "J2000", float(et[0]), float(et[-1]), segid, degree,
-                      len(et), states, et)
+            sp.spkw13(
+                handle,
+                naif_id,
+                NAIF_IDS[body],
+                "J2000",
+                float(et[0]),
+                float(et[-1]),
+                segid,
+                degree,
+                len(et),
+                states,
+                et,
+            )
         finally:
             sp.spkcls(handle)
 

@@ -28,8 +28,14 @@ from .epochs import format_epoch, parse_epoch
 from .errors import InputError
 from .frames import native_frame_name, to_integration_frame
 
-__all__ = ["StateSpec", "read_opm_state", "read_oem_first_state", "read_state_file", "cartesian_initial_state",
-           "FRAMES"]
+__all__ = [
+    "StateSpec",
+    "read_opm_state",
+    "read_oem_first_state",
+    "read_state_file",
+    "cartesian_initial_state",
+    "FRAMES",
+]
 
 #: ``frame`` values of a Cartesian ``[orbit]``
 FRAMES = ("icrf", "native")
@@ -62,18 +68,24 @@ def _frame_key(ref_frame: str, body: str, where: str) -> str:
         return "icrf"
     if f == native_frame_name(body):
         return "native"
-    raise InputError(f"{where}: REF_FRAME {ref_frame!r} is not supported: give ICRF (centred on {body}) "
-                     f"or {native_frame_name(body)}")
+    raise InputError(
+        f"{where}: REF_FRAME {ref_frame!r} is not supported: give ICRF (centred on {body}) "
+        f"or {native_frame_name(body)}"
+    )
 
 
 def _check_meta(meta: dict, body: str, where: str) -> str:
     center = meta.get("CENTER_NAME", "").strip().upper()
     if center != body.upper():
-        raise InputError(f"{where}: CENTER_NAME {center or '(none)'} is not the primary {body.upper()}")
+        raise InputError(
+            f"{where}: CENTER_NAME {center or '(none)'} is not the primary {body.upper()}"
+        )
     ts = meta.get("TIME_SYSTEM", "").strip().upper()
     if ts != "TDB":
-        raise InputError(f"{where}: TIME_SYSTEM {ts or '(none)'} is not TDB, the model's time scale "
-                         "(convert the epoch to TDB first)")
+        raise InputError(
+            f"{where}: TIME_SYSTEM {ts or '(none)'} is not TDB, the model's time scale "
+            "(convert the epoch to TDB first)"
+        )
     return _frame_key(meta.get("REF_FRAME", ""), body, where)
 
 
@@ -143,18 +155,30 @@ def read_oem_first_state(path, body: str) -> StateSpec:
     seg = f.segments[0]
     frame = _check_meta(seg.metadata, body, f"OEM {path}")
     x = seg.states[0]
-    return StateSpec(tuple(float(c) for c in x[:3]), tuple(float(c) for c in x[3:6]), frame,
-                     normal_epoch(seg.epochs[0]))
+    return StateSpec(
+        tuple(float(c) for c in x[:3]),
+        tuple(float(c) for c in x[3:6]),
+        frame,
+        normal_epoch(seg.epochs[0]),
+    )
 
 
 def read_state_file(kind: str, file: str, body: str, base_dir=None) -> StateSpec:
-    """:func:`read_opm_state` or :func:`read_oem_first_state` of ``file`` (relative to ``base_dir``)."""
+    """:func:`read_opm_state` or :func:`read_oem_first_state` of ``file`` (relative to
+    ``base_dir``)."""
     path = file if base_dir is None or os.path.isabs(file) else os.path.join(base_dir, file)
     return read_opm_state(path, body) if kind == "opm" else read_oem_first_state(path, body)
 
 
-def cartesian_initial_state(system, r_km, v_km_s, tether=None, phi1_rad: float = 0.0, phi2_rad: float = 0.0,
-                            phi3_rad: float = 0.0):
+def cartesian_initial_state(
+    system,
+    r_km,
+    v_km_s,
+    tether=None,
+    phi1_rad: float = 0.0,
+    phi2_rad: float = 0.0,
+    phi3_rad: float = 0.0,
+):
     """:class:`~tetherdyn.propagator.InitialState` from a CoM state in the integration frame.
 
     The same checks as :func:`tetherdyn.propagator.initial_state` on the state's osculating
@@ -170,7 +194,11 @@ def cartesian_initial_state(system, r_km, v_km_s, tether=None, phi1_rad: float =
     from .propagator import InitialState
 
     r, v = np.asarray(r_km, dtype=float), np.asarray(v_km_s, dtype=float)
-    if r.shape != (3,) or v.shape != (3,) or not (np.all(np.isfinite(r)) and np.all(np.isfinite(v))):
+    if (
+        r.shape != (3,)
+        or v.shape != (3,)
+        or not (np.all(np.isfinite(r)) and np.all(np.isfinite(v)))
+    ):
         raise InputError("a Cartesian state needs finite r_km and v_km_s of 3 components each")
     mu = system.primary.mu_km3_s2
     if 0.5 * v @ v - mu / np.linalg.norm(r) >= 0:
@@ -181,7 +209,9 @@ def cartesian_initial_state(system, r_km, v_km_s, tether=None, phi1_rad: float =
         return InitialState(r, v)
     reach = max(abs(s) for s in tether.end_offsets_km)
     if a * (1 - e) - reach <= system.primary.radius_km:
-        raise InputError(f"the tether (ends up to {reach:.3f} km from the CoM) may reach below the surface "
-                         f"at periapsis (a(1-e) = {a * (1 - e):.3f} km, R = {system.primary.radius_km} km)")
+        raise InputError(
+            f"the tether (ends up to {reach:.3f} km from the CoM) may reach below the surface "
+            f"at periapsis (a(1-e) = {a * (1 - e):.3f} km, R = {system.primary.radius_km} km)"
+        )
     u, w = rod_state(phi1_rad, phi2_rad, phi3_rad, tether.spin_rate_rad_s)
     return InitialState(r, v, u, w)

@@ -123,14 +123,15 @@ class Trajectory:
                                    if self.t_event_s is not None else "")
         lines.append(f"  termination: {term}")
         el = self.elements()
-        rows = [("a", "km", el["a"], 1.0), ("e", "", el["e"], 1.0), ("i", "deg", el["i"], 180 / np.pi),
-                ("raan", "deg", el["raan"], 180 / np.pi), ("argp", "deg", el["argp"], 180 / np.pi)]
+        k = 180 / np.pi
+        rows = [("a", "km", el["a"], 1.0), ("e", "", el["e"], 1.0), ("i", "deg", el["i"], k),
+                ("raan", "deg", np.unwrap(el["raan"]), k), ("argp", "deg", np.unwrap(el["argp"]), k)]
         an = self.angles()
         if not np.all(np.isnan(an["phi1"])):
-            rows += [("phi1", "deg", an["phi1"], 180 / np.pi), ("phi2", "deg", an["phi2"], 180 / np.pi)]
-        lines.append("  osculating elements (first, min .. max, last):")
-        for name, unit, x, k in rows:
-            x = x * k
+            rows += [("phi1", "deg", np.unwrap(an["phi1"]), k), ("phi2", "deg", an["phi2"], k)]
+        lines.append("  osculating elements (first, min .. max, last; raan, argp, phi1 unwrapped):")
+        for name, unit, x, scale in rows:
+            x = x * scale
             lines.append(f"    {name:<5} {x[0]:12.6f}  {np.nanmin(x):12.6f} .. {np.nanmax(x):12.6f}  "
                          f"{x[-1]:12.6f} {unit}".rstrip())
         return "\n".join(lines)

@@ -21,10 +21,28 @@ __all__ = ["CSV_COLUMNS", "NUMERIC_COLUMNS", "csv_table", "write_csv"]
 
 #: CSV columns, in order (issue 2; ``date_tdb`` added by issue 12).
 CSV_COLUMNS = [
-    "t_s", "date_tdb", "x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s",
-    "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg",
-    "phi1_deg", "phi2_deg", "phi3_deg", "spin_rate_rad_s",
-    "tension1_n", "tension2_n", "energy_km2_s2", "hz_km2_s",
+    "t_s",
+    "date_tdb",
+    "x_km",
+    "y_km",
+    "z_km",
+    "vx_km_s",
+    "vy_km_s",
+    "vz_km_s",
+    "a_km",
+    "e",
+    "i_deg",
+    "raan_deg",
+    "argp_deg",
+    "mean_anomaly_deg",
+    "phi1_deg",
+    "phi2_deg",
+    "phi3_deg",
+    "spin_rate_rad_s",
+    "tension1_n",
+    "tension2_n",
+    "energy_km2_s2",
+    "hz_km2_s",
 ]
 
 #: the numeric columns (all but ``date_tdb``), in order: the columns of :func:`csv_table`
@@ -38,9 +56,25 @@ def csv_table(traj: "Trajectory") -> np.ndarray:
     t1, t2 = traj.tensions_n()
     spin = traj.spin_rate_rad_s if traj.spin_rate_rad_s is not None else np.full(len(traj), np.nan)
     deg = np.degrees
-    cols = [traj.t_s, *traj.r_km.T, *traj.v_km_s.T, el["a"], el["e"], deg(el["i"]), deg(el["raan"]),
-            deg(el["argp"]), deg(el["M"]), deg(an["phi1"]), deg(an["phi2"]), deg(an["phi3"]), spin,
-            t1, t2, traj.energy_per_mass(), traj.angular_momentum_per_mass()[:, 2]]
+    cols = [
+        traj.t_s,
+        *traj.r_km.T,
+        *traj.v_km_s.T,
+        el["a"],
+        el["e"],
+        deg(el["i"]),
+        deg(el["raan"]),
+        deg(el["argp"]),
+        deg(el["M"]),
+        deg(an["phi1"]),
+        deg(an["phi2"]),
+        deg(an["phi3"]),
+        spin,
+        t1,
+        t2,
+        traj.energy_per_mass(),
+        traj.angular_momentum_per_mass()[:, 2],
+    ]
     return np.column_stack(cols)
 
 

@@ -24,15 +24,34 @@ __all__ = ["trajectory_dataset", "write_netcdf", "ANGLE_COMMENT"]
 #: comment of every angle variable
 ANGLE_COMMENT = "radians (the Python API and netCDF use radians; scenario TOML and CSV use degrees)"
 
-_MEAN_UNITS = {"a": "km", "e": "1", "i": "rad", "raan": "rad", "argp": "rad", "M": "rad",
-               "Hx": "km2 s-1", "Hy": "km2 s-1", "Hz": "km2 s-1", "ex": "1", "ey": "1", "ez": "1"}
-_MEAN_NAMES = {"a": "mean semi-major axis", "e": "mean eccentricity", "i": "mean inclination",
-               "raan": "mean right ascension of the ascending node", "argp": "mean argument of periapsis",
-               "M": "mean mean anomaly", "Hx": "mean orbital angular momentum per unit mass, x",
-               "Hy": "mean orbital angular momentum per unit mass, y",
-               "Hz": "mean orbital angular momentum per unit mass, z",
-               "ex": "mean eccentricity vector, x", "ey": "mean eccentricity vector, y",
-               "ez": "mean eccentricity vector, z"}
+_MEAN_UNITS = {
+    "a": "km",
+    "e": "1",
+    "i": "rad",
+    "raan": "rad",
+    "argp": "rad",
+    "M": "rad",
+    "Hx": "km2 s-1",
+    "Hy": "km2 s-1",
+    "Hz": "km2 s-1",
+    "ex": "1",
+    "ey": "1",
+    "ez": "1",
+}
+_MEAN_NAMES = {
+    "a": "mean semi-major axis",
+    "e": "mean eccentricity",
+    "i": "mean inclination",
+    "raan": "mean right ascension of the ascending node",
+    "argp": "mean argument of periapsis",
+    "M": "mean mean anomaly",
+    "Hx": "mean orbital angular momentum per unit mass, x",
+    "Hy": "mean orbital angular momentum per unit mass, y",
+    "Hz": "mean orbital angular momentum per unit mass, z",
+    "ex": "mean eccentricity vector, x",
+    "ey": "mean eccentricity vector, y",
+    "ez": "mean eccentricity vector, z",
+}
 
 
 def _var(dims, data, units: str, long_name: str, **extra):
@@ -81,8 +100,9 @@ def trajectory_dataset(traj: "Trajectory"):
         "tension1": _var("time", t1, "N", "cable tension at m1"),
         "tension2": _var("time", t2, "N", "cable tension at m2"),
         "energy": _var("time", traj.energy_per_mass(), "km2 s-2", "total energy per unit mass"),
-        "angular_momentum": _var(("time", "xyz"), H, "km2 s-1", "total angular momentum per unit mass",
-                                 comment=vec),
+        "angular_momentum": _var(
+            ("time", "xyz"), H, "km2 s-1", "total angular momentum per unit mass", comment=vec
+        ),
     }
     if traj.h is not None:
         vars_["h"] = _var(("time", "xyz"), traj.h, "1", "unit spin axis", comment=vec)
@@ -91,9 +111,13 @@ def trajectory_dataset(traj: "Trajectory"):
         vars_["w"] = _var(("time", "xyz"), traj.w, "s-1", "rod direction rate", comment=vec)
     if traj.mean_elements:
         for k, val in traj.mean_elements.items():
-            vars_[f"mean_{k}"] = _var("time", val, _MEAN_UNITS.get(k, "1"), _MEAN_NAMES.get(k, f"mean {k}"))
+            vars_[f"mean_{k}"] = _var(
+                "time", val, _MEAN_UNITS.get(k, "1"), _MEAN_NAMES.get(k, f"mean {k}")
+            )
     if isinstance(pt, EphemerisPerturber):
-        x_axis = "the ascending node of that equator on the ICRF equator (IAU mean pole; DE421 Earth)"
+        x_axis = (
+            "the ascending node of that equator on the ICRF equator (IAU mean pole; DE421 Earth)"
+        )
     else:
         x_axis = "the model reference direction (the perturber's direction at t = 0 for phase 0)"
     attrs = {
@@ -102,15 +126,18 @@ def trajectory_dataset(traj: "Trajectory"):
         "institution": "tetherdyn",
         "source": f"tetherdyn {__version__}, {traj.model} model",
         "history": f"written by tetherdyn {__version__}",
-        "references": "Urrutxua, Pelaez, Lara, Frozen orbits for scientific missions using rotating "
-                      "tethers, AAS/AIAA Space Flight Mechanics Meeting, 2012",
+        "references": "Urrutxua, Pelaez, Lara, Frozen orbits for scientific missions using "
+        "rotating "
+        "tethers, AAS/AIAA Space Flight Mechanics Meeting, 2012",
         "model": traj.model,
         "termination": traj.termination,
-        "frame": f"{frame}: centred on {pr.name}, inertial, z along the mean spin axis of {pr.name} "
-                 f"(normal to its mean equator), x along {x_axis}",
+        "frame": f"{frame}: centred on {pr.name}, inertial, z along the mean spin axis of "
+        f"{pr.name} "
+        f"(normal to its mean equator), x along {x_axis}",
         "frame_name": frame,
-        "frame_to_icrf": "r_icrf = R r with R = frame_rotation_to_icrf (row-major; the IAU/WGCCRE mean "
-                         "pole, x on the IAU node), as in the OEM, AEM and SPK exports",
+        "frame_to_icrf": "r_icrf = R r with R = frame_rotation_to_icrf (row-major; the IAU/WGCCRE "
+        "mean "
+        "pole, x on the IAU node), as in the OEM, AEM and SPK exports",
         "time_scale": "TDB",
         "epoch_tdb": traj.epoch,
         "primary": pr.name,
@@ -135,8 +162,13 @@ def trajectory_dataset(traj: "Trajectory"):
             attrs["perturber_distance_km"] = pt.distance_km
     if traj.tether is not None:
         tt = traj.tether
-        attrs.update(tether_length_km=tt.length_km, tether_mass1_kg=tt.mass1_kg, tether_mass2_kg=tt.mass2_kg,
-                     tether_cable_mass_kg=tt.cable_mass_kg, tether_sigma=tt.sigma)
+        attrs.update(
+            tether_length_km=tt.length_km,
+            tether_mass1_kg=tt.mass1_kg,
+            tether_mass2_kg=tt.mass2_kg,
+            tether_cable_mass_kg=tt.cable_mass_kg,
+            tether_sigma=tt.sigma,
+        )
         if traj.n_cable is not None:
             attrs["tether_cable_nodes"] = int(traj.n_cable)
     if traj.t_event_s is not None:
@@ -146,12 +178,21 @@ def trajectory_dataset(traj: "Trajectory"):
         if isinstance(val, (int, float, str)) and not isinstance(val, bool):
             attrs[f"stats_{k}"] = val
     since = traj.epoch.replace("T", " ")
-    time_attrs = {"units": f"seconds since {since}", "calendar": "proleptic_gregorian",
-                  "long_name": "time since the epoch (TDB)", "standard_name": "time",
-                  "comment": "TDB (barycentric dynamical time), a uniform scale without leap seconds"}
-    return xr.Dataset(vars_, coords={"time": ("time", traj.t_s, time_attrs),
-                                     "xyz": ("xyz", ["x", "y", "z"], {"long_name": "Cartesian component"})},
-                      attrs=attrs)
+    time_attrs = {
+        "units": f"seconds since {since}",
+        "calendar": "proleptic_gregorian",
+        "long_name": "time since the epoch (TDB)",
+        "standard_name": "time",
+        "comment": "TDB (barycentric dynamical time), a uniform scale without leap seconds",
+    }
+    return xr.Dataset(
+        vars_,
+        coords={
+            "time": ("time", traj.t_s, time_attrs),
+            "xyz": ("xyz", ["x", "y", "z"], {"long_name": "Cartesian component"}),
+        },
+        attrs=attrs,
+    )
 
 
 def write_netcdf(traj: "Trajectory", path) -> None:
