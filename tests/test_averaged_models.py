@@ -279,4 +279,4 @@ attitude = "free"
     tr = run_scenario(scn.loads(text))
     assert tr.model == "perturber-averaged" and tr.termination == "end" and len(tr) == 101
     tr.to_csv(tmp_path / "x.csv")
-    assert (tmp_path / "x.csv").read_text().splitlines()[0].startswith("t_s,x_km")
+    assert (tmp_path / "x.csv").read_text().splitlines()[0].startswith("t_s,date_tdb,x_km")

@@ -1,4 +1,7 @@
-"""``tetherdyn propagate SCENARIO.toml [--out run.nc] [--csv run.csv] [--oem F.oem] [--aem F.aem] [--spk F.bsp]``."""
+"""``tetherdyn propagate``: run a scenario; write netCDF, CSV, CCSDS OEM/AEM and a SPICE SPK.
+
+Usage: ``tetherdyn propagate S.toml --oem F.oem --aem F.aem --spk F.bsp`` (any subset, with
+``--out F.nc`` and ``--csv F.csv``)."""
 
 from __future__ import annotations
 
@@ -14,11 +17,13 @@ def register(sub) -> None:
     p.add_argument("--out", help="netCDF output (default: SCENARIO with .nc)")
     p.add_argument("--csv", help="CSV output (full double precision)")
     p.add_argument("--oem", help="CCSDS OEM 2.0 (KVN) ephemeris output")
-    p.add_argument("--aem", help="CCSDS AEM 1.0 (KVN) attitude output: rod direction and spin axis (full model)")
-    p.add_argument("--spk", help="SPICE SPK (type 13) kernel of the centre of mass (J2000/ICRF axes, centre 301)")
+    p.add_argument("--aem", help="CCSDS AEM 1.0 (KVN) attitude: rod direction and spin axis (full model)")
+    p.add_argument("--spk", help="SPICE SPK kernel (type 13) of the centre of mass: object -10001, "
+                                 "centre the primary (Moon 301), frame J2000 = ICRF axes")
     p.add_argument("--oem-frame", choices=["icrf", "native"], default="icrf",
-                   help="OEM/AEM axes: ICRF centred on the primary (default; Orekit, GMAT, SPICE resolve it) "
-                        "or the primary's mean-equator frame as integrated (native, not a CCSDS frame name)")
+                   help="OEM/AEM axes: ICRF centred on the primary (default; Orekit, GMAT, SPICE "
+                        "resolve it) or the primary's mean-equator frame as integrated (native, "
+                        "not a CCSDS frame name)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -38,11 +43,7 @@ def run(args) -> int:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"
     require_output_dirs(out, args.csv, args.oem, args.aem, args.spk)
-    if args.aem and (sc.propagation.model != "full" or sc.tether is None):
-        from ..errors import InputError
-
-        raise InputError("--aem needs the rod's phase: the full model with a [tether] "
-                         f"(this run: {sc.propagation.model}{'' if sc.tether else ', point mass'})")
+    _check_exports(args, sc)
     tr = run_scenario(sc, progress=not args.no_progress and sys.stderr.isatty())
     tr.to_netcdf(out)
     if args.csv:
@@ -55,8 +56,9 @@ def run(args) -> int:
         tr.to_aem(args.aem, frame="ICRF" if args.oem_frame == "icrf" else "native")
     if args.spk:
         tr.to_spk(args.spk)
-    msg = (f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s ({tr.date_tdb(tr.t_s[-1])} TDB; "
-           f"t = 0 is {tr.date_tdb(0.0)} TDB), termination: {tr.termination}"
+    msg = (f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s "
+           f"({tr.date_tdb(tr.t_s[-1])} TDB; t = 0 is {tr.date_tdb(0.0)} TDB), "
+           f"termination: {tr.termination}"
            + (f", steps: {tr.stats['nsteps']}" if "nsteps" in tr.stats else
               f", RHS evaluations: {tr.stats.get('nfev', '?')}")
            + f", wall: {tr.stats.get('wall_s', float('nan')):.2f} s -> {out}")
@@ -65,3 +67,16 @@ def run(args) -> int:
         print("tetherdyn: interrupted; the samples computed so far were written", file=sys.stderr)
         return 130
     return 0
+
+
+def _check_exports(args, sc) -> None:
+    """Refuse, before the run, an export the scenario cannot give (AEM without a rod phase, SPK of a
+    primary without a NAIF id)."""
+    from ..errors import InputError
+    from ..spk import NAIF_IDS
+
+    if args.aem and (sc.propagation.model != "full" or sc.tether is None):
+        raise InputError("--aem needs the rod's phase: the full model with a [tether] "
+                         f"(this run: {sc.propagation.model}{'' if sc.tether else ', point mass'})")
+    if args.spk and sc.primary.name.lower() not in NAIF_IDS:
+        raise InputError(f"--spk: no NAIF id for the primary {sc.primary.name!r}")
