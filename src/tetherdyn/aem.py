@@ -112,7 +112,7 @@ def _kv(key: str, value) -> str:
 
 
 def format_aem(
-    traj: "Trajectory",
+    traj: Trajectory,
     epoch: str | None = None,
     object_name: str | None = None,
     object_id: str | None = None,
@@ -140,7 +140,7 @@ def format_aem(
     R, ref_frame = export_rotation(traj.system.primary.name, frame, rotation)
     q = dcm_to_quaternion(body_frame_dcm(u @ R.T, h @ R.T))
     if creation_date is None:
-        creation_date = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
+        creation_date = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
     body = traj.system.primary.name.upper()
     tags = [epoch_plus(epoch, x) for x in t]
     note = (
@@ -188,7 +188,7 @@ def format_aem(
 
 
 def write_aem(
-    traj: "Trajectory",
+    traj: Trajectory,
     path,
     epoch: str | None = None,
     object_name: str | None = None,

@@ -28,13 +28,15 @@ Choices (see also docs/decisions.md, "OEM export" and "Interchange (issue 12)"):
 from __future__ import annotations
 
 import datetime as _dt
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .epochs import DEFAULT_EPOCH as _EPOCH0
-from .epochs import epoch_plus, parse_epoch as _parse_epoch, seconds_between
+from .epochs import epoch_plus, seconds_between
+from .epochs import parse_epoch as _parse_epoch
 from .errors import InputError
 from .frames import export_rotation, native_frame_name, pole_rotation  # noqa: F401  (re-exported)
 from .outputs import atomic_write
@@ -61,7 +63,7 @@ def _comment(text: str) -> list[str]:
     return [f"COMMENT {line}".rstrip() for line in text.splitlines()]
 
 
-def header_epoch(traj: "Trajectory", epoch: str | None, epoch_utc: str | None,
+def header_epoch(traj: Trajectory, epoch: str | None, epoch_utc: str | None,
                  time_system: str) -> tuple[str, str]:
     """(epoch of t = 0, time system) for a CCSDS message of ``traj`` (shared by OEM and AEM)."""
     if epoch_utc is not None:
@@ -79,7 +81,7 @@ def header_epoch(traj: "Trajectory", epoch: str | None, epoch_utc: str | None,
     return epoch, time_system
 
 
-def frame_comment(traj: "Trajectory", frame: str, R: np.ndarray) -> str:
+def frame_comment(traj: Trajectory, frame: str, R: np.ndarray) -> str:
     """COMMENT text defining the axes of a CCSDS message of ``traj`` (OEM and AEM)."""
     from .ephemeris import EphemerisPerturber
 
@@ -101,7 +103,7 @@ def _unique_times(t: np.ndarray) -> np.ndarray:
     return np.concatenate([[True], np.diff(t) > 0])
 
 
-def format_oem(traj: "Trajectory", epoch: str | None = None, object_name: str | None = None,
+def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | None = None,
                object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
                frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
                creation_date: str | None = None, interpolation_degree: int = 7) -> str:
@@ -122,7 +124,7 @@ def format_oem(traj: "Trajectory", epoch: str | None = None, object_name: str | 
         r, v = r @ R.T, v @ R.T
     frame_note = frame_comment(traj, frame, R)
     if creation_date is None:
-        creation_date = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
+        creation_date = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
     tether = traj.tether
     if object_name is None:
         object_name = "TETHERDYN TETHER" if tether is not None else "TETHERDYN POINT MASS"
@@ -149,7 +151,7 @@ def format_oem(traj: "Trajectory", epoch: str | None = None, object_name: str | 
     return "\n".join(lines) + "\n"
 
 
-def write_oem(traj: "Trajectory", path, epoch: str | None = None, object_name: str | None = None,
+def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str | None = None,
               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
               frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
               creation_date: str | None = None, interpolation_degree: int = 7) -> None:

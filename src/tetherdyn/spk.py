@@ -45,7 +45,7 @@ NAIF_ID_DEFAULT = -10001
 
 
 def write_spk(
-    traj: "Trajectory",
+    traj: Trajectory,
     path,
     naif_id: int = NAIF_ID_DEFAULT,
     *,

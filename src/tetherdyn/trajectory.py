@@ -19,10 +19,10 @@ import numpy as np
 from .attitude import angles_from_vectors, spin_axis_angles
 from .bodies import System
 from .elements import cartesian_to_kepler
-from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zonal_potential
-from .tether import Tether
 from .epochs import DEFAULT_EPOCH, iso_tdb
+from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zonal_potential
 from .outputs import atomic_write
+from .tether import Tether
 from .tether_loads import end_tensions_per_mass, tether_acceleration_and_torque
 
 __all__ = ["Trajectory", "atomic_write", "DEFAULT_EPOCH"]

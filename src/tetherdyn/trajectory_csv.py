@@ -49,7 +49,7 @@ CSV_COLUMNS = [
 NUMERIC_COLUMNS = [c for c in CSV_COLUMNS if c != "date_tdb"]
 
 
-def csv_table(traj: "Trajectory") -> np.ndarray:
+def csv_table(traj: Trajectory) -> np.ndarray:
     """(N, len(NUMERIC_COLUMNS)) array of the numeric CSV columns (angles in degrees)."""
     el = traj.elements()
     an = traj.angles()
@@ -78,7 +78,7 @@ def csv_table(traj: "Trajectory") -> np.ndarray:
     return np.column_stack(cols)
 
 
-def write_csv(traj: "Trajectory", path) -> None:
+def write_csv(traj: Trajectory, path) -> None:
     """Write the CSV of ``traj`` atomically (header row :data:`CSV_COLUMNS`, ``repr`` numbers)."""
     table = csv_table(traj)
     dates = [traj.date_tdb(t) for t in traj.t_s]

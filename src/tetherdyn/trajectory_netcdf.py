@@ -61,7 +61,7 @@ def _var(dims, data, units: str, long_name: str, **extra):
     return dims, data, attrs
 
 
-def trajectory_dataset(traj: "Trajectory"):
+def trajectory_dataset(traj: Trajectory):
     """xarray Dataset of ``traj`` with CF-1.10 metadata (netCDF-ready).
 
     Returns
@@ -195,6 +195,6 @@ def trajectory_dataset(traj: "Trajectory"):
     )
 
 
-def write_netcdf(traj: "Trajectory", path) -> None:
+def write_netcdf(traj: Trajectory, path) -> None:
     """Write :func:`trajectory_dataset` of ``traj`` to a netCDF-4 file, atomically."""
     write_dataset(trajectory_dataset(traj), path)
