@@ -190,3 +190,31 @@ CART = 'kind = "cartesian"\nr_km = [3000.0, 0.0, 0.0]\nv_km_s = [0.0, 1.2, 0.0]'
 def test_bad_orbit_tables(tmp_path, orbit, message):
     with pytest.raises(InputError, match=message):
         load(_write(tmp_path, "x.toml", orbit))
+
+
+def test_oem_written_by_orekit_starts_the_same(tmp_path):
+    """A foreign producer: Orekit parses our OEM and writes it again with its own KVN writer;
+    starting from Orekit's file gives the start (and epoch) of starting from ours, to one ulp."""
+    from .orekit_oracle import orekit_or_skip
+
+    orekit_or_skip()
+    from java.lang import StringBuilder
+    from org.orekit.data import DataSource
+    from org.orekit.files.ccsds.ndm import ParserBuilder, WriterBuilder
+    from org.orekit.files.ccsds.utils.generation import KvnGenerator
+
+    sc = load(_write(tmp_path, "a.toml", ELEMENTS))
+    run_scenario(sc).to_oem(tmp_path / "ours.oem")
+    oem = ParserBuilder().buildOemParser().parseMessage(DataSource(str(tmp_path / "ours.oem")))
+    text = StringBuilder()
+    gen = KvnGenerator(text, 25, "orekit.oem", 86400.0, 0)
+    WriterBuilder().buildOemWriter().writeMessage(gen, oem)
+    gen.close()
+    (tmp_path / "orekit.oem").write_text(str(text.toString()))
+    ours = load(_write(tmp_path, "b.toml", 'kind = "oem"\nfile = "ours.oem"'))
+    theirs = load(_write(tmp_path, "c.toml", 'kind = "oem"\nfile = "orekit.oem"'))
+    a, b = theirs.orbit.state, ours.orbit.state
+    assert (a.frame, a.epoch) == (b.frame, b.epoch) == ("icrf", "2030-01-01T00:00:00.000")
+    # Orekit keeps SI metres and divides by 1000 on output: one ulp at most
+    for x, y in ((a.r_km, b.r_km), (a.v_km_s, b.v_km_s)):
+        assert np.max(np.abs(np.subtract(x, y)) / np.abs(y)) <= 2.3e-16
