@@ -20,13 +20,14 @@ from .orekit_oracle import orekit_or_skip
 
 #: the Moon's IAU mean pole (constant terms, Archinal et al. 2011): our axes -> ICRF axes
 R_ICRF = pole_rotation(269.9949, 66.5392)
-DENSE_S = 30.0  # output step of the reference run [s]
-EVERY = 4  # the exported files keep every 4th sample: 120 s (the spin period is 600 s)
+DENSE_S = 15.0  # output step of the reference run [s]
+EVERY = 8  # the OEM and SPK keep every 8th sample: 120 s (the spin period is 600 s)
+EVERY_AEM = 2  # the AEM keeps every 2nd: 30 s, 1/20 of the spin period
 
 
 @pytest.fixture(scope="module")
 def dense():
-    """A full-model 20 km tether, 0.1 day sampled every 30 s (20 samples per spin period)."""
+    """A full-model 20 km tether, 0.1 day sampled every 15 s (40 samples per spin period)."""
     sys_ = system_preset("moon")
     T = Tether.from_period(20.0, 600.0)
     s0 = initial_state(
@@ -100,7 +101,7 @@ def test_oem_default_frame_read_by_orekit(dense, tmp_path):
     # between the samples: Orekit's interpolation against the 30 s reference states
     prop = oem.getSatellites().get("TETHERDYN-1").getPropagator()
     err = []
-    for k in range(0, len(sub.t_s) * EVERY - EVERY, 3):
+    for k in range(0, len(sub.t_s) * EVERY - EVERY, 5):
         pv = prop.propagate(_at_tdb(t0, dense.t_s[k])).getPVCoordinates(frame)
         x = np.array([pv.getPosition().getX(), pv.getPosition().getY(), pv.getPosition().getZ()])
         err.append(np.linalg.norm(x - 1e3 * R_ICRF @ dense.r_km[k]))
@@ -114,7 +115,7 @@ def test_native_frame_is_what_orekit_refuses(dense, tmp_path):
     from org.orekit.files.ccsds.ndm import ParserBuilder
 
     p = tmp_path / "native.oem"
-    write_oem(_every(dense, 40), p, frame="native")
+    write_oem(_every(dense, 80), p, frame="native")
     with pytest.raises(Exception, match="not valid in this CCSDS file context"):
         oem = ParserBuilder().buildOemParser().parseMessage(DataSource(str(p)))
         oem.getSegments().get(0).getMetadata().getFrame()
@@ -122,12 +123,15 @@ def test_native_frame_is_what_orekit_refuses(dense, tmp_path):
 
 def test_aem_read_by_orekit(dense, tmp_path):
     """Orekit parses the AEM; its attitude maps the rod direction to x_B and the spin axis to z_B
-    (ICRF axes) to 2e-15, and its quaternions are ours to one ulp (it renormalises them)."""
+    (ICRF axes) to 2e-15 at the samples, its quaternions are ours to one ulp (it renormalises
+    them), and its interpolation (30 s steps, 1/20 of the spin) is within 2e-6 rad between them."""
     orekit_or_skip()
     from org.hipparchus.geometry.euclidean.threed import Vector3D
     from org.orekit.data import DataSource
     from org.orekit.files.ccsds.ndm import ParserBuilder
+    from org.orekit.utils import AbsolutePVCoordinates, PVCoordinates
 
+    full, dense = dense, _every(dense, EVERY_AEM)
     p = tmp_path / "run.aem"
     write_aem(dense, p)
     aem = ParserBuilder().buildAemParser().parseMessage(DataSource(str(p)))
@@ -150,6 +154,18 @@ def test_aem_read_by_orekit(dense, tmp_path):
         dt = max(dt, abs(_tdb_seconds(c.getDate(), t0) - dense.t_s[k]))
     assert ex < 2e-15 and ez < 2e-15
     assert dq < 5e-16 and dt < 1e-9  # Orekit renormalises: one ulp
+    # between the samples: Orekit's attitude provider against the 15 s reference
+    provider = aem.getSatellites().get("TETHERDYN-1").getAttitudeProvider()
+    frame = ends.getFrameA().asFrame()
+    worst = 0.0
+    for k in range(1, len(dense) * EVERY_AEM - EVERY_AEM, EVERY_AEM):  # the midpoints
+        date = _at_tdb(t0, full.t_s[k])
+        pv = AbsolutePVCoordinates(frame, date, PVCoordinates(Vector3D.PLUS_I, Vector3D.ZERO))
+        rot = provider.getAttitude(pv, date, frame).getRotation()
+        a = rot.applyTo(Vector3D(*(R_ICRF @ full.u[k])))
+        b = rot.applyTo(Vector3D(*(R_ICRF @ full.h[k])))
+        worst = max(worst, np.hypot(a.getY(), a.getZ()), np.hypot(b.getX(), b.getY()))
+    assert 1e-9 < worst < 2e-6, f"interpolated attitude error {worst:.3g} rad"
 
 
 def test_aem_round_trip_own_reader(dense, tmp_path):
