@@ -315,7 +315,7 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
     extra = set(os_) - {*_ELEMENT_KEYS, "kind"}
     if extra:
         raise InputError(f"[orbit] {', '.join(sorted(extra))}: only with kind = \"cartesian\", \"opm\" or \"oem\"")
-    ok = {k: (_str("orbit", k, v, ORBIT_KINDS[:2]) if k == "kind" else _num("orbit", k, v))
+    ok = {k: (_str("orbit", k, v, ORBIT_KINDS) if k == "kind" else _num("orbit", k, v))
           for k, v in os_.items()}
     orbit = OrbitSpec(**ok)
     if not (0 <= orbit.e < 1):
