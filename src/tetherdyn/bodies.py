@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -52,12 +53,23 @@ class Primary:
         Reference radius R of the harmonic expansion and of the impact test [km].
     zonal : tuple of float
         Unnormalised zonal coefficients (J2, J3, ..., Jn); may be empty.
+    harmonics : SphericalHarmonicField or None
+        The whole field (normalised Cnm, Snm, :mod:`tetherdyn.gravity_field`); when given, the
+        full model uses it instead of ``zonal`` (which then holds its zonal J_n for the rest).
+    orientation : str
+        Body-fixed axes of ``harmonics``: ``"mean-equator"`` (the model's inertial axes; zonal
+        fields only) or ``"iau"`` (IAU/WGCCRE 2009 rotation, :mod:`tetherdyn.moon_orientation`).
+    orientation_epoch : str
+        ISO 8601 epoch (TDB) of t = 0 for the ``"iau"`` orientation.
     """
 
     name: str
     mu_km3_s2: float
     radius_km: float
     zonal: tuple[float, ...] = ()
+    harmonics: Any = None
+    orientation: str = "mean-equator"
+    orientation_epoch: str = "2030-01-01T00:00:00"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "zonal", tuple(float(j) for j in self.zonal))
@@ -86,8 +98,8 @@ class Primary:
         return replace(self, zonal=tuple(zonal))
 
     def point_mass(self) -> "Primary":
-        """The same body without its zonal harmonics."""
-        return replace(self, zonal=())
+        """The same body without its zonal harmonics (or its whole field)."""
+        return replace(self, zonal=(), harmonics=None, orientation="mean-equator")
 
 
 @dataclass(frozen=True)

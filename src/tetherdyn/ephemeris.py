@@ -24,7 +24,11 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km"]
+__all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km",
+           "sun_from_moon_icrf_km", "EPHEMERIS_BODIES", "SUN_MU_KM3_S2"]
+
+#: bodies the DE421 perturber can carry (``[perturber] bodies``)
+EPHEMERIS_BODIES = ("earth", "sun")
 
 J2000_JD = 2451545.0
 DE421_SPAN_JD = (2414992.5, 2524624.5)
@@ -73,6 +77,30 @@ def earth_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
     return out.reshape(np.shape(days) + (3,))
 
 
+def sun_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
+    """The Sun's position relative to the Moon (DE421), ICRF axes [km], shape (..., 3).
+
+    Moon = Earth-Moon barycentre + (Moon - Earth) EMRAT / (1 + EMRAT) (DE421's ``moon_share``).
+    """
+    d = np.atleast_1d(np.asarray(days, float))
+    if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
+        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
+    e = _ephemeris()
+    jd = np.full_like(d, jd_tdb)
+    moon = np.asarray(e.position("earthmoon", jd, d)) + e.moon_share * np.asarray(e.position("moon", jd, d))
+    out = (np.asarray(e.position("sun", jd, d)) - moon).T
+    return out.reshape(np.shape(days) + (3,))
+
+
+def _sun_mu() -> float:
+    e = _ephemeris()
+    return float(e.GMS * e.AU ** 3 / 86400.0 ** 2)
+
+
+#: the Sun's GM of DE421 (GMS AU^3/day^2) [km^3/s^2]
+SUN_MU_KM3_S2 = 132712440040.9446
+
+
 @dataclass(frozen=True)
 class EphemerisPerturber:
     """The Earth seen from the Moon, from DE421, in the Moon's mean-equator frame.
@@ -83,6 +111,8 @@ class EphemerisPerturber:
     mu_km3_s2 : Earth's gravitational parameter [km^3/s^2].
     segment_s : length of a Chebyshev segment [s].
     degree : Chebyshev degree per segment.
+    bodies : the bodies whose tides act, from ``("earth", "sun")``; the Earth's GM is
+        ``mu_km3_s2``, the Sun's :data:`SUN_MU_KM3_S2` (DE421).
     """
 
     epoch: str = "2030-01-01T00:00:00"
@@ -90,11 +120,33 @@ class EphemerisPerturber:
     name: str = "earth"
     segment_s: float = 86400.0
     degree: int = 12
+    bodies: tuple[str, ...] = ("earth",)
 
     def __post_init__(self) -> None:
         julian_date_tdb(self.epoch)
         if not (self.mu_km3_s2 > 0 and math.isfinite(self.mu_km3_s2)):
             raise InputError(f"perturber mu must be positive, got {self.mu_km3_s2}")
+        b = tuple(self.bodies)
+        if not b or len(set(b)) != len(b) or any(x not in EPHEMERIS_BODIES for x in b):
+            raise InputError(f"[perturber] bodies must be distinct names from {list(EPHEMERIS_BODIES)}, "
+                             f"got {list(b)}")
+        object.__setattr__(self, "bodies", b)
+        if b != ("earth",):
+            object.__setattr__(self, "name", "+".join(b))
+
+    def body_mu_km3_s2(self, body: str) -> float:
+        """GM of one of :attr:`bodies` [km^3/s^2]."""
+        return self.mu_km3_s2 if body == "earth" else SUN_MU_KM3_S2
+
+    def body_position_km(self, body: str, t_s) -> np.ndarray:
+        """Exact (jplephem) position of ``body`` at ``t_s`` s after the epoch, Moon mean equator [km]."""
+        t = np.asarray(t_s, float)
+        fn = earth_from_moon_icrf_km if body == "earth" else sun_from_moon_icrf_km
+        return fn(self.epoch_jd_tdb, t / 86400.0) @ moon_mean_equator_matrix().T
+
+    def tide_sources(self, t_s) -> list[tuple[float, np.ndarray]]:
+        """[(mu [km^3/s^2], position (..., 3) [km])] of every body, at ``t_s``."""
+        return [(self.body_mu_km3_s2(b), self.body_position_km(b, t_s)) for b in self.bodies]
 
     @property
     def epoch_jd_tdb(self) -> float:
@@ -109,24 +161,24 @@ class EphemerisPerturber:
     def segment_index(self, t_s: float) -> int:
         return int(math.floor(t_s / self.segment_s))
 
-    def segment_coefficients(self, k: int) -> tuple[float, float, np.ndarray]:
+    def segment_coefficients(self, k: int, body: str = "earth") -> tuple[float, float, np.ndarray]:
         """(t_mid [s], half width [s], Chebyshev coefficients (3, degree+1) [km]) of segment k."""
-        return _segment_fit(self, k)
+        return _segment_fit(self, k, body)
 
-    def fit_error_km(self, k: int, n_check: int = 97) -> float:
+    def fit_error_km(self, k: int, n_check: int = 97, body: str = "earth") -> float:
         """Largest distance between the Chebyshev fit and jplephem on segment k [km]."""
-        t_mid, half, c = self.segment_coefficients(k)
+        t_mid, half, c = self.segment_coefficients(k, body)
         t = np.linspace(t_mid - half, t_mid + half, n_check)
         fit = np.stack([np.polynomial.chebyshev.chebval((t - t_mid) / half, c[j]) for j in range(3)], axis=-1)
-        return float(np.max(np.linalg.norm(fit - self.position_km(t), axis=-1)))
+        return float(np.max(np.linalg.norm(fit - self.body_position_km(body, t), axis=-1)))
 
 
 @functools.lru_cache(maxsize=4096)
-def _segment_fit(pert: EphemerisPerturber, k: int):
+def _segment_fit(pert: EphemerisPerturber, k: int, body: str = "earth"):
     half = 0.5 * pert.segment_s
     t_mid = (k + 0.5) * pert.segment_s
     n = pert.degree + 1
     x = np.cos(np.pi * (np.arange(n) + 0.5) / n)  # Chebyshev nodes
-    P = pert.position_km(t_mid + half * x)
+    P = pert.body_position_km(body, t_mid + half * x)
     c = np.stack([np.polynomial.chebyshev.chebfit(x, P[:, j], pert.degree) for j in range(3)])
     return t_mid, half, c

@@ -42,6 +42,10 @@ class ModelStructure:
     tether: bool  # False: point-mass mode (6 state variables)
     ephemeris_degree: int = 0  # > 0: perturber position from a Chebyshev series per segment (DE421)
     kinematic: bool = False  # tether attitude prescribed: spin at constant rate in a fixed plane
+    n_ephemeris_bodies: int = 1  # DE421 bodies (earth, sun) when ephemeris_degree > 0
+    sh_degree: int = 0  # > 0: the whole field (tetherdyn.gravity_field) instead of the zonal list
+    sh_order: int = 0
+    iau_orientation: bool = False  # the field turns with the Moon (tetherdyn.moon_orientation)
 
     @property
     def n_state(self) -> int:
@@ -67,10 +71,22 @@ class ParameterLayout:
         self.s = take(st.n_nodes)
         self.f = take(st.n_nodes)
         if st.perturber and st.ephemeris_degree > 0:
-            # mu_p, t_mid, half width, then Chebyshev coefficients x(0..d), y(0..d), z(0..d)
-            self.perturber = take(3 + 3 * (st.ephemeris_degree + 1))
+            # per body: mu_p, t_mid, half width, then Chebyshev coefficients x(0..d), y(0..d), z(0..d)
+            self.perturber = take(st.n_ephemeris_bodies * (3 + 3 * (st.ephemeris_degree + 1)))
         else:
             self.perturber = take(10) if st.perturber else []  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
+        if st.sh_degree > 0:
+            from .gravity_field import coefficient_pairs
+
+            pairs = coefficient_pairs(st.sh_degree, st.sh_order)
+            self.sh_radius = take(1)[0]
+            self.sh_C = dict(zip(pairs, take(len(pairs))))
+            sp = [q for q in pairs if q[1] > 0]
+            self.sh_S = dict(zip(sp, take(len(sp))))
+        if st.iau_orientation:
+            from .moon_orientation import N_PHASES
+
+            self.orientation = take(N_PHASES)
         self.size = k
 
 
@@ -84,10 +100,17 @@ def structure_of(system: System, tether: Tether | None, n_cable: int | None = No
                  kinematic: bool = False) -> ModelStructure:
     nz = len(system.primary.zonal)
     has_p, deg = system.perturber is not None, _ephemeris_degree(system)
+    extra = {}
+    if deg > 0 and len(system.perturber.bodies) != 1:
+        extra["n_ephemeris_bodies"] = len(system.perturber.bodies)
+    sh = system.primary.harmonics
+    if sh is not None:
+        nz = 0
+        extra.update(sh_degree=sh.degree, sh_order=sh.order, iau_orientation=system.primary.orientation == "iau")
     if tether is None:
-        return ModelStructure(nz, 1, has_p, False, deg)
+        return ModelStructure(nz, 1, has_p, False, deg, **extra)
     s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
-    return ModelStructure(nz, len(s), has_p, True, deg, kinematic)
+    return ModelStructure(nz, len(s), has_p, True, deg, kinematic, **extra)
 
 
 def kinematic_parameters(st: ModelStructure, pars: np.ndarray, u0, w0) -> None:
@@ -112,8 +135,11 @@ def kinematic_rod(t, pars, lay: "ParameterLayout", cos=np.cos, sin=np.sin):
 def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.ndarray, k: int) -> None:
     """Write segment ``k``'s Chebyshev coefficients of the ephemeris perturber into ``pars`` (in place)."""
     lay = ParameterLayout(st)
-    t_mid, half, c = system.perturber.segment_coefficients(k)
-    pars[lay.perturber] = [system.perturber.mu_km3_s2, t_mid, half, *c.ravel()]
+    vals = []
+    for body in system.perturber.bodies:
+        t_mid, half, c = system.perturber.segment_coefficients(k, body)
+        vals += [system.perturber.body_mu_km3_s2(body), t_mid, half, *c.ravel()]
+    pars[lay.perturber] = vals
 
 
 def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
@@ -124,7 +150,19 @@ def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
     pr = system.primary
     p[lay.mu] = pr.mu_km3_s2
     p[lay.radius] = pr.radius_km
-    p[lay.zonal] = pr.zonal
+    p[lay.zonal] = pr.zonal if st.sh_degree == 0 else ()
+    if st.sh_degree > 0:
+        sh = pr.harmonics
+        p[lay.sh_radius] = sh.radius_km
+        for (n, m), k in lay.sh_C.items():
+            p[k] = sh.C[n, m]
+        for (n, m), k in lay.sh_S.items():
+            p[k] = sh.S[n, m]
+    if st.iau_orientation:
+        from .ephemeris import julian_date_tdb
+        from .moon_orientation import epoch_phases
+
+        p[lay.orientation] = epoch_phases(julian_date_tdb(pr.orientation_epoch))
     if tether is None:
         p[lay.inertia] = 1.0
         p[lay.s] = [0.0]
@@ -155,26 +193,49 @@ def _field(st: ModelStructure, lay: ParameterLayout):
     par = hy.par
     mu, R = par[lay.mu], par[lay.radius]
     J = [par[k] for k in lay.zonal]
+    bodies = []  # (mu_p, px, py, pz) of each perturber
     if st.perturber and st.ephemeris_degree > 0:
         d = st.ephemeris_degree
-        mp, t_mid, half = (par[k] for k in lay.perturber[:3])
-        tau = (hy.time - t_mid) / half
-        coef = [par[k] for k in lay.perturber[3:]]
-        px, py, pz = (_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3))
+        block = 3 + 3 * (d + 1)
+        for b in range(st.n_ephemeris_bodies):
+            ks = lay.perturber[b * block:(b + 1) * block]
+            mp, t_mid, half = (par[k] for k in ks[:3])
+            tau = (hy.time - t_mid) / half
+            coef = [par[k] for k in ks[3:]]
+            bodies.append((mp, *(_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3))))
     elif st.perturber:
         mp, rp, n_p, ph, e1x, e1y, e1z, e2x, e2y, e2z = (par[k] for k in lay.perturber)
         th = n_p * hy.time + ph
         c, s = hy.cos(th), hy.sin(th)
-        px, py, pz = rp * (c * e1x + s * e2x), rp * (c * e1y + s * e2y), rp * (c * e1z + s * e2z)
+        bodies.append((mp, rp * (c * e1x + s * e2x), rp * (c * e1y + s * e2y), rp * (c * e1z + s * e2z)))
+    primary = _primary_field(st, lay) if st.sh_degree > 0 else (
+        lambda x, y, z: zonal_acceleration(x, y, z, mu, R, J, sqrt=hy.sqrt))
 
     def field(x, y, z):
-        g = zonal_acceleration(x, y, z, mu, R, J, sqrt=hy.sqrt)
-        if st.perturber:
+        g = primary(x, y, z)
+        for mp, px, py, pz in bodies:
             gp = tidal_acceleration(x, y, z, px, py, pz, mp, sqrt=hy.sqrt)
             g = (g[0] + gp[0], g[1] + gp[1], g[2] + gp[2])
         return g
 
     return field
+
+
+def _primary_field(st: ModelStructure, lay: ParameterLayout):
+    """The whole field (:mod:`tetherdyn.gravity_field`) as heyoka expressions, turned with the Moon."""
+    from .gravity_field import body_field_in_model_frame
+
+    par = hy.par
+    n1 = st.sh_degree + 1
+    C = [[0.0] * n1 for _ in range(n1)]
+    S = [[0.0] * n1 for _ in range(n1)]
+    for (n, m), k in lay.sh_C.items():
+        C[n][m] = par[k]
+    for (n, m), k in lay.sh_S.items():
+        S[n][m] = par[k]
+    phases = [par[k] for k in lay.orientation] if st.iau_orientation else None
+    return body_field_in_model_frame(par[lay.mu], par[lay.sh_radius], C, S, st.sh_degree, st.sh_order,
+                                     hy.time, phases, sqrt=hy.sqrt, sin=hy.sin, cos=hy.cos, sum_=hy.sum)
 
 
 def build_equations(st: ModelStructure):
@@ -273,5 +334,5 @@ def compiled_integrator(st: ModelStructure, tol: float):
     """
     # compact mode compiles ~30x faster for many nodes and runs ~1.5x slower (measured,
     # docs/decisions.md): used for massive cables and high degrees only
-    compact = st.n_nodes > 2 or st.n_zonal > 12
+    compact = st.n_nodes > 2 or st.n_zonal > 12 or st.sh_degree > 12
     return copy.deepcopy(_template(st, float(tol), compact))

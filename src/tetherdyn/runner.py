@@ -38,6 +38,9 @@ def make_propagator(sc: Scenario):
 
     if isinstance(sc.perturber, EphemerisPerturber):
         raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
+    if sc.primary.harmonics is not None:
+        raise InputError(f"[primary] field = \"{sc.primary.harmonics.name}\" is available with the full model "
+                         f"only, not {model!r}")
 
     return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
                                     attitude=sc.propagation.attitude)
@@ -61,6 +64,8 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
 
         if isinstance(sc.perturber, EphemerisPerturber):
             raise InputError("[orbit] kind = \"mean\" is not available with the DE421 perturber")
+        if sc.primary.harmonics is not None:
+            raise InputError("[orbit] kind = \"mean\" is not available with [primary] field")
         from .averaged.mean_osculating import mean_to_osculating
 
         # mean (orbit-averaged) elements -> the osculating start whose one-orbit average they are

@@ -10,9 +10,13 @@ Example::
 
     [primary]
     preset = "moon"            # optional: mu_km3_s2, radius_km, zonal = [J2, J3, ...]
+    # field = "lp165p"         # or the whole field (full model): degree = N, order = M,
+    # degree = 50              #   orientation = "iau" (IAU 2009 rotation of the Moon, epoch
+    # order = 50               #   = [perturber] epoch); docs/physics.md "The real Moon"
     [perturber]
     preset = "earth"           # or "none"; optional: mu_km3_s2, distance_km, phase_deg, normal
     # ephemeris = "de421"      # the Earth from JPL DE421 instead of a circular orbit (full model)
+    # bodies = ["earth", "sun"]       # with the ephemeris: the bodies whose tides act
     # epoch = "2030-01-01T00:00:00"   # TDB epoch of t = 0
     [orbit]
     a_km = 3476.0
@@ -121,6 +125,10 @@ class Scenario:
             "primary": {"preset": self.primary_preset, "mu_km3_s2": p.mu_km3_s2, "radius_km": p.radius_km,
                         "zonal": list(p.zonal)},
         }
+        if p.harmonics is not None:  # the whole field (issue 10): field keys instead of zonal
+            del d["primary"]["zonal"]
+            d["primary"].update(field=p.harmonics.name, degree=p.harmonics.degree, order=p.harmonics.order,
+                                orientation=p.orientation)
         from .ephemeris import EphemerisPerturber
 
         if self.perturber is None:
@@ -128,7 +136,7 @@ class Scenario:
         elif isinstance(self.perturber, EphemerisPerturber):
             q = self.perturber
             d["perturber"] = {"preset": self.perturber_preset, "ephemeris": "de421", "epoch": q.epoch,
-                              "mu_km3_s2": q.mu_km3_s2}
+                              "mu_km3_s2": q.mu_km3_s2, "bodies": list(q.bodies)}
         else:
             q = self.perturber
             d["perturber"] = {"preset": self.perturber_preset, "mu_km3_s2": q.mu_km3_s2,
@@ -156,8 +164,8 @@ class Scenario:
 # ----------------------------------------------------------------------------- parsing
 
 _ALLOWED = {
-    "primary": {"preset", "mu_km3_s2", "radius_km", "zonal"},
-    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal", "ephemeris", "epoch"},
+    "primary": {"preset", "mu_km3_s2", "radius_km", "zonal", "field", "degree", "order", "orientation"},
+    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal", "ephemeris", "epoch", "bodies"},
     "orbit": {f.name for f in fields(OrbitSpec)},
     "tether": {f.name for f in fields(TetherSpec)},
     "propagation": {f.name for f in fields(PropagationSpec)},
@@ -220,8 +228,12 @@ def from_dict(d: dict) -> Scenario:
     prim = replace(prim, **over)
     # perturber
     qs = _section(d, "perturber", False)
+    if {"field", "degree", "order", "orientation"} & set(ps):
+        prim = _primary_field(ps, prim, qs)
     qname = _str("perturber", "preset", qs.get("preset", "default"))
     pert = perturber_preset(qname, prim)
+    if "bodies" in qs and not ("ephemeris" in qs or "epoch" in qs):
+        raise InputError("[perturber] bodies needs ephemeris = \"de421\"")
     if "ephemeris" in qs or "epoch" in qs:
         pert = _ephemeris_perturber(qs, prim, pert)
     elif pert is not None:
@@ -294,12 +306,42 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     del eph
     if prim.name != "moon" or circular is None or circular.name != "earth":
         raise InputError("[perturber] ephemeris = \"de421\" is available for the Earth perturbing the Moon")
-    extra = set(qs) - {"preset", "ephemeris", "epoch", "mu_km3_s2"}
+    extra = set(qs) - {"preset", "ephemeris", "epoch", "mu_km3_s2", "bodies"}
     if extra:
         raise InputError(f"[perturber] with an ephemeris takes no {', '.join(sorted(extra))}")
     mu = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
     epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
-    return EphemerisPerturber(epoch=epoch, mu_km3_s2=mu)
+    bodies = qs.get("bodies", ["earth"])
+    if not (isinstance(bodies, list) and all(isinstance(b, str) for b in bodies)):
+        raise InputError(f"[perturber] bodies must be a list of names like [\"earth\", \"sun\"], got {bodies!r}")
+    return EphemerisPerturber(epoch=epoch, mu_km3_s2=mu, bodies=tuple(bodies))
+
+
+def _primary_field(ps: dict, prim: Primary, qs: dict) -> Primary:
+    """``[primary] field / degree / order / orientation`` (issue 10): the whole field of the Moon."""
+    from .gravity_field import LP165P_MAX_DEGREE, lp165p
+
+    if "field" not in ps:
+        raise InputError("[primary] degree, order and orientation need field = \"lp165p\"")
+    _str("primary", "field", ps["field"], ("lp165p",))
+    if prim.name != "moon":
+        raise InputError(f"[primary] field = \"lp165p\" is the Moon's field, not {prim.name}'s")
+    if "zonal" in ps:
+        raise InputError("[primary] give either zonal or field, not both")
+    if "degree" not in ps:
+        raise InputError(f"[primary] field = \"lp165p\" needs degree = N (2..{LP165P_MAX_DEGREE})")
+    for k in ("degree", "order"):
+        if k in ps and (isinstance(ps[k], bool) or not isinstance(ps[k], int)):
+            raise InputError(f"[primary] {k} must be an integer, got {ps[k]!r}")
+    sh = lp165p(ps["degree"], ps.get("order", ps["degree"]))
+    orientation = _str("primary", "orientation", ps.get("orientation", "iau"), ("iau", "mean-equator"))
+    if orientation == "mean-equator" and sh.order > 0:
+        raise InputError("[primary] a field with order > 0 turns with the Moon: it needs orientation = \"iau\"")
+    epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
+    from .ephemeris import julian_date_tdb
+
+    julian_date_tdb(epoch)
+    return replace(prim, zonal=sh.zonal_J(), harmonics=sh, orientation=orientation, orientation_epoch=epoch)
 
 
 def loads(text: str) -> Scenario:

@@ -17,6 +17,7 @@ from .attitude import angles_from_vectors, spin_axis_angles
 from .bodies import System
 from .elements import cartesian_to_kepler
 from .gravity import tidal_acceleration, tidal_potential, zonal_acceleration, zonal_potential
+from .frames import IAU_POLES_DEG
 from .tether import Tether
 from .outputs import atomic_write
 from .tether_loads import end_tensions_per_mass, tether_acceleration_and_torque
@@ -102,19 +103,31 @@ class Trajectory:
     def _node_fields(self):
         pr = self.system.primary
         pt = self.system.perturber
-        P = pt.position_km(self.t_s) if pt is not None else None
+        tides = [] if pt is None else (pt.tide_sources(self.t_s) if hasattr(pt, "tide_sources")
+                                       else [(pt.mu_km3_s2, pt.position_km(self.t_s))])
+        if pr.harmonics is not None:  # the whole field (tetherdyn.gravity_field)
+            from .gravity_field import primary_field_numpy, primary_potential_numpy
+
+            g_primary = primary_field_numpy(pr, self.t_s)
+            v_primary = primary_potential_numpy(pr, self.t_s)
+        else:
+            def g_primary(x, y, z):
+                return zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
+
+            def v_primary(x, y, z):
+                return zonal_potential(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
 
         def field(x, y, z):
-            g = zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
-            if P is not None:
-                gp = tidal_acceleration(x, y, z, P[:, 0], P[:, 1], P[:, 2], pt.mu_km3_s2)
+            g = g_primary(x, y, z)
+            for mu_p, P in tides:
+                gp = tidal_acceleration(x, y, z, P[:, 0], P[:, 1], P[:, 2], mu_p)
                 g = tuple(a + b for a, b in zip(g, gp))
             return g
 
         def potential(x, y, z):
-            V = zonal_potential(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
-            if P is not None:
-                V = V + tidal_potential(x, y, z, P[:, 0], P[:, 1], P[:, 2], pt.mu_km3_s2)
+            V = v_primary(x, y, z)
+            for mu_p, P in tides:
+                V = V + tidal_potential(x, y, z, P[:, 0], P[:, 1], P[:, 2], mu_p)
             return V
 
         return field, potential
@@ -217,6 +230,20 @@ class Trajectory:
                 attrs["perturber_distance_km"] = pt.distance_km
             if hasattr(pt, "epoch"):
                 attrs["perturber_ephemeris"] = "JPL DE421"
+        attrs["time_scale"] = "TDB"
+        if pr.name in IAU_POLES_DEG:
+            ra, dec = IAU_POLES_DEG[pr.name]
+            attrs["frame_axes"] = (f"z = the IAU/WGCCRE constant mean pole of {pr.name} (RA {ra} deg, Dec {dec} deg "
+                                   "in ICRF), x = the ascending node of that equator on the ICRF equator")
+        if pr.harmonics is not None:
+            attrs.update(primary_field=pr.harmonics.name, primary_field_degree=pr.harmonics.degree,
+                         primary_field_order=pr.harmonics.order, primary_field_frame=pr.harmonics.frame,
+                         primary_field_source=pr.harmonics.source, primary_orientation=pr.orientation)
+            if pr.orientation == "iau":
+                attrs["primary_orientation_model"] = ("IAU/WGCCRE 2009 (Archinal et al. 2011), epoch "
+                                                      f"{pr.orientation_epoch} TDB")
+        if pt is not None and hasattr(pt, "bodies"):
+            attrs["perturber_bodies"] = ", ".join(pt.bodies)
         if self.tether:
             tt = self.tether
             attrs.update(tether_length_km=tt.length_km, tether_mass1_kg=tt.mass1_kg, tether_mass2_kg=tt.mass2_kg,
