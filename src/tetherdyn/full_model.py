@@ -334,5 +334,5 @@ def compiled_integrator(st: ModelStructure, tol: float):
     """
     # compact mode compiles ~30x faster for many nodes and runs ~1.5x slower (measured,
     # docs/decisions.md): used for massive cables and high degrees only
-    compact = st.n_nodes > 2 or st.n_zonal > 12 or st.sh_degree > 12
+    compact = st.n_nodes > 2 or st.n_zonal > 12 or st.sh_degree > 0  # whole field: always compact
     return copy.deepcopy(_template(st, float(tol), compact))

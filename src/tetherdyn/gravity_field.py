@@ -36,16 +36,23 @@ from __future__ import annotations
 import functools
 import gzip
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import resources
-from typing import Callable
 
 import numpy as np
 
 from .errors import InputError
 
-__all__ = ["SphericalHarmonicField", "lp165p", "LP165P_MAX_DEGREE", "sh_potential",
-           "sh_acceleration", "solid_harmonics", "coefficient_pairs"]
+__all__ = [
+    "LP165P_MAX_DEGREE",
+    "SphericalHarmonicField",
+    "coefficient_pairs",
+    "lp165p",
+    "sh_acceleration",
+    "sh_potential",
+    "solid_harmonics",
+]
 
 #: highest degree of the shipped LP165P file
 LP165P_MAX_DEGREE = 165
@@ -92,7 +99,7 @@ class SphericalHarmonicField:
 
 def coefficient_pairs(degree: int, order: int) -> list[tuple[int, int]]:
     """The (n, m) retained by a (degree, order) truncation, n = 2..N, m = 0..min(n, M), in order."""
-    return [(n, m) for n in range(2, degree + 1) for m in range(0, min(n, order) + 1)]
+    return [(n, m) for n in range(2, degree + 1) for m in range(min(n, order) + 1)]
 
 
 @functools.lru_cache(maxsize=1)
@@ -156,7 +163,7 @@ def solid_harmonics(x, y, z, radius, nmax: int, mmax: int, sqrt: Callable = np.s
     x0, y0, z0 = radius * x * inv_r2, radius * y * inv_r2, radius * z * inv_r2
     V = {(0, 0): radius / sqrt(r2)}
     W = {(0, 0): 0.0}  # W_n0 = 0: a plain zero, so no expression is built for it
-    for m in range(0, min(nmax, mmax) + 1):
+    for m in range(min(nmax, mmax) + 1):
         if m > 0:
             c = math.sqrt(3.0) if m == 1 else math.sqrt((2 * m + 1) / (2 * m))
             vp, wp = V[(m - 1, m - 1)], W[(m - 1, m - 1)]
@@ -193,7 +200,7 @@ def sh_potential(x, y, z, mu, radius, C, S, degree: int, order: int, sqrt: Calla
     return -(mu / radius) * U
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _acc_factors(n: int, m: int) -> tuple[float, float, float]:
     """(f_plus, f_minus, f_z): eq. 3.33 of Montenbruck & Gill for normalised C, S, V, W.
 

@@ -26,12 +26,19 @@ epoch-dependent parts so that the time-dependent parts stay small and accurate.
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
-__all__ = ["E_ARGS_DEG", "N_PHASES", "epoch_phases", "angles_rad", "icrf_to_body",
-           "model_to_body", "iau_moon_angles_deg"]
+__all__ = [
+    "E_ARGS_DEG",
+    "N_PHASES",
+    "angles_rad",
+    "epoch_phases",
+    "iau_moon_angles_deg",
+    "icrf_to_body",
+    "model_to_body",
+]
 
 J2000_JD = 2451545.0
 DAY_S = 86400.0
