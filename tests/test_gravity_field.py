@@ -184,6 +184,29 @@ def test_compiled_point_mass_field_equals_numpy_degree_50():
         assert np.linalg.norm(out - ref) <= 1e-14 * np.linalg.norm(ref)
 
 
+def test_de421_principal_axis_orientation_compiled_equals_numpy():
+    """orientation = "de421": DE421's libration angles, Chebyshev-fitted per segment (compiled)
+    against jplephem's exact angles (NumPy); the PA frame differs from the IAU one by ~100 arcsec."""
+    epoch = "2030-06-01T00:00:00"
+    pert = EphemerisPerturber(epoch=epoch, bodies=("earth",))
+    assert pert.fit_error_km(7, body="librations") < 1e-10  # rad
+    pr = dataclasses.replace(moon(), harmonics=lp165p(6, 6), orientation="de421", orientation_epoch=epoch)
+    sysm = System(pr, pert)
+    st = structure_of(sysm, None)
+    V, eqs, _ = build_equations(st)
+    cf = hy.cfunc([e[1] for e in eqs][3:6], vars=V, compact_mode=True)
+    pars = parameter_values(st, sysm, None)
+    r, t = np.array([1500.0, 700.0, -1000.0]), 4321.0
+    ref = np.array(primary_field_numpy(pr, t)(*r))
+    ref = ref + np.array(tidal_acceleration(*r, *pert.body_position_km("earth", t), pert.mu_km3_s2))
+    out = cf(np.r_[r, 0, 0, 0], pars=pars, time=t)
+    assert np.linalg.norm(out - ref) <= 1e-14 * np.linalg.norm(ref)
+    iau = np.array(primary_field_numpy(dataclasses.replace(pr, orientation="iau"), t)(*r))
+    assert np.linalg.norm(iau - np.array(primary_field_numpy(pr, t)(*r))) > 1e-11
+    with pytest.raises(InputError, match="DE421 perturber"):
+        structure_of(System(pr, None), None)
+
+
 # values recorded on the main branch (commit 3b1e55d) before the whole field existed
 MAIN_PM = [-517.3263313857644, -1295.6173460456223, -1306.048222426214, 1.50078481860495,
            -0.03279143608169185, -0.5445989443469827]
@@ -277,6 +300,15 @@ def test_scenario_bad_values_one_line_errors(old, new, msg):
     with pytest.raises(InputError) as exc:
         scn.loads(text)
     assert msg in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_de421_orientation_key():
+    sc = scn.loads(BASE.replace('orientation = "iau"', 'orientation = "de421"'))
+    assert sc.primary.orientation == "de421" and scn.loads(scn.dumps(sc)) == sc
+    text = BASE.replace('orientation = "iau"', 'orientation = "de421"').replace(
+        'ephemeris = "de421"\nbodies = ["earth", "sun"]\nepoch = "2030-01-01T00:00:00"', 'preset = "none"')
+    with pytest.raises(InputError, match="needs \\[perturber\\] ephemeris"):
+        scn.loads(text)
 
 
 def test_bodies_need_the_ephemeris_and_field_needs_the_full_model():

@@ -58,7 +58,8 @@ class Primary:
         full model uses it instead of ``zonal`` (which then holds its zonal J_n for the rest).
     orientation : str
         Body-fixed axes of ``harmonics``: ``"mean-equator"`` (the model's inertial axes; zonal
-        fields only) or ``"iau"`` (IAU/WGCCRE 2009 rotation, :mod:`tetherdyn.moon_orientation`).
+        fields only), ``"iau"`` (IAU/WGCCRE 2009 rotation, :mod:`tetherdyn.moon_orientation`) or
+        ``"de421"`` (DE421's libration angles: the principal-axis frame).
     orientation_epoch : str
         ISO 8601 epoch (TDB) of t = 0 for the ``"iau"`` orientation.
     """

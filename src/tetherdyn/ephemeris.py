@@ -25,7 +25,7 @@ import numpy as np
 from .errors import InputError
 
 __all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km",
-           "sun_from_moon_icrf_km", "EPHEMERIS_BODIES", "SUN_MU_KM3_S2"]
+           "sun_from_moon_icrf_km", "moon_libration_angles_rad", "EPHEMERIS_BODIES", "SUN_MU_KM3_S2"]
 
 #: bodies the DE421 perturber can carry (``[perturber] bodies``)
 EPHEMERIS_BODIES = ("earth", "sun")
@@ -92,6 +92,16 @@ def sun_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
     return out.reshape(np.shape(days) + (3,))
 
 
+def moon_libration_angles_rad(jd_tdb: float, days=0.0) -> np.ndarray:
+    """DE421's lunar libration angles (phi, theta, psi) [rad], shape (..., 3): the Moon's
+    principal-axis frame is ``r_PA = Rz(psi) Rx(theta) Rz(phi) r_ICRF`` (psi is not wrapped)."""
+    d = np.atleast_1d(np.asarray(days, float))
+    if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
+        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
+    out = np.asarray(_ephemeris().position("librations", np.full_like(d, jd_tdb), d)).T
+    return out.reshape(np.shape(days) + (3,))
+
+
 def _sun_mu() -> float:
     e = _ephemeris()
     return float(e.GMS * e.AU ** 3 / 86400.0 ** 2)
@@ -141,6 +151,8 @@ class EphemerisPerturber:
     def body_position_km(self, body: str, t_s) -> np.ndarray:
         """Exact (jplephem) position of ``body`` at ``t_s`` s after the epoch, Moon mean equator [km]."""
         t = np.asarray(t_s, float)
+        if body == "librations":  # the Moon's PA Euler angles [rad] (not a position; same fitting)
+            return moon_libration_angles_rad(self.epoch_jd_tdb, t / 86400.0)
         fn = earth_from_moon_icrf_km if body == "earth" else sun_from_moon_icrf_km
         return fn(self.epoch_jd_tdb, t / 86400.0) @ moon_mean_equator_matrix().T
 

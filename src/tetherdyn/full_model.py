@@ -46,6 +46,7 @@ class ModelStructure:
     sh_degree: int = 0  # > 0: the whole field (tetherdyn.gravity_field) instead of the zonal list
     sh_order: int = 0
     iau_orientation: bool = False  # the field turns with the Moon (tetherdyn.moon_orientation)
+    de421_orientation: bool = False  # ... by DE421's libration angles (Chebyshev per ephemeris segment)
 
     @property
     def n_state(self) -> int:
@@ -87,6 +88,8 @@ class ParameterLayout:
             from .moon_orientation import N_PHASES
 
             self.orientation = take(N_PHASES)
+        if st.de421_orientation:  # t_mid, half width, Chebyshev coefficients of phi, theta, psi
+            self.librations = take(2 + 3 * (st.ephemeris_degree + 1))
         self.size = k
 
 
@@ -106,7 +109,12 @@ def structure_of(system: System, tether: Tether | None, n_cable: int | None = No
     sh = system.primary.harmonics
     if sh is not None:
         nz = 0
-        extra.update(sh_degree=sh.degree, sh_order=sh.order, iau_orientation=system.primary.orientation == "iau")
+        extra.update(sh_degree=sh.degree, sh_order=sh.order, iau_orientation=system.primary.orientation == "iau",
+                     de421_orientation=system.primary.orientation == "de421")
+        if extra["de421_orientation"] and deg == 0:
+            from .errors import InputError
+
+            raise InputError("orientation = \"de421\" needs the DE421 perturber ([perturber] ephemeris = \"de421\")")
     if tether is None:
         return ModelStructure(nz, 1, has_p, False, deg, **extra)
     s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
@@ -140,6 +148,9 @@ def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.nd
         t_mid, half, c = system.perturber.segment_coefficients(k, body)
         vals += [system.perturber.body_mu_km3_s2(body), t_mid, half, *c.ravel()]
     pars[lay.perturber] = vals
+    if st.de421_orientation:
+        t_mid, half, c = system.perturber.segment_coefficients(k, "librations")
+        pars[lay.librations] = [t_mid, half, *c.ravel()]
 
 
 def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
@@ -234,8 +245,20 @@ def _primary_field(st: ModelStructure, lay: ParameterLayout):
     for (n, m), k in lay.sh_S.items():
         S[n][m] = par[k]
     phases = [par[k] for k in lay.orientation] if st.iau_orientation else None
+    matrix = None
+    if st.de421_orientation:
+        from .frames import mean_equator_to_icrf
+        from .moon_orientation import icrf_to_pa, times_matrix
+
+        d = st.ephemeris_degree
+        t_mid, half = par[lay.librations[0]], par[lay.librations[1]]
+        coef = [par[k] for k in lay.librations[2:]]
+        tau = (hy.time - t_mid) / half
+        ang = [_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3)]
+        matrix = times_matrix(icrf_to_pa(*ang, sin=hy.sin, cos=hy.cos), mean_equator_to_icrf("moon"))
     return body_field_in_model_frame(par[lay.mu], par[lay.sh_radius], C, S, st.sh_degree, st.sh_order,
-                                     hy.time, phases, sqrt=hy.sqrt, sin=hy.sin, cos=hy.cos, sum_=hy.sum)
+                                     hy.time, phases, sqrt=hy.sqrt, sin=hy.sin, cos=hy.cos, sum_=hy.sum,
+                                     matrix=matrix)
 
 
 def build_equations(st: ModelStructure):

@@ -259,7 +259,7 @@ def sh_acceleration(x, y, z, mu, radius, C, S, degree: int, order: int, sqrt: Ca
 
 def body_field_in_model_frame(mu, radius, C, S, degree: int, order: int, t_s=None, phases=None,
                               sqrt: Callable = np.sqrt, sin: Callable = np.sin, cos: Callable = np.cos,
-                              sum_: Callable | None = None):
+                              sum_: Callable | None = None, matrix=None):
     """``field(x, y, z) -> (gx, gy, gz)`` in the model's inertial frame (any backend).
 
     With ``phases`` (:func:`tetherdyn.moon_orientation.epoch_phases`, numbers or parameters) the
@@ -267,14 +267,16 @@ def body_field_in_model_frame(mu, radius, C, S, degree: int, order: int, t_s=Non
     :func:`sh_acceleration` and turned back (g_model = A^T g_body, A the model -> body matrix of
     :func:`tetherdyn.moon_orientation.model_to_body`, model axes = the Moon's mean equator of
     :func:`tetherdyn.frames.mean_equator_to_icrf`). Without ``phases`` the body axes are the
-    model's axes.
+    model's axes. ``matrix`` (rows of the model -> body matrix) replaces ``phases`` for the
+    DE421 principal-axis orientation.
     """
-    if phases is None:
+    if phases is None and matrix is None:
         return lambda x, y, z: sh_acceleration(x, y, z, mu, radius, C, S, degree, order, sqrt=sqrt, sum_=sum_)
     from .frames import mean_equator_to_icrf
     from .moon_orientation import model_to_body
 
-    A = model_to_body(t_s, phases, mean_equator_to_icrf("moon"), sin=sin, cos=cos)
+    A = matrix if matrix is not None else model_to_body(t_s, phases, mean_equator_to_icrf("moon"), sin=sin,
+                                                        cos=cos)
 
     def field(x, y, z):
         xb = [A[i][0] * x + A[i][1] * y + A[i][2] * z for i in range(3)]
@@ -284,32 +286,40 @@ def body_field_in_model_frame(mu, radius, C, S, degree: int, order: int, t_s=Non
     return field
 
 
+def model_to_body_numpy(primary, t_s):
+    """Rows of the model -> body matrix of ``primary``'s orientation at ``t_s`` (NumPy), or None.
+
+    ``"iau"``: IAU/WGCCRE 2009; ``"de421"``: DE421's libration angles (exact, from jplephem).
+    """
+    if primary.orientation not in ("iau", "de421"):
+        return None
+    from .ephemeris import julian_date_tdb, moon_libration_angles_rad
+    from .frames import mean_equator_to_icrf
+    from .moon_orientation import epoch_phases, icrf_to_pa, model_to_body, times_matrix
+
+    jd = julian_date_tdb(primary.orientation_epoch)
+    t = np.asarray(t_s, float)
+    if primary.orientation == "iau":
+        return model_to_body(t, epoch_phases(jd), mean_equator_to_icrf("moon"))
+    ang = moon_libration_angles_rad(jd, t / 86400.0)
+    return times_matrix(icrf_to_pa(ang[..., 0], ang[..., 1], ang[..., 2]), mean_equator_to_icrf("moon"))
+
+
 def primary_field_numpy(primary, t_s):
     """NumPy ``field(x, y, z)`` of a :class:`~tetherdyn.bodies.Primary` with ``harmonics``, at
     times ``t_s`` [s from its orientation epoch] (broadcast against the positions)."""
     sh = primary.harmonics
-    phases = None
-    if primary.orientation == "iau":
-        from .ephemeris import julian_date_tdb
-        from .moon_orientation import epoch_phases
-
-        phases = epoch_phases(julian_date_tdb(primary.orientation_epoch))
     return body_field_in_model_frame(primary.mu_km3_s2, sh.radius_km, sh.C, sh.S, sh.degree, sh.order,
-                                     np.asarray(t_s, float), phases)
+                                     matrix=model_to_body_numpy(primary, t_s))
 
 
 def primary_potential_numpy(primary, t_s):
     """NumPy ``potential(x, y, z)`` [km^2/s^2] matching :func:`primary_field_numpy`."""
     sh = primary.harmonics
     mu = primary.mu_km3_s2
-    if primary.orientation != "iau":
+    A = model_to_body_numpy(primary, t_s)
+    if A is None:
         return lambda x, y, z: sh_potential(x, y, z, mu, sh.radius_km, sh.C, sh.S, sh.degree, sh.order)
-    from .ephemeris import julian_date_tdb
-    from .frames import mean_equator_to_icrf
-    from .moon_orientation import epoch_phases, model_to_body
-
-    A = model_to_body(np.asarray(t_s, float), epoch_phases(julian_date_tdb(primary.orientation_epoch)),
-                      mean_equator_to_icrf("moon"))
 
     def potential(x, y, z):
         xb = [A[i][0] * x + A[i][1] * y + A[i][2] * z for i in range(3)]

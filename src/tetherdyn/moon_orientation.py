@@ -110,6 +110,24 @@ def icrf_to_body(alpha, delta, W, sin: Callable = np.sin, cos: Callable = np.cos
             [m1[2][j] for j in range(3)]]
 
 
+def icrf_to_pa(phi, theta, psi, sin: Callable = np.sin, cos: Callable = np.cos):
+    """Rows of ``Rz(psi) Rx(theta) Rz(phi)`` (ICRF -> DE421 principal axes; any backend)."""
+    cf, sf = cos(phi), sin(phi)
+    ct, st = cos(theta), sin(theta)
+    cp, sp = cos(psi), sin(psi)
+    m1 = [[cf, sf, 0.0], [-ct * sf, ct * cf, st], [st * sf, -st * cf, ct]]  # Rx(theta) Rz(phi)
+    return [[cp * m1[0][j] + sp * m1[1][j] for j in range(3)],
+            [-sp * m1[0][j] + cp * m1[1][j] for j in range(3)],
+            [m1[2][j] for j in range(3)]]
+
+
+def times_matrix(B, model_to_icrf: np.ndarray):
+    """Rows of ``B @ model_to_icrf`` for rows ``B`` of expressions and a numeric 3x3 matrix."""
+    Mx = np.asarray(model_to_icrf, float)
+    return [[sum_terms([B[i][k] * float(Mx[k, j]) for k in range(3) if Mx[k, j] != 0.0])
+             for j in range(3)] for i in range(3)]
+
+
 def model_to_body(t_s, phases: Sequence, model_to_icrf: np.ndarray, sin: Callable = np.sin,
                   cos: Callable = np.cos):
     """Rows of the matrix taking model-frame vectors to body (IAU) axes at ``t_s`` (any backend).
@@ -118,9 +136,7 @@ def model_to_body(t_s, phases: Sequence, model_to_icrf: np.ndarray, sin: Callabl
     (:func:`tetherdyn.frames.mean_equator_to_icrf`).
     """
     B = icrf_to_body(*angles_rad(t_s, phases, sin=sin, cos=cos), sin=sin, cos=cos)
-    Mx = np.asarray(model_to_icrf, float)
-    return [[sum_terms([B[i][k] * float(Mx[k, j]) for k in range(3) if Mx[k, j] != 0.0])
-             for j in range(3)] for i in range(3)]
+    return times_matrix(B, model_to_icrf)
 
 
 def sum_terms(terms):

@@ -334,7 +334,9 @@ def _primary_field(ps: dict, prim: Primary, qs: dict) -> Primary:
         if k in ps and (isinstance(ps[k], bool) or not isinstance(ps[k], int)):
             raise InputError(f"[primary] {k} must be an integer, got {ps[k]!r}")
     sh = lp165p(ps["degree"], ps.get("order", ps["degree"]))
-    orientation = _str("primary", "orientation", ps.get("orientation", "iau"), ("iau", "mean-equator"))
+    orientation = _str("primary", "orientation", ps.get("orientation", "iau"), ("iau", "de421", "mean-equator"))
+    if orientation == "de421" and "ephemeris" not in qs and "epoch" not in qs:
+        raise InputError("[primary] orientation = \"de421\" needs [perturber] ephemeris = \"de421\"")
     if orientation == "mean-equator" and sh.order > 0:
         raise InputError("[primary] a field with order > 0 turns with the Moon: it needs orientation = \"iau\"")
     epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
