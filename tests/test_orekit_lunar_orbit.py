@@ -2,7 +2,7 @@
 
 Orekit is the oracle: its IAU Moon (``PredefinedIAUPoles``), its Holmes-Featherstone model fed
 our LP165P coefficients, its DE440 Earth and Sun. The script benchmarks/orekit_lunar_orbit.py
-runs the same comparison at degree 50 (3.2 m over 7 days, measured).
+runs the same comparison at degree 50 (3.2 m over 7 days, measured; this test at 20 x 20: 0.29 m).
 """
 
 from __future__ import annotations
