@@ -157,19 +157,31 @@ class Trajectory:
     def _node_fields(self):
         pr = self.system.primary
         pt = self.system.perturber
-        P = pt.position_km(self.t_s) if pt is not None else None
+        tides = [] if pt is None else (pt.tide_sources(self.t_s) if hasattr(pt, "tide_sources")
+                                       else [(pt.mu_km3_s2, pt.position_km(self.t_s))])
+        if pr.harmonics is not None:  # the whole field (tetherdyn.gravity_field)
+            from .gravity_field import primary_field_numpy, primary_potential_numpy
+
+            g_primary = primary_field_numpy(pr, self.t_s)
+            v_primary = primary_potential_numpy(pr, self.t_s)
+        else:
+            def g_primary(x, y, z):
+                return zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
+
+            def v_primary(x, y, z):
+                return zonal_potential(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
 
         def field(x, y, z):
-            g = zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
-            if P is not None:
-                gp = tidal_acceleration(x, y, z, P[:, 0], P[:, 1], P[:, 2], pt.mu_km3_s2)
+            g = g_primary(x, y, z)
+            for mu_p, P in tides:
+                gp = tidal_acceleration(x, y, z, P[:, 0], P[:, 1], P[:, 2], mu_p)
                 g = tuple(a + b for a, b in zip(g, gp))
             return g
 
         def potential(x, y, z):
-            V = zonal_potential(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
-            if P is not None:
-                V = V + tidal_potential(x, y, z, P[:, 0], P[:, 1], P[:, 2], pt.mu_km3_s2)
+            V = v_primary(x, y, z)
+            for mu_p, P in tides:
+                V = V + tidal_potential(x, y, z, P[:, 0], P[:, 1], P[:, 2], mu_p)
             return V
 
         return field, potential

@@ -152,8 +152,23 @@ def trajectory_dataset(traj: Trajectory):
     if n:
         attrs["time_coverage_start"] = traj.date_tdb(float(traj.t_s[0]))
         attrs["time_coverage_end"] = traj.date_tdb(float(traj.t_s[-1]))
+    if pr.harmonics is not None:  # the whole field (tetherdyn.gravity_field) and its orientation
+        attrs.update(
+            primary_field=pr.harmonics.name,
+            primary_field_degree=pr.harmonics.degree,
+            primary_field_order=pr.harmonics.order,
+            primary_field_frame=pr.harmonics.frame,
+            primary_field_source=pr.harmonics.source,
+            primary_orientation=pr.orientation,
+        )
+        if pr.orientation == "iau":
+            attrs["primary_orientation_model"] = (
+                f"IAU/WGCCRE 2009 (Archinal et al. 2011), epoch {pr.orientation_epoch} TDB"
+            )
     if pt is not None:
         attrs["perturber_mu_km3_s2"] = pt.mu_km3_s2
+        if getattr(pt, "bodies", None):
+            attrs["perturber_bodies"] = ", ".join(pt.bodies)
         if isinstance(pt, EphemerisPerturber):
             attrs["perturber_kind"] = "ephemeris"
             attrs["perturber_ephemeris"] = "JPL DE421"
