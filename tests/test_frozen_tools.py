@@ -19,7 +19,8 @@ from tetherdyn.frozen.design import design_length
 from tetherdyn.frozen.finder import EngineRates, find_frozen, ns_from_vectors, vectors_from_ns
 from tetherdyn.frozen.lifetime import lifetime_days, lifetime_map
 from tetherdyn.frozen.loci import (eccentricity_curves, inclination_ranges, locus_fixed_a, locus_fixed_length,
-                                   plot_loci, save_dataset, section_v_checks)
+                                   save_dataset, section_v_checks)
+from tetherdyn.plotting.loci import plot_loci
 from tetherdyn.frozen.secular import rates_ns
 from tetherdyn.frozen.stability import family_stability, jacobian_ns, stability
 
@@ -59,8 +60,10 @@ def test_locus_datasets_roundtrip_and_plot(m, tmp_path):
     back = xr.open_dataset(files[0])
     np.testing.assert_array_equal(back["a_km"].values, A["a_km"].values)
     assert back.attrs["length_km"] == 40.0
-    png = plot_loci(A, B, str(tmp_path / "loci.png"))
-    assert (tmp_path / "loci.png").stat().st_size > 10000 and png.endswith(".png")
+    info = plot_loci(A, B, str(tmp_path / "loci.png"))
+    assert (tmp_path / "loci.png").stat().st_size > 10000
+    assert [ax["xlabel"] for ax in info["axes"][:2]] == ["inclination $i$ [deg]"] * 2
+    assert any("impact limit" in t for ax in info["axes"] for t in ax["legend"])
     C = eccentricity_curves("omega90", m, 2 * R, [0, 40, 80], i_deg=np.linspace(30, 70, 81))
     assert C["e"].shape == (3, 81, 2)
 
@@ -69,8 +72,9 @@ def test_inclination_range_limits(m):
     """No perturber: both families collapse on the critical inclination."""
     ds = inclination_ranges(m.replace(perturber_mu_km3_s2=0.0), [0.0, 40.0], n_a=20, n_e=20)
     crit = math.degrees(math.acos(1 / math.sqrt(5)))
-    for v in ds.data_vars:
-        np.testing.assert_allclose(ds[v].values, crit, atol=1e-9)
+    for v in ds.data_vars:  # omega = 0: one band [i_min, 180 - i_min] about 90 deg
+        np.testing.assert_allclose(ds[v].values, 180 - crit if v == "omega0_i_max_deg" else crit, atol=1e-9)
+        assert ds[v].attrs["units"] == "deg" and ds[v].attrs["long_name"]
 
 
 def test_stability_classification_against_integration(m):

@@ -1,12 +1,15 @@
 """`tetherdyn paper --quick`: every figure is made, rendered and labelled, and report.md compares numbers."""
 
 import json
+import math
+import re
 import subprocess
 import sys
 
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
+import xarray as xr
 
 FIGURES = ["fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig5", "fig6", "fig7"]
 
@@ -43,17 +46,200 @@ def test_data_files_beside_each_figure(paper_out):
 
 def test_report_puts_paper_claims_beside_our_numbers(paper_out):
     rep = (paper_out / "report.md").read_text()
-    assert "| where | the paper says | tetherdyn finds |" in rep
+    assert "| where | the paper says | tetherdyn finds | verdict |" in rep
     for claim in ("63 < i < 117", "40 to 63 deg", "51.601812", "first integral", "unstable", "Omega_perp"):
         assert claim in rep
-    res = json.loads((paper_out / "results.json").read_text())
+    res = json.loads((paper_out / "results.json").read_text())["report"]
     # independent truths behind the numbers: the period scales like Omega/n, the nominal frozen inclination
     # is within 0.1 deg of the paper's, and the forced-attitude frozen orbit keeps e
-    assert res["fig2b"]["loglog_slope"] == pytest.approx(1.0, abs=1e-3)
-    assert abs(res["fig7"]["i_nominal_deg"] - 51.601812) < 0.1
+    assert res["fig2b_loglog_slope"] == pytest.approx(1.0, abs=1e-3)
+    assert abs(res["i_nominal_deg"] - 51.601812) < 0.1
     f7 = res["fig7"]["perturber_fixed"]
     assert f7["e_max"] - f7["e_min"] < 1e-9
     # the full model follows the doubly averaged model (same monthly terms)
     full, dbl = res["fig7"]["full_free"], res["fig7"]["orbit_free"]
     assert abs(full["e_max"] - dbl["e_max"]) < 2e-4 and abs(full["i_min_deg"] - dbl["i_min_deg"]) < 0.02
     assert "![fig7](fig7.png)" in rep
+
+
+# ----------------------------------------------------------------------------- report.md vs data files
+NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\w])")
+
+
+def _open(out, stem):
+    with xr.open_dataset(out / f"{stem}.nc") as ds:
+        return ds.load()
+
+
+def _table(rep: str) -> list[list[str]]:
+    lines = rep.splitlines()
+    k = lines.index("| where | the paper says | tetherdyn finds | verdict |")
+    end = lines.index("", k)
+    rows = [ln for ln in lines[k:end] if not ln.startswith("| ---")]
+    return [[c.strip() for c in ln.strip("|").split(" | ")] for ln in rows[1:]]
+
+
+def _pools(out) -> dict[str, list[float]]:
+    """Per claim (a phrase of the paper's column): every value the row may quote, from the data files."""
+    rng = _open(out, "inclination_ranges")
+    L = rng["length_km"].values
+    r = {v: rng[v].values for v in rng.data_vars}
+    ranges = [*L, 4, 0.95, *np.concatenate([r[v] for v in r]), *np.concatenate([180 - r[v] for v in r])]
+    sv = _open(out, "section_v")
+    f7 = {k: _open(out, f"fig7_{k}") for k in ("perturber_fixed", "perturber_free", "orbit_fixed", "orbit_free",
+                                               "full_fixed", "full_free")}
+
+    def ei(keys):
+        v = [0.1, 2, f7["full_fixed"].attrs["days"]]
+        for k in keys:
+            e, i = f7[k]["e"].values, f7[k]["i_deg"].values
+            v += [e.min(), e.max(), e[-1], i.min(), i.max()]
+        return v
+
+    att = f7["full_fixed"].attrs
+    sa = _open(out, "fig7_spin_axis")
+    t_d, tilt = sa["time"].values / 86400, sa["tilt_deg"].values
+    a2 = _open(out, "fig2a_averaged")
+    a2f = _open(out, "fig2a_full")
+    a2ff = _open(out, "fig2a_full_filtered")
+    ph = a2f["phi1_full_deg"].values
+    swing = np.max(np.abs((ph - ph[0] + 180) % 360 - 180))
+    t_end = a2f["t_full"].values[-1] / 86400
+    ref = np.interp(a2ff["t_filtered"].values, a2["t_avg"].values,
+                    np.unwrap(np.radians(a2["phi1_averaged_varying_elements_deg"].values)))
+    d = (a2ff["phi1_full_filtered_deg"].values - np.degrees(ref) + 180) % 360 - 180
+    b = _open(out, "fig2b")
+    bf = _open(out, "fig2b_full")
+    rel = 100 * (bf["period_full_days"].values / bf["period_closed_form_days"].values - 1)
+    slope = np.polyfit(np.log(b["omega_over_n"].values), np.log(b["period_averaged_days"].values), 1)[0]
+    return {
+        "63 < i < 117": ranges,
+        "40 to 63": ranges,
+        "broadens": [*L, *r["omega0_i_min_deg"]],
+        "lowers the frozen eccentricity": [sv["e_frozen"].shape[0]],
+        "raises the frozen semi-major": [sv["a_frozen_over_R"].shape[0]],
+        "slightly increases": [*sv["length_km"].values, *sv["omega90_i_deg"].values, 2, 0.1],
+        "nominal frozen": [att["i_nominal_deg"], att["i_nominal_cable100_deg"], att["sigma_cable100"], 100, 1 / 4],
+        "stays frozen": ei(["perturber_fixed", "orbit_fixed", "full_fixed"]),
+        "rotation plane precess": ei(["perturber_free", "full_free"]),
+        "drift by 90": [600, 28, 0, 90, np.max(tilt[t_d <= 28]), t_d[np.argmax(tilt >= 90)], swing],
+        "short-period wiggles": [np.sqrt(np.mean(d**2)), np.max(np.abs(d)), t_end],
+        "drift apart": [np.max(np.abs(a2["phi1_averaged_constant_elements_deg"].values
+                                      - a2["phi1_averaged_varying_elements_deg"].values)), t_end],
+        "grows with Omega_perp": [slope, np.max(np.abs(b["period_averaged_days"] / b["period_closed_form_days"] - 1)),
+                                  *bf["omega_over_n"].values, *rel],
+        "without precession": [0],  # "at i = 0": the case, an input
+        "is unstable": [90],  # "phi1 = +90 deg", the case
+    }
+
+
+def _matches(text: str, pool: list[float]) -> bool:
+    """``text`` (a printed number) equals a pool value to its printed precision."""
+    x = abs(float(text))
+    if "e" in text.lower():
+        mant = text.lower().split("e")[0]
+        digits = len(mant.split(".")[1]) if "." in mant else 0
+        return any(abs(x - abs(v)) <= 0.51 * 10 ** (math.floor(math.log10(abs(v) or 1)) - digits) for v in pool)
+    digits = len(text.split(".")[1]) if "." in text else 0
+    return any(abs(x - abs(v)) <= 0.51 * 10 ** -digits + 1e-12 for v in pool)
+
+
+def test_report_every_number_matches_the_data_files(paper_out):
+    rep = (paper_out / "report.md").read_text()
+    rows = _table(rep)
+    pools = _pools(paper_out)
+    used = set()
+    for where, claim, ours, verdict in rows:
+        assert verdict.split(":")[0].split(" ")[0] in ("reproduced", "differs"), (claim, verdict)
+        key = next((k for k in pools if k in claim), None)
+        nums = NUMBER.findall(re.sub(r"Figs?\. \d+[a-c]?", "", ours))  # figure numbers are names
+        if key is None:
+            assert not nums, f"no data-file check for the numbers of: {claim}"
+            continue
+        used.add(key)
+        for t in nums:
+            assert _matches(t, pools[key]), f"{claim}: {t} is not in the data files"
+    assert used == set(pools), set(pools) - used
+
+
+def test_report_wording_and_citation(paper_out):
+    rep = (paper_out / "report.md").read_text()
+    assert "Frozen orbits for scientific missions using rotating tethers" in rep
+    assert "Urrutxua" in rep and "AAS/AIAA Space Flight Mechanics Meeting, 2012" in rep
+    assert "../shared" not in rep
+    rows = {r[1]: r[3] for r in _table(rep)}
+    slight = next(v for k, v in rows.items() if "slightly" in k)
+    assert slight.startswith("differs") and "not slight" in slight
+    assert next(v for k, v in rows.items() if "short-period wiggles" in k).startswith("differs")
+    assert "fitted" in next(v for k, v in rows.items() if "nominal frozen" in k)
+    # the edges quoted in the ranges row and the broadening row are the same numbers (one computation)
+    ours = {r[1]: r[2] for r in _table(rep)}
+    lo40 = re.search(r"(\d+\.\d+) < i < (\d+\.\d+) deg \(L = 40 km\)", next(v for k, v in ours.items()
+                                                                        if "63 < i < 117" in k))
+    assert lo40.group(1) in next(v for k, v in ours.items() if "broadens" in k)
+    rng = _open(paper_out, "inclination_ranges")
+    assert float(lo40.group(2)) == pytest.approx(float(rng["omega0_i_max_deg"].sel(length_km=40.0)), abs=0.006)
+
+
+def test_paper_data_files_are_cf_complete(paper_out):
+    files = sorted(paper_out.glob("*.nc"))
+    assert len(files) >= 18
+    for f in files:
+        with xr.open_dataset(f, decode_times=False) as ds:
+            for name, v in {**ds.data_vars, **ds.coords}.items():
+                if name in ("case_II", "case_III"):
+                    continue
+                assert v.attrs.get("units") and v.attrs.get("long_name"), (f.name, name)
+                if "deg" in name or name in ("phi1", "phi2", "i_deg"):
+                    assert v.attrs["units"] == "deg", (f.name, name)
+            assert ds.attrs.get("Conventions", "").startswith("CF-")
+
+
+def test_figures_fixed_as_listed(paper_out):
+    info = json.loads((paper_out / "results.json").read_text())["figure_info"]
+    b = info["fig2b.png"]["axes"][0]
+    assert b["xscale"] == b["yscale"] == "log" and "log-log" in b["title"]
+    a = info["fig2a.png"]["axes"][0]
+    assert any("full" in t for t in a["legend"])
+    for tag in "abc":
+        axes = info[f"fig3{tag}.png"]["axes"]
+        assert len(axes) == 2  # the field and its colour bar
+        assert any("cos Φ = 0" in t for t in axes[0]["legend"])
+    for n in ("fig5.png", "fig6.png"):
+        ax = info[n]["axes"]
+        assert len(ax) == 4  # two maps, two colour bars
+        text = json.dumps(info[n])
+        assert "omega0" not in text and "omega90" not in text and "impact limit" in text
+    f7 = info["fig7.png"]["axes"]
+    assert len(f7) == 4 and all("months of" in ax["xlabel"] for ax in f7[2:])
+    assert sum(ax["n_artists"] for ax in f7) >= 12
+
+
+def test_importing_the_library_does_not_import_matplotlib():
+    code = ("import tetherdyn, tetherdyn.paper, tetherdyn.frozen, tetherdyn.paper.figures, "
+            "tetherdyn.paper.report, tetherdyn.plotting, tetherdyn.plotting.loci, sys; "
+            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+def test_plotting_keeps_the_users_backend(tmp_path):
+    """Drawing the paper's maps leaves the selected backend and pyplot's figure list alone."""
+    code = f"""
+import matplotlib
+matplotlib.use("svg")
+import matplotlib.pyplot as plt
+import numpy as np
+from tetherdyn.frozen import SecularModel
+from tetherdyn.frozen.loci import locus_fixed_a, locus_fixed_length
+from tetherdyn.plotting.loci import plot_loci
+m = SecularModel.moon()
+e, i = np.linspace(0, 0.5, 6), np.linspace(30, 70, 9)
+plot_loci(locus_fixed_length("omega90", m, 40.0, e=e, i_deg=i), locus_fixed_a("omega90", m, 3476.0, e=e, i_deg=i),
+          {str(tmp_path / "x.png")!r})
+assert matplotlib.get_backend().lower() == "svg", matplotlib.get_backend()
+assert plt.get_fignums() == []
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "x.png").read_bytes()[:4] == b"\x89PNG"

@@ -1,4 +1,4 @@
-"""Writing results safely: atomic files, output-folder checks, progress bars.
+"""Writing results safely: atomic files, output-folder checks (progress: :mod:`tetherdyn.progress`).
 
 Every file tetherdyn writes goes through :func:`atomic_write` (temporary file in the same
 folder, then a rename): an interrupted run never leaves a half-written or empty output.
@@ -11,7 +11,7 @@ import tempfile
 
 from .errors import InputError
 
-__all__ = ["atomic_write", "require_output_dirs", "progress_bar"]
+__all__ = ["atomic_write", "require_output_dirs"]
 
 
 def _umask() -> int:
@@ -52,27 +52,3 @@ def require_output_dirs(*paths) -> None:
         d = os.path.dirname(os.path.abspath(os.fspath(path)))
         if not os.path.isdir(d):
             raise InputError(f"output folder {d} does not exist")
-
-
-class _NoBar:
-    """Stand-in with tqdm's interface when no bar is shown."""
-
-    n = 0.0
-
-    def update(self, x=1):
-        self.n += x
-
-    def set_description(self, s):
-        pass
-
-    def close(self):
-        pass
-
-
-def progress_bar(enabled: bool, **tqdm_kwargs):
-    """A tqdm bar (``tqdm_kwargs`` passed on) or a silent stand-in."""
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(**tqdm_kwargs)

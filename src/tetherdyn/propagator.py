@@ -23,7 +23,7 @@ from .errors import InputError, TetherdynError
 from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment_parameters, event_names,
                          kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
-from .outputs import progress_bar
+from .progress import progress_bar
 from .trajectory import Trajectory
 
 __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
@@ -151,8 +151,8 @@ class FullPropagator:
         nsteps = 0
         wall0 = time.perf_counter()
         pieces = self._pieces(t_grid)
-        bar = progress_bar(progress, total=float(t_grid[-1]), unit="s", unit_scale=True, desc="propagating",
-                           mininterval=1.0, delay=2.0, leave=False)
+        bar = progress_bar(progress, total=float(t_grid[-1]), unit="days", scale=1 / 86400.0,
+                           desc=f"propagating ({self.model_name} model)")
         try:
             for t_a, t_b, seg in pieces:
                 if seg is not None:

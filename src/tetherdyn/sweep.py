@@ -39,7 +39,8 @@ import numpy as np
 
 from .errors import InputError, TetherdynError
 from .scenario import Scenario, from_dict
-from .outputs import atomic_write, progress_bar, require_output_dirs
+from .outputs import atomic_write, require_output_dirs
+from .progress import progress_bar
 from .trajectory import Trajectory
 
 __all__ = ["SweepSpec", "Point", "SweepStats", "load_sweep", "loads_sweep", "expand", "summarize",
@@ -478,7 +479,7 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
     if log:
         log(f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
             f"({st.executor})")
-    bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="pt", desc="sweep", leave=False)
+    bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="points", desc="sweep")
     try:
         if todo:
             for p, res in it:

@@ -154,7 +154,8 @@ def run_solve(args) -> int:
 
 def run_locus(args) -> int:
     from ..frozen import family_for_argp
-    from ..frozen.loci import locus_fixed_a, locus_fixed_length, plot_loci, save_dataset
+    from ..frozen.loci import locus_fixed_a, locus_fixed_length, save_dataset
+    from ..plotting.loci import plot_loci
 
     fam = family_for_argp(args.argp_deg)
     model = _model(args)
@@ -165,7 +166,8 @@ def run_locus(args) -> int:
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
-    files.append(plot_loci(A, B, args.out + ".png"))
+    plot_loci(A, B, args.out + ".png")
+    files.append(args.out + ".png")
     if args.json:
         print(json.dumps({"family": fam, "files": files}))
     else:
@@ -237,21 +239,19 @@ def run_lifetime(args) -> int:
 
         ds = lifetime_map(model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days)
         files = save_dataset(ds, args.map)
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
         import numpy as np
 
-        fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+        from ..plotting import new_figure, save_figure
+
+        fig = new_figure((7, 4.5))
+        ax = fig.subplots()
         v = ds["lifetime_days"].values
         m = ax.pcolormesh(ds["length_km"], ds["i_deg"], np.where(np.isfinite(v), v, np.nan), shading="auto")
         fig.colorbar(m, ax=ax, label=f"lifetime [days] (blank: > {args.max_days:g})")
         ax.set_xlabel("tether length L [km]")
         ax.set_ylabel("inclination i [deg]")
         ax.set_title(f"Time to impact, a = {args.a_km:g} km, e0 = {args.e:g}")
-        fig.savefig(args.map + ".png", dpi=110)
-        plt.close(fig)
+        save_figure(fig, args.map + ".png", dpi=110)
         files.append(args.map + ".png")
         print(json.dumps({"files": files}) if args.json else "wrote " + ", ".join(files))
         return 0

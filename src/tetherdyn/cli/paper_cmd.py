@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import sys
 
 from ..errors import InputError
 
@@ -15,7 +14,8 @@ def register(sub) -> None:
     p.add_argument("--out", default="paper-out", help="output folder (default: paper-out)")
     p.add_argument("--quick", action="store_true", help="coarse, fast version (short runs, coarse grids)")
     p.add_argument("--workers", type=int, default=2, help="processes for the full-model runs (default 2)")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -30,6 +30,6 @@ def run(args) -> int:
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         raise InputError(f"{args.out} exists and is not a folder")
     res = reproduce(args.out, quick=args.quick, workers=args.workers,
-                    progress=not args.no_progress and sys.stderr.isatty())
+                    progress=not args.no_progress)
     print(f"paper reproduced in {res['wall_s']:.0f} s -> {os.path.join(args.out, 'report.md')}")
     return 0

@@ -4,7 +4,7 @@
 * ``field``: direction field dphi2/dphi1 on a (phi1, phi2) grid for an inclination (Fig. 3a-c);
 * ``period``: attitude period versus the spin period, i.e. versus Omega/n (Fig. 2b).
 
-Data go to CSV (``--csv``) or netCDF (``--out``); ``--plot`` writes a PNG (matplotlib, Agg).
+Data go to CSV (``--csv``) or netCDF (``--out``); ``--plot`` writes a PNG (:mod:`tetherdyn.plotting`).
 """
 
 from __future__ import annotations
@@ -98,13 +98,17 @@ def _write(args, columns: dict, attrs: dict, dims=None):
         atomic_write(args.out, lambda tmp: ds.to_netcdf(tmp), text=False, pass_path=True)
 
 
-def _fig():
-    import matplotlib
+def _axes():
+    from ..plotting import new_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    fig = new_figure((6.4, 4.8))
+    return fig, fig.subplots()
 
-    return plt
+
+def _save_plot(fig, path) -> None:
+    from ..plotting import save_figure
+
+    save_figure(fig, path, dpi=100)
 
 
 def _spin(period):
@@ -130,20 +134,18 @@ def run_rate(args) -> int:
     print(", ".join(f"{k} = {v:.6g}" for k, v in cols.items()))
     _write(args, {k: np.array([v]) for k, v in cols.items()}, {"title": "tetherdyn precession rate"})
     if args.plot:
-        plt = _fig()
         tau = np.linspace(0, 2 * abs(per) * n if math.isfinite(per) else 100.0, 400)
         from scipy.integrate import solve_ivp
 
         sol = solve_ivp(lambda t, y: pc.tait_bryan_rates(y[0], y[1], i, O, args.e, n / om)[:2], (0, tau[-1]),
                         [p1, p2], t_eval=tau, rtol=1e-10, atol=1e-12)
-        fig, ax = plt.subplots()
+        fig, ax = _axes()
         ax.plot(sol.t / n / 86400, np.degrees(sol.y[0]), label="phi1")
         ax.plot(sol.t / n / 86400, np.degrees(sol.y[1]), label="phi2")
         ax.set_xlabel("time [days]")
         ax.set_ylabel("angle [deg]")
         ax.legend()
-        fig.savefig(args.plot, dpi=100)
-        plt.close(fig)
+        _save_plot(fig, args.plot)
     return 0
 
 
@@ -164,8 +166,7 @@ def run_field(args) -> int:
     _write(args, cols, {"title": "tetherdyn precession direction field", "i_deg": args.i_deg},
            dims=("phi1", "phi2"))
     if args.plot:
-        plt = _fig()
-        fig, ax = plt.subplots()
+        fig, ax = _axes()
         m = np.hypot(d1, d2)
         m = np.where(m > 0, m, 1.0)
         ax.quiver(np.degrees(P1), np.degrees(P2), d1 / m, d2 / m, angles="xy", pivot="mid", scale=60)
@@ -173,8 +174,7 @@ def run_field(args) -> int:
         ax.set_xlabel("phi1 [deg]")
         ax.set_ylabel("phi2 [deg]")
         ax.set_title(f"dphi2/dphi1, i = {args.i_deg:g} deg")
-        fig.savefig(args.plot, dpi=100)
-        plt.close(fig)
+        _save_plot(fig, args.plot)
     print(f"direction field on {args.n} x {args.n} grid, i = {args.i_deg:g} deg")
     return 0
 
@@ -199,12 +199,10 @@ def run_period(args) -> int:
             "attitude_period_orbits": per * n / (2 * np.pi)}
     _write(args, cols, {"title": "tetherdyn attitude period vs spin rate", "cos_Phi": cphi})
     if args.plot:
-        plt = _fig()
-        fig, ax = plt.subplots()
+        fig, ax = _axes()
         ax.plot(om / n, per / 86400)
         ax.set_xlabel("Omega_perp / n")
         ax.set_ylabel("attitude period [days]")
-        fig.savefig(args.plot, dpi=100)
-        plt.close(fig)
+        _save_plot(fig, args.plot)
     print(f"attitude period from {per[-1] / 86400:.3g} to {per[0] / 86400:.3g} days (cos Phi = {cphi:.4g})")
     return 0

@@ -19,7 +19,7 @@ def register(sub) -> None:
                         "rotated to ICRF with the body's IAU mean pole (for Orekit/GMAT)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-progress", action="store_true", help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -36,7 +36,7 @@ def run(args) -> int:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"
     require_output_dirs(out, args.csv, args.oem)
-    tr = run_scenario(sc, progress=not args.no_progress and sys.stderr.isatty())
+    tr = run_scenario(sc, progress=not args.no_progress)
     tr.to_netcdf(out)
     if args.csv:
         tr.to_csv(args.csv)

@@ -15,7 +15,7 @@ def register(sub) -> None:
     p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-progress", action="store_true", help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -26,7 +26,7 @@ def run(args) -> int:
     out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
     try:  # SIGTERM arrives as KeyboardInterrupt too (tetherdyn.cli.main)
         _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
-                          progress=not args.no_progress and sys.stderr.isatty(),
+                          progress=not args.no_progress,
                           log=lambda m: print(m, flush=True))
     except KeyboardInterrupt:
         print(f"tetherdyn: sweep interrupted; finished points are kept in {parts_dir_for(out)} "

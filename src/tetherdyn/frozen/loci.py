@@ -1,4 +1,4 @@
-"""Frozen-orbit loci (paper Figs. 5 and 6) as xarray data and matplotlib plots.
+"""Frozen-orbit loci (paper Figs. 5 and 6) as xarray data (plots: :mod:`tetherdyn.plotting.loci`).
 
 * :func:`locus_fixed_length`: a(e, i) for a fixed tether length L (Fig. 5/6 left);
 * :func:`locus_fixed_a`: L(e, i) for a fixed semi-major axis (Fig. 5/6 right);
@@ -19,10 +19,10 @@ import os
 import numpy as np
 import xarray as xr
 
-from .families import SecularModel, solve
+from .families import SecularModel, residual, solve
 
 __all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_ranges",
-           "section_v_checks", "save_dataset", "plot_loci", "plot_ranges"]
+           "section_v_checks", "save_dataset"]
 
 FAMILY_LABEL = {"omega0": "ω = 0, π", "omega90": "ω = π/2, 3π/2"}
 
@@ -46,11 +46,26 @@ def locus_fixed_length(family: str, model: SecularModel, length_km: float, e=Non
     a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[..., 0]
     ds = xr.Dataset({"a_km": (("e", "i_deg"), a), "periapsis_alt_km": (("e", "i_deg"), a * (1 - e[:, None]) - model.radius_km)},
                     coords={"e": e, "i_deg": i_deg}, attrs={**_attrs(model, family), "length_km": float(length_km)})
+    ds["impact"] = (("e", "i_deg"), _impact_only(family, model, length_km, e, i_deg) & ~np.isfinite(a))
+    ds["impact"].attrs.update(units="1", long_name="1 where frozen orbits exist only with the periapsis "
+                                                     "below the surface (a (1 - e) <= R)")
     ds["a_km"].attrs.update(units="km", long_name="semi-major axis")
     ds["periapsis_alt_km"].attrs.update(units="km", long_name="periapsis altitude")
     ds["i_deg"].attrs.update(units="deg", long_name="inclination")
     ds["e"].attrs.update(units="1", long_name="eccentricity")
     return ds
+
+
+def _impact_only(family: str, model: SecularModel, length_km: float, e, i_deg, n: int = 48) -> np.ndarray:
+    """(e, i) mask: the family equation has a root a in (R, R / (1 - e)], i.e. a frozen orbit
+    whose periapsis lies below the surface (sign change of :func:`.families.residual` on n points)."""
+    R = model.radius_km
+    e = np.asarray(e, float)
+    hi = R / np.maximum(1 - e, 1e-12)
+    u = np.linspace(0.0, 1.0, n)[:, None, None]
+    a = R * (1 + 1e-9) + u * (hi - R * (1 + 1e-9))[None, :, None]
+    f = residual(family, model, a, e[None, :, None], np.radians(np.asarray(i_deg, float))[None, None, :], length_km)
+    return np.any(np.sign(f[1:]) * np.sign(f[:-1]) < 0, axis=0) & (e[:, None] > 0)
 
 
 def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=None) -> xr.Dataset:
@@ -79,9 +94,14 @@ def eccentricity_curves(family: str, model: SecularModel, a_km: float, lengths_k
 
 def inclination_ranges(model: SecularModel, lengths_km, a_max_km: float | None = None, e_max: float = 0.95,
                        n_a: int = 400, n_e: int = 400) -> xr.Dataset:
-    """Prograde inclination range [i_min, i_max] (deg) where each family has frozen orbits
+    """Inclination range [i_min, i_max] (deg) where each family has frozen orbits
     with R < a <= a_max (default 4 R), 0 <= e <= e_max and periapsis above the surface,
-    as a function of L. The retrograde range is its mirror 180 - i."""
+    as a function of L.
+
+    The families are symmetric under i -> 180 deg - i. The omega = 0 band straddles 90 deg:
+    its range is [i_min, 180 - i_min]. The omega = pi/2 family has two bands: the prograde one
+    [i_min, i_max] is given, the retrograde one is its mirror [180 - i_max, 180 - i_min].
+    The edges are the extremes over a grid of n_a x n_e points (a, periapsis radius)."""
     R = model.radius_km
     a_max_km = 4 * R if a_max_km is None else a_max_km
     L = np.asarray(lengths_km, float)
@@ -98,16 +118,25 @@ def inclination_ranges(model: SecularModel, lengths_km, a_max_km: float | None =
             i = i[i <= 90.0]
             lo.append(i.min() if i.size else np.nan)
             hi.append(i.max() if i.size else np.nan)
+        if fam == "omega0":  # one band across 90 deg, symmetric about it
+            hi = [180.0 - x for x in lo]
         out[f"{fam}_i_min_deg"] = ("length_km", np.array(lo))
         out[f"{fam}_i_max_deg"] = ("length_km", np.array(hi))
     ds = xr.Dataset(out, coords={"length_km": L},
-                    attrs={**_attrs(model, "both"), "a_max_km": a_max_km, "e_max": e_max})
+                    attrs={**_attrs(model, "both"), "a_max_km": a_max_km, "e_max": e_max,
+                           "grid": f"{n_a} x {n_e} points in (a, periapsis radius)"})
+    names = {"omega0_i_min_deg": "lowest inclination of the omega = 0 frozen orbits",
+             "omega0_i_max_deg": "highest inclination of the omega = 0 frozen orbits (180 deg - lowest)",
+             "omega90_i_min_deg": "lowest inclination of the prograde omega = pi/2 frozen orbits",
+             "omega90_i_max_deg": "highest inclination of the prograde omega = pi/2 frozen orbits"}
     for v in ds.data_vars:
-        ds[v].attrs["units"] = "deg"
+        ds[v].attrs.update(units="deg", long_name=names[v])
+    ds["length_km"].attrs.update(units="km", long_name="tether length")
     return ds
 
 
-def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160.0)) -> dict:
+def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160.0),
+                     ranges: xr.Dataset | None = None) -> dict:
     """Section V's claims, checked on the families (each entry: bool and the numbers).
 
     I   (omega0) the inclination range broadens with L: i_min(L) decreases;
@@ -115,14 +144,19 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
     III a of the frozen orbit rises with L at fixed (e, i) (both families);
     IV  (omega90) the inclination rises slightly with L at fixed (a, e);
     plus the ranges themselves (about 63-117 deg for omega0, about 40-63 deg for omega90).
+    ``ranges``: an :func:`inclination_ranges` dataset to use (its lengths replace
+    ``lengths_km``), so that one computation feeds every number quoted from it.
     """
     R = model.radius_km
-    L = np.asarray(lengths_km, float)
-    rng = inclination_ranges(model, L, n_a=200, n_e=200)
+    if ranges is None:
+        rng = inclination_ranges(model, np.asarray(lengths_km, float), n_a=200, n_e=200)
+    else:
+        rng = ranges
+    L = rng["length_km"].values
     res: dict = {"lengths_km": L.tolist()}
     i0 = rng["omega0_i_min_deg"].values
     res["I_omega0_range_broadens"] = bool(np.all(np.diff(i0) < 0))
-    res["omega0_range_deg"] = [[float(a), float(180 - a)] for a in i0]
+    res["omega0_range_deg"] = [[float(a), float(b)] for a, b in zip(i0, rng["omega0_i_max_deg"].values)]
     res["omega90_range_deg"] = [[float(a), float(b)] for a, b in zip(rng["omega90_i_min_deg"].values,
                                                                      rng["omega90_i_max_deg"].values)]
     cases = {"omega0": [(2.0 * R, 70.0), (2.0 * R, 90.0), (2.5 * R, 85.0)],
@@ -154,70 +188,14 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
 
 
 def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
-    """Write ``prefix.nc`` (h5netcdf) and ``prefix.csv``; returns the paths."""
+    """Write ``prefix.nc`` and ``prefix.csv`` atomically (:mod:`tetherdyn.outputs`); returns the paths."""
     d = os.path.dirname(os.path.abspath(prefix))
     os.makedirs(d, exist_ok=True)
-    from ..ncio import netcdf_engine
+    from ..ncio import write_dataset
+    from ..outputs import atomic_write
 
     nc, csv = prefix + ".nc", prefix + ".csv"
-    ds.to_netcdf(nc, engine=netcdf_engine())
-    ds.to_dataframe().reset_index().to_csv(csv, index=False, float_format="%.17g")
+    write_dataset(ds, nc)
+    table = ds.to_dataframe().reset_index()
+    atomic_write(csv, lambda fh: table.to_csv(fh, index=False, float_format="%.17g"))
     return [nc, csv]
-
-
-def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: str | None = None,
-              savefig=None) -> str:
-    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a (filled contours).
-
-    ``savefig(fig, path)``, if given, saves (and closes) the figure instead of the default."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    R = fixed_length.attrs["radius_km"]
-    fam = fixed_length.attrs["family"]
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True)
-    A = fixed_length["a_km"].values / R
-    cs = ax[0].contourf(fixed_length["i_deg"], fixed_length["e"], np.where(A <= 6, A, np.nan), levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=ax[0], label="semi-major axis a / R")
-    ax[0].set_title(f"{FAMILY_LABEL.get(fam, fam)}: fixed L = {fixed_length.attrs['length_km']:g} km")
-    Lv = fixed_a["length_km"].values
-    cs2 = ax[1].contourf(fixed_a["i_deg"], fixed_a["e"], np.where(Lv <= 500, Lv, np.nan), levels=20, cmap="magma")
-    fig.colorbar(cs2, ax=ax[1], label="tether length L [km]")
-    ax[1].set_title(f"{FAMILY_LABEL.get(fam, fam)}: fixed a = {fixed_a.attrs['a_km'] / R:g} R")
-    for a_ in ax:
-        a_.set_xlabel("inclination i [deg]")
-        a_.set_ylabel("eccentricity e [-]")
-        a_.plot([], [], " ", label="blank: no frozen orbit")
-        a_.legend(loc="upper right", fontsize=8)
-    if title:
-        fig.suptitle(title)
-    if savefig is not None:
-        savefig(fig, path)
-        return path
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def plot_ranges(ranges: xr.Dataset, path: str) -> str:
-    """Inclination ranges of both families versus L."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-    L = ranges["length_km"]
-    for fam, c in (("omega0", "C0"), ("omega90", "C1")):
-        ax.fill_between(L, ranges[f"{fam}_i_min_deg"], ranges[f"{fam}_i_max_deg"], color=c, alpha=0.35,
-                        label=FAMILY_LABEL[fam])
-    ax.axhline(math.degrees(math.acos(1 / math.sqrt(5))), color="k", ls="--", lw=0.8, label="critical inclination 63.43°")
-    ax.set_xlabel("tether length L [km]")
-    ax.set_ylabel("inclination i [deg] (prograde; retrograde = 180° − i)")
-    ax.set_title(f"Where frozen orbits exist (a ≤ {ranges.attrs['a_max_km'] / ranges.attrs['radius_km']:g} R)")
-    ax.legend()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

@@ -1,10 +1,13 @@
 """Reproduce the paper: Figs. 2a, 2b, 3a-c, 5, 6, 7 and ``report.md`` in one call.
 
+The paper: H. Urrutxua, J. Peláez, M. Lara, "Frozen orbits for scientific missions using
+rotating tethers", AAS/AIAA Space Flight Mechanics Meeting, 2012.
+
 ``reproduce(out_dir, quick=False)`` runs the full-model cases in a process pool
 (2 workers by default) while the cheap figures are made, then writes the
 figures (PNG), their data (netCDF + CSV) and ``report.md``, which puts each
-quantitative claim of the paper beside our number. ``quick=True`` is a coarse
-version (short runs, coarse grids) for the tests.
+quantitative claim of the paper beside our number, read back from those data files.
+``quick=True`` is a coarse version (short runs, coarse grids) for the tests.
 """
 
 from __future__ import annotations
@@ -18,27 +21,41 @@ __all__ = ["reproduce"]
 
 
 def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: bool = False) -> dict:
-    """Make every figure and the report in ``out_dir``; returns the measured numbers."""
-    from ..outputs import progress_bar
+    """Make every figure and the report in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : output folder (created)
+    quick : coarse grids and short runs (seconds instead of a minute)
+    workers : processes for the full-model runs (1: run them here)
+    progress : report progress on stderr (:mod:`tetherdyn.progress`)
+
+    Returns
+    -------
+    dict: ``report`` (the report's numbers), ``figure_info`` (what each PNG shows),
+    ``files``, ``wall_s`` [s], ``quick``, ``full_runs``; also written to ``results.json``.
+    """
+    from ..outputs import atomic_write
+    from ..progress import progress_bar
     from . import figures, report
     from .cases import full_run
 
     os.makedirs(out_dir, exist_ok=True)
     t0 = time.perf_counter()
     jobs = figures.full_jobs(quick)
-    bar = progress_bar(progress, total=len(jobs) + 5, unit="step", desc="paper")
-    results: dict = {}
+    bar = progress_bar(progress, total=len(jobs) + 5, unit="steps", desc="paper")
+    parts: dict = {}
     runs: dict = {}
     pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 else None
     try:
         futures = {name: pool.submit(full_run, job) for name, job in jobs.items()} if pool else {}
         for step, fn in (("fig3", lambda: figures.fig3(out_dir, quick)),
                          ("fig5_6", lambda: figures.fig5_6(out_dir, quick))):
-            bar.set_description(step)
-            results[step] = fn()
+            bar.set_description(f"paper ({step})")
+            parts[step] = fn()
             bar.update(1)
         for name, job in jobs.items():
-            bar.set_description(f"full model: {name}")
+            bar.set_description(f"paper (full model: {name})")
             runs[name] = futures[name].result() if pool else full_run(job)
             bar.update(1)
     finally:
@@ -47,16 +64,16 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
     for step, fn in (("fig2a", lambda: figures.fig2a(out_dir, runs, quick)),
                      ("fig2b", lambda: figures.fig2b(out_dir, runs, quick)),
                      ("fig7", lambda: figures.fig7(out_dir, runs, quick))):
-        bar.set_description(step)
-        results[step] = fn()
+        bar.set_description(f"paper ({step})")
+        parts[step] = fn()
         bar.update(1)
-    results["figure_info"] = dict(figures.FIGURE_INFO)
+    results = {"figure_info": {k: v for p in parts.values() for k, v in p["figure_info"].items()},
+               "files": [f for p in parts.values() for f in p["files"]], "quick": quick,
+               "full_runs": {k: {"days": jobs[k]["days"], "steps": runs[k].stats.get("nsteps"),
+                                 "wall_s": runs[k].stats.get("wall_s")} for k in jobs}}
     results["wall_s"] = time.perf_counter() - t0
-    results["quick"] = quick
-    results["full_runs"] = {k: {"days": jobs[k]["days"], "steps": runs[k].stats.get("nsteps"),
-                                "wall_s": runs[k].stats.get("wall_s")} for k in jobs}
-    report.write_report(os.path.join(out_dir, "report.md"), results)
-    with open(os.path.join(out_dir, "results.json"), "w") as fh:
-        json.dump(results, fh, indent=1, default=float)
+    results["report"] = report.write_report(out_dir, results)
+    atomic_write(os.path.join(out_dir, "results.json"),
+                 lambda fh: json.dump(results, fh, indent=1, default=float))
     bar.close()
     return results

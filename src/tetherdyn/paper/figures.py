@@ -1,9 +1,18 @@
-"""The paper's figures: data (CSV + netCDF) and PNG plots, and the numbers for the report.
+"""The paper's figures: data (netCDF + CSV) and PNG plots.
 
-Each ``fig_*`` function writes its files into ``out`` and returns a dict of
-measured quantities that :mod:`.report` puts beside the paper's claims. The
-full-model runs are defined by :func:`full_jobs` so that the caller can run
-them in parallel; their results come in as ``runs[name]``.
+Each ``fig*`` function writes its data files and its PNG into ``out`` and returns
+``{"files": [...], "figure_info": {png name: what it shows}}``. Every number of the report is
+computed by :mod:`.report` from these data files (not from the functions' return values), so
+the report and the figures cannot disagree. The full-model runs are defined by
+:func:`full_jobs` so that the caller can run them in parallel; their results come in as
+``runs[name]``.
+
+Adding a curve to Figs. 2a, 2b, 5/6 or 7 is one entry in the figure's series table
+(``FIG2A_SERIES``, ``FIG2B_SERIES``, ``FIG7_SERIES``: key -> label and line style) plus the
+data under that key; the data files carry every series.
+
+Matplotlib is imported only inside the plotting calls (:mod:`tetherdyn.plotting`): importing
+this module selects no backend.
 """
 
 from __future__ import annotations
@@ -11,25 +20,25 @@ from __future__ import annotations
 import math
 import os
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from ..averaged import make_averaged_propagator, osculating_to_mean  # noqa: E402
-from ..averaged.mean_osculating import filter_trajectory  # noqa: E402
-from ..frozen import SecularModel, solve  # noqa: E402
-from ..frozen.loci import inclination_ranges, locus_fixed_a, locus_fixed_length, plot_loci, section_v_checks  # noqa: E402
-from ..ncio import write_dataset  # noqa: E402
-from ..precession import (cos_precession_angle, direction_field, first_integral_equatorial,  # noqa: E402
+from ..averaged import make_averaged_propagator, osculating_to_mean
+from ..averaged.mean_osculating import filter_trajectory
+from ..frozen import SecularModel, solve
+from ..frozen.loci import inclination_ranges, locus_fixed_a, locus_fixed_length, section_v_checks
+from ..ncio import write_dataset
+from ..outputs import atomic_write
+from ..precession import (cos_precession_angle, direction_field, first_integral_equatorial,
                           first_integral_polar, linear_stability, precession_period)
-from ..propagator import output_grid  # noqa: E402
-from .cases import FIG7, SPIN_PERIOD_S, fig7_state, fig7_tether, paper_system  # noqa: E402
+from ..propagator import output_grid
+from .cases import FIG7, SPIN_PERIOD_S, fig7_state, fig7_tether, paper_system
 
 DAY = 86400.0
-__all__ = ["full_jobs", "nominal_inclination_deg", "fig2a", "fig2b", "fig3", "fig5_6", "fig7"]
+#: the month of Fig. 7's time axis [days] (mean Gregorian month, 365.25 / 12)
+MONTH_DAYS = 30.4375
+__all__ = ["full_jobs", "nominal_inclination_deg", "fig2a", "fig2b", "fig3", "fig5_6", "fig7",
+           "FIG2A_SERIES", "FIG2B_SERIES", "FIG7_SERIES", "MONTH_DAYS", "SECTION_V_LENGTHS_KM"]
 
 
 def _orbit_period_s(system) -> float:
@@ -37,18 +46,24 @@ def _orbit_period_s(system) -> float:
     return 2 * math.pi * math.sqrt(a**3 / system.primary.mu_km3_s2)
 
 
-def nominal_inclination_deg() -> float:
-    """Our omega = pi/2 frozen inclination for the Fig. 7 orbit (J2, sigma = 1/4, L = 40 km)."""
+def _nominal(tether=None) -> float:
     system = paper_system()
-    model = SecularModel.from_system(system, tether=fig7_tether())
+    model = SecularModel.from_system(system, tether=tether or fig7_tether())
     R = system.primary.radius_km
     return math.degrees(float(solve("omega90", model, a_km=FIG7["a_over_R"] * R, e=FIG7["e"],
                                     length_km=FIG7["length_km"])[0]))
 
 
+def nominal_inclination_deg() -> float:
+    """Our omega = pi/2 frozen inclination for the Fig. 7 orbit (J2, sigma = 1/4, L = 40 km) [deg]."""
+    return _nominal()
+
+
 FIG2A_PHI1_DEG = 20.0
 FIG2B_RATIOS = (10.0, 15.0, 20.0, 30.0, 45.0, 60.0, 80.0, 100.0)
 FIG2B_FULL_RATIOS = (15.0, 30.0, 60.0)
+#: tether lengths of the section V checks and of ``inclination_ranges.nc`` [km]
+SECTION_V_LENGTHS_KM = (0.0, 20.0, 40.0, 80.0, 160.0)
 
 
 def full_jobs(quick: bool) -> dict[str, dict]:
@@ -65,8 +80,8 @@ def full_jobs(quick: bool) -> dict[str, dict]:
                                 "days": min(days, 12.0) if quick else days, "step_s": T / 32}
     days7 = 30.0 if quick else 1156.0
     for att in ("fixed", "free"):
-        jobs[f"fig7_{att}"] = {"i_deg": i_nom, "days": days7, "step_s": T / 16, "attitude": att, "rtol": 1e-11,
-                               "mean_start": True}
+        jobs[f"fig7_{att}"] = {"i_deg": i_nom, "days": days7, "step_s": T / 16, "attitude": att,
+                               "rtol": 1e-11, "mean_start": True}
     return jobs
 
 
@@ -84,30 +99,40 @@ def _fig2b_days(omega_over_n: float) -> float:
     return 2.2 * P / DAY
 
 
-#: what each saved figure shows (axes labels, titles, legend entries), filled by :func:`_savefig`
-FIGURE_INFO: dict[str, dict] = {}
+# ----------------------------------------------------------------------------- data files
+def _var(dims, values, units: str, long_name: str, **extra) -> tuple:
+    """An xarray variable tuple with its CF ``units`` and ``long_name``."""
+    return (dims, np.asarray(values), {"units": units, "long_name": long_name, **extra})
 
 
-def _savefig(fig, path: str, dpi: int = 130) -> str:
-    """Save ``fig`` and record its axes labels, titles and legend texts in :data:`FIGURE_INFO`."""
-    info = []
-    for ax in fig.axes:
-        leg = ax.get_legend()
-        info.append({"xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(), "title": ax.get_title(),
-                     "legend": [t.get_text() for t in leg.get_texts()] if leg else [],
-                     "n_artists": len(ax.lines) + len(ax.collections)})
-    FIGURE_INFO[os.path.basename(path)] = {"axes": info, "suptitle": fig._suptitle.get_text() if fig._suptitle else ""}
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+def _time(dim: str, values_s) -> tuple:
+    return _var(dim, values_s, "s", "time since the start of the run (t = 0 at the initial state)")
+
+
+def _check_cf(ds: xr.Dataset, stem: str) -> None:
+    """Every variable and coordinate of a paper data file states its units and long name."""
+    for name, v in {**ds.data_vars, **ds.coords}.items():
+        missing = [k for k in ("units", "long_name") if k not in v.attrs]
+        if missing:
+            raise ValueError(f"{stem}.nc: variable {name} lacks {', '.join(missing)}")
 
 
 def _save(ds: xr.Dataset, out: str, stem: str) -> list[str]:
+    """``stem.nc`` (netCDF-4, CF attributes checked) and ``stem.csv``, both written atomically."""
+    ds = ds.copy()
+    ds.attrs = {"Conventions": "CF-1.10", "source": "tetherdyn paper", **ds.attrs}
+    _check_cf(ds, stem)
     nc = os.path.join(out, stem + ".nc")
     csv = os.path.join(out, stem + ".csv")
     write_dataset(ds, nc)
-    ds.to_dataframe().to_csv(csv)
+    table = ds.to_dataframe()
+    atomic_write(csv, lambda fh: table.to_csv(fh))
     return [nc, csv]
+
+
+def _style(ax, spec: dict):
+    """Keyword arguments of ``ax.plot`` from a series spec (label, color, ls, lw, marker, ...)."""
+    return {k: v for k, v in spec.items() if k not in ("note",)}
 
 
 def _relative_azimuth(tr) -> np.ndarray:
@@ -127,9 +152,20 @@ def _period_from_azimuth(t, az) -> float:
 
 
 # ----------------------------------------------------------------------------- Fig. 2a
+#: Fig. 2a curves, drawn in this order (the last on top): data key -> line style and label
+FIG2A_SERIES = {
+    "averaged_constant": dict(color="tab:green", ls="--", lw=1.4, label="averaged, constant elements"),
+    "averaged_varying": dict(color="k", lw=1.4, label="averaged, varying elements"),
+    "full_filtered": dict(color="tab:red", lw=2.2, label="full 6-DOF model, orbit-filtered"),
+    "full": dict(color="gold", lw=0.8, label="unaveraged (full 6-DOF model)"),
+}
+
+
 def fig2a(out: str, runs: dict, quick: bool) -> dict:
     """phi1(t): averaged attitude with constant elements, averaged roto-translational problem
-    with varying elements, and the unaveraged (full) model."""
+    with varying elements, and the unaveraged (full) model, raw and orbit-filtered."""
+    from ..plotting import new_figure, save_figure
+
     system = paper_system()
     tt = fig7_tether()
     job = full_jobs(quick)["fig2a"]
@@ -137,171 +173,265 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     s0 = fig7_state(system, tt, FIG7["i_deg"], FIG2A_PHI1_DEG)
     grid = output_grid(job["days"] * DAY, 1800.0)
     m0 = osculating_to_mean("orbit-averaged", system, tt, s0)
-    const = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True).propagate(m0, grid)
+    const = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11,
+                                     frozen_elements=True).propagate(m0, grid)
     vary = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11).propagate(m0, grid)
-    T = _orbit_period_s(system)
-    filt = filter_trajectory(full, T)
-    ph_full = np.degrees(full.angles()["phi1"])
-    ph_const = np.degrees(const.angles()["phi1"])
-    ph_vary = np.degrees(vary.angles()["phi1"])
-    fig, ax = plt.subplots(figsize=(9, 4.5))
-    ax.plot(full.t_s / DAY, ph_full, color="gold", lw=0.6, label="unaveraged (full 6-DOF model)")
-    ax.plot(vary.t_s / DAY, ph_vary, color="k", lw=1.4, label="averaged, varying elements")
-    ax.plot(const.t_s / DAY, ph_const, color="tab:green", lw=1.4, ls="--", label="averaged, constant elements")
+    filt = filter_trajectory(full, _orbit_period_s(system))
+    curves = {"averaged_constant": (const.t_s, np.degrees(const.angles()["phi1"])),
+              "averaged_varying": (vary.t_s, np.degrees(vary.angles()["phi1"])),
+              "full": (full.t_s, np.degrees(full.angles()["phi1"])),
+              "full_filtered": (np.asarray(filt["t"]), np.degrees(np.asarray(filt["phi1"])))}
+    fig = new_figure((9, 5.2))
+    ax = fig.subplots()
+    for z, (key, spec) in enumerate(FIG2A_SERIES.items()):
+        t, y = curves[key]
+        ax.plot(t / DAY, y, zorder=2 + z, **_style(ax, spec))
     ax.set_xlabel("time [days]")
     ax.set_ylabel(r"$\varphi_1$ [deg]")
     ax.set_title(f"Fig. 2a: attitude of the rotation plane (L = 40 km, spin period {SPIN_PERIOD_S:g} s, "
-                 f"$\\varphi_1(0)$ = {FIG2A_PHI1_DEG:g} deg)", fontsize=9)
-    ax.legend(loc="best", fontsize=8)
+                 rf"$\varphi_1(0)$ = {FIG2A_PHI1_DEG:g} deg)", fontsize=9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8, frameon=False)
     ax.grid(alpha=0.3)
     png = os.path.join(out, "fig2a.png")
-    fig.tight_layout()
-    _savefig(fig, png)
-    ds = xr.Dataset({"phi1_averaged_constant_elements_deg": ("t_avg", ph_const),
-                     "phi1_averaged_varying_elements_deg": ("t_avg", ph_vary)},
-                    coords={"t_avg": ("t_avg", const.t_s, {"units": "s"})})
-    ds2 = xr.Dataset({"phi1_full_deg": ("t_full", ph_full), "phi2_full_deg": ("t_full", np.degrees(full.angles()["phi2"]))},
-                     coords={"t_full": ("t_full", full.t_s, {"units": "s"})})
-    files = [png] + _save(ds, out, "fig2a_averaged") + _save(ds2, out, "fig2a_full")
-    # agreement: the full model, orbit-filtered, against the averaged varying-elements curve
-    ph_f = np.degrees(filt["phi1"])
-    ph_v = np.interp(filt["t"], vary.t_s, np.unwrap(np.radians(ph_vary)))
-    resid = np.degrees(np.angle(np.exp(1j * (np.radians(ph_f) - ph_v))))
-    drift = float(np.max(np.abs(np.degrees(np.angle(np.exp(1j * np.radians(ph_full - ph_full[0])))))))
-    return {"files": files, "phi1_swing_deg": drift, "rms_full_vs_averaged_deg": float(np.sqrt(np.mean(resid**2))),
-            "max_full_vs_averaged_deg": float(np.max(np.abs(resid))),
-            "max_const_vs_vary_deg": float(np.max(np.abs(ph_const - ph_vary))), "days": job["days"]}
+    info = save_figure(fig, png)
+    dsa = xr.Dataset({"phi1_averaged_constant_elements_deg": _var("t_avg", curves["averaged_constant"][1], "deg",
+                                                                  "phi1, averaged attitude, elements held"),
+                      "phi1_averaged_varying_elements_deg": _var("t_avg", curves["averaged_varying"][1], "deg",
+                                                                 "phi1, orbit-averaged model, elements free")},
+                     coords={"t_avg": _time("t_avg", const.t_s)})
+    dsf = xr.Dataset({"phi1_full_deg": _var("t_full", curves["full"][1], "deg", "phi1, full 6-DOF model"),
+                      "phi2_full_deg": _var("t_full", np.degrees(full.angles()["phi2"]), "deg",
+                                            "phi2, full 6-DOF model")},
+                     coords={"t_full": _time("t_full", full.t_s)})
+    dsff = xr.Dataset({"phi1_full_filtered_deg": _var("t_filtered", curves["full_filtered"][1], "deg",
+                                                      "phi1, full 6-DOF model averaged over one orbit")},
+                      coords={"t_filtered": _time("t_filtered", curves["full_filtered"][0])},
+                      attrs={"filter": "running mean over one orbital period (filter_trajectory)"})
+    files = ([png] + _save(dsa, out, "fig2a_averaged") + _save(dsf, out, "fig2a_full")
+             + _save(dsff, out, "fig2a_full_filtered"))
+    return {"files": files, "figure_info": {"fig2a.png": info}}
 
 
 # ----------------------------------------------------------------------------- Fig. 2b
+#: Fig. 2b series: data key -> marker/line style and label
+FIG2B_SERIES = {
+    "closed_form": dict(ls="-", color="tab:blue",
+                        label=r"closed form $(8\pi/3)\,\Omega_\perp (1-e^2)^{3/2}/(n^2 |\cos\Phi|)$"),
+    "averaged": dict(ls="none", marker="o", color="k", label="averaged attitude equations (measured)"),
+    "full": dict(ls="none", marker="s", color="tab:orange", mec="k", label="full 6-DOF model (measured)"),
+}
+
+
 def fig2b(out: str, runs: dict, quick: bool) -> dict:
-    """Attitude period vs Omega_perp / n: closed form, averaged model, full model."""
+    """Attitude period vs Omega_perp / n on log-log axes: closed form, averaged model, full model."""
+    from ..plotting import new_figure, save_figure
+
     system = paper_system()
     T = _orbit_period_s(system)
     n = 2 * math.pi / T
     cphi = float(cos_precession_angle(math.radians(FIG2A_PHI1_DEG), 0.0, math.radians(FIG7["i_deg"])))
+
+    def closed_days(q):
+        return np.array([float(precession_period(n, x * n, cphi, FIG7["e"])) for x in q]) / DAY
+
     ratios = np.array(FIG2B_RATIOS[::2] if quick else FIG2B_RATIOS)
-    closed = np.array([float(precession_period(n, q * n, cphi, FIG7["e"])) for q in ratios]) / DAY
     measured = []
     for q in ratios:
         tt = fig7_tether(_period_from_ratio(q))
         s0 = fig7_state(system, tt, FIG7["i_deg"], FIG2A_PHI1_DEG)
-        days = _fig2b_days(q)
         tr = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True).propagate(
-            s0, output_grid(days * DAY, 3600.0))
+            s0, output_grid(_fig2b_days(q) * DAY, 3600.0))
         measured.append(_period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
-    measured = np.array(measured)
-    full_q, full_p = [], []
-    for name, tr in sorted(runs.items()):
-        if name.startswith("fig2b_"):
-            full_q.append(float(name.split("_")[1]))
-            full_p.append(_period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
-    order = np.argsort(full_q)
-    full_q, full_p = np.array(full_q)[order], np.array(full_p)[order]
-    slope = float(np.polyfit(np.log(ratios), np.log(measured), 1)[0])
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    ax.plot(ratios, closed, "-", color="tab:blue", label=r"closed form $(8\pi/3)\,\Omega_\perp (1-e^2)^{3/2}/(n^2 |\cos\Phi|)$")
-    ax.plot(ratios, measured, "o", color="k", label="averaged attitude equations (measured)")
-    if len(full_q):
-        ax.plot(full_q, full_p, "s", color="gold", mec="k", label="full 6-DOF model (measured)")
-    ax.set_xlabel(r"$\Omega_\perp / n$")
-    ax.set_ylabel("period of the attitude variation [days]")
-    ax.set_title(f"Fig. 2b: attitude period grows like Omega/n (log-log slope {slope:.4f})", fontsize=9)
-    ax.grid(alpha=0.3)
+    full = sorted((float(k.split("_")[1]), _period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
+                  for k, tr in runs.items() if k.startswith("fig2b_"))
+    series = {"closed_form": (ratios, closed_days(ratios)), "averaged": (ratios, np.array(measured))}
+    if full:
+        series["full"] = (np.array([q for q, _ in full]), np.array([p for _, p in full]))
+    fig = new_figure((6.8, 4.8))
+    ax = fig.subplots()
+    for key, spec in FIG2B_SERIES.items():
+        if key in series:
+            ax.plot(*series[key], **_style(ax, spec))
+    from matplotlib.ticker import FormatStrFormatter
+
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(FormatStrFormatter("%g"))
+        axis.set_minor_formatter(FormatStrFormatter("%g"))
+    ax.set_xlabel(r"$\Omega_\perp / n$ (log scale)")
+    ax.set_ylabel("period of the attitude variation [days] (log scale)")
+    ax.set_title(r"Fig. 2b: attitude period vs $\Omega_\perp/n$ on log-log axes (slope 1: period $\propto"
+                 r" \Omega_\perp/n$)", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     png = os.path.join(out, "fig2b.png")
-    fig.tight_layout()
-    _savefig(fig, png)
-    ds = xr.Dataset({"period_closed_form_days": ("omega_over_n", closed),
-                     "period_averaged_days": ("omega_over_n", measured)},
-                    coords={"omega_over_n": ratios})
+    info = save_figure(fig, png)
+    ds = xr.Dataset({"period_closed_form_days": _var("omega_over_n", series["closed_form"][1], "day",
+                                                     "attitude period, closed form (paper section IV)"),
+                     "period_averaged_days": _var("omega_over_n", series["averaged"][1], "day",
+                                                  "attitude period measured on the averaged attitude equations")},
+                    coords={"omega_over_n": _var("omega_over_n", ratios, "1", "spin rate over mean motion")},
+                    attrs={"cos_Phi": cphi})
     files = [png] + _save(ds, out, "fig2b")
-    if len(full_q):
-        files += _save(xr.Dataset({"period_full_days": ("omega_over_n", full_p)}, coords={"omega_over_n": full_q}),
+    if full:
+        q, p = series["full"]
+        files += _save(xr.Dataset({"period_full_days": _var("omega_over_n", p, "day",
+                                                            "attitude period measured on the full 6-DOF model"),
+                                   "period_closed_form_days": _var("omega_over_n", closed_days(q), "day",
+                                                                   "attitude period, closed form")},
+                                  coords={"omega_over_n": _var("omega_over_n", q, "1",
+                                                               "spin rate over mean motion")}),
                        out, "fig2b_full")
-    rel_full = (np.abs(full_p / np.interp(full_q, ratios, closed) - 1)).tolist() if len(full_q) else []
-    return {"files": files, "loglog_slope": slope,
-            "max_rel_err_averaged_vs_closed": float(np.max(np.abs(measured / closed - 1))),
-            "full_ratios": full_q.tolist(), "full_periods_days": full_p.tolist(), "rel_err_full_vs_closed": rel_full}
+    return {"files": files, "figure_info": {"fig2b.png": info}}
 
 
 # ----------------------------------------------------------------------------- Fig. 3
 def fig3(out: str, quick: bool) -> dict:
-    """Direction fields dphi2/dphi1 for i = 0, 0 < i < pi/2 (45 deg), pi/2, with first integrals."""
-    n = 25 if quick else 41
-    p1 = np.linspace(-math.pi, math.pi, n)
-    p2 = np.linspace(-0.49 * math.pi, 0.49 * math.pi, n)
+    """Direction fields dphi2/dphi1 for i = 0, 0 < i < pi/2 (45 deg), pi/2, with first integrals
+    (i = 0, 90 deg) and the circle of equilibria cos Phi = 0 (h in the orbit plane)."""
+    from ..plotting import new_figure, save_figure
+
+    n = 25 if quick else 37
+    # cell centres: the arrows (pivot at their middle, shorter than a cell) stay inside the axes
+    d_1, d_2 = 2 * math.pi / n, math.pi / n
+    p1 = np.linspace(-math.pi + d_1 / 2, math.pi - d_1 / 2, n)
+    p2 = np.linspace(-math.pi / 2 + d_2 / 2, math.pi / 2 - d_2 / 2, n)
     P1, P2 = np.meshgrid(p1, p2)
-    files, res = [], {}
+    G1, G2 = np.meshgrid(np.linspace(-math.pi, math.pi, 361), np.linspace(-math.pi / 2, math.pi / 2, 181))
+    files, infos = [], {}
     for tag, i_deg in (("a", 0.0), ("b", 45.0), ("c", 90.0)):
-        d1, d2, _ = direction_field(math.radians(i_deg), P1, P2)
-        norm = np.hypot(d1, d2)
-        norm[norm == 0] = 1.0
-        fig, ax = plt.subplots(figsize=(6.5, 4.5))
-        ax.quiver(np.degrees(P1), np.degrees(P2), d1 / norm, d2 / norm, norm, cmap="viridis", angles="xy",
-                  scale=38, width=0.0028)
+        i_rad = math.radians(i_deg)
+        d1, d2, _ = direction_field(i_rad, P1, P2)
+        speed = np.hypot(d1, d2)
+        moving = speed > 1e-9 * np.max(speed)
+        u = np.where(moving, d1 / np.where(moving, speed, 1.0), np.nan)
+        v = np.where(moving, d2 / np.where(moving, speed, 1.0), np.nan)
+        fig = new_figure((7.6, 4.9))
+        ax = fig.subplots()
+        q = ax.quiver(np.degrees(P1), np.degrees(P2), u, v, speed, cmap="viridis", angles="xy", pivot="mid",
+                      scale_units="height", scale=n / 0.8, width=0.003, headwidth=3.5,
+                      headlength=4, headaxislength=3.5)
+        fig.colorbar(q, ax=ax, label=r"speed $|d\varphi/d\tau|$ ($\tau = n t$, $n/\Omega_\perp = 1$)")
         if i_deg in (0.0, 90.0):
             fi = first_integral_equatorial if i_deg == 0.0 else first_integral_polar
-            G1, G2 = np.meshgrid(np.linspace(-math.pi, math.pi, 361), np.linspace(-0.49 * math.pi, 0.49 * math.pi, 181))
             cs = ax.contour(np.degrees(G1), np.degrees(G2), fi(G1, G2), levels=np.linspace(-0.9, 0.9, 7),
-                            colors="tab:red", linewidths=0.8)
-            ax.clabel(cs, fontsize=6, fmt="%.2f")
+                            colors="tab:red", linewidths=0.9, linestyles="solid")
+            ax.clabel(cs, fontsize=8, fmt="%.1f", inline_spacing=2)
             label = r"$\cos\varphi_1\cos\varphi_2$" if i_deg == 0.0 else r"$\sin\varphi_1\cos\varphi_2$"
-            ax.plot([], [], color="tab:red", label=f"first integral {label} = cos Phi")
-        ax.plot([], [], color="tab:blue", marker=r"$\rightarrow$", ls="none",
-                label="direction of (dphi1/dtau, dphi2/dtau), colour: speed")
-        ax.legend(loc="lower left", fontsize=7)
+            ax.plot([], [], color="tab:red", label=f"first integral {label} = cos Φ (labelled)")
+        eq = cos_precession_angle(G1, G2, i_rad)
+        ax.contour(np.degrees(G1), np.degrees(G2), eq, levels=[0.0], colors="k", linestyles="--",
+                   linewidths=1.2)
+        ax.plot([], [], color="k", ls="--", label="cos Φ = 0: h in the orbit plane, equilibria (no precession)")
+        ax.set_xlim(-180, 180)
+        ax.set_ylim(-90, 90)
+        ax.set_xticks(np.arange(-180, 181, 45))
+        ax.set_yticks(np.arange(-90, 91, 30))
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1, fontsize=8, frameon=False)
         ax.set_xlabel(r"$\varphi_1$ [deg]")
         ax.set_ylabel(r"$\varphi_2$ [deg]")
-        ax.set_title(f"Fig. 3{tag}: direction field of d phi2/d phi1, i = {i_deg:g} deg", fontsize=9)
+        ax.set_title(rf"Fig. 3{tag}: direction field $d\varphi_2/d\varphi_1$ (arrows: direction of motion), "
+                     f"i = {i_deg:g} deg", fontsize=9)
         png = os.path.join(out, f"fig3{tag}.png")
-        fig.tight_layout()
-        _savefig(fig, png)
-        ds = xr.Dataset({"dphi1_dtau": (("phi2", "phi1"), d1), "dphi2_dtau": (("phi2", "phi1"), d2)},
-                        coords={"phi1": np.degrees(p1), "phi2": np.degrees(p2)},
-                        attrs={"i_deg": i_deg, "note": "rates in tau = n t with n/Omega_perp = 1"})
+        infos[f"fig3{tag}.png"] = save_figure(fig, png)
+        attrs = {"i_deg": i_deg, "note": "rates in tau = n t with n/Omega_perp = 1"}
+        if i_deg == 0.0:
+            # the paper's statements at i = 0: phi1 = phi2 = 0 stable, phi1 = +-pi/2 unstable, clockwise
+            d1s, _, _ = direction_field(0.0, np.array([0.0]), np.array([0.3]))
+            attrs.update(stability_origin=linear_stability(0.0, 0.0, 0.0)["stability"],
+                         stability_phi1_plus_90deg=linear_stability(math.pi / 2, 0.0, 0.0)["stability"],
+                         stability_phi1_minus_90deg=linear_stability(-math.pi / 2, 0.0, 0.0)["stability"],
+                         sense_of_motion="clockwise" if d1s[0] > 0 else "counter-clockwise")
+        ds = xr.Dataset({"dphi1_dtau": _var(("phi2", "phi1"), d1, "1", "rate of phi1 in tau = n t"),
+                         "dphi2_dtau": _var(("phi2", "phi1"), d2, "1", "rate of phi2 in tau = n t")},
+                        coords={"phi1": _var("phi1", np.degrees(p1), "deg", "Tait-Bryan angle phi1"),
+                                "phi2": _var("phi2", np.degrees(p2), "deg", "Tait-Bryan angle phi2")},
+                        attrs=attrs)
         files += [png] + _save(ds, out, f"fig3{tag}")
-        res[f"i{i_deg:g}"] = {"origin": linear_stability(0.0, 0.0, math.radians(i_deg))["stability"]}
-    # the paper's stability statements at i = 0: phi1 = phi2 = 0 stable, phi1 = +-pi/2 unstable
-    res["i0_origin_verdict"] = linear_stability(0.0, 0.0, 0.0)["stability"]
-    res["i0_phi1_90_verdict"] = linear_stability(math.pi / 2, 0.0, 0.0)["stability"]
-    res["i0_phi1_m90_verdict"] = linear_stability(-math.pi / 2, 0.0, 0.0)["stability"]
-    # clockwise motion at i = 0: at phi1 = 0, phi2 > 0 the flow has dphi1 > 0? record the sign
-    d1, d2, _ = direction_field(0.0, np.array([0.0]), np.array([0.3]))
-    res["i0_sense"] = "clockwise" if d1[0] > 0 else "counter-clockwise"
-    res["files"] = files
-    return res
+    return {"files": files, "figure_info": infos}
 
 
 # ----------------------------------------------------------------------------- Figs. 5, 6
 def fig5_6(out: str, quick: bool) -> dict:
-    """Frozen-orbit loci for omega = 0 (Fig. 5) and omega = pi/2 (Fig. 6), fixed L and fixed a."""
+    """Frozen-orbit loci for omega = 0 (Fig. 5) and omega = pi/2 (Fig. 6), fixed L and fixed a;
+    the inclination ranges and the section V checks (one computation, ``inclination_ranges.nc``
+    and ``section_v.nc``)."""
+    from ..plotting.loci import FAMILY_SYMBOL, plot_loci
+
     system = paper_system()
     model = SecularModel.from_system(system, tether=fig7_tether())
     R = system.primary.radius_km
     ne, ni = (41, 61) if quick else (101, 181)
     e = np.linspace(0.0, 0.9, ne)
     i_deg = np.linspace(0.0, 180.0, ni)
-    files, res = [], {}
+    files, infos = [], {}
     for fig_no, fam in ((5, "omega0"), (6, "omega90")):
         fl = locus_fixed_length(fam, model, FIG7["length_km"], e=e, i_deg=i_deg)
         fa = locus_fixed_a(fam, model, FIG7["a_over_R"] * R, e=e, i_deg=i_deg)
         png = os.path.join(out, f"fig{fig_no}.png")
-        plot_loci(fl, fa, png, title=f"Fig. {fig_no}: lunar frozen orbits, {fam} (left L = 40 km, right a = 2R)",
-                  savefig=lambda f, p: _savefig(f, p, dpi=110))
+        infos[os.path.basename(png)] = plot_loci(
+            fl, fa, png, title=f"Fig. {fig_no}: lunar frozen orbits, {FAMILY_SYMBOL[fam]} "
+                               f"(left: L = {FIG7['length_km']:g} km; right: a = {FIG7['a_over_R']:g} R)")
         files += [png] + _save(fl, out, f"fig{fig_no}_fixed_length") + _save(fa, out, f"fig{fig_no}_fixed_a")
-    rng = inclination_ranges(model, [0.0, FIG7["length_km"]], n_a=120 if quick else 300, n_e=120 if quick else 300)
+    lengths = (0.0, 40.0, 160.0) if quick else SECTION_V_LENGTHS_KM
+    n = 120 if quick else 300
+    rng = inclination_ranges(model, list(lengths), n_a=n, n_e=n)
     files += _save(rng, out, "inclination_ranges")
-    res["ranges"] = {k: rng[k].values.tolist() for k in rng.data_vars}
-    res["section_v"] = section_v_checks(model) if not quick else section_v_checks(model, (0.0, 40.0, 160.0))
-    res["files"] = files
-    return res
+    sv = section_v_checks(model, ranges=rng)
+    files += _save(_section_v_dataset(sv), out, "section_v")
+    return {"files": files, "figure_info": infos}
+
+
+def _section_v_dataset(sv: dict) -> xr.Dataset:
+    """The section V checks' numbers as a data file (claims II, III, IV)."""
+    L = np.asarray(sv["lengths_km"])
+    LII = np.asarray(sv["II_lengths_km"])
+    cII, cIII = list(sv["II_values"]), list(sv["III_values_a_over_R"])
+    return xr.Dataset(
+        {"omega90_i_deg": _var("length_km", sv["IV_values_deg"], "deg",
+                               "omega = pi/2 frozen inclination at a = 2R, e = 0.1 (claim IV)"),
+         "e_frozen": _var(("case_II", "length_II_km"), [sv["II_values"][c] for c in cII], "1",
+                          "frozen eccentricity at fixed a and i (claim II, low-e root)"),
+         "a_frozen_over_R": _var(("case_III", "length_km"), [sv["III_values_a_over_R"][c] for c in cIII], "1",
+                                 "frozen semi-major axis over R at fixed e and i (claim III)")},
+        coords={"length_km": _var("length_km", L, "km", "tether length"),
+                "length_II_km": _var("length_II_km", LII, "km", "tether length (claim II)"),
+                "case_II": _var("case_II", cII, "1", "family, a and i of the claim II case"),
+                "case_III": _var("case_III", cIII, "1", "family, e and i of the claim III case")})
 
 
 # ----------------------------------------------------------------------------- Fig. 7
+#: Fig. 7 curves: data key -> attitude column ("fixed" / "free"), style and label
+FIG7_SERIES = {
+    "perturber_fixed": dict(color="tab:blue", lw=1.6, label="triply averaged"),
+    "orbit_fixed": dict(color="tab:green", lw=1.6, ls="--", label="doubly averaged (Earth moving)"),
+    "full_fixed": dict(color="tab:red", lw=1.6, ls=":", label="full 6-DOF model (orbit-filtered)"),
+    "perturber_free": dict(color="tab:blue", lw=1.6, label="triply averaged"),
+    "orbit_free": dict(color="tab:green", lw=1.6, ls="--", label="doubly averaged (Earth moving)"),
+    "full_free": dict(color="tab:red", lw=1.6, ls=":", label="full 6-DOF model (orbit-filtered)"),
+}
+
+
+def _monthly_mean(t_s: np.ndarray, y: np.ndarray, window_s: float) -> np.ndarray:
+    """Running mean of y over ``window_s`` (uniform t) [same units as y]; NaN where the window
+    does not fit (the first and last half window)."""
+    dt = float(np.median(np.diff(t_s))) if len(t_s) > 1 else window_s
+    k = max(1, int(round(window_s / dt)))
+    if k <= 1 or len(y) < k:
+        return y
+    c = np.concatenate([[0.0], np.cumsum(y)])
+    lo = np.clip(np.arange(len(y)) - k // 2, 0, len(y))
+    hi = np.clip(np.arange(len(y)) + k - k // 2, 0, len(y))
+    return np.where(hi - lo == k, (c[hi] - c[lo]) / np.maximum(hi - lo, 1), np.nan)
+
+
 def fig7(out: str, runs: dict, quick: bool) -> dict:
-    """38 months of e(t), i(t) from the nominal frozen orbit: h forced to z vs free precession,
-    perturber-averaged model and full model."""
+    """38 months of e(t), i(t) from the nominal frozen orbit: h forced to z vs free precession;
+    triply averaged, doubly averaged and full model (orbit-filtered)."""
+    from ..plotting import new_figure, save_figure
+    from ..tether import Tether
+
     system = paper_system()
     tt = fig7_tether()
     i_nom = nominal_inclination_deg()
@@ -316,49 +446,52 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
             el = tr.mean_elements
             curves[f"{model.split('-')[0]}_{att}"] = (tr.t_s, np.asarray(el["e"]), np.degrees(np.asarray(el["i"])))
         f = filter_trajectory(runs[f"fig7_{att}"], T)
-        curves[f"full_{att}"] = (f["t"], f["ecc"], np.degrees(f["i"]))
-    style = {"perturber_fixed": ("tab:red", "-", r"triply averaged, $\varphi_1=\varphi_2=0$ forced"),
-             "perturber_free": ("tab:green", "-", "triply averaged, free precession"),
-             "orbit_fixed": ("salmon", "--", "doubly averaged (Earth moving), forced"),
-             "orbit_free": ("yellowgreen", "--", "doubly averaged (Earth moving), free"),
-             "full_fixed": ("darkred", ":", "full 6-DOF model (orbit-filtered), attitude held"),
-             "full_free": ("darkgreen", ":", "full 6-DOF model (orbit-filtered), free precession")}
-    fig, axs = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    for name, (t, e, i) in curves.items():
-        c, ls, lab = style[name]
-        axs[0].plot(t / DAY / 30.44, e, color=c, ls=ls, lw=1.3, label=lab)
-        axs[1].plot(t / DAY / 30.44, i, color=c, ls=ls, lw=1.3, label=lab)
-    axs[0].set_ylabel("eccentricity")
-    axs[1].set_ylabel("inclination [deg]")
-    axs[1].set_xlabel("time [months]")
-    axs[0].set_title(f"Fig. 7: nominal frozen orbit omega = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, L = 40 km",
-                     fontsize=9)
-    axs[0].legend(fontsize=7, loc="best")
-    for ax in axs:
+        curves[f"full_{att}"] = (np.asarray(f["t"]), np.asarray(f["ecc"]), np.degrees(np.asarray(f["i"])))
+    pt = system.perturber
+    month_s = 2 * math.pi * math.sqrt(pt.distance_km**3 / (pt.mu_km3_s2 + system.primary.mu_km3_s2))
+    fig = new_figure((11, 6.8))
+    axs = fig.subplots(2, 2, sharex=True, sharey="row")
+    for key, spec in FIG7_SERIES.items():
+        t, e, i = curves[key]
+        col = 0 if key.endswith("_fixed") else 1
+        x = t / DAY / MONTH_DAYS
+        for row, y in ((0, e), (1, i)):
+            ax = axs[row, col]
+            if key.startswith("perturber"):
+                ax.plot(x, y, **_style(ax, spec))
+            else:  # monthly terms: the raw curve light, its running mean over one Earth orbit bold
+                ax.plot(x, y, color=spec["color"], lw=0.5, alpha=0.3)
+                ax.plot(x, _monthly_mean(t, y, month_s), **_style(ax, {**spec, "label": spec["label"]
+                                                                        + ", monthly mean"}))
+    axs[0, 0].set_title(r"$h$ held along $z$ ($\varphi_1 = \varphi_2 = 0$ forced)", fontsize=9)
+    axs[0, 1].set_title("free precession of h", fontsize=9)
+    for col in (0, 1):
+        axs[0, col].set_ylabel("eccentricity e")
+        axs[1, col].set_ylabel("inclination i [deg]")
+    for ax in axs[1]:
+        ax.set_xlabel(f"time [months of {MONTH_DAYS:g} days]")
+    for ax in axs.flat:
         ax.grid(alpha=0.3)
+    axs[0, 0].legend(fontsize=7, loc="lower left")
+    axs[0, 1].legend(fontsize=7, loc="upper left")
+    fig.suptitle(rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, "
+                 f"L = 40 km, {days:g} days\ndoubly averaged and full model: light = unsmoothed (the Earth's "
+                 f"terms, twice a month), bold = running mean over one orbit of the Earth ({month_s / DAY:.1f} "
+                 "days); triply averaged, free: i oscillates with the precession of h", fontsize=9)
     png = os.path.join(out, "fig7.png")
-    fig.tight_layout()
-    _savefig(fig, png)
+    info = save_figure(fig, png)
     files = [png]
-    res = {"i_nominal_deg": i_nom, "days": days}
-    from ..tether import Tether
-
-    heavy = SecularModel.from_system(system, tether=Tether(40.0, 500.0, 500.0, 100.0))
-    R = system.primary.radius_km
-    res["i_nominal_cable100_deg"] = math.degrees(float(solve("omega90", heavy, a_km=FIG7["a_over_R"] * R, e=FIG7["e"],
-                                                             length_km=FIG7["length_km"])[0]))
-    res["sigma_cable100"] = heavy.sigma
+    heavy = Tether(40.0, 500.0, 500.0, 100.0)
+    attrs = {"i_nominal_deg": i_nom, "i_nominal_cable100_deg": _nominal(heavy), "sigma_cable100": heavy.sigma,
+             "days": days, "nominal_orbit": "omega = 90 deg, e = 0.1, a = 2R, L = 40 km, massless cable"}
+    for key, (t, e, i) in curves.items():
+        ds = xr.Dataset({"e": _var("time", e, "1", "mean eccentricity"),
+                         "i_deg": _var("time", i, "deg", "mean inclination")},
+                        coords={"time": _time("time", t)}, attrs={"curve": key, **attrs})
+        files += _save(ds, out, f"fig7_{key}")
     free = runs["fig7_free"]
     tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))
-    first = free.t_s <= 28 * DAY
-    res["h_tilt_max_28d_deg"] = float(np.max(tilt[first]))
-    res["h_tilt_first_90_day"] = (float(free.t_s[np.argmax(tilt >= 90.0)] / DAY) if np.any(tilt >= 90.0)
-                                  else None)
-    for name, (t, e, i) in curves.items():
-        ds = xr.Dataset({"e": ("time", e), "i_deg": ("time", i)}, coords={"time": ("time", t, {"units": "s"})},
-                        attrs={"curve": name})
-        files += _save(ds, out, f"fig7_{name}")
-        res[name] = {"e_min": float(np.min(e)), "e_max": float(np.max(e)), "i_min_deg": float(np.min(i)),
-                     "i_max_deg": float(np.max(i))}
-    res["files"] = files
-    return res
+    files += _save(xr.Dataset({"tilt_deg": _var("time", tilt, "deg", "angle between the spin axis h and z")},
+                              coords={"time": _time("time", free.t_s)}, attrs={"run": "fig7_free (full model)", **attrs}),
+                   out, "fig7_spin_axis")
+    return {"files": files, "figure_info": {"fig7.png": info}}

@@ -1,90 +1,273 @@
-"""``report.md``: each quantitative claim of the paper beside our number."""
+"""``report.md``: each quantitative claim of the paper beside our number, with a verdict.
+
+:func:`summarize` reads every number from the data files the figures were drawn from (the
+``.nc`` files in the output folder), so the report and the figures cannot disagree;
+:func:`write_report` formats them, gives each row a verdict (``reproduced`` or ``differs``,
+and why) and writes ``report.md`` atomically. The model constants in the header are read from
+the bodies and the tether the reproduction used (:mod:`.cases`).
+
+The paper: H. Urrutxua, J. Peláez, M. Lara, "Frozen orbits for scientific missions using
+rotating tethers", AAS/AIAA Space Flight Mechanics Meeting, 2012.
+"""
 
 from __future__ import annotations
 
+import math
+import os
+
+import numpy as np
+
+from .cases import FIG7, SPIN_PERIOD_S, fig7_tether, paper_system
+
+__all__ = ["PAPER", "summarize", "write_report"]
+
+#: the reproduced paper, cited by authors, title and venue
+PAPER = ('H. Urrutxua, J. Peláez, M. Lara, "Frozen orbits for scientific missions using rotating tethers", '
+         "AAS/AIAA Space Flight Mechanics Meeting, 2012")
 
 
-from .cases import FIG7
+def _open(out: str, stem: str):
+    import xarray as xr
+
+    with xr.open_dataset(os.path.join(out, stem + ".nc")) as ds:
+        return ds.load()
 
 
-def _fmt(x, nd=4):
-    return f"{x:.{nd}f}" if isinstance(x, float) else str(x)
+def _wrap_deg(x):
+    return np.degrees(np.angle(np.exp(1j * np.radians(x))))
 
 
-def write_report(path: str, r: dict) -> None:
-    f2a, f2b, f3, f56, f7 = r["fig2a"], r["fig2b"], r["fig3"], r["fig5_6"], r["fig7"]
-    rng = f56["ranges"]
-    sv = f56["section_v"]
-    i_om0_L0, i_om0_L40 = rng["omega0_i_min_deg"]
-    i_om90_lo_L0, i_om90_lo_L40 = rng["omega90_i_min_deg"]
-    i_om90_hi_L0, i_om90_hi_L40 = rng["omega90_i_max_deg"]
+def summarize(out: str) -> dict:
+    """Every number of the report, computed from the data files in ``out``.
+
+    Parameters
+    ----------
+    out : the folder :func:`tetherdyn.paper.reproduce` wrote
+
+    Returns
+    -------
+    dict of plain floats, lists and strings (JSON-ready)
+    """
+    s: dict = {}
+    rng = _open(out, "inclination_ranges")
+    L = rng["length_km"].values
+    s["ranges"] = {"length_km": L.tolist(), **{v: rng[v].values.tolist() for v in rng.data_vars}}
+    s["ranges_grid"] = rng.attrs.get("grid", "")
+    sv = _open(out, "section_v")
+    s["IV_lengths_km"] = sv["length_km"].values.tolist()
+    s["IV_omega90_i_deg"] = sv["omega90_i_deg"].values.tolist()
+    e2 = sv["e_frozen"].values
+    s["II_e_drops"] = bool(all(np.all(np.diff(r[np.isfinite(r)]) < 0) and np.isfinite(r).sum() >= 2 for r in e2))
+    a3 = sv["a_frozen_over_R"].values
+    s["III_a_rises"] = bool(all(np.all(np.diff(r[np.isfinite(r)]) > 0) and np.isfinite(r).sum() >= 2 for r in a3))
+    s["II_n_cases"], s["III_n_cases"] = int(e2.shape[0]), int(a3.shape[0])
+    f7 = {}
+    for key in ("perturber_fixed", "perturber_free", "orbit_fixed", "orbit_free", "full_fixed", "full_free"):
+        ds = _open(out, f"fig7_{key}")
+        f7[key] = {"e_min": float(ds["e"].min()), "e_max": float(ds["e"].max()),
+                   "e_end": float(ds["e"].values[-1]),
+                   "i_min_deg": float(ds["i_deg"].min()), "i_max_deg": float(ds["i_deg"].max())}
+        attrs = ds.attrs
+    s["fig7"] = f7
+    s["fig7_days"] = float(attrs["days"])
+    s["i_nominal_deg"] = float(attrs["i_nominal_deg"])
+    s["i_nominal_cable100_deg"] = float(attrs["i_nominal_cable100_deg"])
+    s["sigma_cable100"] = float(attrs["sigma_cable100"])
+    sa = _open(out, "fig7_spin_axis")
+    t_d, tilt = sa["time"].values / 86400.0, sa["tilt_deg"].values
+    s["h_tilt_max_28d_deg"] = float(np.max(tilt[t_d <= 28.0]))
+    s["h_tilt_first_90_day"] = float(t_d[np.argmax(tilt >= 90.0)]) if np.any(tilt >= 90.0) else None
+    full = _open(out, "fig2a_full")
+    ph = full["phi1_full_deg"].values
+    s["fig2a_days"] = float(full["t_full"].values[-1] / 86400.0)
+    s["fig2a_phi1_swing_deg"] = float(np.max(np.abs(_wrap_deg(ph - ph[0]))))
+    avg = _open(out, "fig2a_averaged")
+    flt = _open(out, "fig2a_full_filtered")
+    vary = np.interp(flt["t_filtered"].values, avg["t_avg"].values,
+                     np.unwrap(np.radians(avg["phi1_averaged_varying_elements_deg"].values)))
+    resid = _wrap_deg(flt["phi1_full_filtered_deg"].values - np.degrees(vary))
+    s["fig2a_rms_full_vs_averaged_deg"] = float(np.sqrt(np.mean(resid**2)))
+    s["fig2a_max_full_vs_averaged_deg"] = float(np.max(np.abs(resid)))
+    s["fig2a_max_const_vs_vary_deg"] = float(np.max(np.abs(avg["phi1_averaged_constant_elements_deg"].values
+                                                          - avg["phi1_averaged_varying_elements_deg"].values)))
+    b = _open(out, "fig2b")
+    q, p_avg, p_cf = b["omega_over_n"].values, b["period_averaged_days"].values, b["period_closed_form_days"].values
+    s["fig2b_loglog_slope"] = float(np.polyfit(np.log(q), np.log(p_avg), 1)[0])
+    s["fig2b_max_rel_averaged_vs_closed"] = float(np.max(np.abs(p_avg / p_cf - 1)))
+    if os.path.exists(os.path.join(out, "fig2b_full.nc")):
+        bf = _open(out, "fig2b_full")
+        s["fig2b_full_ratios"] = bf["omega_over_n"].values.tolist()
+        s["fig2b_full_rel"] = (bf["period_full_days"].values / bf["period_closed_form_days"].values - 1).tolist()
+    else:
+        s["fig2b_full_ratios"], s["fig2b_full_rel"] = [], []
+    f3 = _open(out, "fig3a").attrs
+    s["fig3"] = {k: str(f3[k]) for k in ("stability_origin", "stability_phi1_plus_90deg",
+                                         "stability_phi1_minus_90deg", "sense_of_motion")}
+    return s
+
+
+def _at(values, lengths, L):
+    return values[list(lengths).index(L)]
+
+
+def _rows(s: dict) -> list[tuple[str, str, str, str]]:
+    """(where, the paper says, tetherdyn finds, verdict) for every claim."""
+    r = s["ranges"]
+    Ls = r["length_km"]
+    L0, L40 = 0.0, FIG7["length_km"]
+    o0 = [(_at(r["omega0_i_min_deg"], Ls, L), _at(r["omega0_i_max_deg"], Ls, L)) for L in (L0, L40)]
+    o9 = [(_at(r["omega90_i_min_deg"], Ls, L), _at(r["omega90_i_max_deg"], Ls, L)) for L in (L0, L40)]
+    lows = r["omega0_i_min_deg"]
+    crit = math.degrees(math.acos(1 / math.sqrt(5)))
+    d0 = max(abs(o0[0][0] - 63), abs(o0[0][1] - 117))
+    d9 = max(abs(o9[0][0] - 40), abs(o9[0][1] - 63))
+    iv = s["IV_omega90_i_deg"]
+    ivL = s["IV_lengths_km"]
+    f7 = s["fig7"]
+    fx, fr = f7["perturber_fixed"], f7["perturber_free"]
+    nom, nom100 = s["i_nominal_deg"], s["i_nominal_cable100_deg"]
+    rel = s["fig2b_full_rel"]
     rows = [
         ("V.A", "omega = 0 frozen orbits exist for about 63 < i < 117 deg",
-         f"{i_om0_L0:.2f} < i < {180 - i_om0_L0:.2f} deg (L = 0); {i_om0_L40:.2f} < i < {180 - i_om0_L40:.2f} deg "
-         "(L = 40 km), a <= 4R"),
+         f"{o0[0][0]:.2f} < i < {o0[0][1]:.2f} deg (L = 0); {o0[1][0]:.2f} < i < {o0[1][1]:.2f} deg (L = 40 km); "
+         f"a <= 4R, e <= 0.95, periapsis above the surface",
+         (f"reproduced: edges within {d0:.1f} deg of the paper's rounded values" if d0 < 0.7 else
+          f"differs by up to {d0:.1f} deg: our band is "
+          + ("narrower" if o0[0][0] > 63 and o0[0][1] < 117 else "shifted")
+          + (f"; its lower edge stays above the critical inclination {crit:.2f} deg for every L up to "
+             f"{Ls[-1]:g} km" if min(lows) > crit else ""))),
         ("V.B", "omega = pi/2 frozen orbits exist from 40 to 63 deg (and 117 to 140 deg)",
-         f"{i_om90_lo_L0:.2f}-{i_om90_hi_L0:.2f} deg and {180 - i_om90_hi_L0:.2f}-{180 - i_om90_lo_L0:.2f} deg "
-         f"(L = 0); {i_om90_lo_L40:.2f}-{i_om90_hi_L40:.2f} deg (L = 40 km)"),
+         f"{o9[0][0]:.2f}-{o9[0][1]:.2f} deg and {180 - o9[0][1]:.2f}-{180 - o9[0][0]:.2f} deg (L = 0); "
+         f"{o9[1][0]:.2f}-{o9[1][1]:.2f} deg and {180 - o9[1][1]:.2f}-{180 - o9[1][0]:.2f} deg (L = 40 km)",
+         f"reproduced: edges within {d9:.1f} deg of the paper's rounded values"),
         ("V.A (I)", "lengthening the tether broadens the omega = 0 inclination range",
-         f"{'confirmed' if sv['I_omega0_range_broadens'] else 'NOT confirmed'}: lower edge "
-         + " -> ".join(f"{a:.2f}" for a, _ in sv["omega0_range_deg"]) + f" deg for L = {sv['lengths_km']} km"),
+         "lower edge " + " -> ".join(f"{a:.2f}" for a in lows) + " deg for L = "
+         + ", ".join(f"{x:g}" for x in Ls) + " km",
+         "reproduced" if np.all(np.diff(lows) < 0) else "differs: the lower edge does not fall with L"),
         ("V.A (II)", "lengthening the tether lowers the frozen eccentricity at given altitude and inclination",
-         "confirmed on every case tested" if sv["II_e_drops"] else "NOT confirmed"),
+         f"e falls with L in all {s['II_n_cases']} cases tested (section_v.nc)" if s["II_e_drops"]
+         else "e does not fall with L in every case (section_v.nc)",
+         "reproduced" if s["II_e_drops"] else "differs"),
         ("V.A (III)", "lengthening the tether raises the frozen semi-major axis",
-         "confirmed on every case tested" if sv["III_a_rises"] else "NOT confirmed"),
+         f"a rises with L in all {s['III_n_cases']} cases tested (section_v.nc)" if s["III_a_rises"]
+         else "a does not rise with L in every case (section_v.nc)",
+         "reproduced" if s["III_a_rises"] else "differs"),
         ("V.B", "the tether slightly increases the omega = pi/2 frozen inclination",
-         ("confirmed: " if sv["IV_omega90_i_rises"] else "NOT confirmed: ")
-         + " -> ".join(f"{x:.3f}" for x in sv["IV_values_deg"]) + " deg (a = 2R, e = 0.1)"),
-        ("Fig. 7", f"nominal frozen inclination i = {FIG7['i_deg']} deg (omega = pi/2, e = 0.1, a = 2R, L = 40 km)",
-         f"{f7['i_nominal_deg']:.6f} deg (J2 = LP165P, sigma = 1/4: difference "
-         f"{f7['i_nominal_deg'] - FIG7['i_deg']:+.4f} deg); with a 100 kg cable between the 500 kg end masses "
-         f"(sigma = {f7['sigma_cable100']:.4f}): {f7['i_nominal_cable100_deg']:.8f} deg "
-         f"({f7['i_nominal_cable100_deg'] - FIG7['i_deg']:+.1e} deg; docs/frozen.md tabulates the cable mass)"),
-        ("Fig. 7", "with phi1 = phi2 = 0 forced the orbit stays frozen; free precession changes e and i",
-         f"forced (averaged): e in [{f7['perturber_fixed']['e_min']:.5f}, {f7['perturber_fixed']['e_max']:.5f}], "
-         f"i in [{f7['perturber_fixed']['i_min_deg']:.4f}, {f7['perturber_fixed']['i_max_deg']:.4f}] deg; "
-         f"free: e in [{f7['perturber_free']['e_min']:.5f}, {f7['perturber_free']['e_max']:.5f}], "
-         f"i in [{f7['perturber_free']['i_min_deg']:.4f}, {f7['perturber_free']['i_max_deg']:.4f}] deg; "
-         f"doubly averaged (the Earth's monthly terms kept) forced: e in [{f7['orbit_fixed']['e_min']:.5f}, "
-         f"{f7['orbit_fixed']['e_max']:.5f}], free: e in [{f7['orbit_free']['e_min']:.5f}, {f7['orbit_free']['e_max']:.5f}]; "
-         f"full model forced: e in [{f7['full_fixed']['e_min']:.5f}, {f7['full_fixed']['e_max']:.5f}], "
-         f"free: e in [{f7['full_free']['e_min']:.5f}, {f7['full_free']['e_max']:.5f}] over {f7['days']:g} days"),
+         " -> ".join(f"{x:.2f}" for x in iv) + " deg for L = " + ", ".join(f"{x:g}" for x in ivL)
+         + " km (a = 2R, e = 0.1)",
+         (f"differs in size: it increases, but by {iv[-1] - iv[0]:.2f} deg from L = {ivL[0]:g} to "
+          f"{ivL[-1]:g} km ({_at(iv, ivL, L40) - iv[0]:.2f} deg at L = 40 km): not slight")
+         if np.all(np.diff(iv) > 0) else "differs: the inclination does not rise with L"),
+        ("Fig. 7", f"nominal frozen inclination i = {FIG7['i_deg']} deg (omega = pi/2, e = 0.1, a = 2R, "
+                   "L = 40 km)",
+         f"{nom:.4f} deg with the paper's stated tether (equal end masses, massless cable, sigma = "
+         f"{fig7_tether().sigma:g}); "
+         f"{nom100:.6f} deg with a 100 kg cable (sigma = {s['sigma_cable100']:.4f})",
+         f"differs by {nom - FIG7['i_deg']:+.4f} deg with the stated tether; the 100 kg cable that gives "
+         f"{nom100 - FIG7['i_deg']:+.1e} deg is fitted to this very number (docs/frozen.md), so that match "
+         "is not an independent check"),
+        ("Fig. 7", "with phi1 = phi2 = 0 forced (red line) the orbit stays frozen",
+         f"triply averaged: e {fx['e_min']:.4f}-{fx['e_max']:.4f}, i {fx['i_min_deg']:.4f}-"
+         f"{fx['i_max_deg']:.4f} deg; doubly averaged: e {f7['orbit_fixed']['e_min']:.4f}-"
+         f"{f7['orbit_fixed']['e_max']:.4f}; full model: e {f7['full_fixed']['e_min']:.4f}-"
+         f"{f7['full_fixed']['e_max']:.4f}, i {f7['full_fixed']['i_min_deg']:.4f}-"
+         f"{f7['full_fixed']['i_max_deg']:.4f} deg over {s['fig7_days']:g} days",
+         (f"differs: in the full model e drifts from 0.1000 to {f7['full_fixed']['e_end']:.4f}; only the "
+          "triply averaged model (the paper's) stays frozen. The Earth's monthly terms, which the triple "
+          "average removes, move the orbit: the doubly averaged model, which keeps them, drifts alike")
+         if f7["full_fixed"]["e_max"] - f7["full_fixed"]["e_min"] > 1e-3 else
+         "reproduced: the full model's e stays within 0.001 of the triply averaged model's"),
+        ("Fig. 7", "letting the rotation plane precess (green line) changes e and i",
+         f"triply averaged: e {fr['e_min']:.4f}-{fr['e_max']:.4f}, i {fr['i_min_deg']:.4f}-"
+         f"{fr['i_max_deg']:.4f} deg; full model: e {f7['full_free']['e_min']:.4f}-"
+         f"{f7['full_free']['e_max']:.4f}, i {f7['full_free']['i_min_deg']:.4f}-"
+         f"{f7['full_free']['i_max_deg']:.4f} deg",
+         "reproduced (e rises, i falls, in every model)" if fr["e_max"] > fx["e_max"] + 1e-3 else "differs"),
         ("IV", "the rotation plane can drift by 90 deg or more in a few weeks",
-         f"full model, Fig. 7 orbit, h = z at t = 0, spin period 600 s: h tilts up to {f7['h_tilt_max_28d_deg']:.1f} deg "
-         f"from z within 28 days" + (f", first past 90 deg after {f7['h_tilt_first_90_day']:.1f} days"
-                                      if f7.get('h_tilt_first_90_day') is not None else "")
-         + f"; in Fig. 2a phi1 swings by {f2a['phi1_swing_deg']:.1f} deg"),
-        ("Fig. 2a", "the averaged attitude equations follow the unaveraged solution without its short-period wiggles",
-         f"full model (orbit-filtered) vs averaged with varying elements: RMS {f2a['rms_full_vs_averaged_deg']:.3f} deg, "
-         f"max {f2a['max_full_vs_averaged_deg']:.3f} deg over {f2a['days']:g} days"),
+         f"full model, Fig. 7 orbit, h = z at t = 0, spin period {SPIN_PERIOD_S:g} s: h tilts up to "
+         f"{s['h_tilt_max_28d_deg']:.1f} deg from z within 28 days"
+         + (f", first past 90 deg after {s['h_tilt_first_90_day']:.1f} days"
+            if s["h_tilt_first_90_day"] is not None else "")
+         + f"; in Fig. 2a phi1 swings by {s['fig2a_phi1_swing_deg']:.1f} deg",
+         "reproduced" if s["h_tilt_max_28d_deg"] >= 90.0 else "differs: less than 90 deg in 28 days"),
+        ("Fig. 2a", "the averaged attitude equations follow the unaveraged solution without its "
+                    "short-period wiggles",
+         f"full model (orbit-filtered) minus averaged (varying elements): RMS "
+         f"{s['fig2a_rms_full_vs_averaged_deg']:.2f} deg, max {s['fig2a_max_full_vs_averaged_deg']:.2f} deg "
+         f"over {s['fig2a_days']:.4g} days",
+         "differs: the curves drift apart in phase, because the full model's attitude period is longer than "
+         "the averaged one (Fig. 2b: " + ", ".join(f"{100 * x:+.1f} %" for x in rel) + ")"),
         ("Fig. 2a", "constant vs varying elements: the two averaged curves drift apart (coupled time scales)",
-         f"max difference {f2a['max_const_vs_vary_deg']:.2f} deg over {f2a['days']:g} days"),
+         f"max difference {s['fig2a_max_const_vs_vary_deg']:.2f} deg over {s['fig2a_days']:.4g} days",
+         "reproduced (they drift apart, slowly)" if s["fig2a_max_const_vs_vary_deg"] > 0.1 else "differs"),
         ("Fig. 2b / IV", "the attitude period grows with Omega_perp (like Omega_perp / n)",
-         f"log-log slope of period vs Omega/n: {f2b['loglog_slope']:.5f} (averaged model); averaged vs closed form: "
-         f"max relative difference {f2b['max_rel_err_averaged_vs_closed']:.2e}; full model at Omega/n = "
-         f"{f2b['full_ratios']}: relative differences {[round(x, 4) for x in f2b['rel_err_full_vs_closed']]}"),
+         f"log-log slope {s['fig2b_loglog_slope']:.4f} (averaged model); averaged vs closed form: max "
+         f"relative difference {s['fig2b_max_rel_averaged_vs_closed']:.1e}; full model vs closed form at "
+         "Omega/n = " + ", ".join(f"{x:g}" for x in s["fig2b_full_ratios"]) + ": "
+         + ", ".join(f"{100 * x:+.1f} %" for x in rel),
+         "reproduced (the full model's difference falls as Omega/n grows, an O(n/Omega) averaging error)"
+         if abs(s["fig2b_loglog_slope"] - 1) < 1e-2 else "differs"),
         ("IV, eq. (7)", "equatorial orbit: cos phi1 cos phi2 = cos Phi is a first integral",
-         "holds (direction field Fig. 3a; first integrals tested along attitude solutions to 1e-10)"),
-        ("IV, eq. (8)", "polar orbit: sin phi1 cos phi2 = cos Phi is a first integral", "holds (Fig. 3c; tested)"),
+         "holds: Fig. 3a's field follows its level curves (tests/test_precession.py integrates it)", "reproduced"),
+        ("IV, eq. (8)", "polar orbit: sin phi1 cos phi2 = cos Phi is a first integral",
+         "holds: Fig. 3c (tests/test_precession.py)", "reproduced"),
         ("IV", "phi1 = phi2 = 0 (rotation in the equatorial plane, i = 0) is an equilibrium without precession",
-         f"linear stability at i = 0: {f3['i0_origin_verdict']}"),
+         f"linear stability at i = 0: {s['fig3']['stability_origin']}",
+         "reproduced" if "stable" in s["fig3"]["stability_origin"]
+         and "unstable" not in s["fig3"]["stability_origin"] else "differs"),
         ("IV", "phi1 = +-pi/2 (angular momentum in the equatorial plane) is unstable",
-         f"phi1 = +90 deg: {f3['i0_phi1_90_verdict']}; phi1 = -90 deg: {f3['i0_phi1_m90_verdict']}"),
-        ("IV", "at i = 0 the attitude evolves clockwise in the phi1-phi2 diagram", f"ours: {f3['i0_sense']}"),
+         f"phi1 = +90 deg: {s['fig3']['stability_phi1_plus_90deg']}; phi1 = -90 deg: "
+         f"{s['fig3']['stability_phi1_minus_90deg']}",
+         "reproduced" if "unstable" in s["fig3"]["stability_phi1_plus_90deg"]
+         and "unstable" in s["fig3"]["stability_phi1_minus_90deg"] else "differs"),
+        ("IV", "at i = 0 the attitude evolves clockwise in the phi1-phi2 diagram",
+         f"ours: {s['fig3']['sense_of_motion']}",
+         "reproduced" if s["fig3"]["sense_of_motion"] == "clockwise" else "differs"),
     ]
-    lines = [
-        "# tetherdyn: the paper reproduced",
-        "",
-        ("**Quick (coarse) run.** " if r.get("quick") else "")
-        + f"Generated in {r['wall_s']:.0f} s. Model as in the paper: the Moon with J2 only (LP165P "
-        "J2 = 2.032366e-4, mu = 4902.801056 km^3/s^2, R = 1738 km), the Earth (mu = 398600.4418 km^3/s^2) on a "
-        "circular orbit of 384400 km in the Moon's equatorial plane, L = 40 km with equal end masses and a "
-        "massless cable (sigma = 1/4), spin period 600 s (the paper gives none; Omega_perp/n = 30.6).",
-        "",
-        "| where | the paper says | tetherdyn finds |",
-        "| --- | --- | --- |",
-    ]
-    lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return rows
+
+
+def _header(meta: dict) -> str:
+    from .. import bodies
+
+    system = paper_system()
+    pr, pt = system.primary, system.perturber
+    tt = fig7_tether()
+    a = FIG7["a_over_R"] * pr.radius_km
+    ratio = (2 * math.pi / SPIN_PERIOD_S) / math.sqrt(pr.mu_km3_s2 / a**3)
+    src = (getattr(bodies, pr.name).__doc__ or "").strip().splitlines()[0].rstrip(".")
+    return ((("**Quick (coarse) run.** " if meta.get("quick") else "")
+             + f"Generated in {meta.get('wall_s', float('nan')):.0f} s. Reproduces {PAPER}. "
+             f"Model as in the paper: the {pr.name.capitalize()} of preset `{pr.name}` ({src}), truncated "
+             f"to J2 as the paper does (J2 = {pr.zonal[0]:.6e}, mu = {pr.mu_km3_s2:.6f} km^3/s^2, R = {pr.radius_km:g} km), the "
+             f"{pt.name.capitalize()} (mu = {pt.mu_km3_s2:.4f} km^3/s^2) on a circular orbit of "
+             f"{pt.distance_km:g} km in the {pr.name.capitalize()}'s equatorial plane, L = {tt.length_km:g} km "
+             f"with end masses {tt.mass1_kg:g} + {tt.mass2_kg:g} kg and a cable of {tt.cable_mass_kg:g} kg "
+             f"(sigma = {tt.sigma:.4g}), spin period {SPIN_PERIOD_S:g} s (the paper gives none; "
+             f"Omega_perp/n = {ratio:.1f})."))
+
+
+def write_report(out: str, meta: dict) -> dict:
+    """Write ``out/report.md`` from the data files in ``out``; returns :func:`summarize`'s numbers.
+
+    Parameters
+    ----------
+    out : output folder of :func:`tetherdyn.paper.reproduce`
+    meta : ``wall_s`` [s], ``quick`` (bool), ``full_runs`` (name -> days, steps, wall_s)
+
+    Returns
+    -------
+    dict: the numbers the report quotes
+    """
+    from ..outputs import atomic_write
+
+    s = summarize(out)
+    lines = ["# tetherdyn: the paper reproduced", "", _header(meta), "",
+             "Verdicts: *reproduced* (our number supports the paper's statement) or *differs* (and why).",
+             "Every number in the third column is read from the data files beside the figures "
+             f"(inclination ranges: extremes over a grid of {s['ranges_grid'] or 'points'}).", "",
+             "| where | the paper says | tetherdyn finds | verdict |", "| --- | --- | --- | --- |"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in _rows(s)]
     lines += ["", "## Figures", ""]
     for name, title in (("fig2a", "Fig. 2a: attitude, averaged vs unaveraged"),
                         ("fig2b", "Fig. 2b: attitude period vs Omega_perp/n"),
@@ -93,9 +276,9 @@ def write_report(path: str, r: dict) -> None:
                         ("fig6", "Fig. 6: frozen orbits omega = pi/2"), ("fig7", "Fig. 7: 38 months of e and i")):
         lines.append(f"### {title}\n\n![{name}]({name}.png)\n")
     lines += ["## Full-model runs", "", "| run | days | steps | wall [s] |", "| --- | --- | --- | --- |"]
-    for k, v in r["full_runs"].items():
+    for k, v in meta.get("full_runs", {}).items():
         lines.append(f"| {k} | {v['days']:g} | {v['steps']} | {v['wall_s']:.1f} |")
-    lines += ["", "Data behind every figure: the `.nc` (netCDF-4, CF-style attributes) and `.csv` files beside it.", ""]
-    with open(path, "w") as fh:
-        fh.write("\n".join(lines))
-
+    lines += ["", "Data behind every figure: the `.nc` (netCDF-4, CF attributes: units and long_name on every "
+              "variable) and `.csv` files beside it.", ""]
+    atomic_write(os.path.join(out, "report.md"), lambda fh: fh.write("\n".join(lines)))
+    return s
