@@ -1,4 +1,4 @@
-"""`tetherdyn paper --quick`: every figure is made, rendered and labelled, and report.md compares numbers."""
+"""`tetherdyn paper --quick`: every figure made and labelled; report.md checked on the data."""
 
 import json
 import math
@@ -17,8 +17,12 @@ FIGURES = ["fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig5", "fig6", "fig7"]
 @pytest.fixture(scope="module")
 def paper_out(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "paper", "--out", str(out), "--quick", "--no-progress"],
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "tetherdyn", "paper", "--out", str(out), "--quick", "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     return out
 
@@ -38,8 +42,20 @@ def test_figure_rendered_with_axes_labels_and_legend(paper_out, name):
 
 
 def test_data_files_beside_each_figure(paper_out):
-    for stem in ["fig2a_full", "fig2a_averaged", "fig2b", "fig3a", "fig3b", "fig3c", "fig5_fixed_length",
-                 "fig5_fixed_a", "fig6_fixed_length", "fig6_fixed_a", "fig7_full_free", "fig7_perturber_fixed"]:
+    for stem in [
+        "fig2a_full",
+        "fig2a_averaged",
+        "fig2b",
+        "fig3a",
+        "fig3b",
+        "fig3c",
+        "fig5_fixed_length",
+        "fig5_fixed_a",
+        "fig6_fixed_length",
+        "fig6_fixed_a",
+        "fig7_full_free",
+        "fig7_perturber_fixed",
+    ]:
         assert (paper_out / f"{stem}.nc").stat().st_size > 0
         assert (paper_out / f"{stem}.csv").read_text().count("\n") > 3
 
@@ -47,10 +63,17 @@ def test_data_files_beside_each_figure(paper_out):
 def test_report_puts_paper_claims_beside_our_numbers(paper_out):
     rep = (paper_out / "report.md").read_text()
     assert "| where | the paper says | tetherdyn finds | verdict |" in rep
-    for claim in ("63 < i < 117", "40 to 63 deg", "51.601812", "first integral", "unstable", "Omega_perp"):
+    for claim in (
+        "63 < i < 117",
+        "40 to 63 deg",
+        "51.601812",
+        "first integral",
+        "unstable",
+        "Omega_perp",
+    ):
         assert claim in rep
     res = json.loads((paper_out / "results.json").read_text())["report"]
-    # independent truths behind the numbers: the period scales like Omega/n, the nominal frozen inclination
+    # independent truths behind the numbers: the period scales like Omega/n, the nominal inclination
     # is within 0.1 deg of the paper's, and the forced-attitude frozen orbit keeps e
     assert res["fig2b_loglog_slope"] == pytest.approx(1.0, abs=1e-3)
     assert abs(res["i_nominal_deg"] - 51.601812) < 0.1
@@ -58,11 +81,14 @@ def test_report_puts_paper_claims_beside_our_numbers(paper_out):
     assert f7["e_max"] - f7["e_min"] < 1e-9
     # the full model follows the doubly averaged model (same monthly terms)
     full, dbl = res["fig7"]["full_free"], res["fig7"]["orbit_free"]
-    assert abs(full["e_max"] - dbl["e_max"]) < 2e-4 and abs(full["i_min_deg"] - dbl["i_min_deg"]) < 0.02
+    assert (
+        abs(full["e_max"] - dbl["e_max"]) < 2e-4
+        and abs(full["i_min_deg"] - dbl["i_min_deg"]) < 0.02
+    )
     assert "![fig7](fig7.png)" in rep
 
 
-# ----------------------------------------------------------------------------- report.md vs data files
+# ------------------------------------------------------------------ report.md vs data files
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\w])")
 
 
@@ -80,14 +106,29 @@ def _table(rep: str) -> list[list[str]]:
 
 
 def _pools(out) -> dict[str, list[float]]:
-    """Per claim (a phrase of the paper's column): every value the row may quote, from the data files."""
+    """Per claim (a phrase of the paper's column): the values its row may quote, from the data."""
     rng = _open(out, "inclination_ranges")
     L = rng["length_km"].values
     r = {v: rng[v].values for v in rng.data_vars}
-    ranges = [*L, 4, 0.95, *np.concatenate([r[v] for v in r]), *np.concatenate([180 - r[v] for v in r])]
+    ranges = [
+        *L,
+        4,
+        0.95,
+        *np.concatenate([r[v] for v in r]),
+        *np.concatenate([180 - r[v] for v in r]),
+    ]
     sv = _open(out, "section_v")
-    f7 = {k: _open(out, f"fig7_{k}") for k in ("perturber_fixed", "perturber_free", "orbit_fixed", "orbit_free",
-                                               "full_fixed", "full_free")}
+    f7 = {
+        k: _open(out, f"fig7_{k}")
+        for k in (
+            "perturber_fixed",
+            "perturber_free",
+            "orbit_fixed",
+            "orbit_free",
+            "full_fixed",
+            "full_free",
+        )
+    }
 
     def ei(keys):
         v = [0.1, 2, f7["full_fixed"].attrs["days"]]
@@ -105,13 +146,18 @@ def _pools(out) -> dict[str, list[float]]:
     ph = a2f["phi1_full_deg"].values
     swing = np.max(np.abs((ph - ph[0] + 180) % 360 - 180))
     t_end = a2f["t_full"].values[-1] / 86400
-    ref = np.interp(a2ff["t_filtered"].values, a2["t_avg"].values,
-                    np.unwrap(np.radians(a2["phi1_averaged_varying_elements_deg"].values)))
+    ref = np.interp(
+        a2ff["t_filtered"].values,
+        a2["t_avg"].values,
+        np.unwrap(np.radians(a2["phi1_averaged_varying_elements_deg"].values)),
+    )
     d = (a2ff["phi1_full_filtered_deg"].values - np.degrees(ref) + 180) % 360 - 180
     b = _open(out, "fig2b")
     bf = _open(out, "fig2b_full")
     rel = 100 * (bf["period_full_days"].values / bf["period_closed_form_days"].values - 1)
-    slope = np.polyfit(np.log(b["omega_over_n"].values), np.log(b["period_averaged_days"].values), 1)[0]
+    slope = np.polyfit(
+        np.log(b["omega_over_n"].values), np.log(b["period_averaged_days"].values), 1
+    )[0]
     return {
         "63 < i < 117": ranges,
         "40 to 63": ranges,
@@ -119,15 +165,32 @@ def _pools(out) -> dict[str, list[float]]:
         "lowers the frozen eccentricity": [sv["e_frozen"].shape[0]],
         "raises the frozen semi-major": [sv["a_frozen_over_R"].shape[0]],
         "slightly increases": [*sv["length_km"].values, *sv["omega90_i_deg"].values, 2, 0.1],
-        "nominal frozen": [att["i_nominal_deg"], att["i_nominal_cable100_deg"], att["sigma_cable100"], 100, 1 / 4],
+        "nominal frozen": [
+            att["i_nominal_deg"],
+            att["i_nominal_cable100_deg"],
+            att["sigma_cable100"],
+            100,
+            1 / 4,
+        ],
         "stays frozen": ei(["perturber_fixed", "orbit_fixed", "full_fixed"]),
         "rotation plane precess": ei(["perturber_free", "full_free"]),
         "drift by 90": [600, 28, 0, 90, np.max(tilt[t_d <= 28]), t_d[np.argmax(tilt >= 90)], swing],
         "short-period wiggles": [np.sqrt(np.mean(d**2)), np.max(np.abs(d)), t_end],
-        "drift apart": [np.max(np.abs(a2["phi1_averaged_constant_elements_deg"].values
-                                      - a2["phi1_averaged_varying_elements_deg"].values)), t_end],
-        "grows with Omega_perp": [slope, np.max(np.abs(b["period_averaged_days"] / b["period_closed_form_days"] - 1)),
-                                  *bf["omega_over_n"].values, *rel],
+        "drift apart": [
+            np.max(
+                np.abs(
+                    a2["phi1_averaged_constant_elements_deg"].values
+                    - a2["phi1_averaged_varying_elements_deg"].values
+                )
+            ),
+            t_end,
+        ],
+        "grows with Omega_perp": [
+            slope,
+            np.max(np.abs(b["period_averaged_days"] / b["period_closed_form_days"] - 1)),
+            *bf["omega_over_n"].values,
+            *rel,
+        ],
         "without precession": [0],  # "at i = 0": the case, an input
         "is unstable": [90],  # "phi1 = +90 deg", the case
     }
@@ -139,9 +202,12 @@ def _matches(text: str, pool: list[float]) -> bool:
     if "e" in text.lower():
         mant = text.lower().split("e")[0]
         digits = len(mant.split(".")[1]) if "." in mant else 0
-        return any(abs(x - abs(v)) <= 0.51 * 10 ** (math.floor(math.log10(abs(v) or 1)) - digits) for v in pool)
+        return any(
+            abs(x - abs(v)) <= 0.51 * 10 ** (math.floor(math.log10(abs(v) or 1)) - digits)
+            for v in pool
+        )
     digits = len(text.split(".")[1]) if "." in text else 0
-    return any(abs(x - abs(v)) <= 0.51 * 10 ** -digits + 1e-12 for v in pool)
+    return any(abs(x - abs(v)) <= 0.51 * 10**-digits + 1e-12 for v in pool)
 
 
 def test_report_every_number_matches_the_data_files(paper_out):
@@ -172,13 +238,17 @@ def test_report_wording_and_citation(paper_out):
     assert slight.startswith("differs") and "not slight" in slight
     assert next(v for k, v in rows.items() if "short-period wiggles" in k).startswith("differs")
     assert "fitted" in next(v for k, v in rows.items() if "nominal frozen" in k)
-    # the edges quoted in the ranges row and the broadening row are the same numbers (one computation)
+    # the edges quoted in the ranges row and the broadening row are the same numbers
     ours = {r[1]: r[2] for r in _table(rep)}
-    lo40 = re.search(r"(\d+\.\d+) < i < (\d+\.\d+) deg \(L = 40 km\)", next(v for k, v in ours.items()
-                                                                        if "63 < i < 117" in k))
+    lo40 = re.search(
+        r"(\d+\.\d+) < i < (\d+\.\d+) deg \(L = 40 km\)",
+        next(v for k, v in ours.items() if "63 < i < 117" in k),
+    )
     assert lo40.group(1) in next(v for k, v in ours.items() if "broadens" in k)
     rng = _open(paper_out, "inclination_ranges")
-    assert float(lo40.group(2)) == pytest.approx(float(rng["omega0_i_max_deg"].sel(length_km=40.0)), abs=0.006)
+    assert float(lo40.group(2)) == pytest.approx(
+        float(rng["omega0_i_max_deg"].sel(length_km=40.0)), abs=0.006
+    )
 
 
 def test_paper_data_files_are_cf_complete(paper_out):
@@ -216,9 +286,11 @@ def test_figures_fixed_as_listed(paper_out):
 
 
 def test_importing_the_library_does_not_import_matplotlib():
-    code = ("import tetherdyn, tetherdyn.paper, tetherdyn.frozen, tetherdyn.paper.figures, "
-            "tetherdyn.paper.report, tetherdyn.plotting, tetherdyn.plotting.loci, sys; "
-            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'")
+    code = (
+        "import tetherdyn, tetherdyn.paper, tetherdyn.frozen, tetherdyn.paper.figures, "
+        "tetherdyn.paper.report, tetherdyn.plotting, tetherdyn.plotting.loci, sys; "
+        "assert 'matplotlib' not in sys.modules, 'matplotlib imported'"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
 
@@ -235,7 +307,8 @@ from tetherdyn.frozen.loci import locus_fixed_a, locus_fixed_length
 from tetherdyn.plotting.loci import plot_loci
 m = SecularModel.moon()
 e, i = np.linspace(0, 0.5, 6), np.linspace(30, 70, 9)
-plot_loci(locus_fixed_length("omega90", m, 40.0, e=e, i_deg=i), locus_fixed_a("omega90", m, 3476.0, e=e, i_deg=i),
+plot_loci(locus_fixed_length("omega90", m, 40.0, e=e, i_deg=i),
+          locus_fixed_a("omega90", m, 3476.0, e=e, i_deg=i),
           {str(tmp_path / "x.png")!r})
 assert matplotlib.get_backend().lower() == "svg", matplotlib.get_backend()
 assert plt.get_fignums() == []

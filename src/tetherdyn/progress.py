@@ -47,8 +47,18 @@ class Progress:
     delay_s : print nothing before this much wall time [s]
     """
 
-    def __init__(self, total: float, desc: str = "", unit: str = "", scale: float = 1.0, initial: float = 0.0,
-                 stream=None, tty: bool | None = None, log_interval_s: float = 5.0, delay_s: float = 2.0):
+    def __init__(
+        self,
+        total: float,
+        desc: str = "",
+        unit: str = "",
+        scale: float = 1.0,
+        initial: float = 0.0,
+        stream=None,
+        tty: bool | None = None,
+        log_interval_s: float = 5.0,
+        delay_s: float = 2.0,
+    ):
         self.total, self.desc, self.unit, self.scale = float(total), desc, unit, scale
         self.n = float(initial)
         self._n0 = float(initial)
@@ -69,11 +79,16 @@ class Progress:
         rate = (self.n - self._n0) / el if el > 0 else 0.0
         eta = (self.total - self.n) / rate if rate > 0 else float("inf")
         whole = float(tot).is_integer() and float(done).is_integer()
-        num = f"{done:.0f} of {tot:.0f} {self.unit}" if whole else f"{done:.1f} of {tot:.1f} {self.unit}"
+        num = (
+            f"{done:.0f} of {tot:.0f} {self.unit}"
+            if whole
+            else f"{done:.1f} of {tot:.1f} {self.unit}"
+        )
         head = f"{self.desc}: " if self.desc else ""
         if final:
             return f"{head}{num} ({100 * frac:.0f} %) in {format_duration(el)}"
-        return f"{head}{num} ({100 * frac:.1f} %), {format_duration(el)} elapsed, ETA {format_duration(eta)}"
+        left = format_duration(eta)
+        return f"{head}{num} ({100 * frac:.1f} %), {format_duration(el)} elapsed, ETA {left}"
 
     def _emit(self, final: bool = False) -> None:
         text = self._line(final)
@@ -123,8 +138,15 @@ class _Silent:
         pass
 
 
-def progress_bar(enabled: bool, total: float, desc: str = "", unit: str = "", scale: float = 1.0,
-                 initial: float = 0.0, **options):
+def progress_bar(
+    enabled: bool,
+    total: float,
+    desc: str = "",
+    unit: str = "",
+    scale: float = 1.0,
+    initial: float = 0.0,
+    **options,
+):
     """A :class:`Progress` on stderr, or a silent stand-in when ``enabled`` is false.
 
     ``options`` go to :class:`Progress` (stream, tty, log_interval_s, delay_s).

@@ -15,7 +15,7 @@ import sys
 from ..errors import InputError
 
 #: subcommand modules, in the order of ``tetherdyn --help``
-SUBCOMMANDS = ["propagate", "precession", "frozen", "paper", "sweep", "explore", "presets"]
+SUBCOMMANDS = ["propagate", "precession", "frozen", "paper", "sweep", "explore", "presets", "plot"]
 
 
 class _Parser(argparse.ArgumentParser):

@@ -19,7 +19,8 @@ def register(sub) -> None:
                         "rotated to ICRF with the body's IAU mean pole (for Orekit/GMAT)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
-    p.add_argument("--no-progress", action="store_true", help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 

@@ -15,7 +15,8 @@ def register(sub) -> None:
     p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
-    p.add_argument("--no-progress", action="store_true", help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 

@@ -49,8 +49,10 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
     pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 else None
     try:
         futures = {name: pool.submit(full_run, job) for name, job in jobs.items()} if pool else {}
-        for step, fn in (("fig3", lambda: figures.fig3(out_dir, quick)),
-                         ("fig5_6", lambda: figures.fig5_6(out_dir, quick))):
+        for step, fn in (
+            ("fig3", lambda: figures.fig3(out_dir, quick)),
+            ("fig5_6", lambda: figures.fig5_6(out_dir, quick)),
+        ):
             bar.set_description(f"paper ({step})")
             parts[step] = fn()
             bar.update(1)
@@ -61,19 +63,32 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
     finally:
         if pool:
             pool.shutdown(cancel_futures=True)
-    for step, fn in (("fig2a", lambda: figures.fig2a(out_dir, runs, quick)),
-                     ("fig2b", lambda: figures.fig2b(out_dir, runs, quick)),
-                     ("fig7", lambda: figures.fig7(out_dir, runs, quick))):
+    for step, fn in (
+        ("fig2a", lambda: figures.fig2a(out_dir, runs, quick)),
+        ("fig2b", lambda: figures.fig2b(out_dir, runs, quick)),
+        ("fig7", lambda: figures.fig7(out_dir, runs, quick)),
+    ):
         bar.set_description(f"paper ({step})")
         parts[step] = fn()
         bar.update(1)
-    results = {"figure_info": {k: v for p in parts.values() for k, v in p["figure_info"].items()},
-               "files": [f for p in parts.values() for f in p["files"]], "quick": quick,
-               "full_runs": {k: {"days": jobs[k]["days"], "steps": runs[k].stats.get("nsteps"),
-                                 "wall_s": runs[k].stats.get("wall_s")} for k in jobs}}
+    results = {
+        "figure_info": {k: v for p in parts.values() for k, v in p["figure_info"].items()},
+        "files": [f for p in parts.values() for f in p["files"]],
+        "quick": quick,
+        "full_runs": {
+            k: {
+                "days": jobs[k]["days"],
+                "steps": runs[k].stats.get("nsteps"),
+                "wall_s": runs[k].stats.get("wall_s"),
+            }
+            for k in jobs
+        },
+    }
     results["wall_s"] = time.perf_counter() - t0
     results["report"] = report.write_report(out_dir, results)
-    atomic_write(os.path.join(out_dir, "results.json"),
-                 lambda fh: json.dump(results, fh, indent=1, default=float))
+    atomic_write(
+        os.path.join(out_dir, "results.json"),
+        lambda fh: json.dump(results, fh, indent=1, default=float),
+    )
     bar.close()
     return results

@@ -29,16 +29,34 @@ from ..frozen import SecularModel, solve
 from ..frozen.loci import inclination_ranges, locus_fixed_a, locus_fixed_length, section_v_checks
 from ..ncio import write_dataset
 from ..outputs import atomic_write
-from ..precession import (cos_precession_angle, direction_field, first_integral_equatorial,
-                          first_integral_polar, linear_stability, precession_period)
+from ..precession import (
+    cos_precession_angle,
+    direction_field,
+    first_integral_equatorial,
+    first_integral_polar,
+    linear_stability,
+    precession_period,
+)
 from ..propagator import output_grid
 from .cases import FIG7, SPIN_PERIOD_S, fig7_state, fig7_tether, paper_system
 
 DAY = 86400.0
 #: the month of Fig. 7's time axis [days] (mean Gregorian month, 365.25 / 12)
 MONTH_DAYS = 30.4375
-__all__ = ["full_jobs", "nominal_inclination_deg", "fig2a", "fig2b", "fig3", "fig5_6", "fig7",
-           "FIG2A_SERIES", "FIG2B_SERIES", "FIG7_SERIES", "MONTH_DAYS", "SECTION_V_LENGTHS_KM"]
+__all__ = [
+    "full_jobs",
+    "nominal_inclination_deg",
+    "fig2a",
+    "fig2b",
+    "fig3",
+    "fig5_6",
+    "fig7",
+    "FIG2A_SERIES",
+    "FIG2B_SERIES",
+    "FIG7_SERIES",
+    "MONTH_DAYS",
+    "SECTION_V_LENGTHS_KM",
+]
 
 
 def _orbit_period_s(system) -> float:
@@ -50,12 +68,21 @@ def _nominal(tether=None) -> float:
     system = paper_system()
     model = SecularModel.from_system(system, tether=tether or fig7_tether())
     R = system.primary.radius_km
-    return math.degrees(float(solve("omega90", model, a_km=FIG7["a_over_R"] * R, e=FIG7["e"],
-                                    length_km=FIG7["length_km"])[0]))
+    return math.degrees(
+        float(
+            solve(
+                "omega90",
+                model,
+                a_km=FIG7["a_over_R"] * R,
+                e=FIG7["e"],
+                length_km=FIG7["length_km"],
+            )[0]
+        )
+    )
 
 
 def nominal_inclination_deg() -> float:
-    """Our omega = pi/2 frozen inclination for the Fig. 7 orbit (J2, sigma = 1/4, L = 40 km) [deg]."""
+    """Our omega = pi/2 frozen inclination, Fig. 7 orbit (J2, sigma = 1/4, L = 40 km) [deg]."""
     return _nominal()
 
 
@@ -71,17 +98,34 @@ def full_jobs(quick: bool) -> dict[str, dict]:
     system = paper_system()
     T = _orbit_period_s(system)
     i_nom = nominal_inclination_deg()
-    jobs = {"fig2a": {"i_deg": FIG7["i_deg"], "phi1_deg": FIG2A_PHI1_DEG, "days": 6.0 if quick else 60.0,
-                      "step_s": T / 64}}
-    for q in ((30.0,) if quick else FIG2B_FULL_RATIOS):
+    jobs = {
+        "fig2a": {
+            "i_deg": FIG7["i_deg"],
+            "phi1_deg": FIG2A_PHI1_DEG,
+            "days": 6.0 if quick else 60.0,
+            "step_s": T / 64,
+        }
+    }
+    for q in (30.0,) if quick else FIG2B_FULL_RATIOS:
         P = _period_from_ratio(q)
         days = _fig2b_days(q)
-        jobs[f"fig2b_{q:g}"] = {"i_deg": FIG7["i_deg"], "phi1_deg": FIG2A_PHI1_DEG, "spin_period_s": P,
-                                "days": min(days, 12.0) if quick else days, "step_s": T / 32}
+        jobs[f"fig2b_{q:g}"] = {
+            "i_deg": FIG7["i_deg"],
+            "phi1_deg": FIG2A_PHI1_DEG,
+            "spin_period_s": P,
+            "days": min(days, 12.0) if quick else days,
+            "step_s": T / 32,
+        }
     days7 = 30.0 if quick else 1156.0
     for att in ("fixed", "free"):
-        jobs[f"fig7_{att}"] = {"i_deg": i_nom, "days": days7, "step_s": T / 16, "attitude": att,
-                               "rtol": 1e-11, "mean_start": True}
+        jobs[f"fig7_{att}"] = {
+            "i_deg": i_nom,
+            "days": days7,
+            "step_s": T / 16,
+            "attitude": att,
+            "rtol": 1e-11,
+            "mean_start": True,
+        }
     return jobs
 
 
@@ -94,7 +138,9 @@ def _fig2b_days(omega_over_n: float) -> float:
     """Enough days for ~2 attitude periods of the Fig. 2a attitude."""
     system = paper_system()
     n = 2 * math.pi / _orbit_period_s(system)
-    cphi = float(cos_precession_angle(math.radians(FIG2A_PHI1_DEG), 0.0, math.radians(FIG7["i_deg"])))
+    cphi = float(
+        cos_precession_angle(math.radians(FIG2A_PHI1_DEG), 0.0, math.radians(FIG7["i_deg"]))
+    )
     P = float(precession_period(n, omega_over_n * n, cphi, FIG7["e"]))
     return 2.2 * P / DAY
 
@@ -136,7 +182,7 @@ def _style(ax, spec: dict):
 
 
 def _relative_azimuth(tr) -> np.ndarray:
-    """Azimuth of the spin axis h about the orbit normal k(t), from the ascending node [rad, unwrapped]."""
+    """Azimuth of the spin axis h about the orbit normal k(t), from the node [rad, unwrapped]."""
     H = np.cross(tr.r_km, tr.v_km_s)
     k = H / np.linalg.norm(H, axis=1, keepdims=True)
     N = np.stack([-k[:, 1], k[:, 0], np.zeros(len(k))], axis=1)
@@ -154,7 +200,9 @@ def _period_from_azimuth(t, az) -> float:
 # ----------------------------------------------------------------------------- Fig. 2a
 #: Fig. 2a curves, drawn in this order (the last on top): data key -> line style and label
 FIG2A_SERIES = {
-    "averaged_constant": dict(color="tab:green", ls="--", lw=1.4, label="averaged, constant elements"),
+    "averaged_constant": dict(
+        color="tab:green", ls="--", lw=1.4, label="averaged, constant elements"
+    ),
     "averaged_varying": dict(color="k", lw=1.4, label="averaged, varying elements"),
     "full_filtered": dict(color="tab:red", lw=2.2, label="full 6-DOF model, orbit-filtered"),
     "full": dict(color="gold", lw=0.8, label="unaveraged (full 6-DOF model)"),
@@ -173,14 +221,17 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     s0 = fig7_state(system, tt, FIG7["i_deg"], FIG2A_PHI1_DEG)
     grid = output_grid(job["days"] * DAY, 1800.0)
     m0 = osculating_to_mean("orbit-averaged", system, tt, s0)
-    const = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11,
-                                     frozen_elements=True).propagate(m0, grid)
+    const = make_averaged_propagator(
+        "orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True
+    ).propagate(m0, grid)
     vary = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11).propagate(m0, grid)
     filt = filter_trajectory(full, _orbit_period_s(system))
-    curves = {"averaged_constant": (const.t_s, np.degrees(const.angles()["phi1"])),
-              "averaged_varying": (vary.t_s, np.degrees(vary.angles()["phi1"])),
-              "full": (full.t_s, np.degrees(full.angles()["phi1"])),
-              "full_filtered": (np.asarray(filt["t"]), np.degrees(np.asarray(filt["phi1"])))}
+    curves = {
+        "averaged_constant": (const.t_s, np.degrees(const.angles()["phi1"])),
+        "averaged_varying": (vary.t_s, np.degrees(vary.angles()["phi1"])),
+        "full": (full.t_s, np.degrees(full.angles()["phi1"])),
+        "full_filtered": (np.asarray(filt["t"]), np.degrees(np.asarray(filt["phi1"]))),
+    }
     fig = new_figure((9, 5.2))
     ax = fig.subplots()
     for z, (key, spec) in enumerate(FIG2A_SERIES.items()):
@@ -188,48 +239,89 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
         ax.plot(t / DAY, y, zorder=2 + z, **_style(ax, spec))
     ax.set_xlabel("time [days]")
     ax.set_ylabel(r"$\varphi_1$ [deg]")
-    ax.set_title(f"Fig. 2a: attitude of the rotation plane (L = 40 km, spin period {SPIN_PERIOD_S:g} s, "
-                 rf"$\varphi_1(0)$ = {FIG2A_PHI1_DEG:g} deg)", fontsize=9)
+    ax.set_title(
+        f"Fig. 2a: attitude of the rotation plane (L = 40 km, spin period {SPIN_PERIOD_S:g} s, "
+        rf"$\varphi_1(0)$ = {FIG2A_PHI1_DEG:g} deg)",
+        fontsize=9,
+    )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8, frameon=False)
     ax.grid(alpha=0.3)
     png = os.path.join(out, "fig2a.png")
     info = save_figure(fig, png)
-    dsa = xr.Dataset({"phi1_averaged_constant_elements_deg": _var("t_avg", curves["averaged_constant"][1], "deg",
-                                                                  "phi1, averaged attitude, elements held"),
-                      "phi1_averaged_varying_elements_deg": _var("t_avg", curves["averaged_varying"][1], "deg",
-                                                                 "phi1, orbit-averaged model, elements free")},
-                     coords={"t_avg": _time("t_avg", const.t_s)})
-    dsf = xr.Dataset({"phi1_full_deg": _var("t_full", curves["full"][1], "deg", "phi1, full 6-DOF model"),
-                      "phi2_full_deg": _var("t_full", np.degrees(full.angles()["phi2"]), "deg",
-                                            "phi2, full 6-DOF model")},
-                     coords={"t_full": _time("t_full", full.t_s)})
-    dsff = xr.Dataset({"phi1_full_filtered_deg": _var("t_filtered", curves["full_filtered"][1], "deg",
-                                                      "phi1, full 6-DOF model averaged over one orbit")},
-                      coords={"t_filtered": _time("t_filtered", curves["full_filtered"][0])},
-                      attrs={"filter": "running mean over one orbital period (filter_trajectory)"})
-    files = ([png] + _save(dsa, out, "fig2a_averaged") + _save(dsf, out, "fig2a_full")
-             + _save(dsff, out, "fig2a_full_filtered"))
+    dsa = xr.Dataset(
+        {
+            "phi1_averaged_constant_elements_deg": _var(
+                "t_avg",
+                curves["averaged_constant"][1],
+                "deg",
+                "phi1, averaged attitude, elements held",
+            ),
+            "phi1_averaged_varying_elements_deg": _var(
+                "t_avg",
+                curves["averaged_varying"][1],
+                "deg",
+                "phi1, orbit-averaged model, elements free",
+            ),
+        },
+        coords={"t_avg": _time("t_avg", const.t_s)},
+    )
+    dsf = xr.Dataset(
+        {
+            "phi1_full_deg": _var("t_full", curves["full"][1], "deg", "phi1, full 6-DOF model"),
+            "phi2_full_deg": _var(
+                "t_full", np.degrees(full.angles()["phi2"]), "deg", "phi2, full 6-DOF model"
+            ),
+        },
+        coords={"t_full": _time("t_full", full.t_s)},
+    )
+    dsff = xr.Dataset(
+        {
+            "phi1_full_filtered_deg": _var(
+                "t_filtered",
+                curves["full_filtered"][1],
+                "deg",
+                "phi1, full 6-DOF model averaged over one orbit",
+            )
+        },
+        coords={"t_filtered": _time("t_filtered", curves["full_filtered"][0])},
+        attrs={"filter": "running mean over one orbital period (filter_trajectory)"},
+    )
+    files = (
+        [png]
+        + _save(dsa, out, "fig2a_averaged")
+        + _save(dsf, out, "fig2a_full")
+        + _save(dsff, out, "fig2a_full_filtered")
+    )
     return {"files": files, "figure_info": {"fig2a.png": info}}
 
 
 # ----------------------------------------------------------------------------- Fig. 2b
 #: Fig. 2b series: data key -> marker/line style and label
 FIG2B_SERIES = {
-    "closed_form": dict(ls="-", color="tab:blue",
-                        label=r"closed form $(8\pi/3)\,\Omega_\perp (1-e^2)^{3/2}/(n^2 |\cos\Phi|)$"),
-    "averaged": dict(ls="none", marker="o", color="k", label="averaged attitude equations (measured)"),
-    "full": dict(ls="none", marker="s", color="tab:orange", mec="k", label="full 6-DOF model (measured)"),
+    "closed_form": dict(
+        ls="-",
+        color="tab:blue",
+        label=r"closed form $(8\pi/3)\,\Omega_\perp (1-e^2)^{3/2}/(n^2 |\cos\Phi|)$",
+    ),
+    "averaged": dict(
+        ls="none", marker="o", color="k", label="averaged attitude equations (measured)"
+    ),
+    "full": dict(
+        ls="none", marker="s", color="tab:orange", mec="k", label="full 6-DOF model (measured)"
+    ),
 }
 
 
 def fig2b(out: str, runs: dict, quick: bool) -> dict:
-    """Attitude period vs Omega_perp / n on log-log axes: closed form, averaged model, full model."""
+    """Attitude period vs Omega_perp / n on log-log axes: closed form, averaged and full model."""
     from ..plotting import new_figure, save_figure
 
     system = paper_system()
     T = _orbit_period_s(system)
     n = 2 * math.pi / T
-    cphi = float(cos_precession_angle(math.radians(FIG2A_PHI1_DEG), 0.0, math.radians(FIG7["i_deg"])))
+    cphi = float(
+        cos_precession_angle(math.radians(FIG2A_PHI1_DEG), 0.0, math.radians(FIG7["i_deg"]))
+    )
 
     def closed_days(q):
         return np.array([float(precession_period(n, x * n, cphi, FIG7["e"])) for x in q]) / DAY
@@ -239,12 +331,19 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
     for q in ratios:
         tt = fig7_tether(_period_from_ratio(q))
         s0 = fig7_state(system, tt, FIG7["i_deg"], FIG2A_PHI1_DEG)
-        tr = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True).propagate(
-            s0, output_grid(_fig2b_days(q) * DAY, 3600.0))
+        tr = make_averaged_propagator(
+            "orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True
+        ).propagate(s0, output_grid(_fig2b_days(q) * DAY, 3600.0))
         measured.append(_period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
-    full = sorted((float(k.split("_")[1]), _period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
-                  for k, tr in runs.items() if k.startswith("fig2b_"))
-    series = {"closed_form": (ratios, closed_days(ratios)), "averaged": (ratios, np.array(measured))}
+    full = sorted(
+        (float(k.split("_")[1]), _period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
+        for k, tr in runs.items()
+        if k.startswith("fig2b_")
+    )
+    series = {
+        "closed_form": (ratios, closed_days(ratios)),
+        "averaged": (ratios, np.array(measured)),
+    }
     if full:
         series["full"] = (np.array([q for q, _ in full]), np.array([p for _, p in full]))
     fig = new_figure((6.8, 4.8))
@@ -261,28 +360,51 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
         axis.set_minor_formatter(FormatStrFormatter("%g"))
     ax.set_xlabel(r"$\Omega_\perp / n$ (log scale)")
     ax.set_ylabel("period of the attitude variation [days] (log scale)")
-    ax.set_title(r"Fig. 2b: attitude period vs $\Omega_\perp/n$ on log-log axes (slope 1: period $\propto"
-                 r" \Omega_\perp/n$)", fontsize=9)
+    ax.set_title(
+        r"Fig. 2b: attitude period vs $\Omega_\perp/n$ on log-log axes (slope 1: period $\propto"
+        r" \Omega_\perp/n$)",
+        fontsize=9,
+    )
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     png = os.path.join(out, "fig2b.png")
     info = save_figure(fig, png)
-    ds = xr.Dataset({"period_closed_form_days": _var("omega_over_n", series["closed_form"][1], "day",
-                                                     "attitude period, closed form (paper section IV)"),
-                     "period_averaged_days": _var("omega_over_n", series["averaged"][1], "day",
-                                                  "attitude period measured on the averaged attitude equations")},
-                    coords={"omega_over_n": _var("omega_over_n", ratios, "1", "spin rate over mean motion")},
-                    attrs={"cos_Phi": cphi})
+    ds = xr.Dataset(
+        {
+            "period_closed_form_days": _var(
+                "omega_over_n",
+                series["closed_form"][1],
+                "day",
+                "attitude period, closed form (paper section IV)",
+            ),
+            "period_averaged_days": _var(
+                "omega_over_n",
+                series["averaged"][1],
+                "day",
+                "attitude period measured on the averaged attitude equations",
+            ),
+        },
+        coords={"omega_over_n": _var("omega_over_n", ratios, "1", "spin rate over mean motion")},
+        attrs={"cos_Phi": cphi},
+    )
     files = [png] + _save(ds, out, "fig2b")
     if full:
         q, p = series["full"]
-        files += _save(xr.Dataset({"period_full_days": _var("omega_over_n", p, "day",
-                                                            "attitude period measured on the full 6-DOF model"),
-                                   "period_closed_form_days": _var("omega_over_n", closed_days(q), "day",
-                                                                   "attitude period, closed form")},
-                                  coords={"omega_over_n": _var("omega_over_n", q, "1",
-                                                               "spin rate over mean motion")}),
-                       out, "fig2b_full")
+        files += _save(
+            xr.Dataset(
+                {
+                    "period_full_days": _var(
+                        "omega_over_n", p, "day", "attitude period measured on the full 6-DOF model"
+                    ),
+                    "period_closed_form_days": _var(
+                        "omega_over_n", closed_days(q), "day", "attitude period, closed form"
+                    ),
+                },
+                coords={"omega_over_n": _var("omega_over_n", q, "1", "spin rate over mean motion")},
+            ),
+            out,
+            "fig2b_full",
+        )
     return {"files": files, "figure_info": {"fig2b.png": info}}
 
 
@@ -298,7 +420,9 @@ def fig3(out: str, quick: bool) -> dict:
     p1 = np.linspace(-math.pi + d_1 / 2, math.pi - d_1 / 2, n)
     p2 = np.linspace(-math.pi / 2 + d_2 / 2, math.pi / 2 - d_2 / 2, n)
     P1, P2 = np.meshgrid(p1, p2)
-    G1, G2 = np.meshgrid(np.linspace(-math.pi, math.pi, 361), np.linspace(-math.pi / 2, math.pi / 2, 181))
+    G1, G2 = np.meshgrid(
+        np.linspace(-math.pi, math.pi, 361), np.linspace(-math.pi / 2, math.pi / 2, 181)
+    )
     files, infos = [], {}
     for tag, i_deg in (("a", 0.0), ("b", 45.0), ("c", 90.0)):
         i_rad = math.radians(i_deg)
@@ -309,45 +433,95 @@ def fig3(out: str, quick: bool) -> dict:
         v = np.where(moving, d2 / np.where(moving, speed, 1.0), np.nan)
         fig = new_figure((7.6, 4.9))
         ax = fig.subplots()
-        q = ax.quiver(np.degrees(P1), np.degrees(P2), u, v, speed, cmap="viridis", angles="xy", pivot="mid",
-                      scale_units="height", scale=n / 0.8, width=0.003, headwidth=3.5,
-                      headlength=4, headaxislength=3.5)
-        fig.colorbar(q, ax=ax, label=r"speed $|d\varphi/d\tau|$ ($\tau = n t$, $n/\Omega_\perp = 1$)")
+        q = ax.quiver(
+            np.degrees(P1),
+            np.degrees(P2),
+            u,
+            v,
+            speed,
+            cmap="viridis",
+            angles="xy",
+            pivot="mid",
+            scale_units="height",
+            scale=n / 0.8,
+            width=0.003,
+            headwidth=3.5,
+            headlength=4,
+            headaxislength=3.5,
+        )
+        fig.colorbar(
+            q, ax=ax, label=r"speed $|d\varphi/d\tau|$ ($\tau = n t$, $n/\Omega_\perp = 1$)"
+        )
         if i_deg in (0.0, 90.0):
             fi = first_integral_equatorial if i_deg == 0.0 else first_integral_polar
-            cs = ax.contour(np.degrees(G1), np.degrees(G2), fi(G1, G2), levels=np.linspace(-0.9, 0.9, 7),
-                            colors="tab:red", linewidths=0.9, linestyles="solid")
+            cs = ax.contour(
+                np.degrees(G1),
+                np.degrees(G2),
+                fi(G1, G2),
+                levels=np.linspace(-0.9, 0.9, 7),
+                colors="tab:red",
+                linewidths=0.9,
+                linestyles="solid",
+            )
             ax.clabel(cs, fontsize=8, fmt="%.1f", inline_spacing=2)
-            label = r"$\cos\varphi_1\cos\varphi_2$" if i_deg == 0.0 else r"$\sin\varphi_1\cos\varphi_2$"
+            label = (
+                r"$\cos\varphi_1\cos\varphi_2$" if i_deg == 0.0 else r"$\sin\varphi_1\cos\varphi_2$"
+            )
             ax.plot([], [], color="tab:red", label=f"first integral {label} = cos Φ (labelled)")
         eq = cos_precession_angle(G1, G2, i_rad)
-        ax.contour(np.degrees(G1), np.degrees(G2), eq, levels=[0.0], colors="k", linestyles="--",
-                   linewidths=1.2)
-        ax.plot([], [], color="k", ls="--", label="cos Φ = 0: h in the orbit plane, equilibria (no precession)")
+        ax.contour(
+            np.degrees(G1),
+            np.degrees(G2),
+            eq,
+            levels=[0.0],
+            colors="k",
+            linestyles="--",
+            linewidths=1.2,
+        )
+        ax.plot(
+            [],
+            [],
+            color="k",
+            ls="--",
+            label="cos Φ = 0: h in the orbit plane, equilibria (no precession)",
+        )
         ax.set_xlim(-180, 180)
         ax.set_ylim(-90, 90)
         ax.set_xticks(np.arange(-180, 181, 45))
         ax.set_yticks(np.arange(-90, 91, 30))
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1, fontsize=8, frameon=False)
+        ax.legend(
+            loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1, fontsize=8, frameon=False
+        )
         ax.set_xlabel(r"$\varphi_1$ [deg]")
         ax.set_ylabel(r"$\varphi_2$ [deg]")
-        ax.set_title(rf"Fig. 3{tag}: direction field $d\varphi_2/d\varphi_1$ (arrows: direction of motion), "
-                     f"i = {i_deg:g} deg", fontsize=9)
+        ax.set_title(
+            rf"Fig. 3{tag}: direction field $d\varphi_2/d\varphi_1$ (arrows: direction of motion), "
+            f"i = {i_deg:g} deg",
+            fontsize=9,
+        )
         png = os.path.join(out, f"fig3{tag}.png")
         infos[f"fig3{tag}.png"] = save_figure(fig, png)
         attrs = {"i_deg": i_deg, "note": "rates in tau = n t with n/Omega_perp = 1"}
         if i_deg == 0.0:
-            # the paper's statements at i = 0: phi1 = phi2 = 0 stable, phi1 = +-pi/2 unstable, clockwise
+            # the paper's statements at i = 0: origin stable, phi1 = +-pi/2 unstable, clockwise
             d1s, _, _ = direction_field(0.0, np.array([0.0]), np.array([0.3]))
-            attrs.update(stability_origin=linear_stability(0.0, 0.0, 0.0)["stability"],
-                         stability_phi1_plus_90deg=linear_stability(math.pi / 2, 0.0, 0.0)["stability"],
-                         stability_phi1_minus_90deg=linear_stability(-math.pi / 2, 0.0, 0.0)["stability"],
-                         sense_of_motion="clockwise" if d1s[0] > 0 else "counter-clockwise")
-        ds = xr.Dataset({"dphi1_dtau": _var(("phi2", "phi1"), d1, "1", "rate of phi1 in tau = n t"),
-                         "dphi2_dtau": _var(("phi2", "phi1"), d2, "1", "rate of phi2 in tau = n t")},
-                        coords={"phi1": _var("phi1", np.degrees(p1), "deg", "Tait-Bryan angle phi1"),
-                                "phi2": _var("phi2", np.degrees(p2), "deg", "Tait-Bryan angle phi2")},
-                        attrs=attrs)
+            attrs.update(
+                stability_origin=linear_stability(0.0, 0.0, 0.0)["stability"],
+                stability_phi1_plus_90deg=linear_stability(math.pi / 2, 0.0, 0.0)["stability"],
+                stability_phi1_minus_90deg=linear_stability(-math.pi / 2, 0.0, 0.0)["stability"],
+                sense_of_motion="clockwise" if d1s[0] > 0 else "counter-clockwise",
+            )
+        ds = xr.Dataset(
+            {
+                "dphi1_dtau": _var(("phi2", "phi1"), d1, "1", "rate of phi1 in tau = n t"),
+                "dphi2_dtau": _var(("phi2", "phi1"), d2, "1", "rate of phi2 in tau = n t"),
+            },
+            coords={
+                "phi1": _var("phi1", np.degrees(p1), "deg", "Tait-Bryan angle phi1"),
+                "phi2": _var("phi2", np.degrees(p2), "deg", "Tait-Bryan angle phi2"),
+            },
+            attrs=attrs,
+        )
         files += [png] + _save(ds, out, f"fig3{tag}")
     return {"files": files, "figure_info": infos}
 
@@ -371,9 +545,17 @@ def fig5_6(out: str, quick: bool) -> dict:
         fa = locus_fixed_a(fam, model, FIG7["a_over_R"] * R, e=e, i_deg=i_deg)
         png = os.path.join(out, f"fig{fig_no}.png")
         infos[os.path.basename(png)] = plot_loci(
-            fl, fa, png, title=f"Fig. {fig_no}: lunar frozen orbits, {FAMILY_SYMBOL[fam]} "
-                               f"(left: L = {FIG7['length_km']:g} km; right: a = {FIG7['a_over_R']:g} R)")
-        files += [png] + _save(fl, out, f"fig{fig_no}_fixed_length") + _save(fa, out, f"fig{fig_no}_fixed_a")
+            fl,
+            fa,
+            png,
+            title=f"Fig. {fig_no}: lunar frozen orbits, {FAMILY_SYMBOL[fam]} "
+            f"(left: L = {FIG7['length_km']:g} km; right: a = {FIG7['a_over_R']:g} R)",
+        )
+        files += (
+            [png]
+            + _save(fl, out, f"fig{fig_no}_fixed_length")
+            + _save(fa, out, f"fig{fig_no}_fixed_a")
+        )
     lengths = (0.0, 40.0, 160.0) if quick else SECTION_V_LENGTHS_KM
     n = 120 if quick else 300
     rng = inclination_ranges(model, list(lengths), n_a=n, n_e=n)
@@ -389,16 +571,33 @@ def _section_v_dataset(sv: dict) -> xr.Dataset:
     LII = np.asarray(sv["II_lengths_km"])
     cII, cIII = list(sv["II_values"]), list(sv["III_values_a_over_R"])
     return xr.Dataset(
-        {"omega90_i_deg": _var("length_km", sv["IV_values_deg"], "deg",
-                               "omega = pi/2 frozen inclination at a = 2R, e = 0.1 (claim IV)"),
-         "e_frozen": _var(("case_II", "length_II_km"), [sv["II_values"][c] for c in cII], "1",
-                          "frozen eccentricity at fixed a and i (claim II, low-e root)"),
-         "a_frozen_over_R": _var(("case_III", "length_km"), [sv["III_values_a_over_R"][c] for c in cIII], "1",
-                                 "frozen semi-major axis over R at fixed e and i (claim III)")},
-        coords={"length_km": _var("length_km", L, "km", "tether length"),
-                "length_II_km": _var("length_II_km", LII, "km", "tether length (claim II)"),
-                "case_II": _var("case_II", cII, "1", "family, a and i of the claim II case"),
-                "case_III": _var("case_III", cIII, "1", "family, e and i of the claim III case")})
+        {
+            "omega90_i_deg": _var(
+                "length_km",
+                sv["IV_values_deg"],
+                "deg",
+                "omega = pi/2 frozen inclination at a = 2R, e = 0.1 (claim IV)",
+            ),
+            "e_frozen": _var(
+                ("case_II", "length_II_km"),
+                [sv["II_values"][c] for c in cII],
+                "1",
+                "frozen eccentricity at fixed a and i (claim II, low-e root)",
+            ),
+            "a_frozen_over_R": _var(
+                ("case_III", "length_km"),
+                [sv["III_values_a_over_R"][c] for c in cIII],
+                "1",
+                "frozen semi-major axis over R at fixed e and i (claim III)",
+            ),
+        },
+        coords={
+            "length_km": _var("length_km", L, "km", "tether length"),
+            "length_II_km": _var("length_II_km", LII, "km", "tether length (claim II)"),
+            "case_II": _var("case_II", cII, "1", "family, a and i of the claim II case"),
+            "case_III": _var("case_III", cIII, "1", "family, e and i of the claim III case"),
+        },
+    )
 
 
 # ----------------------------------------------------------------------------- Fig. 7
@@ -442,11 +641,21 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
     curves = {}
     for att in ("fixed", "free"):
         for model in ("perturber-averaged", "orbit-averaged"):
-            tr = make_averaged_propagator(model, system, tt, rtol=1e-11, attitude=att).propagate(s0, grid)
+            tr = make_averaged_propagator(model, system, tt, rtol=1e-11, attitude=att).propagate(
+                s0, grid
+            )
             el = tr.mean_elements
-            curves[f"{model.split('-')[0]}_{att}"] = (tr.t_s, np.asarray(el["e"]), np.degrees(np.asarray(el["i"])))
+            curves[f"{model.split('-')[0]}_{att}"] = (
+                tr.t_s,
+                np.asarray(el["e"]),
+                np.degrees(np.asarray(el["i"])),
+            )
         f = filter_trajectory(runs[f"fig7_{att}"], T)
-        curves[f"full_{att}"] = (np.asarray(f["t"]), np.asarray(f["ecc"]), np.degrees(np.asarray(f["i"])))
+        curves[f"full_{att}"] = (
+            np.asarray(f["t"]),
+            np.asarray(f["ecc"]),
+            np.degrees(np.asarray(f["i"])),
+        )
     pt = system.perturber
     month_s = 2 * math.pi * math.sqrt(pt.distance_km**3 / (pt.mu_km3_s2 + system.primary.mu_km3_s2))
     fig = new_figure((11, 6.8))
@@ -461,8 +670,11 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
                 ax.plot(x, y, **_style(ax, spec))
             else:  # monthly terms: the raw curve light, its running mean over one Earth orbit bold
                 ax.plot(x, y, color=spec["color"], lw=0.5, alpha=0.3)
-                ax.plot(x, _monthly_mean(t, y, month_s), **_style(ax, {**spec, "label": spec["label"]
-                                                                        + ", monthly mean"}))
+                ax.plot(
+                    x,
+                    _monthly_mean(t, y, month_s),
+                    **_style(ax, {**spec, "label": spec["label"] + ", monthly mean"}),
+                )
     axs[0, 0].set_title(r"$h$ held along $z$ ($\varphi_1 = \varphi_2 = 0$ forced)", fontsize=9)
     axs[0, 1].set_title("free precession of h", fontsize=9)
     for col in (0, 1):
@@ -474,24 +686,45 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         ax.grid(alpha=0.3)
     axs[0, 0].legend(fontsize=7, loc="lower left")
     axs[0, 1].legend(fontsize=7, loc="upper left")
-    fig.suptitle(rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, "
-                 f"L = 40 km, {days:g} days\ndoubly averaged and full model: light = unsmoothed (the Earth's "
-                 f"terms, twice a month), bold = running mean over one orbit of the Earth ({month_s / DAY:.1f} "
-                 "days); triply averaged, free: i oscillates with the precession of h", fontsize=9)
+    fig.suptitle(
+        rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, "
+        f"L = 40 km, {days:g} days\ndoubly averaged and full model: light = unsmoothed (the "
+        f"Earth's "
+        f"terms, twice a month), bold = running mean over one orbit of the Earth "
+        f"({month_s / DAY:.1f} "
+        "days); triply averaged, free: i oscillates with the precession of h",
+        fontsize=9,
+    )
     png = os.path.join(out, "fig7.png")
     info = save_figure(fig, png)
     files = [png]
     heavy = Tether(40.0, 500.0, 500.0, 100.0)
-    attrs = {"i_nominal_deg": i_nom, "i_nominal_cable100_deg": _nominal(heavy), "sigma_cable100": heavy.sigma,
-             "days": days, "nominal_orbit": "omega = 90 deg, e = 0.1, a = 2R, L = 40 km, massless cable"}
+    attrs = {
+        "i_nominal_deg": i_nom,
+        "i_nominal_cable100_deg": _nominal(heavy),
+        "sigma_cable100": heavy.sigma,
+        "days": days,
+        "nominal_orbit": "omega = 90 deg, e = 0.1, a = 2R, L = 40 km, massless cable",
+    }
     for key, (t, e, i) in curves.items():
-        ds = xr.Dataset({"e": _var("time", e, "1", "mean eccentricity"),
-                         "i_deg": _var("time", i, "deg", "mean inclination")},
-                        coords={"time": _time("time", t)}, attrs={"curve": key, **attrs})
+        ds = xr.Dataset(
+            {
+                "e": _var("time", e, "1", "mean eccentricity"),
+                "i_deg": _var("time", i, "deg", "mean inclination"),
+            },
+            coords={"time": _time("time", t)},
+            attrs={"curve": key, **attrs},
+        )
         files += _save(ds, out, f"fig7_{key}")
     free = runs["fig7_free"]
     tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))
-    files += _save(xr.Dataset({"tilt_deg": _var("time", tilt, "deg", "angle between the spin axis h and z")},
-                              coords={"time": _time("time", free.t_s)}, attrs={"run": "fig7_free (full model)", **attrs}),
-                   out, "fig7_spin_axis")
+    files += _save(
+        xr.Dataset(
+            {"tilt_deg": _var("time", tilt, "deg", "angle between the spin axis h and z")},
+            coords={"time": _time("time", free.t_s)},
+            attrs={"run": "fig7_free (full model)", **attrs},
+        ),
+        out,
+        "fig7_spin_axis",
+    )
     return {"files": files, "figure_info": {"fig7.png": info}}

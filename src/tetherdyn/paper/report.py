@@ -22,8 +22,11 @@ from .cases import FIG7, SPIN_PERIOD_S, fig7_tether, paper_system
 __all__ = ["PAPER", "summarize", "write_report"]
 
 #: the reproduced paper, cited by authors, title and venue
-PAPER = ('H. Urrutxua, J. Peláez, M. Lara, "Frozen orbits for scientific missions using rotating tethers", '
-         "AAS/AIAA Space Flight Mechanics Meeting, 2012")
+PAPER = (
+    "H. Urrutxua, J. Peláez, M. Lara, "
+    '"Frozen orbits for scientific missions using rotating tethers", '
+    "AAS/AIAA Space Flight Mechanics Meeting, 2012"
+)
 
 
 def _open(out: str, stem: str):
@@ -57,16 +60,31 @@ def summarize(out: str) -> dict:
     s["IV_lengths_km"] = sv["length_km"].values.tolist()
     s["IV_omega90_i_deg"] = sv["omega90_i_deg"].values.tolist()
     e2 = sv["e_frozen"].values
-    s["II_e_drops"] = bool(all(np.all(np.diff(r[np.isfinite(r)]) < 0) and np.isfinite(r).sum() >= 2 for r in e2))
+    s["II_e_drops"] = bool(
+        all(np.all(np.diff(r[np.isfinite(r)]) < 0) and np.isfinite(r).sum() >= 2 for r in e2)
+    )
     a3 = sv["a_frozen_over_R"].values
-    s["III_a_rises"] = bool(all(np.all(np.diff(r[np.isfinite(r)]) > 0) and np.isfinite(r).sum() >= 2 for r in a3))
+    s["III_a_rises"] = bool(
+        all(np.all(np.diff(r[np.isfinite(r)]) > 0) and np.isfinite(r).sum() >= 2 for r in a3)
+    )
     s["II_n_cases"], s["III_n_cases"] = int(e2.shape[0]), int(a3.shape[0])
     f7 = {}
-    for key in ("perturber_fixed", "perturber_free", "orbit_fixed", "orbit_free", "full_fixed", "full_free"):
+    for key in (
+        "perturber_fixed",
+        "perturber_free",
+        "orbit_fixed",
+        "orbit_free",
+        "full_fixed",
+        "full_free",
+    ):
         ds = _open(out, f"fig7_{key}")
-        f7[key] = {"e_min": float(ds["e"].min()), "e_max": float(ds["e"].max()),
-                   "e_end": float(ds["e"].values[-1]),
-                   "i_min_deg": float(ds["i_deg"].min()), "i_max_deg": float(ds["i_deg"].max())}
+        f7[key] = {
+            "e_min": float(ds["e"].min()),
+            "e_max": float(ds["e"].max()),
+            "e_end": float(ds["e"].values[-1]),
+            "i_min_deg": float(ds["i_deg"].min()),
+            "i_max_deg": float(ds["i_deg"].max()),
+        }
         attrs = ds.attrs
     s["fig7"] = f7
     s["fig7_days"] = float(attrs["days"])
@@ -83,26 +101,48 @@ def summarize(out: str) -> dict:
     s["fig2a_phi1_swing_deg"] = float(np.max(np.abs(_wrap_deg(ph - ph[0]))))
     avg = _open(out, "fig2a_averaged")
     flt = _open(out, "fig2a_full_filtered")
-    vary = np.interp(flt["t_filtered"].values, avg["t_avg"].values,
-                     np.unwrap(np.radians(avg["phi1_averaged_varying_elements_deg"].values)))
+    vary = np.interp(
+        flt["t_filtered"].values,
+        avg["t_avg"].values,
+        np.unwrap(np.radians(avg["phi1_averaged_varying_elements_deg"].values)),
+    )
     resid = _wrap_deg(flt["phi1_full_filtered_deg"].values - np.degrees(vary))
     s["fig2a_rms_full_vs_averaged_deg"] = float(np.sqrt(np.mean(resid**2)))
     s["fig2a_max_full_vs_averaged_deg"] = float(np.max(np.abs(resid)))
-    s["fig2a_max_const_vs_vary_deg"] = float(np.max(np.abs(avg["phi1_averaged_constant_elements_deg"].values
-                                                          - avg["phi1_averaged_varying_elements_deg"].values)))
+    s["fig2a_max_const_vs_vary_deg"] = float(
+        np.max(
+            np.abs(
+                avg["phi1_averaged_constant_elements_deg"].values
+                - avg["phi1_averaged_varying_elements_deg"].values
+            )
+        )
+    )
     b = _open(out, "fig2b")
-    q, p_avg, p_cf = b["omega_over_n"].values, b["period_averaged_days"].values, b["period_closed_form_days"].values
+    q, p_avg, p_cf = (
+        b["omega_over_n"].values,
+        b["period_averaged_days"].values,
+        b["period_closed_form_days"].values,
+    )
     s["fig2b_loglog_slope"] = float(np.polyfit(np.log(q), np.log(p_avg), 1)[0])
     s["fig2b_max_rel_averaged_vs_closed"] = float(np.max(np.abs(p_avg / p_cf - 1)))
     if os.path.exists(os.path.join(out, "fig2b_full.nc")):
         bf = _open(out, "fig2b_full")
         s["fig2b_full_ratios"] = bf["omega_over_n"].values.tolist()
-        s["fig2b_full_rel"] = (bf["period_full_days"].values / bf["period_closed_form_days"].values - 1).tolist()
+        s["fig2b_full_rel"] = (
+            bf["period_full_days"].values / bf["period_closed_form_days"].values - 1
+        ).tolist()
     else:
         s["fig2b_full_ratios"], s["fig2b_full_rel"] = [], []
     f3 = _open(out, "fig3a").attrs
-    s["fig3"] = {k: str(f3[k]) for k in ("stability_origin", "stability_phi1_plus_90deg",
-                                         "stability_phi1_minus_90deg", "sense_of_motion")}
+    s["fig3"] = {
+        k: str(f3[k])
+        for k in (
+            "stability_origin",
+            "stability_phi1_plus_90deg",
+            "stability_phi1_minus_90deg",
+            "sense_of_motion",
+        )
+    }
     return s
 
 
@@ -116,7 +156,9 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
     Ls = r["length_km"]
     L0, L40 = 0.0, FIG7["length_km"]
     o0 = [(_at(r["omega0_i_min_deg"], Ls, L), _at(r["omega0_i_max_deg"], Ls, L)) for L in (L0, L40)]
-    o9 = [(_at(r["omega90_i_min_deg"], Ls, L), _at(r["omega90_i_max_deg"], Ls, L)) for L in (L0, L40)]
+    o9 = [
+        (_at(r["omega90_i_min_deg"], Ls, L), _at(r["omega90_i_max_deg"], Ls, L)) for L in (L0, L40)
+    ]
     lows = r["omega0_i_min_deg"]
     crit = math.degrees(math.acos(1 / math.sqrt(5)))
     d0 = max(abs(o0[0][0] - 63), abs(o0[0][1] - 117))
@@ -128,101 +170,216 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
     nom, nom100 = s["i_nominal_deg"], s["i_nominal_cable100_deg"]
     rel = s["fig2b_full_rel"]
     rows = [
-        ("V.A", "omega = 0 frozen orbits exist for about 63 < i < 117 deg",
-         f"{o0[0][0]:.2f} < i < {o0[0][1]:.2f} deg (L = 0); {o0[1][0]:.2f} < i < {o0[1][1]:.2f} deg (L = 40 km); "
-         f"a <= 4R, e <= 0.95, periapsis above the surface",
-         (f"reproduced: edges within {d0:.1f} deg of the paper's rounded values" if d0 < 0.7 else
-          f"differs by up to {d0:.1f} deg: our band is "
-          + ("narrower" if o0[0][0] > 63 and o0[0][1] < 117 else "shifted")
-          + (f"; its lower edge stays above the critical inclination {crit:.2f} deg for every L up to "
-             f"{Ls[-1]:g} km" if min(lows) > crit else ""))),
-        ("V.B", "omega = pi/2 frozen orbits exist from 40 to 63 deg (and 117 to 140 deg)",
-         f"{o9[0][0]:.2f}-{o9[0][1]:.2f} deg and {180 - o9[0][1]:.2f}-{180 - o9[0][0]:.2f} deg (L = 0); "
-         f"{o9[1][0]:.2f}-{o9[1][1]:.2f} deg and {180 - o9[1][1]:.2f}-{180 - o9[1][0]:.2f} deg (L = 40 km)",
-         f"reproduced: edges within {d9:.1f} deg of the paper's rounded values"),
-        ("V.A (I)", "lengthening the tether broadens the omega = 0 inclination range",
-         "lower edge " + " -> ".join(f"{a:.2f}" for a in lows) + " deg for L = "
-         + ", ".join(f"{x:g}" for x in Ls) + " km",
-         "reproduced" if np.all(np.diff(lows) < 0) else "differs: the lower edge does not fall with L"),
-        ("V.A (II)", "lengthening the tether lowers the frozen eccentricity at given altitude and inclination",
-         f"e falls with L in all {s['II_n_cases']} cases tested (section_v.nc)" if s["II_e_drops"]
-         else "e does not fall with L in every case (section_v.nc)",
-         "reproduced" if s["II_e_drops"] else "differs"),
-        ("V.A (III)", "lengthening the tether raises the frozen semi-major axis",
-         f"a rises with L in all {s['III_n_cases']} cases tested (section_v.nc)" if s["III_a_rises"]
-         else "a does not rise with L in every case (section_v.nc)",
-         "reproduced" if s["III_a_rises"] else "differs"),
-        ("V.B", "the tether slightly increases the omega = pi/2 frozen inclination",
-         " -> ".join(f"{x:.2f}" for x in iv) + " deg for L = " + ", ".join(f"{x:g}" for x in ivL)
-         + " km (a = 2R, e = 0.1)",
-         (f"differs in size: it increases, but by {iv[-1] - iv[0]:.2f} deg from L = {ivL[0]:g} to "
-          f"{ivL[-1]:g} km ({_at(iv, ivL, L40) - iv[0]:.2f} deg at L = 40 km): not slight")
-         if np.all(np.diff(iv) > 0) else "differs: the inclination does not rise with L"),
-        ("Fig. 7", f"nominal frozen inclination i = {FIG7['i_deg']} deg (omega = pi/2, e = 0.1, a = 2R, "
-                   "L = 40 km)",
-         f"{nom:.4f} deg with the paper's stated tether (equal end masses, massless cable, sigma = "
-         f"{fig7_tether().sigma:g}); "
-         f"{nom100:.6f} deg with a 100 kg cable (sigma = {s['sigma_cable100']:.4f})",
-         f"differs by {nom - FIG7['i_deg']:+.4f} deg with the stated tether; the 100 kg cable that gives "
-         f"{nom100 - FIG7['i_deg']:+.1e} deg is fitted to this very number (docs/frozen.md), so that match "
-         "is not an independent check"),
-        ("Fig. 7", "with phi1 = phi2 = 0 forced (red line) the orbit stays frozen",
-         f"triply averaged: e {fx['e_min']:.4f}-{fx['e_max']:.4f}, i {fx['i_min_deg']:.4f}-"
-         f"{fx['i_max_deg']:.4f} deg; doubly averaged: e {f7['orbit_fixed']['e_min']:.4f}-"
-         f"{f7['orbit_fixed']['e_max']:.4f}; full model: e {f7['full_fixed']['e_min']:.4f}-"
-         f"{f7['full_fixed']['e_max']:.4f}, i {f7['full_fixed']['i_min_deg']:.4f}-"
-         f"{f7['full_fixed']['i_max_deg']:.4f} deg over {s['fig7_days']:g} days",
-         (f"differs: in the full model e drifts from 0.1000 to {f7['full_fixed']['e_end']:.4f}; only the "
-          "triply averaged model (the paper's) stays frozen. The Earth's monthly terms, which the triple "
-          "average removes, move the orbit: the doubly averaged model, which keeps them, drifts alike")
-         if f7["full_fixed"]["e_max"] - f7["full_fixed"]["e_min"] > 1e-3 else
-         "reproduced: the full model's e stays within 0.001 of the triply averaged model's"),
-        ("Fig. 7", "letting the rotation plane precess (green line) changes e and i",
-         f"triply averaged: e {fr['e_min']:.4f}-{fr['e_max']:.4f}, i {fr['i_min_deg']:.4f}-"
-         f"{fr['i_max_deg']:.4f} deg; full model: e {f7['full_free']['e_min']:.4f}-"
-         f"{f7['full_free']['e_max']:.4f}, i {f7['full_free']['i_min_deg']:.4f}-"
-         f"{f7['full_free']['i_max_deg']:.4f} deg",
-         "reproduced (e rises, i falls, in every model)" if fr["e_max"] > fx["e_max"] + 1e-3 else "differs"),
-        ("IV", "the rotation plane can drift by 90 deg or more in a few weeks",
-         f"full model, Fig. 7 orbit, h = z at t = 0, spin period {SPIN_PERIOD_S:g} s: h tilts up to "
-         f"{s['h_tilt_max_28d_deg']:.1f} deg from z within 28 days"
-         + (f", first past 90 deg after {s['h_tilt_first_90_day']:.1f} days"
-            if s["h_tilt_first_90_day"] is not None else "")
-         + f"; in Fig. 2a phi1 swings by {s['fig2a_phi1_swing_deg']:.1f} deg",
-         "reproduced" if s["h_tilt_max_28d_deg"] >= 90.0 else "differs: less than 90 deg in 28 days"),
-        ("Fig. 2a", "the averaged attitude equations follow the unaveraged solution without its "
-                    "short-period wiggles",
-         f"full model (orbit-filtered) minus averaged (varying elements): RMS "
-         f"{s['fig2a_rms_full_vs_averaged_deg']:.2f} deg, max {s['fig2a_max_full_vs_averaged_deg']:.2f} deg "
-         f"over {s['fig2a_days']:.4g} days",
-         "differs: the curves drift apart in phase, because the full model's attitude period is longer than "
-         "the averaged one (Fig. 2b: " + ", ".join(f"{100 * x:+.1f} %" for x in rel) + ")"),
-        ("Fig. 2a", "constant vs varying elements: the two averaged curves drift apart (coupled time scales)",
-         f"max difference {s['fig2a_max_const_vs_vary_deg']:.2f} deg over {s['fig2a_days']:.4g} days",
-         "reproduced (they drift apart, slowly)" if s["fig2a_max_const_vs_vary_deg"] > 0.1 else "differs"),
-        ("Fig. 2b / IV", "the attitude period grows with Omega_perp (like Omega_perp / n)",
-         f"log-log slope {s['fig2b_loglog_slope']:.4f} (averaged model); averaged vs closed form: max "
-         f"relative difference {s['fig2b_max_rel_averaged_vs_closed']:.1e}; full model vs closed form at "
-         "Omega/n = " + ", ".join(f"{x:g}" for x in s["fig2b_full_ratios"]) + ": "
-         + ", ".join(f"{100 * x:+.1f} %" for x in rel),
-         "reproduced (the full model's difference falls as Omega/n grows, an O(n/Omega) averaging error)"
-         if abs(s["fig2b_loglog_slope"] - 1) < 1e-2 else "differs"),
-        ("IV, eq. (7)", "equatorial orbit: cos phi1 cos phi2 = cos Phi is a first integral",
-         "holds: Fig. 3a's field follows its level curves (tests/test_precession.py integrates it)", "reproduced"),
-        ("IV, eq. (8)", "polar orbit: sin phi1 cos phi2 = cos Phi is a first integral",
-         "holds: Fig. 3c (tests/test_precession.py)", "reproduced"),
-        ("IV", "phi1 = phi2 = 0 (rotation in the equatorial plane, i = 0) is an equilibrium without precession",
-         f"linear stability at i = 0: {s['fig3']['stability_origin']}",
-         "reproduced" if "stable" in s["fig3"]["stability_origin"]
-         and "unstable" not in s["fig3"]["stability_origin"] else "differs"),
-        ("IV", "phi1 = +-pi/2 (angular momentum in the equatorial plane) is unstable",
-         f"phi1 = +90 deg: {s['fig3']['stability_phi1_plus_90deg']}; phi1 = -90 deg: "
-         f"{s['fig3']['stability_phi1_minus_90deg']}",
-         "reproduced" if "unstable" in s["fig3"]["stability_phi1_plus_90deg"]
-         and "unstable" in s["fig3"]["stability_phi1_minus_90deg"] else "differs"),
-        ("IV", "at i = 0 the attitude evolves clockwise in the phi1-phi2 diagram",
-         f"ours: {s['fig3']['sense_of_motion']}",
-         "reproduced" if s["fig3"]["sense_of_motion"] == "clockwise" else "differs"),
+        (
+            "V.A",
+            "omega = 0 frozen orbits exist for about 63 < i < 117 deg",
+            f"{o0[0][0]:.2f} < i < {o0[0][1]:.2f} deg (L = 0); {o0[1][0]:.2f} < i < "
+            f"{o0[1][1]:.2f} deg (L = 40 km); "
+            f"a <= 4R, e <= 0.95, periapsis above the surface",
+            (
+                f"reproduced: edges within {d0:.1f} deg of the paper's rounded values"
+                if d0 < 0.7
+                else f"differs by up to {d0:.1f} deg: our band is "
+                + ("narrower" if o0[0][0] > 63 and o0[0][1] < 117 else "shifted")
+                + (
+                    f"; its lower edge stays above the critical inclination {crit:.2f} deg for "
+                    f"every L up to "
+                    f"{Ls[-1]:g} km"
+                    if min(lows) > crit
+                    else ""
+                )
+            ),
+        ),
+        (
+            "V.B",
+            "omega = pi/2 frozen orbits exist from 40 to 63 deg (and 117 to 140 deg)",
+            f"{o9[0][0]:.2f}-{o9[0][1]:.2f} deg and {180 - o9[0][1]:.2f}-{180 - o9[0][0]:.2f} deg "
+            f"(L = 0); "
+            f"{o9[1][0]:.2f}-{o9[1][1]:.2f} deg and {180 - o9[1][1]:.2f}-{180 - o9[1][0]:.2f} deg "
+            f"(L = 40 km)",
+            f"reproduced: edges within {d9:.1f} deg of the paper's rounded values",
+        ),
+        (
+            "V.A (I)",
+            "lengthening the tether broadens the omega = 0 inclination range",
+            "lower edge "
+            + " -> ".join(f"{a:.2f}" for a in lows)
+            + " deg for L = "
+            + ", ".join(f"{x:g}" for x in Ls)
+            + " km",
+            "reproduced"
+            if np.all(np.diff(lows) < 0)
+            else "differs: the lower edge does not fall with L",
+        ),
+        (
+            "V.A (II)",
+            "lengthening the tether lowers the frozen eccentricity at given altitude and "
+            "inclination",
+            f"e falls with L in all {s['II_n_cases']} cases tested (section_v.nc)"
+            if s["II_e_drops"]
+            else "e does not fall with L in every case (section_v.nc)",
+            "reproduced" if s["II_e_drops"] else "differs",
+        ),
+        (
+            "V.A (III)",
+            "lengthening the tether raises the frozen semi-major axis",
+            f"a rises with L in all {s['III_n_cases']} cases tested (section_v.nc)"
+            if s["III_a_rises"]
+            else "a does not rise with L in every case (section_v.nc)",
+            "reproduced" if s["III_a_rises"] else "differs",
+        ),
+        (
+            "V.B",
+            "the tether slightly increases the omega = pi/2 frozen inclination",
+            " -> ".join(f"{x:.2f}" for x in iv)
+            + " deg for L = "
+            + ", ".join(f"{x:g}" for x in ivL)
+            + " km (a = 2R, e = 0.1)",
+            (
+                f"differs in size: it increases, but by {iv[-1] - iv[0]:.2f} deg from L = "
+                f"{ivL[0]:g} to "
+                f"{ivL[-1]:g} km ({_at(iv, ivL, L40) - iv[0]:.2f} deg at L = 40 km): not slight"
+            )
+            if np.all(np.diff(iv) > 0)
+            else "differs: the inclination does not rise with L",
+        ),
+        (
+            "Fig. 7",
+            f"nominal frozen inclination i = {FIG7['i_deg']} deg (omega = pi/2, e = 0.1, a = 2R, "
+            "L = 40 km)",
+            f"{nom:.4f} deg with the paper's stated tether (equal end masses, massless cable, "
+            f"sigma = "
+            f"{fig7_tether().sigma:g}); "
+            f"{nom100:.6f} deg with a 100 kg cable (sigma = {s['sigma_cable100']:.4f})",
+            f"differs by {nom - FIG7['i_deg']:+.4f} deg with the stated tether; the 100 kg cable "
+            f"that gives "
+            f"{nom100 - FIG7['i_deg']:+.1e} deg is fitted to this very number (docs/frozen.md), "
+            f"so that match "
+            "is not an independent check",
+        ),
+        (
+            "Fig. 7",
+            "with phi1 = phi2 = 0 forced (red line) the orbit stays frozen",
+            f"triply averaged: e {fx['e_min']:.4f}-{fx['e_max']:.4f}, i {fx['i_min_deg']:.4f}-"
+            f"{fx['i_max_deg']:.4f} deg; doubly averaged: e {f7['orbit_fixed']['e_min']:.4f}-"
+            f"{f7['orbit_fixed']['e_max']:.4f}; full model: e {f7['full_fixed']['e_min']:.4f}-"
+            f"{f7['full_fixed']['e_max']:.4f}, i {f7['full_fixed']['i_min_deg']:.4f}-"
+            f"{f7['full_fixed']['i_max_deg']:.4f} deg over {s['fig7_days']:g} days",
+            (
+                f"differs: in the full model e drifts from 0.1000 to "
+                f"{f7['full_fixed']['e_end']:.4f}; only the "
+                "triply averaged model (the paper's) stays frozen. The Earth's monthly terms, "
+                "which the triple "
+                "average removes, move the orbit: the doubly averaged model, which keeps them, "
+                "drifts alike"
+            )
+            if f7["full_fixed"]["e_max"] - f7["full_fixed"]["e_min"] > 1e-3
+            else "reproduced: the full model's e stays within 0.001 of the triply averaged model's",
+        ),
+        (
+            "Fig. 7",
+            "letting the rotation plane precess (green line) changes e and i",
+            f"triply averaged: e {fr['e_min']:.4f}-{fr['e_max']:.4f}, i {fr['i_min_deg']:.4f}-"
+            f"{fr['i_max_deg']:.4f} deg; full model: e {f7['full_free']['e_min']:.4f}-"
+            f"{f7['full_free']['e_max']:.4f}, i {f7['full_free']['i_min_deg']:.4f}-"
+            f"{f7['full_free']['i_max_deg']:.4f} deg",
+            "reproduced (e rises, i falls, in every model)"
+            if fr["e_max"] > fx["e_max"] + 1e-3
+            else "differs",
+        ),
+        (
+            "IV",
+            "the rotation plane can drift by 90 deg or more in a few weeks",
+            f"full model, Fig. 7 orbit, h = z at t = 0, spin period {SPIN_PERIOD_S:g} s: h tilts "
+            f"up to "
+            f"{s['h_tilt_max_28d_deg']:.1f} deg from z within 28 days"
+            + (
+                f", first past 90 deg after {s['h_tilt_first_90_day']:.1f} days"
+                if s["h_tilt_first_90_day"] is not None
+                else ""
+            )
+            + f"; in Fig. 2a phi1 swings by {s['fig2a_phi1_swing_deg']:.1f} deg",
+            "reproduced"
+            if s["h_tilt_max_28d_deg"] >= 90.0
+            else "differs: less than 90 deg in 28 days",
+        ),
+        (
+            "Fig. 2a",
+            "the averaged attitude equations follow the unaveraged solution without its "
+            "short-period wiggles",
+            f"full model (orbit-filtered) minus averaged (varying elements): RMS "
+            f"{s['fig2a_rms_full_vs_averaged_deg']:.2f} deg, max "
+            f"{s['fig2a_max_full_vs_averaged_deg']:.2f} deg "
+            f"over {s['fig2a_days']:.4g} days",
+            "differs: the curves drift apart in phase, because the full model's attitude period "
+            "is longer than "
+            "the averaged one (Fig. 2b: " + ", ".join(f"{100 * x:+.1f} %" for x in rel) + ")",
+        ),
+        (
+            "Fig. 2a",
+            "constant vs varying elements: the two averaged curves drift apart (coupled time "
+            "scales)",
+            f"max difference {s['fig2a_max_const_vs_vary_deg']:.2f} deg over "
+            f"{s['fig2a_days']:.4g} days",
+            "reproduced (they drift apart, slowly)"
+            if s["fig2a_max_const_vs_vary_deg"] > 0.1
+            else "differs",
+        ),
+        (
+            "Fig. 2b / IV",
+            "the attitude period grows with Omega_perp (like Omega_perp / n)",
+            f"log-log slope {s['fig2b_loglog_slope']:.4f} (averaged model); averaged vs closed "
+            f"form: max "
+            f"relative difference {s['fig2b_max_rel_averaged_vs_closed']:.1e}; full model vs "
+            f"closed form at "
+            "Omega/n = "
+            + ", ".join(f"{x:g}" for x in s["fig2b_full_ratios"])
+            + ": "
+            + ", ".join(f"{100 * x:+.1f} %" for x in rel),
+            "reproduced (the full model's difference falls as Omega/n grows, an O(n/Omega) "
+            "averaging error)"
+            if abs(s["fig2b_loglog_slope"] - 1) < 1e-2
+            else "differs",
+        ),
+        (
+            "IV, eq. (7)",
+            "equatorial orbit: cos phi1 cos phi2 = cos Phi is a first integral",
+            "holds: Fig. 3a's field follows its level curves (tests/test_precession.py integrates "
+            "it)",
+            "reproduced",
+        ),
+        (
+            "IV, eq. (8)",
+            "polar orbit: sin phi1 cos phi2 = cos Phi is a first integral",
+            "holds: Fig. 3c (tests/test_precession.py)",
+            "reproduced",
+        ),
+        (
+            "IV",
+            "phi1 = phi2 = 0 (rotation in the equatorial plane, i = 0) is an equilibrium without "
+            "precession",
+            f"linear stability at i = 0: {s['fig3']['stability_origin']}",
+            "reproduced"
+            if "stable" in s["fig3"]["stability_origin"]
+            and "unstable" not in s["fig3"]["stability_origin"]
+            else "differs",
+        ),
+        (
+            "IV",
+            "phi1 = +-pi/2 (angular momentum in the equatorial plane) is unstable",
+            f"phi1 = +90 deg: {s['fig3']['stability_phi1_plus_90deg']}; phi1 = -90 deg: "
+            f"{s['fig3']['stability_phi1_minus_90deg']}",
+            "reproduced"
+            if "unstable" in s["fig3"]["stability_phi1_plus_90deg"]
+            and "unstable" in s["fig3"]["stability_phi1_minus_90deg"]
+            else "differs",
+        ),
+        (
+            "IV",
+            "at i = 0 the attitude evolves clockwise in the phi1-phi2 diagram",
+            f"ours: {s['fig3']['sense_of_motion']}",
+            "reproduced" if s["fig3"]["sense_of_motion"] == "clockwise" else "differs",
+        ),
     ]
     return rows
 
@@ -236,15 +393,21 @@ def _header(meta: dict) -> str:
     a = FIG7["a_over_R"] * pr.radius_km
     ratio = (2 * math.pi / SPIN_PERIOD_S) / math.sqrt(pr.mu_km3_s2 / a**3)
     src = (getattr(bodies, pr.name).__doc__ or "").strip().splitlines()[0].rstrip(".")
-    return ((("**Quick (coarse) run.** " if meta.get("quick") else "")
-             + f"Generated in {meta.get('wall_s', float('nan')):.0f} s. Reproduces {PAPER}. "
-             f"Model as in the paper: the {pr.name.capitalize()} of preset `{pr.name}` ({src}), truncated "
-             f"to J2 as the paper does (J2 = {pr.zonal[0]:.6e}, mu = {pr.mu_km3_s2:.6f} km^3/s^2, R = {pr.radius_km:g} km), the "
-             f"{pt.name.capitalize()} (mu = {pt.mu_km3_s2:.4f} km^3/s^2) on a circular orbit of "
-             f"{pt.distance_km:g} km in the {pr.name.capitalize()}'s equatorial plane, L = {tt.length_km:g} km "
-             f"with end masses {tt.mass1_kg:g} + {tt.mass2_kg:g} kg and a cable of {tt.cable_mass_kg:g} kg "
-             f"(sigma = {tt.sigma:.4g}), spin period {SPIN_PERIOD_S:g} s (the paper gives none; "
-             f"Omega_perp/n = {ratio:.1f})."))
+    return (
+        ("**Quick (coarse) run.** " if meta.get("quick") else "")
+        + f"Generated in {meta.get('wall_s', float('nan')):.0f} s. Reproduces {PAPER}. "
+        f"Model as in the paper: the {pr.name.capitalize()} of preset `{pr.name}` ({src}), "
+        f"truncated "
+        f"to J2 as the paper does (J2 = {pr.zonal[0]:.6e}, mu = {pr.mu_km3_s2:.6f} km^3/s^2, R = "
+        f"{pr.radius_km:g} km), the "
+        f"{pt.name.capitalize()} (mu = {pt.mu_km3_s2:.4f} km^3/s^2) on a circular orbit of "
+        f"{pt.distance_km:g} km in the {pr.name.capitalize()}'s equatorial plane, L = "
+        f"{tt.length_km:g} km "
+        f"with end masses {tt.mass1_kg:g} + {tt.mass2_kg:g} kg and a cable of "
+        f"{tt.cable_mass_kg:g} kg "
+        f"(sigma = {tt.sigma:.4g}), spin period {SPIN_PERIOD_S:g} s (the paper gives none; "
+        f"Omega_perp/n = {ratio:.1f})."
+    )
 
 
 def write_report(out: str, meta: dict) -> dict:
@@ -262,23 +425,46 @@ def write_report(out: str, meta: dict) -> dict:
     from ..outputs import atomic_write
 
     s = summarize(out)
-    lines = ["# tetherdyn: the paper reproduced", "", _header(meta), "",
-             "Verdicts: *reproduced* (our number supports the paper's statement) or *differs* (and why).",
-             "Every number in the third column is read from the data files beside the figures "
-             f"(inclination ranges: extremes over a grid of {s['ranges_grid'] or 'points'}).", "",
-             "| where | the paper says | tetherdyn finds | verdict |", "| --- | --- | --- | --- |"]
+    lines = [
+        "# tetherdyn: the paper reproduced",
+        "",
+        _header(meta),
+        "",
+        "Verdicts: *reproduced* (our number supports the paper's statement) or *differs* (and "
+        "why).",
+        "Every number in the third column is read from the data files beside the figures "
+        f"(inclination ranges: extremes over a grid of {s['ranges_grid'] or 'points'}).",
+        "",
+        "| where | the paper says | tetherdyn finds | verdict |",
+        "| --- | --- | --- | --- |",
+    ]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in _rows(s)]
     lines += ["", "## Figures", ""]
-    for name, title in (("fig2a", "Fig. 2a: attitude, averaged vs unaveraged"),
-                        ("fig2b", "Fig. 2b: attitude period vs Omega_perp/n"),
-                        ("fig3a", "Fig. 3a: direction field, i = 0"), ("fig3b", "Fig. 3b: i = 45 deg"),
-                        ("fig3c", "Fig. 3c: i = 90 deg"), ("fig5", "Fig. 5: frozen orbits omega = 0"),
-                        ("fig6", "Fig. 6: frozen orbits omega = pi/2"), ("fig7", "Fig. 7: 38 months of e and i")):
+    for name, title in (
+        ("fig2a", "Fig. 2a: attitude, averaged vs unaveraged"),
+        ("fig2b", "Fig. 2b: attitude period vs Omega_perp/n"),
+        ("fig3a", "Fig. 3a: direction field, i = 0"),
+        ("fig3b", "Fig. 3b: i = 45 deg"),
+        ("fig3c", "Fig. 3c: i = 90 deg"),
+        ("fig5", "Fig. 5: frozen orbits omega = 0"),
+        ("fig6", "Fig. 6: frozen orbits omega = pi/2"),
+        ("fig7", "Fig. 7: 38 months of e and i"),
+    ):
         lines.append(f"### {title}\n\n![{name}]({name}.png)\n")
-    lines += ["## Full-model runs", "", "| run | days | steps | wall [s] |", "| --- | --- | --- | --- |"]
+    lines += [
+        "## Full-model runs",
+        "",
+        "| run | days | steps | wall [s] |",
+        "| --- | --- | --- | --- |",
+    ]
     for k, v in meta.get("full_runs", {}).items():
         lines.append(f"| {k} | {v['days']:g} | {v['steps']} | {v['wall_s']:.1f} |")
-    lines += ["", "Data behind every figure: the `.nc` (netCDF-4, CF attributes: units and long_name on every "
-              "variable) and `.csv` files beside it.", ""]
+    lines += [
+        "",
+        "Data behind every figure: the `.nc` (netCDF-4, CF attributes: units and long_name on "
+        "every "
+        "variable) and `.csv` files beside it.",
+        "",
+    ]
     atomic_write(os.path.join(out, "report.md"), lambda fh: fh.write("\n".join(lines)))
     return s

@@ -46,12 +46,22 @@ def figure_info(fig) -> dict[str, Any]:
     axes = []
     for ax in fig.axes:
         leg = ax.get_legend()
-        axes.append({"xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(), "title": ax.get_title(),
-                     "legend": [t.get_text() for t in leg.get_texts()] if leg else [],
-                     "n_artists": len(ax.lines) + len(ax.collections),
-                     "xscale": ax.get_xscale(), "yscale": ax.get_yscale()})
-    sup = fig.get_suptitle() if hasattr(fig, "get_suptitle") else (fig._suptitle.get_text()
-                                                                    if fig._suptitle else "")
+        axes.append(
+            {
+                "xlabel": ax.get_xlabel(),
+                "ylabel": ax.get_ylabel(),
+                "title": ax.get_title(),
+                "legend": [t.get_text() for t in leg.get_texts()] if leg else [],
+                "n_artists": len(ax.lines) + len(ax.collections),
+                "xscale": ax.get_xscale(),
+                "yscale": ax.get_yscale(),
+            }
+        )
+    sup = (
+        fig.get_suptitle()
+        if hasattr(fig, "get_suptitle")
+        else (fig._suptitle.get_text() if fig._suptitle else "")
+    )
     return {"axes": axes, "suptitle": sup}
 
 
@@ -73,5 +83,7 @@ def save_figure(fig, path, dpi: int = 130) -> dict[str, Any]:
     path = os.fspath(path)
     fmt = os.path.splitext(path)[1].lstrip(".").lower() or "png"
     info = figure_info(fig)
-    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), text=False, pass_path=True)
+    atomic_write(
+        path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), text=False, pass_path=True
+    )
     return info

@@ -25,9 +25,17 @@ _IMPACT_GREY = "0.72"
 def _legend(ax, impact_label: str) -> None:
     from matplotlib.patches import Patch
 
-    ax.legend(handles=[Patch(facecolor=_IMPACT_GREY, edgecolor="0.4", label=impact_label),
-                       Patch(facecolor="white", edgecolor="0.4", label="no frozen orbit")],
-              loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8, frameon=False)
+    ax.legend(
+        handles=[
+            Patch(facecolor=_IMPACT_GREY, edgecolor="0.4", label=impact_label),
+            Patch(facecolor="white", edgecolor="0.4", label="no frozen orbit"),
+        ],
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.13),
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
 
 
 def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110) -> dict:
@@ -56,11 +64,19 @@ def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: i
     A = fixed_length["a_km"].values / R
     a_max = float(np.nanmax(A)) if np.isfinite(A).any() else 2.0
     top = min(6.0, math.ceil(a_max * 10) / 10)  # beyond a = 6R: the "over" colour
-    cs = ax[0].contourf(i_deg, e, A, levels=np.linspace(1, top, 21), cmap="viridis",
-                        extend="max" if a_max > top else "neither")
+    cs = ax[0].contourf(
+        i_deg,
+        e,
+        A,
+        levels=np.linspace(1, top, 21),
+        cmap="viridis",
+        extend="max" if a_max > top else "neither",
+    )
     if "impact" in fixed_length:
         imp = fixed_length["impact"].values.astype(bool)
-        ax[0].contourf(i_deg, e, np.where(imp, 1.0, np.nan), levels=[0.5, 1.5], colors=[_IMPACT_GREY])
+        ax[0].contourf(
+            i_deg, e, np.where(imp, 1.0, np.nan), levels=[0.5, 1.5], colors=[_IMPACT_GREY]
+        )
     cb = fig.colorbar(cs, ax=ax[0])
     cb.set_label(r"semi-major axis $a/R$")
     ax[0].set_title(f"{sym}: fixed $L$ = {fixed_length.attrs['length_km']:g} km", fontsize=10)
@@ -73,8 +89,15 @@ def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: i
     ok = np.isfinite(Lv) & (e2[:, None] < e_lim)
     L_lo, L_hi = 0.1, 1000.0
     levels = np.logspace(math.log10(L_lo), math.log10(L_hi), 25)
-    cs2 = ax[1].contourf(i2, e2, np.where(ok, np.clip(Lv, L_lo, L_hi), np.nan), levels=levels,
-                         norm=LogNorm(L_lo, L_hi), cmap="magma", extend="both")
+    cs2 = ax[1].contourf(
+        i2,
+        e2,
+        np.where(ok, np.clip(Lv, L_lo, L_hi), np.nan),
+        levels=levels,
+        norm=LogNorm(L_lo, L_hi),
+        cmap="magma",
+        extend="both",
+    )
     cb2 = fig.colorbar(cs2, ax=ax[1], ticks=[0.1, 1, 10, 100, 1000])
     cb2.ax.set_yticklabels(["≤ 0.1", "1", "10", "100", "≥ 1000"])
     cb2.set_label(r"tether length $L$ [km] (log scale)")
@@ -107,12 +130,21 @@ def plot_ranges(ranges, path: str, dpi: int = 110) -> dict:
     ax = fig.subplots()
     L = ranges["length_km"].values
     for fam, c in (("omega0", "C0"), ("omega90", "C1")):
-        ax.fill_between(L, ranges[f"{fam}_i_min_deg"], ranges[f"{fam}_i_max_deg"], color=c, alpha=0.35,
-                        label=FAMILY_SYMBOL[fam])
+        ax.fill_between(
+            L,
+            ranges[f"{fam}_i_min_deg"],
+            ranges[f"{fam}_i_max_deg"],
+            color=c,
+            alpha=0.35,
+            label=FAMILY_SYMBOL[fam],
+        )
     crit = math.degrees(math.acos(1 / math.sqrt(5)))
     ax.axhline(crit, color="k", ls="--", lw=0.8, label=f"critical inclination {crit:.2f}°")
     ax.set_xlabel(r"tether length $L$ [km]")
     ax.set_ylabel(r"inclination $i$ [deg]")
-    ax.set_title(f"Where frozen orbits exist (a ≤ {ranges.attrs['a_max_km'] / ranges.attrs['radius_km']:g} R)")
+    ax.set_title(
+        f"Where frozen orbits exist (a ≤ {ranges.attrs['a_max_km'] / ranges.attrs['radius_km']:g} "
+        f"R)"
+    )
     ax.legend()
     return save_figure(fig, path, dpi=dpi)

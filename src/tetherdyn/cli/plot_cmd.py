@@ -1,0 +1,36 @@
+"""``tetherdyn plot RUN.nc [--out RUN.png]``: quick-look of a run (elements, spin axis, tension)."""
+
+from __future__ import annotations
+
+import os
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "plot",
+        help="quick-look PNG of a run file (elements, spin-axis angles, tension)",
+        description="Draw the osculating (and mean) elements, the spin axis angles phi1, phi2 "
+        "and the cable tensions of a netCDF run file written by "
+        "`tetherdyn propagate`.",
+    )
+    p.add_argument("run", metavar="RUN.nc", help="netCDF run file from `tetherdyn propagate`")
+    p.add_argument(
+        "--out", help="image file, .png/.pdf/.svg (default: RUN.png in the current folder)"
+    )
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..errors import InputError
+    from ..outputs import require_output_dirs
+    from ..plotting.run import plot_run
+
+    out = args.out or os.path.splitext(os.path.basename(args.run))[0] + ".png"
+    if os.path.splitext(out)[1].lower() not in (".png", ".pdf", ".svg"):
+        raise InputError(f"--out {out}: the image must end in .png, .pdf or .svg")
+    if os.path.isdir(out):
+        raise InputError(f"--out {out} is a folder; give a file name")
+    require_output_dirs(out)
+    plot_run(args.run, out)
+    print(f"wrote {out}")
+    return 0

@@ -1,0 +1,142 @@
+"""Quick-look of a run file (``tetherdyn plot RUN.nc``): elements, spin-axis angles, tension.
+
+Reads any netCDF file written by ``tetherdyn propagate`` (:meth:`tetherdyn.Trajectory.to_netcdf`)
+with xarray and draws six panels against time in days: a, e, i, node and argument of
+periapsis (osculating; the mean elements too when the model wrote them), the Tait-Bryan
+angles phi1, phi2 of the spin axis, and the cable tensions at both end masses. Variables are
+converted by their ``units`` attribute (rad -> deg); a variable a run does not have (a point
+mass has no attitude or tension) leaves its panel with a note instead of a curve.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..errors import InputError
+from . import new_figure, save_figure
+
+__all__ = ["PANELS", "draw_run", "plot_run"]
+
+#: the panels: title, y label, [(variable, legend label, line style)]
+PANELS = [
+    ("semi-major axis", "a [km]", [("a", "osculating", {}), ("mean_a", "mean", {"ls": "--"})]),
+    ("eccentricity", "e", [("e", "osculating", {}), ("mean_e", "mean", {"ls": "--"})]),
+    ("inclination", "i [deg]", [("i", "osculating", {}), ("mean_i", "mean", {"ls": "--"})]),
+    (
+        "node and argument of periapsis",
+        "angle [deg]",
+        [("raan", r"node $\Omega$", {}), ("argp", r"arg. of periapsis $\omega$", {})],
+    ),
+    (
+        "spin axis (Tait-Bryan angles)",
+        "angle [deg]",
+        [("phi1", r"$\varphi_1$", {}), ("phi2", r"$\varphi_2$", {})],
+    ),
+    ("cable tension", "tension [N]", [("tension1", "at m1", {}), ("tension2", "at m2", {})]),
+]
+
+_ANGLES = {"raan", "argp", "phi1", "phi2"}
+
+
+def _values(ds, name: str) -> np.ndarray | None:
+    if name not in ds.variables:
+        return None
+    v = ds[name]
+    y = np.asarray(v.values, dtype=float)
+    if y.ndim != 1 or not np.isfinite(y).any():
+        return None
+    if v.attrs.get("units") == "rad":
+        y = np.degrees(y)
+        if name in _ANGLES:  # no jumps at +-180 deg
+            y = np.degrees(np.unwrap(np.radians(y)))
+    return y
+
+
+def draw_run(ds, name: str = "run"):
+    """The quick-look figure of a run dataset (as :meth:`tetherdyn.Trajectory.to_dataset` makes).
+
+    Parameters
+    ----------
+    ds : the run's dataset (coordinate ``time`` [s], elements, angles, tensions)
+    name : shown in the title
+
+    Returns
+    -------
+    matplotlib.figure.Figure (six panels in :data:`PANELS` order)
+    """
+    t_d = np.asarray(ds["time"].values, float) / 86400.0
+    fig = new_figure((12, 7.5))
+    axs = fig.subplots(3, 2, sharex=True)
+    for ax, (title, ylabel, series) in zip(axs.flat, PANELS):
+        drawn = 0
+        for var, label, style in series:
+            y = _values(ds, var)
+            if y is not None:
+                ax.plot(t_d, y, lw=1.0, label=label, **style)
+                drawn += 1
+        ax.ticklabel_format(axis="y", useOffset=False)
+        lo, hi = ax.get_ylim()
+        if drawn and hi - lo < 1e-9 * max(
+            abs(lo), abs(hi), 1e-300
+        ):  # constant: no noise-scale axis
+            mid = 0.5 * (lo + hi)
+            ax.set_ylim(mid - 1e-6 * abs(mid) - 1e-12, mid + 1e-6 * abs(mid) + 1e-12)
+        if drawn > 1:
+            ax.legend(fontsize=7, loc="best")
+        elif not drawn:
+            ax.text(
+                0.5,
+                0.5,
+                "not in this run (point mass or averaged model)",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+                fontsize=8,
+                color="0.4",
+            )
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    for ax in axs[-1]:
+        ax.set_xlabel("time [days]")
+    a = ds.attrs
+    fig.suptitle(
+        f"{name}: {a.get('title', 'tetherdyn run')}, {a.get('primary', '?')} + "
+        f"{a.get('perturber', 'none')}, termination: {a.get('termination', '?')}, "
+        f"epoch {a.get('epoch_tdb', '?')} TDB",
+        fontsize=10,
+    )
+    return fig
+
+
+def plot_run(nc_path: str, png_path: str, dpi: int = 110) -> dict:
+    """Draw the quick-look of the run in ``nc_path`` into ``png_path``.
+
+    Parameters
+    ----------
+    nc_path : netCDF file from ``tetherdyn propagate``
+    png_path : image to write (PNG, PDF or SVG by extension)
+    dpi : resolution
+
+    Returns
+    -------
+    dict: what the figure shows (:func:`tetherdyn.plotting.figure_info`)
+
+    Raises
+    ------
+    InputError : the file is missing, not netCDF, or not a tetherdyn run (no ``time``)
+    """
+    import xarray as xr
+
+    if not os.path.isfile(nc_path):
+        raise InputError(f"{nc_path}: no such file")
+    try:
+        ds = xr.open_dataset(nc_path, decode_times=False)
+    except Exception as exc:  # xarray raises many kinds for a file that is not netCDF
+        raise InputError(f"{nc_path}: not a netCDF file ({type(exc).__name__})") from None
+    with ds:
+        if "time" not in ds.coords or "a" not in ds.variables:
+            raise InputError(f"{nc_path}: not a tetherdyn run file (no time or elements)")
+        return save_figure(draw_run(ds, os.path.basename(nc_path)), png_path, dpi=dpi)
