@@ -1,4 +1,4 @@
-"""The paper's set-ups (what "reproduce the paper" means, PHYSICS.md 5).
+"""The paper's set-ups: what "reproduce the paper" means (docs/physics.md).
 
 The paper retains J2 only ("for the sake of simplicity just the J2 harmonic is
 retained") and the Earth on a circular orbit in the Moon's equatorial plane;

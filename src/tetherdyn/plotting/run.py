@@ -40,7 +40,8 @@ PANELS = [
 _ANGLES = {"raan", "argp", "phi1", "phi2"}
 
 
-def _values(ds, name: str) -> np.ndarray | None:
+def _values(ds, name: str, t_d: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(time [days], values in plot units) of one variable, or None if the run lacks it."""
     if name not in ds.variables:
         return None
     v = ds[name]
@@ -49,9 +50,12 @@ def _values(ds, name: str) -> np.ndarray | None:
         return None
     if v.attrs.get("units") == "rad":
         y = np.degrees(y)
-        if name in _ANGLES:  # no jumps at +-180 deg
-            y = np.degrees(np.unwrap(np.radians(y)))
-    return y
+    if name in _ANGLES:  # wrapped (Tait-Bryan: -180..180, node/periapsis: 0..360), no wrap lines
+        lo = -180.0 if name.startswith("phi") else 0.0
+        y = (y - lo) % 360.0 + lo
+        jump = np.flatnonzero(np.abs(np.diff(y)) > 180.0) + 1
+        return np.insert(t_d, jump, np.nan), np.insert(y, jump, np.nan)
+    return t_d, y
 
 
 def draw_run(ds, name: str = "run"):
@@ -72,9 +76,9 @@ def draw_run(ds, name: str = "run"):
     for ax, (title, ylabel, series) in zip(axs.flat, PANELS):
         drawn = 0
         for var, label, style in series:
-            y = _values(ds, var)
-            if y is not None:
-                ax.plot(t_d, y, lw=1.0, label=label, **style)
+            ty = _values(ds, var, t_d)
+            if ty is not None:
+                ax.plot(*ty, lw=1.0, label=label, **style)
                 drawn += 1
         ax.ticklabel_format(axis="y", useOffset=False)
         lo, hi = ax.get_ylim()
