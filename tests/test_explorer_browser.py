@@ -3,8 +3,9 @@
 Driven through the DevTools protocol over ``--remote-debugging-pipe`` (JSON messages
 separated by NUL on file descriptors 3 and 4), so no test dependency is needed.
 The test loads the page from file:// (no server), collects console errors and
-uncaught exceptions, moves the tether-length slider with real mouse input events
-(Input.dispatchMouseEvent on the slider rail) and checks the plotted data changed.
+uncaught exceptions, moves the tether-length and mass-ratio sliders with real mouse input
+events (Input.dispatchMouseEvent on the range inputs) and checks the plotted data changed.
+With TETHERDYN_SCREENSHOT=path.png it also saves a screenshot of the page there.
 Skipped when chromium is absent.
 """
 
@@ -116,9 +117,8 @@ class DevTools:
         os.close(self._w)
 
 
-VISIBLE = """JSON.stringify(document.getElementById('explorer').data
-  .filter(function (t) { return t.visible === true; })
-  .map(function (t) { return {name: t.name, L: t.meta.length_km, y: t.y}; }))"""
+TRACES = """JSON.stringify(document.getElementById('explorer').data
+  .map(function (t) { return {name: t.name, meta: t.meta, x: t.x, y: t.y}; }))"""
 
 
 def _eval(dt: DevTools, sid: str, expr: str):
@@ -141,13 +141,40 @@ def _errors(events: list[dict]) -> list[str]:
     return out
 
 
-def test_explorer_renders_and_slider_changes_plot(tmp_path):
+def _click(dt: DevTools, sid: str, element_id: str, fraction: float) -> None:
+    """A real mouse click at ``fraction`` of the width of a range input."""
+    box = json.loads(_eval(dt, sid, f"JSON.stringify(document.getElementById('{element_id}')"
+                                    ".getBoundingClientRect())"))
+    x, y = box["x"] + fraction * box["width"], box["y"] + 0.5 * box["height"]
+    for typ in ("mouseMoved", "mousePressed", "mouseReleased"):
+        dt.send("Input.dispatchMouseEvent", {"type": typ, "x": x, "y": y, "button": "left",
+                                             "clickCount": 0 if typ == "mouseMoved" else 1}, sid)
+
+
+def _wait_change(dt, sid, before):
+    after = before
+    for _ in range(100):
+        after = json.loads(_eval(dt, sid, TRACES))
+        if after != before:
+            break
+        time.sleep(0.05)
+    return after
+
+
+def _curve(traces, family):
+    return next(t for t in traces if t["meta"]["family"] == family)
+
+
+def test_explorer_renders_and_sliders_change_plot(tmp_path):
     out = tmp_path / "explorer.html"
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "explore", "--out", str(out), "--length-max-km", "100",
+    r = subprocess.run([sys.executable, "-m", "tetherdyn", "explore", "--out", str(out), "--length-max-km", "200",
                         "--length-step-km", "10"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
-    head = out.read_text(encoding="utf-8").split("<body>")[0]
+    assert out.stat().st_size < 2e6
+    page = out.read_text(encoding="utf-8")
+    head = page.split("<body>")[0]
     assert "src=\"http" not in head  # plotly.js embedded, nothing fetched
+    assert "How to read it" in page and "impact limit" in page
 
     dt = DevTools(str(tmp_path / "profile"))
     try:
@@ -158,26 +185,27 @@ def test_explorer_renders_and_slider_changes_plot(tmp_path):
         dt.send("Page.navigate", {"url": out.as_uri()}, sid)
         dt.wait_event("Page.loadEventFired", timeout=60)
         for _ in range(200):
-            if _eval(dt, sid, "!!document.querySelector('.slider-rail-touch-rect')"):
+            if _eval(dt, sid, "!!(document.getElementById('explorer').data || []).length"):
                 break
             time.sleep(0.05)
-        before = json.loads(_eval(dt, sid, VISIBLE))
+        before = json.loads(_eval(dt, sid, TRACES))
         labels = _eval(dt, sid, "JSON.stringify([document.getElementById('explorer')._fullLayout.xaxis.title.text,"
                                 "document.getElementById('explorer')._fullLayout.yaxis.title.text])")
-        box = _eval(dt, sid, "JSON.stringify(document.querySelector('.slider-rail-rect').getBoundingClientRect())")
-        box = json.loads(box)
-        x, y = box["x"] + 0.5 * box["width"], box["y"] + 0.5 * box["height"]
-        for typ in ("mouseMoved", "mousePressed", "mouseReleased"):
-            dt.send("Input.dispatchMouseEvent", {"type": typ, "x": x, "y": y, "button": "left",
-                                                 "clickCount": 0 if typ == "mouseMoved" else 1}, sid)
-        after = before
-        for _ in range(100):
-            after = json.loads(_eval(dt, sid, VISIBLE))
-            if after != before:
-                break
-            time.sleep(0.05)
-        active = _eval(dt, sid, "document.getElementById('explorer')._fullLayout.sliders[0].active")
+        note0 = _eval(dt, sid, "document.getElementById('note').textContent")
+        _click(dt, sid, "length", 0.5)
+        after_L = _wait_change(dt, sid, before)
+        length = _eval(dt, sid, "document.getElementById('length').value")
         title = _eval(dt, sid, "document.getElementById('explorer')._fullLayout.title.text")
+        _click(dt, sid, "ratio", 0.02)
+        after_q = _wait_change(dt, sid, after_L)
+        title_q = _eval(dt, sid, "document.getElementById('explorer')._fullLayout.title.text")
+        shot = os.environ.get("TETHERDYN_SCREENSHOT")
+        if shot:
+            import base64
+
+            img = dt.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True}, sid)
+            with open(shot, "wb") as fh:
+                fh.write(base64.b64decode(img["data"]))
         dt.drain(0.3)
         errors = _errors(dt.events)
     finally:
@@ -186,9 +214,18 @@ def test_explorer_renders_and_slider_changes_plot(tmp_path):
     assert errors == [], errors
     xl, yl = json.loads(labels)
     assert "inclination" in xl and "eccentricity" in yl
-    assert before and {t["L"] for t in before} == {0.0}
-    assert active > 0  # the click moved the slider
-    after_L = {t["L"] for t in after}
-    assert len(after_L) == 1 and after_L != {0.0}
-    assert [t["y"] for t in before] != [t["y"] for t in after]  # the plotted data changed
-    assert f"L = {next(iter(after_L)):g} km" in title
+    assert {t["meta"]["length_km"] for t in before} == {0.0}
+    # at L = 0 and a = 2R the omega = 0 family has no frozen orbit: said in the legend and the note
+    assert "none here" in _curve(before, "omega0")["name"] and "No frozen orbit" in note0
+    w90 = [y for y in _curve(before, "omega90")["y"] if y is not None]
+    assert min(w90) < 0.01  # the omega = pi/2 curve reaches e = 0.01 (and 0)
+    assert int(length) > 0  # the click moved the slider
+    L = {t["meta"]["length_km"] for t in after_L}
+    assert len(L) == 1 and L != {0.0}
+    assert f"L = {next(iter(L)):g} km" in title
+    for fam in ("omega0", "omega90"):  # both families drawn at this L, down to e = 0
+        ys = [y for y in _curve(after_L, fam)["y"] if y is not None]
+        assert ys and min(ys) < 0.01, fam
+    assert _curve(after_L, "omega90")["x"] != _curve(before, "omega90")["x"]  # the plotted data changed
+    assert "m2/m1 = 1" in title and "m2/m1 = 1" not in title_q  # the ratio slider moved sigma
+    assert _curve(after_q, "omega90")["x"] != _curve(after_L, "omega90")["x"]

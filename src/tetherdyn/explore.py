@@ -1,90 +1,236 @@
-"""Design explorer: one self-contained HTML page (Plotly, no server, no network).
+"""Design explorer: one self-contained HTML page (no server, no network, < 2 MB).
 
-Shows the frozen-orbit loci e(i) of both families at a chosen semi-major axis
-(:func:`tetherdyn.frozen.loci.eccentricity_curves`) with a tether-length slider:
-every (L, family, root) curve is one trace and the slider's steps switch the
-visible set (Plotly "update" steps, so the page needs only the embedded plotly.js).
+The page shows the frozen orbits of both families at a chosen semi-major axis as curves e(i)
+(the triply averaged problem: J2, the spinning tether's sigma L^2, the perturber's quadrupole
+tide; :mod:`tetherdyn.frozen.families`), with two sliders: the tether length L and the end-mass
+ratio m2/m1 (at fixed total end mass and cable mass), which sets sigma = I / (M L^2). The curves
+are computed here, in Python, for every slider position, with the eccentricity as the curve
+parameter (:func:`tetherdyn.frozen.loci.inclination_curves`), so they reach e = 0 at every L;
+the page only switches between them. Text on the page says what the curves are, how to read
+them, and when a family has no frozen orbit at the chosen a and L.
+
+Plots: Plotly's basic bundle (scatter only, ~1.2 MB), shipped in ``tetherdyn/data``.
 Units: km, deg.
 """
 
 from __future__ import annotations
 
+import html
+import json
 import math
+import os
 
 import numpy as np
 
 from .errors import InputError
 from .frozen.families import SecularModel
-from .frozen.loci import FAMILY_LABEL, eccentricity_curves
+from .frozen.loci import eccentricity_curves, inclination_curves
 
-__all__ = ["explorer_figure", "write_explorer"]
+__all__ = ["MASS_RATIOS", "explorer_data", "explorer_html", "write_explorer"]
+
+#: default end-mass ratios m2/m1 on the slider
+MASS_RATIOS = (0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0)
+_FAMILIES = {"omega0": ("ω = 0, π", "#1f77b4"), "omega90": ("ω = π/2, 3π/2", "#d62728")}
 
 
-def explorer_figure(model: SecularModel | None = None, a_km: float | None = None, lengths_km=None, i_deg=None):
-    """Plotly figure: e vs i for both families at fixed a, one slider step per tether length."""
-    import plotly.graph_objects as go
+def _sigma(ratio: float, end_mass_kg: float, cable_mass_kg: float) -> float:
+    """sigma = I/(M L^2) of end masses m1, m2 = ratio m1 (m1 + m2 = end_mass_kg) and a uniform cable."""
+    from .tether import Tether
 
+    m1 = end_mass_kg / (1 + ratio)
+    return Tether(1.0, m1, end_mass_kg - m1, cable_mass_kg).sigma
+
+
+def explorer_data(model: SecularModel | None = None, a_km: float | None = None, lengths_km=None,
+                  mass_ratios=None, end_mass_kg: float = 1000.0, cable_mass_kg: float = 0.0,
+                  n_e: int = 160) -> dict:
+    """Every curve the page can show, as plain lists (JSON-ready).
+
+    Parameters
+    ----------
+    model : secular model (default :meth:`SecularModel.moon`); its sigma is replaced per ratio
+    a_km : semi-major axis [km] (default 2 R)
+    lengths_km : tether lengths on the slider [km] (default 0, 10, ..., 200)
+    mass_ratios : end-mass ratios m2/m1 on the slider, in (0, 1] (default :data:`MASS_RATIOS`)
+    end_mass_kg, cable_mass_kg : total end mass m1 + m2 and cable mass [kg]
+    n_e : eccentricities per curve (0, then log-spaced from 1e-3 to the impact limit 1 - R/a)
+
+    Returns
+    -------
+    dict with ``e`` (the shared grid), ``lengths_km``, ``mass_ratios``, ``sigma`` (per ratio),
+    ``i_deg[family][k_ratio][k_length]`` (prograde inclinations [deg], None where the family has
+    no frozen orbit; the retrograde branch is 180 - i), ``e_at_90_deg[family][k_ratio][k_length]``
+    (the lowest frozen e at i = 90 deg, where a curve crossing it joins its mirror), and the
+    constants shown on the page.
+
+    Raises
+    ------
+    InputError : a <= R, negative or non-finite lengths, ratios outside (0, 1]
+    """
     model = SecularModel.moon() if model is None else model
     R = model.radius_km
     a_km = 2 * R if a_km is None else float(a_km)
-    if not a_km > R:
+    if not (math.isfinite(a_km) and a_km > R):
         raise InputError(f"a must exceed the radius {R} km")
-    lengths_km = np.arange(0.0, 201.0, 10.0) if lengths_km is None else np.asarray(lengths_km, float)
-    if lengths_km.size == 0 or np.any(lengths_km < 0) or not np.all(np.isfinite(lengths_km)):
+    L = np.arange(0.0, 201.0, 10.0) if lengths_km is None else np.asarray(lengths_km, float)
+    if L.size == 0 or np.any(L < 0) or not np.all(np.isfinite(L)):
         raise InputError("tether lengths must be finite and >= 0")
-    i_deg = np.linspace(0.0, 180.0, 721) if i_deg is None else np.asarray(i_deg, float)
-    emax = 1 - R / a_km
-    fig = go.Figure()
-    colours = {"omega0": "#1f77b4", "omega90": "#d62728"}
-    per_step = 0
-    for k, L in enumerate(lengths_km):
-        n0 = len(fig.data)
-        for fam in ("omega0", "omega90"):
-            ds = eccentricity_curves(fam, model, a_km, [L], i_deg)
-            for r in (0, 1):
-                e = ds["e"].values[0, :, r]
-                if r == 1 and not np.isfinite(e).any():
-                    continue
-                fig.add_trace(go.Scatter(
-                    x=i_deg, y=[None if not math.isfinite(v) else float(v) for v in e], mode="lines",
-                    name=f"{FAMILY_LABEL[fam]}" + (" (2nd root)" if r else ""),
-                    line=dict(color=colours[fam], dash="dot" if r else "solid", width=2.5),
-                    visible=(k == 0), legendgroup=fam, meta={"length_km": float(L), "family": fam},
-                    hovertemplate="i = %{x:.2f}°<br>e = %{y:.4f}<extra>" + f"L = {L:g} km</extra>"))
-        per_step = max(per_step, len(fig.data) - n0)
-    bounds = []
-    k0 = 0
-    for k, L in enumerate(lengths_km):
-        k1 = k0
-        while k1 < len(fig.data) and fig.data[k1].meta["length_km"] == float(L):
-            k1 += 1
-        bounds.append((k0, k1))
-        k0 = k1
-    steps = []
-    for k, L in enumerate(lengths_km):
-        vis = [bounds[k][0] <= j < bounds[k][1] for j in range(len(fig.data))]
-        steps.append(dict(method="update", label=f"{L:g}",
-                          args=[{"visible": vis}, {"title.text": _title(model, a_km, L)}]))
-    fig.update_layout(
-        title=dict(text=_title(model, a_km, lengths_km[0])),
-        xaxis=dict(title="inclination i [deg]", range=[0, 180]),
-        yaxis=dict(title="eccentricity e [-]", range=[0, max(emax, 0.05)]),
-        sliders=[dict(active=0, currentvalue=dict(prefix="tether length L [km]: "), pad=dict(t=50), steps=steps)],
-        legend=dict(title="family (argument of periapsis)"), template="plotly_white", height=600,
-        meta={"a_km": a_km, "radius_km": R, "sigma": model.sigma})
-    return fig
+    q = np.asarray(MASS_RATIOS if mass_ratios is None else mass_ratios, float)
+    if q.size == 0 or np.any(~np.isfinite(q)) or np.any(q <= 0) or np.any(q > 1):
+        raise InputError("mass ratios m2/m1 must lie in (0, 1]")
+    if not (end_mass_kg > 0 and cable_mass_kg >= 0):
+        raise InputError("the end mass must be > 0 and the cable mass >= 0")
+    e_max = 1 - R / a_km
+    e = np.concatenate([[0.0], np.geomspace(1e-3, e_max * (1 - 1e-9), n_e - 1)])
+    sig = [_sigma(float(x), end_mass_kg, cable_mass_kg) for x in q]
+    out: dict = {fam: [] for fam in _FAMILIES}
+    e90: dict = {fam: [] for fam in _FAMILIES}
+    for s in sig:
+        m = model.replace(sigma=s)
+        for fam in _FAMILIES:
+            i = inclination_curves(fam, m, a_km, L, e)["i_deg"].values[..., 0]  # (L, e), prograde
+            out[fam].append([[None if not math.isfinite(v) else round(float(v), 4) for v in row]
+                             for row in i])
+            # the bottom of a curve that crosses i = 90 deg (flat there: e(i) = e(180 - i))
+            low = eccentricity_curves(fam, m, a_km, L, np.array([90.0]))["e"].values[:, 0, 0]
+            e90[fam].append([None if not math.isfinite(v) else round(float(v), 6) for v in low])
+    return {"e": [round(float(x), 6) for x in e], "lengths_km": L.tolist(), "mass_ratios": q.tolist(),
+            "sigma": sig, "i_deg": out, "e_at_90_deg": e90, "a_km": a_km, "radius_km": R, "e_max": e_max,
+            "end_mass_kg": end_mass_kg, "cable_mass_kg": cable_mass_kg, "j2": model.j2,
+            "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
+            "perturber_distance_km": model.perturber_distance_km,
+            "families": {k: {"label": v[0], "colour": v[1]} for k, v in _FAMILIES.items()}}
 
 
-def _title(model: SecularModel, a_km: float, L: float) -> str:
-    return (f"Frozen orbits at a = {a_km:g} km ({a_km / model.radius_km:.3g} R), L = {L:g} km, σ = {model.sigma:.4g}"
-            " — triply averaged J2 + tether + Earth")
+_TEXT = """
+<h1>Frozen orbits of a rotating tether: design explorer</h1>
+<p>Each curve is a <b>frozen orbit family</b> at the semi-major axis <b>a = {a_km:g} km
+({a_R:.3g}&nbsp;R)</b>: every point (inclination i, eccentricity e) on it is an orbit whose mean
+e, i and argument of periapsis &omega; stay constant over the long term, in the triply averaged
+model (J<sub>2</sub> = {j2:.4g} of the primary, the spinning tether as an extra oblateness
+&sigma;&nbsp;L<sup>2</sup>, and the quadrupole tide of a perturber of &mu; = {mu_p:.6g}
+km<sup>3</sup>/s<sup>2</sup> on a circular orbit of {d_p:g} km). Two families exist:
+<span style="color:#1f77b4"><b>&omega; = 0, &pi;</b></span> (near-polar) and
+<span style="color:#d62728"><b>&omega; = &pi;/2, 3&pi;/2</b></span> (inclinations near 40-63&deg;
+and their retrograde mirror 180&deg; &minus; i).</p>
+<p><b>How to read it.</b> Pick an inclination on the x axis: the curve above it gives the
+eccentricity that orbit must have to stay frozen. Move the <b>tether length</b> slider: a longer
+tether adds &sigma;&nbsp;L<sup>2</sup> to the primary's 2&nbsp;J<sub>2</sub>&nbsp;R<sup>2</sup>,
+which lowers the frozen eccentricity and shifts the &omega; = &pi;/2 inclinations upward. The
+<b>mass ratio</b> m<sub>2</sub>/m<sub>1</sub> (total end mass {m_end:g} kg, cable {m_c:g} kg)
+sets &sigma; = I/(M&nbsp;L<sup>2</sup>) (1/4 for equal end masses and a massless cable): only the
+product &sigma;&nbsp;L<sup>2</sup> matters, so an uneven tether acts like a shorter one. The dashed
+line is the <b>impact limit</b> e = 1 &minus; R/a: above it the periapsis lies below the surface.
+A family that has no frozen orbit at this a and L is named in the note under the plot instead
+of drawing nothing.</p>
+<p class="small">Computed by tetherdyn ({version}) with
+<code>tetherdyn.frozen.loci.inclination_curves</code>; reproduce a point with
+<code>tetherdyn frozen solve --argp-deg 90 --a-km {a_km:g} --e 0.1 --length-km 40</code>.</p>
+"""
+
+_SCRIPT = """
+const D = JSON.parse(document.getElementById('explorer-data').textContent);
+const gd = document.getElementById('explorer');
+const sL = document.getElementById('length'), sQ = document.getElementById('ratio');
+function branch(i, e90) {
+  // prograde branch from high e down to low e, then either its join with the mirror at
+  // i = 90 deg (a curve crossing 90 deg, e.g. omega = 0) or a gap, then the mirror 180 - i
+  const x = [], y = [];
+  let first = null;
+  for (let k = i.length - 1; k >= 0; k--) {
+    x.push(i[k]); y.push(i[k] === null ? null : D.e[k]);
+    if (i[k] !== null) first = i[k];
+  }
+  while (x.length && x[x.length - 1] === null) { x.pop(); y.pop(); }  // no gap before the join
+  const join = e90 !== null && first !== null && Math.abs(first - 90) < 5;
+  x.push(join ? 90 : null); y.push(join ? e90 : null);
+  let lead = true;
+  i.forEach((v, k) => {
+    if (lead && v === null) return;  // nor after it
+    lead = false;
+    x.push(v === null ? null : 180 - v); y.push(v === null ? null : D.e[k]);
+  });
+  return [x, y];
+}
+function state() { return [Number(sQ.value), Number(sL.value)]; }
+function draw() {
+  const [kq, kL] = state(), L = D.lengths_km[kL], q = D.mass_ratios[kq], s = D.sigma[kq];
+  const traces = [], none = [];
+  for (const fam of Object.keys(D.families)) {
+    const i = D.i_deg[fam][kq][kL], f = D.families[fam];
+    const [x, y] = branch(i, D.e_at_90_deg[fam][kq][kL]);
+    const has = i.some(v => v !== null);
+    if (!has) none.push(f.label);
+    traces.push({x: x, y: y, mode: 'lines', name: f.label + (has ? '' : ' (none here)'),
+                 line: {color: f.colour, width: 2.5}, meta: {length_km: L, mass_ratio: q, family: fam},
+                 hovertemplate: 'i = %{x:.2f}°<br>e = %{y:.4f}<extra>' + f.label + '</extra>'});
+  }
+  traces.push({x: [0, 180], y: [D.e_max, D.e_max], mode: 'lines', name: 'impact limit e = 1 − R/a',
+               line: {color: '#555', dash: 'dash', width: 1.5}, hoverinfo: 'skip',
+               meta: {length_km: L, mass_ratio: q, family: 'impact'}});
+  const title = 'Frozen orbits at a = ' + D.a_km.toFixed(0) + ' km, L = ' + L + ' km, m2/m1 = ' + q +
+                ', σ = ' + s.toFixed(4) + ' (σL² = ' + (s * L * L).toFixed(1) + ' km²)';
+  const layout = {title: {text: title, font: {size: 15}}, template: 'plotly_white', height: 560,
+                  margin: {t: 60, l: 70, r: 20, b: 60},
+                  xaxis: {title: {text: 'inclination i [deg]'}, range: [0, 180], dtick: 15},
+                  yaxis: {title: {text: 'eccentricity e'}, range: [0, Math.min(1, D.e_max * 1.08)]},
+                  legend: {title: {text: 'family (argument of periapsis)'}, x: 0.01, y: 0.99}};
+  Plotly.react(gd, traces, layout, {displaylogo: false, responsive: true});
+  document.getElementById('length-value').textContent = L + ' km';
+  document.getElementById('ratio-value').textContent = q + '  (σ = ' + s.toFixed(4) + ')';
+  document.getElementById('note').textContent = none.length ?
+    'No frozen orbit at a = ' + D.a_km.toFixed(0) + ' km with L = ' + L + ' km for ' + none.join(' and ') +
+    ' (no root of the family equation with the periapsis above the surface).' :
+    'Both families have frozen orbits at this a and L.';
+}
+sL.addEventListener('input', draw); sQ.addEventListener('input', draw);
+draw();
+"""
+
+
+def explorer_html(data: dict) -> str:
+    """The page (HTML with the embedded Plotly basic bundle, the data and the slider script)."""
+    from . import __version__
+
+    here = os.path.join(os.path.dirname(__file__), "data", "plotly-basic.min.js")
+    with open(here, encoding="utf-8") as fh:
+        plotly_js = fh.read()
+    q = data["mass_ratios"]
+    k_q = int(np.argmin(np.abs(np.asarray(q) - 1.0)))
+    text = _TEXT.format(a_km=data["a_km"], a_R=data["a_km"] / data["radius_km"], j2=data["j2"],
+                        mu_p=data["perturber_mu_km3_s2"], d_p=data["perturber_distance_km"],
+                        m_end=data["end_mass_kg"], m_c=data["cable_mass_kg"],
+                        version=html.escape(__version__))
+    payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>tetherdyn frozen-orbit explorer</title>
+<style>body {{font-family: sans-serif; max-width: 1100px; margin: 1em auto; padding: 0 1em; color: #222}}
+h1 {{font-size: 1.4em}} p {{line-height: 1.4}} .small {{font-size: 0.85em; color: #555}}
+.controls {{display: grid; grid-template-columns: 14em 1fr 12em; gap: 0.5em 1em; align-items: center}}
+input[type=range] {{width: 100%}} #note {{font-style: italic; color: #444}}</style>
+<script>{plotly_js}</script></head>
+<body>{text}
+<div class="controls">
+<label for="length">tether length L</label>
+<input type="range" id="length" min="0" max="{len(data['lengths_km']) - 1}" step="1" value="0">
+<span id="length-value"></span>
+<label for="ratio">end-mass ratio m<sub>2</sub>/m<sub>1</sub></label>
+<input type="range" id="ratio" min="0" max="{len(q) - 1}" step="1" value="{k_q}">
+<span id="ratio-value"></span>
+</div>
+<div id="explorer"></div>
+<p id="note"></p>
+<script type="application/json" id="explorer-data">{payload}</script>
+<script>{_SCRIPT}</script>
+</body></html>
+"""
 
 
 def write_explorer(path: str, **kw) -> str:
-    """Write the explorer page to ``path`` (plotly.js embedded: opens offline)."""
-    from .outputs import require_output_dirs
+    """Write the explorer page to ``path`` atomically (:func:`explorer_data` keywords)."""
+    from .outputs import atomic_write, require_output_dirs
 
     require_output_dirs(path)
-    fig = explorer_figure(**kw)
-    fig.write_html(path, include_plotlyjs=True, full_html=True, div_id="explorer", auto_open=False)
+    page = explorer_html(explorer_data(**kw))
+    atomic_write(path, lambda fh: fh.write(page))
     return path

@@ -21,7 +21,8 @@ import xarray as xr
 
 from .families import SecularModel, residual, solve
 
-__all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_ranges",
+__all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_curves",
+           "inclination_ranges",
            "section_v_checks", "save_dataset"]
 
 FAMILY_LABEL = {"omega0": "ω = 0, π", "omega90": "ω = π/2, 3π/2"}
@@ -89,6 +90,22 @@ def eccentricity_curves(family: str, model: SecularModel, a_km: float, lengths_k
                     coords={"length_km": L, "i_deg": i_deg, "root": [0, 1]},
                     attrs={**_attrs(model, family), "a_km": float(a_km)})
     ds["e"].attrs.update(units="1", long_name="eccentricity of the frozen orbit")
+    return ds
+
+
+def inclination_curves(family: str, model: SecularModel, a_km: float, lengths_km, e) -> xr.Dataset:
+    """i(length_km, e, root) on the family at fixed a: the frozen inclinations [deg] for each
+    eccentricity (up to two roots, prograde first; NaN where there is none). With e as the
+    parameter the curves reach e = 0 however steep e(i) is there (the explorer's curves)."""
+    L = np.asarray(lengths_km, float)
+    e = np.asarray(e, float)
+    i = solve(family, model, a_km=a_km, e=e[None, :], length_km=L[:, None])
+    ds = xr.Dataset({"i_deg": (("length_km", "e", "root"), np.degrees(i))},
+                    coords={"length_km": L, "e": e, "root": [0, 1]},
+                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds["i_deg"].attrs.update(units="deg", long_name="inclination of the frozen orbit")
+    ds["length_km"].attrs.update(units="km", long_name="tether length")
+    ds["e"].attrs.update(units="1", long_name="eccentricity")
     return ds
 
 

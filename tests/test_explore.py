@@ -1,0 +1,47 @@
+"""The explorer's curves are frozen orbits (the family equation holds on them) at every slider
+position, reach e = 0, and the page stays small."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tetherdyn.explore import explorer_data, explorer_html
+from tetherdyn.frozen import SecularModel
+from tetherdyn.frozen.families import residual
+
+
+def test_curves_solve_the_family_equation_and_reach_e_zero():
+    m = SecularModel.moon()
+    d = explorer_data(m, lengths_km=[0.0, 40.0, 150.0], mass_ratios=[0.1, 1.0], n_e=60)
+    e = np.asarray(d["e"])
+    assert e[0] == 0.0 and e[1] <= 1e-3 and e[-1] <= d["e_max"] <= 0.5 + 1e-12
+    for q, sigma in zip(d["mass_ratios"], d["sigma"]):
+        assert math.isclose(sigma, q / (1 + q) ** 2, rel_tol=1e-12)  # I/(M L^2) of two end masses
+    for fam in ("omega0", "omega90"):
+        for kq, sigma in enumerate(d["sigma"]):
+            mk = m.replace(sigma=sigma)
+            for kL, L in enumerate(d["lengths_km"]):
+                i = np.array([np.nan if v is None else v for v in d["i_deg"][fam][kq][kL]])
+                ok = np.isfinite(i)
+                if not ok.any():
+                    continue
+                # the family equation (F0)/(F90) vanishes on the curve (to the page's rounding:
+                # i to 1e-4 deg, e to 1e-6), relative to its terms
+                scale = mk.oblateness_km2(L)
+                for inc in (i[ok], 180.0 - i[ok]):
+                    r = residual(fam, mk, d["a_km"], e[ok], np.radians(inc), L)
+                    assert np.max(np.abs(r)) < 2e-5 * scale, (fam, L, sigma)
+    w90 = d["i_deg"]["omega90"][1][1]  # equal masses, L = 40 km: the Fig. 7 family
+    assert w90[0] is not None and w90[1] is not None  # e = 0 and e = 1e-3 are on the curve
+    assert abs(np.interp(0.1, e, [np.nan if v is None else v for v in w90]) - 51.6885) < 0.01
+    assert all(v is None for v in d["i_deg"]["omega0"][1][0])  # no omega = 0 orbit at a = 2R, L = 0
+
+
+def test_page_is_small_and_explains_itself():
+    page = explorer_html(explorer_data())
+    assert len(page.encode()) < 2e6
+    for text in ("How to read it", "impact limit", "mass ratio", "tether length", "No frozen orbit"):
+        assert text in page
+    assert "<script src=" not in page
