@@ -170,10 +170,12 @@ function draw() {
                meta: {length_km: L, mass_ratio: q, family: 'impact'}});
   const title = 'Frozen orbits at a = ' + D.a_km.toFixed(0) + ' km, L = ' + L + ' km, m2/m1 = ' + q +
                 ', σ = ' + s.toFixed(4) + ' (σL² = ' + (s * L * L).toFixed(1) + ' km²)';
-  const layout = {title: {text: title, font: {size: 15}}, template: 'plotly_white', height: 560,
+  const grid = {gridcolor: '#e5e5e5', zeroline: false, linecolor: '#444', ticks: 'outside'};
+  const layout = {title: {text: title, font: {size: 15}}, height: 560, plot_bgcolor: 'white',
                   margin: {t: 60, l: 70, r: 20, b: 60},
-                  xaxis: {title: {text: 'inclination i [deg]'}, range: [0, 180], dtick: 15},
-                  yaxis: {title: {text: 'eccentricity e'}, range: [0, Math.min(1, D.e_max * 1.08)]},
+                  xaxis: {...grid, title: {text: 'inclination i [deg]'}, range: [0, 180], dtick: 15},
+                  yaxis: {...grid, title: {text: 'eccentricity e'},
+                          range: [0, Math.min(1, D.e_max * 1.08)]},
                   legend: {title: {text: 'family (argument of periapsis)'}, x: 0.01, y: 0.99}};
   Plotly.react(gd, traces, layout, {displaylogo: false, responsive: true});
   document.getElementById('length-value').textContent = L + ' km';
