@@ -20,6 +20,18 @@ from concurrent.futures import ProcessPoolExecutor
 __all__ = ["reproduce"]
 
 
+def _wait(future, bar, poll_s: float = 2.0):
+    """The future's result; meanwhile ``bar.update(0)`` every ``poll_s`` [s], so that a log
+    gets its progress line every few seconds while a long full-model run finishes."""
+    from concurrent.futures import TimeoutError as FutureTimeout
+
+    while True:
+        try:
+            return future.result(timeout=poll_s)
+        except FutureTimeout:
+            bar.update(0)
+
+
 def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: bool = False) -> dict:
     """Make every figure and the report in ``out_dir``.
 
@@ -58,7 +70,7 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
             bar.update(1)
         for name, job in jobs.items():
             bar.set_description(f"paper (full model: {name})")
-            runs[name] = futures[name].result() if pool else full_run(job)
+            runs[name] = _wait(futures[name], bar) if pool else full_run(job)
             bar.update(1)
     finally:
         if pool:

@@ -689,10 +689,9 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
     fig.suptitle(
         rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, "
         f"L = 40 km, {days:g} days\ndoubly averaged and full model: light = unsmoothed (the "
-        f"Earth's "
-        f"terms, twice a month), bold = running mean over one orbit of the Earth "
-        f"({month_s / DAY:.1f} "
-        "days); triply averaged, free: i oscillates with the precession of h",
+        f"Earth's terms, twice a month), bold = running mean over one orbit of the Earth "
+        f"({month_s / DAY:.1f} days)\ntriply averaged with free precession: i oscillates with "
+        "the precession of h",
         fontsize=9,
     )
     png = os.path.join(out, "fig7.png")
