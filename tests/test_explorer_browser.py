@@ -167,8 +167,9 @@ def _curve(traces, family):
 
 def test_explorer_renders_and_sliders_change_plot(tmp_path):
     out = tmp_path / "explorer.html"
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "explore", "--out", str(out), "--length-max-km", "200",
-                        "--length-step-km", "10"], capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, "-m", "tetherdyn", "explore", "--out", str(out),
+                        "--length-max-km", "200", "--length-step-km", "10"],
+                       capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size < 2e6
     page = out.read_text(encoding="utf-8")
@@ -189,8 +190,8 @@ def test_explorer_renders_and_sliders_change_plot(tmp_path):
                 break
             time.sleep(0.05)
         before = json.loads(_eval(dt, sid, TRACES))
-        labels = _eval(dt, sid, "JSON.stringify([document.getElementById('explorer')._fullLayout.xaxis.title.text,"
-                                "document.getElementById('explorer')._fullLayout.yaxis.title.text])")
+        labels = _eval(dt, sid, "JSON.stringify(['xaxis', 'yaxis'].map(function (a) { return "
+                                "document.getElementById('explorer')._fullLayout[a].title.text; }))")
         note0 = _eval(dt, sid, "document.getElementById('note').textContent")
         _click(dt, sid, "length", 0.5)
         after_L = _wait_change(dt, sid, before)
@@ -203,7 +204,8 @@ def test_explorer_renders_and_sliders_change_plot(tmp_path):
         if shot:
             import base64
 
-            img = dt.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True}, sid)
+            img = dt.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True},
+                          sid)
             with open(shot, "wb") as fh:
                 fh.write(base64.b64decode(img["data"]))
         dt.drain(0.3)
@@ -226,6 +228,6 @@ def test_explorer_renders_and_sliders_change_plot(tmp_path):
     for fam in ("omega0", "omega90"):  # both families drawn at this L, down to e = 0
         ys = [y for y in _curve(after_L, fam)["y"] if y is not None]
         assert ys and min(ys) < 0.01, fam
-    assert _curve(after_L, "omega90")["x"] != _curve(before, "omega90")["x"]  # the plotted data changed
+    assert _curve(after_L, "omega90")["x"] != _curve(before, "omega90")["x"]  # the data changed
     assert "m2/m1 = 1" in title and "m2/m1 = 1" not in title_q  # the ratio slider moved sigma
     assert _curve(after_q, "omega90")["x"] != _curve(after_L, "omega90")["x"]

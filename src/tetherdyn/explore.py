@@ -34,7 +34,7 @@ _FAMILIES = {"omega0": ("ω = 0, π", "#1f77b4"), "omega90": ("ω = π/2, 3π/2"
 
 
 def _sigma(ratio: float, end_mass_kg: float, cable_mass_kg: float) -> float:
-    """sigma = I/(M L^2) of end masses m1, m2 = ratio m1 (m1 + m2 = end_mass_kg) and a uniform cable."""
+    """sigma = I/(M L^2): end masses m1, m2 = ratio m1 (m1 + m2 = end_mass_kg), uniform cable."""
     from .tether import Tether
 
     m1 = end_mass_kg / (1 + ratio)
@@ -94,8 +94,9 @@ def explorer_data(model: SecularModel | None = None, a_km: float | None = None, 
             # the bottom of a curve that crosses i = 90 deg (flat there: e(i) = e(180 - i))
             low = eccentricity_curves(fam, m, a_km, L, np.array([90.0]))["e"].values[:, 0, 0]
             e90[fam].append([None if not math.isfinite(v) else round(float(v), 6) for v in low])
-    return {"e": [round(float(x), 6) for x in e], "lengths_km": L.tolist(), "mass_ratios": q.tolist(),
-            "sigma": sig, "i_deg": out, "e_at_90_deg": e90, "a_km": a_km, "radius_km": R, "e_max": e_max,
+    return {"e": [round(float(x), 6) for x in e], "lengths_km": L.tolist(),
+            "mass_ratios": q.tolist(), "sigma": sig, "i_deg": out, "e_at_90_deg": e90,
+            "a_km": a_km, "radius_km": R, "e_max": e_max,
             "end_mass_kg": end_mass_kg, "cable_mass_kg": cable_mass_kg, "j2": model.j2,
             "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
             "perturber_distance_km": model.perturber_distance_km,
@@ -162,18 +163,21 @@ function draw() {
     const has = i.some(v => v !== null);
     if (!has) none.push(f.label);
     traces.push({x: x, y: y, mode: 'lines', name: f.label + (has ? '' : ' (none here)'),
-                 line: {color: f.colour, width: 2.5}, meta: {length_km: L, mass_ratio: q, family: fam},
+                 line: {color: f.colour, width: 2.5},
+                 meta: {length_km: L, mass_ratio: q, family: fam},
                  hovertemplate: 'i = %{x:.2f}°<br>e = %{y:.4f}<extra>' + f.label + '</extra>'});
   }
   traces.push({x: [0, 180], y: [D.e_max, D.e_max], mode: 'lines', name: 'impact limit e = 1 − R/a',
                line: {color: '#555', dash: 'dash', width: 1.5}, hoverinfo: 'skip',
                meta: {length_km: L, mass_ratio: q, family: 'impact'}});
-  const title = 'Frozen orbits at a = ' + D.a_km.toFixed(0) + ' km, L = ' + L + ' km, m2/m1 = ' + q +
+  const title = 'Frozen orbits at a = ' + D.a_km.toFixed(0) + ' km, L = ' + L + ' km, m2/m1 = ' +
+                q +
                 ', σ = ' + s.toFixed(4) + ' (σL² = ' + (s * L * L).toFixed(1) + ' km²)';
   const grid = {gridcolor: '#e5e5e5', zeroline: false, linecolor: '#444', ticks: 'outside'};
   const layout = {title: {text: title, font: {size: 15}}, height: 560, plot_bgcolor: 'white',
                   margin: {t: 60, l: 70, r: 20, b: 60},
-                  xaxis: {...grid, title: {text: 'inclination i [deg]'}, range: [0, 180], dtick: 15},
+                  xaxis: {...grid, title: {text: 'inclination i [deg]'}, range: [0, 180],
+                          dtick: 15},
                   yaxis: {...grid, title: {text: 'eccentricity e'},
                           range: [0, Math.min(1, D.e_max * 1.08)]},
                   legend: {title: {text: 'family (argument of periapsis)'}, x: 0.01, y: 0.99}};
@@ -181,7 +185,8 @@ function draw() {
   document.getElementById('length-value').textContent = L + ' km';
   document.getElementById('ratio-value').textContent = q + '  (σ = ' + s.toFixed(4) + ')';
   document.getElementById('note').textContent = none.length ?
-    'No frozen orbit at a = ' + D.a_km.toFixed(0) + ' km with L = ' + L + ' km for ' + none.join(' and ') +
+    'No frozen orbit at a = ' + D.a_km.toFixed(0) + ' km with L = ' + L + ' km for ' +
+    none.join(' and ') +
     ' (no root of the family equation with the periapsis above the surface).' :
     'Both families have frozen orbits at this a and L.';
 }
@@ -206,9 +211,11 @@ def explorer_html(data: dict) -> str:
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>tetherdyn frozen-orbit explorer</title>
-<style>body {{font-family: sans-serif; max-width: 1100px; margin: 1em auto; padding: 0 1em; color: #222}}
+<style>body {{font-family: sans-serif; max-width: 1100px; margin: 1em auto; padding: 0 1em;
+color: #222}}
 h1 {{font-size: 1.4em}} p {{line-height: 1.4}} .small {{font-size: 0.85em; color: #555}}
-.controls {{display: grid; grid-template-columns: 14em 1fr 12em; gap: 0.5em 1em; align-items: center}}
+.controls {{display: grid; grid-template-columns: 14em 1fr 12em; gap: 0.5em 1em;
+align-items: center}}
 input[type=range] {{width: 100%}} #note {{font-style: italic; color: #444}}</style>
 <script>{plotly_js}</script></head>
 <body>{text}
