@@ -283,9 +283,14 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             f"{fr['i_max_deg']:.4f} deg; full model: e {f7['full_free']['e_min']:.4f}-"
             f"{f7['full_free']['e_max']:.4f}, i {f7['full_free']['i_min_deg']:.4f}-"
             f"{f7['full_free']['i_max_deg']:.4f} deg",
-            "reproduced (e rises, i falls, in every model)"
-            if fr["e_max"] > fx["e_max"] + 1e-3
-            else "differs",
+            "reproduced: with free precession e rises and i falls, in the triply averaged and in the "
+            "full model"
+            if all(
+                f7[f"{m}_free"]["e_max"] > f7[f"{m}_fixed"]["e_max"] + 1e-3
+                and f7[f"{m}_free"]["i_min_deg"] < f7[f"{m}_fixed"]["i_min_deg"] - 1e-2
+                for m in ("perturber", "full")
+            )
+            else "differs: free precession does not change e and i clearly in both models",
         ),
         (
             "IV",
@@ -336,9 +341,10 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             + ", ".join(f"{x:g}" for x in s["fig2b_full_ratios"])
             + ": "
             + ", ".join(f"{100 * x:+.1f} %" for x in rel),
-            "reproduced (the full model's difference falls as Omega/n grows, an O(n/Omega) "
-            "averaging error)"
+            "reproduced: slope 1 in the averaged model; the full model's period is a few per cent "
+            "longer, less so as Omega/n grows"
             if abs(s["fig2b_loglog_slope"] - 1) < 1e-2
+            and all(abs(a) > abs(b) for a, b in zip(rel, rel[1:]))
             else "differs",
         ),
         (
