@@ -26,7 +26,8 @@ def register(sub) -> None:
                         "not a CCSDS frame name)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -44,7 +45,7 @@ def run(args) -> int:
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"
     require_output_dirs(out, args.csv, args.oem, args.aem, args.spk)
     _check_exports(args, sc)
-    tr = run_scenario(sc, progress=not args.no_progress and sys.stderr.isatty())
+    tr = run_scenario(sc, progress=not args.no_progress)
     tr.to_netcdf(out)
     if args.csv:
         tr.to_csv(args.csv)
