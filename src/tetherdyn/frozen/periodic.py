@@ -1,0 +1,379 @@
+r"""Frozen orbits of the doubly averaged problem as periodic orbits (issue 8 item 1).
+
+The doubly averaged model (:class:`tetherdyn.averaged.propagators.OrbitAveragedPropagator`:
+averaged over the spin and the mean anomaly, the perturber still moving on its circular
+orbit) is autonomous in the frame that rotates with the perturber whenever the problem is
+axisymmetric about the perturber's orbit normal: zonal field about z, perturber orbit
+normal k_p = z, spin axis held along z (``attitude="held"``). Its state is then reduced to
+
+    x = (e, i, omega, theta),   theta = Omega - lambda_p(t)                          (P1)
+
+(lambda_p the perturber's longitude; a is constant in the averaged model). A *frozen orbit*
+of this level is a periodic orbit of (P1): after the synodic period T the perturber has
+gained one turn on the node, theta(T) = theta(0) - 2 pi, and e, i, omega are back:
+
+    F(e0, i0, w0, T) = [e(T) - e0, w(T) - w0, theta(T) - theta0 + 2 pi,
+                        <e>_T - e_design] = 0                                        (P2)
+
+with theta0 = 0 (start with the node at the perturber: the start phase). The closure of i,
+i(T) = i0, is not imposed: it follows from the autonomous problem's integral (Jacobi-like
+constant of the rotating frame) and is reported as an independent check
+(``i_closure_deg``). Periodic orbits of a conservative 2-degree-of-freedom system come in
+one-parameter families; the mean eccentricity <e>_T picks the member, and the inclination
+is the unknown ("the unknown is i"). <.>_T is the mean over one period (uniform samples of
+a periodic function: spectrally accurate); the reported ``i_deg``, ``e`` and ``argp_deg``
+are such means, i.e. doubly-mean elements averaged over the perturber period. For the
+omega = pi/2 family (and for omega = 0 with even zonals only) the problem is reversible
+(omega -> pi - omega, theta -> -theta, t -> -t), so <omega>_T is the design value to the
+solver's precision; with odd zonals the omega = 0 family's mean omega moves off 0 and is
+reported as it is.
+
+(P2) is solved by Newton's method with a forward-difference Jacobian (each column one
+propagation of the averaged model through its public ``propagate``), started from the
+first-order (triply averaged) solution of :func:`tetherdyn.frozen.families.solve`.
+Stability: the monodromy matrix dx(T)/dx(0) of (P1) by central differences; its
+eigenvalues (Floquet multipliers) are 1, 1 (flow direction and the integral) and a pair
+lambda, 1/lambda, on the unit circle for a stable (elliptic) orbit, real for an unstable one.
+
+Validity ratio: |dOmega/dt| / n_p over the periodic orbit, the small parameter of the
+perturber-period averaging (the first-order design neglects terms of this relative size).
+Units: km, s, rad inside; ``*_deg`` fields in degrees.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..bodies import System
+from ..errors import InputError
+from ..propagator import initial_state
+from ..tether import Tether
+from .families import SecularModel, family_for_argp, secular_rates, solve
+
+__all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAveragedFlow",
+           "first_order_guess", "refine_frozen", "continue_family", "truncate_zonal", "make_tether"]
+
+#: spin-axis strategies: h held along z (control torques), or h along the orbit normal
+ATTITUDES = ("held", "orbit-plane")
+#: length used for a point mass (L = 0) in models that need a rod [km]: sigma L^2 ~ 1e-19 km^2
+POINT_MASS_LENGTH_KM = 1e-9
+_TWO_PI = 2.0 * math.pi
+
+
+def _wrap(x):
+    """Angle difference wrapped to (-pi, pi]."""
+    return (np.asarray(x) + math.pi) % _TWO_PI - math.pi
+
+
+def truncate_zonal(system: System, zonal_degree: int | None) -> System:
+    """``system`` with its zonal field cut at ``zonal_degree`` (None: unchanged; 2: J2 alone)."""
+    if zonal_degree is None:
+        return system
+    if int(zonal_degree) != zonal_degree or zonal_degree < 2:
+        raise InputError(f"the zonal degree must be an integer >= 2, got {zonal_degree!r}")
+    zonal = system.primary.zonal[: int(zonal_degree) - 1]
+    return dataclasses.replace(system, primary=system.primary.with_zonal(zonal))
+
+
+def make_tether(length_km: float, mass1_kg: float = 500.0, mass2_kg: float = 500.0, cable_mass_kg: float = 0.0,
+                spin_period_s: float = 600.0) -> Tether:
+    """The tether of a frozen design; L = 0 (a point mass) gives a rod of
+    :data:`POINT_MASS_LENGTH_KM`, whose loads (sigma L^2 ~ 1e-19 km^2) vanish to round-off."""
+    if not (math.isfinite(length_km) and length_km >= 0):
+        raise InputError(f"the tether length must be >= 0 km, got {length_km!r}")
+    return Tether.from_period(max(float(length_km), POINT_MASS_LENGTH_KM), spin_period_s, mass1_kg=mass1_kg,
+                              mass2_kg=mass2_kg, cable_mass_kg=cable_mass_kg)
+
+
+@dataclass(frozen=True)
+class PeriodicFrozenOrbit:
+    """A frozen orbit of the doubly averaged problem (module docstring).
+
+    Mean values (over the orbit and one period T of the periodic orbit): ``e``, ``i_deg``,
+    ``argp_deg``. ``start`` holds the doubly-mean elements at t = 0 (e, i_deg, argp_deg,
+    raan_deg, mean_anomaly_deg = 0), where the node is at the perturber (theta = 0).
+    """
+
+    family: str
+    attitude: str
+    a_km: float
+    length_km: float
+    e: float
+    i_deg: float
+    argp_deg: float
+    i_deg_first_order: float
+    start: dict
+    period_s: float
+    node_rate_rad_s: float
+    validity_ratio: float
+    floquet_multipliers: tuple
+    residual: float
+    i_closure_deg: float
+    newton_iterations: int
+
+    @property
+    def floquet_moduli(self) -> list[float]:
+        """|multipliers|, largest first (all ~1 for a stable orbit)."""
+        return sorted((abs(complex(z)) for z in self.floquet_multipliers), reverse=True)
+
+    @property
+    def stable(self) -> bool:
+        """Linearly stable: every multiplier on the unit circle (to 1e-6)."""
+        return max(self.floquet_moduli) < 1.0 + 1e-6
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["floquet_multipliers"] = [[float(complex(z).real), float(complex(z).imag)]
+                                    for z in self.floquet_multipliers]
+        d["floquet_moduli"] = self.floquet_moduli
+        d["stable"] = self.stable
+        return d
+
+
+class DoublyAveragedFlow:
+    """The doubly averaged model in the reduced variables (P1) (module docstring).
+
+    Parameters
+    ----------
+    system : primary + a circular perturber whose orbit normal is the primary's z axis.
+    tether : the tether (its length sets sigma L^2); see :func:`make_tether` for L = 0.
+    a_km : mean semi-major axis [km].
+    attitude : ``"held"`` (h = z held) -- the only strategy with an autonomous reduced flow.
+    rtol : integrator tolerance of the averaged propagator.
+    method : the averaged propagator's method (``"auto"``: closed forms for J2, compiled
+        quadrature for higher zonal degrees).
+
+    Raises
+    ------
+    InputError : no perturber, an inclined perturber, or an unknown attitude.
+    """
+
+    def __init__(self, system: System, tether: Tether, a_km: float, attitude: str = "held",
+                 rtol: float = 1e-12, method: str = "auto"):
+        from ..averaged import make_averaged_propagator
+
+        if attitude not in ATTITUDES:
+            raise InputError(f"attitude must be one of {ATTITUDES}, got {attitude!r}")
+        pt = system.perturber
+        if pt is None:
+            raise InputError("a periodic frozen orbit needs a perturber (without one, use `frozen solve`)")
+        if not hasattr(pt, "basis") or abs(abs(pt.normal[2]) - 1.0) > 1e-12:
+            raise InputError("the periodic frozen orbits need a circular perturber in the primary's equator")
+        R = system.primary.radius_km
+        if not (math.isfinite(a_km) and a_km > R):
+            raise InputError(f"a = {a_km!r} km must exceed the radius {R} km")
+        self.system, self.tether, self.a_km, self.attitude = system, tether, float(a_km), attitude
+        self.mu = system.primary.mu_km3_s2
+        self.n_p = pt.mean_motion_rad_s
+        self.sense = 1.0 if pt.normal[2] > 0 else -1.0
+        e1, _, _ = pt.basis()
+        self.lambda0 = math.atan2(e1[1], e1[0]) + self.sense * pt.phase_rad
+        self.prop = make_averaged_propagator("orbit-averaged", system, tether, rtol=rtol,
+                                             attitude="fixed" if attitude == "held" else "free", method=method)
+
+    def perturber_longitude(self, t_s):
+        """lambda_p(t) [rad] in the primary's equator."""
+        return self.lambda0 + self.sense * self.n_p * np.asarray(t_s, float)
+
+    def state(self, x):
+        """Mean :class:`~tetherdyn.propagator.InitialState` of x = (e, i, omega, theta) at t = 0."""
+        e, i, w, th = (float(v) for v in x)
+        raan = th + self.lambda0
+        if not (0.0 <= e < 1.0) or not (0.0 < i < math.pi):
+            raise InputError(f"left the physical range (e = {e:.6g}, i = {math.degrees(i):.6g} deg)")
+        phi1 = phi2 = 0.0
+        if self.attitude == "orbit-plane":
+            from ..attitude import spin_axis_angles
+            from ..elements import kepler_to_cartesian
+
+            r, v = kepler_to_cartesian(self.a_km, e, i, raan, w, 0.0, self.mu)
+            k = np.cross(r, v)
+            p1, p2 = spin_axis_angles(k / np.linalg.norm(k))
+            phi1, phi2 = float(p1), float(p2)
+        return initial_state(self.system, self.a_km, e, i, raan % _TWO_PI, w % _TWO_PI, 0.0, self.tether,
+                             phi1_rad=phi1, phi2_rad=phi2)
+
+    def run(self, x0, T_s: float, n: int = 64) -> dict[str, np.ndarray]:
+        """Propagate from x0 over [0, T_s] on n + 1 uniform samples; returns t, e, i, argp, raan,
+        theta (unwrapped) and the trajectory. Raises InputError on impact."""
+        grid = np.linspace(0.0, float(T_s), int(n) + 1)
+        tr = self.prop.propagate(self.state(x0), grid)
+        if tr.termination != "end" or len(tr.t_s) != len(grid):
+            raise InputError("the averaged orbit impacts the surface within one period")
+        me = tr.mean_elements
+        th = np.unwrap(me["raan"] - self.perturber_longitude(grid))
+        th = th - (th[0] - x0[3])
+        return {"t": grid, "e": me["e"], "i": me["i"], "argp": np.unwrap(me["argp"]), "raan": me["raan"],
+                "theta": th, "trajectory": tr}
+
+    def end_state(self, x0, T_s: float) -> np.ndarray:
+        """x(T) in the reduced variables (theta unwrapped continuously from x0)."""
+        r = self.run(x0, T_s, n=8)
+        return np.array([r["e"][-1], r["i"][-1], r["argp"][-1] + (x0[2] - r["argp"][0]), r["theta"][-1]])
+
+    def monodromy(self, x0, T_s: float, step: float = 1e-6) -> np.ndarray:
+        """dx(T)/dx(0) of (P1) by central differences (4 x 4)."""
+        M = np.zeros((4, 4))
+        for j in range(4):
+            d = np.zeros(4)
+            d[j] = step
+            M[:, j] = (self.end_state(np.asarray(x0) + d, T_s) - self.end_state(np.asarray(x0) - d, T_s)) / (2 * step)
+        return M
+
+
+def first_order_guess(family: str, system: System, tether: Tether, a_km: float, e: float, length_km: float,
+                      root: int = 0) -> float:
+    """Inclination [rad] of the triply averaged (first-order) solution, (F0)/(F90) with J2;
+    raises InputError when there is none."""
+    model = SecularModel.from_system(system, tether=tether)
+    i = solve(family, model, a_km=a_km, e=e, length_km=length_km)[root]
+    if not math.isfinite(float(i)):
+        raise InputError(f"no first-order frozen orbit of family {family} at a = {a_km:g} km, e = {e:g}, "
+                         f"L = {length_km:g} km")
+    return float(i)
+
+
+def _solve_periodic(flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: float, max_iter: int):
+    """Newton on (P2) from z0 = (e0, i0, w0, T); returns (z, residual norm, iterations)."""
+    steps = np.array([1e-7, 1e-7, 1e-7, 1e-7 * z0[3]])
+
+    def F(z):
+        x0 = (z[0], z[1], z[2], 0.0)
+        r = flow.run(x0, z[3], n)
+        w_end = r["argp"][-1] + (z[2] - r["argp"][0])
+        return np.array([r["e"][-1] - z[0], _wrap(w_end - z[2]), r["theta"][-1] + _TWO_PI,
+                         float(np.mean(r["e"][:-1])) - e_design])
+
+    z = np.asarray(z0, float)
+    f = F(z)
+    it = 0
+    while np.max(np.abs(f)) > tol and it < max_iter:
+        J = np.empty((4, 4))
+        for j in range(4):
+            dz = np.zeros(4)
+            dz[j] = steps[j]
+            J[:, j] = (F(z + dz) - f) / steps[j]
+        dz = np.linalg.solve(J, -f)
+        lam = 1.0
+        for _ in range(8):  # damping: accept the first step that lowers the residual
+            zt = z + lam * dz
+            try:
+                ft = F(zt)
+            except InputError:
+                ft = None
+            if ft is not None and np.max(np.abs(ft)) < np.max(np.abs(f)):
+                break
+            lam *= 0.5
+        else:
+            raise InputError("no frozen orbit: the differential correction does not converge")
+        z, f = zt, ft
+        it += 1
+    if np.max(np.abs(f)) > tol:
+        raise InputError(f"no frozen orbit: differential correction stalled at residual {np.max(np.abs(f)):.1e}")
+    return z, float(np.max(np.abs(f))), it
+
+
+def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_deg: float, *,
+                  attitude: str = "held", length_km: float | None = None, root: int = 0,
+                  guess: tuple | None = None, n_samples: int = 64, rtol: float = 1e-12, tol: float = 1e-11,
+                  max_iter: int = 12, monodromy: bool = True, method: str = "auto") -> PeriodicFrozenOrbit:
+    """Frozen orbit of the doubly averaged problem with mean e = ``e`` in the family of ``argp_deg``.
+
+    Parameters
+    ----------
+    system, tether : the primary (any zonal degree), its circular equatorial perturber, the tether.
+    a_km : mean semi-major axis [km]; e : design mean eccentricity (0 < e < 1).
+    argp_deg : 0, 90, 180 or 270 [deg] (family and branch).
+    attitude : ``"held"`` (h = z) or ``"orbit-plane"`` (h along the orbit normal; see
+        :mod:`.orbit_plane`).
+    length_km : L [km] (default: the tether's length; 0 for a point mass).
+    root : 0 the prograde first-order root, 1 the retrograde one.
+    guess : (e0, i0 [rad], w0 [rad], T [s]) to start Newton from (continuation); default: the
+        first-order solution.
+    n_samples : samples per period for the means (spectrally accurate).
+
+    Returns
+    -------
+    PeriodicFrozenOrbit
+
+    Raises
+    ------
+    InputError : no first-order solution, or the correction does not converge (no frozen orbit).
+    """
+    fam = family_for_argp(argp_deg)
+    if not (math.isfinite(e) and 0.0 < e < 1.0):
+        raise InputError(f"the design eccentricity must lie in (0, 1), got {e!r}")
+    L = tether.length_km if length_km is None else float(length_km)
+    if L <= POINT_MASS_LENGTH_KM:
+        L = 0.0
+    if attitude == "orbit-plane":
+        from .orbit_plane import refine_orbit_plane
+
+        return refine_orbit_plane(system, tether, a_km, e, argp_deg, length_km=L, root=root, guess=guess,
+                                  n_samples=n_samples, rtol=rtol, tol=tol, max_iter=max_iter,
+                                  monodromy=monodromy, method=method)
+    flow = DoublyAveragedFlow(system, tether, a_km, attitude=attitude, rtol=rtol, method=method)
+    w_design = math.radians(float(argp_deg) % 360.0)
+    i1 = first_order_guess(fam, system, tether, a_km, e, L, root)
+    if guess is None:
+        model = SecularModel.from_system(system, tether=tether)
+        dO = float(secular_rates(model, a_km, e, i1, w_design, L)[3])
+        guess = (e, i1, w_design, _TWO_PI / (flow.n_p - dO))
+    z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
+    return _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy)
+
+
+def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> PeriodicFrozenOrbit:
+    x0 = (z[0], z[1], z[2], 0.0)
+    r = flow.run(x0, z[3], n_samples)
+    T = float(z[3])
+    dO = (r["theta"][-1] - r["theta"][0]) / T + flow.sense * flow.n_p
+    mult = tuple(complex(v) for v in np.linalg.eigvals(flow.monodromy(x0, T))) if monodromy else ()
+    start = {"e": float(z[0]), "i_deg": math.degrees(z[1]), "argp_deg": math.degrees(z[2]) % 360.0,
+             "raan_deg": math.degrees(flow.lambda0) % 360.0, "mean_anomaly_deg": 0.0, "t_s": 0.0}
+    return PeriodicFrozenOrbit(
+        family=fam, attitude=attitude, a_km=flow.a_km, length_km=L, e=float(np.mean(r["e"][:-1])),
+        i_deg=math.degrees(float(np.mean(r["i"][:-1]))),
+        argp_deg=math.degrees(float(np.mean(r["argp"][:-1]))) % 360.0, i_deg_first_order=math.degrees(i1),
+        start=start, period_s=T, node_rate_rad_s=float(dO), validity_ratio=abs(dO) / flow.n_p,
+        floquet_multipliers=mult, residual=res, i_closure_deg=math.degrees(float(r["i"][-1] - z[1])),
+        newton_iterations=it)
+
+
+def continue_family(system: System, tether: Tether, a_km: float, e_values, argp_deg: float, *,
+                    parameter: str = "e", values=None, attitude: str = "held", root: int = 0,
+                    monodromy: bool = True, **kw) -> list[PeriodicFrozenOrbit]:
+    """Natural-parameter continuation of a periodic frozen orbit.
+
+    ``parameter = "e"``: along ``e_values`` at fixed a, L. ``parameter = "a_km"`` or
+    ``"length_km"``: along ``values`` at fixed mean e = ``e_values`` (a number). Each point
+    starts Newton from the previous periodic orbit; the branch stops where the correction
+    fails (the list then ends early).
+    """
+    out: list[PeriodicFrozenOrbit] = []
+    guess = None
+    if parameter == "e":
+        pts = [(float(a_km), float(x), tether) for x in np.atleast_1d(e_values)]
+    elif parameter in ("a_km", "length_km"):
+        if values is None:
+            raise InputError("continuation in a_km or length_km needs values")
+        e0 = float(e_values)
+        pts = [(float(v), e0, tether) if parameter == "a_km" else
+               (float(a_km), e0, make_tether(float(v), tether.mass1_kg, tether.mass2_kg, tether.cable_mass_kg,
+                                             tether.spin_period_s)) for v in np.atleast_1d(values)]
+    else:
+        raise InputError(f"continuation parameter must be e, a_km or length_km, got {parameter!r}")
+    for a, e, t in pts:
+        try:
+            o = refine_frozen(system, t, a, e, argp_deg, attitude=attitude, root=root, guess=guess,
+                              monodromy=monodromy, **kw)
+        except InputError:
+            break
+        out.append(o)
+        s = o.start
+        guess = (s["e"], math.radians(s["i_deg"]), math.radians(s["argp_deg"]), o.period_s)
+    return out
