@@ -1,4 +1,4 @@
-"""``tetherdyn frozen {solve,locus,find,design,lifetime}``: frozen orbits with the tether length as a knob.
+"""``tetherdyn frozen {solve,locus,find,design,lifetime,refine}``: frozen orbits with the tether length as a knob.
 
 ``solve`` takes exactly three of --a-km, --e, --i-deg, --length-km and prints every
 solution of the fourth (``--json``: one JSON object, the unknown's key holds a list).
@@ -79,6 +79,10 @@ def register(sub) -> None:
                          "perturber-averaged: the averaged propagator with the primary's whole zonal field")
     lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
     lt.set_defaults(func=run_lifetime)
+
+    from .frozen_refine import register_refine
+
+    register_refine(fs, _common)
 
     p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
 
