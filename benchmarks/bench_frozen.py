@@ -15,6 +15,7 @@ import time
 import numpy as np
 from scipy.optimize import brentq
 
+from tetherdyn import system_preset
 from tetherdyn.frozen import SecularModel, residual, solve
 
 N = 100_000
@@ -59,5 +60,34 @@ def main() -> None:
     assert t_vec < 1.0, "10^5 locus points must take < 1 s"
 
 
+def bench_refined() -> None:
+    """Refined (periodic-orbit) frozen orbits, issue 8: one orbit after warm-up and a family of
+    200 points by continuation in e; baseline: the first-order closed-form i-solve of the same points."""
+    from tetherdyn.frozen.periodic import continue_family, make_tether, refine_frozen, truncate_zonal
+
+    system = truncate_zonal(system_preset("moon"), 2)
+    tether = make_tether(40.0)
+    m = SecularModel.from_system(system, tether=tether)
+    R = system.primary.radius_km
+    refine_frozen(system, tether, 2 * R, 0.1, 90.0)  # warm-up (compiles the averaged model)
+    t0 = time.perf_counter()
+    o = refine_frozen(system, tether, 2 * R, 0.1, 90.0)
+    t_one = time.perf_counter() - t0
+    es = np.linspace(0.02, 0.4, 200)
+    t0 = time.perf_counter()
+    fam = continue_family(system, tether, 2 * R, es, 90.0)
+    t_fam = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    solve("omega90", m, a_km=2 * R, e=es, length_km=40.0)
+    t_first = time.perf_counter() - t0
+    print(f"refined frozen orbit (a = 2R, e = 0.1, L = 40 km, J2): {t_one:.3f} s (i = {o.i_deg:.6f} deg, "
+          f"first order {o.i_deg_first_order:.6f} deg)")
+    print(f"family of {len(es)} refined points with Floquet multipliers: {t_fam:.2f} s ({len(fam)} converged); "
+          f"first-order closed form of the same points: {t_first * 1e3:.2f} ms ({t_fam / t_first:.0f}x slower)")
+    print(f"targets: one orbit < 1 s: {'met' if t_one < 1 else 'NOT met'}; family of 200 < 30 s: "
+          f"{'met' if t_fam < 30 else 'NOT met'} (timings depend on the machine's load)")
+
+
 if __name__ == "__main__":
     main()
+    bench_refined()

@@ -155,3 +155,50 @@ def test_nominal_design_stays_frozen_in_the_full_model(tmp_path, capsys):
     assert m["t_s"][-1] > 1100 * 86400
     assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
     assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
+
+
+def test_orbit_plane_first_order_is_a_fixed_point_of_the_vector_closed_forms():
+    """(K90) of frozen.orbit_plane against the Milankovitch closed forms with h = k (an independent
+    derivation: vector rates of averaged.closed_forms, element rates by differentiation)."""
+    from tetherdyn.averaged import closed_forms as cf
+    from tetherdyn.frozen import SecularModel
+    from tetherdyn.frozen.finder import ns_from_vectors, vectors_from_ns
+    from tetherdyn.frozen.orbit_plane import inclinations_orbit_plane
+
+    s = truncate_zonal(system_preset("moon"), 2)
+    t = make_tether(40.0)
+    m = SecularModel.from_system(s, tether=t)
+    mu = s.primary.mu_km3_s2
+    q = cf.QuadParams(mu, 2 * R, s.primary.J2 * R * R, t.inertia_per_mass_km2, t.spin_rate_rad_s,
+                      s.perturber.tidal_strength_s2)
+    for fam, a, w in (("omega90", 2 * R, math.pi / 2), ("omega0", 1.25 * R, 0.0)):
+        q.a = a
+        i = float(inclinations_orbit_plane(fam, m, a, 0.1, 40.0)[0])
+        assert math.isfinite(i)
+        rates = []
+        for di in (0.0, 0.01):  # at the root and 0.01 rad off it: the rate must vanish only at the root
+            H, ev = vectors_from_ns(mu, a, 0.1 * math.cos(w), 0.1 * math.sin(w), i + di)
+            k = H / np.linalg.norm(H)
+            dH, de, _, _ = cf.perturber_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(k), q)
+            p = ns_from_vectors(H + cf.arr(dH), ev + cf.arr(de))
+            mm = ns_from_vectors(H - cf.arr(dH), ev - cf.arr(de))
+            rates.append(np.hypot((p[0] - mm[0]) / 2, (p[1] - mm[1]) / 2))
+        assert rates[0] < 1e-9 * rates[1]
+
+
+def test_cli_refine_orbit_plane_scenario_has_free_attitude_and_h_along_k(tmp_path, capsys):
+    from tetherdyn.runner import scenario_initial_state
+    from tetherdyn.scenario import load
+
+    out = tmp_path / "op.toml"
+    assert main(["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
+                 "--zonal-degree", "2", "--attitude", "orbit-plane", "--json", "--scenario-out", str(out),
+                 "--duration-days", "10", "--output-step-s", "600"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["attitude"] == "orbit-plane" and d["full_model_attitude"] == "free"
+    assert d["i_deg"] > d["i_deg_first_order"]
+    sc = load(out)
+    assert sc.propagation.attitude == "free"
+    s0 = scenario_initial_state(sc)
+    k = np.cross(s0.r_km, s0.v_km_s)
+    assert np.degrees(np.arccos(np.dot(k / np.linalg.norm(k), s0.h))) < 1e-6

@@ -28,6 +28,10 @@ omega = pi/2 family (and for omega = 0 with even zonals only) the problem is rev
 solver's precision; with odd zonals the omega = 0 family's mean omega moves off 0 and is
 reported as it is.
 
+Orbit-plane strategy (h free, started along k): the spin axis is an extra state that follows
+k adiabatically; the same correction (P2) is applied to the orbit with h started along k, and
+the closure of i then measures how far the orbit is from exactly periodic.
+
 (P2) is solved by Newton's method with a forward-difference Jacobian (each column one
 propagation of the averaged model through its public ``propagate``), started from the
 first-order (triply averaged) solution of :func:`tetherdyn.frozen.families.solve`.
@@ -142,7 +146,9 @@ class DoublyAveragedFlow:
     system : primary + a circular perturber whose orbit normal is the primary's z axis.
     tether : the tether (its length sets sigma L^2); see :func:`make_tether` for L = 0.
     a_km : mean semi-major axis [km].
-    attitude : ``"held"`` (h = z held) -- the only strategy with an autonomous reduced flow.
+    attitude : ``"held"`` (h = z held: the reduced flow is autonomous) or ``"orbit-plane"``
+        (h free, started along the orbit normal k; h then follows k adiabatically and (P1) is
+        autonomous up to h's small lag behind k, which ``i_closure_deg`` measures).
     rtol : integrator tolerance of the averaged propagator.
     method : the averaged propagator's method (``"auto"``: closed forms for J2, compiled
         quadrature for higher zonal degrees).
@@ -226,14 +232,20 @@ class DoublyAveragedFlow:
 
 
 def first_order_guess(family: str, system: System, tether: Tether, a_km: float, e: float, length_km: float,
-                      root: int = 0) -> float:
-    """Inclination [rad] of the triply averaged (first-order) solution, (F0)/(F90) with J2;
+                      root: int = 0, attitude: str = "held") -> float:
+    """Inclination [rad] of the triply averaged (first-order) solution with J2: (F0)/(F90) of
+    :mod:`.families` for the held spin axis, (K0)/(K90) of :mod:`.orbit_plane` for h = k;
     raises InputError when there is none."""
     model = SecularModel.from_system(system, tether=tether)
-    i = solve(family, model, a_km=a_km, e=e, length_km=length_km)[root]
+    if attitude == "orbit-plane":
+        from .orbit_plane import inclinations_orbit_plane
+
+        i = inclinations_orbit_plane(family, model, a_km, e, length_km)[root]
+    else:
+        i = solve(family, model, a_km=a_km, e=e, length_km=length_km)[root]
     if not math.isfinite(float(i)):
         raise InputError(f"no first-order frozen orbit of family {family} at a = {a_km:g} km, e = {e:g}, "
-                         f"L = {length_km:g} km")
+                         f"L = {length_km:g} km (attitude {attitude})")
     return float(i)
 
 
@@ -288,8 +300,8 @@ def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_de
     system, tether : the primary (any zonal degree), its circular equatorial perturber, the tether.
     a_km : mean semi-major axis [km]; e : design mean eccentricity (0 < e < 1).
     argp_deg : 0, 90, 180 or 270 [deg] (family and branch).
-    attitude : ``"held"`` (h = z) or ``"orbit-plane"`` (h along the orbit normal; see
-        :mod:`.orbit_plane`).
+    attitude : ``"held"`` (h = z) or ``"orbit-plane"`` (h along the orbit normal at the start,
+        free attitude; see :mod:`.orbit_plane` and the module docstring).
     length_km : L [km] (default: the tether's length; 0 for a point mass).
     root : 0 the prograde first-order root, 1 the retrograde one.
     guess : (e0, i0 [rad], w0 [rad], T [s]) to start Newton from (continuation); default: the
@@ -310,18 +322,12 @@ def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_de
     L = tether.length_km if length_km is None else float(length_km)
     if L <= POINT_MASS_LENGTH_KM:
         L = 0.0
-    if attitude == "orbit-plane":
-        from .orbit_plane import refine_orbit_plane
-
-        return refine_orbit_plane(system, tether, a_km, e, argp_deg, length_km=L, root=root, guess=guess,
-                                  n_samples=n_samples, rtol=rtol, tol=tol, max_iter=max_iter,
-                                  monodromy=monodromy, method=method)
     flow = DoublyAveragedFlow(system, tether, a_km, attitude=attitude, rtol=rtol, method=method)
     w_design = math.radians(float(argp_deg) % 360.0)
-    i1 = first_order_guess(fam, system, tether, a_km, e, L, root)
+    i1 = first_order_guess(fam, system, tether, a_km, e, L, root, attitude)
     if guess is None:
         model = SecularModel.from_system(system, tether=tether)
-        dO = float(secular_rates(model, a_km, e, i1, w_design, L)[3])
+        dO = float(secular_rates(model, a_km, e, i1, w_design, L if attitude == "held" else 0.0)[3])
         guess = (e, i1, w_design, _TWO_PI / (flow.n_p - dO))
     z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
     return _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy)
