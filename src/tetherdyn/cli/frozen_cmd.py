@@ -144,6 +144,7 @@ def run_solve(args) -> int:
            "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown}
     out.update({k: v for k, v in vals.items() if v is not None})
     out[unknown] = roots
+    out["validity_ratio"] = _validity_ratios(args, model, fam, vals, unknown, roots)
     if args.json:
         print(json.dumps(out))
     else:
@@ -151,9 +152,26 @@ def run_solve(args) -> int:
         print(f"{fam} (argp {args.argp_deg:g} deg), {given}, sigma = {model.sigma:.6g}:")
         if not roots:
             print(f"  no frozen orbit: no {unknown} in its physical range")
-        for r in roots:
-            print(f"  {unknown} = {r:.10g}")
+        for r, v in zip(roots, out["validity_ratio"]):
+            print(f"  {unknown} = {r:.10g}" + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})"))
     return 0
+
+
+def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
+    """|dOmega/dt| / n_p of each first-order root (issue 8: the small parameter of the perturber
+    averaging; the first-order design neglects terms of this relative size); None without perturber."""
+    from ..frozen import secular_rates
+
+    pt = _system(args).perturber
+    if pt is None:
+        return [None] * len(roots)
+    out = []
+    for r in roots:
+        v = dict(vals, **{unknown: r})
+        rates = secular_rates(model, v["a_km"], v["e"], math.radians(v["i_deg"]), math.radians(args.argp_deg),
+                              v["length_km"])
+        out.append(abs(float(rates[3])) / pt.mean_motion_rad_s)
+    return out
 
 
 def run_locus(args) -> int:
