@@ -65,6 +65,9 @@ __all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAv
 ATTITUDES = ("held", "orbit-plane")
 #: length used for a point mass (L = 0) in models that need a rod [km]: sigma L^2 ~ 1e-19 km^2
 POINT_MASS_LENGTH_KM = 1e-9
+#: largest closure error of i accepted as a periodic orbit [deg] (held: ~1e-12; orbit plane: the
+#: spin axis's lag behind k, ~6e-5 at the Moon)
+I_CLOSURE_MAX_DEG = 1e-3
 _TWO_PI = 2.0 * math.pi
 
 
@@ -125,8 +128,10 @@ class PeriodicFrozenOrbit:
         return sorted((abs(complex(z)) for z in self.floquet_multipliers), reverse=True)
 
     @property
-    def stable(self) -> bool:
-        """Linearly stable: every multiplier on the unit circle (to 1e-6)."""
+    def stable(self) -> bool | None:
+        """Linearly stable: every multiplier on the unit circle (to 1e-6); None if not computed."""
+        if not self.floquet_multipliers:
+            return None
         return max(self.floquet_moduli) < 1.0 + 1e-6
 
     def to_dict(self) -> dict:
@@ -292,7 +297,8 @@ def _solve_periodic(flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: 
 def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_deg: float, *,
                   attitude: str = "held", length_km: float | None = None, root: int = 0,
                   guess: tuple | None = None, n_samples: int = 64, rtol: float = 1e-12, tol: float = 1e-11,
-                  max_iter: int = 12, monodromy: bool = True, method: str = "auto") -> PeriodicFrozenOrbit:
+                  max_iter: int = 12, monodromy: bool = True, method: str = "auto",
+                  homotopy_steps: int = 4) -> PeriodicFrozenOrbit:
     """Frozen orbit of the doubly averaged problem with mean e = ``e`` in the family of ``argp_deg``.
 
     Parameters
@@ -307,6 +313,8 @@ def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_de
     guess : (e0, i0 [rad], w0 [rad], T [s]) to start Newton from (continuation); default: the
         first-order solution.
     n_samples : samples per period for the means (spectrally accurate).
+    homotopy_steps : when Newton fails from the first-order guess, continue the orbit from a
+        perturber weakened to 1/(steps+1), 2/(steps+1), ... of its mass (0: no fallback).
 
     Returns
     -------
@@ -329,7 +337,25 @@ def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_de
         model = SecularModel.from_system(system, tether=tether)
         dO = float(secular_rates(model, a_km, e, i1, w_design, L if attitude == "held" else 0.0)[3])
         guess = (e, i1, w_design, _TWO_PI / (flow.n_p - dO))
-    z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
+    try:
+        z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
+    except InputError:
+        if homotopy_steps < 1:
+            raise
+        # continuation in the perturber's strength from a weaker perturber (strong perturbers,
+        # e.g. Enceladus, where the first-order guess lies outside Newton's basin)
+        for frac in np.linspace(0.0, 1.0, homotopy_steps + 2)[1:]:
+            pt = system.perturber
+            weak = dataclasses.replace(system, perturber=dataclasses.replace(pt, mu_km3_s2=pt.mu_km3_s2 * frac))
+            if frac < 1.0:
+                o = refine_frozen(weak, tether, a_km, e, argp_deg, attitude=attitude, length_km=L, root=root,
+                                  guess=guess if frac > 0.5 / (homotopy_steps + 1) else None,
+                                  n_samples=n_samples, rtol=rtol, tol=tol, max_iter=max_iter, monodromy=False,
+                                  method=method, homotopy_steps=0)
+                s0 = o.start
+                guess = (s0["e"], math.radians(s0["i_deg"]), math.radians(s0["argp_deg"]), o.period_s)
+            else:
+                z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
     return _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy)
 
 
@@ -338,6 +364,9 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
     r = flow.run(x0, z[3], n_samples)
     T = float(z[3])
     dO = (r["theta"][-1] - r["theta"][0]) / T + flow.sense * flow.n_p
+    if abs(math.degrees(float(r["i"][-1] - z[1]))) > I_CLOSURE_MAX_DEG:
+        raise InputError(f"no frozen orbit: the corrected orbit does not close in i "
+                         f"({math.degrees(float(r['i'][-1] - z[1])):.2g} deg after one period)")
     mult = tuple(complex(v) for v in np.linalg.eigvals(flow.monodromy(x0, T))) if monodromy else ()
     start = {"e": float(z[0]), "i_deg": math.degrees(z[1]), "argp_deg": math.degrees(z[2]) % 360.0,
              "raan_deg": math.degrees(flow.lambda0) % 360.0, "mean_anomaly_deg": 0.0, "t_s": 0.0}
