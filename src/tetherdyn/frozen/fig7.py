@@ -17,7 +17,7 @@ from ..bodies import system_preset
 from ..tether import Tether
 from .families import SecularModel, solve
 
-__all__ = ["PAPER_FIG7_I_DEG", "fig7_nominal", "cable_mass_sensitivity"]
+__all__ = ["PAPER_FIG7_I_DEG", "fig7_nominal", "fig7_refined", "cable_mass_sensitivity"]
 
 #: the paper's nominal inclination (Fig. 7 caption) [deg]
 PAPER_FIG7_I_DEG = 51.601812
@@ -47,3 +47,31 @@ def cable_mass_sensitivity(cable_mass_kg=None, end_mass_kg: float = 500.0, **kw)
         cable_mass_kg = np.array([0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0]) * end_mass_kg
     return [fig7_nominal(mass1_kg=end_mass_kg, mass2_kg=end_mass_kg, cable_mass_kg=float(mc), **kw)
             for mc in np.atleast_1d(cable_mass_kg)]
+
+
+def fig7_refined(preset: str = "moon", zonal_degree: int | None = 2, length_km: float = 40.0, e: float = 0.1,
+                 a_over_r: float = 2.0, spin_period_s: float = 600.0, attitude: str = "held") -> dict:
+    """The Fig. 7 case refined (issue 8): the frozen orbit of the doubly averaged problem and its
+    flyable full-model start, beside the first-order value.
+
+    Returns a dict with the first-order ``i_deg_first_order``, the refined doubly-mean ``i_deg``
+    (mean over one perturber period), ``floquet_moduli``, ``validity_ratio``, the osculating start
+    ``osculating`` (a_km, e, i_deg, raan_deg, argp_deg, mean_anomaly_deg, phi1_deg, phi2_deg), and
+    ``scenario(duration_days, output_step_s)``, a callable giving the full-model
+    :class:`tetherdyn.scenario.Scenario` of that start (attitude held: ``attitude = "fixed"``), for
+    the paper's Fig. 7 and report (the first-order start: :func:`fig7_nominal`).
+    """
+    from .flyable import flyable_start, scenario_for
+    from .periodic import make_tether, refine_frozen, truncate_zonal
+
+    system = truncate_zonal(system_preset(preset), zonal_degree)
+    tether = make_tether(length_km, spin_period_s=spin_period_s)
+    a = a_over_r * system.primary.radius_km
+    orbit = refine_frozen(system, tether, a, e, 90.0, attitude=attitude)
+    start = flyable_start(orbit, system, tether)
+    return {"a_km": a, "e": orbit.e, "argp_deg": orbit.argp_deg, "length_km": length_km,
+            "i_deg": orbit.i_deg, "i_deg_first_order": orbit.i_deg_first_order,
+            "paper_i_deg": PAPER_FIG7_I_DEG, "floquet_moduli": orbit.floquet_moduli,
+            "validity_ratio": orbit.validity_ratio, "osculating": start.osculating,
+            "scenario": lambda duration_days, output_step_s: scenario_for(start, system, tether, duration_days,
+                                                                          output_step_s, primary_preset=preset)}

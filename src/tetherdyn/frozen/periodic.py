@@ -374,7 +374,7 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
         family=fam, attitude=attitude, a_km=flow.a_km, length_km=L, e=float(np.mean(r["e"][:-1])),
         i_deg=math.degrees(float(np.mean(r["i"][:-1]))),
         argp_deg=math.degrees(float(np.mean(r["argp"][:-1]))) % 360.0, i_deg_first_order=math.degrees(i1),
-        start=start, period_s=T, node_rate_rad_s=float(dO), validity_ratio=abs(dO) / flow.n_p,
+        start=start, period_s=T, node_rate_rad_s=float(dO), validity_ratio=float(abs(dO) / flow.n_p),
         floquet_multipliers=mult, residual=res, i_closure_deg=math.degrees(float(r["i"][-1] - z[1])),
         newton_iterations=it)
 
