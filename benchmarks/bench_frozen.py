@@ -88,6 +88,33 @@ def bench_refined() -> None:
           f"{'met' if t_fam < 30 else 'NOT met'} (timings depend on the machine's load)")
 
 
+def bench_second_order() -> None:
+    """Second-order (Brown-corrected) frozen inclinations, 10^5 locus points, vectorised;
+    baseline: the first-order closed-form i-solve of the same points, same run."""
+    from tetherdyn.frozen.second_order import solve_i_second_order
+
+    system = system_preset("moon")
+    m = SecularModel.from_system(system)
+    n_p = system.perturber.mean_motion_rad_s
+    R = m.radius_km
+    rng = np.random.default_rng(2)
+    a = R * rng.uniform(1.5, 3.0, N)
+    e = rng.uniform(0.02, 0.3, N)
+    L = rng.uniform(0.0, 100.0, N)
+    solve_i_second_order("omega90", m, n_p, a_km=a[:10], e=e[:10], length_km=L[:10])  # warm-up
+    t0 = time.perf_counter()
+    i2 = solve_i_second_order("omega90", m, n_p, a_km=a, e=e, length_km=L)
+    t2 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    i1 = solve("omega90", m, a_km=a, e=e, length_km=L)[..., 0]
+    t1 = time.perf_counter() - t0
+    ok = np.isfinite(i2)
+    print(f"second-order frozen i, {N} locus points ({int(ok.sum())} found): {t2:.3f} s; first order: "
+          f"{t1:.4f} s ({t2 / t1:.0f}x); mean shift {np.degrees(np.nanmean(i2 - i1)):.3f} deg; "
+          f"target < 1 s: {'met' if t2 < 1 else 'NOT met'}")
+
+
 if __name__ == "__main__":
     main()
     bench_refined()
+    bench_second_order()

@@ -1,0 +1,150 @@
+r"""Second-order triply averaged model: the perturber's short-period terms removed by a Lie
+transformation to second order (issue 8 item 2). Closed forms, vectorised.
+
+Derivation
+----------
+The doubly averaged problem (spin and mean anomaly averaged) with a circular perturber in the
+primary's equator has Hamiltonian, in the extended phase space of the perturber's longitude
+lambda (conjugate Lambda),
+
+    H = n_p Lambda + <Phi>(j, e) + Phi_p~(j, e, lambda),                                   (S1)
+
+<Phi> the triply averaged potential (J2..Jn, tether, the tide's lambda-average) and Phi_p~ the
+tide's oscillating part. With A = -mu_p a^2 / (4 rho_p^3), n = (cos lambda, sin lambda, 0) and
+the doubly averaged quadrupole tide Phi_p = A [1 - 6 e^2 - 3 (j.n)^2 + 15 (e.n)^2]
+(:func:`tetherdyn.averaged.closed_forms.perturber_quadrupole_potential`),
+
+    Phi_p~ = (A/2) Re[X e^{2 i lambda}],  X = -3 J^2 + 15 E^2,  J = j_x - i j_y, E = e_x - i e_y.
+
+Lie series with generator W (K = exp(L_W) H, {f, g} the Poisson bracket of the Milankovitch
+vectors j = H/sqrt(mu a), e: L {j_a, j_b} = eps_abc j_c, L {j_a, e_b} = eps_abc e_c,
+L {e_a, e_b} = eps_abc j_c, L = sqrt(mu a)):
+
+    order 1:  n_p dW1/dlambda = Phi_p~  ->  W1 = (A / (4 n_p)) Im[X e^{2 i lambda}]        (S2)
+    order 2:  K2 = (1/2) <{Phi_p~, W1}>_lambda = (A^2 / (16 n_p)) {Re X, Im X}            (S3)
+
+(the <Phi> {.,W1} term averages to zero: <Phi> does not depend on lambda and W1 has zero mean,
+so J2, the higher zonals and the tether do not enter at this order). The bracket, with the
+constraints |j|^2 + |e|^2 = 1, j . e = 0:
+
+    L {Re X, Im X} = -36 j_z (1 - j_z^2 + 24 e^2 - 15 e_z^2)
+
+    K2 = -(9/64) (mu_p/rho_p^3)^2 a^2 / (n n_p) j_z [1 - j_z^2 + 24 e^2 - 15 e_z^2]        (S4)
+
+i.e. Brown's Hamiltonian in its simplest gauge, -(27/64) eps_SA Phi_0 j_z [(1 - j_z^2)/3 + 8 e^2
+- 5 e_z^2] (Luo, Katz & Dong 2016; Tremaine 2023), here derived for our model. With
+j_z = eta cos i, e_z = e sin i sin omega and R2 = -K2, Lagrange's equations add to (L1)-(L4) of
+:mod:`.families` (d/d omega terms vanish on the families, sin 2 omega = 0)::
+
+    d omega/dt += (eta/(n a^2 e)) dR2/de - (cos i/(n a^2 eta sin i)) dR2/di                 (S5)
+    dOmega/dt  += (1/(n a^2 eta sin i)) dR2/di
+
+The mean elements of this model are the doubly-mean elements averaged over the perturber period
+(to first order the transformation (S2) has zero mean). The map between the two levels,
+
+    x_doubly(lambda) = x_triply + {x, W1}  (x = j, e; first order in the validity ratio),     (S6)
+
+gives the doubly-mean state at any perturber phase: {j, W} = (grad_j W x j + grad_e W x e)/L,
+{e, W} = (grad_j W x e + grad_e W x j)/L.
+
+Checked (tests/test_frozen_second_order.py) against the periodic orbits of :mod:`.periodic`:
+0.0002 deg at the Moon's nominal orbit, <= 0.002 deg over the Moon cases tested; the Kozai
+limit reproduces Grishin's (2024) Brown fixed point. Units: km, s, rad.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .families import SecularModel, family_argp_rad, secular_rates, solve
+
+__all__ = ["brown_coefficient", "second_order_potential", "second_order_rates", "solve_i_second_order",
+           "triply_to_doubly"]
+
+
+def brown_coefficient(model: SecularModel, perturber_mean_motion_rad_s: float, a_km):
+    """B2 = (9/64) (mu_p/rho_p^3)^2 a^2 / (n n_p) [km^2/s^2] of (S4)."""
+    a = np.asarray(a_km, float)
+    tid = model.perturber_mu_km3_s2 / model.perturber_distance_km**3
+    n = np.sqrt(model.mu_km3_s2 / a**3)
+    return 9.0 / 64.0 * tid**2 * a * a / (n * perturber_mean_motion_rad_s)
+
+
+def second_order_potential(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad):
+    """K2 of (S4) [km^2/s^2]; accepts complex e, i (complex-step derivatives)."""
+    B2 = brown_coefficient(model, n_p, a_km)
+    eta = np.sqrt(1 - e * e)
+    jz = eta * np.cos(i_rad)
+    ez = e * np.sin(i_rad) * np.sin(argp_rad)
+    return -B2 * jz * (1 - jz * jz + 24 * e * e - 15 * ez * ez)
+
+
+def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad):
+    """(d omega/dt, dOmega/dt) [rad/s] added by K2, eqs. (S5) (complex-step partials, exact)."""
+    a, e, i, w = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, i_rad, argp_rad)))
+    h = 1e-30
+    Re = -np.imag(second_order_potential(model, n_p, a, e + 1j * h, i, w)) / h
+    Ri = -np.imag(second_order_potential(model, n_p, a, e, i + 1j * h, w)) / h
+    n = np.sqrt(model.mu_km3_s2 / a**3)
+    eta = np.sqrt(1 - e * e)
+    na2 = n * a * a
+    return eta / (na2 * e) * Re - np.cos(i) / (na2 * eta * np.sin(i)) * Ri, Ri / (na2 * eta * np.sin(i))
+
+
+def _domega_dt(model, n_p, a, e, i, w, L, attitude):
+    if attitude == "orbit-plane":
+        # h = k: the tether adds 3 mu sigma L^2 / (4 n a^5 eta^4) to d omega/dt (frozen.orbit_plane)
+        n = np.sqrt(model.mu_km3_s2 / a**3)
+        first = (secular_rates(model, a, e, i, w, 0.0)[2]
+                 + 0.75 * model.mu_km3_s2 * model.sigma * L * L / (n * a**5 * (1 - e * e) ** 2))
+    else:
+        first = secular_rates(model, a, e, i, w, L)[2]
+    return first + second_order_rates(model, n_p, a, e, i, w)[0]
+
+
+def solve_i_second_order(family: str, model: SecularModel, n_p: float, *, a_km, e, length_km, root: int = 0,
+                         attitude: str = "held", iterations: int = 6) -> np.ndarray:
+    """Frozen inclination [rad] of the second-order triply averaged model; vectorised.
+
+    Newton on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by symmetry) from the
+    first-order root (``root`` 0 prograde, 1 retrograde); broadcasts a_km, e, length_km; NaN where
+    there is no first-order root or Newton leaves (0, pi).
+    """
+    w = family_argp_rad(family)
+    a, ee, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, length_km)))
+    if attitude == "orbit-plane":
+        from .orbit_plane import inclinations_orbit_plane
+
+        i = inclinations_orbit_plane(family, model, a, ee, L)[..., root]
+    else:
+        i = solve(family, model, a_km=a, e=ee, length_km=L)[..., root]
+    d = 1e-7
+    with np.errstate(all="ignore"):
+        for _ in range(iterations):
+            f0 = _domega_dt(model, n_p, a, ee, i, w, L, attitude)
+            fp = _domega_dt(model, n_p, a, ee, i + d, w, L, attitude)
+            fm = _domega_dt(model, n_p, a, ee, i - d, w, L, attitude)
+            i = i - f0 * 2 * d / (fp - fm)
+    return np.where((i > 0) & (i < math.pi), i, np.nan)
+
+
+def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda_rad):
+    """Doubly-mean Milankovitch vectors (H [km^2/s], e) of triply-mean ones at the perturber
+    longitude ``lambda_rad``, eq. (S6); (..., 3) arrays."""
+    H, ev = np.asarray(H, float), np.asarray(ev, float)
+    mu = model.mu_km3_s2
+    Lc = math.sqrt(mu * a_km)
+    j = H / Lc
+    A = -model.perturber_mu_km3_s2 / model.perturber_distance_km**3 * a_km * a_km / 4.0
+    ph = np.exp(2j * np.asarray(lambda_rad, float))
+    J = (j[..., 0] - 1j * j[..., 1]) * ph
+    E = (ev[..., 0] - 1j * ev[..., 1]) * ph
+    c = A / (4 * n_p)
+    zero = np.zeros(np.shape(J))
+    gj = c * np.stack([np.imag(-6 * J), np.imag(6j * J), zero], -1)  # grad_j of W1, (S2)
+    ge = c * np.stack([np.imag(30 * E), np.imag(-30j * E), zero], -1)  # grad_e of W1
+    dj = (np.cross(gj, j) + np.cross(ge, ev)) / Lc
+    de = (np.cross(gj, ev) + np.cross(ge, j)) / Lc
+    return (j + dj) * Lc, ev + de
