@@ -86,3 +86,20 @@ def test_second_order_locus_is_vectorised():
     assert i.shape == (1000,) and np.all(np.isfinite(i))
     one = solve_i_second_order("omega90", m, n_p, a_km=a[7], e=e[7], length_km=L[7])
     assert abs(float(one) - i[7]) < 1e-12
+
+
+def test_analytic_partials_match_complex_step():
+    from tetherdyn.frozen.second_order import second_order_potential, second_order_rates
+
+    s, t, m, n_p = _setup()
+    a, e, i = 2 * R, np.array([0.05, 0.1, 0.4]), np.radians([40.0, 51.8, 70.0])
+    for w in (0.0, math.pi / 2, 0.7):
+        h = 1e-30
+        Re = -np.imag(second_order_potential(m, n_p, a, e + 1j * h, i, w)) / h
+        Ri = -np.imag(second_order_potential(m, n_p, a, e, i + 1j * h, w)) / h
+        n = math.sqrt(m.mu_km3_s2 / a**3)
+        eta = np.sqrt(1 - e * e)
+        dw = eta / (n * a * a * e) * Re - np.cos(i) / (n * a * a * eta * np.sin(i)) * Ri
+        dO = Ri / (n * a * a * eta * np.sin(i))
+        got = second_order_rates(m, n_p, a, e, i, w)
+        assert np.allclose(got[0], dw, rtol=1e-12, atol=0) and np.allclose(got[1], dO, rtol=1e-12, atol=0)

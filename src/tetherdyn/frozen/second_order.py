@@ -58,7 +58,7 @@ import math
 
 import numpy as np
 
-from .families import SecularModel, family_argp_rad, secular_rates, solve
+from .families import SecularModel, family_argp_rad, solve
 
 __all__ = ["brown_coefficient", "second_order_potential", "second_order_rates", "solve_i_second_order",
            "triply_to_doubly"]
@@ -82,33 +82,49 @@ def second_order_potential(model: SecularModel, n_p: float, a_km, e, i_rad, argp
 
 
 def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad):
-    """(d omega/dt, dOmega/dt) [rad/s] added by K2, eqs. (S5) (complex-step partials, exact)."""
-    a, e, i, w = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, i_rad, argp_rad)))
-    h = 1e-30
-    Re = -np.imag(second_order_potential(model, n_p, a, e + 1j * h, i, w)) / h
-    Ri = -np.imag(second_order_potential(model, n_p, a, e, i + 1j * h, w)) / h
-    n = np.sqrt(model.mu_km3_s2 / a**3)
+    """(d omega/dt, dOmega/dt) [rad/s] added by K2, eqs. (S5), with the analytic partials of
+    R2 = B2 j_z Q, Q = 1 - j_z^2 + 24 e^2 - 15 e_z^2 (j_z = eta c, e_z = e s sin w)::
+
+        dR2/de = B2 [-(e c/eta) Q + j_z (2 j_z e c/eta + 48 e - 30 e_z s sin w)]
+        dR2/di = B2 [-eta s Q + j_z (2 j_z eta s - 30 e_z e c sin w)]
+
+    (checked against complex-step derivatives of :func:`second_order_potential` in the tests)."""
+    a, e, i, w = (np.asarray(v, float) for v in (a_km, e, i_rad, argp_rad))
+    B2 = brown_coefficient(model, n_p, a)
     eta = np.sqrt(1 - e * e)
-    na2 = n * a * a
-    return eta / (na2 * e) * Re - np.cos(i) / (na2 * eta * np.sin(i)) * Ri, Ri / (na2 * eta * np.sin(i))
+    c, s, sw = np.cos(i), np.sin(i), np.sin(w)
+    jz = eta * c
+    ez = e * s * sw
+    Q = 1 - jz * jz + 24 * e * e - 15 * ez * ez
+    Re = B2 * (-(e * c / eta) * Q + jz * (2 * jz * e * c / eta + 48 * e - 30 * ez * s * sw))
+    Ri = B2 * (-eta * s * Q + jz * (2 * jz * eta * s - 30 * ez * e * c * sw))
+    na2 = np.sqrt(model.mu_km3_s2 * a)
+    return eta / (na2 * e) * Re - c / (na2 * eta * s) * Ri, Ri / (na2 * eta * s)
 
 
 def _domega_dt(model, n_p, a, e, i, w, L, attitude):
-    if attitude == "orbit-plane":
-        # h = k: the tether adds 3 mu sigma L^2 / (4 n a^5 eta^4) to d omega/dt (frozen.orbit_plane)
-        n = np.sqrt(model.mu_km3_s2 / a**3)
-        first = (secular_rates(model, a, e, i, w, 0.0)[2]
-                 + 0.75 * model.mu_km3_s2 * model.sigma * L * L / (n * a**5 * (1 - e * e) ** 2))
+    """(L3) of :mod:`.families` (+ the orbit-plane tether term) + (S5) [rad/s]."""
+    mu = model.mu_km3_s2
+    n = np.sqrt(mu / a**3)
+    eta2 = 1.0 - e * e
+    c2 = np.cos(i) ** 2
+    s2 = 1.0 - c2
+    tp = model.perturber_mu_km3_s2 / model.perturber_distance_km**3
+    sw2 = math.sin(w) ** 2
+    J = 2.0 * model.j2 * model.radius_km**2
+    if attitude == "orbit-plane":  # h = k: tether term 3 mu sigma L^2 / (4 n a^5 eta^4) (frozen.orbit_plane)
+        axis = 3 * mu * (J * (5 * c2 - 1) + 2 * model.sigma * L * L) / (8 * n * a**5 * eta2 * eta2)
     else:
-        first = secular_rates(model, a, e, i, w, L)[2]
-    return first + second_order_rates(model, n_p, a, e, i, w)[0]
+        axis = 3 * mu * (J + model.sigma * L * L) * (5 * c2 - 1) / (8 * n * a**5 * eta2 * eta2)
+    tide = 3 * tp / (4 * n * np.sqrt(eta2)) * (2 * eta2 + 5 * sw2 * (e * e - s2))
+    return axis + tide + second_order_rates(model, n_p, a, e, i, w)[0]
 
 
 def solve_i_second_order(family: str, model: SecularModel, n_p: float, *, a_km, e, length_km, root: int = 0,
-                         attitude: str = "held", iterations: int = 6) -> np.ndarray:
+                         attitude: str = "held", iterations: int = 5) -> np.ndarray:
     """Frozen inclination [rad] of the second-order triply averaged model; vectorised.
 
-    Newton on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by symmetry) from the
+    Secant iterations on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by symmetry) from the
     first-order root (``root`` 0 prograde, 1 retrograde); broadcasts a_km, e, length_km; NaN where
     there is no first-order root or Newton leaves (0, pi).
     """
@@ -120,13 +136,14 @@ def solve_i_second_order(family: str, model: SecularModel, n_p: float, *, a_km, 
         i = inclinations_orbit_plane(family, model, a, ee, L)[..., root]
     else:
         i = solve(family, model, a_km=a, e=ee, length_km=L)[..., root]
-    d = 1e-7
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # secant iterations from the first-order root
+        i0, i1 = i, i + 1e-3
+        f0 = _domega_dt(model, n_p, a, ee, i0, w, L, attitude)
         for _ in range(iterations):
-            f0 = _domega_dt(model, n_p, a, ee, i, w, L, attitude)
-            fp = _domega_dt(model, n_p, a, ee, i + d, w, L, attitude)
-            fm = _domega_dt(model, n_p, a, ee, i - d, w, L, attitude)
-            i = i - f0 * 2 * d / (fp - fm)
+            f1 = _domega_dt(model, n_p, a, ee, i1, w, L, attitude)
+            step = np.where(f1 != f0, f1 * (i1 - i0) / (f1 - f0), 0.0)
+            i0, f0, i1 = i1, f1, i1 - step
+        i = i1
     return np.where((i > 0) & (i < math.pi), i, np.nan)
 
 
