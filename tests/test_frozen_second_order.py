@@ -103,3 +103,21 @@ def test_analytic_partials_match_complex_step():
         dO = Ri / (n * a * a * eta * np.sin(i))
         got = second_order_rates(m, n_p, a, e, i, w)
         assert np.allclose(got[0], dw, rtol=1e-12, atol=0) and np.allclose(got[1], dO, rtol=1e-12, atol=0)
+
+
+def test_retrograde_root_and_cli_order_2(capsys):
+    import json
+
+    from tetherdyn.cli import main
+
+    s, t, m, n_p = _setup()
+    o = refine_frozen(s, t, 2 * R, 0.1, 90.0, root=1, monodromy=False)
+    assert main(["frozen", "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
+                 "--preset", "moon", "--order", "2", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["order"] == 2 and len(d["i_deg"]) == 2 and len(d["validity_ratio"]) == 2
+    # Brown's term is odd in j_z: the retrograde root moves the other way about 90 deg (measured)
+    assert abs(d["i_deg"][1] - o.i_deg) < 0.01 and o.i_deg > o.i_deg_first_order
+    assert main(["frozen", "solve", "--argp-deg", "90", "--e", "0.1", "--i-deg", "50", "--length-km", "40",
+                 "--order", "2"]) == 2
+    assert "inclination only" in capsys.readouterr().err

@@ -37,6 +37,9 @@ def register(sub) -> None:
     s.add_argument("--e", type=float, help="eccentricity")
     s.add_argument("--i-deg", type=float, help="inclination [deg]")
     s.add_argument("--length-km", type=float, help="tether length L [km]")
+    s.add_argument("--order", type=int, choices=[1, 2], default=1,
+                   help="1: the paper's first-order model (default); 2: with the perturber's second-order "
+                        "(Brown) term, unknown i only (tetherdyn.frozen.second_order)")
     s.set_defaults(func=run_solve)
 
     lo = fs.add_parser("locus", help="locus of a family for a fixed L and a fixed a (CSV, netCDF, PNG)")
@@ -135,13 +138,16 @@ def run_solve(args) -> int:
     unknown = missing[0]
     kw = {"a_km": args.a_km, "e": args.e, "length_km": args.length_km,
           "i_rad": None if args.i_deg is None else math.radians(args.i_deg)}
-    roots = solve(fam, model, **kw)
+    if args.order == 2:
+        roots = _solve_second_order(args, model, fam, unknown, kw)
+    else:
+        roots = solve(fam, model, **kw)
     roots = [float(r) for r in roots if math.isfinite(r)]
     if unknown == "i_deg":
         roots = [math.degrees(r) for r in roots]
     out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset, "perturber": args.perturber,
            "mass1_kg": args.mass1_kg, "mass2_kg": args.mass2_kg, "cable_mass_kg": args.cable_mass_kg,
-           "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown}
+           "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown, "order": args.order}
     out.update({k: v for k, v in vals.items() if v is not None})
     out[unknown] = roots
     out["validity_ratio"] = _validity_ratios(args, model, fam, vals, unknown, roots)
@@ -155,6 +161,19 @@ def run_solve(args) -> int:
         for r, v in zip(roots, out["validity_ratio"]):
             print(f"  {unknown} = {r:.10g}" + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})"))
     return 0
+
+
+def _solve_second_order(args, model, fam, unknown, kw) -> list:
+    """Both roots of the second-order model for the unknown i (issue 8 item 2)."""
+    from ..frozen.second_order import solve_i_second_order
+
+    if unknown != "i_deg":
+        raise InputError("--order 2 solves for the inclination only: give --a-km, --e and --length-km")
+    pt = _system(args).perturber
+    if pt is None:
+        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    return [float(solve_i_second_order(fam, model, pt.mean_motion_rad_s, a_km=kw["a_km"], e=kw["e"],
+                                       length_km=kw["length_km"], root=k)) for k in (0, 1)]
 
 
 def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
