@@ -21,11 +21,25 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
     o, t = sc.orbit, sc.tether
     rad = math.radians
     kw = {}
-    if t is not None:
-        kw = dict(tether=sc.make_tether(), phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg),
-                  phi3_rad=rad(t.phi3_deg))
+    tt = model_tether(sc)
+    if tt is not None:
+        kw = dict(tether=tt)
+        if t is not None:
+            kw.update(phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg), phi3_rad=rad(t.phi3_deg))
     return initial_state(sc.system, o.a_km, o.e, rad(o.i_deg), rad(o.raan_deg), rad(o.argp_deg),
                          rad(o.mean_anomaly_deg), **kw)
+
+
+def model_tether(sc: Scenario):
+    """The tether a model runs with: the scenario's, or for a point mass (no [tether], or
+    length_km = 0) None in the full model and a vanishing rod (:func:`tetherdyn.tether.point_mass_rod`)
+    in the averaged models, which integrate a spin axis."""
+    t = sc.make_tether()
+    if t is None and sc.propagation.model != "full":
+        from .tether import point_mass_rod
+
+        return point_mass_rod()
+    return t
 
 
 def make_propagator(sc: Scenario):
@@ -39,7 +53,7 @@ def make_propagator(sc: Scenario):
     if isinstance(sc.perturber, EphemerisPerturber):
         raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
 
-    return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
+    return make_averaged_propagator(model, sc.system, model_tether(sc), rtol=sc.propagation.rtol,
                                     attitude=sc.propagation.attitude)
 
 
@@ -54,7 +68,7 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     prop = make_propagator(sc)
     s0 = scenario_initial_state(sc)
     if sc.propagation.model == "full" and sc.orbit.kind == "mean":
-        if sc.tether is None:
+        if sc.make_tether() is None:
             raise InputError("[orbit] kind = \"mean\" needs a [tether] (the mean <-> osculating conversion of "
                              "tetherdyn.averaged); give osculating elements for a point mass")
         from .ephemeris import EphemerisPerturber
@@ -68,6 +82,6 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
         from .averaged import osculating_to_mean
 
-        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0)
+        s0 = osculating_to_mean(sc.propagation.model, sc.system, model_tether(sc), s0)
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
     return prop.propagate(s0, grid, progress=progress)

@@ -112,7 +112,8 @@ class Scenario:
         return System(self.primary, self.perturber)
 
     def make_tether(self) -> Tether | None:
-        return self.tether.tether() if self.tether else None
+        """The tether, or None for a point mass (no [tether], or length_km = 0)."""
+        return self.tether.tether() if self.tether and self.tether.length_km > 0 else None
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict in the TOML layout, every value explicit."""
@@ -264,7 +265,8 @@ def from_dict(d: dict) -> Scenario:
         if "length_km" not in ts:
             raise InputError("[tether] needs length_km")
         teth = TetherSpec(**{k: _num("tether", k, v) for k, v in ts.items()})
-        teth.tether()  # validates masses, length, spin
+        # validates masses, length, spin (length_km = 0: a point mass, issue 8 item 4)
+        (teth if teth.length_km != 0 else replace(teth, length_km=1.0)).tether()
     # propagation
     gs = _section(d, "propagation", False)
     gk = {}

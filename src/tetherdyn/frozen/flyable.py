@@ -34,7 +34,7 @@ import numpy as np
 from ..bodies import System
 from ..errors import InputError
 from ..propagator import FullPropagator, InitialState, initial_state
-from ..tether import Tether
+from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 from .periodic import DoublyAveragedFlow, PeriodicFrozenOrbit
 
 __all__ = ["FlyableStart", "flyable_start", "full_model_means", "scenario_for"]
@@ -173,6 +173,8 @@ def scenario_for(start: FlyableStart, system: System, tether: Tether, duration_d
     ts = TetherSpec(length_km=tether.length_km, mass1_kg=tether.mass1_kg, mass2_kg=tether.mass2_kg,
                     cable_mass_kg=tether.cable_mass_kg, spin_period_s=tether.spin_period_s,
                     phi1_deg=o["phi1_deg"], phi2_deg=o["phi2_deg"], phi3_deg=0.0)
+    if tether.length_km <= POINT_MASS_ROD_LENGTH_KM:  # L = 0: the scenario of a point mass
+        ts = None
     prop = PropagationSpec(model="full", duration_days=float(duration_days), output_step_s=float(output_step_s),
                            rtol=1e-12, attitude=start.full_attitude)
     return Scenario(primary=system.primary, perturber=system.perturber, orbit=orbit, tether=ts, propagation=prop,

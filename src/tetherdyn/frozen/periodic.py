@@ -55,7 +55,7 @@ import numpy as np
 from ..bodies import System
 from ..errors import InputError
 from ..propagator import initial_state
-from ..tether import Tether
+from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 from .families import SecularModel, family_for_argp, secular_rates, solve
 
 __all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAveragedFlow",
@@ -64,7 +64,7 @@ __all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAv
 #: spin-axis strategies: h held along z (control torques), or h along the orbit normal
 ATTITUDES = ("held", "orbit-plane")
 #: length used for a point mass (L = 0) in models that need a rod [km]: sigma L^2 ~ 1e-19 km^2
-POINT_MASS_LENGTH_KM = 1e-9
+POINT_MASS_LENGTH_KM = POINT_MASS_ROD_LENGTH_KM
 #: largest closure error of i accepted as a periodic orbit [deg] (held: ~1e-12; orbit plane: the
 #: spin axis's lag behind k, ~6e-5 at the Moon)
 I_CLOSURE_MAX_DEG = 1e-3
