@@ -202,3 +202,21 @@ def test_cli_refine_orbit_plane_scenario_has_free_attitude_and_h_along_k(tmp_pat
     s0 = scenario_initial_state(sc)
     k = np.cross(s0.r_km, s0.v_km_s)
     assert np.degrees(np.arccos(np.dot(k / np.linalg.norm(k), s0.h))) < 1e-6
+
+
+@pytest.mark.slow
+def test_orbit_plane_design_keeps_h_along_k_in_the_full_model():
+    """Item 7: h = k at the start, free attitude: the spin axis stays within 1 deg of the orbit normal
+    and the means stay at the design (180 days here; measured over 38 months: h within 0.31 deg,
+    <e> within 2.1e-4, <omega> within 0.072 deg)."""
+    from tetherdyn.frozen.flyable import flyable_start, full_model_means
+
+    system = truncate_zonal(system_preset("moon"), 2)
+    tether = make_tether(40.0)
+    o = refine_frozen(system, tether, 2 * R, 0.1, 90.0, attitude="orbit-plane", monodromy=False)
+    start = flyable_start(o, system, tether)
+    assert start.full_attitude == "free"
+    m = full_model_means(system, tether, start.state, 180.0, attitude="free", samples_per_orbit=32)
+    assert m["h_to_k_deg"] < 1.0
+    assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
+    assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
