@@ -47,13 +47,19 @@ def fig7_state(system: System, tether: Tether, i_deg: float, phi1_deg: float = 0
 def full_run(job: dict):
     """One full-model run from a plain dict (picklable, for process pools).
 
-    Keys: spin_period_s, i_deg, phi1_deg, phi2_deg, days, step_s, attitude, rtol, and
-    ``mean_start``: the elements are mean (orbit-averaged) ones, converted to an osculating
+    Keys: spin_period_s, i_deg, phi1_deg, phi2_deg, days, step_s, attitude, rtol, ``osculating``
+    (a dict of osculating elements replacing i_deg/phi: the refined design), and ``mean_start``: the elements are mean (orbit-averaged) ones, converted to an osculating
     start with :func:`tetherdyn.averaged.mean_osculating.mean_to_osculating`.
     """
     system = paper_system()
     tt = fig7_tether(job.get("spin_period_s", SPIN_PERIOD_S))
-    s0 = fig7_state(system, tt, job["i_deg"], job.get("phi1_deg", 0.0), job.get("phi2_deg", 0.0))
+    if "osculating" in job:  # an explicit osculating start (the refined design, issue 8)
+        o = job["osculating"]
+        s0 = initial_state(system, o["a_km"], o["e"], math.radians(o["i_deg"]), math.radians(o["raan_deg"]),
+                           math.radians(o["argp_deg"]), math.radians(o["mean_anomaly_deg"]), tt,
+                           phi1_rad=math.radians(o["phi1_deg"]), phi2_rad=math.radians(o["phi2_deg"]))
+    else:
+        s0 = fig7_state(system, tt, job["i_deg"], job.get("phi1_deg", 0.0), job.get("phi2_deg", 0.0))
     if job.get("mean_start"):
         from ..averaged.mean_osculating import mean_to_osculating
 

@@ -67,6 +67,10 @@ def full_jobs(quick: bool) -> dict[str, dict]:
     for att in ("fixed", "free"):
         jobs[f"fig7_{att}"] = {"i_deg": i_nom, "days": days7, "step_s": T / 16, "attitude": att, "rtol": 1e-11,
                                "mean_start": True}
+    from ..frozen.fig7 import fig7_refined  # issue 8: the refined design, attitude held
+
+    jobs["fig7_refined"] = {"i_deg": i_nom, "osculating": fig7_refined()["osculating"], "days": days7,
+                            "step_s": T / 16, "attitude": "fixed", "rtol": 1e-11}
     return jobs
 
 
@@ -317,12 +321,16 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
             curves[f"{model.split('-')[0]}_{att}"] = (tr.t_s, np.asarray(el["e"]), np.degrees(np.asarray(el["i"])))
         f = filter_trajectory(runs[f"fig7_{att}"], T)
         curves[f"full_{att}"] = (f["t"], f["ecc"], np.degrees(f["i"]))
+    if "fig7_refined" in runs:  # issue 8: the refined design in the full model, attitude held
+        f = filter_trajectory(runs["fig7_refined"], T)
+        curves["full_refined"] = (f["t"], f["ecc"], np.degrees(f["i"]))
     style = {"perturber_fixed": ("tab:red", "-", r"triply averaged, $\varphi_1=\varphi_2=0$ forced"),
              "perturber_free": ("tab:green", "-", "triply averaged, free precession"),
              "orbit_fixed": ("salmon", "--", "doubly averaged (Earth moving), forced"),
              "orbit_free": ("yellowgreen", "--", "doubly averaged (Earth moving), free"),
              "full_fixed": ("darkred", ":", "full 6-DOF model (orbit-filtered), attitude held"),
-             "full_free": ("darkgreen", ":", "full 6-DOF model (orbit-filtered), free precession")}
+             "full_free": ("darkgreen", ":", "full 6-DOF model (orbit-filtered), free precession"),
+             "full_refined": ("tab:blue", "-", "full 6-DOF model, refined design (frozen refine), held")}
     fig, axs = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
     for name, (t, e, i) in curves.items():
         c, ls, lab = style[name]
@@ -360,5 +368,16 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         files += _save(ds, out, f"fig7_{name}")
         res[name] = {"e_min": float(np.min(e)), "e_max": float(np.max(e)), "i_min_deg": float(np.min(i)),
                      "i_max_deg": float(np.max(i))}
+    if "full_refined" in curves:  # means over one Earth period: the issue-8 comparison
+        from ..averaged.mean_osculating import moving_average
+        from ..frozen.fig7 import fig7_refined
+
+        ref = fig7_refined()
+        res["i_refined_deg"], res["i_refined_first_order_deg"] = ref["i_deg"], ref["i_deg_first_order"]
+        for name in ("full_fixed", "full_refined"):
+            t, e, _ = curves[name]
+            k = int(round(2 * math.pi / system.perturber.mean_motion_rad_s / (t[1] - t[0])))
+            em = moving_average(e, k) if len(e) > k else e
+            res[name]["period_mean_e_max_dev"] = float(np.max(np.abs(em - FIG7["e"])))
     res["files"] = files
     return res

@@ -49,6 +49,13 @@ def write_report(path: str, r: dict) -> None:
          f"{f7['orbit_fixed']['e_max']:.5f}], free: e in [{f7['orbit_free']['e_min']:.5f}, {f7['orbit_free']['e_max']:.5f}]; "
          f"full model forced: e in [{f7['full_fixed']['e_min']:.5f}, {f7['full_fixed']['e_max']:.5f}], "
          f"free: e in [{f7['full_free']['e_min']:.5f}, {f7['full_free']['e_max']:.5f}] over {f7['days']:g} days"),
+        *([("Fig. 7 (issue 8)", f"the nominal orbit, i = {FIG7['i_deg']} deg, is frozen",
+            f"not quite: started at our first-order {f7['i_nominal_deg']:.6f} deg the full model (held) moves its "
+            f"means over one Earth period by up to {f7['full_fixed']['period_mean_e_max_dev']:.2e} in e; the frozen "
+            f"orbit of the doubly averaged problem, i = {f7['i_refined_deg']:.6f} deg (mean over one Earth period), "
+            f"started from its osculating state, keeps them within "
+            f"{f7['full_refined']['period_mean_e_max_dev']:.2e} over {f7['days']:g} days (docs/frozen.md)")]
+          if "i_refined_deg" in f7 else []),
         ("IV", "the rotation plane can drift by 90 deg or more in a few weeks",
          f"full model, Fig. 7 orbit, h = z at t = 0, spin period 600 s: h tilts up to {f7['h_tilt_max_28d_deg']:.1f} deg "
          f"from z within 28 days" + (f", first past 90 deg after {f7['h_tilt_first_90_day']:.1f} days"
