@@ -220,3 +220,18 @@ def test_orbit_plane_design_keeps_h_along_k_in_the_full_model():
     assert m["h_to_k_deg"] < 1.0
     assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
     assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
+
+
+def test_floquet_libration_period_matches_the_triply_averaged_linearisation(nominal):
+    """The periodic orbit's nontrivial Floquet pair (from the monodromy trace) against the libration
+    period of the triply averaged Jacobian (frozen.stability, independent code) at the first-order
+    orbit: 6426 vs 6436 days measured (the two differ at the order of the validity ratio)."""
+    from tetherdyn.frozen import SecularModel
+    from tetherdyn.frozen.stability import jacobian_ns, stability
+
+    system, tether, o = nominal
+    m = SecularModel.from_system(system, tether=tether)
+    st = stability(jacobian_ns(m, 2 * R, 0.0, 0.1, math.radians(o.i_deg_first_order), 40.0))
+    assert st.kind == "centre" and o.stable and abs(o.stability_index) < 1
+    assert abs(o.libration_period_days / st.libration_period_days - 1) < 0.02
+    assert max(abs(z) for z in o.floquet_multipliers) == pytest.approx(1.0, abs=1e-12)

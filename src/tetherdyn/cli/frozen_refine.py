@@ -64,6 +64,7 @@ def refine_result(args: argparse.Namespace) -> dict:
            "zonal_degree": system.primary.degree, "a_km": args.a_km, "length_km": args.length_km,
            "i_deg": orbit.i_deg, "i_deg_first_order": orbit.i_deg_first_order, "e": orbit.e,
            "argp_deg": orbit.argp_deg, "floquet_moduli": orbit.floquet_moduli, "stable": orbit.stable,
+           "stability_index": orbit.stability_index, "libration_period_days": orbit.libration_period_days,
            "validity_ratio": orbit.validity_ratio, "period_s": orbit.period_s,
            "doubly_mean_start": orbit.start, "osculating": start.osculating, "full_model_attitude":
            start.full_attitude}
@@ -92,8 +93,10 @@ def run_refine(args) -> int:
           f"L = {args.length_km:g} km, zonal degree {out['zonal_degree']}, attitude {args.attitude}:")
     print(f"  i = {out['i_deg']:.6f} deg (doubly mean, over one perturber period); first order "
           f"{out['i_deg_first_order']:.6f} deg")
+    lib = out["libration_period_days"]
     print(f"  mean e = {out['e']:.8g}, mean argp = {out['argp_deg']:.6f} deg; Floquet moduli "
-          + ", ".join(f"{m:.8f}" for m in out["floquet_moduli"]) + (" (stable)" if out["stable"] else " (unstable)"))
+          + ", ".join(f"{m:.8f}" for m in out["floquet_moduli"])
+          + (f" (stable, libration period {lib:.0f} days)" if out["stable"] else " (unstable)"))
     print(f"  validity ratio |dOmega/dt| / n_p = {out['validity_ratio']:.4g}")
     print("  osculating start: " + ", ".join(f"{k} = {v:.9g}" for k, v in o.items()))
     if args.scenario_out is not None:

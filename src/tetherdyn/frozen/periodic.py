@@ -37,7 +37,8 @@ propagation of the averaged model through its public ``propagate``), started fro
 first-order (triply averaged) solution of :func:`tetherdyn.frozen.families.solve`.
 Stability: the monodromy matrix dx(T)/dx(0) of (P1) by central differences; its
 eigenvalues (Floquet multipliers) are 1, 1 (flow direction and the integral) and a pair
-lambda, 1/lambda, on the unit circle for a stable (elliptic) orbit, real for an unstable one.
+lambda, 1/lambda, on the unit circle for a stable (elliptic) orbit, real for an unstable one,
+obtained from the trace (:func:`floquet_from_trace`; the raw eigenvalues are kept too).
 
 Validity ratio: |dOmega/dt| / n_p over the periodic orbit, the small parameter of the
 perturber-period averaging (the first-order design neglects terms of this relative size).
@@ -59,7 +60,8 @@ from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 from .families import SecularModel, family_for_argp, secular_rates, solve
 
 __all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAveragedFlow",
-           "first_order_guess", "refine_frozen", "continue_family", "truncate_zonal", "make_tether"]
+           "first_order_guess", "floquet_from_trace", "refine_frozen", "continue_family", "truncate_zonal",
+           "make_tether"]
 
 #: spin-axis strategies: h held along z (control torques), or h along the orbit normal
 ATTITUDES = ("held", "orbit-plane")
@@ -122,23 +124,37 @@ class PeriodicFrozenOrbit:
     i_closure_deg: float
     newton_iterations: int
 
+    stability_index: float | None = None
+    monodromy_eigenvalues: tuple = ()
+
     @property
     def floquet_moduli(self) -> list[float]:
-        """|multipliers|, largest first (all ~1 for a stable orbit)."""
+        """|multipliers|, largest first (all 1 for a stable orbit)."""
         return sorted((abs(complex(z)) for z in self.floquet_multipliers), reverse=True)
 
     @property
     def stable(self) -> bool | None:
-        """Linearly stable: every multiplier on the unit circle (to 1e-6); None if not computed."""
-        if not self.floquet_multipliers:
+        """Linearly stable (elliptic): |stability index| < 1; None if not computed."""
+        if self.stability_index is None:
             return None
-        return max(self.floquet_moduli) < 1.0 + 1e-6
+        return abs(self.stability_index) < 1.0
+
+    @property
+    def libration_period_days(self) -> float | None:
+        """Period of the linear libration about the periodic orbit, T 2 pi / arccos(index) [days]
+        (None if unstable or not computed)."""
+        if not self.stable:
+            return None
+        return self.period_s * _TWO_PI / math.acos(self.stability_index) / 86400.0
 
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d["floquet_multipliers"] = [[float(complex(z).real), float(complex(z).imag)]
                                     for z in self.floquet_multipliers]
         d["floquet_moduli"] = self.floquet_moduli
+        d["monodromy_eigenvalues"] = [[float(complex(z).real), float(complex(z).imag)]
+                                      for z in self.monodromy_eigenvalues]
+        d["libration_period_days"] = self.libration_period_days
         d["stable"] = self.stable
         return d
 
@@ -234,6 +250,18 @@ class DoublyAveragedFlow:
             d[j] = step
             M[:, j] = (self.end_state(np.asarray(x0) + d, T_s) - self.end_state(np.asarray(x0) - d, T_s)) / (2 * step)
         return M
+
+
+def floquet_from_trace(M: np.ndarray) -> tuple[tuple, float]:
+    """Floquet multipliers (1, 1, lambda, 1/lambda) and stability index s = (tr M - 2)/2 of a
+    4 x 4 monodromy matrix of a periodic orbit of an autonomous 2-degree-of-freedom Hamiltonian
+    system: two multipliers are 1 (flow direction, integral), the others satisfy
+    lambda + 1/lambda = tr M - 2, so lambda = s +- sqrt(s^2 - 1): on the unit circle for |s| < 1
+    (elliptic, stable), real for |s| > 1. The trace is far less sensitive to the finite-difference
+    error of M than its eigenvalues, which split a near-degenerate cluster at 1 by ~sqrt(error)."""
+    s = 0.5 * (float(np.trace(M)) - 2.0)
+    r = complex(s * s - 1.0) ** 0.5
+    return (1.0 + 0j, 1.0 + 0j, s + r, s - r), s
 
 
 def first_order_guess(family: str, system: System, tether: Tether, a_km: float, e: float, length_km: float,
@@ -367,7 +395,11 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
     if abs(math.degrees(float(r["i"][-1] - z[1]))) > I_CLOSURE_MAX_DEG:
         raise InputError(f"no frozen orbit: the corrected orbit does not close in i "
                          f"({math.degrees(float(r['i'][-1] - z[1])):.2g} deg after one period)")
-    mult = tuple(complex(v) for v in np.linalg.eigvals(flow.monodromy(x0, T))) if monodromy else ()
+    mult, raw, index = (), (), None
+    if monodromy:
+        M = flow.monodromy(x0, T)
+        raw = tuple(complex(v) for v in np.linalg.eigvals(M))
+        mult, index = floquet_from_trace(M)
     start = {"e": float(z[0]), "i_deg": math.degrees(z[1]), "argp_deg": math.degrees(z[2]) % 360.0,
              "raan_deg": math.degrees(flow.lambda0) % 360.0, "mean_anomaly_deg": 0.0, "t_s": 0.0}
     return PeriodicFrozenOrbit(
@@ -376,7 +408,7 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
         argp_deg=math.degrees(float(np.mean(r["argp"][:-1]))) % 360.0, i_deg_first_order=math.degrees(i1),
         start=start, period_s=T, node_rate_rad_s=float(dO), validity_ratio=float(abs(dO) / flow.n_p),
         floquet_multipliers=mult, residual=res, i_closure_deg=math.degrees(float(r["i"][-1] - z[1])),
-        newton_iterations=it)
+        newton_iterations=it, stability_index=index, monodromy_eigenvalues=raw)
 
 
 def continue_family(system: System, tether: Tether, a_km: float, e_values, argp_deg: float, *,
