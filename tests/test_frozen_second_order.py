@@ -121,3 +121,13 @@ def test_retrograde_root_and_cli_order_2(capsys):
     assert main(["frozen", "solve", "--argp-deg", "90", "--e", "0.1", "--i-deg", "50", "--length-km", "40",
                  "--order", "2"]) == 2
     assert "inclination only" in capsys.readouterr().err
+
+
+def test_inclination_locus_pairs_first_and_second_order():
+    from tetherdyn.frozen.second_order import inclination_locus
+
+    s, t, m, n_p = _setup()
+    d = inclination_locus("omega90", m, n_p, 2 * R, 40.0, e=np.array([0.05, 0.1, 0.2]))
+    assert d["i_first_deg"].shape == d["i_second_deg"].shape == (3, 2)
+    assert abs(d["i_second_deg"][1, 0] - 51.8317) < 0.01 and abs(d["i_first_deg"][1, 0] - 51.688502) < 1e-6
+    assert np.all(d["i_second_deg"][:, 0] > d["i_first_deg"][:, 0])

@@ -60,7 +60,8 @@ import numpy as np
 
 from .families import SecularModel, family_argp_rad, solve
 
-__all__ = ["brown_coefficient", "second_order_potential", "second_order_rates", "solve_i_second_order",
+__all__ = ["brown_coefficient", "inclination_locus", "second_order_potential", "second_order_rates",
+           "solve_i_second_order",
            "triply_to_doubly"]
 
 
@@ -165,3 +166,23 @@ def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda
     dj = (np.cross(gj, j) + np.cross(ge, ev)) / Lc
     de = (np.cross(gj, ev) + np.cross(ge, j)) / Lc
     return (j + dj) * Lc, ev + de
+
+
+def inclination_locus(family: str, model: SecularModel, n_p: float, a_km, length_km, e=None,
+                      attitude: str = "held") -> dict:
+    """Frozen i(e) at fixed a and L at first and second order, both roots, for plotting beside
+    each other (Figs. 5 and 6, issue 8 item 6).
+
+    Returns a dict of arrays: ``e`` (default 0.01..0.9), ``i_first_deg`` and ``i_second_deg`` of
+    shape (len(e), 2) (prograde, retrograde; NaN where no orbit or periapsis below the surface).
+    """
+    e = np.linspace(0.01, 0.9, 90) if e is None else np.asarray(e, float)
+    if attitude == "orbit-plane":
+        from .orbit_plane import inclinations_orbit_plane
+
+        first = inclinations_orbit_plane(family, model, a_km, e, length_km)
+    else:
+        first = solve(family, model, a_km=a_km, e=e, length_km=length_km)
+    second = np.stack([solve_i_second_order(family, model, n_p, a_km=a_km, e=e, length_km=length_km, root=k,
+                                            attitude=attitude) for k in (0, 1)], axis=-1)
+    return {"e": e, "i_first_deg": np.degrees(first), "i_second_deg": np.degrees(second)}
