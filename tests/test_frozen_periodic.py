@@ -12,10 +12,18 @@ import pytest
 
 from tetherdyn import system_preset
 from tetherdyn.cli import main
-from tetherdyn.frozen.periodic import DoublyAveragedFlow, continue_family, make_tether, refine_frozen, truncate_zonal
+from tetherdyn.frozen.periodic import (
+    DoublyAveragedFlow,
+    continue_family,
+    make_tether,
+    refine_frozen,
+    truncate_zonal,
+)
 
 R = 1738.0
-I_CRITICAL_DEG = math.degrees(math.acos(math.sqrt(0.2)))  # J2 (+ tether, h = z) frozen: 5 cos^2 i = 1
+I_CRITICAL_DEG = math.degrees(
+    math.acos(math.sqrt(0.2))
+)  # J2 (+ tether, h = z) frozen: 5 cos^2 i = 1
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +35,7 @@ def nominal():
 
 def test_nominal_periodic_orbit_closes_is_symmetric_and_stable(nominal):
     system, tether, o = nominal
-    # conditions NOT imposed by the correction: closure of i (the integral), mean omega (reversibility)
+    # NOT imposed by the correction: closure of i (the integral), mean omega (reversibility)
     assert abs(o.i_closure_deg) < 1e-8
     assert abs(o.argp_deg - 90.0) < 1e-6
     assert abs(o.e - 0.1) < 1e-10
@@ -49,7 +57,9 @@ def test_nominal_periodic_orbit_closes_is_symmetric_and_stable(nominal):
 
 def test_perturber_off_limit_is_the_j2_tether_frozen_condition():
     s0 = truncate_zonal(system_preset("moon"), 2)
-    weak = dataclasses.replace(s0, perturber=dataclasses.replace(s0.perturber, mu_km3_s2=s0.perturber.mu_km3_s2 * 1e-3))
+    weak = dataclasses.replace(
+        s0, perturber=dataclasses.replace(s0.perturber, mu_km3_s2=s0.perturber.mu_km3_s2 * 1e-3)
+    )
     o = refine_frozen(weak, make_tether(40.0), 2 * R, 0.1, 90.0)
     assert abs(o.i_deg - I_CRITICAL_DEG) < 0.03  # (F90) -> 5 cos^2 i = 1 as mu_p -> 0
     assert abs(o.i_deg - o.i_deg_first_order) < 1e-4  # the second-order shift vanishes faster
@@ -78,7 +88,9 @@ def test_kozai_limit_first_order_and_brown_second_order(a_over_r):
     i_k = 0.5 * math.degrees(math.acos((1 - 6 * e * e) / 5))  # cos 2i = (1 - 6 e^2)/5
     assert abs(o.i_deg_first_order - i_k) < 1e-9
     pt = kozai.perturber
-    i_b = _brown_fixed_point_deg(e, a_over_r * R, kozai.primary.mu_km3_s2, pt.mu_km3_s2, pt.distance_km)
+    i_b = _brown_fixed_point_deg(
+        e, a_over_r * R, kozai.primary.mu_km3_s2, pt.mu_km3_s2, pt.distance_km
+    )
     shift = o.i_deg - i_k
     assert shift > 0.2
     assert abs(o.i_deg - i_b) < 0.03 * (i_b - i_k)  # measured: 1.0 % (1.5 R), 1.4 % (2 R)
@@ -86,7 +98,9 @@ def test_kozai_limit_first_order_and_brown_second_order(a_over_r):
 
 def test_continuation_in_e_and_omega0_family():
     system = truncate_zonal(system_preset("moon"), 2)
-    fam = continue_family(system, make_tether(40.0), 2 * R, [0.05, 0.1, 0.15], 90.0, monodromy=False)
+    fam = continue_family(
+        system, make_tether(40.0), 2 * R, [0.05, 0.1, 0.15], 90.0, monodromy=False
+    )
     assert [round(o.e, 8) for o in fam] == [0.05, 0.1, 0.15]
     assert all(abs(o.i_closure_deg) < 1e-8 for o in fam)
     # the refined family runs like the first-order one (i grows with e here), shifted upwards
@@ -102,32 +116,87 @@ def test_cli_refine_json_and_scenario(tmp_path, capsys):
     from tetherdyn.scenario import load
 
     out = tmp_path / "nominal.toml"
-    rc = main(["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
-               "--zonal-degree", "2", "--json", "--scenario-out", str(out), "--duration-days", "30",
-               "--output-step-s", "3600"])
+    rc = main(
+        [
+            "frozen",
+            "refine",
+            "--argp-deg",
+            "90",
+            "--a-km",
+            "3476",
+            "--e",
+            "0.1",
+            "--length-km",
+            "40",
+            "--zonal-degree",
+            "2",
+            "--json",
+            "--scenario-out",
+            str(out),
+            "--duration-days",
+            "30",
+            "--output-step-s",
+            "3600",
+        ]
+    )
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
-    for k in ("i_deg", "i_deg_first_order", "e", "argp_deg", "floquet_moduli", "osculating", "validity_ratio"):
+    for k in (
+        "i_deg",
+        "i_deg_first_order",
+        "e",
+        "argp_deg",
+        "floquet_moduli",
+        "osculating",
+        "validity_ratio",
+    ):
         assert k in d
-    assert set(d["osculating"]) >= {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg",
-                                    "phi1_deg", "phi2_deg"}
+    assert set(d["osculating"]) >= {
+        "a_km",
+        "e",
+        "i_deg",
+        "raan_deg",
+        "argp_deg",
+        "mean_anomaly_deg",
+        "phi1_deg",
+        "phi2_deg",
+    }
     assert abs(d["i_deg_first_order"] - 51.688502) < 1e-6
     sc = load(out)
     assert sc.propagation.model == "full" and sc.propagation.attitude == "fixed"
     assert sc.propagation.duration_days == 30 and sc.propagation.output_step_s == 3600
     assert sc.primary.degree == 2 and sc.orbit.kind == "osculating"
     assert abs(sc.orbit.i_deg - d["osculating"]["i_deg"]) < 1e-12
-    # the osculating start differs from the doubly-mean start by the short-period terms (~0.1 deg in i)
+    # the osculating start differs from the doubly-mean one by the short-period terms (~0.1 deg)
     assert 0.05 < abs(d["osculating"]["i_deg"] - d["i_deg"]) < 0.5
 
 
-@pytest.mark.parametrize("argv, msg", [
-    (["--argp-deg", "0", "--a-km", "3476", "--e", "0.1", "--length-km", "40"], "no first-order frozen orbit"),
-    (["--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40", "--scenario-out", "x.toml"],
-     "--duration-days"),
-    (["--argp-deg", "90", "--a-km", "3476", "--e", "1.5", "--length-km", "40"], "--e"),
-    (["--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "-1"], "length"),
-])
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (
+            ["--argp-deg", "0", "--a-km", "3476", "--e", "0.1", "--length-km", "40"],
+            "no first-order frozen orbit",
+        ),
+        (
+            [
+                "--argp-deg",
+                "90",
+                "--a-km",
+                "3476",
+                "--e",
+                "0.1",
+                "--length-km",
+                "40",
+                "--scenario-out",
+                "x.toml",
+            ],
+            "--duration-days",
+        ),
+        (["--argp-deg", "90", "--a-km", "3476", "--e", "1.5", "--length-km", "40"], "--e"),
+        (["--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "-1"], "length"),
+    ],
+)
 def test_cli_refine_errors_are_one_line(argv, msg, capsys):
     assert main(["frozen", "refine", *argv]) == 2
     err = capsys.readouterr().err
@@ -145,13 +214,41 @@ def test_nominal_design_stays_frozen_in_the_full_model(tmp_path, capsys):
     from tetherdyn.scenario import load
 
     out = tmp_path / "nominal.toml"
-    assert main(["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
-                 "--zonal-degree", "2", "--scenario-out", str(out), "--duration-days", "1156",
-                 "--output-step-s", "21600"]) == 0
+    assert (
+        main(
+            [
+                "frozen",
+                "refine",
+                "--argp-deg",
+                "90",
+                "--a-km",
+                "3476",
+                "--e",
+                "0.1",
+                "--length-km",
+                "40",
+                "--zonal-degree",
+                "2",
+                "--scenario-out",
+                str(out),
+                "--duration-days",
+                "1156",
+                "--output-step-s",
+                "21600",
+            ]
+        )
+        == 0
+    )
     sc = load(out)
     s0 = scenario_initial_state(sc)
-    m = full_model_means(sc.system, sc.make_tether(), s0, sc.propagation.duration_days,
-                         attitude=sc.propagation.attitude, samples_per_orbit=32)
+    m = full_model_means(
+        sc.system,
+        sc.make_tether(),
+        s0,
+        sc.propagation.duration_days,
+        attitude=sc.propagation.attitude,
+        samples_per_orbit=32,
+    )
     assert m["t_s"][-1] > 1100 * 86400
     assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
     assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
@@ -169,14 +266,23 @@ def test_orbit_plane_first_order_is_a_fixed_point_of_the_vector_closed_forms():
     t = make_tether(40.0)
     m = SecularModel.from_system(s, tether=t)
     mu = s.primary.mu_km3_s2
-    q = cf.QuadParams(mu, 2 * R, s.primary.J2 * R * R, t.inertia_per_mass_km2, t.spin_rate_rad_s,
-                      s.perturber.tidal_strength_s2)
+    q = cf.QuadParams(
+        mu,
+        2 * R,
+        s.primary.J2 * R * R,
+        t.inertia_per_mass_km2,
+        t.spin_rate_rad_s,
+        s.perturber.tidal_strength_s2,
+    )
     for fam, a, w in (("omega90", 2 * R, math.pi / 2), ("omega0", 1.25 * R, 0.0)):
         q.a = a
         i = float(inclinations_orbit_plane(fam, m, a, 0.1, 40.0)[0])
         assert math.isfinite(i)
         rates = []
-        for di in (0.0, 0.01):  # at the root and 0.01 rad off it: the rate must vanish only at the root
+        for di in (
+            0.0,
+            0.01,
+        ):  # at the root and 0.01 rad off it: the rate must vanish only at the root
             H, ev = vectors_from_ns(mu, a, 0.1 * math.cos(w), 0.1 * math.sin(w), i + di)
             k = H / np.linalg.norm(H)
             dH, de, _, _ = cf.perturber_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(k), q)
@@ -191,9 +297,34 @@ def test_cli_refine_orbit_plane_scenario_has_free_attitude_and_h_along_k(tmp_pat
     from tetherdyn.scenario import load
 
     out = tmp_path / "op.toml"
-    assert main(["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
-                 "--zonal-degree", "2", "--attitude", "orbit-plane", "--json", "--scenario-out", str(out),
-                 "--duration-days", "10", "--output-step-s", "600"]) == 0
+    assert (
+        main(
+            [
+                "frozen",
+                "refine",
+                "--argp-deg",
+                "90",
+                "--a-km",
+                "3476",
+                "--e",
+                "0.1",
+                "--length-km",
+                "40",
+                "--zonal-degree",
+                "2",
+                "--attitude",
+                "orbit-plane",
+                "--json",
+                "--scenario-out",
+                str(out),
+                "--duration-days",
+                "10",
+                "--output-step-s",
+                "600",
+            ]
+        )
+        == 0
+    )
     d = json.loads(capsys.readouterr().out)
     assert d["attitude"] == "orbit-plane" and d["full_model_attitude"] == "free"
     assert d["i_deg"] > d["i_deg_first_order"]
@@ -206,7 +337,7 @@ def test_cli_refine_orbit_plane_scenario_has_free_attitude_and_h_along_k(tmp_pat
 
 @pytest.mark.slow
 def test_orbit_plane_design_keeps_h_along_k_in_the_full_model():
-    """Item 7: h = k at the start, free attitude: the spin axis stays within 1 deg of the orbit normal
+    """Item 7: h = k at the start, free attitude: the spin axis stays within 1 deg of the normal
     and the means stay at the design (180 days here; measured over 38 months: h within 0.31 deg,
     <e> within 2.1e-4, <omega> within 0.072 deg)."""
     from tetherdyn.frozen.flyable import flyable_start, full_model_means

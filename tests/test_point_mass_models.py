@@ -37,7 +37,9 @@ def test_averaged_point_mass_follows_the_full_point_mass_model():
     sc = scn.loads(BASE.format(model="full", step=T / 64))
     s0 = scenario_initial_state(sc)
     assert s0.u is None  # a point mass in the full model
-    full = FullPropagator(sc.system, None, rtol=1e-12).propagate(s0, (T / 64) * np.arange(int(20 * 86400 / T * 64)))
+    full = FullPropagator(sc.system, None, rtol=1e-12).propagate(
+        s0, (T / 64) * np.arange(int(20 * 86400 / T * 64))
+    )
     f = filter_trajectory(full, T)
     avg = run_scenario(scn.loads(BASE.format(model="orbit-averaged", step=3600.0)))
     me = avg.mean_elements
@@ -49,9 +51,13 @@ def test_averaged_point_mass_follows_the_full_point_mass_model():
 
 
 def test_zero_length_tether_is_a_point_mass():
-    with_zero = BASE.format(model="perturber-averaged", step=86400.0) + "[tether]\nlength_km = 0.0\n"
+    with_zero = (
+        BASE.format(model="perturber-averaged", step=86400.0) + "[tether]\nlength_km = 0.0\n"
+    )
     sc = scn.loads(with_zero)
     assert sc.make_tether() is None
     a = run_scenario(sc).mean_elements
     b = run_scenario(scn.loads(BASE.format(model="perturber-averaged", step=86400.0))).mean_elements
-    assert np.allclose(a["e"], b["e"], rtol=0, atol=1e-14) and np.allclose(a["i"], b["i"], rtol=0, atol=1e-14)
+    assert np.allclose(a["e"], b["e"], rtol=0, atol=1e-14) and np.allclose(
+        a["i"], b["i"], rtol=0, atol=1e-14
+    )

@@ -1,8 +1,9 @@
-"""``tetherdyn frozen refine``: the frozen orbit of the doubly averaged problem and its flyable start.
+"""``tetherdyn frozen refine``: the doubly averaged frozen orbit and its flyable start.
 
     tetherdyn frozen refine --argp-deg {0,90,180,270} --a-km A --e E --length-km L [--preset P]
         [--zonal-degree N] [--mass1-kg M1 --mass2-kg M2 --cable-mass-kg MC] [--spin-period-s S]
-        [--attitude held|orbit-plane] [--json] [--scenario-out FILE --duration-days D --output-step-s DT]
+        [--attitude held|orbit-plane] [--json]
+        [--scenario-out FILE --duration-days D --output-step-s DT]
 
 The unknown is i (:mod:`tetherdyn.frozen.periodic`); the osculating start comes from
 :mod:`tetherdyn.frozen.flyable`. No frozen orbit: one line, exit 2 (InputError).
@@ -20,19 +21,42 @@ from ..outputs import require_output_dirs
 
 def register_refine(fs, common) -> None:
     """Add ``refine`` to the ``frozen`` sub-parsers ``fs`` (``common`` adds the shared options)."""
-    r = fs.add_parser("refine", help="frozen orbit of the doubly averaged problem (periodic orbit) + flyable start",
-                      description="Refined frozen orbit: a periodic orbit of the doubly averaged model whose means "
-                                  "over one perturber period are the design; the unknown is i.")
+    r = fs.add_parser(
+        "refine",
+        help="frozen orbit of the doubly averaged problem (periodic orbit) + flyable start",
+        description="Refined frozen orbit: a periodic orbit of the doubly averaged model "
+        "whose means "
+        "over one perturber period are the design; the unknown is i.",
+    )
     common(r)
     r.add_argument("--a-km", type=float, required=True, help="mean semi-major axis [km]")
-    r.add_argument("--e", type=float, required=True, help="design eccentricity (mean over one perturber period)")
-    r.add_argument("--length-km", type=float, required=True, help="tether length L [km] (0: point mass)")
-    r.add_argument("--zonal-degree", type=int, help="keep J2..JN (2: J2 alone, the paper's model; "
-                                                    "default: the preset's whole field)")
-    r.add_argument("--spin-period-s", type=float, default=600.0, help="spin period [s] (default 600)")
-    r.add_argument("--attitude", choices=["held", "orbit-plane"], default="held",
-                   help="held: spin axis held along z; orbit-plane: spin axis along the orbit normal, free")
-    r.add_argument("--scenario-out", help="write a `tetherdyn propagate` full-model scenario (TOML) from the start")
+    r.add_argument(
+        "--e",
+        type=float,
+        required=True,
+        help="design eccentricity (mean over one perturber period)",
+    )
+    r.add_argument(
+        "--length-km", type=float, required=True, help="tether length L [km] (0: point mass)"
+    )
+    r.add_argument(
+        "--zonal-degree",
+        type=int,
+        help="keep J2..JN (2: J2 alone, the paper's model; default: the preset's whole field)",
+    )
+    r.add_argument(
+        "--spin-period-s", type=float, default=600.0, help="spin period [s] (default 600)"
+    )
+    r.add_argument(
+        "--attitude",
+        choices=["held", "orbit-plane"],
+        default="held",
+        help="held: spin axis held along z; orbit-plane: spin axis along the orbit normal, free",
+    )
+    r.add_argument(
+        "--scenario-out",
+        help="write a `tetherdyn propagate` full-model scenario (TOML) from the start",
+    )
     r.add_argument("--duration-days", type=float, help="scenario duration [days]")
     r.add_argument("--output-step-s", type=float, help="scenario output step [s]")
     r.set_defaults(func=run_refine)
@@ -44,7 +68,15 @@ def refine_result(args: argparse.Namespace) -> dict:
     from ..frozen.flyable import flyable_start
     from ..frozen.periodic import make_tether, refine_frozen, truncate_zonal
 
-    for name in ("a_km", "e", "length_km", "spin_period_s", "mass1_kg", "mass2_kg", "cable_mass_kg"):
+    for name in (
+        "a_km",
+        "e",
+        "length_km",
+        "spin_period_s",
+        "mass1_kg",
+        "mass2_kg",
+        "cable_mass_kg",
+    ):
         v = getattr(args, name)
         if not math.isfinite(v):
             raise InputError(f"--{name.replace('_', '-')} must be a finite number")
@@ -56,18 +88,41 @@ def refine_result(args: argparse.Namespace) -> dict:
         raise InputError("--e must lie in (0, 1)")
     if not args.a_km * (1 - args.e) > R:
         raise InputError("periapsis a (1 - e) is below the surface")
-    tether = make_tether(args.length_km, args.mass1_kg, args.mass2_kg, args.cable_mass_kg, args.spin_period_s)
-    orbit = refine_frozen(system, tether, args.a_km, args.e, args.argp_deg, attitude=args.attitude,
-                          length_km=args.length_km)
+    tether = make_tether(
+        args.length_km, args.mass1_kg, args.mass2_kg, args.cable_mass_kg, args.spin_period_s
+    )
+    orbit = refine_frozen(
+        system,
+        tether,
+        args.a_km,
+        args.e,
+        args.argp_deg,
+        attitude=args.attitude,
+        length_km=args.length_km,
+    )
     start = flyable_start(orbit, system, tether)
-    out = {"family": orbit.family, "attitude": args.attitude, "preset": args.preset, "perturber": args.perturber,
-           "zonal_degree": system.primary.degree, "a_km": args.a_km, "length_km": args.length_km,
-           "i_deg": orbit.i_deg, "i_deg_first_order": orbit.i_deg_first_order, "e": orbit.e,
-           "argp_deg": orbit.argp_deg, "floquet_moduli": orbit.floquet_moduli, "stable": orbit.stable,
-           "stability_index": orbit.stability_index, "libration_period_days": orbit.libration_period_days,
-           "validity_ratio": orbit.validity_ratio, "period_s": orbit.period_s,
-           "doubly_mean_start": orbit.start, "osculating": start.osculating, "full_model_attitude":
-           start.full_attitude}
+    out = {
+        "family": orbit.family,
+        "attitude": args.attitude,
+        "preset": args.preset,
+        "perturber": args.perturber,
+        "zonal_degree": system.primary.degree,
+        "a_km": args.a_km,
+        "length_km": args.length_km,
+        "i_deg": orbit.i_deg,
+        "i_deg_first_order": orbit.i_deg_first_order,
+        "e": orbit.e,
+        "argp_deg": orbit.argp_deg,
+        "floquet_moduli": orbit.floquet_moduli,
+        "stable": orbit.stable,
+        "stability_index": orbit.stability_index,
+        "libration_period_days": orbit.libration_period_days,
+        "validity_ratio": orbit.validity_ratio,
+        "period_s": orbit.period_s,
+        "doubly_mean_start": orbit.start,
+        "osculating": start.osculating,
+        "full_model_attitude": start.full_attitude,
+    }
     return out, (start, system, tether)
 
 
@@ -81,22 +136,35 @@ def run_refine(args) -> int:
         from ..frozen.flyable import scenario_for
         from ..scenario import save
 
-        sc = scenario_for(start, system, tether, args.duration_days, args.output_step_s,
-                          primary_preset=args.preset, perturber_preset=args.perturber)
+        sc = scenario_for(
+            start,
+            system,
+            tether,
+            args.duration_days,
+            args.output_step_s,
+            primary_preset=args.preset,
+            perturber_preset=args.perturber,
+        )
         save(sc, args.scenario_out)
         out["scenario_out"] = args.scenario_out
     if args.json:
         print(json.dumps(out))
         return 0
     o = out["osculating"]
-    print(f"{out['family']} (argp {args.argp_deg:g} deg), a = {args.a_km:g} km, e = {args.e:g}, "
-          f"L = {args.length_km:g} km, zonal degree {out['zonal_degree']}, attitude {args.attitude}:")
-    print(f"  i = {out['i_deg']:.6f} deg (doubly mean, over one perturber period); first order "
-          f"{out['i_deg_first_order']:.6f} deg")
+    print(
+        f"{out['family']} (argp {args.argp_deg:g} deg), a = {args.a_km:g} km, e = {args.e:g}, "
+        f"L = {args.length_km:g} km, zonal degree {out['zonal_degree']}, attitude {args.attitude}:"
+    )
+    print(
+        f"  i = {out['i_deg']:.6f} deg (doubly mean, over one perturber period); first order "
+        f"{out['i_deg_first_order']:.6f} deg"
+    )
     lib = out["libration_period_days"]
-    print(f"  mean e = {out['e']:.8g}, mean argp = {out['argp_deg']:.6f} deg; Floquet moduli "
-          + ", ".join(f"{m:.8f}" for m in out["floquet_moduli"])
-          + (f" (stable, libration period {lib:.0f} days)" if out["stable"] else " (unstable)"))
+    print(
+        f"  mean e = {out['e']:.8g}, mean argp = {out['argp_deg']:.6f} deg; Floquet moduli "
+        + ", ".join(f"{m:.8f}" for m in out["floquet_moduli"])
+        + (f" (stable, libration period {lib:.0f} days)" if out["stable"] else " (unstable)")
+    )
     print(f"  validity ratio |dOmega/dt| / n_p = {out['validity_ratio']:.4g}")
     print("  osculating start: " + ", ".join(f"{k} = {v:.9g}" for k, v in o.items()))
     if args.scenario_out is not None:

@@ -17,7 +17,8 @@ Levels, from the design to the full model:
    the full model runs with the attitude of the strategy (held: ``attitude="fixed"``);
 3. spin: held attitude: h = z exactly (phi1 = phi2 = 0), phi3 = 0, spin rate Omega_perp --
    the held rod has no spin-level mean/osculating difference. Orbit-plane strategy: h along
-   the osculating orbit normal at t = 0 (phi1, phi2 from :func:`tetherdyn.attitude.spin_axis_angles`).
+   the osculating orbit normal at t = 0 (phi1, phi2 from
+   :func:`tetherdyn.attitude.spin_axis_angles`).
 
 :func:`full_model_means` runs the full model and returns the means over one orbit and then
 over one perturber period of e, i and omega: the quantities the design is meant to hold.
@@ -84,8 +85,15 @@ def _mean_anomaly(r, H, ev) -> float:
     return float(mean_from_true(math.atan2(float(r @ Q), float(r @ P)), e))
 
 
-def flyable_start(orbit: PeriodicFrozenOrbit, system: System, tether: Tether, *, rtol: float = 1e-12,
-                  max_iterations: int = 8, tol: float = 1e-11) -> FlyableStart:
+def flyable_start(
+    orbit: PeriodicFrozenOrbit,
+    system: System,
+    tether: Tether,
+    *,
+    rtol: float = 1e-12,
+    max_iterations: int = 8,
+    tol: float = 1e-11,
+) -> FlyableStart:
     """Osculating full-model start whose orbit mean follows the periodic orbit (module docstring).
 
     Parameters
@@ -115,8 +123,16 @@ def flyable_start(orbit: PeriodicFrozenOrbit, system: System, tether: Tether, *,
     target = _elements(Hc, ec, me["M"][-1], mu)
     full_att = "fixed" if orbit.attitude == "held" else "free"
     prop = FullPropagator(system, tether, rtol=rtol, attitude=full_att)
-    osc = np.array([orbit.a_km, s["e"], math.radians(s["i_deg"]), math.radians(s["raan_deg"]),
-                    math.radians(s["argp_deg"]), 0.0])
+    osc = np.array(
+        [
+            orbit.a_km,
+            s["e"],
+            math.radians(s["i_deg"]),
+            math.radians(s["raan_deg"]),
+            math.radians(s["argp_deg"]),
+            0.0,
+        ]
+    )
     grid = W * np.arange(K) / K
     mismatch, it = math.inf, 0
     state = None
@@ -126,7 +142,9 @@ def flyable_start(orbit: PeriodicFrozenOrbit, system: System, tether: Tether, *,
         if full.termination != "end":
             raise InputError(f"the full model stops ({full.termination}) within the first orbit")
         H = np.cross(full.r_km, full.v_km_s)
-        ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(full.r_km, axis=1, keepdims=True)
+        ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(
+            full.r_km, axis=1, keepdims=True
+        )
         Hm, em = H.mean(axis=0), ev.mean(axis=0)
         mean = _elements(Hm, em, _mean_anomaly(full.r_km[(K - 1) // 2], Hm, em), mu)
         d = target - mean
@@ -136,11 +154,19 @@ def flyable_start(orbit: PeriodicFrozenOrbit, system: System, tether: Tether, *,
         if mismatch < tol:
             break
     state, phi = _state_of(system, tether, osc, orbit.attitude)
-    oe = {"a_km": float(osc[0]), "e": float(osc[1]), "i_deg": math.degrees(osc[2]),
-          "raan_deg": math.degrees(osc[3]) % 360.0, "argp_deg": math.degrees(osc[4]) % 360.0,
-          "mean_anomaly_deg": math.degrees(osc[5]) % 360.0, "phi1_deg": math.degrees(phi[0]),
-          "phi2_deg": math.degrees(phi[1])}
-    return FlyableStart(osculating=oe, state=state, full_attitude=full_att, iterations=it, mismatch=mismatch)
+    oe = {
+        "a_km": float(osc[0]),
+        "e": float(osc[1]),
+        "i_deg": math.degrees(osc[2]),
+        "raan_deg": math.degrees(osc[3]) % 360.0,
+        "argp_deg": math.degrees(osc[4]) % 360.0,
+        "mean_anomaly_deg": math.degrees(osc[5]) % 360.0,
+        "phi1_deg": math.degrees(phi[0]),
+        "phi2_deg": math.degrees(phi[1]),
+    }
+    return FlyableStart(
+        osculating=oe, state=state, full_attitude=full_att, iterations=it, mismatch=mismatch
+    )
 
 
 def _state_of(system, tether, osc, attitude):
@@ -153,36 +179,88 @@ def _state_of(system, tether, osc, attitude):
         k = np.array([math.sin(O) * math.sin(i), -math.cos(O) * math.sin(i), math.cos(i)])
         p1, p2 = spin_axis_angles(k)
         phi = (float(p1), float(p2))
-    st = initial_state(system, a, e, i, O % _TWO_PI, w % _TWO_PI, M % _TWO_PI, tether, phi1_rad=phi[0],
-                       phi2_rad=phi[1])
+    st = initial_state(
+        system,
+        a,
+        e,
+        i,
+        O % _TWO_PI,
+        w % _TWO_PI,
+        M % _TWO_PI,
+        tether,
+        phi1_rad=phi[0],
+        phi2_rad=phi[1],
+    )
     return st, phi
 
 
-def scenario_for(start: FlyableStart, system: System, tether: Tether, duration_days: float, output_step_s: float,
-                 primary_preset: str = "moon", perturber_preset: str = "default"):
+def scenario_for(
+    start: FlyableStart,
+    system: System,
+    tether: Tether,
+    duration_days: float,
+    output_step_s: float,
+    primary_preset: str = "moon",
+    perturber_preset: str = "default",
+):
     """A full-model :class:`tetherdyn.scenario.Scenario` from ``start`` (``attitude`` fixed for the
-    held strategy, free for the orbit plane), ``duration_days`` long, output every ``output_step_s``."""
+    held strategy, free for the orbit plane), ``duration_days`` long, output every
+    ``output_step_s``."""
     from ..scenario import OrbitSpec, PropagationSpec, Scenario, TetherSpec
 
     for name, v in (("duration_days", duration_days), ("output_step_s", output_step_s)):
         if not (v is not None and math.isfinite(v) and v > 0):
             raise InputError(f"--{name.replace('_', '-')} must be a positive number, got {v!r}")
     o = start.osculating
-    orbit = OrbitSpec(a_km=o["a_km"], e=o["e"], i_deg=o["i_deg"], raan_deg=o["raan_deg"], argp_deg=o["argp_deg"],
-                      mean_anomaly_deg=o["mean_anomaly_deg"], kind="osculating")
-    ts = TetherSpec(length_km=tether.length_km, mass1_kg=tether.mass1_kg, mass2_kg=tether.mass2_kg,
-                    cable_mass_kg=tether.cable_mass_kg, spin_period_s=tether.spin_period_s,
-                    phi1_deg=o["phi1_deg"], phi2_deg=o["phi2_deg"], phi3_deg=0.0)
+    orbit = OrbitSpec(
+        a_km=o["a_km"],
+        e=o["e"],
+        i_deg=o["i_deg"],
+        raan_deg=o["raan_deg"],
+        argp_deg=o["argp_deg"],
+        mean_anomaly_deg=o["mean_anomaly_deg"],
+        kind="osculating",
+    )
+    ts = TetherSpec(
+        length_km=tether.length_km,
+        mass1_kg=tether.mass1_kg,
+        mass2_kg=tether.mass2_kg,
+        cable_mass_kg=tether.cable_mass_kg,
+        spin_period_s=tether.spin_period_s,
+        phi1_deg=o["phi1_deg"],
+        phi2_deg=o["phi2_deg"],
+        phi3_deg=0.0,
+    )
     if tether.length_km <= POINT_MASS_ROD_LENGTH_KM:  # L = 0: the scenario of a point mass
         ts = None
-    prop = PropagationSpec(model="full", duration_days=float(duration_days), output_step_s=float(output_step_s),
-                           rtol=1e-12, attitude=start.full_attitude)
-    return Scenario(primary=system.primary, perturber=system.perturber, orbit=orbit, tether=ts, propagation=prop,
-                    primary_preset=primary_preset, perturber_preset=perturber_preset)
+    prop = PropagationSpec(
+        model="full",
+        duration_days=float(duration_days),
+        output_step_s=float(output_step_s),
+        rtol=1e-12,
+        attitude=start.full_attitude,
+    )
+    return Scenario(
+        primary=system.primary,
+        perturber=system.perturber,
+        orbit=orbit,
+        tether=ts,
+        propagation=prop,
+        primary_preset=primary_preset,
+        perturber_preset=perturber_preset,
+    )
 
 
-def full_model_means(system: System, tether: Tether, state: InitialState, duration_days: float, *,
-                     attitude: str = "fixed", samples_per_orbit: int = 64, rtol: float = 1e-12) -> dict:
+def full_model_means(
+    system: System,
+    tether: Tether,
+    state: InitialState,
+    duration_days: float,
+    *,
+    attitude: str = "fixed",
+    samples_per_orbit: int = 64,
+    rtol: float = 1e-12,
+) -> dict:
     """Full-model means of e, i, omega over one orbit and then over one perturber period.
 
     The full model runs ``duration_days`` from ``state`` on a uniform grid of
@@ -207,17 +285,27 @@ def full_model_means(system: System, tether: Tether, state: InitialState, durati
     grid = dt * np.arange(n + 1)
     tr = FullPropagator(system, tether, rtol=rtol, attitude=attitude).propagate(state, grid)
     if tr.termination != "end":
-        raise InputError(f"the full model stopped ({tr.termination}) at t = {tr.t_s[-1] / 86400:.1f} d")
+        raise InputError(
+            f"the full model stopped ({tr.termination}) at t = {tr.t_s[-1] / 86400:.1f} d"
+        )
     f = filter_trajectory(tr, W)
-    Kp = int(round(_TWO_PI / system.perturber.mean_motion_rad_s / dt))
+    Kp = round(_TWO_PI / system.perturber.mean_motion_rad_s / dt)
     w_un = np.unwrap(f["argp"])
-    out = {"orbit_t_s": f["t"], "orbit_e": f["ecc"], "orbit_i_deg": np.degrees(f["i"]),
-           "orbit_argp_deg": np.degrees(w_un),
-           "t_s": moving_average(f["t"], Kp), "e": moving_average(f["ecc"], Kp),
-           "i_deg": np.degrees(moving_average(f["i"], Kp)), "argp_deg": np.degrees(moving_average(w_un, Kp)),
-           "termination": tr.termination}
+    out = {
+        "orbit_t_s": f["t"],
+        "orbit_e": f["ecc"],
+        "orbit_i_deg": np.degrees(f["i"]),
+        "orbit_argp_deg": np.degrees(w_un),
+        "t_s": moving_average(f["t"], Kp),
+        "e": moving_average(f["ecc"], Kp),
+        "i_deg": np.degrees(moving_average(f["i"], Kp)),
+        "argp_deg": np.degrees(moving_average(w_un, Kp)),
+        "termination": tr.termination,
+    }
     if tr.h is not None:
         H = np.cross(tr.r_km, tr.v_km_s)
         k = H / np.linalg.norm(H, axis=1, keepdims=True)
-        out["h_to_k_deg"] = float(np.degrees(np.max(np.arccos(np.clip(np.sum(k * tr.h, axis=1), -1, 1)))))
+        out["h_to_k_deg"] = float(
+            np.degrees(np.max(np.arccos(np.clip(np.sum(k * tr.h, axis=1), -1, 1))))
+        )
     return out

@@ -46,12 +46,21 @@ def inclinations_orbit_plane(family: str, model: SecularModel, a_km, e, length_k
             x = (J - sL2 - 2.0 * q * eta2**2.5) / (5.0 * J)
         else:
             x = (J - sL2 + 3.0 * q * eta2**2.5) / (5.0 * (J + q * eta2**1.5))
-        ok = np.isfinite(x) & (x >= 0) & (x <= 1) & (a * (1 - ee) > model.radius_km) & (ee >= 0) & (ee < 1)
+        ok = (
+            np.isfinite(x)
+            & (x >= 0)
+            & (x <= 1)
+            & (a * (1 - ee) > model.radius_km)
+            & (ee >= 0)
+            & (ee < 1)
+        )
         i1 = np.arccos(np.sqrt(np.clip(x, 0, 1)))
     return np.stack([np.where(ok, i1, np.nan), np.where(ok, math.pi - i1, np.nan)], axis=-1)
 
 
-def node_rate_orbit_plane(model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float) -> float:
+def node_rate_orbit_plane(
+    model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float
+) -> float:
     """dOmega/dt [rad/s] with h = k: (L4) of :mod:`.families` without the tether term."""
     from .families import secular_rates
 

@@ -59,9 +59,18 @@ from ..propagator import initial_state
 from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 from .families import SecularModel, family_for_argp, secular_rates, solve
 
-__all__ = ["ATTITUDES", "POINT_MASS_LENGTH_KM", "PeriodicFrozenOrbit", "DoublyAveragedFlow",
-           "first_order_guess", "floquet_from_trace", "refine_frozen", "continue_family", "truncate_zonal",
-           "make_tether"]
+__all__ = [
+    "ATTITUDES",
+    "POINT_MASS_LENGTH_KM",
+    "DoublyAveragedFlow",
+    "PeriodicFrozenOrbit",
+    "continue_family",
+    "first_order_guess",
+    "floquet_from_trace",
+    "make_tether",
+    "refine_frozen",
+    "truncate_zonal",
+]
 
 #: spin-axis strategies: h held along z (control torques), or h along the orbit normal
 ATTITUDES = ("held", "orbit-plane")
@@ -88,14 +97,24 @@ def truncate_zonal(system: System, zonal_degree: int | None) -> System:
     return dataclasses.replace(system, primary=system.primary.with_zonal(zonal))
 
 
-def make_tether(length_km: float, mass1_kg: float = 500.0, mass2_kg: float = 500.0, cable_mass_kg: float = 0.0,
-                spin_period_s: float = 600.0) -> Tether:
+def make_tether(
+    length_km: float,
+    mass1_kg: float = 500.0,
+    mass2_kg: float = 500.0,
+    cable_mass_kg: float = 0.0,
+    spin_period_s: float = 600.0,
+) -> Tether:
     """The tether of a frozen design; L = 0 (a point mass) gives a rod of
     :data:`POINT_MASS_LENGTH_KM`, whose loads (sigma L^2 ~ 1e-19 km^2) vanish to round-off."""
     if not (math.isfinite(length_km) and length_km >= 0):
         raise InputError(f"the tether length must be >= 0 km, got {length_km!r}")
-    return Tether.from_period(max(float(length_km), POINT_MASS_LENGTH_KM), spin_period_s, mass1_kg=mass1_kg,
-                              mass2_kg=mass2_kg, cable_mass_kg=cable_mass_kg)
+    return Tether.from_period(
+        max(float(length_km), POINT_MASS_LENGTH_KM),
+        spin_period_s,
+        mass1_kg=mass1_kg,
+        mass2_kg=mass2_kg,
+        cable_mass_kg=cable_mass_kg,
+    )
 
 
 @dataclass(frozen=True)
@@ -149,11 +168,13 @@ class PeriodicFrozenOrbit:
 
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
-        d["floquet_multipliers"] = [[float(complex(z).real), float(complex(z).imag)]
-                                    for z in self.floquet_multipliers]
+        d["floquet_multipliers"] = [
+            [float(complex(z).real), float(complex(z).imag)] for z in self.floquet_multipliers
+        ]
         d["floquet_moduli"] = self.floquet_moduli
-        d["monodromy_eigenvalues"] = [[float(complex(z).real), float(complex(z).imag)]
-                                      for z in self.monodromy_eigenvalues]
+        d["monodromy_eigenvalues"] = [
+            [float(complex(z).real), float(complex(z).imag)] for z in self.monodromy_eigenvalues
+        ]
         d["libration_period_days"] = self.libration_period_days
         d["stable"] = self.stable
         return d
@@ -179,17 +200,28 @@ class DoublyAveragedFlow:
     InputError : no perturber, an inclined perturber, or an unknown attitude.
     """
 
-    def __init__(self, system: System, tether: Tether, a_km: float, attitude: str = "held",
-                 rtol: float = 1e-12, method: str = "auto"):
+    def __init__(
+        self,
+        system: System,
+        tether: Tether,
+        a_km: float,
+        attitude: str = "held",
+        rtol: float = 1e-12,
+        method: str = "auto",
+    ):
         from ..averaged import make_averaged_propagator
 
         if attitude not in ATTITUDES:
             raise InputError(f"attitude must be one of {ATTITUDES}, got {attitude!r}")
         pt = system.perturber
         if pt is None:
-            raise InputError("a periodic frozen orbit needs a perturber (without one, use `frozen solve`)")
+            raise InputError(
+                "a periodic frozen orbit needs a perturber (without one, use `frozen solve`)"
+            )
         if not hasattr(pt, "basis") or abs(abs(pt.normal[2]) - 1.0) > 1e-12:
-            raise InputError("the periodic frozen orbits need a circular perturber in the primary's equator")
+            raise InputError(
+                "the periodic frozen orbits need a circular perturber in the primary's equator"
+            )
         R = system.primary.radius_km
         if not (math.isfinite(a_km) and a_km > R):
             raise InputError(f"a = {a_km!r} km must exceed the radius {R} km")
@@ -199,8 +231,14 @@ class DoublyAveragedFlow:
         self.sense = 1.0 if pt.normal[2] > 0 else -1.0
         e1, _, _ = pt.basis()
         self.lambda0 = math.atan2(e1[1], e1[0]) + self.sense * pt.phase_rad
-        self.prop = make_averaged_propagator("orbit-averaged", system, tether, rtol=rtol,
-                                             attitude="fixed" if attitude == "held" else "free", method=method)
+        self.prop = make_averaged_propagator(
+            "orbit-averaged",
+            system,
+            tether,
+            rtol=rtol,
+            attitude="fixed" if attitude == "held" else "free",
+            method=method,
+        )
 
     def perturber_longitude(self, t_s):
         """lambda_p(t) [rad] in the primary's equator."""
@@ -211,7 +249,9 @@ class DoublyAveragedFlow:
         e, i, w, th = (float(v) for v in x)
         raan = th + self.lambda0
         if not (0.0 <= e < 1.0) or not (0.0 < i < math.pi):
-            raise InputError(f"left the physical range (e = {e:.6g}, i = {math.degrees(i):.6g} deg)")
+            raise InputError(
+                f"left the physical range (e = {e:.6g}, i = {math.degrees(i):.6g} deg)"
+            )
         phi1 = phi2 = 0.0
         if self.attitude == "orbit-plane":
             from ..attitude import spin_axis_angles
@@ -221,8 +261,18 @@ class DoublyAveragedFlow:
             k = np.cross(r, v)
             p1, p2 = spin_axis_angles(k / np.linalg.norm(k))
             phi1, phi2 = float(p1), float(p2)
-        return initial_state(self.system, self.a_km, e, i, raan % _TWO_PI, w % _TWO_PI, 0.0, self.tether,
-                             phi1_rad=phi1, phi2_rad=phi2)
+        return initial_state(
+            self.system,
+            self.a_km,
+            e,
+            i,
+            raan % _TWO_PI,
+            w % _TWO_PI,
+            0.0,
+            self.tether,
+            phi1_rad=phi1,
+            phi2_rad=phi2,
+        )
 
     def run(self, x0, T_s: float, n: int = 64) -> dict[str, np.ndarray]:
         """Propagate from x0 over [0, T_s] on n + 1 uniform samples; returns t, e, i, argp, raan,
@@ -234,13 +284,22 @@ class DoublyAveragedFlow:
         me = tr.mean_elements
         th = np.unwrap(me["raan"] - self.perturber_longitude(grid))
         th = th - (th[0] - x0[3])
-        return {"t": grid, "e": me["e"], "i": me["i"], "argp": np.unwrap(me["argp"]), "raan": me["raan"],
-                "theta": th, "trajectory": tr}
+        return {
+            "t": grid,
+            "e": me["e"],
+            "i": me["i"],
+            "argp": np.unwrap(me["argp"]),
+            "raan": me["raan"],
+            "theta": th,
+            "trajectory": tr,
+        }
 
     def end_state(self, x0, T_s: float) -> np.ndarray:
         """x(T) in the reduced variables (theta unwrapped continuously from x0)."""
         r = self.run(x0, T_s, n=8)
-        return np.array([r["e"][-1], r["i"][-1], r["argp"][-1] + (x0[2] - r["argp"][0]), r["theta"][-1]])
+        return np.array(
+            [r["e"][-1], r["i"][-1], r["argp"][-1] + (x0[2] - r["argp"][0]), r["theta"][-1]]
+        )
 
     def monodromy(self, x0, T_s: float, step: float = 1e-6) -> np.ndarray:
         """dx(T)/dx(0) of (P1) by central differences (4 x 4)."""
@@ -248,7 +307,9 @@ class DoublyAveragedFlow:
         for j in range(4):
             d = np.zeros(4)
             d[j] = step
-            M[:, j] = (self.end_state(np.asarray(x0) + d, T_s) - self.end_state(np.asarray(x0) - d, T_s)) / (2 * step)
+            M[:, j] = (
+                self.end_state(np.asarray(x0) + d, T_s) - self.end_state(np.asarray(x0) - d, T_s)
+            ) / (2 * step)
         return M
 
 
@@ -264,8 +325,16 @@ def floquet_from_trace(M: np.ndarray) -> tuple[tuple, float]:
     return (1.0 + 0j, 1.0 + 0j, s + r, s - r), s
 
 
-def first_order_guess(family: str, system: System, tether: Tether, a_km: float, e: float, length_km: float,
-                      root: int = 0, attitude: str = "held") -> float:
+def first_order_guess(
+    family: str,
+    system: System,
+    tether: Tether,
+    a_km: float,
+    e: float,
+    length_km: float,
+    root: int = 0,
+    attitude: str = "held",
+) -> float:
     """Inclination [rad] of the triply averaged (first-order) solution with J2: (F0)/(F90) of
     :mod:`.families` for the held spin axis, (K0)/(K90) of :mod:`.orbit_plane` for h = k;
     raises InputError when there is none."""
@@ -277,12 +346,16 @@ def first_order_guess(family: str, system: System, tether: Tether, a_km: float, 
     else:
         i = solve(family, model, a_km=a_km, e=e, length_km=length_km)[root]
     if not math.isfinite(float(i)):
-        raise InputError(f"no first-order frozen orbit of family {family} at a = {a_km:g} km, e = {e:g}, "
-                         f"L = {length_km:g} km (attitude {attitude})")
+        raise InputError(
+            f"no first-order frozen orbit of family {family} at a = {a_km:g} km, e = {e:g}, "
+            f"L = {length_km:g} km (attitude {attitude})"
+        )
     return float(i)
 
 
-def _solve_periodic(flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: float, max_iter: int):
+def _solve_periodic(
+    flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: float, max_iter: int
+):
     """Newton on (P2) from z0 = (e0, i0, w0, T); returns (z, residual norm, iterations)."""
     steps = np.array([1e-7, 1e-7, 1e-7, 1e-7 * z0[3]])
 
@@ -290,8 +363,14 @@ def _solve_periodic(flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: 
         x0 = (z[0], z[1], z[2], 0.0)
         r = flow.run(x0, z[3], n)
         w_end = r["argp"][-1] + (z[2] - r["argp"][0])
-        return np.array([r["e"][-1] - z[0], _wrap(w_end - z[2]), r["theta"][-1] + _TWO_PI,
-                         float(np.mean(r["e"][:-1])) - e_design])
+        return np.array(
+            [
+                r["e"][-1] - z[0],
+                _wrap(w_end - z[2]),
+                r["theta"][-1] + _TWO_PI,
+                float(np.mean(r["e"][:-1])) - e_design,
+            ]
+        )
 
     z = np.asarray(z0, float)
     f = F(z)
@@ -318,16 +397,32 @@ def _solve_periodic(flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: 
         z, f = zt, ft
         it += 1
     if np.max(np.abs(f)) > tol:
-        raise InputError(f"no frozen orbit: differential correction stalled at residual {np.max(np.abs(f)):.1e}")
+        raise InputError(
+            f"no frozen orbit: differential correction stalled at residual {np.max(np.abs(f)):.1e}"
+        )
     return z, float(np.max(np.abs(f))), it
 
 
-def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_deg: float, *,
-                  attitude: str = "held", length_km: float | None = None, root: int = 0,
-                  guess: tuple | None = None, n_samples: int = 64, rtol: float = 1e-12, tol: float = 1e-11,
-                  max_iter: int = 12, monodromy: bool = True, method: str = "auto",
-                  homotopy_steps: int = 4) -> PeriodicFrozenOrbit:
-    """Frozen orbit of the doubly averaged problem with mean e = ``e`` in the family of ``argp_deg``.
+def refine_frozen(
+    system: System,
+    tether: Tether,
+    a_km: float,
+    e: float,
+    argp_deg: float,
+    *,
+    attitude: str = "held",
+    length_km: float | None = None,
+    root: int = 0,
+    guess: tuple | None = None,
+    n_samples: int = 64,
+    rtol: float = 1e-12,
+    tol: float = 1e-11,
+    max_iter: int = 12,
+    monodromy: bool = True,
+    method: str = "auto",
+    homotopy_steps: int = 4,
+) -> PeriodicFrozenOrbit:
+    """Frozen orbit of the doubly averaged problem with mean e = ``e``, family of ``argp_deg``.
 
     Parameters
     ----------
@@ -374,14 +469,35 @@ def refine_frozen(system: System, tether: Tether, a_km: float, e: float, argp_de
         # e.g. Enceladus, where the first-order guess lies outside Newton's basin)
         for frac in np.linspace(0.0, 1.0, homotopy_steps + 2)[1:]:
             pt = system.perturber
-            weak = dataclasses.replace(system, perturber=dataclasses.replace(pt, mu_km3_s2=pt.mu_km3_s2 * frac))
+            weak = dataclasses.replace(
+                system, perturber=dataclasses.replace(pt, mu_km3_s2=pt.mu_km3_s2 * frac)
+            )
             if frac < 1.0:
-                o = refine_frozen(weak, tether, a_km, e, argp_deg, attitude=attitude, length_km=L, root=root,
-                                  guess=guess if frac > 0.5 / (homotopy_steps + 1) else None,
-                                  n_samples=n_samples, rtol=rtol, tol=tol, max_iter=max_iter, monodromy=False,
-                                  method=method, homotopy_steps=0)
+                o = refine_frozen(
+                    weak,
+                    tether,
+                    a_km,
+                    e,
+                    argp_deg,
+                    attitude=attitude,
+                    length_km=L,
+                    root=root,
+                    guess=guess if frac > 0.5 / (homotopy_steps + 1) else None,
+                    n_samples=n_samples,
+                    rtol=rtol,
+                    tol=tol,
+                    max_iter=max_iter,
+                    monodromy=False,
+                    method=method,
+                    homotopy_steps=0,
+                )
                 s0 = o.start
-                guess = (s0["e"], math.radians(s0["i_deg"]), math.radians(s0["argp_deg"]), o.period_s)
+                guess = (
+                    s0["e"],
+                    math.radians(s0["i_deg"]),
+                    math.radians(s0["argp_deg"]),
+                    o.period_s,
+                )
             else:
                 z, res, it = _solve_periodic(flow, e, guess, n_samples, tol, max_iter)
     return _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy)
@@ -393,27 +509,59 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
     T = float(z[3])
     dO = (r["theta"][-1] - r["theta"][0]) / T + flow.sense * flow.n_p
     if abs(math.degrees(float(r["i"][-1] - z[1]))) > I_CLOSURE_MAX_DEG:
-        raise InputError(f"no frozen orbit: the corrected orbit does not close in i "
-                         f"({math.degrees(float(r['i'][-1] - z[1])):.2g} deg after one period)")
+        raise InputError(
+            f"no frozen orbit: the corrected orbit does not close in i "
+            f"({math.degrees(float(r['i'][-1] - z[1])):.2g} deg after one period)"
+        )
     mult, raw, index = (), (), None
     if monodromy:
         M = flow.monodromy(x0, T)
         raw = tuple(complex(v) for v in np.linalg.eigvals(M))
         mult, index = floquet_from_trace(M)
-    start = {"e": float(z[0]), "i_deg": math.degrees(z[1]), "argp_deg": math.degrees(z[2]) % 360.0,
-             "raan_deg": math.degrees(flow.lambda0) % 360.0, "mean_anomaly_deg": 0.0, "t_s": 0.0}
+    start = {
+        "e": float(z[0]),
+        "i_deg": math.degrees(z[1]),
+        "argp_deg": math.degrees(z[2]) % 360.0,
+        "raan_deg": math.degrees(flow.lambda0) % 360.0,
+        "mean_anomaly_deg": 0.0,
+        "t_s": 0.0,
+    }
     return PeriodicFrozenOrbit(
-        family=fam, attitude=attitude, a_km=flow.a_km, length_km=L, e=float(np.mean(r["e"][:-1])),
+        family=fam,
+        attitude=attitude,
+        a_km=flow.a_km,
+        length_km=L,
+        e=float(np.mean(r["e"][:-1])),
         i_deg=math.degrees(float(np.mean(r["i"][:-1]))),
-        argp_deg=math.degrees(float(np.mean(r["argp"][:-1]))) % 360.0, i_deg_first_order=math.degrees(i1),
-        start=start, period_s=T, node_rate_rad_s=float(dO), validity_ratio=float(abs(dO) / flow.n_p),
-        floquet_multipliers=mult, residual=res, i_closure_deg=math.degrees(float(r["i"][-1] - z[1])),
-        newton_iterations=it, stability_index=index, monodromy_eigenvalues=raw)
+        argp_deg=math.degrees(float(np.mean(r["argp"][:-1]))) % 360.0,
+        i_deg_first_order=math.degrees(i1),
+        start=start,
+        period_s=T,
+        node_rate_rad_s=float(dO),
+        validity_ratio=float(abs(dO) / flow.n_p),
+        floquet_multipliers=mult,
+        residual=res,
+        i_closure_deg=math.degrees(float(r["i"][-1] - z[1])),
+        newton_iterations=it,
+        stability_index=index,
+        monodromy_eigenvalues=raw,
+    )
 
 
-def continue_family(system: System, tether: Tether, a_km: float, e_values, argp_deg: float, *,
-                    parameter: str = "e", values=None, attitude: str = "held", root: int = 0,
-                    monodromy: bool = True, **kw) -> list[PeriodicFrozenOrbit]:
+def continue_family(
+    system: System,
+    tether: Tether,
+    a_km: float,
+    e_values,
+    argp_deg: float,
+    *,
+    parameter: str = "e",
+    values=None,
+    attitude: str = "held",
+    root: int = 0,
+    monodromy: bool = True,
+    **kw,
+) -> list[PeriodicFrozenOrbit]:
     """Natural-parameter continuation of a periodic frozen orbit.
 
     ``parameter = "e"``: along ``e_values`` at fixed a, L. ``parameter = "a_km"`` or
@@ -429,15 +577,38 @@ def continue_family(system: System, tether: Tether, a_km: float, e_values, argp_
         if values is None:
             raise InputError("continuation in a_km or length_km needs values")
         e0 = float(e_values)
-        pts = [(float(v), e0, tether) if parameter == "a_km" else
-               (float(a_km), e0, make_tether(float(v), tether.mass1_kg, tether.mass2_kg, tether.cable_mass_kg,
-                                             tether.spin_period_s)) for v in np.atleast_1d(values)]
+        pts = [
+            (float(v), e0, tether)
+            if parameter == "a_km"
+            else (
+                float(a_km),
+                e0,
+                make_tether(
+                    float(v),
+                    tether.mass1_kg,
+                    tether.mass2_kg,
+                    tether.cable_mass_kg,
+                    tether.spin_period_s,
+                ),
+            )
+            for v in np.atleast_1d(values)
+        ]
     else:
         raise InputError(f"continuation parameter must be e, a_km or length_km, got {parameter!r}")
     for a, e, t in pts:
         try:
-            o = refine_frozen(system, t, a, e, argp_deg, attitude=attitude, root=root, guess=guess,
-                              monodromy=monodromy, **kw)
+            o = refine_frozen(
+                system,
+                t,
+                a,
+                e,
+                argp_deg,
+                attitude=attitude,
+                root=root,
+                guess=guess,
+                monodromy=monodromy,
+                **kw,
+            )
         except InputError:
             break
         out.append(o)

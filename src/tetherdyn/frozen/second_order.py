@@ -60,9 +60,14 @@ import numpy as np
 
 from .families import SecularModel, family_argp_rad, solve
 
-__all__ = ["brown_coefficient", "inclination_locus", "second_order_potential", "second_order_rates",
-           "solve_i_second_order",
-           "triply_to_doubly"]
+__all__ = [
+    "brown_coefficient",
+    "inclination_locus",
+    "second_order_potential",
+    "second_order_rates",
+    "solve_i_second_order",
+    "triply_to_doubly",
+]
 
 
 def brown_coefficient(model: SecularModel, perturber_mean_motion_rad_s: float, a_km):
@@ -113,7 +118,9 @@ def _domega_dt(model, n_p, a, e, i, w, L, attitude):
     tp = model.perturber_mu_km3_s2 / model.perturber_distance_km**3
     sw2 = math.sin(w) ** 2
     J = 2.0 * model.j2 * model.radius_km**2
-    if attitude == "orbit-plane":  # h = k: tether term 3 mu sigma L^2 / (4 n a^5 eta^4) (frozen.orbit_plane)
+    if (
+        attitude == "orbit-plane"
+    ):  # h = k: tether term 3 mu sigma L^2 / (4 n a^5 eta^4) (frozen.orbit_plane)
         axis = 3 * mu * (J * (5 * c2 - 1) + 2 * model.sigma * L * L) / (8 * n * a**5 * eta2 * eta2)
     else:
         axis = 3 * mu * (J + model.sigma * L * L) * (5 * c2 - 1) / (8 * n * a**5 * eta2 * eta2)
@@ -121,11 +128,22 @@ def _domega_dt(model, n_p, a, e, i, w, L, attitude):
     return axis + tide + second_order_rates(model, n_p, a, e, i, w)[0]
 
 
-def solve_i_second_order(family: str, model: SecularModel, n_p: float, *, a_km, e, length_km, root: int = 0,
-                         attitude: str = "held", iterations: int = 5) -> np.ndarray:
+def solve_i_second_order(
+    family: str,
+    model: SecularModel,
+    n_p: float,
+    *,
+    a_km,
+    e,
+    length_km,
+    root: int = 0,
+    attitude: str = "held",
+    iterations: int = 5,
+) -> np.ndarray:
     """Frozen inclination [rad] of the second-order triply averaged model; vectorised.
 
-    Secant iterations on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by symmetry) from the
+    Secant iterations on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by
+    symmetry) from the
     first-order root (``root`` 0 prograde, 1 retrograde); broadcasts a_km, e, length_km; NaN where
     there is no first-order root or Newton leaves (0, pi).
     """
@@ -168,8 +186,9 @@ def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda
     return (j + dj) * Lc, ev + de
 
 
-def inclination_locus(family: str, model: SecularModel, n_p: float, a_km, length_km, e=None,
-                      attitude: str = "held") -> dict:
+def inclination_locus(
+    family: str, model: SecularModel, n_p: float, a_km, length_km, e=None, attitude: str = "held"
+) -> dict:
     """Frozen i(e) at fixed a and L at first and second order, both roots, for plotting beside
     each other (Figs. 5 and 6, issue 8 item 6).
 
@@ -183,6 +202,13 @@ def inclination_locus(family: str, model: SecularModel, n_p: float, a_km, length
         first = inclinations_orbit_plane(family, model, a_km, e, length_km)
     else:
         first = solve(family, model, a_km=a_km, e=e, length_km=length_km)
-    second = np.stack([solve_i_second_order(family, model, n_p, a_km=a_km, e=e, length_km=length_km, root=k,
-                                            attitude=attitude) for k in (0, 1)], axis=-1)
+    second = np.stack(
+        [
+            solve_i_second_order(
+                family, model, n_p, a_km=a_km, e=e, length_km=length_km, root=k, attitude=attitude
+            )
+            for k in (0, 1)
+        ],
+        axis=-1,
+    )
     return {"e": e, "i_first_deg": np.degrees(first), "i_second_deg": np.degrees(second)}
