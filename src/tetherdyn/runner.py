@@ -21,29 +21,30 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
     o, t = sc.orbit, sc.tether
     rad = math.radians
     kw = {}
-    tt = model_tether(sc)
-    if tt is not None:
-        kw = dict(tether=tt)
-        if t is not None:
-            kw.update(phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg), phi3_rad=rad(t.phi3_deg))
+    if t is not None:
+        kw = dict(tether=sc.make_tether(), phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg),
+                  phi3_rad=rad(t.phi3_deg))
     return initial_state(sc.system, o.a_km, o.e, rad(o.i_deg), rad(o.raan_deg), rad(o.argp_deg),
                          rad(o.mean_anomaly_deg), **kw)
 
 
-def model_tether(sc: Scenario):
-    """The tether a model runs with: the scenario's, or for a point mass (no [tether], or
-    length_km = 0) None in the full model and a vanishing rod (:func:`tetherdyn.tether.point_mass_rod`)
-    in the averaged models, which integrate a spin axis."""
-    t = sc.make_tether()
-    if t is None and sc.propagation.model != "full":
-        from .tether import point_mass_rod
+def with_point_mass_rod(sc: Scenario) -> Scenario:
+    """``sc`` itself, or for an averaged model of a point mass (no [tether], or length_km = 0) the
+    same scenario with a vanishing rod (:data:`tetherdyn.tether.POINT_MASS_ROD_LENGTH_KM`): the
+    averaged models integrate a spin axis; the rod's loads vanish to round-off (issue 8 item 4)."""
+    if sc.propagation.model == "full" or sc.make_tether() is not None:
+        return sc
+    from dataclasses import replace
 
-        return point_mass_rod()
-    return t
+    from .scenario import TetherSpec
+    from .tether import POINT_MASS_ROD_LENGTH_KM
+
+    return replace(sc, tether=TetherSpec(length_km=POINT_MASS_ROD_LENGTH_KM))
 
 
 def make_propagator(sc: Scenario):
     """The propagator object for ``sc.propagation.model``."""
+    sc = with_point_mass_rod(sc)
     model = sc.propagation.model
     if model == "full":
         return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol, attitude=sc.propagation.attitude)
@@ -53,7 +54,7 @@ def make_propagator(sc: Scenario):
     if isinstance(sc.perturber, EphemerisPerturber):
         raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
 
-    return make_averaged_propagator(model, sc.system, model_tether(sc), rtol=sc.propagation.rtol,
+    return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
                                     attitude=sc.propagation.attitude)
 
 
@@ -65,6 +66,7 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     elements are converted to the osculating start whose orbit average they are
     (see :mod:`tetherdyn.averaged.mean_osculating`).
     """
+    sc = with_point_mass_rod(sc)
     prop = make_propagator(sc)
     s0 = scenario_initial_state(sc)
     if sc.propagation.model == "full" and sc.orbit.kind == "mean":
@@ -82,6 +84,6 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
         from .averaged import osculating_to_mean
 
-        s0 = osculating_to_mean(sc.propagation.model, sc.system, model_tether(sc), s0)
+        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0)
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
     return prop.propagate(s0, grid, progress=progress)

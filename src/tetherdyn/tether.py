@@ -167,8 +167,3 @@ def cable_nodes_needed(length_km: float, r_min_km: float, rtol: float = 1e-17) -
 #: rod length standing for a point mass in the models that integrate a spin axis (the averaged
 #: models, the frozen tools): sigma L^2 ~ 1e-19 km^2, so its loads vanish to round-off [km]
 POINT_MASS_ROD_LENGTH_KM = 1e-9
-
-
-def point_mass_rod(spin_period_s: float = 600.0, **masses) -> Tether:
-    """A :data:`POINT_MASS_ROD_LENGTH_KM` rod: a point mass for models that need a rod (issue 8 item 4)."""
-    return Tether.from_period(POINT_MASS_ROD_LENGTH_KM, spin_period_s, **masses)
