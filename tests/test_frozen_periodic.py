@@ -366,3 +366,17 @@ def test_floquet_libration_period_matches_the_triply_averaged_linearisation(nomi
     assert st.kind == "centre" and o.stable and abs(o.stability_index) < 1
     assert abs(o.libration_period_days / st.libration_period_days - 1) < 0.02
     assert max(abs(z) for z in o.floquet_multipliers) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_continuation_in_inclination_inverts_the_e_parametrisation():
+    """The family continued in i (e the unknown) and in e (i the unknown) are the same curve:
+    refine at each mean e found along i and get that i back (measured: 7e-10 deg)."""
+    system = truncate_zonal(system_preset("moon"), 2)
+    tether = make_tether(40.0)
+    fam = continue_family(system, tether, 2 * R, None, 90.0, parameter="i_deg",
+                          values=[51.7, 52.5, 53.5], monodromy=False)
+    assert [round(o.i_deg, 9) for o in fam] == [51.7, 52.5, 53.5]
+    assert fam[0].e < fam[1].e < fam[2].e  # e grows with i on this branch (first order too)
+    for o in fam:
+        back = refine_frozen(system, tether, 2 * R, o.e, 90.0, monodromy=False)
+        assert abs(back.i_deg - o.i_deg) < 1e-6

@@ -69,6 +69,7 @@ __all__ = [
     "floquet_from_trace",
     "make_tether",
     "refine_frozen",
+    "refine_frozen_at_inclination",
     "truncate_zonal",
 ]
 
@@ -354,9 +355,16 @@ def first_order_guess(
 
 
 def _solve_periodic(
-    flow: DoublyAveragedFlow, e_design: float, z0, n: int, tol: float, max_iter: int
+    flow: DoublyAveragedFlow,
+    e_design: float,
+    z0,
+    n: int,
+    tol: float,
+    max_iter: int,
+    i_design: float | None = None,
 ):
-    """Newton on (P2) from z0 = (e0, i0, w0, T); returns (z, residual norm, iterations)."""
+    """Newton on (P2) from z0 = (e0, i0, w0, T); returns (z, residual norm, iterations).
+    With ``i_design`` [rad] the last condition is <i>_T = i_design instead (e is the unknown)."""
     steps = np.array([1e-7, 1e-7, 1e-7, 1e-7 * z0[3]])
 
     def F(z):
@@ -368,7 +376,9 @@ def _solve_periodic(
                 r["e"][-1] - z[0],
                 _wrap(w_end - z[2]),
                 r["theta"][-1] + _TWO_PI,
-                float(np.mean(r["e"][:-1])) - e_design,
+                float(np.mean(r["e"][:-1])) - e_design
+                if i_design is None
+                else float(np.mean(r["i"][:-1])) - i_design,
             ]
         )
 
@@ -548,6 +558,52 @@ def _assemble(flow, fam, attitude, z, res, it, L, i1, n_samples, monodromy) -> P
     )
 
 
+def refine_frozen_at_inclination(
+    system: System,
+    tether: Tether,
+    a_km: float,
+    i_deg: float,
+    argp_deg: float,
+    *,
+    root: int = 0,
+    guess: tuple | None = None,
+    n_samples: int = 64,
+    rtol: float = 1e-12,
+    tol: float = 1e-11,
+    max_iter: int = 12,
+    monodromy: bool = True,
+) -> PeriodicFrozenOrbit:
+    """The periodic frozen orbit (held attitude) whose mean i over one period is ``i_deg``: the
+    same correction as :func:`refine_frozen` with <i>_T = i_design as the last condition and e
+    the unknown (the family continued in i). First guess: the first-order e root ``root``
+    (0: the lower one) of :func:`tetherdyn.frozen.families.solve` at (a, i, L).
+
+    Raises
+    ------
+    InputError : no first-order root, or the correction fails.
+    """
+    fam = family_for_argp(argp_deg)
+    L = tether.length_km if tether.length_km > POINT_MASS_LENGTH_KM else 0.0
+    flow = DoublyAveragedFlow(system, tether, a_km, rtol=rtol)
+    model = SecularModel.from_system(system, tether=tether)
+    i_rad = math.radians(float(i_deg))
+    w = math.radians(float(argp_deg) % 360.0)
+    if guess is None:
+        e1 = float(solve(fam, model, a_km=a_km, i_rad=i_rad, length_km=L)[root])
+        if not math.isfinite(e1):
+            raise InputError(
+                f"no first-order frozen orbit of family {fam} at a = {a_km:g} km, "
+                f"i = {i_deg:g} deg, L = {L:g} km"
+            )
+        dO = float(secular_rates(model, a_km, e1, i_rad, w, L)[3])
+        guess = (e1, i_rad, w, _TWO_PI / (flow.n_p - dO))
+    z, res, it = _solve_periodic(flow, 0.0, guess, n_samples, tol, max_iter, i_design=i_rad)
+    r = flow.run((z[0], z[1], z[2], 0.0), z[3], n_samples)
+    e_mean = float(np.mean(r["e"][:-1]))
+    i1 = first_order_guess(fam, system, tether, a_km, e_mean, L, 0 if i_rad < math.pi / 2 else 1)
+    return _assemble(flow, fam, "held", z, res, it, L, i1, n_samples, monodromy)
+
+
 def continue_family(
     system: System,
     tether: Tether,
@@ -564,7 +620,9 @@ def continue_family(
 ) -> list[PeriodicFrozenOrbit]:
     """Natural-parameter continuation of a periodic frozen orbit.
 
-    ``parameter = "e"``: along ``e_values`` at fixed a, L. ``parameter = "a_km"`` or
+    ``parameter = "e"``: along ``e_values`` at fixed a, L. ``parameter = "i_deg"``: along
+    ``values`` (mean inclinations [deg]) at fixed a, L, e the unknown
+    (:func:`refine_frozen_at_inclination`; held attitude). ``parameter = "a_km"`` or
     ``"length_km"``: along ``values`` at fixed mean e = ``e_values`` (a number). Each point
     starts Newton from the previous periodic orbit; the branch stops where the correction
     fails (the list then ends early).
@@ -573,6 +631,20 @@ def continue_family(
     guess = None
     if parameter == "e":
         pts = [(float(a_km), float(x), tether) for x in np.atleast_1d(e_values)]
+    elif parameter == "i_deg":
+        out_i: list[PeriodicFrozenOrbit] = []
+        for v in np.atleast_1d(values if values is not None else e_values):
+            try:
+                o = refine_frozen_at_inclination(
+                    system, tether, a_km, float(v), argp_deg, root=root, guess=guess,
+                    monodromy=monodromy,
+                )
+            except InputError:
+                break
+            out_i.append(o)
+            st = o.start
+            guess = (st["e"], math.radians(st["i_deg"]), math.radians(st["argp_deg"]), o.period_s)
+        return out_i
     elif parameter in ("a_km", "length_km"):
         if values is None:
             raise InputError("continuation in a_km or length_km needs values")
@@ -594,7 +666,9 @@ def continue_family(
             for v in np.atleast_1d(values)
         ]
     else:
-        raise InputError(f"continuation parameter must be e, a_km or length_km, got {parameter!r}")
+        raise InputError(
+            f"continuation parameter must be e, i_deg, a_km or length_km, got {parameter!r}"
+        )
     for a, e, t in pts:
         try:
             o = refine_frozen(
