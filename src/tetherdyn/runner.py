@@ -32,8 +32,23 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
                          rad(o.mean_anomaly_deg), **kw)
 
 
+def with_point_mass_rod(sc: Scenario) -> Scenario:
+    """``sc`` itself, or for an averaged model of a point mass (no [tether], or length_km = 0) the
+    same scenario with a vanishing rod (:data:`tetherdyn.tether.POINT_MASS_ROD_LENGTH_KM`): the
+    averaged models integrate a spin axis; the rod's loads vanish to round-off (issue 8 item 4)."""
+    if sc.propagation.model == "full" or sc.make_tether() is not None:
+        return sc
+    from dataclasses import replace
+
+    from .scenario import TetherSpec
+    from .tether import POINT_MASS_ROD_LENGTH_KM
+
+    return replace(sc, tether=TetherSpec(length_km=POINT_MASS_ROD_LENGTH_KM))
+
+
 def make_propagator(sc: Scenario):
     """The propagator object for ``sc.propagation.model``."""
+    sc = with_point_mass_rod(sc)
     model = sc.propagation.model
     if model == "full":
         return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol, attitude=sc.propagation.attitude)
@@ -58,10 +73,11 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     elements are converted to the osculating start whose orbit average they are
     (see :mod:`tetherdyn.averaged.mean_osculating`).
     """
+    sc = with_point_mass_rod(sc)
     prop = make_propagator(sc)
     s0 = scenario_initial_state(sc)
     if sc.propagation.model == "full" and sc.orbit.kind == "mean":
-        if sc.tether is None:
+        if sc.make_tether() is None:
             raise InputError("[orbit] kind = \"mean\" needs a [tether] (the mean <-> osculating conversion of "
                              "tetherdyn.averaged); give osculating elements for a point mass")
         from .ephemeris import EphemerisPerturber

@@ -162,3 +162,8 @@ def cable_nodes_needed(length_km: float, r_min_km: float, rtol: float = 1e-17) -
     while q ** (2 * n) > rtol and n < 64:
         n += 1
     return n
+
+
+#: rod length standing for a point mass in the models that integrate a spin axis (the averaged
+#: models, the frozen tools): sigma L^2 ~ 1e-19 km^2, so its loads vanish to round-off [km]
+POINT_MASS_ROD_LENGTH_KM = 1e-9
