@@ -71,7 +71,7 @@ def main() -> None:
     pe.propagate(s0, g30)
     we = (time.perf_counter() - t0) * MONTHS38 / (30 * DAY)
     print(f"perturber-averaged, Moon J2..J7, attitude=free, rtol={RTOL:g}: 38 months compiled "
-          f"{1e3 * wc:.1f} ms (measured, K = {pc._quad_structure()[1]} orbit nodes, first call incl. compilation "
+          f"{1e3 * wc:.1f} ms (measured, K = {pc.plan(s0).quad[1]} orbit nodes, first call incl. compilation "
           f"{wcomp:.1f} s) vs engine {we:.1f} s (ESTIMATE scaled from 30 days): {we / wc:.3g}x")
     # the full model on the same case, measured over the whole 38 months (attitude held: the rod
     # spins in its initial plane; free: rotational dynamics integrated); --quick scales 30 days

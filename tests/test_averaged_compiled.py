@@ -12,7 +12,8 @@ import pytest
 
 from tetherdyn import Tether, initial_state, system_preset
 from tetherdyn.averaged import compiled_quadrature as cq
-from tetherdyn.averaged.propagators import OrbitAveragedPropagator, PerturberAveragedPropagator, _mean_equations
+from tetherdyn.averaged.equations import mean_equations
+from tetherdyn.averaged.propagators import OrbitAveragedPropagator, PerturberAveragedPropagator
 
 DAY = 86400.0
 MOON = system_preset("moon")
@@ -47,9 +48,9 @@ def test_compiled_propagation_equals_engine(cls, attitude):
         assert rel < 1e-9, rel
 
 
-def _consistent_states(prop, y0, rng, n):
+def _consistent_states(prop, run, rng, n):
     """Random (H, e, h) with the run's semi-major axis (a is a constant of the mean models)."""
-    mu, a = prop.mu, prop.a_km
+    mu, a, y0 = prop.mu, run.a_km, run.y0
     out = []
     for _ in range(n):
         k = rng.normal(size=3)
@@ -67,17 +68,15 @@ def _consistent_states(prop, y0, rng, n):
 @pytest.mark.parametrize("cls", CLASSES)
 def test_compiled_derivative_equals_engine(cls):
     prop = cls(MOON, TETHER, method="compiled")
-    y0 = prop.initial_vector(S0)
-    quad = prop._quad_structure()
-    V, rhs, _ = _mean_equations(prop.model_name, True, False, True, quad)
+    run = prop.plan(S0)
+    V, rhs, _ = mean_equations(prop.model_name, True, False, True, run.quad)
     f = hy.cfunc(rhs, V, compact_mode=True)
-    p = prop.parameters(y0)
     rng = np.random.default_rng(7)
     worst = 0.0
-    for y in _consistent_states(prop, y0, rng, 12):
+    for y in _consistent_states(prop, run, rng, 12):
         t = rng.uniform(0, 30 * DAY)
-        got = f(y, pars=p, time=t)
-        ref = prop.rhs(t, y)  # method="compiled" has no NumPy rhs of its own: this is the engine's
+        got = f(y, pars=run.pars, time=t)
+        ref = prop.rhs(t, y, run)  # method="compiled" has no NumPy rhs of its own: this is the engine's
         # the orbit's rate nu = |dH|/|H| + |de/dt| [1/s] scales H and e together: near e = 0,
         # de/dt (~1e-10/s) is far smaller than its node terms and the engine's subtraction of
         # the Kepler term from the full field leaves an absolute noise ~1e-20/s in it
@@ -98,7 +97,7 @@ def test_quadrature_is_basis_independent_and_converged():
     pr, pt = MOON.primary, MOON.perturber
     e1, e2, _ = pt.basis()
     rhos = cq.perturber_phase_positions(e1, e2, pt.distance_km, 8)
-    K = prop._quad_structure()[1]
+    K = prop.plan(S0).quad[1]
     out = []
     for H0, n in ((y0[0:3], K), (y0[0:3] + np.array([900.0, -400.0, 300.0]), 2 * K)):
         c = cq.basis_parameters(H0)

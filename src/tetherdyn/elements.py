@@ -14,6 +14,8 @@ and state -> elements -> state is exact for every orbit.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import InputError
@@ -25,6 +27,10 @@ __all__ = [
     "kepler_to_cartesian",
     "cartesian_to_kepler",
     "milankovitch",
+    "in_plane_basis",
+    "milankovitch_mean_anomaly",
+    "elements_from_milankovitch",
+    "cartesian_from_milankovitch",
     "validate_elements",
     "ECC_EPS",
     "ANGLE_EPS",
@@ -154,3 +160,89 @@ def cartesian_to_kepler(r, v, mu: float):
     M = mean_from_true(nu, np.where(circular, 0.0, e))
     two_pi = 2 * np.pi
     return (a, e, i, np.remainder(raan, two_pi), np.remainder(argp, two_pi), np.remainder(M, two_pi))
+
+
+# ----------------------------------------------------------------------------- Milankovitch form
+def in_plane_basis(k: np.ndarray, evec: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal (P, Q) spanning the plane normal to the unit vector k (..., 3).
+
+    P is along ``evec`` where |evec| > 0, otherwise the projection of +x (or +y when
+    |k_x| >= 0.9) on the plane; Q = k x P.
+    """
+    k = np.asarray(k, float)
+    ref = np.where((np.abs(k[..., :1]) < 0.9), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+    P = ref - np.sum(ref * k, axis=-1, keepdims=True) * k
+    if evec is not None:
+        en = np.linalg.norm(evec, axis=-1, keepdims=True)
+        P = np.where(en > 1e-300, evec, P)
+    P = P / np.linalg.norm(P, axis=-1, keepdims=True)
+    Q = np.cross(k, P)
+    return P, Q
+
+
+def milankovitch_mean_anomaly(r, v, mu: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """(H [km^2/s], e, M [rad]) of one Cartesian state (r [km], v [km/s]), shapes (3,).
+
+    M is measured from the periapsis (the eccentricity vector); for e < ``ECC_EPS`` from
+    the reference direction of :func:`in_plane_basis` -- the conventions of
+    :func:`cartesian_from_milankovitch`, so the round trip is exact. M in [0, 2 pi).
+    """
+    r, v = np.asarray(r, float), np.asarray(v, float)
+    H = np.cross(r, v)
+    rn = float(np.linalg.norm(r))
+    ev = np.cross(v, H) / mu - r / rn
+    e = float(np.linalg.norm(ev))
+    a = 1.0 / (2.0 / rn - float(v @ v) / mu)
+    if e > ECC_EPS:
+        E = math.atan2(float(r @ v) / math.sqrt(mu * a), 1.0 - rn / a)
+        M = E - e * math.sin(E)
+    else:
+        P, Q = in_plane_basis(H / np.linalg.norm(H))
+        M = math.atan2(float(r @ Q), float(r @ P))
+    return H, ev, M % (2 * math.pi)
+
+
+def elements_from_milankovitch(H, ev, M, mu: float) -> dict[str, np.ndarray]:
+    """Keplerian elements (a, e, i, raan, argp, M) [km, rad] of (N, 3) Milankovitch vectors.
+
+    Node 0 for equatorial orbits (argp then from +x, i < ``ANGLE_EPS``), argp 0 for
+    e < ``ECC_EPS`` (the module's conventions); a = |H|^2 / (mu (1 - e^2)).
+    """
+    Hn = np.linalg.norm(H, axis=1)
+    en = np.linalg.norm(ev, axis=1)
+    k = H / Hn[:, None]
+    i = np.arctan2(np.hypot(k[:, 0], k[:, 1]), k[:, 2])
+    Nn = np.hypot(k[:, 0], k[:, 1])
+    eq = Nn < ANGLE_EPS
+    raan = np.where(eq, 0.0, np.arctan2(k[:, 0], -k[:, 1]))
+    ref = np.where(eq[:, None], np.array([1.0, 0.0, 0.0]),
+                   np.column_stack([-k[:, 1], k[:, 0], np.zeros(len(k))])
+                   / np.where(eq, 1.0, Nn)[:, None])
+    perp = np.cross(k, ref)
+    argp = np.where(en < ECC_EPS, 0.0,
+                    np.arctan2(np.sum(ev * perp, axis=1), np.sum(ev * ref, axis=1)))
+    a = Hn**2 / (mu * (1 - en**2))
+    tp = 2 * np.pi
+    return {"a": a, "e": en, "i": i, "raan": raan % tp, "argp": argp % tp, "M": np.asarray(M) % tp}
+
+
+def cartesian_from_milankovitch(H, ev, M, mu: float, a=None):
+    """Cartesian (r [km], v [km/s]) of Milankovitch vectors and mean anomaly; vectorised (N, 3).
+
+    ``a`` [km] overrides |H|^2/(mu (1-e^2)) (the averaged models hold a constant); M is
+    measured from e, or for e <= ``ECC_EPS`` from the :func:`in_plane_basis` direction.
+    """
+    H, ev, M = np.atleast_2d(H), np.atleast_2d(ev), np.atleast_1d(M)
+    Hn = np.linalg.norm(H, axis=-1, keepdims=True)
+    en = np.linalg.norm(ev, axis=-1)
+    if a is None:
+        a = (Hn[:, 0] ** 2 / (mu * (1 - en**2)))
+    a = np.broadcast_to(np.asarray(a, float), en.shape)
+    P, Q = in_plane_basis(H / Hn, np.where(en[:, None] > ECC_EPS, ev, 0.0))
+    E = solve_kepler(M, en)
+    cE, sE = np.cos(E), np.sin(E)
+    b = np.sqrt(1 - en**2)
+    fac = np.sqrt(mu / a) / (1 - en * cE)
+    r = (a * (cE - en))[:, None] * P + (a * b * sE)[:, None] * Q
+    v = (-fac * sE)[:, None] * P + (fac * b * cE)[:, None] * Q
+    return r, v

@@ -167,7 +167,7 @@ def perturber_phase_positions(e1, e2, rp, n_phases: int):
 
 # ----------------------------------------------------------------------------- heyoka side
 def extra_parameter_names(n_high: int) -> list[str]:
-    """Parameters appended to the closed-form ones (propagators._MEAN_PARS) by the compiled path."""
+    """Parameters appended to the closed-form ones (:data:`.equations.MEAN_NAMES`) by the compiled path."""
     return ["R", "mu_p", "rp", "c0", "c1", "c2", "p0", "p1", "p2", "q0", "q1", "q2",
             *(f"J{n}" for n in range(3, 3 + n_high))]
 
@@ -179,12 +179,13 @@ def extra_parameters(system, H0) -> np.ndarray:
     return np.concatenate([[pr.radius_km, mu_p, rp], basis_parameters(H0), pr.zonal[1:]])
 
 
-def heyoka_terms(kind: str, H, e, P: dict, base: int, n_high: int, n_nodes: int, n_phases: int, perturber: bool):
-    """(dH, de) heyoka expressions of :func:`quadrature_rates`; ``P`` maps the closed-form parameter
-    names to ``heyoka.par`` entries, the extra ones start at ``par[base]``."""
+def heyoka_terms(kind: str, H, e, P: dict, n_high: int, n_nodes: int, n_phases: int, perturber: bool):
+    """(dH, de) heyoka expressions of :func:`quadrature_rates`; ``P`` maps every parameter name of
+    the layout (:func:`tetherdyn.averaged.equations.mean_layout`, the closed-form ones and
+    :func:`extra_parameter_names`) to its ``heyoka.par`` entry."""
     import heyoka as hy
 
-    X = {k: hy.par[base + i] for i, k in enumerate(extra_parameter_names(n_high))}
+    X = P
     c, p, q = (tuple(X[f"{s}{i}"] for i in range(3)) for s in "cpq")
     rhos = []
     if perturber:

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bodies import System
+from ..elements import in_plane_basis
 from ..gravity import tidal_acceleration, zonal_acceleration
 from ..tether import Tether
 from ..tether_loads import tether_acceleration_and_torque
@@ -150,19 +151,6 @@ class SpinAveragedModel:
 
 
 # ----------------------------------------------------------------------------- nodes
-def in_plane_basis(k: np.ndarray, evec: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Orthonormal (P, Q) spanning the plane normal to unit k (..., 3); P along evec when |evec| > 0."""
-    k = np.asarray(k, float)
-    ref = np.where((np.abs(k[..., :1]) < 0.9), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-    P = ref - np.sum(ref * k, axis=-1, keepdims=True) * k
-    if evec is not None:
-        en = np.linalg.norm(evec, axis=-1, keepdims=True)
-        P = np.where(en > 1e-300, evec, P)
-    P = P / np.linalg.norm(P, axis=-1, keepdims=True)
-    Q = np.cross(k, P)
-    return P, Q
-
-
 def orbit_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Uniform eccentric anomalies E_k = 2 pi k / n and base weights 1/n."""
     E = 2 * np.pi * np.arange(n) / n

@@ -32,12 +32,16 @@ from scipy.integrate import solve_ivp
 
 from ..attitude import spin_axis_angles
 from ..bodies import System
-from ..elements import mean_from_true
+from ..elements import (
+    cartesian_from_milankovitch,
+    elements_from_milankovitch,
+    in_plane_basis,
+    mean_from_true,
+)
 from ..propagator import FullPropagator, InitialState
 from ..tether import Tether
 from ..trajectory import Trajectory
-from .engine import in_plane_basis
-from .propagators import elements_from_milankovitch, make_averaged_propagator, mean_to_cartesian
+from .propagators import make_averaged_propagator
 
 __all__ = ["osculating_to_mean", "mean_to_osculating", "filter_trajectory", "moving_average", "rod_for_axis",
            "window_samples"]
@@ -123,7 +127,8 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
         # r, v at the window centre (exact from the dense output: K even -> interpolate two samples' states)
         c = full_state_at(system, tether, state0, tc, rtol)
         y = np.concatenate([c[0], c[1], hm])
-        sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14)
+        run = prop.plan_vector(y)
+        sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14, args=(run,))
         y0 = sol.y[:, -1]
         u, w = rod_for_axis(y0[6:9], Om, state0.u)
         return InitialState(y0[0:3], y0[3:6], u, w)
@@ -133,10 +138,11 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
     rc, vc = full_state_at(system, tether, state0, tc, rtol)[:2]
     Mc = _mean_anomaly_in_mean_orbit(rc, Hm, em)
     y = np.concatenate([Hm, em, hm, [Mc]])
-    prop.a_km = float(Hm @ Hm / (mu * (1 - em @ em)))
-    sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14 * np.abs(y).max())
+    run = prop.plan_vector(y)
+    sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14 * np.abs(y).max(),
+                    args=(run,))
     y0 = sol.y[:, -1]
-    r, v = mean_to_cartesian(y0[0:3], y0[3:6], y0[9], mu, prop.a_km)
+    r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
     u, w = rod_for_axis(y0[6:9], Om, state0.u)
     return InitialState(r[0], v[0], u, w)
 

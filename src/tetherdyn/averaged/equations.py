@@ -1,0 +1,224 @@
+"""heyoka equations of the averaged models and their runtime-parameter layouts.
+
+One :class:`ParameterLayout` per model structure names every ``heyoka.par`` entry, so the
+equation builders (:func:`mean_equations`, :func:`spin_equations`) and the propagators'
+parameter vectors (:meth:`ParameterLayout.vector`) read the same list. The formulas are
+those of :mod:`.closed_forms` (paper eqs. 1-4, 9-13; PHYSICS.md 3), :mod:`.compiled_quadrature`
+(J3..Jn and the tide beyond the quadrupole) and :mod:`.second_order` (the attitude at second
+order in n/Omega_perp, docs/averaged.md).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+from dataclasses import dataclass
+
+import heyoka as hy
+import numpy as np
+
+from ..gravity import tidal_acceleration, zonal_acceleration
+from . import closed_forms as cf
+from . import compiled_quadrature as cq
+
+__all__ = ["ParameterLayout", "mean_layout", "spin_layout", "mean_equations", "spin_equations",
+           "compiled_averaged_integrator"]
+
+_VEC = ("0", "1", "2")
+MEAN_NAMES = ("mu", "a", "J2R2", "c_t", "omega", "tid", "kp0", "kp1", "kp2",
+              *(f"e1{q}" for q in _VEC), *(f"e2{q}" for q in _VEC), "n_p", "phase", "r_imp")
+
+
+@dataclass(frozen=True)
+class ParameterLayout:
+    """Names of the runtime parameters ``heyoka.par[k]`` of one compiled structure, in order.
+
+    Parameters
+    ----------
+    names : tuple of str
+        Parameter names; ``par[k]`` holds ``names[k]``.
+    """
+
+    names: tuple[str, ...]
+
+    @functools.cached_property
+    def index(self) -> dict[str, int]:
+        """name -> position in the parameter vector."""
+        return {k: i for i, k in enumerate(self.names)}
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    def pars(self) -> dict[str, hy.expression]:
+        """name -> ``heyoka.par[k]`` expression."""
+        return {k: hy.par[i] for i, k in enumerate(self.names)}
+
+    def vector(self, values: dict[str, float]) -> np.ndarray:
+        """Parameter vector from a name -> value mapping; missing names are 0.
+
+        Raises
+        ------
+        KeyError
+            If ``values`` names a parameter the layout does not have.
+        """
+        p = np.zeros(self.size)
+        for k, v in values.items():
+            p[self.index[k]] = v
+        return p
+
+
+def mean_layout(n_high: int | None) -> ParameterLayout:
+    """Layout of the orbit-/perturber-averaged models: the closed-form constants, plus (``n_high``
+    not None: ``method="compiled"``) :func:`.compiled_quadrature.extra_parameter_names`."""
+    extra = () if n_high is None else tuple(cq.extra_parameter_names(n_high))
+    return ParameterLayout(MEAN_NAMES + extra)
+
+
+def spin_layout(n_zonal: int) -> ParameterLayout:
+    """Layout of the spin-averaged model: mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber
+    (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit)."""
+    return ParameterLayout(("mu", "R", *(f"J{n}" for n in range(2, 2 + n_zonal)), "c_t", "omega",
+                            "r_imp", "mu_p", "rp", "n_p", "phase",
+                            *(f"e1{q}" for q in _VEC), *(f"e2{q}" for q in _VEC)))
+
+
+def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=None, order: int = 1):
+    """Variables, right-hand sides and impact event of the mean-element models (heyoka).
+
+    Parameters
+    ----------
+    kind : {"orbit-averaged", "perturber-averaged"}
+    free, frozen, perturber : bool
+        Attitude integrated; elements frozen; a perturber present.
+    quad : tuple or None
+        (number of J3..Jn, orbit nodes, perturber phases) of ``method="compiled"``.
+    order : {1, 2}
+        Order in n/Omega_perp of the attitude equation (:mod:`.second_order`).
+
+    Returns
+    -------
+    V, rhs, event : list of heyoka variables, list of expressions, expression
+        y = (H [km^2/s], e, h, M [rad]); the event a (1 - |e|) - r_imp.
+    """
+    V = hy.make_vars("Hx", "Hy", "Hz", "ex", "ey", "ez", "hx", "hy", "hz", "M")
+    H, e, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
+    P = mean_layout(None if quad is None else quad[0]).pars()
+    kp = (P["kp0"], P["kp1"], P["kp2"])
+    p = cf.QuadParams(P["mu"], P["a"], P["J2R2"], P["c_t"], P["omega"], P["tid"], kp)
+    if kind == "orbit-averaged":
+        th = P["n_p"] * hy.time + P["phase"]
+        c, s = hy.cos(th), hy.sin(th)
+        rho = tuple(c * P[f"e1{q}"] + s * P[f"e2{q}"] for q in range(3))
+        dH, de, dh, dM = cf.orbit_averaged_rates(H, e, h, rho, p, sqrt=hy.sqrt, attitude=free,
+                                                 perturber=perturber)
+    else:
+        rho = None
+        dH, de, dh, dM = cf.perturber_averaged_rates(H, e, h, p, sqrt=hy.sqrt, attitude=free,
+                                                     perturber=perturber)
+    if free and order == 2:
+        from . import second_order as so
+
+        d2 = so.orbit_second_order_attitude_rate(H, e, h, p, sqrt=hy.sqrt)
+        dh = tuple(dh[q] + d2[q] for q in range(3))
+    if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"
+        dHq, deq = cq.heyoka_terms(kind, H, e, P, *quad, perturber)
+        dH = tuple(dH[i] + dHq[i] for i in range(3))
+        de = tuple(de[i] + deq[i] for i in range(3))
+    n = hy.sqrt(P["mu"] / (P["a"] * P["a"] * P["a"]))
+    zero = hy.expression(0.0)
+    if frozen:
+        dH, de = (zero,) * 3, (zero,) * 3
+    rhs = [*dH, *de, *(dh if free else (zero,) * 3), n + dM]
+    rhs = [x if isinstance(x, hy.expression) else hy.expression(float(x)) for x in rhs]
+    ev = P["a"] * (1.0 - hy.sqrt(cf.dot(e, e))) - P["r_imp"]
+    return V, rhs, ev
+
+
+def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, order: int = 1):
+    """Variables, right-hand sides and impact event of the spin-averaged model (heyoka).
+
+    y = (r [km], v [km/s], h); the event |r|^2 - r_imp^2. ``order = 2`` adds the
+    second-order spin-average attitude terms of :mod:`.second_order`.
+    """
+    V = hy.make_vars("x", "y", "z", "vx", "vy", "vz", "hx", "hy", "hz")
+    r, v, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
+    P = spin_layout(n_zonal).pars()
+    mu, R = P["mu"], P["R"]
+    J = [P[f"J{n}"] for n in range(2, 2 + n_zonal)]
+    c_t, omega, r_imp = P["c_t"], P["omega"], P["r_imp"]
+    mp, rp, n_p, ph = P["mu_p"], P["rp"], P["n_p"], P["phase"]
+    e1 = tuple(P[f"e1{q}"] for q in _VEC)
+    e2 = tuple(P[f"e2{q}"] for q in _VEC)
+    r2 = cf.dot(r, r)
+    r3 = r2 * hy.sqrt(r2)
+    if frozen:
+        a = tuple(-mu * x / r3 for x in r)
+    else:
+        a = zonal_acceleration(r[0], r[1], r[2], mu, R, J, sqrt=hy.sqrt)
+        at = cf.spin_averaged_tether_acceleration(r, h, mu, c_t, sqrt=hy.sqrt)
+        a = tuple(a[q] + at[q] for q in range(3))
+    dh = cf.spin_averaged_attitude_rate(r, h, mu, omega, sqrt=hy.sqrt)
+    d = None
+    if perturber:
+        th = n_p * hy.time + ph
+        c, s = hy.cos(th), hy.sin(th)
+        rho = tuple(rp * (c * e1[q] + s * e2[q]) for q in range(3))
+        if not frozen:
+            gp = tidal_acceleration(r[0], r[1], r[2], rho[0], rho[1], rho[2], mp, sqrt=hy.sqrt)
+            a = tuple(a[q] + gp[q] for q in range(3))
+        d = tuple(c * e1[q] + s * e2[q] for q in range(3))
+        dt = cf.tidal_attitude_rate(d, h, mp / (rp * rp * rp), omega)
+        dh = tuple(dh[q] + dt[q] for q in range(3))
+    if free and order == 2:
+        from . import second_order as so
+
+        tid = mp / (rp * rp * rp) if perturber else 0.0
+        d2 = so.spin_second_order_attitude_rate(r, h, mu, omega, d, tid, sqrt=hy.sqrt)
+        dh = tuple(dh[q] + d2[q] for q in range(3))
+    zero = hy.expression(0.0)
+    rhs = [*v, *a, *(dh if free else (zero,) * 3)]
+    return V, rhs, r2 - r_imp * r_imp
+
+
+@functools.lru_cache(maxsize=32)
+def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float,
+              quad=None, order: int = 1):
+    if kind == "spin-averaged":
+        V, rhs, ev = spin_equations(n_zonal, free, frozen, perturber, order)
+    else:
+        V, rhs, ev = mean_equations(kind, free, frozen, perturber, quad, order)
+    events = [] if frozen else [hy.t_event(ev, direction=hy.event_direction.negative)]
+    # parameters not referenced by the equations (e.g. the impact radius in frozen mode) are
+    # dropped by heyoka: the integrator holds the leading ones only (see the propagators).
+    # The quadrature templates are large: compact mode compiles them ~10x faster.
+    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events,
+                              compact_mode=quad is not None)
+
+
+def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int,
+                                 tol: float, quad=None, order: int = 1):
+    """A fresh copy of the cached compiled template of this structure (no recompilation).
+
+    Parameters
+    ----------
+    kind : str
+        Model name (:data:`tetherdyn.averaged.propagators.MODEL_CLASSES`).
+    free, frozen, perturber : bool
+        Attitude integrated; elements frozen; a perturber present.
+    n_zonal : int
+        Number of zonal coefficients J2..Jn (spin-averaged model only; 0 otherwise).
+    tol : float
+        heyoka tolerance.
+    quad : tuple or None
+        Compiled-quadrature structure (:func:`mean_equations`).
+    order : {1, 2}
+        Averaging order of the attitude.
+
+    Returns
+    -------
+    heyoka.taylor_adaptive
+    """
+    quad = None if quad is None else tuple(int(x) for x in quad)
+    return copy.deepcopy(_template(kind, bool(free), bool(frozen), bool(perturber), int(n_zonal),
+                                   float(tol), quad, int(order)))
