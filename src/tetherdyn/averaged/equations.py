@@ -119,7 +119,7 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
     if free and order == 2:
         from . import second_order as so
 
-        d2 = so.orbit_second_order_attitude_rate(H, e, h, p, sqrt=hy.sqrt)
+        d2 = so.mean_model_second_order_rate(H, e, h, p, sqrt=hy.sqrt)
         dh = tuple(dh[q] + d2[q] for q in range(3))
     if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"
         dHq, deq = cq.heyoka_terms(kind, H, e, P, *quad, perturber)

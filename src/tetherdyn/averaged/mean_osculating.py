@@ -102,12 +102,38 @@ def _elements_of(H, ev, mu):
     return {"a": el["a"], "ecc": el["e"], "i": el["i"], "raan": el["raan"], "argp": el["argp"]}
 
 
+def osculating_spin_rate(state: InitialState) -> float:
+    """Osculating Omega_perp = |u x w|/|u|^2 [rad/s] of a rod state (w = du/dt)."""
+    return float(np.linalg.norm(np.cross(state.u, state.w)) / np.dot(state.u, state.u))
+
+
+def mean_spin_rate_of(system: System, state: InitialState, t_s: float = 0.0) -> float:
+    """Mean spin rate [rad/s] of an osculating rod state at time t_s, eq. (S3) of
+    :mod:`.second_order` (gravity gradient of the primary and of the perturber at the CoM)."""
+    from .second_order import gravity_gradient_tensor, mean_spin_rate
+
+    pt = system.perturber
+    d, tid = None, 0.0
+    if pt is not None:
+        rho = np.asarray(pt.position_km(t_s), float)
+        d, tid = rho / np.linalg.norm(rho), pt.mu_km3_s2 / np.linalg.norm(rho) ** 3
+    N = gravity_gradient_tensor(state.r_km, system.primary.mu_km3_s2, d, tid)
+    u = np.asarray(state.u, float)
+    return mean_spin_rate(u, np.asarray(state.w, float) / np.linalg.norm(u), N)
+
+
 def osculating_to_mean(model: str, system: System, tether: Tether, state0: InitialState,
-                       rtol: float = 1e-12) -> InitialState:
-    """Mean initial state of ``model`` from the osculating ``state0`` (module docstring)."""
+                       rtol: float = 1e-12, averaging_order: int = 1) -> InitialState:
+    """Mean initial state of ``model`` from the osculating ``state0`` (module docstring).
+
+    ``averaging_order = 2`` integrates back with the second-order equations and gives the
+    mean state the mean spin rate of eq. (S3) of :mod:`.second_order` (order 1 keeps the
+    osculating rate: the paper's model).
+    """
     mu = system.primary.mu_km3_s2
     r0, v0 = np.asarray(state0.r_km, float), np.asarray(state0.v_km_s, float)
-    Om = float(np.linalg.norm(np.cross(state0.u, state0.w)) / np.dot(state0.u, state0.u))
+    Om = osculating_spin_rate(state0)
+    Om_model = None if averaging_order == 1 else mean_spin_rate_of(system, state0)
     if model == "spin-averaged":
         W = 2 * math.pi / Om
         K = 64
@@ -122,15 +148,17 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
     tc = 0.5 * (K - 1) * W / K
     hm = full.h.mean(axis=0)
     hm /= np.linalg.norm(hm)
-    prop = make_averaged_propagator(model, system, tether, rtol=1e-10, attitude="free")
+    prop = make_averaged_propagator(model, system, tether, rtol=1e-10, attitude="free",
+                                    averaging_order=averaging_order)
+    Om_out = Om if Om_model is None else Om_model
     if model == "spin-averaged":
         # r, v at the window centre (exact from the dense output: K even -> interpolate two samples' states)
         c = full_state_at(system, tether, state0, tc, rtol)
         y = np.concatenate([c[0], c[1], hm])
-        run = prop.plan_vector(y)
+        run = prop.plan_vector(y, Om_model)
         sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14, args=(run,))
         y0 = sol.y[:, -1]
-        u, w = rod_for_axis(y0[6:9], Om, state0.u)
+        u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
         return InitialState(y0[0:3], y0[3:6], u, w)
     H = np.cross(full.r_km, full.v_km_s)
     ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(full.r_km, axis=1, keepdims=True)
@@ -138,12 +166,12 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
     rc, vc = full_state_at(system, tether, state0, tc, rtol)[:2]
     Mc = _mean_anomaly_in_mean_orbit(rc, Hm, em)
     y = np.concatenate([Hm, em, hm, [Mc]])
-    run = prop.plan_vector(y)
+    run = prop.plan_vector(y, Om_model)
     sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14 * np.abs(y).max(),
                     args=(run,))
     y0 = sol.y[:, -1]
     r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
-    u, w = rod_for_axis(y0[6:9], Om, state0.u)
+    u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
     return InitialState(r[0], v[0], u, w)
 
 
@@ -163,15 +191,19 @@ def _mean_anomaly_in_mean_orbit(r, H, ev) -> float:
 
 
 def mean_to_osculating(model: str, system: System, tether: Tether, mean_state: InitialState,
-                       iterations: int = 4) -> InitialState:
+                       iterations: int = 4, averaging_order: int = 1) -> InitialState:
     """Osculating state whose :func:`osculating_to_mean` is ``mean_state`` (fixed-point iteration
-    on r, v and h; converges linearly with ratio O(J2, n/Omega))."""
+    on r, v and h, and at ``averaging_order = 2`` on the spin rate too; converges linearly with
+    ratio O(J2, n/Omega))."""
     osc = mean_state
-    Om = float(np.linalg.norm(np.cross(mean_state.u, mean_state.w)))
+    Om_target = float(np.linalg.norm(np.cross(mean_state.u, mean_state.w)))
+    Om = Om_target
     for _ in range(iterations):
-        m = osculating_to_mean(model, system, tether, osc)
+        m = osculating_to_mean(model, system, tether, osc, averaging_order=averaging_order)
         dh = mean_state.h - m.h
         h = osc.h + dh
+        if averaging_order == 2:
+            Om = Om + (Om_target - osculating_spin_rate(m))
         u, w = rod_for_axis(h, Om, osc.u)
         osc = InitialState(osc.r_km + (mean_state.r_km - m.r_km), osc.v_km_s + (mean_state.v_km_s - m.v_km_s), u, w)
     return osc

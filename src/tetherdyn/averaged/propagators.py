@@ -325,7 +325,7 @@ class _MeanElementBase(_AveragedBase):
         if self.order == 2 and self.attitude == "free":
             from . import second_order as so
 
-            dh = dh + cf.arr(so.orbit_second_order_attitude_rate(cf.vec(H), cf.vec(e), cf.vec(h), q))
+            dh = dh + cf.arr(so.mean_model_second_order_rate(cf.vec(H), cf.vec(e), cf.vec(h), q))
         n = math.sqrt(self.mu / run.a_km**3)
         if self.frozen:
             dH, de = np.zeros(3), np.zeros(3)

@@ -1,0 +1,247 @@
+"""The spin axis to second order in n/Omega_perp (issue 9; derivation in docs/averaged.md).
+
+A rigid rod (inertia per unit mass c_t about every axis normal to it) spinning at
+Omega = |L|/c_t about h = L/|L| in the quadrupole field of the primary and of the perturber
+obeys exactly
+
+    du/dt = omega x u,   d omega/dt = u x N u,
+    N = (3 mu / r^3) r_hat r_hat^T + 3 tid d_hat d_hat^T                              (S0)
+
+(the Neumann problem: potential per unit mass V = -(c_t/2) u^T N u). Two fast angles are
+removed by near-identity (Lie-Deprit) transformations, each to second order:
+
+* the spin angle phi (frequency Omega; small parameter delta = |N|/Omega^2 ~ (n/Omega)^2):
+  generator W1 = u^T N (L x u)/(4 |L|^2), mean Hamiltonian K2 = (1/2) <{V, W1}>_phi, giving
+
+      dh/dt = -(1/(2 Omega)) h x N h                                               (S1)
+            + (1/(16 Omega^3)) h x [4 N^2 h - (5 h.N h + tr N) N h]                (S2)
+
+  (:func:`spin_second_order_attitude_rate` is S2) and the mean spin rate
+
+      Omega_mean = Omega - (u^T N u - v^T N v)/(4 Omega),   v = h x u              (S3)
+
+  (:func:`mean_spin_rate`), which is conserved exactly by the averaged model (the action);
+* the mean anomaly M (frequency n; small parameter epsilon = n/Omega): S1 along a Kepler
+  orbit is dh/dt = -h x G(M) h with G = (3 mu/(2 Omega r^3)) r_hat r_hat^T; with
+  Gamma = (1/n) INT (G - <G>) dM (zero mean), the second-order mean rate is
+  <T(Gamma, G)>, T(X, Y) = (h x X h) x Y h + h x Y (h x X h). Only two products of
+  in-plane harmonics survive (mirror symmetry of the orbit about its apse line), and in
+  closed form
+
+      dh/dt|_2 = (3 n^3 / (64 Omega^2 eta^6)) { (3 + 2 e^2) (1 - 3 g^2) (h x k)
+                 + c(eta) [ -4 (h.e)(h.q) g k + 2 g^2 ((h.q) e + (h.e) q)
+                            - ((h.e)^2 - (h.q)^2) (k x h) ] }                      (O2)
+
+  with g = h.k, q = k x e, eta = sqrt(1 - e^2), c(eta) = (3 eta^2 + 10 eta + 5)/(1 + eta)^2
+  (:func:`orbit_second_order_attitude_rate`; the two coefficient functions of e were
+  obtained by exact spectral quadrature and identified as these rational functions to
+  1e-16, see docs/averaged.md). The perturber's torque is constant over one orbit, so it
+  has no second-order cross term with the orbit; J2's motion of the orbit plane couples
+  at O(J2 (R/a)^2 epsilon), below O(epsilon^2) for every orbit of interest.
+
+Every function works on 3-tuples (NumPy arrays or heyoka expressions) like
+:mod:`.closed_forms`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from .closed_forms import QuadParams, cross, dot
+
+__all__ = ["mean_spin_rate", "orbit_second_order_attitude_rate", "spin_second_order_attitude_rate",
+           "gravity_gradient_tensor", "orbit_averaged_spin_second_order_rate", "mean_model_second_order_rate"]
+
+
+def _scale(c, v):
+    return (c * v[0], c * v[1], c * v[2])
+
+
+def _add(*vs):
+    return tuple(sum(v[q] for v in vs) for q in range(3))
+
+
+def gravity_gradient_tensor(r_km, mu: float, d_hat=None, tid: float = 0.0) -> np.ndarray:
+    """N of eq. (S0) [1/s^2]: 3 mu r r^T / r^5 + 3 tid d d^T (NumPy, r (3,), d unit (3,))."""
+    r = np.asarray(r_km, float)
+    r2 = float(r @ r)
+    N = 3.0 * mu * np.outer(r, r) / (r2 * r2 * np.sqrt(r2))
+    if d_hat is not None and tid:
+        d = np.asarray(d_hat, float)
+        N = N + 3.0 * tid * np.outer(d, d)
+    return N
+
+
+def mean_spin_rate(u, w, N) -> float:
+    """Mean spin rate Omega_mean [rad/s] of an osculating rod state, eq. (S3).
+
+    Parameters
+    ----------
+    u : array (3,)
+        Rod direction (any length; normalised here).
+    w : array (3,)
+        Rod angular velocity [rad/s] (its component normal to u is the spin).
+    N : array (3, 3)
+        Gravity-gradient tensor of eq. (S0) at the CoM [1/s^2].
+
+    Returns
+    -------
+    float
+        Omega - (u^T N u - v^T N v)/(4 Omega), v = h x u, h = u x w/|u x w|; the error is
+        O(Omega (|N|/Omega^2)^2).
+    """
+    u = np.asarray(u, float) / np.linalg.norm(u)
+    L = np.cross(u, np.asarray(w, float))
+    om = float(np.linalg.norm(L))
+    h = L / om
+    v = np.cross(h, u)
+    return om - float(u @ N @ u - v @ N @ v) / (4.0 * om)
+
+
+def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0,
+                                    sqrt: Callable = np.sqrt):
+    """Second-order spin-average term of dh/dt [1/s], eq. (S2).
+
+    Parameters
+    ----------
+    r : 3-tuple
+        CoM position [km].
+    h : 3-tuple
+        Unit spin axis.
+    mu : float or expression
+        Primary's gravitational parameter [km^3/s^2].
+    omega : float or expression
+        Mean spin rate Omega_perp [rad/s].
+    d_hat : 3-tuple or None
+        Unit direction of the perturber (None: no perturber).
+    tid : float or expression
+        Perturber tidal strength mu_p/rho_p^3 [1/s^2].
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        (1/(16 Omega^3)) h x [4 N^2 h - (5 h.N h + tr N) N h].
+    """
+    r2 = dot(r, r)
+    nu = 3.0 * mu / (r2 * r2 * sqrt(r2))  # N = nu r r^T (+ nu_p d d^T)
+    rh = dot(r, h)
+    Nh = _scale(nu * rh, r)
+    trN = nu * r2
+    hNh = nu * rh * rh
+    N2h = _scale(nu * nu * rh * r2, r)
+    if d_hat is not None:
+        nup = 3.0 * tid
+        dh_ = dot(d_hat, h)
+        rd = dot(r, d_hat)
+        Nh = _add(Nh, _scale(nup * dh_, d_hat))
+        trN = trN + nup
+        hNh = hNh + nup * dh_ * dh_
+        # N^2 h = nu^2 (r.h) r2 r + nu nu_p [(r.h)(r.d) d + (d.h)(r.d) r] + nu_p^2 (d.h) d
+        N2h = _add(N2h, _scale(nu * nup * rh * rd + nup * nup * dh_, d_hat), _scale(nu * nup * dh_ * rd, r))
+    c = 5.0 * hNh + trN
+    x = _add(_scale(4.0, N2h), _scale(-c, Nh))
+    return _scale(1.0 / (16.0 * omega * omega * omega), cross(h, x))
+
+
+def orbit_second_order_attitude_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Second-order orbit-average term of dh/dt [1/s], eq. (O2).
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        Uses ``mu``, ``a`` (mean semi-major axis) and ``omega`` (mean spin rate).
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The O((n/Omega)^2 n) precession term; regular at e = 0 and i = 0.
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    n2 = p.mu / (p.a * p.a * p.a)
+    n3 = n2 * sqrt(n2)
+    coef = 3.0 * n3 / (64.0 * p.omega * p.omega * eta2 * eta2 * eta2)
+    g = dot(h, k)
+    q = cross(k, e)
+    he, hq = dot(h, e), dot(h, q)
+    hxk = cross(h, k)
+    kxh = _scale(-1.0, hxk)
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / ((1.0 + eta) * (1.0 + eta))
+    t_ab = _scale((3.0 + 2.0 * e2) * (1.0 - 3.0 * g * g), hxk)
+    t_ib = _add(_scale(-4.0 * he * hq * g, k), _scale(2.0 * g * g * hq, e), _scale(2.0 * g * g * he, q),
+                _scale(-(he * he - hq * hq), kxh))
+    return _scale(coef, _add(t_ab, _scale(cb, t_ib)))
+
+
+def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Orbit average of the second-order spin term (S2) of the primary, <S2>_M [1/s], eq. (O3).
+
+    <S2>_M = (9 mu^2/(16 Omega^3)) m x h, m = <r^-6 (5 c^3 - 3 c) r_hat>_M, c = r_hat.h. With
+    dM = r^2 df/(a^2 eta) the integrand is a trigonometric polynomial of the true anomaly f
+    (degree 8), integrated exactly:
+
+        a^6 eta^9 m = C_p h_p + C_D D,
+        C_p = -3/2 + 15 s^2/8 + e^2 (-9/2 + 45 s^2/8) + 15 F/8 + e^4 (-9/16 + 85 s^2/128)
+              + 5 e^2 F/16,
+        C_D = -9/4 + 15 s^2/8 - 3 e^2/8 + 5 e^2 s^2/16 + 5 F/64,
+
+    with h_p = h - (h.k) k, s^2 = |h_p|^2, q = k x e, A = h.e, B = h.q, D = A e - B q,
+    F = A^2 - B^2 (no division by e). The perturber's share of (S2) is smaller by
+    tid/n^2 (~1e-4 on the Fig. 7 orbit) and left out here.
+
+    Parameters
+    ----------
+    H, e, h : 3-tuples
+        Mean orbital angular momentum [km^2/s], eccentricity vector, unit spin axis.
+    p : QuadParams
+        Uses ``mu``, ``a`` [km] and ``omega`` (mean spin rate) [rad/s].
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The O((n/Omega)^3 n) term [1/s].
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    g = dot(h, k)
+    hp = _add(h, _scale(-g, k))
+    s2 = 1.0 - g * g
+    q = cross(k, e)
+    A, B = dot(h, e), dot(h, q)
+    D = _add(_scale(A, e), _scale(-B, q))
+    F = A * A - B * B
+    c_hp = (-1.5 + 1.875 * s2 + e2 * (-4.5 + 5.625 * s2) + 1.875 * F
+            + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2) + e2 * F * (40.0 / 128.0))
+    c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
+    m = _add(_scale(c_hp, hp), _scale(c_D, D))
+    a3 = p.a * p.a * p.a
+    eta9 = eta2 * eta2 * eta2 * eta2 * eta
+    coef = 9.0 * p.mu * p.mu / (16.0 * p.omega * p.omega * p.omega * a3 * a3 * eta9)
+    return _scale(coef, cross(m, h))
+
+
+def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """What ``averaging_order = 2`` adds to dh/dt of the orbit- and perturber-averaged models
+    [1/s]: eq. (O2) + eq. (O3)."""
+    return _add(orbit_second_order_attitude_rate(H, e, h, p, sqrt),
+                orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt))

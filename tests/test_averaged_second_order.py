@@ -1,0 +1,147 @@
+"""The spin axis at second order in n/Omega_perp (issue 9): each closed form of
+tetherdyn.averaged.second_order against an independent numerical truth."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from tetherdyn.averaged import closed_forms as cf
+from tetherdyn.averaged import second_order as so
+from tetherdyn.elements import kepler_to_cartesian, milankovitch
+
+MU, A_KM = 4902.800066, 3476.0
+N_MEAN = math.sqrt(MU / A_KM**3)
+
+
+def _orbit(e, rng, n_nodes=4096):
+    i, raan, argp = rng.uniform(0.1, 3.0, 3)
+    M = 2 * np.pi * np.arange(n_nodes) / n_nodes
+    r, v = kepler_to_cartesian(np.full(n_nodes, A_KM), e, i, raan, argp, M, MU)
+    H, ev = milankovitch(r[0], v[0], MU)
+    return r, H, ev
+
+
+def _spectral_antiderivative(x):
+    """Zero-mean antiderivative in M (uniform nodes over one period, axis 0) of x - <x>."""
+    n = x.shape[0]
+    k = np.fft.fftfreq(n, 1.0 / n)[:, None, None]
+    X = np.fft.fft(x - x.mean(axis=0), axis=0)
+    X[0] = 0.0
+    return np.fft.ifft(np.where(k != 0, X / (1j * np.where(k != 0, k, 1)), 0.0), axis=0).real
+
+
+@pytest.mark.parametrize("e", [0.0, 0.1, 0.45, 0.8])
+def test_orbit_second_order_closed_form_equals_numerical_averaging(e):
+    """(O2) = <T(Gamma, G)>_M with Gamma and G from the Kepler orbit by FFT (no closed form)."""
+    rng = np.random.default_rng(int(100 * e) + 1)
+    omega = 30.0 * N_MEAN
+    r, H, ev = _orbit(e, rng)
+    rn = np.linalg.norm(r, axis=1)
+    rh = r / rn[:, None]
+    G = (1.5 * MU / (omega * rn**3))[:, None, None] * np.einsum("ki,kj->kij", rh, rh)
+    Gam = _spectral_antiderivative(G) / N_MEAN
+    for _ in range(3):
+        h = rng.normal(size=3)
+        h /= np.linalg.norm(h)
+        Xh = np.einsum("kij,j->ki", Gam, h)
+        Yh = np.einsum("kij,j->ki", G, h)
+        a = np.cross(h, Xh)
+        T = np.cross(a, Yh) + np.cross(h, np.einsum("kij,kj->ki", G, a))
+        ref = T.mean(axis=0)
+        got = np.array(so.orbit_second_order_attitude_rate(tuple(H), tuple(ev), tuple(h),
+                                                           cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)))
+        assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref)) + 1e-30, (got, ref)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.3, 0.7])
+def test_orbit_average_of_spin_second_order_term(e):
+    """(O3) = the mean over uniform mean anomalies of (S2) along the orbit."""
+    rng = np.random.default_rng(7 + int(10 * e))
+    omega = 30.0 * N_MEAN
+    r, H, ev = _orbit(e, rng)
+    h = rng.normal(size=3)
+    h /= np.linalg.norm(h)
+    S2 = np.array(so.spin_second_order_attitude_rate(cf.vec(r), cf.vec(np.broadcast_to(h, r.shape)), MU, omega))
+    ref = S2.mean(axis=1)
+    got = np.array(so.orbit_averaged_spin_second_order_rate(tuple(H), tuple(ev), tuple(h),
+                                                            cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)))
+    assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
+def _neumann_run(N, omega0, h0, u0, n_win, K=64):
+    """Exact rigid rod du/dt = w x u, dw/dt = u x N u; h filtered over each spin period."""
+    P = 2 * math.pi / omega0
+    tg = np.arange(n_win * K + 1) * P / K
+
+    def f(t, y):
+        u, w = y[:3], y[3:]
+        return np.concatenate([np.cross(w, u), np.cross(u, N @ u)])
+
+    sol = solve_ivp(f, (0.0, tg[-1]), np.concatenate([u0, omega0 * h0]), method="DOP853", t_eval=tg,
+                    rtol=1e-13, atol=1e-13)
+    h = sol.y[3:].T / np.linalg.norm(sol.y[3:].T, axis=1, keepdims=True)
+    c = np.cumsum(np.vstack([np.zeros(3), h[:-1]]), axis=0)
+    hm = (c[K:] - c[:-K]) / K
+    hm /= np.linalg.norm(hm, axis=1, keepdims=True)
+    return tg[: len(hm)] + 0.5 * (K - 1) * P / K, hm
+
+
+def test_spin_second_order_against_exact_rod():
+    """(S2) + (S3) against the exact rod in a fixed gravity gradient (primary + perturber):
+    the second-order mean axis tracks the exact one >= 50x closer than the first-order one."""
+    rh = np.array([0.2, 0.5, -0.4]) / np.linalg.norm([0.2, 0.5, -0.4])
+    d = np.array([-0.6, 0.1, 0.3]) / np.linalg.norm([-0.6, 0.1, 0.3])
+    nu, nup = 1.0, 0.3  # N = nu r r^T + nu_p d d^T, i.e. mu = nu/3 at r = 1, tid = nu_p/3
+    N = nu * np.outer(rh, rh) + nup * np.outer(d, d)
+    omega0 = 10.0
+    h0 = np.array([0.3, 0.7, 0.5]) / np.linalg.norm([0.3, 0.7, 0.5])
+    u0 = np.cross(h0, [1.0, 0.0, 0.0])
+    u0 /= np.linalg.norm(u0)
+    tc, hm = _neumann_run(N, omega0, h0, u0, 50, K=32)
+    om_mean = so.mean_spin_rate(u0, omega0 * np.cross(h0, u0), N)
+    assert om_mean == pytest.approx(omega0 - 0.25 * (u0 @ N @ u0 - np.cross(h0, u0) @ N @ np.cross(h0, u0)) / omega0)
+
+    def g(t, h, order, om):
+        dh = -np.cross(h, N @ h) / (2 * om)
+        if order == 2:
+            dh = dh + np.array(so.spin_second_order_attitude_rate(tuple(rh), tuple(h), nu / 3, om, tuple(d), nup / 3))
+        return dh
+
+    errs = {}
+    for order, om in ((1, omega0), (2, om_mean)):
+        s = solve_ivp(g, (tc[0], tc[-1]), hm[0], t_eval=tc[::32], args=(order, om), rtol=1e-12, atol=1e-14,
+                      method="DOP853")
+        errs[order] = float(np.max(np.arccos(np.clip(np.sum(s.y.T * hm[::32], axis=1), -1, 1))))
+    moved = math.acos(float(hm[0] @ hm[-1]))
+    print(f"exact rod, Omega/sqrt(|N|) = 10: axis moves {math.degrees(moved):.1f} deg; error order 1 "
+          f"{math.degrees(errs[1]):.2e} deg, order 2 {math.degrees(errs[2]):.2e} deg")
+    assert moved > 0.1
+    assert errs[2] < errs[1] / 50
+
+
+def test_mean_spin_rate_is_the_filtered_spin_rate():
+    """(S3): the mean |L| of the exact rod over one spin period equals Omega_mean to O(delta^2)."""
+    rh = np.array([0.6, -0.2, 0.77]) / np.linalg.norm([0.6, -0.2, 0.77])
+    N = np.outer(rh, rh)
+    omega0 = 20.0
+    h0 = np.array([0.1, 0.9, 0.4]) / np.linalg.norm([0.1, 0.9, 0.4])
+    u0 = rh - (rh @ h0) * h0  # rod along the radial's projection: the largest correction
+    u0 /= np.linalg.norm(u0)
+    P = 2 * math.pi / omega0
+    t = np.arange(256) * P / 256
+
+    def f(t, y):
+        u, w = y[:3], y[3:]
+        return np.concatenate([np.cross(w, u), np.cross(u, N @ u)])
+
+    sol = solve_ivp(f, (0.0, t[-1]), np.concatenate([u0, omega0 * h0]), t_eval=t, rtol=1e-13, atol=1e-13,
+                    method="DOP853")
+    filtered = float(np.mean(np.linalg.norm(sol.y[3:], axis=0)))
+    om = so.mean_spin_rate(u0, omega0 * np.cross(h0, u0), N)
+    delta = 1.0 / omega0**2
+    assert abs(om - omega0) > 0.1 * delta * omega0  # the correction is not empty
+    assert abs(om - filtered) < 2 * delta**2 * omega0
