@@ -40,7 +40,8 @@ def make_propagator(sc: Scenario):
         raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
 
     return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
-                                    attitude=sc.propagation.attitude)
+                                    attitude=sc.propagation.attitude,
+                                    averaging_order=sc.propagation.averaging_order)
 
 
 def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
@@ -64,10 +65,12 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
         from .averaged.mean_osculating import mean_to_osculating
 
         # mean (orbit-averaged) elements -> the osculating start whose one-orbit average they are
-        s0 = mean_to_osculating("orbit-averaged", sc.system, sc.make_tether(), s0)
+        s0 = mean_to_osculating("orbit-averaged", sc.system, sc.make_tether(), s0,
+                                averaging_order=sc.propagation.averaging_order)
     if sc.propagation.model != "full" and sc.orbit.kind == "osculating":
         from .averaged import osculating_to_mean
 
-        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0)
+        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0,
+                                averaging_order=sc.propagation.averaging_order)
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
     return prop.propagate(s0, grid, progress=progress)

@@ -37,6 +37,8 @@ Example::
     output_step_s = 600.0
     rtol = 1e-12
     attitude = "free"          # "fixed": h held at its initial direction (averaged models)
+    averaging_order = 2        # averaged models: 1 = the paper's first order, 2 = the spin axis
+                               # to second order in n/Omega_perp (docs/averaged.md)
 """
 
 from __future__ import annotations
@@ -95,6 +97,7 @@ class PropagationSpec:
     output_step_s: float = 600.0
     rtol: float = 1e-12
     attitude: str = "free"
+    averaging_order: int = 2
 
 
 @dataclass(frozen=True)
@@ -273,6 +276,10 @@ def from_dict(d: dict) -> Scenario:
             gk[k] = _str("propagation", k, v, MODELS)
         elif k == "attitude":
             gk[k] = _str("propagation", k, v, ("free", "fixed"))
+        elif k == "averaging_order":
+            if isinstance(v, bool) or v not in (1, 2):
+                raise InputError(f"[propagation] averaging_order must be 1 or 2, got {v!r}")
+            gk[k] = int(v)
         else:
             gk[k] = _num("propagation", k, v)
     prop = PropagationSpec(**gk)

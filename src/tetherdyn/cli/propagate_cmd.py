@@ -19,6 +19,9 @@ def register(sub) -> None:
                         "rotated to ICRF with the body's IAU mean pole (for Orekit/GMAT)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
+    p.add_argument("--averaging-order", type=int, choices=[1, 2],
+                   help="override [propagation] averaging_order (averaged models: 1 = the paper's, "
+                        "2 = spin axis to second order in n/Omega_perp)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -32,6 +35,8 @@ def run(args) -> int:
     sc = scn.load(args.scenario)
     if args.model:
         sc = sc.with_value("propagation.model", args.model)
+    if args.averaging_order is not None:
+        sc = sc.with_value("propagation.averaging_order", args.averaging_order)
     if args.duration_days is not None:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"

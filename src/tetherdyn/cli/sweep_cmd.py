@@ -15,6 +15,8 @@ def register(sub) -> None:
     p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--averaging-order", type=int, choices=[1, 2],
+                   help="override the base scenario's [propagation] averaging_order (averaged models)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -23,6 +25,12 @@ def run(args) -> int:
     from ..sweep import load_sweep, parts_dir_for, run_sweep
 
     spec = load_sweep(args.sweep)
+    if args.averaging_order is not None:
+        import dataclasses
+
+        base = {**spec.base, "propagation": {**spec.base.get("propagation", {}),
+                                             "averaging_order": args.averaging_order}}
+        spec = dataclasses.replace(spec, base=base)
     out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
     try:  # SIGTERM arrives as KeyboardInterrupt too (tetherdyn.cli.main)
         _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
