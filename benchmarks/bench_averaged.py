@@ -4,7 +4,9 @@ Prints: the perturber-averaged model's wall time for 38 months after warm-up (h 
 h free), the full model's wall time for the same 38 months (h held / free; ``--quick``: 30 days
 scaled linearly, said so in the output), their ratio (required >= 1e4), and the numerical
 averaging engine's cost per averaged derivative; with the full LP165P field, the compiled
-quadrature path (``method="compiled"``) against the engine path. Run: python benchmarks/bench_averaged.py
+quadrature path (``method="compiled"``) against the engine path; first, the cost of
+``averaging_order = 2`` against order 1 for each averaged model (``--orders``: that part only).
+Run: python benchmarks/bench_averaged.py
 """
 
 from __future__ import annotations
@@ -33,12 +35,37 @@ def best_of(f, n=5):
     return best
 
 
+def order_costs(system, moon, tether, s0, grid) -> None:
+    """averaging_order 2 vs 1 (issue 9): same case, same rtol, best of 7 interleaved after warm-up."""
+    from tetherdyn.averaged import make_averaged_propagator
+
+    cases = [("perturber-averaged", system, grid, {}), ("orbit-averaged", system, grid, {}),
+             ("perturber-averaged", moon, grid, {"method": "compiled"}),
+             ("spin-averaged", system, grid[:10], {})]
+    for model, sysm, g, kw in cases:
+        props = {o: make_averaged_propagator(model, sysm, tether, rtol=1e-10, averaging_order=o, **kw)
+                 for o in (1, 2)}
+        wall = {1: math.inf, 2: math.inf}
+        for p in props.values():
+            p.propagate(s0, g)  # warm-up: compiles (or fetches) the template
+        for _ in range(7):  # interleaved, best of 7 each: the machine's load hits both alike
+            for o, p in props.items():
+                wall[o] = min(wall[o], best_of(lambda: p.propagate(s0, g), 1))
+        field = "Moon J2..J7 compiled" if kw else "J2 + Earth"
+        print(f"{model} ({field}, h free, rtol 1e-10, {g[-1] / DAY:.0f} days): order 1 {1e3 * wall[1]:.2f} ms, "
+              f"order 2 {1e3 * wall[2]:.2f} ms per propagate(); RATIO order 2 / order 1 = {wall[2] / wall[1]:.2f} "
+              f"(required <= 2)")
+
+
 def main() -> None:
     moon = system_preset("moon")
     system = replace(moon, primary=moon.primary.with_zonal((moon.primary.J2,)))  # the paper keeps J2 only
     tether = Tether.from_period(40.0, 600.0)
     s0 = initial_state(system, 2 * 1738.0, 0.1, math.radians(51.601812), 0.0, math.radians(90.0), 0.0, tether=tether)
     grid = np.linspace(0.0, MONTHS38, 167)  # weekly output (Fig. 7 resolution)
+    order_costs(system, moon, tether, s0, grid)
+    if "--orders" in sys.argv:
+        return
     res = {}
     # rtol 1e-7: the averaging error against the full model (~1e-3 relative over 60 days, see
     # tests/test_averaged_models.py) dominates; the integration error at 1e-7 is measured below
