@@ -145,3 +145,30 @@ def test_mean_spin_rate_is_the_filtered_spin_rate():
     delta = 1.0 / omega0**2
     assert abs(om - omega0) > 0.1 * delta * omega0  # the correction is not empty
     assert abs(om - filtered) < 2 * delta**2 * omega0
+
+
+@pytest.mark.parametrize("e", [0.0, 0.2, 0.6])
+def test_second_order_potential_gives_the_attitude_term_and_the_orbit_reaction(e):
+    """(P2): -h x dPhi2/dh/(c_t Omega) is (O2), and the Milankovitch rates of Phi2 equal those
+    of its finite-difference gradients (both checked numerically)."""
+    p = cf.QuadParams(MU, A_KM, 0.0, 400.0, 30.0 * N_MEAN)
+    r, v = kepler_to_cartesian(A_KM, e, 0.7, 0.4, 1.3, 0.3, MU)
+    H, ev = milankovitch(r, v, MU)
+    h = np.array([0.3, -0.8, 0.52]) / np.linalg.norm([0.3, -0.8, 0.52])
+
+    def phi(Hx, ex, hx):
+        return so.second_order_potential(tuple(Hx), tuple(ex), tuple(hx), p)
+
+    def grad(f, x, step):
+        return np.array([(f(x + d) - f(x - d)) / (2 * step) for d in np.eye(3) * step])
+
+    gh = grad(lambda x: phi(H, ev, x), h, 1e-6)
+    o2 = np.array(so.orbit_second_order_attitude_rate(tuple(H), tuple(ev), tuple(h), p))
+    assert np.max(np.abs(-np.cross(h, gh) / (p.c_t * p.omega) - o2)) < 1e-8 * np.max(np.abs(o2))
+    gH = grad(lambda x: phi(x, ev, h), H, 1e-3 * np.linalg.norm(H))
+    ge = grad(lambda x: phi(H, x, h), ev, 1e-6)
+    dH = -(np.cross(H, gH) + np.cross(ev, ge))
+    de = -np.cross(H, ge) / (MU * A_KM) - np.cross(ev, gH)
+    dH2, de2 = (np.array(x) for x in so.second_order_orbit_rates(tuple(H), tuple(ev), tuple(h), p))
+    assert np.max(np.abs(dH2 - dH)) < 1e-5 * np.max(np.abs(dH))
+    assert np.max(np.abs(de2 - de)) < 1e-5 * np.max(np.abs(de)) + 1e-25

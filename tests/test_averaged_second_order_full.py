@@ -134,3 +134,19 @@ def test_period_residual_falls_at_the_predicted_order(period_residuals):
     assert s["orbit-averaged", 2] > 1.8
     assert 1.7 < s["spin-averaged", 1] < 2.4
     assert s["spin-averaged", 2] > 3.0
+
+
+def test_paper_series_functions_order_1_and_2():
+    """tetherdyn.paper.second_order_series on a short Fig. 2a run: both orders, both models."""
+    from tetherdyn.paper.second_order_series import attitude_series, period_residuals
+
+    tether = fig7_tether(600.0)
+    s0 = fig7_state(SYSTEM, tether, FIG7["i_deg"], 20.0)
+    T0 = _osc_period(s0)
+    full = FullPropagator(SYSTEM, tether, rtol=1e-11).propagate(s0, np.arange(int(4 * DAY / T0) * 64) * T0 / 64)
+    ser = attitude_series(full, s0, rtol=1e-11)
+    for m in ("orbit-averaged", "spin-averaged"):
+        assert len(ser[f"phi1_deg_{m}_o2"]) == len(ser[f"err_deg_{m}_o2"]) > 10
+        assert float(ser[f"rms_deg_{m}_o2"]) < float(ser[f"rms_deg_{m}_o1"])
+    res = period_residuals(full, s0, rtol=1e-11)
+    assert res["period_full_s"] > 0 and abs(res["res_orbit-averaged_o1"]) < 0.1

@@ -121,6 +121,9 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
 
         d2 = so.mean_model_second_order_rate(H, e, h, p, sqrt=hy.sqrt)
         dh = tuple(dh[q] + d2[q] for q in range(3))
+        dH2, de2 = so.second_order_orbit_rates(H, e, h, p, sqrt=hy.sqrt)
+        dH = tuple(dH[q] + dH2[q] for q in range(3))
+        de = tuple(de[q] + de2[q] for q in range(3))
     if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"
         dHq, deq = cq.heyoka_terms(kind, H, e, P, *quad, perturber)
         dH = tuple(dH[i] + dHq[i] for i in range(3))

@@ -326,6 +326,8 @@ class _MeanElementBase(_AveragedBase):
             from . import second_order as so
 
             dh = dh + cf.arr(so.mean_model_second_order_rate(cf.vec(H), cf.vec(e), cf.vec(h), q))
+            dH2, de2 = so.second_order_orbit_rates(cf.vec(H), cf.vec(e), cf.vec(h), q)
+            dH, de = dH + cf.arr(dH2), de + cf.arr(de2)
         n = math.sqrt(self.mu / run.a_km**3)
         if self.frozen:
             dH, de = np.zeros(3), np.zeros(3)

@@ -38,6 +38,19 @@ removed by near-identity (Lie-Deprit) transformations, each to second order:
   1e-16, see docs/averaged.md). The perturber's torque is constant over one orbit, so it
   has no second-order cross term with the orbit; J2's motion of the orbit plane couples
   at O(J2 (R/a)^2 epsilon), below O(epsilon^2) for every orbit of interest.
+  (O2) derives from the mean second-order potential
+
+      Phi2 = -(3 c_t n^3/(64 Omega eta^6)) g [(3 + 2 e^2)(1 - g^2) + c(eta) F],
+      F = (h.e)^2 - (h.q)^2                                                        (P2)
+
+  (-h x dPhi2/dh/(c_t Omega) = O2); its Milankovitch equations are the reaction of the
+  spin axis's short-period motion on the orbit, relative O(epsilon) to the tether's own
+  orbit effect (:func:`second_order_orbit_rates`), and
+* the orbit average of (S2), eq. (O3) (:func:`orbit_averaged_spin_second_order_rate`).
+
+``averaging_order = 2`` means: the spin-averaged model carries S1 + S2 with the mean spin
+rate S3; the orbit- and perturber-averaged models carry the first-order closed forms plus
+O2 + O3 in dh/dt and the rates of P2 in dH/dt, de/dt, with the mean spin rate S3.
 
 Every function works on 3-tuples (NumPy arrays or heyoka expressions) like
 :mod:`.closed_forms`.
@@ -245,3 +258,66 @@ def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqr
     [1/s]: eq. (O2) + eq. (O3)."""
     return _add(orbit_second_order_attitude_rate(H, e, h, p, sqrt),
                 orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt))
+
+
+def second_order_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Mean second-order potential per unit mass Phi2 [km^2/s^2] of the orbit average, eq. (P2).
+
+    Phi2 = -(3 c_t n^3 / (64 Omega eta^6)) g [(3 + 2 e^2)(1 - g^2) + c(eta) F],
+    g = h.k, F = (h.e)^2 - (h.(k x e))^2, c(eta) as in eq. (O2). It is the Lie-Deprit
+    K2 = (1/2) <{W1, V}> of the orbit average of the spin-averaged tether potential; the
+    attitude equation -h x dPhi2/dh /(c_t Omega) is eq. (O2) (tested), and the Milankovitch
+    equations of Phi2 (:func:`second_order_orbit_rates`) are the reaction of the spin axis's
+    short-period motion on the orbit. Odd in g: it depends on the sense of the spin.
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    g = dot(h, k)
+    A, B = dot(h, e), dot(h, cross(k, e))
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / ((1.0 + eta) * (1.0 + eta))
+    n2 = p.mu / (p.a * p.a * p.a)
+    C = -3.0 * p.c_t * n2 * sqrt(n2) / (64.0 * p.omega)
+    S = (3.0 + 2.0 * e2) * (1.0 - g * g) + cb * (A * A - B * B)
+    return C * g * S / (eta2 * eta2 * eta2)
+
+
+def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """(dH/dt, de/dt) of :func:`second_order_potential` by the Milankovitch equations, eq. (P2).
+
+    dH/dt = -(H x dPhi2/dH + e x dPhi2/de),  de/dt = -(H x dPhi2/de)/(mu a) - e x dPhi2/dH,
+    with the gradients of the extension written in :func:`second_order_potential` (a fixed).
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    g = dot(h, k)
+    q = cross(k, e)
+    A, B = dot(h, e), dot(h, q)
+    F = A * A - B * B
+    op = 1.0 + eta
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    n2 = p.mu / (p.a * p.a * p.a)
+    C = -3.0 * p.c_t * n2 * sqrt(n2) / (64.0 * p.omega)
+    ie6 = 1.0 / (eta2 * eta2 * eta2)
+    w = 3.0 + 2.0 * e2
+    S = w * (1.0 - g * g) + cb * F
+    # d/dH
+    dg_dH = _scale(1.0 / Hn, _add(h, _scale(-g, k)))
+    exh = cross(e, h)
+    dB_dH = _scale(1.0 / Hn, _add(exh, _scale(-B, k)))
+    dS_dH = _add(_scale(-2.0 * g * w, dg_dH), _scale(-2.0 * cb * B, dB_dH))
+    dP_dH = _scale(C * ie6, _add(_scale(S, dg_dH), _scale(g, dS_dH)))
+    # d/de
+    hxk = cross(h, k)
+    dF_de = _add(_scale(2.0 * A, h), _scale(-2.0 * B, hxk))
+    dS_de = _add(_scale(4.0 * (1.0 - g * g) + 4.0 * F / (op * op * op), e), _scale(cb, dF_de))
+    dP_de = _scale(C * g, _add(_scale(6.0 * ie6 / eta2 * S, e), _scale(ie6, dS_de)))
+    dH = _scale(-1.0, _add(cross(H, dP_dH), cross(e, dP_de)))
+    ma = p.mu * p.a
+    de = _add(_scale(-1.0 / ma, cross(H, dP_de)), _scale(-1.0, cross(e, dP_dH)))
+    return dH, de
