@@ -172,3 +172,18 @@ def test_second_order_potential_gives_the_attitude_term_and_the_orbit_reaction(e
     dH2, de2 = (np.array(x) for x in so.second_order_orbit_rates(tuple(H), tuple(ev), tuple(h), p))
     assert np.max(np.abs(dH2 - dH)) < 1e-5 * np.max(np.abs(dH))
     assert np.max(np.abs(de2 - de)) < 1e-5 * np.max(np.abs(de)) + 1e-25
+
+
+@pytest.mark.parametrize("e", [0.0, 0.35])
+def test_combined_second_order_rates_equal_the_separate_formulas(e):
+    """mean_second_order_rates (what the models compile) = (P2) rates and (O2) + (O3)."""
+    p = cf.QuadParams(MU, A_KM, 0.0, 400.0, 25.0 * N_MEAN)
+    r, v = kepler_to_cartesian(A_KM, e, 1.1, 0.2, 0.5, 2.0, MU)
+    H, ev = milankovitch(r, v, MU)
+    h = np.array([-0.4, 0.2, 0.89]) / np.linalg.norm([-0.4, 0.2, 0.89])
+    args = (tuple(H), tuple(ev), tuple(h), p)
+    dH, de, dh = (np.array(x) for x in so.mean_second_order_rates(*args))
+    dH2, de2 = (np.array(x) for x in so.second_order_orbit_rates(*args))
+    dh2 = np.array(so.mean_model_second_order_rate(*args))
+    for x, y in ((dH, dH2), (de, de2), (dh, dh2)):
+        assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(y)) + 1e-300

@@ -68,11 +68,15 @@ class ParameterLayout:
         return p
 
 
-def mean_layout(n_high: int | None) -> ParameterLayout:
+SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_O3")
+
+
+def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:
     """Layout of the orbit-/perturber-averaged models: the closed-form constants, plus (``n_high``
-    not None: ``method="compiled"``) :func:`.compiled_quadrature.extra_parameter_names`."""
+    not None: ``method="compiled"``) :func:`.compiled_quadrature.extra_parameter_names`, plus at
+    ``order = 2`` the constants of :func:`.second_order.second_order_constants`."""
     extra = () if n_high is None else tuple(cq.extra_parameter_names(n_high))
-    return ParameterLayout(MEAN_NAMES + extra)
+    return ParameterLayout(MEAN_NAMES + extra + (SECOND_ORDER_NAMES if order == 2 else ()))
 
 
 def spin_layout(n_zonal: int) -> ParameterLayout:
@@ -103,7 +107,7 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
     """
     V = hy.make_vars("Hx", "Hy", "Hz", "ex", "ey", "ez", "hx", "hy", "hz", "M")
     H, e, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
-    P = mean_layout(None if quad is None else quad[0]).pars()
+    P = mean_layout(None if quad is None else quad[0], order).pars()
     kp = (P["kp0"], P["kp1"], P["kp2"])
     p = cf.QuadParams(P["mu"], P["a"], P["J2R2"], P["c_t"], P["omega"], P["tid"], kp)
     if kind == "orbit-averaged":
@@ -119,9 +123,9 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
     if free and order == 2:
         from . import second_order as so
 
-        d2 = so.mean_model_second_order_rate(H, e, h, p, sqrt=hy.sqrt)
+        consts = tuple(P[k] for k in SECOND_ORDER_NAMES)
+        dH2, de2, d2 = so.mean_second_order_rates(H, e, h, p, sqrt=hy.sqrt, consts=consts)
         dh = tuple(dh[q] + d2[q] for q in range(3))
-        dH2, de2 = so.second_order_orbit_rates(H, e, h, p, sqrt=hy.sqrt)
         dH = tuple(dH[q] + dH2[q] for q in range(3))
         de = tuple(de[q] + de2[q] for q in range(3))
     if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"

@@ -57,7 +57,7 @@ from ..trajectory import Trajectory
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
 from .engine import AveragingEngine, SpinAveragedModel
-from .equations import compiled_averaged_integrator, mean_layout, spin_layout
+from .equations import SECOND_ORDER_NAMES, compiled_averaged_integrator, mean_layout, spin_layout
 
 __all__ = ["SpinAveragedPropagator", "OrbitAveragedPropagator", "PerturberAveragedPropagator",
            "make_averaged_propagator", "mean_state_from_initial", "mean_to_cartesian",
@@ -305,10 +305,14 @@ class _MeanElementBase(_AveragedBase):
             vals.update({f"e1{i}": e1[i] for i in range(3)})
             vals.update({f"e2{i}": e2[i] for i in range(3)})
             vals["n_p"], vals["phase"] = pt.mean_motion_rad_s, pt.phase_rad
-        lay = mean_layout(None if quad is None else quad[0])
+        lay = mean_layout(None if quad is None else quad[0], self.order)
         if quad is not None:
             extra = cq.extra_parameters(self.system, y0[0:3])
             vals.update(dict(zip(cq.extra_parameter_names(quad[0]), extra)))
+        if self.order == 2:
+            from . import second_order as so
+
+            vals.update(dict(zip(SECOND_ORDER_NAMES, so.second_order_constants(q))))
         return lay.vector(vals)
 
     def impact_function(self, y, run: RunPlan) -> float:
@@ -325,9 +329,8 @@ class _MeanElementBase(_AveragedBase):
         if self.order == 2 and self.attitude == "free":
             from . import second_order as so
 
-            dh = dh + cf.arr(so.mean_model_second_order_rate(cf.vec(H), cf.vec(e), cf.vec(h), q))
-            dH2, de2 = so.second_order_orbit_rates(cf.vec(H), cf.vec(e), cf.vec(h), q)
-            dH, de = dH + cf.arr(dH2), de + cf.arr(de2)
+            dH2, de2, d2 = so.mean_second_order_rates(cf.vec(H), cf.vec(e), cf.vec(h), q)
+            dH, de, dh = dH + cf.arr(dH2), de + cf.arr(de2), dh + cf.arr(d2)
         n = math.sqrt(self.mu / run.a_km**3)
         if self.frozen:
             dH, de = np.zeros(3), np.zeros(3)

@@ -321,3 +321,66 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     ma = p.mu * p.a
     de = _add(_scale(-1.0 / ma, cross(H, dP_de)), _scale(-1.0, cross(e, dP_dH)))
     return dH, de
+
+
+def second_order_constants(p: QuadParams) -> tuple:
+    """(3 n^3/(64 Omega^2), 3 c_t n^3/(64 Omega), 9 mu^2/(16 Omega^3 a^6)) of eqs. (O2), (P2), (O3)
+    (numbers, or heyoka parameters precomputed per run: the templates then skip these products)."""
+    n2 = p.mu / (p.a * p.a * p.a)
+    n3 = n2 * np.sqrt(n2)
+    a3 = p.a * p.a * p.a
+    om = p.omega
+    return (3.0 * n3 / (64.0 * om * om), 3.0 * p.c_t * n3 / (64.0 * om),
+            9.0 * p.mu * p.mu / (16.0 * om * om * om * a3 * a3))
+
+
+def mean_second_order_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, orbit: bool = True,
+                            consts: tuple | None = None):
+    """(dH/dt, de/dt, dh/dt) that ``averaging_order = 2`` adds to the orbit- and perturber-averaged
+    models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) in dh/dt.
+
+    The same sums as :func:`second_order_orbit_rates`, :func:`orbit_second_order_attitude_rate`
+    and :func:`orbit_averaged_spin_second_order_rate`, with (O2) written as
+    -h x dPhi2/dh/(c_t Omega) so that the three share their subexpressions (half the operations
+    in the compiled templates).
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    g = dot(h, k)
+    q = cross(k, e)
+    A, B = dot(h, e), dot(h, q)
+    F = A * A - B * B
+    op = 1.0 + eta
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    kO2, kP2, kO3 = second_order_constants(p) if consts is None else consts
+    ie6 = 1.0 / (eta2 * eta2 * eta2)
+    w = 3.0 + 2.0 * e2
+    S = w * (1.0 - g * g) + cb * F
+    # attitude, eq. (O2): dh = -(Cp/Omega) h x [S k + g dS/dh], dS/dh = -2 g w k + 2 cb (A e - B q)
+    D = _add(_scale(A, e), _scale(-B, q))
+    gradh = _add(_scale(S - 2.0 * g * g * w, k), _scale(2.0 * g * cb, D))
+    dh = _scale(kO2 * ie6, cross(h, gradh))
+    # attitude, eq. (O3)
+    hp = _add(h, _scale(-g, k))
+    s2 = 1.0 - g * g
+    c_hp = (-1.5 + 1.875 * s2 + e2 * (-4.5 + 5.625 * s2) + 1.875 * F
+            + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2) + e2 * F * (40.0 / 128.0))
+    c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
+    c3 = kO3 * ie6 / (eta2 * eta)
+    dh = _add(dh, _scale(c3, cross(_add(_scale(c_hp, hp), _scale(c_D, D)), h)))
+    if not orbit:
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dh
+    # orbit, eq. (P2): Milankovitch equations of Phi2 = c_t Cp g S
+    C = -kP2 * ie6  # Phi2 = C g S
+    dg_dH = _scale(1.0 / Hn, hp)
+    dB_dH = _scale(1.0 / Hn, _add(cross(e, h), _scale(-B, k)))
+    dP_dH = _scale(C, _add(_scale(S - 2.0 * g * g * w, dg_dH), _scale(-2.0 * g * cb * B, dB_dH)))
+    dF_de = _add(_scale(2.0 * A, h), _scale(-2.0 * B, cross(h, k)))
+    dS_de = _add(_scale(4.0 * s2 + 4.0 * F / (op * op * op), e), _scale(cb, dF_de))
+    dP_de = _scale(C * g, _add(_scale(6.0 * S / eta2, e), dS_de))
+    dH = _scale(-1.0, _add(cross(H, dP_dH), cross(e, dP_de)))
+    de = _add(_scale(-1.0 / (p.mu * p.a), cross(H, dP_de)), _scale(-1.0, cross(e, dP_dH)))
+    return dH, de, dh
