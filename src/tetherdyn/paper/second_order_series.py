@@ -43,7 +43,8 @@ def _averaged_filtered(model: str, order: int, full: Trajectory, s0: InitialStat
     return tr.t_s[1:], tr.h[1:], H
 
 
-def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12) -> dict[str, np.ndarray]:
+def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
+                    window_s: float | None = None) -> dict[str, np.ndarray]:
     """Spin-axis angles of the filtered full run and of both averaged models at orders 1 and 2.
 
     Parameters
@@ -55,6 +56,9 @@ def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12) -> 
         Its osculating start.
     rtol : float
         Tolerance of the averaged runs.
+    window_s : float or None
+        Filter window [s] (default: the osculating orbital period of s0); the grid step of
+        ``full`` must divide it.
 
     Returns
     -------
@@ -69,7 +73,7 @@ def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12) -> 
         If the grid of ``full`` is not uniform with a step dividing the orbital period.
     """
     mu = full.system.primary.mu_km3_s2
-    T0 = _orbit_period_s(s0, mu)
+    T0 = _orbit_period_s(s0, mu) if window_s is None else window_s
     filt = filter_trajectory(full, T0)
     out = {"t_days": filt["t"] / 86400.0, "phi1_deg": np.degrees(filt["phi1"]),
            "phi2_deg": np.degrees(filt["phi2"])}
@@ -97,11 +101,13 @@ def attitude_period_s(t_s, h, H) -> float:
     return 2 * math.pi / abs(float(np.polyfit(t_s, az, 1)[0]))
 
 
-def period_residuals(full: Trajectory, s0: InitialState, rtol: float = 1e-12) -> dict[str, float]:
+def period_residuals(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
+                     window_s: float | None = None) -> dict[str, float]:
     """Attitude periods [s] of the filtered full run and of both averaged models at orders 1 and 2,
-    and their relative residuals ``res_{m}_o{o}`` = averaged / full - 1 (Fig. 2b at one ratio)."""
+    and their relative residuals ``res_{m}_o{o}`` = averaged / full - 1 (Fig. 2b at one ratio);
+    ``window_s`` as in :func:`attitude_series`."""
     mu = full.system.primary.mu_km3_s2
-    T0 = _orbit_period_s(s0, mu)
+    T0 = _orbit_period_s(s0, mu) if window_s is None else window_s
     filt = filter_trajectory(full, T0)
     p_full = attitude_period_s(filt["t"], filt["h"], filt["H"])
     out = {"period_full_s": p_full}
