@@ -139,6 +139,9 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     m0 = osculating_to_mean("orbit-averaged", system, tt, s0)
     const = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True).propagate(m0, grid)
     vary = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11).propagate(m0, grid)
+    m2 = osculating_to_mean("orbit-averaged", system, tt, s0, averaging_order=2)  # issue 9: order 2
+    vary2 = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11, averaging_order=2).propagate(m2, grid)
+    ph_vary2 = np.degrees(vary2.angles()["phi1"])
     T = _orbit_period_s(system)
     filt = filter_trajectory(full, T)
     ph_full = np.degrees(full.angles()["phi1"])
@@ -147,6 +150,7 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     fig, ax = plt.subplots(figsize=(9, 4.5))
     ax.plot(full.t_s / DAY, ph_full, color="gold", lw=0.6, label="unaveraged (full 6-DOF model)")
     ax.plot(vary.t_s / DAY, ph_vary, color="k", lw=1.4, label="averaged, varying elements")
+    ax.plot(vary2.t_s / DAY, ph_vary2, color="tab:red", lw=1.0, ls=":", label="averaged at order 2, varying elements")
     ax.plot(const.t_s / DAY, ph_const, color="tab:green", lw=1.4, ls="--", label="averaged, constant elements")
     ax.set_xlabel("time [days]")
     ax.set_ylabel(r"$\varphi_1$ [deg]")
@@ -158,7 +162,8 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     fig.tight_layout()
     _savefig(fig, png)
     ds = xr.Dataset({"phi1_averaged_constant_elements_deg": ("t_avg", ph_const),
-                     "phi1_averaged_varying_elements_deg": ("t_avg", ph_vary)},
+                     "phi1_averaged_varying_elements_deg": ("t_avg", ph_vary),
+                     "phi1_averaged_order2_varying_elements_deg": ("t_avg", ph_vary2)},
                     coords={"t_avg": ("t_avg", const.t_s, {"units": "s"})})
     ds2 = xr.Dataset({"phi1_full_deg": ("t_full", ph_full), "phi2_full_deg": ("t_full", np.degrees(full.angles()["phi2"]))},
                      coords={"t_full": ("t_full", full.t_s, {"units": "s"})})
@@ -167,9 +172,13 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
     ph_f = np.degrees(filt["phi1"])
     ph_v = np.interp(filt["t"], vary.t_s, np.unwrap(np.radians(ph_vary)))
     resid = np.degrees(np.angle(np.exp(1j * (np.radians(ph_f) - ph_v))))
+    ph_v2 = np.interp(filt["t"], vary2.t_s, np.unwrap(np.radians(ph_vary2)))
+    resid2 = np.degrees(np.angle(np.exp(1j * (np.radians(ph_f) - ph_v2))))
     drift = float(np.max(np.abs(np.degrees(np.angle(np.exp(1j * np.radians(ph_full - ph_full[0])))))))
     return {"files": files, "phi1_swing_deg": drift, "rms_full_vs_averaged_deg": float(np.sqrt(np.mean(resid**2))),
             "max_full_vs_averaged_deg": float(np.max(np.abs(resid))),
+            "rms_full_vs_averaged_o2_deg": float(np.sqrt(np.mean(resid2**2))),
+            "max_full_vs_averaged_o2_deg": float(np.max(np.abs(resid2))),
             "max_const_vs_vary_deg": float(np.max(np.abs(ph_const - ph_vary))), "days": job["days"]}
 
 
@@ -198,12 +207,23 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
             full_p.append(_period_from_azimuth(tr.t_s, _relative_azimuth(tr)) / DAY)
     order = np.argsort(full_q)
     full_q, full_p = np.array(full_q)[order], np.array(full_p)[order]
+    from .second_order_series import period_residuals  # issue 9: orders 1 and 2 vs the full model
+
+    res_o, per_o = {1: [], 2: []}, {1: [], 2: []}
+    for q in full_q:
+        s0q = fig7_state(system, fig7_tether(_period_from_ratio(q)), FIG7["i_deg"], FIG2A_PHI1_DEG)
+        pr = period_residuals(runs[f"fig2b_{q:g}"], s0q, rtol=1e-11, window_s=T)
+        for o in (1, 2):
+            res_o[o].append(pr[f"res_orbit-averaged_o{o}"])
+            per_o[o].append(pr[f"period_orbit-averaged_o{o}_s"] / DAY)
     slope = float(np.polyfit(np.log(ratios), np.log(measured), 1)[0])
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     ax.plot(ratios, closed, "-", color="tab:blue", label=r"closed form $(8\pi/3)\,\Omega_\perp (1-e^2)^{3/2}/(n^2 |\cos\Phi|)$")
     ax.plot(ratios, measured, "o", color="k", label="averaged attitude equations (measured)")
     if len(full_q):
         ax.plot(full_q, full_p, "s", color="gold", mec="k", label="full 6-DOF model (measured)")
+        ax.plot(full_q, per_o[1], "x", color="tab:gray", label="orbit-averaged, order 1, varying elements")
+        ax.plot(full_q, per_o[2], "+", color="tab:red", label="orbit-averaged, order 2, varying elements")
     ax.set_xlabel(r"$\Omega_\perp / n$")
     ax.set_ylabel("period of the attitude variation [days]")
     ax.set_title(f"Fig. 2b: attitude period grows like Omega/n (log-log slope {slope:.4f})", fontsize=9)
@@ -222,7 +242,8 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
     rel_full = (np.abs(full_p / np.interp(full_q, ratios, closed) - 1)).tolist() if len(full_q) else []
     return {"files": files, "loglog_slope": slope,
             "max_rel_err_averaged_vs_closed": float(np.max(np.abs(measured / closed - 1))),
-            "full_ratios": full_q.tolist(), "full_periods_days": full_p.tolist(), "rel_err_full_vs_closed": rel_full}
+            "full_ratios": full_q.tolist(), "full_periods_days": full_p.tolist(), "rel_err_full_vs_closed": rel_full,
+            "rel_res_o1_vs_full": res_o[1], "rel_res_o2_vs_full": res_o[2]}
 
 
 # ----------------------------------------------------------------------------- Fig. 3

@@ -56,13 +56,16 @@ def write_report(path: str, r: dict) -> None:
          + f"; in Fig. 2a phi1 swings by {f2a['phi1_swing_deg']:.1f} deg"),
         ("Fig. 2a", "the averaged attitude equations follow the unaveraged solution without its short-period wiggles",
          f"full model (orbit-filtered) vs averaged with varying elements: RMS {f2a['rms_full_vs_averaged_deg']:.3f} deg, "
-         f"max {f2a['max_full_vs_averaged_deg']:.3f} deg over {f2a['days']:g} days"),
+         f"max {f2a['max_full_vs_averaged_deg']:.3f} deg over {f2a['days']:g} days; at averaging order 2: RMS "
+         f"{f2a['rms_full_vs_averaged_o2_deg']:.3f} deg, max {f2a['max_full_vs_averaged_o2_deg']:.3f} deg"),
         ("Fig. 2a", "constant vs varying elements: the two averaged curves drift apart (coupled time scales)",
          f"max difference {f2a['max_const_vs_vary_deg']:.2f} deg over {f2a['days']:g} days"),
         ("Fig. 2b / IV", "the attitude period grows with Omega_perp (like Omega_perp / n)",
          f"log-log slope of period vs Omega/n: {f2b['loglog_slope']:.5f} (averaged model); averaged vs closed form: "
          f"max relative difference {f2b['max_rel_err_averaged_vs_closed']:.2e}; full model at Omega/n = "
-         f"{f2b['full_ratios']}: relative differences {[round(x, 4) for x in f2b['rel_err_full_vs_closed']]}"),
+         f"{f2b['full_ratios']}: relative differences {[round(x, 4) for x in f2b['rel_err_full_vs_closed']]}; "
+         f"orbit-averaged (varying elements) minus full, order 1: {[f'{x:+.3%}' for x in f2b['rel_res_o1_vs_full']]}, "
+         f"order 2: {[f'{x:+.4%}' for x in f2b['rel_res_o2_vs_full']]}"),
         ("IV, eq. (7)", "equatorial orbit: cos phi1 cos phi2 = cos Phi is a first integral",
          "holds (direction field Fig. 3a; first integrals tested along attitude solutions to 1e-10)"),
         ("IV, eq. (8)", "polar orbit: sin phi1 cos phi2 = cos Phi is a first integral", "holds (Fig. 3c; tested)"),
