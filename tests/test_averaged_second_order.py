@@ -187,3 +187,33 @@ def test_combined_second_order_rates_equal_the_separate_formulas(e):
     dh2 = np.array(so.mean_model_second_order_rate(*args))
     for x, y in ((dH, dH2), (de, de2), (dh, dh2)):
         assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(y)) + 1e-300
+
+
+def test_j2_on_the_tether_quadrupole_against_the_engine_on_the_full_rod():
+    """closed_forms.j2_quadrupole_attitude_rate = the J2 part of the engine's spin average of the
+    full rod loads (RodModel with J2 minus without), to the rod's next multipole, (L/r)^2."""
+    from dataclasses import replace
+
+    from tetherdyn.averaged.engine import AveragingEngine, RodModel
+    from tetherdyn.bodies import System
+    from tetherdyn.paper.cases import fig7_tether, paper_system
+
+    s = paper_system(perturber=False)
+    s0 = System(replace(s.primary, zonal=(0.0,)), None)
+    tt = fig7_tether()
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        r = rng.normal(size=3)
+        r *= 2200.0 / np.linalg.norm(r)
+        h = rng.normal(size=3)
+        h /= np.linalg.norm(h)
+        d = {}
+        for name, sysm in (("J2", s), ("none", s0)):
+            eng = AveragingEngine(RodModel(sysm, tt), sysm.primary.mu_km3_s2, tt.inertia_per_mass_km2,
+                                  tt.spin_rate_rad_s, None, n_spin=16)
+            d[name] = eng.spin_averaged_attitude_rate(r, h)
+        ref = d["J2"] - d["none"]
+        got = np.array(cf.j2_quadrupole_attitude_rate(tuple(r), tuple(h), s.primary.mu_km3_s2,
+                                                      s.primary.J2 * s.primary.radius_km**2, tt.spin_rate_rad_s))
+        assert np.linalg.norm(ref) > 1e-4 * np.linalg.norm(d["none"])  # not negligible against the noise
+        assert np.linalg.norm(got - ref) < 1e-3 * np.linalg.norm(ref)

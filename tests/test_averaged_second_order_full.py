@@ -62,7 +62,7 @@ def test_spin_axis_tracks_filtered_full_model_for_60_days(phi1_deg, phi2_deg):
     rms = {}
     for model in ("orbit-averaged", "spin-averaged"):
         for order in (1, 2):
-            t, h, _ = _averaged(model, order, tether, s0, filt, grid, T0)
+            _, h, _ = _averaged(model, order, tether, s0, filt, grid, T0)
             ang = _angle_deg(h, filt["h"][: len(h)])
             rms[model, order] = float(np.sqrt(np.mean(ang**2)))
     moved = float(_angle_deg(filt["h"][:1], filt["h"][-1:])[0])
@@ -126,14 +126,19 @@ def _slope(res) -> float:
 @pytest.mark.slow
 def test_period_residual_falls_at_the_predicted_order(period_residuals):
     """Residual ~ (n/Omega)^p: the orbit average leaves relative O(eps) at order 1 and O(eps^2)
-    at order 2 (eps = n/Omega); the spin average O(eps^2) at order 1 and O(eps^4) at order 2."""
+    at order 2 (eps = n/Omega); the spin average O(eps^2) at order 1 and O(eps^4) at order 2,
+    down to the floor set by the rod's finite size."""
     s = {k: _slope(v) for k, v in period_residuals.items()}
     print("fitted log-log slopes of |period residual| vs n/Omega: "
           + ", ".join(f"{m} order {o}: {v:.2f}" for (m, o), v in s.items()))
     assert 0.8 < s["orbit-averaged", 1] < 1.4
     assert s["orbit-averaged", 2] > 1.8
     assert 1.7 < s["spin-averaged", 1] < 2.4
-    assert s["spin-averaged", 2] > 3.0
+    # spin-averaged order 2 falls (eps^4: 16x per halving) onto a floor of ~+3e-5 by Omega/n = 30:
+    # the rod's size beyond the quadrupole model (docs/averaged.md; /8 when L is halved, the same
+    # without J2 and without the Earth), not the averaging
+    r2 = np.abs(period_residuals["spin-averaged", 2])
+    assert r2[0] > 10 * np.max(r2[1:]) and np.max(r2[1:]) < 5e-5
 
 
 def test_paper_series_functions_order_1_and_2():

@@ -352,3 +352,33 @@ def classical_element_rates(a, e, i, argp, mu, J2R2, c_t, tid):
     draan = -1.5 * n * Jeff / p**2 * ci - 0.75 * q * ci / eta * (1 - e * e + 5 * e * e * sw * sw)
     dM = 0.75 * n * Jeff / p**2 * eta * (3 * ci * ci - 1)
     return {"da": 0.0, "de": de, "di": di, "dargp": dargp, "draan": draan, "dM": dM}
+
+
+# ----------------------------------------------------------------------------- J2 on the tether's quadrupole
+def j2_quadrupole_attitude_rate(r, h, mu, J2R2, omega, sqrt: Callable = np.sqrt):
+    """dh/dt [1/s] from J2 acting on the spin-averaged tether quadrupole (issue 9, item 4).
+
+    The spin-averaged potential of the rod in a field of potential energy V is
+    <V_rod> = V + (c_t/4)(lap V - h^T (grad grad V) h) = V - (c_t/4) h^T M h (lap V = 0), so
+    dh/dt = (1/(2 Omega)) h x M h. For V_J2 = (mu J2 R^2/2)(3 z^2/r^5 - 1/r^3):
+
+        dh/dt = (mu J2 R^2/(4 Omega)) h x [6 h_z z_hat/r^5 - 30 z ((r.h) z_hat + h_z r)/r^7
+                                           + (105 z^2/r^9 - 15/r^7)(r.h) r]
+
+    (the point-mass part of M gives :func:`spin_averaged_attitude_rate`). Parameters: r [km],
+    unit h (3-tuples), mu [km^3/s^2], J2R2 = J2 R^2 [km^2], omega [rad/s].
+    """
+    r2 = dot(r, r)
+    ir = 1.0 / sqrt(r2)
+    ir2 = ir * ir
+    ir5 = ir2 * ir2 * ir
+    ir7 = ir5 * ir2
+    z = r[2]
+    rh = dot(r, h)
+    hz = h[2]
+    cr = -30.0 * z * hz * ir7 + (105.0 * z * z * ir7 * ir2 - 15.0 * ir7) * rh
+    cz = 6.0 * hz * ir5 - 30.0 * z * rh * ir7
+    x = (cr * r[0], cr * r[1], cr * r[2] + cz)
+    c = mu * J2R2 / (4.0 * omega)
+    hx = cross(h, x)
+    return (c * hx[0], c * hx[1], c * hx[2])

@@ -21,8 +21,14 @@ from ..gravity import tidal_acceleration, zonal_acceleration
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
 
-__all__ = ["ParameterLayout", "mean_layout", "spin_layout", "mean_equations", "spin_equations",
-           "compiled_averaged_integrator"]
+__all__ = [
+    "ParameterLayout",
+    "compiled_averaged_integrator",
+    "mean_equations",
+    "mean_layout",
+    "spin_equations",
+    "spin_layout",
+]
 
 _VEC = ("0", "1", "2")
 MEAN_NAMES = ("mu", "a", "J2R2", "c_t", "omega", "tid", "kp0", "kp1", "kp2",
@@ -183,6 +189,9 @@ def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, orde
         tid = mp / (rp * rp * rp) if perturber else 0.0
         d2 = so.spin_second_order_attitude_rate(r, h, mu, omega, d, tid, sqrt=hy.sqrt)
         dh = tuple(dh[q] + d2[q] for q in range(3))
+        if n_zonal:  # J2 on the tether's quadrupole (closed_forms.j2_quadrupole_attitude_rate)
+            dj = cf.j2_quadrupole_attitude_rate(r, h, mu, J[0] * R * R, omega, sqrt=hy.sqrt)
+            dh = tuple(dh[q] + dj[q] for q in range(3))
     zero = hy.expression(0.0)
     rhs = [*v, *a, *(dh if free else (zero,) * 3)]
     return V, rhs, r2 - r_imp * r_imp

@@ -458,6 +458,9 @@ class SpinAveragedPropagator(_AveragedBase):
                 tid = 0.0 if pt is None else pt.tidal_strength_s2
                 dh = dh + cf.arr(so.spin_second_order_attitude_rate(cf.vec(r), cf.vec(h), self.mu,
                                                                     run.omega_rad_s, d, tid))
+                pr = self.system.primary
+                dh = dh + cf.arr(cf.j2_quadrupole_attitude_rate(cf.vec(r), cf.vec(h), self.mu,
+                                                                pr.J2 * pr.radius_km**2, run.omega_rad_s))
         else:
             dh = np.zeros(3)
         return np.concatenate([v, a, dh])

@@ -64,8 +64,14 @@ import numpy as np
 
 from .closed_forms import QuadParams, cross, dot
 
-__all__ = ["mean_spin_rate", "orbit_second_order_attitude_rate", "spin_second_order_attitude_rate",
-           "gravity_gradient_tensor", "orbit_averaged_spin_second_order_rate", "mean_model_second_order_rate"]
+__all__ = [
+    "gravity_gradient_tensor",
+    "mean_model_second_order_rate",
+    "mean_spin_rate",
+    "orbit_averaged_spin_second_order_rate",
+    "orbit_second_order_attitude_rate",
+    "spin_second_order_attitude_rate",
+]
 
 
 def _scale(c, v):

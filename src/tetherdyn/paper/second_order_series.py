@@ -18,7 +18,7 @@ from ..averaged.mean_osculating import filter_trajectory
 from ..propagator import InitialState
 from ..trajectory import Trajectory
 
-__all__ = ["attitude_series", "attitude_period_s", "period_residuals"]
+__all__ = ["attitude_period_s", "attitude_series", "period_residuals"]
 
 ORDERS = (1, 2)
 MODELS = ("orbit-averaged", "spin-averaged")
@@ -79,7 +79,7 @@ def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
            "phi2_deg": np.degrees(filt["phi2"])}
     for model in MODELS:
         for order in ORDERS:
-            t, h, _ = _averaged_filtered(model, order, full, s0, T0, rtol)
+            _, h, _ = _averaged_filtered(model, order, full, s0, T0, rtol)
             n = min(len(h), len(filt["h"]))
             p1, p2 = spin_axis_angles(h[:n])
             err = np.degrees(np.arccos(np.clip(np.sum(h[:n] * filt["h"][:n], axis=1), -1.0, 1.0)))
