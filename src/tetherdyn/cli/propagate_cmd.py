@@ -26,6 +26,9 @@ def register(sub) -> None:
                         "not a CCSDS frame name)")
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
+    p.add_argument("--averaging-order", type=int, choices=[1, 2],
+                   help="override [propagation] averaging_order (averaged models: 1 = the paper's, "
+                        "2 = spin axis to second order in n/Omega_perp)")
     p.add_argument("--no-progress", action="store_true",
                    help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
     p.set_defaults(func=run)
@@ -40,6 +43,8 @@ def run(args) -> int:
     sc = scn.load(args.scenario)
     if args.model:
         sc = sc.with_value("propagation.model", args.model)
+    if args.averaging_order is not None:
+        sc = sc.with_value("propagation.averaging_order", args.averaging_order)
     if args.duration_days is not None:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
     out = args.out or os.path.splitext(args.scenario)[0] + ".nc"
