@@ -108,4 +108,8 @@ def test_cli_precession(tmp_path):
     ds.close()
     assert main(["precession", "rate", "--e", "1.5"]) == 2
     assert main(["precession", "period", "--spin-period-min-s", "-1"]) == 2
-    assert main(["precession", "field", "--plot", str(tmp_path / "nodir" / "x.png")]) == 2
+    (tmp_path / "file").write_text("x")
+    assert main(["precession", "field", "--plot", str(tmp_path / "file" / "x.png")]) == 2  # below a file
+    assert main(["precession", "field", "--n", "5", "--plot", str(tmp_path / "newdir" / "x.png")]) == 0
+    assert (tmp_path / "newdir" / "x.png").read_bytes()[:4] == b"\x89PNG"  # missing folders are created
+    assert main(["precession", "field", "--out", str(tmp_path / "field.png")]) == 2  # netCDF named .png

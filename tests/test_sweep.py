@@ -274,13 +274,13 @@ def test_malformed_sweep_one_line_exit_2(case, tmp_path, capsys):
     assert not os.path.exists(parts_dir_for(tmp_path / "sweep.nc"))
 
 
-@pytest.mark.parametrize("args", [["--workers", "0"], ["--out", "/nonexistent/dir/x.nc"], ["--workers", "x"]])
+@pytest.mark.parametrize("args", [["--workers", "0"], ["--out", "/dev/null/dir/x.nc"], ["--workers", "x"],
+                                  ["--out", "."], ["--out", "x.png"]])
 def test_bad_arguments_exit_2(args, tmp_path, capsys):
     from tetherdyn.cli import main
 
     f = _write(tmp_path, SMALL)
-    with pytest.raises(SystemExit) if args[1] == "x" else _noop():
-        assert main(["sweep", str(f), *args]) == 2
+    assert main(["sweep", str(f), *args]) == 2
     err = capsys.readouterr().err
     assert err.startswith("tetherdyn: error:") and err.count("\n") == 1, err
 

@@ -67,6 +67,9 @@ class Primary:
             raise InputError(f"primary radius must be a positive number, got {self.radius_km!r} km")
         if not all(math.isfinite(j) for j in self.zonal):
             raise InputError("zonal coefficients must be finite numbers")
+        from .validation import check_primary
+
+        check_primary(self.mu_km3_s2, self.radius_km, self.zonal)
 
     @property
     def degree(self) -> int:
@@ -130,6 +133,9 @@ class Perturber:
             raise InputError(f"perturber mu must be a positive number, got {self.mu_km3_s2!r} km^3/s^2")
         if not (math.isfinite(self.distance_km) and self.distance_km > 0):
             raise InputError(f"perturber distance must be a positive number, got {self.distance_km!r} km")
+        from .validation import check_perturber
+
+        check_perturber(self.mu_km3_s2, self.distance_km)
         n = np.asarray(self.normal, dtype=float)
         if n.shape != (3,) or not np.all(np.isfinite(n)) or np.linalg.norm(n) == 0:
             raise InputError("perturber orbit normal must be a non-zero 3-vector")

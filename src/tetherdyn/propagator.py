@@ -25,6 +25,7 @@ from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment
 from .tether import Tether, cable_nodes_needed
 from .outputs import progress_bar
 from .trajectory import Trajectory
+from .validation import check_count, check_orbit_in_hill_sphere, max_output_samples
 
 __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
 
@@ -57,6 +58,7 @@ def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad:
     Checks that the orbit is elliptic and its periapsis above the surface.
     """
     validate_elements(a_km, e, i_rad, system.primary.radius_km)
+    check_orbit_in_hill_sphere(system, a_km, e)
     for name, v in (("raan", raan_rad), ("argp", argp_rad), ("mean anomaly", mean_anomaly_rad),
                     ("phi1", phi1_rad), ("phi2", phi2_rad), ("phi3", phi3_rad)):
         if not math.isfinite(v):
@@ -80,6 +82,8 @@ def output_grid(duration_s: float, step_s: float) -> np.ndarray:
         raise InputError(f"duration must be positive, got {duration_s!r} s")
     if not (math.isfinite(step_s) and step_s > 0):
         raise InputError(f"output step must be positive, got {step_s!r} s")
+    check_count(duration_s / step_s + 1, max_output_samples(), "output samples",
+                "raise the output step or shorten the run")
     n = int(math.floor(duration_s / step_s + 1e-9))
     grid = step_s * np.arange(n + 1)
     if duration_s - grid[-1] > 1e-9 * duration_s:

@@ -53,6 +53,13 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     """
     prop = make_propagator(sc)
     s0 = scenario_initial_state(sc)
+    if sc.propagation.model == "full":
+        from .validation import check_step_budget, estimate_full_model_steps
+
+        o, t = sc.orbit, sc.make_tether()
+        check_step_budget(estimate_full_model_steps(sc.primary.mu_km3_s2, o.a_km, o.e,
+                                                    sc.propagation.duration_days * 86400.0,
+                                                    t.spin_rate_rad_s if t else None))
     if sc.propagation.model == "full" and sc.orbit.kind == "mean":
         if sc.tether is None:
             raise InputError("[orbit] kind = \"mean\" needs a [tether] (the mean <-> osculating conversion of "

@@ -42,7 +42,6 @@ Example::
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
@@ -282,8 +281,10 @@ def from_dict(d: dict) -> Scenario:
         raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
     if not (1e-16 <= prop.rtol <= 1e-3):
         raise InputError(f"[propagation] rtol must lie in [1e-16, 1e-3], got {prop.rtol}")
-    if prop.duration_days * 86400 / prop.output_step_s > 5e7:
-        raise InputError("[propagation] more than 5e7 output samples: raise output_step_s")
+    from .validation import check_count, max_output_samples
+
+    check_count(prop.duration_days * 86400 / prop.output_step_s + 1, max_output_samples(),
+                "[propagation] output samples", "raise output_step_s or shorten duration_days")
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
 
 
@@ -304,11 +305,9 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
 
 def loads(text: str) -> Scenario:
     """Parse scenario TOML text."""
-    try:
-        d = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"malformed TOML: {exc}") from None
-    return from_dict(d)
+    from .validation import parse_toml
+
+    return from_dict(parse_toml(text))
 
 
 def load(path) -> Scenario:

@@ -31,7 +31,6 @@ import json
 import math
 import os
 import time
-import tomllib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Iterator
 
@@ -152,10 +151,9 @@ def _grid_values(path: str, spec) -> tuple:
 
 def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
     """Parse sweep TOML text; ``base = "file"`` is resolved against ``base_dir``."""
-    try:
-        d = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"malformed TOML: {exc}") from None
+    from .validation import parse_toml
+
+    d = parse_toml(text)
     unknown = set(d) - _TOP_KEYS
     if unknown:
         raise InputError(f"unknown key(s) in the sweep file: {', '.join(sorted(unknown))}; "
@@ -168,11 +166,13 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
         path = os.path.join(base_dir, d["base"])
         try:
             with open(path, "rb") as fh:
-                base = tomllib.load(fh)
+                base = parse_toml(fh.read().decode("utf-8"))
         except OSError as exc:
             raise InputError(f"cannot read base scenario {path}: {exc.strerror}") from None
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise InputError(f"base scenario {path}: malformed TOML: {exc}") from None
+        except UnicodeDecodeError:
+            raise InputError(f"base scenario {path} is not UTF-8 text") from None
+        except InputError as exc:
+            raise InputError(f"base scenario {path}: {exc}") from None
     else:
         base = d["scenario"]
         if not isinstance(base, dict):

@@ -48,6 +48,9 @@ class Tether:
         v = self.cable_mass_kg
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
             raise InputError(f"tether cable_mass_kg must be a non-negative number, got {v!r}")
+        from .validation import check_tether
+
+        check_tether(self.length_km, self.spin_rate_rad_s)
 
     # ---------------------------------------------------------------- constructors
     @classmethod

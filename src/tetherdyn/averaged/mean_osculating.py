@@ -33,6 +33,7 @@ from scipy.integrate import solve_ivp
 from ..attitude import spin_axis_angles
 from ..bodies import System
 from ..elements import mean_from_true
+from ..errors import InputError
 from ..propagator import FullPropagator, InitialState
 from ..tether import Tether
 from ..trajectory import Trajectory
@@ -114,7 +115,9 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
     grid = W * np.arange(K) / K
     full = FullPropagator(system, tether, rtol=rtol).propagate(state0, grid)
     if full.termination != "end":
-        raise ValueError(f"the full model stopped ({full.termination}) within the first filter window")
+        raise InputError(f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
+                         f"within the first filter window ({W:.4g} s); give kind = \"mean\" elements or "
+                         "another start")
     tc = 0.5 * (K - 1) * W / K
     hm = full.h.mean(axis=0)
     hm /= np.linalg.norm(hm)

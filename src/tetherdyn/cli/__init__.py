@@ -2,8 +2,9 @@
 
 Each subcommand lives in its own module ``tetherdyn.cli.<name>_cmd`` exposing
 ``register(subparsers)``; the handler it sets (``func``) returns an exit code.
-Errors of the user's making (:class:`tetherdyn.errors.InputError`) print one
-line on stderr and exit with code 2, never a traceback.
+Every failure prints one line on stderr and exits 2 (bad input) or 1 (computation or
+system), never a traceback (:mod:`tetherdyn.cli.errors`; ``--debug`` shows one). Numeric
+options are checked (finite, in range) by :mod:`tetherdyn.cli.options`.
 """
 
 from __future__ import annotations
@@ -12,15 +13,28 @@ import argparse
 import importlib
 import sys
 
-from ..errors import InputError
+from .errors import one_line, run_command
+from .options import HelpFormatter, checked_type
 
 #: subcommand modules, in the order of ``tetherdyn --help``
 SUBCOMMANDS = ["propagate", "precession", "frozen", "paper", "sweep", "explore", "presets"]
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def add_argument(self, *args, **kwargs):
+        # every numeric option: finite and in the range of its unit (tetherdyn.cli.options)
+        if kwargs.get("type") in (float, int):
+            action = super().add_argument(*args, **{k: v for k, v in kwargs.items() if k != "type"})
+            action.type = checked_type(action.dest, kwargs["type"])
+            return action
+        return super().add_argument(*args, **kwargs)
+
     def error(self, message):  # argparse's own usage errors: exit 2 with one line
-        self.exit(2, f"tetherdyn: error: {message}\n")
+        self.exit(2, f"tetherdyn: error: {one_line(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,6 +42,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = _Parser(prog="tetherdyn", description="Rotating tethers around planetary satellites.")
     parser.add_argument("--version", action="version", version=f"tetherdyn {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show a traceback on errors and warnings as they come")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
         try:
@@ -40,34 +56,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _sigterm_as_interrupt() -> None:
-    """Treat SIGTERM like Ctrl-C, so long runs save what they computed."""
-    import signal
-
-    def handler(signum, frame):
-        raise KeyboardInterrupt
-
-    try:
-        signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread
-        pass
-
-
 def main(argv=None) -> int:
-    _sigterm_as_interrupt()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # usage errors (already printed as one line), --help, --version
+        return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    try:
-        return int(args.func(args) or 0)
-    except InputError as exc:
-        print(f"tetherdyn: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("tetherdyn: interrupted", file=sys.stderr)
-        return 130
+    from .. import interrupts
+
+    with interrupts.installed():  # SIGINT/SIGTERM: stop once, then let the outputs be saved
+        return run_command(lambda: args.func(args), debug=args.debug)
 
 
 if __name__ == "__main__":  # pragma: no cover

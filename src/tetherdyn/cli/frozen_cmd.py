@@ -11,7 +11,7 @@ import json
 import math
 
 from ..errors import InputError
-from ..outputs import require_output_dirs
+from ..output_paths import check_output_prefix
 
 
 def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
@@ -161,7 +161,7 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
-    require_output_dirs(args.out)
+    check_output_prefix(args.out, "--out")
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
@@ -235,6 +235,8 @@ def run_lifetime(args) -> int:
     if args.map:
         from ..frozen.loci import save_dataset
 
+        check_output_prefix(args.map, "--map")
+
         ds = lifetime_map(model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days)
         files = save_dataset(ds, args.map)
         import matplotlib
@@ -250,7 +252,10 @@ def run_lifetime(args) -> int:
         ax.set_xlabel("tether length L [km]")
         ax.set_ylabel("inclination i [deg]")
         ax.set_title(f"Time to impact, a = {args.a_km:g} km, e0 = {args.e:g}")
-        fig.savefig(args.map + ".png", dpi=110)
+        from ..outputs import atomic_write
+
+        atomic_write(args.map + ".png", lambda tmp: fig.savefig(tmp, dpi=110, format="png"), text=False,
+                     pass_path=True)
         plt.close(fig)
         files.append(args.map + ".png")
         print(json.dumps({"files": files}) if args.json else "wrote " + ", ".join(files))

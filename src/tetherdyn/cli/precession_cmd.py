@@ -9,6 +9,7 @@ Data go to CSV (``--csv``) or netCDF (``--out``); ``--plot`` writes a PNG (matpl
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import numpy as np
@@ -22,20 +23,21 @@ def register(sub) -> None:
     ps = p.add_subparsers(dest="precession_command", metavar="WHAT")
 
     def common(q):
-        q.add_argument("--primary", default="moon", help="primary preset (default moon)")
+        q.add_argument("--preset", default="moon", help="primary preset (default moon)")
+        q.add_argument("--primary", dest="preset", default=argparse.SUPPRESS, help=argparse.SUPPRESS)  # deprecated alias of --preset
         q.add_argument("--a-km", type=float, default=3476.0, help="semi-major axis [km]")
         q.add_argument("--e", type=float, default=0.1, help="eccentricity")
         q.add_argument("--i-deg", type=float, default=51.601812, help="inclination [deg]")
         q.add_argument("--raan-deg", type=float, default=0.0, help="node [deg]")
-        q.add_argument("--csv", help="CSV output")
-        q.add_argument("--out", help="netCDF output")
-        q.add_argument("--plot", help="PNG plot")
+        q.add_argument("--csv", help="CSV output (.csv)")
+        q.add_argument("--out", help="netCDF output (.nc; the figure is --plot)")
+        q.add_argument("--plot", help="PNG plot (.png)")
 
     r = ps.add_parser("rate", help="precession rate and period for one case")
     common(r)
-    r.add_argument("--spin-period-s", type=float, default=600.0)
-    r.add_argument("--phi1-deg", type=float, default=0.0)
-    r.add_argument("--phi2-deg", type=float, default=0.0)
+    r.add_argument("--spin-period-s", type=float, default=600.0, help="tether spin period [s]")
+    r.add_argument("--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]")
+    r.add_argument("--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]")
     r.set_defaults(func=run_rate)
     f = ps.add_parser("field", help="direction field dphi2/dphi1 (Fig. 3)")
     common(f)
@@ -43,11 +45,11 @@ def register(sub) -> None:
     f.set_defaults(func=run_field)
     q = ps.add_parser("period", help="attitude period versus spin period (Fig. 2b)")
     common(q)
-    q.add_argument("--phi1-deg", type=float, default=0.0)
-    q.add_argument("--phi2-deg", type=float, default=0.0)
-    q.add_argument("--spin-period-min-s", type=float, default=60.0)
-    q.add_argument("--spin-period-max-s", type=float, default=1200.0)
-    q.add_argument("--n", type=int, default=20)
+    q.add_argument("--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]")
+    q.add_argument("--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]")
+    q.add_argument("--spin-period-min-s", type=float, default=60.0, help="shortest spin period [s]")
+    q.add_argument("--spin-period-max-s", type=float, default=1200.0, help="longest spin period [s]")
+    q.add_argument("--n", type=int, default=20, help="number of spin periods")
     q.set_defaults(func=run_period)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -55,7 +57,7 @@ def register(sub) -> None:
 def _orbit(args):
     from ..bodies import primary_preset
 
-    pr = primary_preset(args.primary)
+    pr = primary_preset(args.preset)
     for name in ("a_km", "e", "i_deg", "raan_deg"):
         if not math.isfinite(getattr(args, name)):
             raise InputError(f"--{name.replace('_', '-')} must be finite")
@@ -70,9 +72,12 @@ def _orbit(args):
 
 
 def _check_out(args):
-    from ..outputs import require_output_dirs
+    from ..output_paths import check_distinct, check_output_path
 
-    require_output_dirs(args.csv, args.out, args.plot)
+    for path, fmt, opt in ((args.csv, "csv", "--csv"), (args.out, "netcdf", "--out"), (args.plot, "png", "--plot")):
+        if path is not None:
+            check_output_path(path, fmt, opt)
+    check_distinct(args.csv, args.out, args.plot)
 
 
 def _write(args, columns: dict, attrs: dict, dims=None):
@@ -105,6 +110,12 @@ def _fig():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save_png(fig, path) -> None:
+    from ..outputs import atomic_write
+
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"), text=False, pass_path=True)
 
 
 def _spin(period):
@@ -142,7 +153,7 @@ def run_rate(args) -> int:
         ax.set_xlabel("time [days]")
         ax.set_ylabel("angle [deg]")
         ax.legend()
-        fig.savefig(args.plot, dpi=100)
+        _save_png(fig, args.plot)
         plt.close(fig)
     return 0
 
@@ -173,7 +184,7 @@ def run_field(args) -> int:
         ax.set_xlabel("phi1 [deg]")
         ax.set_ylabel("phi2 [deg]")
         ax.set_title(f"dphi2/dphi1, i = {args.i_deg:g} deg")
-        fig.savefig(args.plot, dpi=100)
+        _save_png(fig, args.plot)
         plt.close(fig)
     print(f"direction field on {args.n} x {args.n} grid, i = {args.i_deg:g} deg")
     return 0
@@ -204,7 +215,7 @@ def run_period(args) -> int:
         ax.plot(om / n, per / 86400)
         ax.set_xlabel("Omega_perp / n")
         ax.set_ylabel("attitude period [days]")
-        fig.savefig(args.plot, dpi=100)
+        _save_png(fig, args.plot)
         plt.close(fig)
     print(f"attitude period from {per[-1] / 86400:.3g} to {per[0] / 86400:.3g} days (cos Phi = {cphi:.4g})")
     return 0

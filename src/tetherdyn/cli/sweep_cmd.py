@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 
 
@@ -12,7 +11,7 @@ def register(sub) -> None:
                                    "Each finished point is saved in OUT.parts/ at once; rerunning the same "
                                    "command resumes an interrupted sweep without recomputing finished points.")
     p.add_argument("sweep", help="sweep TOML file")
-    p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
+    p.add_argument("--out", help="netCDF output (default: the sweep file's name with .nc, in the current folder)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -23,7 +22,9 @@ def run(args) -> int:
     from ..sweep import load_sweep, parts_dir_for, run_sweep
 
     spec = load_sweep(args.sweep)
-    out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
+    from ..output_paths import check_output_path, default_output
+
+    out = check_output_path(args.out or default_output(args.sweep, "netcdf"), "netcdf", "--out")
     try:  # SIGTERM arrives as KeyboardInterrupt too (tetherdyn.cli.main)
         _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.no_progress and sys.stderr.isatty(),

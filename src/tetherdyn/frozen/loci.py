@@ -14,12 +14,12 @@ netCDF4, via :func:`tetherdyn.ncio.netcdf_engine`) and CSV.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import xarray as xr
 
 from .families import SecularModel, solve
+from ..outputs import atomic_write
 
 __all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_ranges",
            "section_v_checks", "save_dataset", "plot_loci", "plot_ranges"]
@@ -154,15 +154,16 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
 
 
 def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
-    """Write ``prefix.nc`` (h5netcdf) and ``prefix.csv``; returns the paths."""
-    d = os.path.dirname(os.path.abspath(prefix))
-    os.makedirs(d, exist_ok=True)
+    """Write ``prefix.nc`` and ``prefix.csv`` as one set (:func:`tetherdyn.outputs.write_set`,
+    missing folders created); returns the paths."""
     from ..ncio import netcdf_engine
+    from ..outputs import write_set
 
     nc, csv = prefix + ".nc", prefix + ".csv"
-    ds.to_netcdf(nc, engine=netcdf_engine())
-    ds.to_dataframe().reset_index().to_csv(csv, index=False, float_format="%.17g")
-    return [nc, csv]
+    eng = netcdf_engine()
+    return write_set([(nc, lambda tmp: ds.to_netcdf(tmp, engine=eng), False, True),
+                      (csv, lambda tmp: ds.to_dataframe().reset_index().to_csv(tmp, index=False,
+                                                                              float_format="%.17g"), False, True)])
 
 
 def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: str | None = None,
@@ -196,7 +197,7 @@ def plot_loci(fixed_length: xr.Dataset, fixed_a: xr.Dataset, path: str, title: s
     if savefig is not None:
         savefig(fig, path)
         return path
-    fig.savefig(path, dpi=110)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"), text=False, pass_path=True)
     plt.close(fig)
     return path
 
@@ -218,6 +219,6 @@ def plot_ranges(ranges: xr.Dataset, path: str) -> str:
     ax.set_ylabel("inclination i [deg] (prograde; retrograde = 180° − i)")
     ax.set_title(f"Where frozen orbits exist (a ≤ {ranges.attrs['a_max_km'] / ranges.attrs['radius_km']:g} R)")
     ax.legend()
-    fig.savefig(path, dpi=110)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"), text=False, pass_path=True)
     plt.close(fig)
     return path

@@ -1,0 +1,99 @@
+"""The CLI's one error policy: every failure is one line ``tetherdyn: error: ...``.
+
+* exit 2: bad input (:class:`~tetherdyn.errors.InputError`, argparse usage errors, malformed
+  files, an output path that cannot be written, checked before any computation);
+* exit 1: a failure of the computation or of the system (:class:`TetherdynError` other than
+  bad input, :class:`OSError` such as a full disk or a permission refused while writing,
+  :class:`MemoryError`, and anything unexpected);
+* exit 130: interrupted (SIGINT, SIGTERM), after what was computed has been saved.
+
+Never a traceback unless ``--debug`` is given. Warnings raised during a command are held
+back and printed after its result, never before an error line (with ``--debug`` they are
+printed as they come); a :class:`~tetherdyn.validation.CostWarning` (a long run ahead, given
+after every input check passed) is printed at once as ``tetherdyn: note: ...``. Long messages (a huge echoed value) are cut to
+:data:`MAX_MESSAGE_CHARS` characters and kept on one line.
+"""
+
+from __future__ import annotations
+
+import errno
+import sys
+import traceback
+import warnings
+from typing import Callable
+
+from ..errors import InputError, TetherdynError
+
+__all__ = ["MAX_MESSAGE_CHARS", "one_line", "run_command"]
+
+#: longest error message printed (characters); the rest is elided
+MAX_MESSAGE_CHARS = 400
+
+_INPUT_ERRNOS = {errno.ENOENT, errno.ENOTDIR, errno.EISDIR, errno.ENAMETOOLONG}
+
+
+def one_line(message: str, limit: int = MAX_MESSAGE_CHARS) -> str:
+    """``message`` on one line (whitespace runs collapsed), cut to ``limit`` characters."""
+    text = " ".join(str(message).split())
+    if len(text) > limit:
+        text = text[: limit - 30] + f"... [{len(text) - limit + 30} more characters]"
+    return text
+
+
+def _describe_os_error(exc: OSError) -> str:
+    where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+    return f"{exc.strerror or exc}{where}"
+
+
+def classify(exc: BaseException) -> tuple[int, str]:
+    """(exit code, message) for an exception escaping a command handler."""
+    if isinstance(exc, InputError):
+        return 2, str(exc)
+    if isinstance(exc, RecursionError):
+        return 2, "input nested too deeply"
+    if isinstance(exc, MemoryError):
+        return 1, "out of memory (reduce the grid, the number of samples or the duration)"
+    if isinstance(exc, OSError):
+        code = 2 if exc.errno in _INPUT_ERRNOS else 1
+        return code, _describe_os_error(exc)
+    if isinstance(exc, TetherdynError):
+        return 1, str(exc)
+    if isinstance(exc, (OverflowError, ZeroDivisionError, FloatingPointError)):
+        return 1, f"numerical failure ({type(exc).__name__}: {exc})"
+    return 1, f"internal error ({type(exc).__name__}: {exc}); run with --debug for a traceback"
+
+
+def run_command(func: Callable[[], int], debug: bool = False) -> int:
+    """Run a command handler under the error policy and return its exit code."""
+    from ..validation import CostWarning
+
+    held: list[str] = []
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = one_line(f"{category.__name__}: {message}")
+        if issubclass(category, CostWarning):  # a long run ahead: say so before it starts
+            print(f"tetherdyn: note: {one_line(str(message))}", file=sys.stderr, flush=True)
+        elif text not in held:
+            held.append(text)
+
+    code = 0
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            if not debug:
+                warnings.showwarning = show
+            code = int(func() or 0)
+    except KeyboardInterrupt:
+        print("tetherdyn: interrupted", file=sys.stderr)
+        return 130
+    except SystemExit:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - the one place that turns exceptions into exit codes
+        code, msg = classify(exc)
+        if debug:
+            traceback.print_exc()
+        print(f"tetherdyn: error: {one_line(msg)}", file=sys.stderr)
+        return code
+    for text in held:
+        print(f"tetherdyn: warning: {text}", file=sys.stderr)
+    return code
