@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import signal
 import threading
+from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Iterator
 
-__all__ = ["install", "installed", "deferred", "take_pending", "cli_installed", "SIGNALS"]
+__all__ = ["SIGNALS", "cli_installed", "deferred", "install", "installed", "take_pending"]
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 

@@ -15,7 +15,7 @@ import tempfile
 
 from .errors import InputError
 
-__all__ = ["FORMATS", "check_output_path", "check_output_prefix", "check_distinct", "default_output"]
+__all__ = ["FORMATS", "check_distinct", "check_output_path", "check_output_prefix", "default_output"]
 
 #: format -> (accepted extensions, the first being the default; name shown in messages)
 FORMATS: dict[str, tuple[tuple[str, ...], str]] = {

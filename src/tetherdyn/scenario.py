@@ -141,15 +141,22 @@ class Scenario:
 
     def with_value(self, path: str, value) -> "Scenario":
         """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``."""
-        d = self.to_dict()
-        try:
-            sec, key = path.split(".")
-        except ValueError:
-            raise InputError(f"parameter path must look like 'section.key', got {path!r}") from None
-        if sec == "tether" and "tether" not in d:
-            raise InputError(f"{path}: the scenario has no [tether]")
-        d.setdefault(sec, {})[key] = value
-        return from_dict(d)
+        return from_dict(set_value(self.to_dict(), path, value))
+
+
+def set_value(d: dict, path: str, value) -> dict:
+    """Set ``"section.key"`` in a TOML-layout dict (in place; returned). The one rule behind
+    :meth:`Scenario.with_value` and the grid points of sweeps."""
+    try:
+        sec, key = path.split(".")
+    except ValueError:
+        raise InputError(f"parameter path must look like 'section.key', got {str(path)[:80]!r}") from None
+    if sec == "tether" and "tether" not in d:
+        raise InputError(f"{path}: the scenario has no [tether]")
+    if not isinstance(d.setdefault(sec, {}), dict):
+        raise InputError(f"{path}: [{sec}] is not a table")
+    d[sec][key] = value
+    return d
 
 
 # ----------------------------------------------------------------------------- parsing

@@ -31,18 +31,32 @@ import json
 import math
 import os
 import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 import numpy as np
 
 from .errors import InputError, TetherdynError
-from .scenario import Scenario, from_dict
-from .outputs import atomic_write, progress_bar, require_output_dirs
+from .outputs import atomic_write, progress_bar
+from .scenario import Scenario, from_dict, set_value
 from .trajectory import Trajectory
 
-__all__ = ["SweepSpec", "Point", "SweepStats", "load_sweep", "loads_sweep", "expand", "summarize",
-           "run_point", "run_sweep", "assemble", "parts_dir_for", "QUANTITIES", "STATS"]
+__all__ = [
+    "QUANTITIES",
+    "STATS",
+    "Point",
+    "SweepSpec",
+    "SweepStats",
+    "assemble",
+    "expand",
+    "load_sweep",
+    "loads_sweep",
+    "parts_dir_for",
+    "run_point",
+    "run_sweep",
+    "summarize",
+]
 
 PART_FORMAT = 1
 
@@ -58,13 +72,17 @@ QUANTITIES: dict[str, tuple[str, str]] = {
     "spin_rate_rad_s": ("rad s-1", "spin rate Omega_perp"),
 }
 STATS = ("final", "mean", "min", "max")
+#: what a point's ``termination`` may say
+TERMINATIONS = ("end", "impact", "slack", "escape", "event", "error")
+#: most grid points of one sweep, and most values of one grid axis (checked before expanding)
+MAX_POINTS = 100_000
 DEFAULT_QUANTITIES = ("a_km", "e", "i_deg", "argp_deg", "phi1_deg", "phi2_deg")
 _WRAPPED = {"raan_deg", "argp_deg", "phi1_deg", "phi2_deg"}  # unwrapped before mean/min/max
 _EXTRA = {  # outputs every point has: name -> (units or None, long name)
-    "termination": (None, "why the propagation stopped (end, impact, slack, error)"),
+    "termination": (None, "why the propagation stopped (end, impact, slack, escape, error)"),
     "lifetime_days": ("day", "time of impact on the primary (NaN: no impact)"),
     "t_end_days": ("day", "time of the last state"),
-    "nsteps": ("1", "integrator steps"),
+    "nsteps": ("1", "integrator steps (right-hand-side evaluations for the SciPy engine path)"),
     "wall_s": ("s", "wall-clock time of the propagation"),
 }
 _TOP_KEYS = {"title", "base", "scenario", "grid", "outputs"}
@@ -131,11 +149,13 @@ def _grid_values(path: str, spec) -> tuple:
         for k, v in (("start", start), ("stop", stop)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise InputError(f"{where}: {k} must be a finite number, got {v!r}")
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise InputError(f"{where}: num must be a positive integer, got {num!r}")
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_POINTS:
+            raise InputError(f"{where}: num must be an integer in [1, {MAX_POINTS}], got {str(num)[:40]}")
         return tuple(float(x) for x in np.linspace(float(start), float(stop), num))
     if not isinstance(spec, list) or not spec:
-        raise InputError(f"{where} must be a non-empty list or {{start, stop, num}}, got {spec!r}")
+        raise InputError(f"{where} must be a non-empty list or {{start, stop, num}}, got {str(spec)[:80]}")
+    if len(spec) > MAX_POINTS:
+        raise InputError(f"{where}: more than {MAX_POINTS} values")
     if all(isinstance(v, str) for v in spec):
         vals = tuple(spec)
     elif all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in spec):
@@ -143,7 +163,7 @@ def _grid_values(path: str, spec) -> tuple:
         if not all(math.isfinite(v) for v in vals):
             raise InputError(f"{where}: values must be finite")
     else:
-        raise InputError(f"{where}: values must be all numbers or all strings, got {spec!r}")
+        raise InputError(f"{where}: values must be all numbers or all strings, got {str(spec)[:80]}")
     if len(set(vals)) != len(vals):
         raise InputError(f"{where}: repeated values {list(vals)}")
     return vals
@@ -193,11 +213,17 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
         grid[path] = _grid_values(path, spec)
     if len({dim_name(p) for p in grid}) != len(grid):
         raise InputError("[grid] parameter names collide")
+    n_points = math.prod(len(v) for v in grid.values())
+    if n_points > MAX_POINTS:
+        raise InputError(f"the grid has {n_points:.4g} points, more than {MAX_POINTS}: split the sweep")
     outs = d.get("outputs", {})
     if not isinstance(outs, dict) or set(outs) - {"quantities", "stats"}:
         raise InputError("[outputs] takes only quantities = [...] and stats = [...]")
-    q = tuple(outs.get("quantities", DEFAULT_QUANTITIES))
-    s = tuple(outs.get("stats", STATS))
+    q, s = outs.get("quantities", list(DEFAULT_QUANTITIES)), outs.get("stats", list(STATS))
+    for key, v in (("quantities", q), ("stats", s)):
+        if not (isinstance(v, list) and all(isinstance(x, str) for x in v)):
+            raise InputError(f"[outputs] {key} must be a list of names, got {str(v)[:80]}")
+    q, s = tuple(q), tuple(s)
     bad_q = [x for x in q if x not in QUANTITIES]
     bad_s = [x for x in s if x not in STATS]
     if bad_q or not q:
@@ -233,33 +259,25 @@ def _point_key(sc: Scenario, spec: SweepSpec) -> str:
 
 
 def expand(spec: SweepSpec, check: bool = True) -> list[Point]:
-    """All grid points in C order, each validated (scenario and initial state) when ``check``."""
+    """All grid points in C order, each validated (scenario and initial state) when ``check``.
+
+    Every point is the base scenario with its values set by :func:`tetherdyn.scenario.set_value`
+    (the rule of :meth:`Scenario.with_value`).
+    """
     from .runner import scenario_initial_state
 
     paths = list(spec.grid)
     points = []
     for idx in itertools.product(*(range(n) for n in spec.shape)):
         values = {p: spec.grid[p][k] for p, k in zip(paths, idx)}
-        d = json.loads(json.dumps(spec.base))  # deep copy of plain TOML data
-        for p, v in values.items():
-            sec, key = p.split(".")
-            if sec == "tether" and "tether" not in d:
-                raise InputError(f"[grid] {p}: the base scenario has no [tether]")
-            if sec not in d:
-                d[sec] = {}
-            if not isinstance(d[sec], dict):
-                raise InputError(f"[grid] {p}: [{sec}] is not a table in the base scenario")
-            d[sec][key] = v
         where = ", ".join(f"{p} = {v!r}" for p, v in values.items())
+        d = json.loads(json.dumps(spec.base))  # deep copy of plain TOML data
         try:
+            for p, v in values.items():
+                set_value(d, p, v)
             sc = from_dict(d)
             if check:
                 scenario_initial_state(sc)
-                if sc.propagation.model != "full":
-                    import importlib.util
-
-                    if importlib.util.find_spec("tetherdyn.averaged") is None:
-                        raise InputError(f"model {sc.propagation.model!r} needs tetherdyn.averaged (not installed)")
         except InputError as exc:
             raise InputError(f"grid point ({where}): {exc}") from None
         points.append(Point(idx, values, sc, _point_key(sc, spec)))
@@ -305,7 +323,8 @@ def summarize(tr: Trajectory, quantities: Iterable[str] = DEFAULT_QUANTITIES,
     out["lifetime_days"] = (tr.t_event_s if tr.t_event_s is not None else t_end) / 86400.0 \
         if tr.termination == "impact" else math.nan
     out["t_end_days"] = t_end / 86400.0
-    out["nsteps"] = float(tr.stats.get("nsteps", math.nan))
+    # the heyoka paths count steps, the SciPy engine path right-hand-side evaluations
+    out["nsteps"] = float(tr.stats.get("nsteps", tr.stats.get("nfev", math.nan)))
     return out
 
 
@@ -353,22 +372,56 @@ def _write_part(parts: str, p: Point, result: dict[str, Any]) -> None:
     atomic_write(os.path.join(parts, _part_name(p)), lambda fh: fh.write(text))
 
 
-def _read_parts(parts: str, points: list[Point]) -> dict[str, dict[str, Any]]:
-    """key -> result of every valid part in ``parts`` that belongs to ``points``."""
-    wanted = {p.key for p in points}
+def _part_problem(rec, p: Point, names: list[str]) -> str | None:
+    """Why a part record does not hold point ``p``'s result (None if it does)."""
+    if not isinstance(rec, dict):
+        return "not a JSON object"
+    if rec.get("format") != PART_FORMAT or rec.get("key") != p.key or rec.get("index") != list(p.index):
+        return "format, key or index do not match the point"
+    res = rec.get("result")
+    if not isinstance(res, dict):
+        return "no result table"
+    missing = [n for n in names if n not in res]
+    if missing:
+        return f"missing {missing[0]}"
+    for n in names:
+        v = res[n]
+        if n == "termination":
+            if not isinstance(v, str) or v not in TERMINATIONS:
+                return f"termination {str(v)[:40]!r} unknown"
+        elif isinstance(v, bool) or not isinstance(v, (int, float)):
+            return f"{n} is not a number"
+    return None
+
+
+def _read_parts(parts: str, points: list[Point], names: list[str],
+                log: Callable[[str], None] | None = None) -> dict[str, dict[str, Any]]:
+    """key -> result of every valid part of ``points`` in ``parts``; malformed parts are removed
+    (so that they are recomputed) and reported through ``log``."""
     found: dict[str, dict[str, Any]] = {}
     if not os.path.isdir(parts):
         return found
-    for name in os.listdir(parts):
-        if not (name.startswith("p") and name.endswith(".json")):
-            continue  # temporary files of interrupted writes and anything else
+    present = set(os.listdir(parts))
+    for p in points:
+        name = _part_name(p)
+        if name not in present:
+            continue
+        path = os.path.join(parts, name)
         try:
-            with open(os.path.join(parts, name), encoding="utf-8") as fh:
+            with open(path, encoding="utf-8") as fh:
                 rec = json.load(fh)
-            if rec.get("format") == PART_FORMAT and rec.get("key") in wanted:
-                found[rec["key"]] = rec["result"]
-        except (OSError, ValueError, AttributeError):
-            continue  # unreadable: recompute that point
+            why = _part_problem(rec, p, names)
+        except (OSError, ValueError) as exc:
+            why = f"unreadable ({type(exc).__name__})"
+        if why is None:
+            found[p.key] = rec["result"]
+            continue
+        if log:
+            log(f"sweep: part {name} is malformed ({why}): recomputing that point")
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
     return found
 
 
@@ -388,63 +441,42 @@ class SweepStats:
     computed: list[tuple[int, ...]] = field(default_factory=list)
 
 
-def _worker_init() -> None:
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops the pool
+#: ``scheduler=`` values besides a Dask address (one private module per strategy)
+SCHEDULERS = ("serial", "processes")
 
 
-def _serial(points, spec) -> Iterator[tuple[Point, dict]]:
-    for p in points:
-        yield p, run_point(p.scenario, spec.quantities, spec.stats)
+def _strategy(scheduler: str | None, workers: int | None, n_todo: int) -> tuple[str, int]:
+    """Validated (strategy, workers): "serial", "processes" or "dask"."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError(f"--workers must be at least 1, got {workers!r}")
+    if scheduler is None:
+        n = min(workers or os.cpu_count() or 1, max(n_todo, 1))
+        return ("serial", 1) if n <= 1 else ("processes", n)
+    if not isinstance(scheduler, str):
+        raise InputError(f"scheduler must be a string, got {scheduler!r}")
+    if scheduler == "serial":
+        return "serial", 1
+    if scheduler == "processes":
+        return "processes", max(1, min(workers or os.cpu_count() or 1, max(n_todo, 1)))
+    from ._sweep_dask import preflight
+
+    preflight(scheduler)
+    return "dask", 0
 
 
-def _pool(points, spec, workers: int) -> Iterator[tuple[Point, dict]]:
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+def _execute(strategy: str, todo: list[Point], spec: SweepSpec, workers: int, scheduler: str | None):
+    tasks = [(k, p.scenario, spec.quantities, spec.stats) for k, p in enumerate(todo)]
+    if strategy == "serial":
+        from . import _sweep_serial
 
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                             initializer=_worker_init)
-    futs = {}
-    try:
-        futs = {ex.submit(run_point, p.scenario, spec.quantities, spec.stats): p for p in points}
-        for f in as_completed(futs):
-            yield futs[f], f.result()
-    except BaseException:
-        procs = list((getattr(ex, "_processes", None) or {}).values())  # the pool's own worker processes
-        for f in futs:
-            f.cancel()
-        ex.shutdown(wait=False, cancel_futures=True)
-        for pr in procs:  # stop them now rather than after their current point
-            if pr.is_alive():
-                pr.terminate()
-        for pr in procs:
-            pr.join(timeout=10)
-        raise
-    ex.shutdown(wait=True)
+        return _sweep_serial.run(tasks, run_point)
+    if strategy == "processes":
+        from . import _sweep_pool
 
+        return _sweep_pool.run(tasks, run_point, workers)
+    from . import _sweep_dask
 
-def _dask(points, spec, address: str) -> Iterator[tuple[Point, dict]]:
-    try:
-        from dask.distributed import Client, as_completed
-    except ImportError:
-        raise InputError("--scheduler needs dask.distributed (pip install distributed)") from None
-    try:
-        client = Client(address, timeout="15s", set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise InputError(f"cannot connect to the Dask scheduler at {address}: {exc}") from None
-    futs = []
-    try:
-        futs = [client.submit(run_point, p.scenario, spec.quantities, spec.stats, key=f"tetherdyn-{p.key}",
-                              pure=False) for p in points]
-        owner = {f.key: p for f, p in zip(futs, points)}
-        with client.as_current():
-            for f in as_completed(futs):
-                yield owner[f.key], f.result()
-    finally:
-        if futs:
-            client.cancel(futs)
-        client.close()
+    return _sweep_dask.run(tasks, run_point, scheduler, [f"tetherdyn-{p.key}" for p in todo])
 
 
 def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: str | None = None,
@@ -452,48 +484,59 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
     """Run (or resume) a sweep, persist each point in ``OUT.parts/``, write and return the netCDF.
 
     ``workers``: 1 runs in this process; None or >1 a local process pool of that size (default:
-    CPU count); ``scheduler``: address of a Dask scheduler (``tcp://host:port``), overriding
-    ``workers``. Returns ``(dataset, SweepStats)``.
+    CPU count). ``scheduler``: None (chosen from ``workers``), ``"serial"``, ``"processes"`` or
+    the address of a Dask scheduler (``tcp://host:port``), checked before anything runs.
+    The output is locked (:mod:`tetherdyn._sweep_lock`): a second sweep on it is refused.
+    Part files are validated; a malformed one is recomputed and said through ``log``.
+    Returns ``(dataset, SweepStats)``.
+
+    Raises
+    ------
+    InputError
+        Bad sweep, workers or scheduler.
+    TetherdynError
+        Another sweep holds the output, or a scheduler cannot be reached.
     """
+    from . import interrupts
+    from ._sweep_lock import sweep_lock
     from .ncio import write_dataset
+    from .output_paths import check_output_path
 
     t0 = time.perf_counter()
+    check_output_path(out_path, "netcdf")
+    strategy, n_workers = _strategy(scheduler, workers, 2)  # arguments checked before any work
     points = expand(spec)
     parts = parts_dir_for(out_path)
-    require_output_dirs(out_path)
-    os.makedirs(parts, exist_ok=True)
-    done = _read_parts(parts, points)
-    todo = [p for p in points if p.key not in done]
-    st = SweepStats(n_points=len(points), n_reused=len(points) - len(todo))
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers must be at least 1, got {workers}")
-    if scheduler:
-        st.executor, it = f"dask {scheduler}", _dask(todo, spec, scheduler)
-    else:
-        n = min(workers or os.cpu_count() or 1, len(todo))
-        if n <= 1:
-            st.executor, it = "serial", _serial(todo, spec)
-        else:
-            st.executor, it = f"process pool ({n} workers)", _pool(todo, spec, n)
-    if log:
-        log(f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
-            f"({st.executor})")
-    bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="pt", desc="sweep", leave=False)
-    try:
-        if todo:
-            for p, res in it:
+    with sweep_lock(parts, out_path):
+        done = _read_parts(parts, points, spec.output_names(), log)
+        todo = [p for p in points if p.key not in done]
+        st = SweepStats(n_points=len(points), n_reused=len(points) - len(todo))
+        if strategy != "dask":
+            strategy, n_workers = _strategy(scheduler, workers, len(todo))
+        st.executor = {"serial": "serial", "processes": f"process pool ({n_workers} workers)",
+                       "dask": f"dask {scheduler}"}[strategy]
+        if log:
+            log(f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
+                f"({st.executor})")
+        bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="pt", desc="sweep",
+                           leave=False)
+        it = _execute(strategy, todo, spec, n_workers, scheduler) if todo else iter(())
+        try:
+            for k, res in it:
+                p = todo[k]
                 _write_part(parts, p, res)
                 done[p.key] = res
                 st.n_computed += 1
                 st.computed.append(p.index)
                 bar.update(1)
-    finally:
-        bar.close()
-        if hasattr(it, "close"):
-            it.close()
-    ds = assemble(spec, points, done)
-    st.n_errors = int(np.sum(ds["termination"].values == "error"))
-    write_dataset(ds, out_path)
+        finally:
+            bar.close()
+            if hasattr(it, "close"):
+                it.close()
+        ds = assemble(spec, points, done)
+        st.n_errors = int(np.sum(ds["termination"].values == "error"))
+        with interrupts.deferred():  # a signal now waits until the netCDF is complete
+            write_dataset(ds, out_path)
     st.wall_s = time.perf_counter() - t0
     return ds, st
 

@@ -25,11 +25,29 @@ import warnings
 
 from .errors import InputError
 
-__all__ = ["MU_RANGE_KM3_S2", "RADIUS_RANGE_KM", "MAX_ABS_ZONAL", "MAX_PERTURBER_DISTANCE_KM",
-           "LENGTH_RANGE_KM", "MAX_TIP_SPEED_KM_S", "STEPS_PER_PERIOD", "SECONDS_PER_STEP", "WARN_STEPS",
-           "MAX_STEPS", "BYTES_PER_SAMPLE", "CostWarning", "check_primary", "check_perturber",
-           "hill_radius_km", "check_orbit_in_hill_sphere", "check_tether", "estimate_full_model_steps",
-           "check_step_budget", "check_count", "max_output_samples"]
+__all__ = [
+    "BYTES_PER_SAMPLE",
+    "LENGTH_RANGE_KM",
+    "MAX_ABS_ZONAL",
+    "MAX_PERTURBER_DISTANCE_KM",
+    "MAX_STEPS",
+    "MAX_TIP_SPEED_KM_S",
+    "MU_RANGE_KM3_S2",
+    "RADIUS_RANGE_KM",
+    "SECONDS_PER_STEP",
+    "STEPS_PER_PERIOD",
+    "WARN_STEPS",
+    "CostWarning",
+    "check_count",
+    "check_orbit_in_hill_sphere",
+    "check_perturber",
+    "check_primary",
+    "check_step_budget",
+    "check_tether",
+    "estimate_full_model_steps",
+    "hill_radius_km",
+    "max_output_samples",
+]
 
 #: gravitational parameters from small moons (Deimos 9.6e-5) to the Sun (1.33e11) [km^3/s^2]
 MU_RANGE_KM3_S2 = (1e-6, 2e11)

@@ -20,7 +20,7 @@ import errno
 import sys
 import traceback
 import warnings
-from typing import Callable
+from collections.abc import Callable
 
 from ..errors import InputError, TetherdynError
 

@@ -182,6 +182,9 @@ def run_find(args) -> int:
     if args.zonal_degree is not None:
         if args.zonal_degree < 2:
             raise InputError("--zonal-degree must be >= 2")
+        if args.zonal_degree > system.primary.degree:
+            raise InputError(f"--zonal-degree {args.zonal_degree}: the {args.preset} preset has zonal terms up to "
+                             f"degree {system.primary.degree}")
         system = dataclasses.replace(system, primary=system.primary.with_zonal(system.primary.zonal[: args.zonal_degree - 1]))
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")

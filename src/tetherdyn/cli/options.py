@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Callable
+from collections.abc import Callable
 
-__all__ = ["RANGES", "INT_RANGES", "checked_type", "HelpFormatter"]
+__all__ = ["INT_RANGES", "RANGES", "HelpFormatter", "checked_type"]
 
 #: float ranges by option name (exact names first, then unit suffixes; the first match applies):
 #: (name or suffix, low, high, low included, high included)

@@ -13,7 +13,8 @@ def register(sub) -> None:
     p.add_argument("sweep", help="sweep TOML file")
     p.add_argument("--out", help="netCDF output (default: the sweep file's name with .nc, in the current folder)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
-    p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--scheduler", help="serial, processes, or a Dask distributed scheduler address such as "
+                                       "tcp://host:8786 (default: serial for --workers 1, else processes)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
