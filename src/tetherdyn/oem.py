@@ -265,8 +265,38 @@ class OemFile:
 _META_REQUIRED = ("OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_SYSTEM", "START_TIME", "STOP_TIME")
 
 
+#: tolerance of the data's coverage of START_TIME..STOP_TIME [s]
+COVERAGE_TOL_S = 1e-3
+
+
+def _check_segment(k: int, seg: OemSegment) -> None:
+    """What a segment promises: data lines, finite states, increasing epochs inside and
+    covering START_TIME..STOP_TIME (a truncated file ends before its STOP_TIME)."""
+    where = f"OEM segment {k}"
+    if not seg.epochs:
+        raise InputError(f"{where} has no data lines")
+    if not np.all(np.isfinite(seg.states)):
+        raise InputError(f"{where} holds non-finite states (NaN or inf)")
+    start, stop = seg.metadata["START_TIME"], seg.metadata["STOP_TIME"]
+    t = seg.seconds_since(start)
+    if len(t) > 1 and np.any(np.diff(t) <= 0):
+        raise InputError(f"{where}: the epochs do not increase")
+    span = seconds_between(start, stop)
+    if t[0] > COVERAGE_TOL_S or t[0] < -COVERAGE_TOL_S:
+        raise InputError(f"{where}: the first epoch {seg.epochs[0]} is not START_TIME {start}")
+    if t[-1] < span - COVERAGE_TOL_S:
+        raise InputError(f"{where} is truncated: its last epoch {seg.epochs[-1]} is {span - t[-1]:.6g} s before "
+                         f"STOP_TIME {stop}")
+    if t[-1] > span + COVERAGE_TOL_S:
+        raise InputError(f"{where}: its last epoch {seg.epochs[-1]} is after STOP_TIME {stop}")
+
+
 def parse_oem(lines: Iterable[str]) -> OemFile:
-    """Parse OEM KVN text (no covariance blocks in tetherdyn's own files, but they are skipped)."""
+    """Parse OEM KVN text (no covariance blocks in tetherdyn's own files, but they are skipped).
+
+    Every segment is checked (:func:`_check_segment`): data lines present, finite states,
+    increasing epochs covering START_TIME..STOP_TIME; a violation is :class:`InputError`.
+    """
     header: dict[str, str] = {}
     segments: list[OemSegment] = []
     mode = "header"
@@ -285,6 +315,8 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
                 segments[-1].comments.append(line[7:].strip())
             continue
         if line == "META_START":
+            if mode == "meta":
+                raise InputError(f"OEM line {n}: META_START inside a metadata block")
             close()
             mode, meta, rows = "meta", {}, []
             continue
@@ -292,6 +324,7 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
             missing = [k for k in _META_REQUIRED if k not in meta]
             if missing:
                 raise InputError(f"OEM line {n}: metadata lacks {', '.join(missing)}")
+            _parse_epoch(meta["START_TIME"]), _parse_epoch(meta["STOP_TIME"])
             segments.append(OemSegment(meta, [], np.empty((0, 6))))
             mode = "data"
             continue
@@ -311,18 +344,24 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
             continue
         parts = line.split()
         if len(parts) not in (7, 10):
-            raise InputError(f"OEM line {n}: a data line has an epoch and 6 or 9 numbers, got {line!r}")
+            raise InputError(f"OEM line {n}: a data line has an epoch and 6 or 9 numbers, got {line[:80]!r}")
         if rows and len(rows[0]) != len(parts) - 1:
             raise InputError(f"OEM line {n}: data lines mix 6 and 9 values")
         _parse_epoch(parts[0])
         try:
             rows.append([float(x) for x in parts[1:]])
         except ValueError:
-            raise InputError(f"OEM line {n}: malformed number in {line!r}") from None
+            raise InputError(f"OEM line {n}: malformed number in {line[:80]!r}") from None
         segments[-1].epochs.append(parts[0])
     close()
     if "CCSDS_OEM_VERS" not in header:
         raise InputError("not an OEM: no CCSDS_OEM_VERS in the header")
+    if mode == "meta":
+        raise InputError("OEM ends inside a metadata block (no META_STOP)")
+    if not segments:
+        raise InputError("OEM has no segments")
+    for k, seg in enumerate(segments, 1):
+        _check_segment(k, seg)
     return OemFile(header, segments)
 
 
@@ -330,6 +369,12 @@ def read_oem(path) -> OemFile:
     """Read an OEM KVN file (see :func:`parse_oem`)."""
     try:
         with open(path, encoding="utf-8") as fh:
-            return parse_oem(fh.read().splitlines())
+            text = fh.read()
     except OSError as exc:
         raise InputError(f"cannot read OEM {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise InputError(f"OEM {path} is not UTF-8 (ASCII) text") from None
+    try:
+        return parse_oem(text.splitlines())
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None

@@ -24,6 +24,7 @@ from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment
                          kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
 from .outputs import progress_bar
+from .terminations import termination_of
 from .trajectory import Trajectory
 from .validation import check_count, check_orbit_in_hill_sphere, max_output_samples
 
@@ -169,17 +170,15 @@ class FullPropagator:
                 res = ta.propagate_grid(local)
                 outcome, nst, states = res[0], res[3], res[5]
                 nsteps += int(nst)
-                if -(2**32) < int(outcome) < 0:
-                    # terminal event i gives outcome -(i + 1); heyoka returns the grid rows before it
+                stop = termination_of(outcome, names, float(ta.time))
+                if stop is not None:
+                    # heyoka returns the grid rows before the terminal event
                     n_ok = min(len(states) - 1, hi - lo)
                     out[lo:lo + n_ok] = states[1:1 + n_ok]
                     filled = lo + n_ok
-                    idx = -int(outcome) - 1
-                    termination = names[idx] if idx < len(names) else "event"
+                    termination = stop
                     t_event, event_state = float(ta.time), np.array(ta.state)
                     break
-                if not _is_time_limit(outcome):
-                    raise TetherdynError(f"integration failed at t = {ta.time} s ({outcome})")
                 out[lo:hi] = states[1:1 + hi - lo]
                 filled = hi
                 if not np.all(np.isfinite(ta.state)):
@@ -251,9 +250,3 @@ class FullPropagator:
             stats["n_cable"] = None
         return Trajectory(t_s=t, r_km=X[:, 0:3], v_km_s=X[:, 3:6], model=self.model_name, system=self.system,
                           tether=self.tether, termination=termination, t_event_s=t_event, stats=stats, **kw)
-
-
-def _is_time_limit(outcome) -> bool:
-    import heyoka as hy
-
-    return outcome == hy.taylor_outcome.time_limit

@@ -122,7 +122,7 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
                          f"(r_H = {rh:.6g} km with {pt.name} at {d:g} km): the orbit is not bound to it")
     if apo >= 0.5 * rh:
         warnings.warn(f"apoapsis a(1+e) = {apo:.6g} km is beyond half the Hill radius of {pr.name} "
-                      f"({rh:.6g} km): the orbit may escape", CostWarning, stacklevel=2)
+                      f"(r_H = {rh:.6g} km): the orbit may escape", CostWarning, stacklevel=2)
 
 
 def check_tether(length_km: float, spin_rate_rad_s: float) -> None:

@@ -42,6 +42,7 @@ from ..elements import solve_kepler
 from ..errors import InputError, TetherdynError
 from ..propagator import InitialState
 from ..tether import Tether
+from ..terminations import termination_of
 from ..trajectory import Trajectory
 from ..gravity import tidal_acceleration, zonal_acceleration
 from . import closed_forms as cf
@@ -293,15 +294,13 @@ class _AveragedBase:
         ta = self.integrator(y0)
         res = ta.propagate_grid(t_grid)
         outcome, nsteps, states = res[0], int(res[3]), res[5]
-        term, t_ev = "end", None
-        if -(2**32) < int(outcome) < 0:
+        stop = termination_of(outcome, () if self.frozen else ("impact",), float(ta.time))
+        if stop is not None:
             n_ok = len(states)
             t = np.append(t_grid[:n_ok], ta.time)
             Y = np.vstack([states[:n_ok], ta.state])
-            return t, Y, "impact", float(ta.time), nsteps
-        if outcome != hy.taylor_outcome.time_limit:
-            raise TetherdynError(f"integration failed at t = {ta.time} s ({outcome})")
-        return t_grid, np.asarray(states), term, t_ev, nsteps
+            return t, Y, stop, float(ta.time), nsteps
+        return t_grid, np.asarray(states), "end", None, nsteps
 
     # -- NumPy/SciPy path
     def _run_scipy(self, y0, t_grid):

@@ -68,11 +68,14 @@ def run_command(func: Callable[[], int], debug: bool = False) -> int:
     from ..validation import CostWarning
 
     held: list[str] = []
+    noted: set[str] = set()
 
     def show(message, category, filename, lineno, file=None, line=None):
         text = one_line(f"{category.__name__}: {message}")
         if issubclass(category, CostWarning):  # a long run ahead: say so before it starts
-            print(f"tetherdyn: note: {one_line(str(message))}", file=sys.stderr, flush=True)
+            if text not in noted:
+                noted.add(text)
+                print(f"tetherdyn: note: {one_line(str(message))}", file=sys.stderr, flush=True)
         elif text not in held:
             held.append(text)
 
