@@ -25,17 +25,20 @@ __all__ = ["lifetime_days", "lifetime_map", "lifetime_days_averaged"]
 DAY = 86400.0
 
 
-def _check(model, a_km, e, i_rad):
+def _check(model, a_km, e, i_rad, length_km: float = 0.0):
     if not (a_km > model.radius_km and 0 <= e < 1 and a_km * (1 - e) > model.radius_km):
         raise InputError("initial orbit must have 0 <= e < 1 and periapsis above the surface")
     if not 0 < i_rad < math.pi:
         raise InputError("inclination must be strictly between 0 and 180 deg")
+    alt = a_km * (1 - e) - model.radius_km
+    if not 0 <= length_km < alt:  # beyond, the secular theory (L << a) has no meaning and its rates diverge
+        raise InputError(f"tether length {length_km:g} km must lie in [0, {alt:.6g}) km, the periapsis altitude")
 
 
 def lifetime_days(model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float, length_km: float,
                   max_days: float = 3650.0, rtol: float = 1e-10) -> float:
     """Days until the periapsis reaches the surface (inf if not within ``max_days``)."""
-    _check(model, a_km, e, i_rad)
+    _check(model, a_km, e, i_rad, length_km)
     R = model.radius_km
 
     def f(t, y):
@@ -60,7 +63,8 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
     i = np.radians(np.asarray(i_deg, float))
     L = np.asarray(lengths_km, float)
     for ii in i:
-        _check(model, a_km, e, ii)
+        for Lk in (L.min(), L.max()) if L.size else (0.0,):
+            _check(model, a_km, e, ii, float(Lk))
     I, LL = np.meshgrid(i, L, indexing="ij")
     I, LL = I.ravel(), LL.ravel()
     N = I.size
