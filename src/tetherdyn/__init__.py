@@ -4,15 +4,39 @@ Full 6-DOF roto-translational dynamics, averaged models, attitude analysis
 and frozen orbits with the tether length as a design parameter.
 """
 
-from .bodies import Perturber, Primary, System, earth, moon, system_preset
-from .ephemeris import EphemerisPerturber
+from typing import TYPE_CHECKING
+
 from .errors import InputError, TetherdynError
-from .propagator import FullPropagator, InitialState, initial_state, output_grid
-from .tether import Tether
-from .trajectory import Trajectory
+
+# The public names are imported on first use (PEP 562), so that ``import tetherdyn.cli`` is
+# light: the CLI installs its signal handlers before NumPy and heyoka load, and a Ctrl-C at any
+# moment of a run gives one line, never a traceback (tetherdyn.interrupts).
+_LAZY = {
+    "Perturber": "bodies", "Primary": "bodies", "System": "bodies", "earth": "bodies", "moon": "bodies",
+    "system_preset": "bodies", "EphemerisPerturber": "ephemeris", "FullPropagator": "propagator",
+    "InitialState": "propagator", "initial_state": "propagator", "output_grid": "propagator",
+    "Tether": "tether", "Trajectory": "trajectory",
+}
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .bodies import Perturber, Primary, System, earth, moon, system_preset  # noqa: F401
+    from .ephemeris import EphemerisPerturber  # noqa: F401
+    from .propagator import FullPropagator, InitialState, initial_state, output_grid  # noqa: F401
+    from .tether import Tether  # noqa: F401
+    from .trajectory import Trajectory
 
 
-def make_averaged_propagator(model: str, system: System, tether: Tether, rtol: float = 1e-10,
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'tetherdyn' has no attribute {name!r}")
+
+
+def make_averaged_propagator(model: str, system: "System", tether: "Tether", rtol: float = 1e-10,
                              attitude: str = "free", **kw):
     """Spin-, orbit- or perturber-averaged propagator (same interface as :class:`FullPropagator`);
     see :mod:`tetherdyn.averaged`."""
@@ -28,7 +52,7 @@ def load_scenario(path):
     return load(path)
 
 
-def run_scenario(scenario, progress: bool = False) -> Trajectory:
+def run_scenario(scenario, progress: bool = False) -> "Trajectory":
     """Propagate a :class:`~tetherdyn.scenario.Scenario` with the model it names."""
     from .runner import run_scenario as _run
 

@@ -84,6 +84,11 @@ def cli_installed() -> bool:
     return _main_thread() and signal.getsignal(signal.SIGINT) is _handler and not _state["deferring"]
 
 
+def fired() -> bool:
+    """True once a SIGINT/SIGTERM was turned into KeyboardInterrupt (under :func:`install`)."""
+    return bool(_state["fired"])
+
+
 def take_pending() -> bool:
     """True (once) if a signal arrived while deferred or after the first; clears it."""
     got = _state["pending"] is not None

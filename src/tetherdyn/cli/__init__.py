@@ -10,6 +10,7 @@ options are checked (finite, in range) by :mod:`tetherdyn.cli.options`.
 from __future__ import annotations
 
 import argparse
+import signal
 import importlib
 import sys
 
@@ -57,18 +58,36 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
+    from .. import interrupts
+
+    # SIGINT/SIGTERM from the first moment: stop once, then let the outputs be saved. As the
+    # program (argv None) later signals are ignored from the return until exit, so a late second
+    # Ctrl-C during the interpreter's shutdown cannot kill it; called with argv (tests, scripts)
+    # the previous handlers are restored.
+    if argv is None:
+        interrupts.install()
+        try:
+            return _main(argv)
+        finally:  # the interpreter's shutdown (pool clean-up, ...) must not die of a late signal
+            for s in interrupts.SIGNALS:
+                signal.signal(s, signal.SIG_IGN)
+    with interrupts.installed():
+        return _main(argv)
+
+
+def _main(argv) -> int:
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # usage errors (already printed as one line), --help, --version
         return exc.code if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        print("tetherdyn: interrupted", file=sys.stderr)
+        return 130
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    from .. import interrupts
-
-    with interrupts.installed():  # SIGINT/SIGTERM: stop once, then let the outputs be saved
-        return run_command(lambda: args.func(args), debug=args.debug)
+    return run_command(lambda: args.func(args), debug=args.debug)
 
 
 if __name__ == "__main__":  # pragma: no cover

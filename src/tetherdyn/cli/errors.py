@@ -92,6 +92,12 @@ def run_command(func: Callable[[], int], debug: bool = False) -> int:
     except SystemExit:
         raise
     except BaseException as exc:  # noqa: BLE001 - the one place that turns exceptions into exit codes
+        from .. import interrupts
+
+        if interrupts.fired() and interrupts.cli_installed():
+            # a consequence of the signal (e.g. an extension module whose import it broke)
+            print("tetherdyn: interrupted", file=sys.stderr)
+            return 130
         code, msg = classify(exc)
         if debug:
             traceback.print_exc()

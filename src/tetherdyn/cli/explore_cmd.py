@@ -31,7 +31,7 @@ def run(args) -> int:
 
     if not (args.length_step_km > 0 and args.length_max_km >= 0):
         raise InputError("--length-step-km must be > 0 and --length-max-km >= 0")
-    check_count(args.length_max_km / args.length_step_km + 1, 201, "tether lengths on the slider",
+    check_count(args.length_max_km / args.length_step_km + 1, 101, "tether lengths on the slider",
                 "raise --length-step-km")
     check_output_path(args.out, "html", "--out")
     t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
