@@ -480,3 +480,67 @@ def test_oem_reader_rejects_malformed_files(tmp_path, capsys):
     (tmp_path / "latin1.oem").write_bytes(text.encode() + "COMMENT caf\xe9\n".encode("latin-1"))
     with pytest.raises(InputError, match="UTF-8"):
         read_oem(tmp_path / "latin1.oem")
+
+
+# ----------------------------------------------------------------------------- CLI consistency
+
+def _subparsers(parser):
+    import argparse
+
+    for a in parser._actions:
+        if isinstance(a, argparse._SubParsersAction):
+            for name, sp in a.choices.items():
+                yield name, sp
+                yield from ((f"{name} {n}", p) for n, p in _subparsers(sp))
+
+
+def test_every_option_has_help_and_one_vocabulary():
+    import argparse
+
+    from tetherdyn.cli import build_parser
+
+    for name, sp in _subparsers(build_parser()):
+        dests = {}
+        for a in sp._actions:
+            if not a.option_strings or isinstance(a, argparse._HelpAction):
+                continue
+            if a.help == argparse.SUPPRESS:
+                assert a.option_strings == ["--primary"]  # the deprecated alias of --preset
+                continue
+            assert a.help, (name, a.option_strings)
+            dests[a.option_strings[0]] = a
+        assert "--primary" not in dests, name
+        help_text = sp.format_help()
+        for opt, a in dests.items():
+            if a.default not in (None, False, argparse.SUPPRESS) and a.nargs != 0:
+                assert "default" in (a.help or "") or "(default: " in help_text, (name, opt)
+
+
+def test_precession_primary_alias_still_works(tmp_path, capsys):
+    code, out, _ = _cli(capsys, "precession", "rate", "--primary", "europa", "--a-km", "3000")
+    code2, out2, _ = _cli(capsys, "precession", "rate", "--preset", "europa", "--a-km", "3000")
+    assert code == code2 == 0 and out == out2
+
+
+def test_frozen_design_prints_a_table(capsys):
+    code, out, _ = _cli(capsys, "frozen", "design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "50",
+                        "--e-target", "0.05", "--min-periapsis-alt-km", "1000")
+    assert code == 0 and "[" not in out and "lowest e" in out and "11.0177 km" in out
+
+
+def test_frozen_solve_json_names_the_perturber(capsys):
+    code, out, _ = _cli(capsys, "frozen", "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1",
+                        "--length-km", "40", "--json")
+    assert code == 0 and json.loads(out)["perturber"] == "earth"
+
+
+def test_presets_show_sources(capsys):
+    code, out, _ = _cli(capsys, "presets")
+    assert code == 0 and out.count("source:") >= 4
+
+
+def test_frozen_locus_creates_a_missing_folder(tmp_path, capsys):
+    code, out, err = _cli(capsys, "frozen", "locus", "--argp-deg", "90", "--out", tmp_path / "new" / "loc")
+    assert code == 0, err
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == [
+        "loc.png", "loc_fixed_a.csv", "loc_fixed_a.nc", "loc_fixed_length.csv", "loc_fixed_length.nc"]

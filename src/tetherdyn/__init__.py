@@ -4,8 +4,6 @@ Full 6-DOF roto-translational dynamics, averaged models, attitude analysis
 and frozen orbits with the tether length as a design parameter.
 """
 
-from typing import TYPE_CHECKING
-
 from .errors import InputError, TetherdynError
 
 # The public names are imported on first use (PEP 562), so that ``import tetherdyn.cli`` is
@@ -17,14 +15,6 @@ _LAZY = {
     "InitialState": "propagator", "initial_state": "propagator", "output_grid": "propagator",
     "Tether": "tether", "Trajectory": "trajectory",
 }
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .bodies import Perturber, Primary, System, earth, moon, system_preset  # noqa: F401
-    from .ephemeris import EphemerisPerturber  # noqa: F401
-    from .propagator import FullPropagator, InitialState, initial_state, output_grid  # noqa: F401
-    from .tether import Tether  # noqa: F401
-    from .trajectory import Trajectory
-
 
 def __getattr__(name: str):
     if name in _LAZY:

@@ -66,11 +66,22 @@ def main(argv=None) -> int:
     # the previous handlers are restored.
     if argv is None:
         interrupts.install()
+        code = 130
         try:
-            return _main(argv)
+            code = _main(argv)
+            return code
         finally:  # the interpreter's shutdown (pool clean-up, ...) must not die of a late signal
             for s in interrupts.SIGNALS:
                 signal.signal(s, signal.SIG_IGN)
+            if interrupts.fired():
+                # after a signal, CPython may still end the process by SIGINT (a KeyboardInterrupt
+                # seen inside an extension's import marks it "unhandled"): the outputs are saved,
+                # so leave with our exit code
+                import os
+
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
     with interrupts.installed():
         return _main(argv)
 

@@ -48,9 +48,9 @@ def register(sub) -> None:
 
     fd = fs.add_parser("find", help="general finder (non-singular, any zonal degree) at given a, i, L")
     _common(fd, argp=False)
-    fd.add_argument("--a-km", type=float, required=True)
-    fd.add_argument("--i-deg", type=float, required=True)
-    fd.add_argument("--length-km", type=float, default=0.0)
+    fd.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    fd.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
+    fd.add_argument("--length-km", type=float, default=0.0, help="tether length L [km]")
     fd.add_argument("--backend", choices=["engine", "closed"], default="engine",
                     help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms")
     fd.add_argument("--zonal-degree", type=int, help="truncate the zonal field at this degree")
@@ -58,21 +58,22 @@ def register(sub) -> None:
 
     dg = fs.add_parser("design", help="tether length for the lowest / a required e, or periapsis above h")
     _common(dg)
-    dg.add_argument("--a-km", type=float, required=True)
-    dg.add_argument("--i-deg", type=float, required=True)
-    dg.add_argument("--e-target", type=float)
-    dg.add_argument("--min-periapsis-alt-km", type=float)
-    dg.add_argument("--length-max-km", type=float, default=500.0)
+    dg.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    dg.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
+    dg.add_argument("--e-target", type=float, help="eccentricity wanted: the lengths that give it")
+    dg.add_argument("--min-periapsis-alt-km", type=float, help="lowest periapsis altitude allowed [km]")
+    dg.add_argument("--length-max-km", type=float, default=500.0, help="longest tether considered [km]")
     dg.set_defaults(func=run_design)
 
     lt = fs.add_parser("lifetime", help="time to impact with the averaged model; --map for a (i, L) map")
     _common(lt, argp=False)
-    lt.add_argument("--a-km", type=float, required=True)
-    lt.add_argument("--e", type=float, required=True)
-    lt.add_argument("--argp-deg", type=float, default=0.0)
+    lt.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    lt.add_argument("--e", type=float, required=True, help="initial eccentricity")
+    lt.add_argument("--argp-deg", type=float, default=0.0, help="initial argument of periapsis [deg]")
     lt.add_argument("--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map")
-    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0])
-    lt.add_argument("--max-days", type=float, default=3650.0)
+    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0],
+                    help="tether length(s) L [km]; several for --map")
+    lt.add_argument("--max-days", type=float, default=3650.0, help="longest time followed [days]")
     lt.add_argument("--j3", action="store_true", help="include the primary's J3 (secular model)")
     lt.add_argument("--model", choices=["secular", "perturber-averaged"], default="secular",
                     help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
@@ -135,7 +136,9 @@ def run_solve(args) -> int:
     roots = [float(r) for r in roots if math.isfinite(r)]
     if unknown == "i_deg":
         roots = [math.degrees(r) for r in roots]
-    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset, "perturber": args.perturber,
+    pt = _system(args).perturber
+    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset,
+           "perturber": pt.name if pt is not None else "none",
            "mass1_kg": args.mass1_kg, "mass2_kg": args.mass2_kg, "cable_mass_kg": args.cable_mass_kg,
            "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown}
     out.update({k: v for k, v in vals.items() if v is not None})
@@ -218,13 +221,19 @@ def run_design(args) -> int:
         print(json.dumps(res))
     else:
         low = res["lowest"]
-        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg:")
-        print("  lowest e: " + (f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low else "no frozen orbit for L in range"))
+        rows = [("lowest e", f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low
+                 else "no frozen orbit for L in range")]
         if "for_e_target" in res:
-            print(f"  e = {args.e_target:g} needs L = {res['for_e_target']['length_km']} km")
+            Ls = res["for_e_target"]["length_km"]
+            rows.append((f"L for e = {args.e_target:g}", ", ".join(f"{x:.6g} km" for x in Ls) or "none in range"))
         if "periapsis_ok_km" in res:
-            print(f"  periapsis altitude >= {args.min_periapsis_alt_km:g} km for L in "
-                  f"{res['periapsis_ok_km']['length_intervals_km']} km")
+            iv = res["periapsis_ok_km"]["length_intervals_km"]
+            rows.append((f"L with periapsis alt >= {args.min_periapsis_alt_km:g} km",
+                         ", ".join(f"{a:.6g} .. {b:.6g} km" for a, b in iv) or "none"))
+        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km:")
+        width = max(len(k) for k, _ in rows)
+        for k, v in rows:
+            print(f"  {k:<{width}}  {v}")
     return 0
 
 

@@ -15,7 +15,7 @@ def register(sub) -> None:
     p.add_argument("--out", default="paper-out", help="output folder (default: paper-out)")
     p.add_argument("--quick", action="store_true", help="coarse, fast version (short runs, coarse grids)")
     p.add_argument("--workers", type=int, default=2, help="processes for the full-model runs (default 2)")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 

@@ -39,8 +39,10 @@ def run(args) -> int:
         js = ", ".join(f"J{k + 2} = {j:.7g}" for k, j in enumerate(d["zonal"]))
         print(f"  {name:10s} mu = {d['mu_km3_s2']:.10g}, R = {d['radius_km']:g}, {js}; "
               f"perturber: {d['default_perturber']}")
+        print(f"  {'':10s} source: {d['source']}")
     print("perturbers (mu [km^3/s^2], circular orbit radius [km]; 'none' turns the perturber off):")
     for name, d in pert.items():
         print(f"  {name:17s} mu = {d['mu_km3_s2']:.10g}, distance = {d['distance_km']:g}")
+        print(f"  {'':17s} source: {d['source']}")
     print("the Earth can also come from JPL DE421: [perturber] ephemeris = \"de421\" (full model)")
     return 0
