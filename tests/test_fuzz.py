@@ -34,8 +34,14 @@ COUNTS: dict[str, collections.Counter] = collections.defaultdict(collections.Cou
 
 
 def _settings(ci: int):
-    return settings(max_examples=_N or ci, deadline=None, derandomize=not _N, database=None,
-                    suppress_health_check=list(HealthCheck), phases=[Phase.explicit, Phase.generate])
+    return settings(
+        max_examples=_N or ci,
+        deadline=None,
+        derandomize=not _N,
+        database=None,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.explicit, Phase.generate],
+    )
 
 
 class _Hang(BaseException):
@@ -61,7 +67,11 @@ def _run(kind: str, argv: list[str], cwd: Path) -> tuple[int, str, str]:
     old = os.getcwd()
     os.chdir(cwd)
     try:
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), _alarm(CASE_TIMEOUT_S):
+        with (
+            contextlib.redirect_stdout(out),
+            contextlib.redirect_stderr(err),
+            _alarm(CASE_TIMEOUT_S),
+        ):
             code = main(argv)
     except _Hang:
         COUNTS[kind]["hangs"] += 1
@@ -108,34 +118,88 @@ def _cheap_runs(monkeypatch):
 BASE = {
     "primary": {"preset": "moon"},
     "perturber": {"preset": "earth"},
-    "orbit": {"a_km": 3476.0, "e": 0.1, "i_deg": 51.6, "raan_deg": 0.0, "argp_deg": 90.0,
-              "mean_anomaly_deg": 0.0},
-    "tether": {"length_km": 10.0, "mass1_kg": 500.0, "mass2_kg": 500.0, "cable_mass_kg": 0.0,
-               "spin_period_s": 600.0, "phi1_deg": 0.0, "phi2_deg": 0.0, "phi3_deg": 0.0},
+    "orbit": {
+        "a_km": 3476.0,
+        "e": 0.1,
+        "i_deg": 51.6,
+        "raan_deg": 0.0,
+        "argp_deg": 90.0,
+        "mean_anomaly_deg": 0.0,
+    },
+    "tether": {
+        "length_km": 10.0,
+        "mass1_kg": 500.0,
+        "mass2_kg": 500.0,
+        "cable_mass_kg": 0.0,
+        "spin_period_s": 600.0,
+        "phi1_deg": 0.0,
+        "phi2_deg": 0.0,
+        "phi3_deg": 0.0,
+    },
     "propagation": {"model": "full", "duration_days": 0.05, "output_step_s": 1800.0, "rtol": 1e-10},
 }
 KEYS = [(s, k) for s, d in BASE.items() for k in d] + [
-    ("primary", "mu_km3_s2"), ("primary", "radius_km"), ("primary", "zonal"), ("perturber", "distance_km"),
-    ("perturber", "mu_km3_s2"), ("perturber", "normal"), ("perturber", "phase_deg"), ("perturber", "epoch"),
-    ("orbit", "kind"), ("propagation", "attitude"), ("orbit", "bogus"), ("bogus", "x")]
+    ("primary", "mu_km3_s2"),
+    ("primary", "radius_km"),
+    ("primary", "zonal"),
+    ("perturber", "distance_km"),
+    ("perturber", "mu_km3_s2"),
+    ("perturber", "normal"),
+    ("perturber", "phase_deg"),
+    ("perturber", "epoch"),
+    ("orbit", "kind"),
+    ("propagation", "attitude"),
+    ("orbit", "bogus"),
+    ("bogus", "x"),
+]
 DELETE = object()
 NUMBERS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([1e300, -1e300, 1e-300, -1e-300, 0.0, -0.0, 5e-324, 1.0, -1.0, 1e10, 1e-6, 3476.0,
-                     2000.0, 0.999999, 1.0 + 1e-15, 180.0, 1e5, 86400.0]),
-    st.integers(min_value=-10**40, max_value=10**40),
+    st.sampled_from(
+        [
+            1e300,
+            -1e300,
+            1e-300,
+            -1e-300,
+            0.0,
+            -0.0,
+            5e-324,
+            1.0,
+            -1.0,
+            1e10,
+            1e-6,
+            3476.0,
+            2000.0,
+            0.999999,
+            1.0 + 1e-15,
+            180.0,
+            1e5,
+            86400.0,
+        ]
+    ),
+    st.integers(min_value=-(10**40), max_value=10**40),
 )
 VALUES = st.one_of(
-    NUMBERS, NUMBERS, NUMBERS,
-    st.text(max_size=12), st.booleans(),
-    st.lists(NUMBERS, max_size=1), st.lists(st.text(max_size=3), min_size=1, max_size=2),
+    NUMBERS,
+    NUMBERS,
+    NUMBERS,
+    st.text(max_size=12),
+    st.booleans(),
+    st.lists(NUMBERS, max_size=1),
+    st.lists(st.text(max_size=3), min_size=1, max_size=2),
     st.dictionaries(st.text(max_size=3), NUMBERS, max_size=2),
-    st.sampled_from(["spin-averaged", "fixed", "mean", "de421", "none", "earth", "2030-13-45T00:00:00", ""]),
+    st.sampled_from(
+        ["spin-averaged", "fixed", "mean", "de421", "none", "earth", "2030-13-45T00:00:00", ""]
+    ),
     st.just(DELETE),
 )
 
 
-@given(st.booleans(), st.booleans(), st.lists(st.tuples(st.sampled_from(KEYS), VALUES), min_size=1, max_size=3))
+@given(
+    st.booleans(),
+    st.booleans(),
+    st.lists(st.tuples(st.sampled_from(KEYS), VALUES), min_size=1, max_size=3),
+)
 @_settings(120)
 def test_fuzz_scenarios(tethered, perturbed, mutations):
     d = json.loads(json.dumps(BASE))
@@ -158,8 +222,11 @@ def test_fuzz_scenarios(tethered, perturbed, mutations):
             (t / "s.toml").write_text(tomli_w.dumps(d))
         except (TypeError, ValueError):
             return  # not representable in TOML
-        code, out, err = _run("scenarios", ["propagate", "s.toml", "--out", "o.nc", "--csv", "o.csv",
-                                            "--no-progress"], t)
+        code, out, err = _run(
+            "scenarios",
+            ["propagate", "s.toml", "--out", "o.nc", "--csv", "o.csv", "--no-progress"],
+            t,
+        )
         if code == 0:
             import xarray as xr
 
@@ -175,34 +242,111 @@ def test_fuzz_scenarios(tethered, perturbed, mutations):
 
 SCENARIO_TOML = tomli_w.dumps({**BASE, "tether": BASE["tether"]})
 FLAG_VALUES = st.one_of(
-    st.sampled_from(["nan", "inf", "-inf", "-1", "0", "-0", "1e300", "1e-300", "abc", "", "1e5", "3", "0.5",
-                     "x" * 3000, "90", "180", "-720", "1e6", "2", "1", "0.999", "1e-9", "100", "moon", "none",
-                     "tcp://", "foo://bar", "tcp://127.0.0.1:1", "serial"]),
+    st.sampled_from(
+        [
+            "nan",
+            "inf",
+            "-inf",
+            "-1",
+            "0",
+            "-0",
+            "1e300",
+            "1e-300",
+            "abc",
+            "",
+            "1e5",
+            "3",
+            "0.5",
+            "x" * 3000,
+            "90",
+            "180",
+            "-720",
+            "1e6",
+            "2",
+            "1",
+            "0.999",
+            "1e-9",
+            "100",
+            "moon",
+            "none",
+            "tcp://",
+            "foo://bar",
+            "tcp://127.0.0.1:1",
+            "serial",
+        ]
+    ),
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
-    st.integers(-10**6, 10**6).map(str),
+    st.integers(-(10**6), 10**6).map(str),
 )
-PATH_VALUES = st.sampled_from([".", "/", "/dev/null/x.nc", "x.png", "dir/", "sub/x.nc", "x", "x.nc", "x.csv",
-                               "x.oem", "x.html", "s.toml", "o.nc", "", "..", "/proc/x.nc"])
+PATH_VALUES = st.sampled_from(
+    [
+        ".",
+        "/",
+        "/dev/null/x.nc",
+        "x.png",
+        "dir/",
+        "sub/x.nc",
+        "x",
+        "x.nc",
+        "x.csv",
+        "x.oem",
+        "x.html",
+        "s.toml",
+        "o.nc",
+        "",
+        "..",
+        "/proc/x.nc",
+    ]
+)
 COMMANDS = {
-    "precession rate": (["precession", "rate"], ["--a-km", "--e", "--i-deg", "--raan-deg", "--spin-period-s",
-                                                  "--phi1-deg", "--phi2-deg", "--preset", "--primary"]),
+    "precession rate": (
+        ["precession", "rate"],
+        [
+            "--a-km",
+            "--e",
+            "--i-deg",
+            "--raan-deg",
+            "--spin-period-s",
+            "--phi1-deg",
+            "--phi2-deg",
+            "--preset",
+            "--primary",
+        ],
+    ),
     "precession field": (["precession", "field", "--n", "7"], ["--n", "--i-deg", "--e", "--a-km"]),
-    "precession period": (["precession", "period", "--n", "5"], ["--n", "--spin-period-min-s",
-                                                                  "--spin-period-max-s", "--phi1-deg"]),
-    "frozen solve": (["frozen", "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"],
-                     ["--length-km", "--i-deg", "--mass1-kg", "--cable-mass-kg", "--preset", "--perturber"]),
-    "frozen lifetime": (["frozen", "lifetime", "--a-km", "3476", "--e", "0.1", "--i-deg", "50"],
-                        ["--max-days", "--argp-deg", "--length-km", "--e", "--a-km", "--mass2-kg"]),
-    "frozen design": (["frozen", "design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "50"],
-                      ["--length-max-km", "--e-target", "--min-periapsis-alt-km", "--i-deg"]),
-    "explore": (["explore", "--out", "e.html", "--length-step-km", "100"], ["--length-max-km", "--length-step-km",
-                                                                            "--mass1-kg", "--a-km"]),
-    "propagate": (["propagate", "s.toml", "--out", "o.nc", "--no-progress"],
-                  ["--duration-days", "--model", "--oem-frame"]),
+    "precession period": (
+        ["precession", "period", "--n", "5"],
+        ["--n", "--spin-period-min-s", "--spin-period-max-s", "--phi1-deg"],
+    ),
+    "frozen solve": (
+        ["frozen", "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"],
+        ["--length-km", "--i-deg", "--mass1-kg", "--cable-mass-kg", "--preset", "--perturber"],
+    ),
+    "frozen lifetime": (
+        ["frozen", "lifetime", "--a-km", "3476", "--e", "0.1", "--i-deg", "50"],
+        ["--max-days", "--argp-deg", "--length-km", "--e", "--a-km", "--mass2-kg"],
+    ),
+    "frozen design": (
+        ["frozen", "design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "50"],
+        ["--length-max-km", "--e-target", "--min-periapsis-alt-km", "--i-deg"],
+    ),
+    "explore": (
+        ["explore", "--out", "e.html", "--length-step-km", "100"],
+        ["--length-max-km", "--length-step-km", "--mass1-kg", "--a-km"],
+    ),
+    "propagate": (
+        ["propagate", "s.toml", "--out", "o.nc", "--no-progress"],
+        ["--duration-days", "--model", "--oem-frame"],
+    ),
     "sweep": (["sweep", "w.toml", "--out", "w.nc", "--no-progress"], ["--workers", "--scheduler"]),
 }
-OUTPUT_OPTS = {"precession rate": ["--out", "--csv", "--plot"], "explore": ["--out"],
-               "propagate": ["--out", "--csv", "--oem"], "sweep": ["--out"], "frozen lifetime": []}
+OUTPUT_OPTS = {
+    "precession rate": ["--out", "--csv", "--plot"],
+    "explore": ["--out"],
+    "propagate": ["--out", "--csv", "--oem"],
+    "sweep": ["--out"],
+    "frozen lifetime": [],
+}
 
 
 @given(st.sampled_from(sorted(COMMANDS)), st.data())
@@ -220,7 +364,13 @@ def test_fuzz_flags(name, data):
         t = Path(tmp)
         (t / "s.toml").write_text(SCENARIO_TOML)
         (t / "w.toml").write_text(
-            tomli_w.dumps({"scenario": {**BASE, "tether": BASE["tether"]}, "grid": {"orbit.i_deg": [40.0, 50.0]}}))
+            tomli_w.dumps(
+                {
+                    "scenario": {**BASE, "tether": BASE["tether"]},
+                    "grid": {"orbit.i_deg": [40.0, 50.0]},
+                }
+            )
+        )
         before = _listing(t)
         argv = base + [opt, val]
         code, _, _ = _run("flags", argv, t)
@@ -230,19 +380,41 @@ def test_fuzz_flags(name, data):
 
 # ----------------------------------------------------------------------------- files
 
+
 @pytest.fixture(scope="module")
 def oem_text():
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
         (t / "s.toml").write_text(tomli_w.dumps(BASE))
-        assert main(["propagate", str(t / "s.toml"), "--out", str(t / "o.nc"), "--oem", str(t / "o.oem"),
-                     "--no-progress"]) == 0
+        assert (
+            main(
+                [
+                    "propagate",
+                    str(t / "s.toml"),
+                    "--out",
+                    str(t / "o.nc"),
+                    "--oem",
+                    str(t / "o.oem"),
+                    "--no-progress",
+                ]
+            )
+            == 0
+        )
         return (t / "o.oem").read_text()
 
 
-@given(st.lists(st.tuples(st.sampled_from(["drop", "dup", "token", "cut", "bytes", "swap"]),
-                          st.integers(0, 10**6), st.text(max_size=8)), min_size=1, max_size=3),
-       st.data())
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["drop", "dup", "token", "cut", "bytes", "swap"]),
+            st.integers(0, 10**6),
+            st.text(max_size=8),
+        ),
+        min_size=1,
+        max_size=3,
+    ),
+    st.data(),
+)
 @_settings(100)
 def test_fuzz_oem_files(oem_text, edits, data):
     from tetherdyn.oem import read_oem
@@ -259,8 +431,9 @@ def test_fuzz_oem_files(oem_text, edits, data):
             lines[i], lines[i + 1] = lines[i + 1], lines[i]
         elif op == "token":
             toks = lines[i].split(b" ")
-            toks[k % len(toks)] = data.draw(st.sampled_from([b"nan", b"inf", b"-", b"1e999", b"=", b"META_START",
-                                                              s.encode()]))
+            toks[k % len(toks)] = data.draw(
+                st.sampled_from([b"nan", b"inf", b"-", b"1e999", b"=", b"META_START", s.encode()])
+            )
             lines[i] = b" ".join(toks)
         raw = b"\n".join(lines)
         if op == "cut":
@@ -286,21 +459,48 @@ def test_fuzz_oem_files(oem_text, edits, data):
 
 
 GRID_SPECS = st.one_of(
-    st.lists(NUMBERS, max_size=3), st.lists(st.text(max_size=4), max_size=2), NUMBERS, st.text(max_size=5),
-    st.fixed_dictionaries({"start": NUMBERS, "stop": NUMBERS, "num": st.one_of(st.integers(-3, 10**12), NUMBERS)}),
+    st.lists(NUMBERS, max_size=3),
+    st.lists(st.text(max_size=4), max_size=2),
+    NUMBERS,
+    st.text(max_size=5),
+    st.fixed_dictionaries(
+        {"start": NUMBERS, "stop": NUMBERS, "num": st.one_of(st.integers(-3, 10**12), NUMBERS)}
+    ),
     st.dictionaries(st.sampled_from(["start", "stop", "num", "x"]), NUMBERS, max_size=3),
 )
 
 
-@given(st.dictionaries(st.sampled_from(["orbit.i_deg", "orbit.e", "tether.length_km", "orbit", "a.b.c",
-                                        "propagation.model", "perturber.distance_km", "x.y"]), GRID_SPECS,
-                       max_size=3),
-       st.one_of(st.none(), st.dictionaries(st.sampled_from(["quantities", "stats", "x"]),
-                                            st.one_of(NUMBERS, st.lists(st.text(max_size=6), max_size=3),
-                                                      st.lists(st.sampled_from(["e", "a_km", "final", "mean"]),
-                                                               max_size=3),
-                                                      st.lists(st.lists(st.just("e"), max_size=1), max_size=1)),
-                                            max_size=2)))
+@given(
+    st.dictionaries(
+        st.sampled_from(
+            [
+                "orbit.i_deg",
+                "orbit.e",
+                "tether.length_km",
+                "orbit",
+                "a.b.c",
+                "propagation.model",
+                "perturber.distance_km",
+                "x.y",
+            ]
+        ),
+        GRID_SPECS,
+        max_size=3,
+    ),
+    st.one_of(
+        st.none(),
+        st.dictionaries(
+            st.sampled_from(["quantities", "stats", "x"]),
+            st.one_of(
+                NUMBERS,
+                st.lists(st.text(max_size=6), max_size=3),
+                st.lists(st.sampled_from(["e", "a_km", "final", "mean"]), max_size=3),
+                st.lists(st.lists(st.just("e"), max_size=1), max_size=1),
+            ),
+            max_size=2,
+        ),
+    ),
+)
 @_settings(100)
 def test_fuzz_sweep_files(grid, outputs):
     from tetherdyn.sweep import expand, loads_sweep
@@ -328,21 +528,45 @@ def test_fuzz_sweep_files(grid, outputs):
 def small_sweep():
     from tetherdyn.sweep import expand, loads_sweep
 
-    spec = loads_sweep(tomli_w.dumps({"scenario": {**BASE, "perturber": {"preset": "none"}},
-                                      "grid": {"orbit.i_deg": [40.0, 50.0]}}))
+    spec = loads_sweep(
+        tomli_w.dumps(
+            {
+                "scenario": {**BASE, "perturber": {"preset": "none"}},
+                "grid": {"orbit.i_deg": [40.0, 50.0]},
+            }
+        )
+    )
     return spec, expand(spec)
 
 
-PART_JSON = st.recursive(st.one_of(st.none(), st.booleans(), NUMBERS.filter(lambda x: not isinstance(x, int)
-                                                                           or abs(x) < 2**53),
-                                   st.text(max_size=6)),
-                         lambda c: st.one_of(st.lists(c, max_size=3), st.dictionaries(st.text(max_size=5), c,
-                                                                                      max_size=3)), max_leaves=8)
+PART_JSON = st.recursive(
+    st.one_of(
+        st.none(),
+        st.booleans(),
+        NUMBERS.filter(lambda x: not isinstance(x, int) or abs(x) < 2**53),
+        st.text(max_size=6),
+    ),
+    lambda c: st.one_of(
+        st.lists(c, max_size=3), st.dictionaries(st.text(max_size=5), c, max_size=3)
+    ),
+    max_leaves=8,
+)
 
 
-@given(st.one_of(PART_JSON, st.fixed_dictionaries({"format": st.just(1), "key": st.text(max_size=3),
-                                                   "index": st.just([0]), "result": PART_JSON})),
-       st.booleans())
+@given(
+    st.one_of(
+        PART_JSON,
+        st.fixed_dictionaries(
+            {
+                "format": st.just(1),
+                "key": st.text(max_size=3),
+                "index": st.just([0]),
+                "result": PART_JSON,
+            }
+        ),
+    ),
+    st.booleans(),
+)
 @_settings(80)
 def test_fuzz_part_files(small_sweep, content, real_key):
     from tetherdyn.sweep import _part_name, _read_parts

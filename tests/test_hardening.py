@@ -70,7 +70,10 @@ SCENARIO_CASES = {
     "J2 = -1": ('preset = "moon"', 'preset = "moon"\nzonal = [-1.0]'),
     "mu = 1e-30": ('preset = "moon"', 'preset = "moon"\nmu_km3_s2 = 1e-30'),
     "thousands of digits": ("a_km = 3476.0", "a_km = " + "9" * 5000),
-    "nested thousands deep": ("[propagation]", "x = " + "[" * 5000 + "]" * 5000 + "\n[propagation]"),
+    "nested thousands deep": (
+        "[propagation]",
+        "x = " + "[" * 5000 + "]" * 5000 + "\n[propagation]",
+    ),
     "4.99e7 samples": ("output_step_s = 3600.0", "output_step_s = 0.0004"),
     "unknown 2 MB name": ("[tether]", "[tether]\n" + "x" * 2_000_000 + " = 1"),
 }
@@ -105,14 +108,18 @@ def test_step_estimate_matches_a_measured_run():
 
     sc = scn.loads(BASE.replace("duration_days = 0.2", "duration_days = 1.0"))
     tr = run_scenario(sc)
-    est = estimate_full_model_steps(sc.primary.mu_km3_s2, 3476.0, 0.1, 86400.0, sc.make_tether().spin_rate_rad_s)
+    est = estimate_full_model_steps(
+        sc.primary.mu_km3_s2, 3476.0, 0.1, 86400.0, sc.make_tether().spin_rate_rad_s
+    )
     assert tr.stats["nsteps"] == pytest.approx(est, rel=0.3)
 
 
 def test_slack_start_with_averaged_models_is_input_error(tmp_path, capsys):
     (tmp_path / "s.toml").write_text(BASE.replace("spin_period_s = 600.0", "spin_period_s = 1.5e4"))
     for model in ("spin-averaged", "orbit-averaged"):
-        code, _, err = _cli(capsys, "propagate", tmp_path / "s.toml", "--model", model, "--out", tmp_path / "x.nc")
+        code, _, err = _cli(
+            capsys, "propagate", tmp_path / "s.toml", "--model", model, "--out", tmp_path / "x.nc"
+        )
         assert code == 2, err
         _one_line_error(err)
         assert "slack" in err
@@ -121,9 +128,13 @@ def test_slack_start_with_averaged_models_is_input_error(tmp_path, capsys):
 
 def test_escape_is_its_own_termination(tmp_path, capsys):
     """An orbit whose apoapsis is near the Hill sphere leaves it: termination "escape", no NaN."""
-    text = BASE.replace("a_km = 3476.0", "a_km = 40000.0").replace("e = 0.1", "e = 0.5") \
-        .replace("i_deg = 51.6", "i_deg = 150.0").replace("duration_days = 0.2", "duration_days = 100.0")
-    text = text[: text.index("[tether]")] + text[text.index("[propagation]"):]
+    text = (
+        BASE.replace("a_km = 3476.0", "a_km = 40000.0")
+        .replace("e = 0.1", "e = 0.5")
+        .replace("i_deg = 51.6", "i_deg = 150.0")
+        .replace("duration_days = 0.2", "duration_days = 100.0")
+    )
+    text = text[: text.index("[tether]")] + text[text.index("[propagation]") :]
     (tmp_path / "s.toml").write_text(text)
     code, out, err = _cli(capsys, "propagate", tmp_path / "s.toml", "--csv", tmp_path / "s.csv")
     assert code == 0, err
@@ -144,8 +155,10 @@ def test_heyoka_event_encoding():
     from tetherdyn.terminations import termination_of
 
     x, v = hy.make_vars("x", "v")
-    ev = [hy.t_event(x - 10.0, direction=hy.event_direction.positive),
-          hy.t_event(x + 0.5, direction=hy.event_direction.negative)]
+    ev = [
+        hy.t_event(x - 10.0, direction=hy.event_direction.positive),
+        hy.t_event(x + 0.5, direction=hy.event_direction.negative),
+    ]
     ta = hy.taylor_adaptive([(x, v), (v, -x)], [1.0, 0.0], t_events=ev)
     out = ta.propagate_until(10.0)[0]
     assert termination_of(out, ["first", "second"]) == "second"
@@ -182,7 +195,18 @@ FLAG_CASES = [
     ["frozen", "locus", "--argp-deg", "90", "--length-km", "nan"],
     ["precession", "rate", "--phi1-deg", "nan"],
     ["frozen", "find", "--a-km", "3476", "--i-deg", "50", "--zonal-degree", "100"],
-    ["frozen", "design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "50", "--length-max-km", "-1"],
+    [
+        "frozen",
+        "design",
+        "--argp-deg",
+        "90",
+        "--a-km",
+        "3476",
+        "--i-deg",
+        "50",
+        "--length-max-km",
+        "-1",
+    ],
     ["precession", "field", "--i-deg", "30", "--out", "field.png"],
     ["propagate", "NOSUCH.toml"],
     ["frozen", "locus", "--argp-deg", "90", "--out", "."],
@@ -195,8 +219,11 @@ FLAG_CASES = [
 def test_bad_flag_is_one_line_exit_2(args, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     if args[0] == "sweep":
-        (tmp_path / "x.toml").write_text('[scenario]\n' + BASE.replace("[", "[scenario.").replace(
-            "[scenario.scenario", "[scenario") + '\n[grid]\n"orbit.i_deg" = [40.0, 50.0]\n')
+        (tmp_path / "x.toml").write_text(
+            "[scenario]\n"
+            + BASE.replace("[", "[scenario.").replace("[scenario.scenario", "[scenario")
+            + '\n[grid]\n"orbit.i_deg" = [40.0, 50.0]\n'
+        )
     before = _files(tmp_path)
     code, _, err = _cli(capsys, *args)
     assert code == 2, err
@@ -232,6 +259,7 @@ def test_internal_errors_are_one_line_exit_1(capsys):
 
 # ----------------------------------------------------------------------------- outputs
 
+
 def _scenario(tmp_path: Path, days: float = 0.2) -> Path:
     p = tmp_path / "s.toml"
     p.write_text(BASE.replace("duration_days = 0.2", f"duration_days = {days}"))
@@ -245,8 +273,15 @@ def test_output_that_is_a_folder_fails_before_the_run(option, tmp_path, capsys):
     (tmp_path / "d.csv").mkdir()
     (tmp_path / "d.oem").mkdir()
     ext = {"--out": "nc", "--csv": "csv", "--oem": "oem"}[option]
-    code, out, err = _cli(capsys, "propagate", s, option, tmp_path / f"d.{ext}", "--out" if option != "--out" else "--csv",
-                          tmp_path / ("o.nc" if option != "--out" else "o.csv"))
+    code, out, err = _cli(
+        capsys,
+        "propagate",
+        s,
+        option,
+        tmp_path / f"d.{ext}",
+        "--out" if option != "--out" else "--csv",
+        tmp_path / ("o.nc" if option != "--out" else "o.csv"),
+    )
     assert code == 2 and out == "", err
     _one_line_error(err)
     assert "folder" in err
@@ -333,9 +368,15 @@ def test_write_set_is_all_or_nothing(tmp_path):
         raise OSError(errno.ENOSPC, "No space left on device")
 
     with pytest.raises(OSError):
-        write_set([(tmp_path / "a.txt", lambda fh: fh.write("new a"), True, False),
-                   (tmp_path / "b.txt", fail, True, False)])
-    assert (tmp_path / "a.txt").read_text() == "old a" and (tmp_path / "b.txt").read_text() == "old b"
+        write_set(
+            [
+                (tmp_path / "a.txt", lambda fh: fh.write("new a"), True, False),
+                (tmp_path / "b.txt", fail, True, False),
+            ]
+        )
+    assert (tmp_path / "a.txt").read_text() == "old a" and (
+        tmp_path / "b.txt"
+    ).read_text() == "old b"
     assert sorted(os.listdir(tmp_path)) == ["a.txt", "b.txt"]
 
 
@@ -349,8 +390,12 @@ def test_signal_during_write_set_is_held_until_committed(tmp_path):
         fh.write("b")
 
     with pytest.raises(KeyboardInterrupt):
-        write_set([(tmp_path / "a.txt", lambda fh: fh.write("a"), True, False),
-                   (tmp_path / "b.txt", slow, True, False)])
+        write_set(
+            [
+                (tmp_path / "a.txt", lambda fh: fh.write("a"), True, False),
+                (tmp_path / "b.txt", slow, True, False),
+            ]
+        )
     assert (tmp_path / "a.txt").read_text() == "a" and (tmp_path / "b.txt").read_text() == "b"
 
 
@@ -374,17 +419,29 @@ output_step_s = 3600.0
 """
 
 
-@pytest.mark.parametrize("extra", ["[outputs]\nquantities = 5", "[outputs]\nstats = 3",
-                                   '[outputs]\nquantities = [["e"]]', "",
-                                   "GRID"])
+@pytest.mark.parametrize(
+    "extra",
+    [
+        "[outputs]\nquantities = 5",
+        "[outputs]\nstats = 3",
+        '[outputs]\nquantities = [["e"]]',
+        "",
+        "GRID",
+    ],
+)
 def test_bad_sweep_files(extra, tmp_path, capsys):
     text = SWEEP + extra
     if extra == "":
-        text = SWEEP.replace('"orbit.i_deg" = [40.0, 50.0]', '"orbit.i_deg" = {start = 0, stop = 1, num = 1000000000}')
+        text = SWEEP.replace(
+            '"orbit.i_deg" = [40.0, 50.0]',
+            '"orbit.i_deg" = {start = 0, stop = 1, num = 1000000000}',
+        )
     if extra == "GRID":
-        text = SWEEP.replace('"orbit.i_deg" = [40.0, 50.0]',
-                             '"orbit.i_deg" = {start = 10, stop = 80, num = 3000}\n'
-                             '"orbit.e" = {start = 0, stop = 0.5, num = 3000}')
+        text = SWEEP.replace(
+            '"orbit.i_deg" = [40.0, 50.0]',
+            '"orbit.i_deg" = {start = 10, stop = 80, num = 3000}\n'
+            '"orbit.e" = {start = 0, stop = 0.5, num = 3000}',
+        )
     (tmp_path / "w.toml").write_text(text)
     code, _, err = _cli(capsys, "sweep", tmp_path / "w.toml", "--out", tmp_path / "w.nc")
     assert code == 2, err
@@ -427,16 +484,37 @@ def test_second_sweep_on_the_same_output_is_refused(tmp_path, capsys):
         import subprocess
         import sys
 
-        r = subprocess.run([sys.executable, "-m", "tetherdyn", "sweep", str(tmp_path / "w.toml"), "--out", str(out)],
-                           capture_output=True, text=True, timeout=60)
-    assert r.returncode == 1 and "another sweep (pid 4242)" in r.stderr and "Traceback" not in r.stderr
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "tetherdyn",
+                "sweep",
+                str(tmp_path / "w.toml"),
+                "--out",
+                str(out),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+    assert (
+        r.returncode == 1 and "another sweep (pid 4242)" in r.stderr and "Traceback" not in r.stderr
+    )
     assert r.stderr.count("\n") == 1
 
 
 def test_failed_sweep_leaves_no_empty_parts_folder(tmp_path, capsys):
     (tmp_path / "w.toml").write_text(SWEEP)
-    code, _, err = _cli(capsys, "sweep", tmp_path / "w.toml", "--out", tmp_path / "w.nc", "--scheduler",
-                        "tcp://127.0.0.1:1")
+    code, _, err = _cli(
+        capsys,
+        "sweep",
+        tmp_path / "w.toml",
+        "--out",
+        tmp_path / "w.nc",
+        "--scheduler",
+        "tcp://127.0.0.1:1",
+    )
     assert code == 1 and "cannot connect" in err
     _one_line_error(err)
     assert _files(tmp_path) == {"w.toml"}
@@ -454,9 +532,13 @@ def test_bad_scheduler_argument_is_validated():
 
 # ----------------------------------------------------------------------------- readers
 
+
 def _oem_text(tmp_path: Path, capsys) -> str:
     s = _scenario(tmp_path)
-    assert _cli(capsys, "propagate", s, "--out", tmp_path / "o.nc", "--oem", tmp_path / "o.oem")[0] == 0
+    assert (
+        _cli(capsys, "propagate", s, "--out", tmp_path / "o.nc", "--oem", tmp_path / "o.oem")[0]
+        == 0
+    )
     return (tmp_path / "o.oem").read_text()
 
 
@@ -469,10 +551,14 @@ def test_oem_reader_rejects_malformed_files(tmp_path, capsys):
     data = [k for k, ln in enumerate(lines) if re.match(r"^\d{4}-", ln)]
     bad = {
         "truncated": lines[: data[-2] + 1],
-        "nan state": lines[: data[2]] + [lines[data[2]].rsplit(" ", 1)[0] + " nan"] + lines[data[2] + 1:],
-        "inf state": lines[: data[2]] + [lines[data[2]].rsplit(" ", 1)[0] + " inf"] + lines[data[2] + 1:],
+        "nan state": lines[: data[2]]
+        + [lines[data[2]].rsplit(" ", 1)[0] + " nan"]
+        + lines[data[2] + 1 :],
+        "inf state": lines[: data[2]]
+        + [lines[data[2]].rsplit(" ", 1)[0] + " inf"]
+        + lines[data[2] + 1 :],
         "no data": lines[: data[0]],
-        "decreasing": lines[: data[1]] + [lines[data[2]], lines[data[1]]] + lines[data[2] + 1:],
+        "decreasing": lines[: data[1]] + [lines[data[2]], lines[data[1]]] + lines[data[2] + 1 :],
     }
     for name, ls in bad.items():
         with pytest.raises(InputError):
@@ -483,6 +569,7 @@ def test_oem_reader_rejects_malformed_files(tmp_path, capsys):
 
 
 # ----------------------------------------------------------------------------- CLI consistency
+
 
 def _subparsers(parser):
     import argparse
@@ -523,14 +610,39 @@ def test_precession_primary_alias_still_works(tmp_path, capsys):
 
 
 def test_frozen_design_prints_a_table(capsys):
-    code, out, _ = _cli(capsys, "frozen", "design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "50",
-                        "--e-target", "0.05", "--min-periapsis-alt-km", "1000")
+    code, out, _ = _cli(
+        capsys,
+        "frozen",
+        "design",
+        "--argp-deg",
+        "90",
+        "--a-km",
+        "3476",
+        "--i-deg",
+        "50",
+        "--e-target",
+        "0.05",
+        "--min-periapsis-alt-km",
+        "1000",
+    )
     assert code == 0 and "[" not in out and "lowest e" in out and "11.0177 km" in out
 
 
 def test_frozen_solve_json_names_the_perturber(capsys):
-    code, out, _ = _cli(capsys, "frozen", "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1",
-                        "--length-km", "40", "--json")
+    code, out, _ = _cli(
+        capsys,
+        "frozen",
+        "solve",
+        "--argp-deg",
+        "90",
+        "--a-km",
+        "3476",
+        "--e",
+        "0.1",
+        "--length-km",
+        "40",
+        "--json",
+    )
     assert code == 0 and json.loads(out)["perturber"] == "earth"
 
 
@@ -540,7 +652,49 @@ def test_presets_show_sources(capsys):
 
 
 def test_frozen_locus_creates_a_missing_folder(tmp_path, capsys):
-    code, out, err = _cli(capsys, "frozen", "locus", "--argp-deg", "90", "--out", tmp_path / "new" / "loc")
+    code, out, err = _cli(
+        capsys, "frozen", "locus", "--argp-deg", "90", "--out", tmp_path / "new" / "loc"
+    )
     assert code == 0, err
     assert sorted(p.name for p in (tmp_path / "new").iterdir()) == [
-        "loc.png", "loc_fixed_a.csv", "loc_fixed_a.nc", "loc_fixed_length.csv", "loc_fixed_length.nc"]
+        "loc.png",
+        "loc_fixed_a.csv",
+        "loc_fixed_a.nc",
+        "loc_fixed_length.csv",
+        "loc_fixed_length.nc",
+    ]
+
+
+def test_kill_9_of_a_sweep_leaves_no_orphans(tmp_path):
+    """kill -9 of the parent only: its pool workers (and the resource tracker) go too, and the
+    parent's stdout pipe closes (so ``tetherdyn sweep ... | tee log`` ends)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    # each point takes a minute: orphans would hold the pipe far longer than the 15 s allowed
+    slow = SWEEP.replace("duration_days = 0.2", "duration_days = 20000.0").replace(
+        "output_step_s = 3600.0", "output_step_s = 864000.0"
+    )
+    (tmp_path / "w.toml").write_text(slow.replace("[40.0, 50.0]", "[20.0, 30.0, 40.0, 50.0]"))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tetherdyn", "sweep", str(tmp_path / "w.toml"), "--out",
+         str(tmp_path / "w.nc"), "--workers", "2", "--no-progress"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True,
+    )
+    line = proc.stdout.readline()  # the pool is about to start
+    assert b"process pool" in line
+    time.sleep(1.5)
+    os.kill(proc.pid, signal.SIGKILL)
+    t0 = time.time()
+    proc.stdout.read()  # EOF only when no process holds the pipe any more
+    proc.wait()
+    while True:
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            break
+        assert time.time() - t0 < 15, "orphans of the sweep survived"
+        time.sleep(0.1)
+    assert time.time() - t0 < 15

@@ -83,8 +83,14 @@ def _no_survivors(proc: subprocess.Popen) -> None:
 
 
 def _run(args, cwd: Path, delay: float, kind: str, rng: random.Random):
-    proc = subprocess.Popen([sys.executable, "-m", "tetherdyn", *args], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tetherdyn", *args],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     time.sleep(delay)
     if proc.poll() is None:
         _signal(proc, kind, rng)
@@ -92,8 +98,9 @@ def _run(args, cwd: Path, delay: float, kind: str, rng: random.Random):
     _no_survivors(proc)
     assert "Traceback" not in err, err
     # -SIGTERM: only when the signal came before Python reached tetherdyn's first line (nothing ran)
-    assert proc.returncode in (0, 130) or (proc.returncode == -signal.SIGTERM and not out and not err), \
-        (proc.returncode, err)
+    assert proc.returncode in (0, 130) or (
+        proc.returncode == -signal.SIGTERM and not out and not err
+    ), (proc.returncode, err)
     return proc.returncode, out, err
 
 
@@ -108,11 +115,38 @@ def test_signals_during_propagate(tmp_path):
         d = tmp_path / f"run{k}"
         d.mkdir()
         if k % 2:  # half the runs have complete earlier results that must survive
-            subprocess.run([sys.executable, "-m", "tetherdyn", "propagate", str(tmp_path / "short.toml"), "--out",
-                            "o.nc", "--csv", "o.csv"], cwd=d, check=True, capture_output=True)
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "tetherdyn",
+                    "propagate",
+                    str(tmp_path / "short.toml"),
+                    "--out",
+                    "o.nc",
+                    "--csv",
+                    "o.csv",
+                ],
+                cwd=d,
+                check=True,
+                capture_output=True,
+            )
         before = {p: (d / p).read_bytes() for p in ("o.nc", "o.csv") if (d / p).exists()}
-        code, out, err = _run(["propagate", str(tmp_path / "s.toml"), "--out", "o.nc", "--csv", "o.csv",
-                               "--no-progress"], d, rng.uniform(0.3, 2.5), kind, rng)
+        code, out, err = _run(
+            [
+                "propagate",
+                str(tmp_path / "s.toml"),
+                "--out",
+                "o.nc",
+                "--csv",
+                "o.csv",
+                "--no-progress",
+            ],
+            d,
+            rng.uniform(0.3, 2.5),
+            kind,
+            rng,
+        )
         files = {p.name for p in d.iterdir()}
         assert not [f for f in files if f.startswith(".tmp")], files
         for stem in ("o", "o.interrupted"):
@@ -140,8 +174,13 @@ def test_signals_during_sweep(tmp_path):
         kind = KINDS[k % 3]
         d = tmp_path / f"run{k}"
         d.mkdir()
-        code, out, err = _run(["sweep", str(tmp_path / "w.toml"), "--out", "w.nc", "--workers", "2",
-                               "--no-progress"], d, rng.uniform(0.3, 4.0), kind, rng)
+        code, out, err = _run(
+            ["sweep", str(tmp_path / "w.toml"), "--out", "w.nc", "--workers", "2", "--no-progress"],
+            d,
+            rng.uniform(0.3, 4.0),
+            kind,
+            rng,
+        )
         parts = d / "w.nc.parts"
         names = sorted(p.name for p in parts.iterdir()) if parts.exists() else []
         assert ".lock" not in names and not [n for n in names if n.startswith(".tmp")], names
@@ -153,7 +192,22 @@ def test_signals_during_sweep(tmp_path):
         elif (d / "w.nc").exists():  # the signal came while the netCDF was written: it is complete
             assert len(names) == 6
         if k == RUNS - 1:  # resuming the last one completes it
-            r = subprocess.run([sys.executable, "-m", "tetherdyn", "sweep", str(tmp_path / "w.toml"), "--out",
-                                "w.nc", "--workers", "2", "--no-progress"], cwd=d, capture_output=True, text=True,
-                               timeout=300)
+            r = subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "tetherdyn",
+                    "sweep",
+                    str(tmp_path / "w.toml"),
+                    "--out",
+                    "w.nc",
+                    "--workers",
+                    "2",
+                    "--no-progress",
+                ],
+                cwd=d,
+                capture_output=True,
+                text=True,
+                timeout=300,
+            )
             assert r.returncode == 0 and f"{len(names)} reused" in r.stdout, r.stderr

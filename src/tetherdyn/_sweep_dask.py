@@ -28,8 +28,10 @@ def check_address(address: str) -> tuple[str, str, int]:
     except ValueError:
         raise InputError(f"--scheduler {shown!r} is not an address like tcp://host:8786") from None
     if u.scheme not in SCHEMES or not u.hostname or port is None or u.path not in ("", "/"):
-        raise InputError(f"--scheduler {shown!r} is not an address like tcp://host:8786 "
-                         f"(schemes: {', '.join(SCHEMES)})")
+        raise InputError(
+            f"--scheduler {shown!r} is not an address like tcp://host:8786 "
+            f"(schemes: {', '.join(SCHEMES)})"
+        )
     return u.scheme, u.hostname, port
 
 
@@ -45,11 +47,14 @@ def _probe(host: str, port: int, address: str) -> None:
         with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT_S):
             pass
     except OSError as exc:
-        raise TetherdynError(f"cannot connect to the Dask scheduler at {address}: "
-                             f"{exc.strerror or exc}") from None
+        raise TetherdynError(
+            f"cannot connect to the Dask scheduler at {address}: {exc.strerror or exc}"
+        ) from None
 
 
-def run(tasks: Sequence[tuple], func: Callable, address: str, keys: Sequence[str]) -> Iterator[tuple[int, dict]]:
+def run(
+    tasks: Sequence[tuple], func: Callable, address: str, keys: Sequence[str]
+) -> Iterator[tuple[int, dict]]:
     """Yield ``(k, func(*args))`` for every task ``(k, *args)`` as the cluster finishes them."""
     try:
         from dask.distributed import Client, as_completed
@@ -62,7 +67,9 @@ def run(tasks: Sequence[tuple], func: Callable, address: str, keys: Sequence[str
         raise TetherdynError(f"cannot connect to the Dask scheduler at {address}: {exc}") from None
     futs = []
     try:
-        futs = [client.submit(func, *args, key=key, pure=False) for (k, *args), key in zip(tasks, keys)]
+        futs = [
+            client.submit(func, *args, key=key, pure=False) for (k, *args), key in zip(tasks, keys)
+        ]
         owner = {f.key: k for f, (k, *_) in zip(futs, tasks)}
         with client.as_current():
             for f in as_completed(futs):

@@ -37,8 +37,10 @@ def sweep_lock(parts: str, out_path) -> Iterator[None]:
                 owner = os.read(fd, 32).decode("ascii", "replace").strip() or "?"
             finally:
                 os.close(fd)
-            raise TetherdynError(f"another sweep (pid {owner}) is writing {os.fspath(out_path)}: wait for it to "
-                                 "finish (its points are then reused) or choose another --out") from None
+            raise TetherdynError(
+                f"another sweep (pid {owner}) is writing {os.fspath(out_path)}: wait for it to "
+                "finish (its points are then reused) or choose another --out"
+            ) from None
         try:  # the file may have been removed by its previous owner between open and flock
             if os.fstat(fd).st_ino == os.stat(path).st_ino:
                 break

@@ -81,7 +81,9 @@ def deferred() -> Iterator[None]:
 
 def cli_installed() -> bool:
     """True when :func:`install` owns SIGINT (then the command takes pending signals itself)."""
-    return _main_thread() and signal.getsignal(signal.SIGINT) is _handler and not _state["deferring"]
+    return (
+        _main_thread() and signal.getsignal(signal.SIGINT) is _handler and not _state["deferring"]
+    )
 
 
 def fired() -> bool:

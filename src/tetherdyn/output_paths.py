@@ -15,7 +15,13 @@ import tempfile
 
 from .errors import InputError
 
-__all__ = ["FORMATS", "check_distinct", "check_output_path", "check_output_prefix", "default_output"]
+__all__ = [
+    "FORMATS",
+    "check_distinct",
+    "check_output_path",
+    "check_output_prefix",
+    "default_output",
+]
 
 #: format -> (accepted extensions, the first being the default; name shown in messages)
 FORMATS: dict[str, tuple[tuple[str, ...], str]] = {
@@ -77,8 +83,10 @@ def check_output_path(path, fmt: str, option: str | None = None) -> str:
         raise InputError(f"{shown} is a folder: give a file name ending in {exts[0]}")
     ext = os.path.splitext(path)[1].lower()
     if ext not in exts:
-        raise InputError(f"{shown}: a {name} file needs a name ending in {' or '.join(exts)}, got "
-                         f"{ext or 'no extension'}")
+        raise InputError(
+            f"{shown}: a {name} file needs a name ending in {' or '.join(exts)}, got "
+            f"{ext or 'no extension'}"
+        )
     _writable_folder(os.path.dirname(os.path.abspath(path)), shown)
     return path
 
@@ -87,8 +95,15 @@ def check_output_prefix(prefix, option: str | None = None) -> str:
     """Check an output prefix (``PREFIX_x.nc``, ``PREFIX.png``, ...) before the run."""
     prefix = os.fspath(prefix)
     shown = _show(option, prefix)
-    if not prefix or prefix.endswith(os.sep) or os.path.isdir(prefix) or os.path.basename(prefix) in (".", ".."):
-        raise InputError(f"{shown} is a folder: give a file name prefix such as {os.path.join(prefix, 'run')}")
+    if (
+        not prefix
+        or prefix.endswith(os.sep)
+        or os.path.isdir(prefix)
+        or os.path.basename(prefix) in (".", "..")
+    ):
+        raise InputError(
+            f"{shown} is a folder: give a file name prefix such as {os.path.join(prefix, 'run')}"
+        )
     _writable_folder(os.path.dirname(os.path.abspath(prefix)), shown)
     return prefix
 

@@ -82,7 +82,9 @@ def termination_of(outcome, names: Sequence[str], t_s: float | None = None) -> s
     if -len(names) <= code <= -1:
         return names[-code - 1]
     where = f" at t = {t_s} s" if t_s is not None else ""
-    what = {int(hy.taylor_outcome.err_nf_state): "the state became non-finite",
-            int(hy.taylor_outcome.step_limit): "the step limit was reached",
-            int(hy.taylor_outcome.cb_stop): "a callback stopped it"}.get(code, str(outcome))
+    what = {
+        int(hy.taylor_outcome.err_nf_state): "the state became non-finite",
+        int(hy.taylor_outcome.step_limit): "the step limit was reached",
+        int(hy.taylor_outcome.cb_stop): "a callback stopped it",
+    }.get(code, str(outcome))
     raise TetherdynError(f"integration failed{where}: {what}")

@@ -51,7 +51,8 @@ class Trajectory:
     u, w : (N, 3) rod direction and its rate [1/s] (full model only) or None.
     h : (N, 3) unit spin axis or None (point mass).
     spin_rate_rad_s : (N,) Omega_perp or None.
-    termination : ``"end"``, ``"impact"``, ``"slack"`` or ``"interrupted"``.
+    termination : ``"end"``, ``"impact"``, ``"slack"``, ``"escape"`` or ``"interrupted"``
+        (:mod:`tetherdyn.terminations`).
     t_event_s : time at which a terminal event stopped the run, else None.
     stats : integrator statistics (steps, wall time, ...).
     mean_elements : dict of (N,) mean elements for averaged models, else None.

@@ -4,7 +4,8 @@ One place for the ranges that make a scenario meaningful and a run affordable:
 
 * bodies: mu, R and the zonal coefficients in physical ranges (:func:`check_primary`), the
   perturber outside the primary and not absurdly far (:func:`check_perturber`);
-* the orbit inside the primary's Hill sphere (:func:`hill_radius_km`, :func:`check_orbit_in_hill_sphere`):
+* the orbit inside the primary's Hill sphere (:func:`hill_radius_km`,
+  :func:`check_orbit_in_hill_sphere`):
   ``r_H = rho_p (mu / (3 mu_p))^(1/3)`` (Hamilton & Burns 1992; Murray & Dermott, *Solar System
   Dynamics*, eq. 3.75); an apoapsis beyond it is refused, beyond half of it warned (orbits
   there are rarely bound for long);
@@ -14,7 +15,8 @@ One place for the ranges that make a scenario meaningful and a run affordable:
   spin period at rtol = 1e-12 for 600, 60 and 10 s spins, docs/decisions.md), warned above
   :data:`WARN_STEPS`, refused above :data:`MAX_STEPS` (environment ``TETHERDYN_MAX_STEPS``
   overrides);
-* counts of grid points and samples capped by memory (:func:`check_count`, :func:`max_output_samples`).
+* counts of grid points and samples capped by memory (:func:`check_count`,
+  :func:`max_output_samples`).
 """
 
 from __future__ import annotations
@@ -86,8 +88,10 @@ def check_primary(mu_km3_s2: float, radius_km: float, zonal) -> None:
     _in("primary radius", radius_km, *RADIUS_RANGE_KM, "km")
     for k, j in enumerate(zonal):
         if not (math.isfinite(j) and abs(j) <= MAX_ABS_ZONAL):
-            raise InputError(f"zonal coefficient J{k + 2} = {j!r} is outside [-{MAX_ABS_ZONAL}, {MAX_ABS_ZONAL}]"
-                             " (unnormalised J_n)")
+            raise InputError(
+                f"zonal coefficient J{k + 2} = {j!r} is outside [-{MAX_ABS_ZONAL}, {MAX_ABS_ZONAL}]"
+                " (unnormalised J_n)"
+            )
 
 
 def check_perturber(mu_km3_s2: float, distance_km: float) -> None:
@@ -96,13 +100,16 @@ def check_perturber(mu_km3_s2: float, distance_km: float) -> None:
     _in("perturber distance", distance_km, 1e-3, MAX_PERTURBER_DISTANCE_KM, "km")
 
 
-def hill_radius_km(primary_mu_km3_s2: float, perturber_mu_km3_s2: float, distance_km: float) -> float:
+def hill_radius_km(
+    primary_mu_km3_s2: float, perturber_mu_km3_s2: float, distance_km: float
+) -> float:
     """Hill radius of the primary in the perturber's field, rho_p (mu / (3 mu_p))^(1/3) [km]."""
     return distance_km * (primary_mu_km3_s2 / (3.0 * perturber_mu_km3_s2)) ** (1.0 / 3.0)
 
 
 def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
-    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past half."""
+    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past
+    half of it."""
     pt = system.perturber
     if pt is None:
         return
@@ -111,18 +118,29 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
     if d is None:
         d = getattr(pt, "mean_distance_km", 384400.0)  # the DE421 Earth seen from the Moon
     if d <= pr.radius_km:
-        raise InputError(f"the perturber {pt.name} at {d:g} km is inside {pr.name} (R = {pr.radius_km:g} km)")
+        raise InputError(
+            f"the perturber {pt.name} at {d:g} km is inside {pr.name} (R = {pr.radius_km:g} km)"
+        )
     rh = hill_radius_km(pr.mu_km3_s2, pt.mu_km3_s2, d)
     apo = a_km * (1.0 + e)
     if rh <= pr.radius_km:
-        raise InputError(f"the Hill sphere of {pr.name} ({rh:.4g} km, perturber {pt.name} at {d:g} km) lies inside "
-                         f"its surface (R = {pr.radius_km:g} km): no bound orbit exists")
+        raise InputError(
+            f"the Hill sphere of {pr.name} ({rh:.4g} km, perturber {pt.name} at {d:g} km) "
+            "lies inside "
+            f"its surface (R = {pr.radius_km:g} km): no bound orbit exists"
+        )
     if apo >= rh:
-        raise InputError(f"apoapsis a(1+e) = {apo:.6g} km lies beyond the Hill sphere of {pr.name} "
-                         f"(r_H = {rh:.6g} km with {pt.name} at {d:g} km): the orbit is not bound to it")
+        raise InputError(
+            f"apoapsis a(1+e) = {apo:.6g} km lies beyond the Hill sphere of {pr.name} "
+            f"(r_H = {rh:.6g} km with {pt.name} at {d:g} km): the orbit is not bound to it"
+        )
     if apo >= 0.5 * rh:
-        warnings.warn(f"apoapsis a(1+e) = {apo:.6g} km is beyond half the Hill radius of {pr.name} "
-                      f"(r_H = {rh:.6g} km): the orbit may escape", CostWarning, stacklevel=2)
+        warnings.warn(
+            f"apoapsis a(1+e) = {apo:.6g} km is beyond half the Hill radius of {pr.name} "
+            f"(r_H = {rh:.6g} km): the orbit may escape",
+            CostWarning,
+            stacklevel=2,
+        )
 
 
 def check_tether(length_km: float, spin_rate_rad_s: float) -> None:
@@ -130,12 +148,15 @@ def check_tether(length_km: float, spin_rate_rad_s: float) -> None:
     _in("tether length_km", length_km, *LENGTH_RANGE_KM, "km")
     tip = spin_rate_rad_s * length_km
     if not tip <= MAX_TIP_SPEED_KM_S:
-        raise InputError(f"tether spin too fast: Omega L = {tip:.3g} km/s exceeds {MAX_TIP_SPEED_KM_S:g} km/s "
-                         f"(spin period {2 * math.pi / spin_rate_rad_s:.3g} s, L = {length_km:g} km)")
+        raise InputError(
+            f"tether spin too fast: Omega L = {tip:.3g} km/s exceeds {MAX_TIP_SPEED_KM_S:g} km/s "
+            f"(spin period {2 * math.pi / spin_rate_rad_s:.3g} s, L = {length_km:g} km)"
+        )
 
 
-def estimate_full_model_steps(mu_km3_s2: float, a_km: float, e: float, duration_s: float,
-                              spin_rate_rad_s: float | None) -> float:
+def estimate_full_model_steps(
+    mu_km3_s2: float, a_km: float, e: float, duration_s: float, spin_rate_rad_s: float | None
+) -> float:
     """Estimated Taylor steps of a full-model run: :data:`STEPS_PER_PERIOD` per shortest period.
 
     The shortest period is the spin period or the orbital period (scaled by (1-e)^1.5 for the
@@ -166,14 +187,18 @@ def check_step_budget(steps: float, what: str = "the full model") -> None:
     text = f"{what} needs about {steps:.3g} integrator steps (~{_duration_text(wall)} of wall time)"
     limit = _max_steps()
     if not steps <= limit:
-        raise InputError(f"{text}, above the limit of {limit:.3g}: shorten the run, spin slower, use an averaged "
-                         "model, or raise TETHERDYN_MAX_STEPS")
+        raise InputError(
+            f"{text}, above the limit of {limit:.3g}: shorten the run, spin slower, "
+            "use an averaged "
+            "model, or raise TETHERDYN_MAX_STEPS"
+        )
     if steps > WARN_STEPS:
         warnings.warn(text, CostWarning, stacklevel=2)
 
 
 def max_output_samples() -> int:
-    """Samples one run may keep: a quarter of the physical memory at :data:`BYTES_PER_SAMPLE` each."""
+    """Samples one run may keep: a quarter of the physical memory at :data:`BYTES_PER_SAMPLE`
+    each (at most 5e7)."""
     try:
         mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (ValueError, OSError, AttributeError):

@@ -10,7 +10,8 @@
 Never a traceback unless ``--debug`` is given. Warnings raised during a command are held
 back and printed after its result, never before an error line (with ``--debug`` they are
 printed as they come); a :class:`~tetherdyn.validation.CostWarning` (a long run ahead, given
-after every input check passed) is printed at once as ``tetherdyn: note: ...``. Long messages (a huge echoed value) are cut to
+after every input check passed) is printed at once as ``tetherdyn: note: ...``.
+Long messages (a huge echoed value) are cut to
 :data:`MAX_MESSAGE_CHARS` characters and kept on one line.
 """
 

@@ -21,11 +21,11 @@ __all__ = ["INT_RANGES", "RANGES", "HelpFormatter", "checked_type"]
 RANGES: list[tuple[str, float, float, bool, bool]] = [
     ("e", 0.0, 1.0, True, False),
     ("e_target", 0.0, 1.0, True, False),
-    ("_km", 0.0, 1e9, True, True),          # lengths, radii, semi-major axes, altitudes
-    ("_kg", 0.0, 1e15, True, True),         # masses
-    ("_days", 0.0, 1e6, False, True),       # durations (1e6 days ~ 2700 years)
-    ("_s", 0.0, 1e12, False, True),         # periods, steps
-    ("_deg", -720.0, 720.0, True, True),    # angles
+    ("_km", 0.0, 1e9, True, True),  # lengths, radii, semi-major axes, altitudes
+    ("_kg", 0.0, 1e15, True, True),  # masses
+    ("_days", 0.0, 1e6, False, True),  # durations (1e6 days ~ 2700 years)
+    ("_s", 0.0, 1e12, False, True),  # periods, steps
+    ("_deg", -720.0, 720.0, True, True),  # angles
 ]
 
 #: int ranges by option name
@@ -63,7 +63,9 @@ def checked_type(dest: str, base: Callable) -> Callable:
                 lo, hi, lo_incl, hi_incl = rng
                 if v > hi or v < lo or (v == lo and not lo_incl) or (v == hi and not hi_incl):
                     left, right = "[" if lo_incl else "(", "]" if hi_incl else ")"
-                    raise argparse.ArgumentTypeError(f"must lie in {left}{lo:g}, {hi:g}{right}, got {v:g}")
+                    raise argparse.ArgumentTypeError(
+                        f"must lie in {left}{lo:g}, {hi:g}{right}, got {v:g}"
+                    )
             return v
 
         return parse_float
@@ -88,7 +90,11 @@ class HelpFormatter(argparse.HelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if (action.default not in (None, False, argparse.SUPPRESS) and "default" not in text
-                and action.option_strings and action.nargs != 0):
+        if (
+            action.default not in (None, False, argparse.SUPPRESS)
+            and "default" not in text
+            and action.option_strings
+            and action.nargs != 0
+        ):
             text += " (default: %(default)s)"
         return text
