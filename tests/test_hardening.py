@@ -212,6 +212,12 @@ FLAG_CASES = [
     ["frozen", "locus", "--argp-deg", "90", "--out", "."],
     ["explore", "--out", "."],
     ["sweep", "x.toml", "--scheduler", "foo://bar"],
+    # found by tests/test_fuzz.py: these hung (tether longer than the periapsis altitude, an
+    # orbit far beyond the Hill sphere in the secular model, a long explorer slider)
+    ["frozen", "lifetime", "--a-km", "3476", "--e", "0.1", "--i-deg", "50", "--length-km", "1692"],
+    ["frozen", "lifetime", "--a-km", "1e7", "--e", "0.1", "--i-deg", "50"],
+    ["explore", "--length-max-km", "1e5", "--length-step-km", "100"],
+    ["explore", "--a-km", "1e7"],
 ]
 
 

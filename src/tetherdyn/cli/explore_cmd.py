@@ -35,7 +35,12 @@ def run(args) -> int:
                 "raise --length-step-km")
     check_output_path(args.out, "html", "--out")
     t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
-    model = SecularModel.from_system(system_preset(args.preset), tether=t)
+    system = system_preset(args.preset)
+    if args.a_km is not None:
+        from ..validation import check_orbit_in_hill_sphere
+
+        check_orbit_in_hill_sphere(system, args.a_km, 0.0)
+    model = SecularModel.from_system(system, tether=t)
     L = np.arange(0.0, args.length_max_km + 0.5 * args.length_step_km, args.length_step_km)
     write_explorer(args.out, model=model, a_km=args.a_km, lengths_km=L)
     print(f"wrote {args.out} ({len(L)} tether lengths; open it in any browser, no server needed)")

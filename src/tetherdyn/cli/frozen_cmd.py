@@ -90,6 +90,14 @@ def _system(args):
     return system_preset(args.preset, args.perturber)
 
 
+def _check_orbit(args, a_km, e=0.0) -> None:
+    """The orbit inside the primary's Hill sphere (tetherdyn.validation), before any work."""
+    from ..validation import check_orbit_in_hill_sphere
+
+    if a_km is not None:
+        check_orbit_in_hill_sphere(_system(args), a_km, e or 0.0)
+
+
 def _tether(args, length_km: float = 1.0):
     from ..tether import Tether
 
@@ -119,6 +127,7 @@ def run_solve(args) -> int:
         raise InputError(f"give exactly three of --a-km, --e, --i-deg, --length-km (left out: {', '.join(missing) or 'none'})")
     model = _model(args)
     R = model.radius_km
+    _check_orbit(args, args.a_km, args.e)
     if args.a_km is not None and not args.a_km > R:
         raise InputError(f"--a-km must exceed the radius {R} km")
     if args.e is not None and not 0 <= args.e < 1:
@@ -164,6 +173,7 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
+    _check_orbit(args, a)
     check_output_prefix(args.out, "--out")
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
@@ -193,6 +203,7 @@ def run_find(args) -> int:
         raise InputError("--i-deg must be strictly between 0 and 180")
     if args.length_km < 0:
         raise InputError("--length-km must be >= 0")
+    _check_orbit(args, args.a_km)
     sols = find_frozen(args.a_km, math.radians(args.i_deg), args.length_km, system=system,
                        tether=_tether(args, args.length_km), backend=args.backend)
     rows = [dataclasses.asdict(s) for s in sols]
@@ -215,6 +226,7 @@ def run_design(args) -> int:
     fam = family_for_argp(args.argp_deg)
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
+    _check_orbit(args, args.a_km)
     res = design_length(fam, _model(args), args.a_km, math.radians(args.i_deg), e_target=args.e_target,
                         min_periapsis_alt_km=args.min_periapsis_alt_km, length_max_km=args.length_max_km)
     if args.json:
@@ -241,6 +253,7 @@ def run_lifetime(args) -> int:
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
     model = _model(args, include_j3=args.j3)
+    _check_orbit(args, args.a_km, args.e)
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":
         raise InputError("--map runs the vectorised secular model: drop --model or --map")
