@@ -151,7 +151,11 @@ def _grid_values(path: str, spec) -> tuple:
                 raise InputError(f"{where}: {k} must be a finite number, got {v!r}")
         if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_POINTS:
             raise InputError(f"{where}: num must be an integer in [1, {MAX_POINTS}], got {str(num)[:40]}")
-        return tuple(float(x) for x in np.linspace(float(start), float(stop), num))
+        with np.errstate(over="ignore", invalid="ignore"):
+            vals = tuple(float(x) for x in np.linspace(float(start), float(stop), num))
+        if not all(math.isfinite(v) for v in vals):
+            raise InputError(f"{where}: the range overflows")
+        return vals
     if not isinstance(spec, list) or not spec:
         raise InputError(f"{where} must be a non-empty list or {{start, stop, num}}, got {str(spec)[:80]}")
     if len(spec) > MAX_POINTS:
