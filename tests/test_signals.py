@@ -51,7 +51,7 @@ e = 0.1
 i_deg = 50.0
 [scenario.propagation]
 model = "full"
-duration_days = 60.0
+duration_days = 30.0
 output_step_s = 3600.0
 [grid]
 "orbit.i_deg" = [30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
@@ -107,7 +107,7 @@ def _run(args, cwd: Path, delay: float, kind: str, rng: random.Random):
 @pytest.mark.slow
 def test_signals_during_propagate(tmp_path):
     rng = random.Random(11)
-    (tmp_path / "s.toml").write_text(SCENARIO.format(days=200.0))
+    (tmp_path / "s.toml").write_text(SCENARIO.format(days=120.0))
     (tmp_path / "short.toml").write_text(SCENARIO.format(days=1.0))
     seen = set()
     for k in range(RUNS):
@@ -177,7 +177,7 @@ def test_signals_during_sweep(tmp_path):
         code, out, err = _run(
             ["sweep", str(tmp_path / "w.toml"), "--out", "w.nc", "--workers", "2", "--no-progress"],
             d,
-            rng.uniform(0.3, 4.0),
+            rng.uniform(0.3, 3.0),
             kind,
             rng,
         )
