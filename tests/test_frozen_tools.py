@@ -22,7 +22,7 @@ from tetherdyn.frozen.loci import (eccentricity_curves, inclination_ranges, locu
                                    save_dataset, section_v_checks)
 from tetherdyn.plotting.loci import plot_loci
 from tetherdyn.frozen.secular import rates_ns
-from tetherdyn.frozen.stability import family_stability, jacobian_ns, stability
+from tetherdyn.frozen.stability import family_stability, stability
 
 R = 1738.0
 

@@ -24,7 +24,9 @@ from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment
                          kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
 from .progress import progress_bar
+from .terminations import termination_of
 from .trajectory import Trajectory
+from .validation import check_count, check_orbit_in_hill_sphere, max_output_samples
 
 __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
 
@@ -57,6 +59,7 @@ def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad:
     Checks that the orbit is elliptic and its periapsis above the surface.
     """
     validate_elements(a_km, e, i_rad, system.primary.radius_km)
+    check_orbit_in_hill_sphere(system, a_km, e)
     for name, v in (("raan", raan_rad), ("argp", argp_rad), ("mean anomaly", mean_anomaly_rad),
                     ("phi1", phi1_rad), ("phi2", phi2_rad), ("phi3", phi3_rad)):
         if not math.isfinite(v):
@@ -80,6 +83,8 @@ def output_grid(duration_s: float, step_s: float) -> np.ndarray:
         raise InputError(f"duration must be positive, got {duration_s!r} s")
     if not (math.isfinite(step_s) and step_s > 0):
         raise InputError(f"output step must be positive, got {step_s!r} s")
+    check_count(duration_s / step_s + 1, max_output_samples(), "output samples",
+                "raise the output step or shorten the run")
     n = int(math.floor(duration_s / step_s + 1e-9))
     grid = step_s * np.arange(n + 1)
     if duration_s - grid[-1] > 1e-9 * duration_s:
@@ -165,17 +170,15 @@ class FullPropagator:
                 res = ta.propagate_grid(local)
                 outcome, nst, states = res[0], res[3], res[5]
                 nsteps += int(nst)
-                if -(2**32) < int(outcome) < 0:
-                    # terminal event i gives outcome -(i + 1); heyoka returns the grid rows before it
+                stop = termination_of(outcome, names, float(ta.time))
+                if stop is not None:
+                    # heyoka returns the grid rows before the terminal event
                     n_ok = min(len(states) - 1, hi - lo)
                     out[lo:lo + n_ok] = states[1:1 + n_ok]
                     filled = lo + n_ok
-                    idx = -int(outcome) - 1
-                    termination = names[idx] if idx < len(names) else "event"
+                    termination = stop
                     t_event, event_state = float(ta.time), np.array(ta.state)
                     break
-                if not _is_time_limit(outcome):
-                    raise TetherdynError(f"integration failed at t = {ta.time} s ({outcome})")
                 out[lo:hi] = states[1:1 + hi - lo]
                 filled = hi
                 if not np.all(np.isfinite(ta.state)):
@@ -246,8 +249,3 @@ class FullPropagator:
                           tether=self.tether, termination=termination, t_event_s=t_event, stats=stats,
                           n_cable=self.n_cable, **kw)
 
-
-def _is_time_limit(outcome) -> bool:
-    import heyoka as hy
-
-    return outcome == hy.taylor_outcome.time_limit

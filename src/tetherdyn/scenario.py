@@ -51,7 +51,6 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
@@ -183,15 +182,22 @@ class Scenario:
 
     def with_value(self, path: str, value) -> "Scenario":
         """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``."""
-        d = self.to_dict()
-        try:
-            sec, key = path.split(".")
-        except ValueError:
-            raise InputError(f"parameter path must look like 'section.key', got {path!r}") from None
-        if sec == "tether" and "tether" not in d:
-            raise InputError(f"{path}: the scenario has no [tether]")
-        d.setdefault(sec, {})[key] = value
-        return from_dict(d)
+        return from_dict(set_value(self.to_dict(), path, value))
+
+
+def set_value(d: dict, path: str, value) -> dict:
+    """Set ``"section.key"`` in a TOML-layout dict (in place; returned). The one rule behind
+    :meth:`Scenario.with_value` and the grid points of sweeps."""
+    try:
+        sec, key = path.split(".")
+    except ValueError:
+        raise InputError(f"parameter path must look like 'section.key', got {str(path)[:80]!r}") from None
+    if sec == "tether" and "tether" not in d:
+        raise InputError(f"{path}: the scenario has no [tether]")
+    if not isinstance(d.setdefault(sec, {}), dict):
+        raise InputError(f"{path}: [{sec}] is not a table")
+    d[sec][key] = value
+    return d
 
 
 # ----------------------------------------------------------------------------- parsing
@@ -323,8 +329,10 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
     if not (1e-16 <= prop.rtol <= 1e-3):
         raise InputError(f"[propagation] rtol must lie in [1e-16, 1e-3], got {prop.rtol}")
-    if prop.duration_days * 86400 / prop.output_step_s > 5e7:
-        raise InputError("[propagation] more than 5e7 output samples: raise output_step_s")
+    from .validation import check_count, max_output_samples
+
+    check_count(prop.duration_days * 86400 / prop.output_step_s + 1, max_output_samples(),
+                "[propagation] output samples", "raise output_step_s or shorten duration_days")
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
 
 
@@ -449,10 +457,9 @@ def _primary_field(ps: dict, prim: Primary, qs: dict) -> Primary:
 
 
 def _toml(text: str) -> dict:
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"malformed TOML: {exc}") from None
+    from .validation import parse_toml  # malformed, too deep, too large: one-line errors
+
+    return parse_toml(text)
 
 
 def loads(text: str, base_dir=None) -> Scenario:

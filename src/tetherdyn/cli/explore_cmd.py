@@ -30,13 +30,22 @@ def run(args) -> int:
     from ..frozen import SecularModel
     from ..tether import Tether
 
+    from ..output_paths import check_output_path
+    from ..validation import check_count
+
     if not (args.length_step_km > 0 and args.length_max_km >= 0):
         raise InputError("--length-step-km must be > 0 and --length-max-km >= 0")
-    t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)  # checks the masses
-    model = SecularModel.from_system(system_preset(args.preset), tether=t)
+    check_count(args.length_max_km / args.length_step_km + 1, 101, "tether lengths on the slider",
+                "raise --length-step-km")
+    check_output_path(args.out, "html", "--out")
+    t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
+    system = system_preset(args.preset)
+    if args.a_km is not None:
+        from ..validation import check_orbit_in_hill_sphere
+
+        check_orbit_in_hill_sphere(system, args.a_km, 0.0)
+    model = SecularModel.from_system(system, tether=t)
     L = np.arange(0.0, args.length_max_km + 0.5 * args.length_step_km, args.length_step_km)
-    if len(L) > 401:
-        raise InputError("at most 401 tether lengths: raise --length-step-km")
     own = min(args.mass1_kg, args.mass2_kg) / max(args.mass1_kg, args.mass2_kg)
     ratios = sorted({*MASS_RATIOS, round(own, 6)})
     write_explorer(args.out, model=model, a_km=args.a_km, lengths_km=L, mass_ratios=ratios,

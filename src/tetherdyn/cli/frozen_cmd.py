@@ -11,7 +11,7 @@ import json
 import math
 
 from ..errors import InputError
-from ..outputs import require_output_dirs
+from ..output_paths import check_output_prefix
 
 
 def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
@@ -51,9 +51,9 @@ def register(sub) -> None:
 
     fd = fs.add_parser("find", help="general finder (non-singular, any zonal degree) at given a, i, L")
     _common(fd, argp=False)
-    fd.add_argument("--a-km", type=float, required=True)
-    fd.add_argument("--i-deg", type=float, required=True)
-    fd.add_argument("--length-km", type=float, default=0.0)
+    fd.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    fd.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
+    fd.add_argument("--length-km", type=float, default=0.0, help="tether length L [km]")
     fd.add_argument("--backend", choices=["engine", "closed"], default="engine",
                     help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms")
     fd.add_argument("--zonal-degree", type=int, help="truncate the zonal field at this degree")
@@ -61,21 +61,22 @@ def register(sub) -> None:
 
     dg = fs.add_parser("design", help="tether length for the lowest / a required e, or periapsis above h")
     _common(dg)
-    dg.add_argument("--a-km", type=float, required=True)
-    dg.add_argument("--i-deg", type=float, required=True)
-    dg.add_argument("--e-target", type=float)
-    dg.add_argument("--min-periapsis-alt-km", type=float)
-    dg.add_argument("--length-max-km", type=float, default=500.0)
+    dg.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    dg.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
+    dg.add_argument("--e-target", type=float, help="eccentricity wanted: the lengths that give it")
+    dg.add_argument("--min-periapsis-alt-km", type=float, help="lowest periapsis altitude allowed [km]")
+    dg.add_argument("--length-max-km", type=float, default=500.0, help="longest tether considered [km]")
     dg.set_defaults(func=run_design)
 
     lt = fs.add_parser("lifetime", help="time to impact with the averaged model; --map for a (i, L) map")
     _common(lt, argp=False)
-    lt.add_argument("--a-km", type=float, required=True)
-    lt.add_argument("--e", type=float, required=True)
-    lt.add_argument("--argp-deg", type=float, default=0.0)
+    lt.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
+    lt.add_argument("--e", type=float, required=True, help="initial eccentricity")
+    lt.add_argument("--argp-deg", type=float, default=0.0, help="initial argument of periapsis [deg]")
     lt.add_argument("--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map")
-    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0])
-    lt.add_argument("--max-days", type=float, default=3650.0)
+    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0],
+                    help="tether length(s) L [km]; several for --map")
+    lt.add_argument("--max-days", type=float, default=3650.0, help="longest time followed [days]")
     lt.add_argument("--j3", action="store_true", help="include the primary's J3 (secular model)")
     lt.add_argument("--model", choices=["secular", "perturber-averaged"], default="secular",
                     help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
@@ -94,6 +95,14 @@ def _system(args):
     from ..bodies import system_preset
 
     return system_preset(args.preset, args.perturber)
+
+
+def _check_orbit(args, a_km, e=0.0) -> None:
+    """The orbit inside the primary's Hill sphere (tetherdyn.validation), before any work."""
+    from ..validation import check_orbit_in_hill_sphere
+
+    if a_km is not None:
+        check_orbit_in_hill_sphere(_system(args), a_km, e or 0.0)
 
 
 def _tether(args, length_km: float = 1.0):
@@ -125,6 +134,7 @@ def run_solve(args) -> int:
         raise InputError(f"give exactly three of --a-km, --e, --i-deg, --length-km (left out: {', '.join(missing) or 'none'})")
     model = _model(args)
     R = model.radius_km
+    _check_orbit(args, args.a_km, args.e)
     if args.a_km is not None and not args.a_km > R:
         raise InputError(f"--a-km must exceed the radius {R} km")
     if args.e is not None and not 0 <= args.e < 1:
@@ -145,7 +155,9 @@ def run_solve(args) -> int:
     roots = [float(r) for r in roots if math.isfinite(r)]
     if unknown == "i_deg":
         roots = [math.degrees(r) for r in roots]
-    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset, "perturber": args.perturber,
+    pt = _system(args).perturber
+    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset,
+           "perturber": pt.name if pt is not None else "none",
            "mass1_kg": args.mass1_kg, "mass2_kg": args.mass2_kg, "cable_mass_kg": args.cable_mass_kg,
            "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown, "order": args.order}
     out.update({k: v for k, v in vals.items() if v is not None})
@@ -203,7 +215,8 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
-    require_output_dirs(args.out)
+    _check_orbit(args, a)
+    check_output_prefix(args.out, "--out")
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
@@ -225,11 +238,15 @@ def run_find(args) -> int:
     if args.zonal_degree is not None:
         if args.zonal_degree < 2:
             raise InputError("--zonal-degree must be >= 2")
+        if args.zonal_degree > system.primary.degree:
+            raise InputError(f"--zonal-degree {args.zonal_degree}: the {args.preset} preset has zonal terms up to "
+                             f"degree {system.primary.degree}")
         system = dataclasses.replace(system, primary=system.primary.with_zonal(system.primary.zonal[: args.zonal_degree - 1]))
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
     if args.length_km < 0:
         raise InputError("--length-km must be >= 0")
+    _check_orbit(args, args.a_km)
     sols = find_frozen(args.a_km, math.radians(args.i_deg), args.length_km, system=system,
                        tether=_tether(args, args.length_km), backend=args.backend)
     rows = [dataclasses.asdict(s) for s in sols]
@@ -252,19 +269,26 @@ def run_design(args) -> int:
     fam = family_for_argp(args.argp_deg)
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
+    _check_orbit(args, args.a_km)
     res = design_length(fam, _model(args), args.a_km, math.radians(args.i_deg), e_target=args.e_target,
                         min_periapsis_alt_km=args.min_periapsis_alt_km, length_max_km=args.length_max_km)
     if args.json:
         print(json.dumps(res))
     else:
         low = res["lowest"]
-        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg:")
-        print("  lowest e: " + (f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low else "no frozen orbit for L in range"))
+        rows = [("lowest e", f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low
+                 else "no frozen orbit for L in range")]
         if "for_e_target" in res:
-            print(f"  e = {args.e_target:g} needs L = {res['for_e_target']['length_km']} km")
+            Ls = res["for_e_target"]["length_km"]
+            rows.append((f"L for e = {args.e_target:g}", ", ".join(f"{x:.6g} km" for x in Ls) or "none in range"))
         if "periapsis_ok_km" in res:
-            print(f"  periapsis altitude >= {args.min_periapsis_alt_km:g} km for L in "
-                  f"{res['periapsis_ok_km']['length_intervals_km']} km")
+            iv = res["periapsis_ok_km"]["length_intervals_km"]
+            rows.append((f"L with periapsis alt >= {args.min_periapsis_alt_km:g} km",
+                         ", ".join(f"{a:.6g} .. {b:.6g} km" for a, b in iv) or "none"))
+        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km:")
+        width = max(len(k) for k, _ in rows)
+        for k, v in rows:
+            print(f"  {k:<{width}}  {v}")
     return 0
 
 
@@ -272,11 +296,14 @@ def run_lifetime(args) -> int:
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
     model = _model(args, include_j3=args.j3)
+    _check_orbit(args, args.a_km, args.e)
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":
         raise InputError("--map runs the vectorised secular model: drop --model or --map")
     if args.map:
         from ..frozen.loci import save_dataset
+
+        check_output_prefix(args.map, "--map")
 
         ds = lifetime_map(model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days)
         files = save_dataset(ds, args.map)

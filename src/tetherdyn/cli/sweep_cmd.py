@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 
 
@@ -12,9 +11,10 @@ def register(sub) -> None:
                                    "Each finished point is saved in OUT.parts/ at once; rerunning the same "
                                    "command resumes an interrupted sweep without recomputing finished points.")
     p.add_argument("sweep", help="sweep TOML file")
-    p.add_argument("--out", help="netCDF output (default: SWEEP with .nc)")
+    p.add_argument("--out", help="netCDF output (default: the sweep file's name with .nc, in the current folder)")
     p.add_argument("--workers", type=int, help="local worker processes (default: CPU count; 1 = in this process)")
-    p.add_argument("--scheduler", help="Dask distributed scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--scheduler", help="serial, processes, or a Dask distributed scheduler address such as "
+                                       "tcp://host:8786 (default: serial for --workers 1, else processes)")
     p.add_argument("--averaging-order", type=int, choices=[1, 2],
                    help="override the base scenario's [propagation] averaging_order (averaged models)")
     p.add_argument("--no-progress", action="store_true",
@@ -32,7 +32,9 @@ def run(args) -> int:
         base = {**spec.base, "propagation": {**spec.base.get("propagation", {}),
                                              "averaging_order": args.averaging_order}}
         spec = dataclasses.replace(spec, base=base)
-    out = args.out or os.path.splitext(args.sweep)[0] + ".nc"
+    from ..output_paths import check_output_path, default_output
+
+    out = check_output_path(args.out or default_output(args.sweep, "netcdf"), "netcdf", "--out")
     try:  # SIGTERM arrives as KeyboardInterrupt too (tetherdyn.cli.main)
         _, st = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.no_progress,

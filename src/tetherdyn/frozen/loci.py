@@ -14,7 +14,6 @@ netCDF4, via :func:`tetherdyn.ncio.netcdf_engine`) and CSV.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import xarray as xr
@@ -205,14 +204,14 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
 
 
 def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
-    """Write ``prefix.nc`` and ``prefix.csv`` atomically (:mod:`tetherdyn.outputs`); returns the paths."""
-    d = os.path.dirname(os.path.abspath(prefix))
-    os.makedirs(d, exist_ok=True)
-    from ..ncio import write_dataset
-    from ..outputs import atomic_write
+    """Write ``prefix.nc`` and ``prefix.csv`` as one set (:func:`tetherdyn.outputs.write_set`,
+    missing folders created); returns the paths."""
+    from ..ncio import netcdf_engine
+    from ..outputs import write_set
 
     nc, csv = prefix + ".nc", prefix + ".csv"
-    write_dataset(ds, nc)
-    table = ds.to_dataframe().reset_index()
-    atomic_write(csv, lambda fh: table.to_csv(fh, index=False, float_format="%.17g"))
-    return [nc, csv]
+    eng = netcdf_engine()
+    return write_set([(nc, lambda tmp: ds.to_netcdf(tmp, engine=eng), False, True),
+                      (csv, lambda tmp: ds.to_dataframe().reset_index().to_csv(tmp, index=False,
+                                                                              float_format="%.17g"), False, True)])
+
