@@ -110,3 +110,26 @@ def test_guide_commands_parse():
     for c in ("propagate", "precession rate", "precession field", "precession period", "frozen solve",
               "frozen locus", "frozen find", "frozen design", "frozen lifetime", "sweep", "explore"):
         assert c in seen, f"guide.md shows no '{c}' command"
+
+
+
+def test_architecture_page_names_real_modules():
+    """Every module of the layer table in docs/architecture.md exists, and every module of the
+    package sits in one layer (a new module must be placed there)."""
+    text = (DOCS / "architecture.md").read_text(encoding="utf-8")
+    rows = [ln for ln in text.splitlines() if re.match(r"\| \d\. ", ln)]
+    assert len(rows) == 5
+    named: list[str] = []
+    for row in rows:
+        named += re.findall(r"`([a-z0-9_/]+)`", row.split(" | ")[1])
+    assert len(named) == len(set(named)), "a module in two layers"
+    src = Path(__file__).resolve().parents[1] / "src" / "tetherdyn"
+    for name in named:
+        target = src / name.rstrip("/") if name.endswith("/") else src / f"{name}.py"
+        assert target.exists(), f"docs/architecture.md names {name}, which does not exist"
+    packages = {n.rstrip("/") for n in named if n.endswith("/")}
+    for py in src.rglob("*.py"):
+        rel = py.relative_to(src).with_suffix("").as_posix()
+        if py.name in ("__init__.py", "__main__.py") or rel.split("/")[0] in packages:
+            continue
+        assert rel in named, f"{rel} is in no layer of docs/architecture.md"

@@ -145,6 +145,7 @@ def test_compiled_tether_model_equals_numpy_on_every_node():
     st = structure_of(sysm, tt, n_cable=4)
     V, eqs, _ = build_equations(st)
     cf = hy.cfunc([e[1] for e in eqs], vars=V)
+    # the layout ends with the escape event's parameter, which the equations do not use
     pars = parameter_values(st, sysm, tt, n_cable=4)
     s, f = tt.mass_nodes(n_cable=4)
     r = np.array([1200.0, -900.0, 1150.0])
@@ -152,7 +153,7 @@ def test_compiled_tether_model_equals_numpy_on_every_node():
     u = np.array([0.48, 0.6, -0.64])
     w = 0.01 * np.cross(u, [0.0, 0.0, 1.0])
     t = 5000.0
-    out = cf(np.r_[r, v, u, w], pars=pars, time=t)
+    out = cf(np.r_[r, v, u, w], pars=pars[: cf.nparams], time=t)
     prim = primary_field_numpy(sysm.primary, t)
     tides = sysm.perturber.tide_sources(np.array([t]))
 
@@ -180,7 +181,7 @@ def test_compiled_point_mass_field_equals_numpy_degree_50():
     pars = parameter_values(st, sysm, None)
     for t, r in ((0.0, [1200.0, -900.0, 1100.0]), (4e5, [0.0, 0.0, 1790.0])):
         ref = np.array(primary_field_numpy(sysm.primary, t)(*r))
-        out = cf(np.r_[r, 0, 0, 0], pars=pars, time=t)
+        out = cf(np.r_[r, 0, 0, 0], pars=pars[: cf.nparams], time=t)
         assert np.linalg.norm(out - ref) <= 1e-14 * np.linalg.norm(ref)
 
 
@@ -199,7 +200,7 @@ def test_de421_principal_axis_orientation_compiled_equals_numpy():
     r, t = np.array([1500.0, 700.0, -1000.0]), 4321.0
     ref = np.array(primary_field_numpy(pr, t)(*r))
     ref = ref + np.array(tidal_acceleration(*r, *pert.body_position_km("earth", t), pert.mu_km3_s2))
-    out = cf(np.r_[r, 0, 0, 0], pars=pars, time=t)
+    out = cf(np.r_[r, 0, 0, 0], pars=pars[: cf.nparams], time=t)
     assert np.linalg.norm(out - ref) <= 1e-14 * np.linalg.norm(ref)
     iau = np.array(primary_field_numpy(dataclasses.replace(pr, orientation="iau"), t)(*r))
     assert np.linalg.norm(iau - np.array(primary_field_numpy(pr, t)(*r))) > 1e-11

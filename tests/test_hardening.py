@@ -139,7 +139,10 @@ def test_escape_is_its_own_termination(tmp_path, capsys):
     code, out, err = _cli(capsys, "propagate", tmp_path / "s.toml", "--csv", tmp_path / "s.csv")
     assert code == 0, err
     assert "termination: escape" in out and "Hill" in err  # the start was noted as risky
-    rows = np.loadtxt(tmp_path / "s.csv", delimiter=",", skiprows=1)
+    from tetherdyn.trajectory_csv import CSV_COLUMNS
+
+    numeric = [k for k, c in enumerate(CSV_COLUMNS) if c != "date_tdb"]
+    rows = np.loadtxt(tmp_path / "s.csv", delimiter=",", skiprows=1, usecols=numeric)
     assert np.all(np.isfinite(rows[:, :13]))
     from tetherdyn.validation import hill_radius_km
 

@@ -152,6 +152,12 @@ def _pools(out) -> dict[str, list[float]]:
         np.unwrap(np.radians(a2["phi1_averaged_varying_elements_deg"].values)),
     )
     d = (a2ff["phi1_full_filtered_deg"].values - np.degrees(ref) + 180) % 360 - 180
+    ref2 = np.interp(
+        a2ff["t_filtered"].values,
+        a2["t_avg"].values,
+        np.unwrap(np.radians(a2["phi1_averaged_order2_varying_elements_deg"].values)),
+    )
+    d2 = (a2ff["phi1_full_filtered_deg"].values - np.degrees(ref2) + 180) % 360 - 180
     b = _open(out, "fig2b")
     bf = _open(out, "fig2b_full")
     rel = 100 * (bf["period_full_days"].values / bf["period_closed_form_days"].values - 1)
@@ -175,7 +181,23 @@ def _pools(out) -> dict[str, list[float]]:
         "stays frozen": ei(["perturber_fixed", "orbit_fixed", "full_fixed"]),
         "rotation plane precess": ei(["perturber_free", "full_free"]),
         "drift by 90": [600, 28, 0, 90, np.max(tilt[t_d <= 28]), t_d[np.argmax(tilt >= 90)], swing],
-        "short-period wiggles": [np.sqrt(np.mean(d**2)), np.max(np.abs(d)), t_end],
+        "short-period wiggles": [
+            np.sqrt(np.mean(d**2)),
+            np.max(np.abs(d)),
+            t_end,
+            2,
+            9,
+            np.sqrt(np.mean(d2**2)),
+            np.max(np.abs(d2)),
+        ],
+        "averaged attitude period against": [
+            *bf["omega_over_n"].values,
+            1,
+            2,
+            9,
+            *(100 * (bf["period_averaged_o1_days"].values / bf["period_full_filtered_days"].values - 1)),
+            *(100 * (bf["period_averaged_o2_days"].values / bf["period_full_filtered_days"].values - 1)),
+        ],
         "drift apart": [
             np.max(
                 np.abs(

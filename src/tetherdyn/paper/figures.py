@@ -203,7 +203,10 @@ FIG2A_SERIES = {
     "averaged_constant": dict(
         color="tab:green", ls="--", lw=1.4, label="averaged, constant elements"
     ),
-    "averaged_varying": dict(color="k", lw=1.4, label="averaged, varying elements"),
+    "averaged_varying": dict(color="k", lw=1.4, label="averaged (order 1, the paper's), varying elements"),
+    "averaged_varying_o2": dict(
+        color="tab:blue", lw=1.4, ls="-.", label="averaged at order 2 (issue 9), varying elements"
+    ),
     "full_filtered": dict(color="tab:red", lw=2.2, label="full 6-DOF model, orbit-filtered"),
     "full": dict(color="gold", lw=0.8, label="unaveraged (full 6-DOF model)"),
 }
@@ -225,10 +228,16 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
         "orbit-averaged", system, tt, rtol=1e-11, frozen_elements=True
     ).propagate(m0, grid)
     vary = make_averaged_propagator("orbit-averaged", system, tt, rtol=1e-11).propagate(m0, grid)
+    # order 2 (issue 9): its own mean of the same osculating start
+    m2 = osculating_to_mean("orbit-averaged", system, tt, s0, averaging_order=2)
+    vary2 = make_averaged_propagator(
+        "orbit-averaged", system, tt, rtol=1e-11, averaging_order=2
+    ).propagate(m2, grid)
     filt = filter_trajectory(full, _orbit_period_s(system))
     curves = {
         "averaged_constant": (const.t_s, np.degrees(const.angles()["phi1"])),
         "averaged_varying": (vary.t_s, np.degrees(vary.angles()["phi1"])),
+        "averaged_varying_o2": (vary2.t_s, np.degrees(vary2.angles()["phi1"])),
         "full": (full.t_s, np.degrees(full.angles()["phi1"])),
         "full_filtered": (np.asarray(filt["t"]), np.degrees(np.asarray(filt["phi1"]))),
     }
@@ -261,6 +270,12 @@ def fig2a(out: str, runs: dict, quick: bool) -> dict:
                 curves["averaged_varying"][1],
                 "deg",
                 "phi1, orbit-averaged model, elements free",
+            ),
+            "phi1_averaged_order2_varying_elements_deg": _var(
+                "t_avg",
+                curves["averaged_varying_o2"][1],
+                "deg",
+                "phi1, orbit-averaged model at averaging order 2, elements free",
             ),
         },
         coords={"t_avg": _time("t_avg", const.t_s)},
@@ -309,7 +324,32 @@ FIG2B_SERIES = {
     "full": dict(
         ls="none", marker="s", color="tab:orange", mec="k", label="full 6-DOF model (measured)"
     ),
+    "averaged_o1": dict(
+        ls="none", marker="x", color="tab:gray", label="orbit-averaged, order 1, varying elements"
+    ),
+    "averaged_o2": dict(
+        ls="none", marker="+", ms=9, color="tab:red", label="orbit-averaged, order 2, varying elements"
+    ),
 }
+
+
+def _period_orders(full_runs: dict, system) -> dict:
+    """Attitude periods [days] of the orbit-filtered full runs and of the orbit-averaged model at
+    orders 1 and 2 (each from its own mean of the same osculating start, elements varying),
+    measured the same way (:func:`tetherdyn.paper.second_order_series.attitude_period_s`)."""
+    from .second_order_series import _averaged_filtered, attitude_period_s
+
+    T = _orbit_period_s(system)
+    out: dict = {"q": [], "full": [], 1: [], 2: []}
+    for q, tr in full_runs:
+        s0 = fig7_state(system, tr.tether, FIG7["i_deg"], FIG2A_PHI1_DEG)
+        f = filter_trajectory(tr, T)
+        out["q"].append(q)
+        out["full"].append(attitude_period_s(f["t"], f["h"], f["H"]) / DAY)
+        for order in (1, 2):
+            t, h, H = _averaged_filtered("orbit-averaged", order, tr, s0, T, 1e-11)
+            out[order].append(attitude_period_s(t, h, H) / DAY)
+    return {k: np.array(v) for k, v in out.items()}
 
 
 def fig2b(out: str, runs: dict, quick: bool) -> dict:
@@ -346,6 +386,12 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
     }
     if full:
         series["full"] = (np.array([q for q, _ in full]), np.array([p for _, p in full]))
+        orders = _period_orders(
+            sorted((float(k.split("_")[1]), tr) for k, tr in runs.items() if k.startswith("fig2b_")),
+            system,
+        )
+        series["averaged_o1"] = (orders["q"], orders[1])
+        series["averaged_o2"] = (orders["q"], orders[2])
     fig = new_figure((6.8, 4.8))
     ax = fig.subplots()
     for key, spec in FIG2B_SERIES.items():
@@ -398,6 +444,25 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
                     ),
                     "period_closed_form_days": _var(
                         "omega_over_n", closed_days(q), "day", "attitude period, closed form"
+                    ),
+                    "period_full_filtered_days": _var(
+                        "omega_over_n",
+                        orders["full"],
+                        "day",
+                        "attitude period of the orbit-filtered full model (azimuth about the "
+                        "orbit normal)",
+                    ),
+                    "period_averaged_o1_days": _var(
+                        "omega_over_n",
+                        orders[1],
+                        "day",
+                        "attitude period, orbit-averaged model at order 1, elements varying",
+                    ),
+                    "period_averaged_o2_days": _var(
+                        "omega_over_n",
+                        orders[2],
+                        "day",
+                        "attitude period, orbit-averaged model at order 2, elements varying",
                     ),
                 },
                 coords={"omega_over_n": _var("omega_over_n", q, "1", "spin rate over mean motion")},

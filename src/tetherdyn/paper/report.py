@@ -109,6 +109,14 @@ def summarize(out: str) -> dict:
     resid = _wrap_deg(flt["phi1_full_filtered_deg"].values - np.degrees(vary))
     s["fig2a_rms_full_vs_averaged_deg"] = float(np.sqrt(np.mean(resid**2)))
     s["fig2a_max_full_vs_averaged_deg"] = float(np.max(np.abs(resid)))
+    vary2 = np.interp(
+        flt["t_filtered"].values,
+        avg["t_avg"].values,
+        np.unwrap(np.radians(avg["phi1_averaged_order2_varying_elements_deg"].values)),
+    )
+    resid2 = _wrap_deg(flt["phi1_full_filtered_deg"].values - np.degrees(vary2))
+    s["fig2a_rms_full_vs_o2_deg"] = float(np.sqrt(np.mean(resid2**2)))
+    s["fig2a_max_full_vs_o2_deg"] = float(np.max(np.abs(resid2)))
     s["fig2a_max_const_vs_vary_deg"] = float(
         np.max(
             np.abs(
@@ -131,8 +139,13 @@ def summarize(out: str) -> dict:
         s["fig2b_full_rel"] = (
             bf["period_full_days"].values / bf["period_closed_form_days"].values - 1
         ).tolist()
+        for o in (1, 2):
+            s[f"fig2b_o{o}_rel"] = (
+                bf[f"period_averaged_o{o}_days"].values / bf["period_full_filtered_days"].values - 1
+            ).tolist()
     else:
         s["fig2b_full_ratios"], s["fig2b_full_rel"] = [], []
+        s["fig2b_o1_rel"], s["fig2b_o2_rel"] = [], []
     f3 = _open(out, "fig3a").attrs
     s["fig3"] = {
         k: str(f3[k])
@@ -315,10 +328,29 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             f"full model (orbit-filtered) minus averaged (varying elements): RMS "
             f"{s['fig2a_rms_full_vs_averaged_deg']:.2f} deg, max "
             f"{s['fig2a_max_full_vs_averaged_deg']:.2f} deg "
-            f"over {s['fig2a_days']:.4g} days",
-            "differs: the curves drift apart in phase, because the full model's attitude period "
-            "is longer than "
-            "the averaged one (Fig. 2b: " + ", ".join(f"{100 * x:+.1f} %" for x in rel) + ")",
+            f"over {s['fig2a_days']:.4g} days; at averaging order 2 (issue 9): RMS "
+            f"{s['fig2a_rms_full_vs_o2_deg']:.3f} deg, max {s['fig2a_max_full_vs_o2_deg']:.3f} deg",
+            "differs at first order (the paper's model): the curves drift apart in phase, because "
+            "the full model's attitude period is longer than the averaged one (Fig. 2b: "
+            + ", ".join(f"{100 * x:+.1f} %" for x in rel)
+            + "); the second-order model follows the full model"
+            + (" (reproduced at order 2)" if s["fig2a_rms_full_vs_o2_deg"] < 0.5 else " only roughly"),
+        ),
+        (
+            "Fig. 2b",
+            "(not in the paper) the averaged attitude period against the full model's",
+            "orbit-averaged minus full (orbit-filtered), relative, at Omega/n = "
+            + ", ".join(f"{x:g}" for x in s["fig2b_full_ratios"])
+            + ": order 1 "
+            + ", ".join(f"{100 * x:+.3f} %" for x in s["fig2b_o1_rel"])
+            + "; order 2 "
+            + ", ".join(f"{100 * x:+.4f} %" for x in s["fig2b_o2_rel"]),
+            (
+                "differs at order 1, reproduced at order 2: the first-order period is short by "
+                "the n/Omega_perp term; order 2 removes it (issue 9)"
+                if s["fig2b_o2_rel"] and max(abs(x) for x in s["fig2b_o2_rel"]) < 1e-3
+                else "differs at both orders (issue 9)"
+            ),
         ),
         (
             "Fig. 2a",
