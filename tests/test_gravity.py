@@ -81,3 +81,17 @@ def test_tidal_quadrupole_limit():
     g = np.array(tidal_acceleration(*x, *P, mp))
     ref = mp / rho**3 * (3 * x[0] * np.array([1.0, 0, 0]) - x)
     assert np.allclose(g, ref, rtol=1e-4)
+
+
+def test_hand_built_perturber_gets_the_primarys_mu_in_a_system():
+    """A Perturber built without primary_mu_km3_s2 moves at the two-body mean motion
+    sqrt((mu + mu_p) / rho^3) once it is in a System (issue 13: it was 0.6 % slow)."""
+    import math
+
+    from tetherdyn.bodies import Perturber, System, moon
+
+    p = Perturber(name="earth", mu_km3_s2=398600.4418, distance_km=384400.0)
+    s = System(moon(), p)
+    expected = math.sqrt((4902.801056 + 398600.4418) / 384400.0**3)
+    assert s.perturber.mean_motion_rad_s == expected
+    assert p.mean_motion_rad_s < 0.995 * expected  # the bare object still lacks it

@@ -15,7 +15,11 @@ from typing import Any
 
 import numpy as np
 
+from .epochs import DEFAULT_EPOCH
 from .errors import InputError
+
+#: GM of the Earth [km^3/s^2] (IERS 2010 conventions): the circular preset and the DE421 perturber
+EARTH_MU_KM3_S2 = 398600.4418
 
 __all__ = [
     "Primary",
@@ -70,7 +74,7 @@ class Primary:
     zonal: tuple[float, ...] = ()
     harmonics: Any = None
     orientation: str = "mean-equator"
-    orientation_epoch: str = "2030-01-01T00:00:00"
+    orientation_epoch: str = DEFAULT_EPOCH
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "zonal", tuple(float(j) for j in self.zonal))
@@ -127,7 +131,8 @@ class Perturber:
         Orbital phase at t = 0 [rad], measured from ``e1``.
     primary_mu_km3_s2 : float
         mu of the primary, used only for the mean motion
-        ``n_p = sqrt((mu + mu_p)/rho_p^3)``.
+        ``n_p = sqrt((mu + mu_p)/rho_p^3)``. Left at 0 (the default), a :class:`System` sets it
+        to its primary's mu, so a perturber built by hand gets the two-body mean motion.
     e1 : 3-tuple or None
         Direction of phase 0 (orthogonalised against ``normal``); default: the
         x axis projected on the orbit plane (or y if x is the normal).
@@ -197,6 +202,15 @@ class System:
     primary: Primary
     perturber: Perturber | None = None
 
+    def __post_init__(self) -> None:
+        pt = self.perturber
+        if isinstance(pt, Perturber) and pt.primary_mu_km3_s2 == 0.0:
+            # the perturber's mean motion needs the primary's mu: without it n_p would be
+            # sqrt(mu_p / rho^3), 0.6 % low for the Earth about the Moon
+            object.__setattr__(
+                self, "perturber", replace(pt, primary_mu_km3_s2=self.primary.mu_km3_s2)
+            )
+
     def without_perturber(self) -> "System":
         return replace(self, perturber=None)
 
@@ -227,7 +241,7 @@ def earth(primary_mu_km3_s2: float = 4902.801056) -> Perturber:
     simplification), on +x at t = 0, moving counter-clockwise about +z; mean
     motion from mu + mu_Moon.
     """
-    return Perturber(name="earth", mu_km3_s2=398600.4418, distance_km=384400.0,
+    return Perturber(name="earth", mu_km3_s2=EARTH_MU_KM3_S2, distance_km=384400.0,
                      primary_mu_km3_s2=primary_mu_km3_s2)
 
 

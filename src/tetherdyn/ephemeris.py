@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .bodies import EARTH_MU_KM3_S2
+from .epochs import DEFAULT_EPOCH
 from .errors import InputError
 
 __all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km",
@@ -125,8 +127,8 @@ class EphemerisPerturber:
         ``mu_km3_s2``, the Sun's :data:`SUN_MU_KM3_S2` (DE421).
     """
 
-    epoch: str = "2030-01-01T00:00:00"
-    mu_km3_s2: float = 398600.4418
+    epoch: str = DEFAULT_EPOCH
+    mu_km3_s2: float = EARTH_MU_KM3_S2
     name: str = "earth"
     segment_s: float = 86400.0
     degree: int = 12

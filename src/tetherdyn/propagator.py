@@ -20,13 +20,14 @@ from .attitude import rod_state
 from .bodies import System
 from .elements import kepler_to_cartesian, validate_elements
 from .errors import InputError, TetherdynError
+from .options import check_attitude, check_rtol
 from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment_parameters, event_names,
                          kinematic_parameters, kinematic_rod, parameter_values, structure_of)
 from .tether import Tether, cable_nodes_needed
 from .progress import progress_bar
 from .terminations import termination_of
 from .trajectory import Trajectory
-from .validation import check_count, check_orbit_in_hill_sphere, max_output_samples
+from .validation import check_count, check_grid, check_orbit_in_hill_sphere, max_output_samples
 
 __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
 
@@ -111,10 +112,8 @@ class FullPropagator:
 
     def __init__(self, system: System, tether: Tether | None = None, rtol: float = 1e-12,
                  n_cable: int | None = None, attitude: str = "free"):
-        if not (1e-16 <= rtol <= 1e-3):
-            raise InputError(f"rtol must lie in [1e-16, 1e-3], got {rtol}")
-        if attitude not in ("free", "fixed"):
-            raise InputError(f"attitude must be 'free' or 'fixed', got {attitude!r}")
+        rtol = check_rtol(rtol)
+        check_attitude(attitude)
         self.attitude = attitude
         self.system = system
         self.tether = tether
@@ -142,9 +141,7 @@ class FullPropagator:
 
     def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
         """Integrate from t = 0 and sample on ``t_grid`` [s] (increasing, starting at 0)."""
-        t_grid = np.asarray(t_grid, dtype=float)
-        if t_grid.ndim != 1 or len(t_grid) < 1 or t_grid[0] != 0.0 or np.any(np.diff(t_grid) <= 0):
-            raise InputError("the output grid must be increasing and start at t = 0")
+        t_grid = check_grid(t_grid)
         ta = self.integrator(state0)
         self._check_initial(state0)
         names = event_names(self.structure)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from .propagator import FullPropagator, InitialState, initial_state, output_grid
+from .propagator import InitialState, initial_state, output_grid
 from .errors import InputError
 from .scenario import Scenario
 from .trajectory import Trajectory
@@ -49,21 +49,11 @@ def with_point_mass_rod(sc: Scenario) -> Scenario:
 def make_propagator(sc: Scenario):
     """The propagator object for ``sc.propagation.model``."""
     sc = with_point_mass_rod(sc)
-    model = sc.propagation.model
-    if model == "full":
-        return FullPropagator(sc.system, sc.make_tether(), rtol=sc.propagation.rtol, attitude=sc.propagation.attitude)
-    from .averaged import make_averaged_propagator
-    from .ephemeris import EphemerisPerturber
+    from .models import make_propagator as build  # the registry: one door for every model
 
-    if isinstance(sc.perturber, EphemerisPerturber):
-        raise InputError(f"the DE421 ephemeris perturber is available with the full model only, not {model!r}")
-    if sc.primary.harmonics is not None:
-        raise InputError(f"[primary] field = \"{sc.primary.harmonics.name}\" is available with the full model "
-                         f"only, not {model!r}")
-
-    return make_averaged_propagator(model, sc.system, sc.make_tether(), rtol=sc.propagation.rtol,
-                                    attitude=sc.propagation.attitude,
-                                    averaging_order=sc.propagation.averaging_order)
+    p = sc.propagation
+    return build(p.model, sc.system, sc.make_tether(), rtol=p.rtol, attitude=p.attitude,
+                 averaging_order=p.averaging_order)
 
 
 def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:

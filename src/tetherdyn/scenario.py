@@ -56,13 +56,14 @@ from typing import Any
 
 
 from .bodies import Perturber, Primary, System, perturber_preset, primary_preset
+from .epochs import DEFAULT_EPOCH
 from .errors import InputError
+from .options import ATTITUDES, MODELS, check_averaging_order, check_rtol
 from .tether import Tether
 
 __all__ = ["Scenario", "OrbitSpec", "TetherSpec", "PropagationSpec", "load", "loads", "save", "dumps",
            "MODELS"]
 
-MODELS = ("full", "spin-averaged", "orbit-averaged", "perturber-averaged")
 
 
 #: ``[orbit] kind`` values: elements (osculating or mean), or a Cartesian state (given or read)
@@ -315,11 +316,9 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         if k == "model":
             gk[k] = _str("propagation", k, v, MODELS)
         elif k == "attitude":
-            gk[k] = _str("propagation", k, v, ("free", "fixed"))
+            gk[k] = _str("propagation", k, v, ATTITUDES)
         elif k == "averaging_order":
-            if isinstance(v, bool) or v not in (1, 2):
-                raise InputError(f"[propagation] averaging_order must be 1 or 2, got {v!r}")
-            gk[k] = int(v)
+            gk[k] = check_averaging_order(v, "[propagation] averaging_order")
         else:
             gk[k] = _num("propagation", k, v)
     prop = PropagationSpec(**gk)
@@ -327,8 +326,7 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         raise InputError(f"[propagation] duration_days must be positive, got {prop.duration_days}")
     if prop.output_step_s <= 0:
         raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
-    if not (1e-16 <= prop.rtol <= 1e-3):
-        raise InputError(f"[propagation] rtol must lie in [1e-16, 1e-3], got {prop.rtol}")
+    check_rtol(prop.rtol, "[propagation] rtol")
     from .validation import check_count, max_output_samples
 
     check_count(prop.duration_days * 86400 / prop.output_step_s + 1, max_output_samples(),
@@ -420,7 +418,7 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     if extra:
         raise InputError(f"[perturber] with an ephemeris takes no {', '.join(sorted(extra))}")
     mu = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
-    epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
+    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
     bodies = qs.get("bodies", ["earth"])
     if not (isinstance(bodies, list) and all(isinstance(b, str) for b in bodies)):
         raise InputError(f"[perturber] bodies must be a list of names like [\"earth\", \"sun\"], got {bodies!r}")
@@ -449,7 +447,7 @@ def _primary_field(ps: dict, prim: Primary, qs: dict) -> Primary:
         raise InputError("[primary] orientation = \"de421\" needs [perturber] ephemeris = \"de421\"")
     if orientation == "mean-equator" and sh.order > 0:
         raise InputError("[primary] a field with order > 0 turns with the Moon: it needs orientation = \"iau\"")
-    epoch = _str("perturber", "epoch", qs.get("epoch", "2030-01-01T00:00:00"))
+    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
     from .ephemeris import julian_date_tdb
 
     julian_date_tdb(epoch)

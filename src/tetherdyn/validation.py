@@ -250,3 +250,25 @@ def check_count(n: float, limit: float, what: str, remedy: str) -> int:
     if not (math.isfinite(n) and n <= limit):
         raise InputError(f"{n:.4g} {what} exceed the limit of {limit:.4g}: {remedy}")
     return int(n)
+
+
+def check_grid(t_grid) -> "np.ndarray":
+    """An output grid [s] as a float array: one-dimensional, finite, starting at 0, increasing.
+
+    The one grid rule of every propagator (:mod:`tetherdyn.models`).
+
+    Raises
+    ------
+    InputError
+        Otherwise.
+    """
+    import numpy as np
+
+    t = np.asarray(t_grid, dtype=float)
+    if t.ndim != 1 or len(t) < 1:
+        raise InputError("the output grid must be a non-empty 1-D array of times [s]")
+    if not np.all(np.isfinite(t)):
+        raise InputError("the output grid holds non-finite times")
+    if t[0] != 0.0 or np.any(np.diff(t) <= 0):
+        raise InputError("the output grid must be increasing and start at t = 0")
+    return t

@@ -50,6 +50,7 @@ from ..elements import (
     milankovitch_mean_anomaly,
 )
 from ..errors import InputError, TetherdynError
+from ..options import AVERAGING_ORDERS, check_attitude, check_averaging_order, check_rtol
 from ..propagator import InitialState
 from ..tether import Tether
 from ..terminations import termination_of
@@ -63,7 +64,6 @@ __all__ = ["SpinAveragedPropagator", "OrbitAveragedPropagator", "PerturberAverag
            "make_averaged_propagator", "mean_state_from_initial", "mean_to_cartesian",
            "MODEL_CLASSES", "RunPlan", "AVERAGING_ORDERS"]
 
-AVERAGING_ORDERS = (1, 2)
 #: kept for callers of the old names (both live in :mod:`tetherdyn.elements`)
 mean_to_cartesian = cartesian_from_milankovitch
 
@@ -84,10 +84,9 @@ def mean_state_from_initial(state0: InitialState, mu: float) -> np.ndarray:
 
 
 def _check_grid(t_grid) -> np.ndarray:
-    t_grid = np.asarray(t_grid, dtype=float)
-    if t_grid.ndim != 1 or len(t_grid) < 1 or t_grid[0] != 0.0 or np.any(np.diff(t_grid) <= 0):
-        raise InputError("the output grid must be increasing and start at t = 0")
-    return t_grid
+    from ..validation import check_grid
+
+    return check_grid(t_grid)
 
 
 def _unit(x):
@@ -129,14 +128,11 @@ class _AveragedBase:
                  engine: AveragingEngine | None = None, averaging_order: int = 1):
         if tether is None:
             raise InputError(f"the {self.model_name} model needs a tether")
-        if attitude not in ("free", "fixed"):
-            raise InputError(f"attitude must be 'free' or 'fixed', got {attitude!r}")
-        if not (1e-16 <= rtol <= 1e-3):
-            raise InputError(f"rtol must lie in [1e-16, 1e-3], got {rtol}")
+        check_attitude(attitude)
+        rtol = check_rtol(rtol)
         if method not in ("auto", "closed", "engine", "compiled"):
             raise InputError(f"method must be 'auto', 'closed', 'compiled' or 'engine', got {method!r}")
-        if averaging_order not in AVERAGING_ORDERS:
-            raise InputError(f"averaging_order must be 1 or 2, got {averaging_order!r}")
+        check_averaging_order(averaging_order)
         self.system, self.tether, self.rtol = system, tether, float(rtol)
         self.attitude, self.frozen = attitude, bool(frozen_elements)
         self.order = int(averaging_order)

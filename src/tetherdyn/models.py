@@ -1,0 +1,174 @@
+"""The registry of models: one table of every propagator, and one door to build them.
+
+poliastro keeps one list of propagators with a kind flag and runs one published case over all of
+them; this is that list for tetherdyn. Scenarios, the runner, sweeps and the CLI name a model by
+its key here (the names live in :data:`tetherdyn.options.MODELS`), and
+``tests/test_propagator_contract.py`` runs the same contract over every entry.
+
+Every propagator keeps the :class:`Propagator` protocol: built from a system, a tether and its
+options, it is immutable between runs (a run's state lives in a per-run object), and
+``propagate(state0, t_grid, progress=False)`` returns a :class:`~tetherdyn.trajectory.Trajectory`
+whose ``termination`` comes from the one map :func:`tetherdyn.terminations.termination_of`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal, Protocol
+
+from .errors import InputError
+from .options import MODELS, check_attitude, check_averaging_order, check_rtol
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+    from .bodies import System
+    from .propagator import InitialState
+    from .tether import Tether
+    from .trajectory import Trajectory
+
+__all__ = ["REGISTRY", "ModelInfo", "Propagator", "make_propagator", "model_info"]
+
+
+class Propagator(Protocol):
+    """What every registered model is: ``propagate(state0, t_grid) -> Trajectory``."""
+
+    system: System
+    tether: Tether | None
+
+    def propagate(
+        self, state0: InitialState, t_grid: np.ndarray, progress: bool = False
+    ) -> Trajectory:
+        """Integrate from ``state0`` (osculating for the full model, mean for averaged ones)
+        and sample on ``t_grid`` [s] (increasing, finite, starting at 0)."""
+        ...
+
+
+@dataclass(frozen=True)
+class ModelInfo:
+    """One row of the registry.
+
+    Attributes
+    ----------
+    name : str
+        The key used in scenario files (``[propagation] model``) and on the CLI.
+    kind : {"full", "averaged"}
+        Whether the model resolves every time scale or averages some away.
+    state : str
+        What its state vector holds (units).
+    averages_over : tuple of str
+        The fast angles averaged out (empty for the full model).
+    real_environment : bool
+        Whether it takes the whole gravity field and the DE421 ephemeris perturber.
+    default_rtol : float
+        Its relative tolerance when none is given.
+    """
+
+    name: str
+    kind: Literal["full", "averaged"]
+    state: str
+    averages_over: tuple[str, ...]
+    real_environment: bool
+    default_rtol: float
+
+
+#: every model, in the order of :data:`tetherdyn.options.MODELS`
+REGISTRY: dict[str, ModelInfo] = {
+    "full": ModelInfo(
+        "full", "full", "r [km], v [km/s], rod direction u, its rate w [1/s]", (), True, 1e-12
+    ),
+    "spin-averaged": ModelInfo(
+        "spin-averaged", "averaged", "r [km], v [km/s], spin axis h", ("spin",), False, 1e-10
+    ),
+    "orbit-averaged": ModelInfo(
+        "orbit-averaged",
+        "averaged",
+        "mean H [km^2/s], e vector, h, mean anomaly [rad]",
+        ("spin", "mean anomaly"),
+        False,
+        1e-10,
+    ),
+    "perturber-averaged": ModelInfo(
+        "perturber-averaged",
+        "averaged",
+        "mean H [km^2/s], e vector, h, mean anomaly [rad]",
+        ("spin", "mean anomaly", "perturber phase"),
+        False,
+        1e-10,
+    ),
+}
+assert tuple(REGISTRY) == MODELS  # one list of names
+
+
+def model_info(name: str) -> ModelInfo:
+    """The registry row of ``name``; :class:`InputError` for an unknown model."""
+    try:
+        return REGISTRY[name]
+    except KeyError:
+        raise InputError(f"unknown model {name!r}; choose one of {', '.join(MODELS)}") from None
+
+
+def make_propagator(
+    name: str,
+    system: System,
+    tether: Tether | None,
+    *,
+    rtol: float | None = None,
+    attitude: str = "free",
+    averaging_order: int = 1,
+    **options,
+) -> Propagator:
+    """Build the propagator of model ``name`` (the one door of scenarios, sweeps and the CLI).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`REGISTRY`.
+    system, tether : System, Tether or None
+        The set-up (``tether`` None: a point mass; averaged models then need the vanishing rod
+        of :func:`tetherdyn.runner.with_point_mass_rod`).
+    rtol : float, optional
+        Relative tolerance (default: the model's ``default_rtol``).
+    attitude : {"free", "fixed"}
+        Spin-axis mode (:data:`tetherdyn.options.ATTITUDES`).
+    averaging_order : {1, 2}
+        Averaged models only: 1 = the paper's, 2 = the spin axis to second order.
+    **options
+        Model-specific options (``n_cable`` for the full model; ``method``, ``frozen_elements``,
+        ``engine`` for the averaged ones).
+
+    Returns
+    -------
+    Propagator
+
+    Raises
+    ------
+    InputError
+        Unknown model, bad option, or an environment the model does not take (the whole field
+        or the DE421 perturber in an averaged model).
+    """
+    info = model_info(name)
+    rtol = check_rtol(info.default_rtol if rtol is None else rtol)
+    check_attitude(attitude)
+    check_averaging_order(averaging_order)
+    if not info.real_environment:
+        from .ephemeris import EphemerisPerturber
+
+        if isinstance(system.perturber, EphemerisPerturber):
+            raise InputError(
+                f"the DE421 ephemeris perturber is available with the full model only, not {name!r}"
+            )
+        if getattr(system.primary, "harmonics", None) is not None:
+            raise InputError(
+                f'[primary] field = "{system.primary.harmonics.name}" is available with the full '
+                f"model only, not {name!r}"
+            )
+    if info.kind == "full":
+        from .propagator import FullPropagator
+
+        return FullPropagator(system, tether, rtol=rtol, attitude=attitude, **options)
+    from .averaged.propagators import MODEL_CLASSES
+
+    return MODEL_CLASSES[name](
+        system, tether, rtol=rtol, attitude=attitude, averaging_order=averaging_order, **options
+    )
