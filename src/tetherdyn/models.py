@@ -33,9 +33,6 @@ __all__ = ["REGISTRY", "ModelInfo", "Propagator", "make_propagator", "model_info
 class Propagator(Protocol):
     """What every registered model is: ``propagate(state0, t_grid) -> Trajectory``."""
 
-    system: System
-    tether: Tether | None
-
     def propagate(
         self, state0: InitialState, t_grid: np.ndarray, progress: bool = False
     ) -> Trajectory:
@@ -169,6 +166,11 @@ def make_propagator(
         return FullPropagator(system, tether, rtol=rtol, attitude=attitude, **options)
     from .averaged.propagators import MODEL_CLASSES
 
+    if tether is None:
+        raise InputError(
+            f"{name} integrates a spin axis: give a tether (a point mass runs with the vanishing "
+            "rod of tetherdyn.runner.with_point_mass_rod)"
+        )
     return MODEL_CLASSES[name](
         system, tether, rtol=rtol, attitude=attitude, averaging_order=averaging_order, **options
     )

@@ -135,7 +135,8 @@ def model_to_body(t_s, phases: Sequence, model_to_icrf: np.ndarray, sin: Callabl
     ``model_to_icrf`` (3x3 numbers) has the model axes as columns in ICRF
     (:func:`tetherdyn.frames.mean_equator_to_icrf`).
     """
-    B = icrf_to_body(*angles_rad(t_s, phases, sin=sin, cos=cos), sin=sin, cos=cos)
+    alpha, delta, W = angles_rad(t_s, phases, sin=sin, cos=cos)
+    B = icrf_to_body(alpha, delta, W, sin=sin, cos=cos)
     return times_matrix(B, model_to_icrf)
 
 

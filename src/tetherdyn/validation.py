@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from typing import Any
 
 from .errors import InputError
 
@@ -114,9 +115,8 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
     if pt is None:
         return
     pr = system.primary
-    d = getattr(pt, "distance_km", None)
-    if d is None:
-        d = getattr(pt, "mean_distance_km", 384400.0)  # the DE421 Earth seen from the Moon
+    d: float = getattr(pt, "distance_km", None) or getattr(pt, "mean_distance_km", 384400.0)
+    # (mean_distance_km: the DE421 Earth seen from the Moon)
     if d <= pr.radius_km:
         raise InputError(
             f"the perturber {pt.name} at {d:g} km is inside {pr.name} (R = {pr.radius_km:g} km)"
@@ -252,7 +252,7 @@ def check_count(n: float, limit: float, what: str, remedy: str) -> int:
     return int(n)
 
 
-def check_grid(t_grid) -> "np.ndarray":
+def check_grid(t_grid: Any) -> Any:
     """An output grid [s] as a float array: one-dimensional, finite, starting at 0, increasing.
 
     The one grid rule of every propagator (:mod:`tetherdyn.models`).
