@@ -115,7 +115,10 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
     if pt is None:
         return
     pr = system.primary
-    d = float(getattr(pt, "distance_km", None) or getattr(pt, "mean_distance_km", 384400.0))
+    d_any: Any = getattr(pt, "distance_km", None)
+    if d_any is None:
+        d_any = getattr(pt, "mean_distance_km", 384400.0)
+    d = float(d_any)
     # (mean_distance_km: the DE421 Earth seen from the Moon)
     if d <= pr.radius_km:
         raise InputError(
