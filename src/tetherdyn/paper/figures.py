@@ -392,8 +392,12 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
         )
         series["averaged_o1"] = (orders["q"], orders[1])
         series["averaged_o2"] = (orders["q"], orders[2])
-    fig = new_figure((6.8, 4.8))
-    ax = fig.subplots()
+    if full:  # a lower panel: the averaged periods against the full model's, orders 1 and 2
+        fig = new_figure((6.8, 6.4))
+        ax, ax_res = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 1.4]})
+    else:
+        fig = new_figure((6.8, 4.8))
+        ax, ax_res = fig.subplots(), None
     for key, spec in FIG2B_SERIES.items():
         if key in series:
             ax.plot(*series[key], **_style(ax, spec))
@@ -413,6 +417,22 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
     )
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
+    if ax_res is not None:
+        for o in (1, 2):
+            key = f"averaged_o{o}"
+            rel = 100 * (orders[o] / orders["full"] - 1)
+            ax_res.plot(orders["q"], rel, **_style(ax_res, {**FIG2B_SERIES[key], "ls": "-"}))
+        ax_res.axhline(0.0, color="k", lw=0.8)
+        ax_res.set_xscale("log")
+        ax_res.set_xlim(ax.get_xlim())
+        ax_res.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+        ax_res.xaxis.set_minor_formatter(FormatStrFormatter("%g"))
+        ax_res.set_xlabel(r"$\Omega_\perp / n$ (log scale)")
+        ax_res.set_ylabel("averaged / full - 1 [%]")
+        ax_res.set_title("orbit-averaged attitude period against the full model's (orbit-filtered)",
+                         fontsize=8)
+        ax_res.grid(alpha=0.3, which="both")
+        ax_res.legend(fontsize=7)
     png = os.path.join(out, "fig2b.png")
     info = save_figure(fig, png)
     ds = xr.Dataset(
