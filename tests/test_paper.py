@@ -54,6 +54,8 @@ def test_data_files_beside_each_figure(paper_out):
         "fig6_fixed_length",
         "fig6_fixed_a",
         "fig7_full_free",
+        "fig7_full_paper_fixed",
+        "fig7_full_refined_fixed",
         "fig7_perturber_fixed",
     ]:
         assert (paper_out / f"{stem}.nc").stat().st_size > 0
@@ -158,7 +160,19 @@ def _pools(out) -> dict[str, list[float]]:
     slope = np.polyfit(
         np.log(b["omega_over_n"].values), np.log(b["period_averaged_days"].values), 1
     )[0]
+    def design(key):  # the full-model drift of one Fig. 7 design, from its data file
+        ds = _open(out, f"fig7_{key}")
+        em, wm = ds["e_earth_mean"].values, ds["argp_earth_mean_deg"].values
+        ok = np.isfinite(em)
+        a = ds.attrs
+        return [0.1, 90, a["days"], np.max(np.abs(em[ok] - 0.1)), em[ok][-1],
+                np.max(np.abs(wm[ok] - 90)), a["i_refined_deg"], a["i_nominal_deg"],
+                a["validity_ratio"], a.get("osculating_i_deg", 0.0)]
+
     return {
+        "is a frozen orbit": design("full_paper_fixed"),
+        "gives the frozen inclination": design("full_fixed"),
+        "exists near the nominal": design("full_refined_fixed"),
         "63 < i < 117": ranges,
         "40 to 63": ranges,
         "broadens": [*L, *r["omega0_i_min_deg"]],

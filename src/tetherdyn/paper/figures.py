@@ -17,6 +17,7 @@ this module selects no backend.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 
@@ -45,6 +46,7 @@ DAY = 86400.0
 MONTH_DAYS = 30.4375
 __all__ = [
     "full_jobs",
+    "fig7_refined_design",
     "nominal_inclination_deg",
     "fig2a",
     "fig2b",
@@ -126,7 +128,26 @@ def full_jobs(quick: bool) -> dict[str, dict]:
             "rtol": 1e-11,
             "mean_start": True,
         }
+    # issue 8: the paper's printed inclination and the refined design, both with h held
+    jobs["fig7_paper_fixed"] = {**jobs["fig7_fixed"], "i_deg": FIG7["i_deg"]}
+    jobs["fig7_refined_fixed"] = {
+        "osculating": dict(fig7_refined_design()["osculating"]),
+        "days": days7,
+        "step_s": T / 16,
+        "attitude": "fixed",
+        "rtol": 1e-11,
+    }
     return jobs
+
+
+@functools.lru_cache(maxsize=1)
+def fig7_refined_design() -> dict:
+    """The refined Fig. 7 design (:func:`tetherdyn.frozen.fig7.fig7_refined`, J2 only, h held,
+    600 s spin), computed once per process (~2 s): refined and first-order i, flyable start."""
+    from ..frozen.fig7 import fig7_refined
+
+    r = fig7_refined(zonal_degree=2, spin_period_s=SPIN_PERIOD_S)
+    return {k: r[k] for k in ("i_deg", "i_deg_first_order", "validity_ratio", "osculating")}
 
 
 def _period_from_ratio(omega_over_n: float) -> float:
@@ -178,7 +199,7 @@ def _save(ds: xr.Dataset, out: str, stem: str) -> list[str]:
 
 def _style(ax, spec: dict):
     """Keyword arguments of ``ax.plot`` from a series spec (label, color, ls, lw, marker, ...)."""
-    return {k: v for k, v in spec.items() if k not in ("note",)}
+    return {k: v for k, v in spec.items() if k not in ("note", "raw")}
 
 
 def _relative_azimuth(tr) -> np.ndarray:
@@ -601,14 +622,31 @@ def _section_v_dataset(sv: dict) -> xr.Dataset:
 
 
 # ----------------------------------------------------------------------------- Fig. 7
-#: Fig. 7 curves: data key -> attitude column ("fixed" / "free"), style and label
+#: Fig. 7 curves: data key -> style and label; the column is the key's attitude suffix
+#: ("_fixed": h held, "_free": free precession); ``raw=False`` draws only the monthly mean
 FIG7_SERIES = {
     "perturber_fixed": dict(color="tab:blue", lw=1.6, label="triply averaged"),
     "orbit_fixed": dict(color="tab:green", lw=1.6, ls="--", label="doubly averaged (Earth moving)"),
-    "full_fixed": dict(color="tab:red", lw=1.6, ls=":", label="full 6-DOF model (orbit-filtered)"),
+    "full_fixed": dict(
+        color="tab:red", lw=1.6, ls=":", label="full model, first-order design (orbit-filtered)"
+    ),
+    "full_paper_fixed": dict(
+        color="tab:orange", lw=1.4, ls="-.", raw=False,
+        label=f"full model from the paper's i = {FIG7['i_deg']} deg",
+    ),
+    "full_refined_fixed": dict(
+        color="tab:purple", lw=2.0, label="full model, refined design (issue 8)"
+    ),
     "perturber_free": dict(color="tab:blue", lw=1.6, label="triply averaged"),
     "orbit_free": dict(color="tab:green", lw=1.6, ls="--", label="doubly averaged (Earth moving)"),
     "full_free": dict(color="tab:red", lw=1.6, ls=":", label="full 6-DOF model (orbit-filtered)"),
+}
+#: the full-model run behind each full-model series of Fig. 7 (:func:`full_jobs`)
+FIG7_FULL_RUNS = {
+    "full_fixed": "fig7_fixed",
+    "full_paper_fixed": "fig7_paper_fixed",
+    "full_refined_fixed": "fig7_refined_fixed",
+    "full_free": "fig7_free",
 }
 
 
@@ -627,7 +665,8 @@ def _monthly_mean(t_s: np.ndarray, y: np.ndarray, window_s: float) -> np.ndarray
 
 def fig7(out: str, runs: dict, quick: bool) -> dict:
     """38 months of e(t), i(t) from the nominal frozen orbit: h forced to z vs free precession;
-    triply averaged, doubly averaged and full model (orbit-filtered)."""
+    triply averaged, doubly averaged and full model (orbit-filtered); with h held, also the full
+    model from the paper's printed inclination and from the refined design (issue 8)."""
     from ..plotting import new_figure, save_figure
     from ..tether import Tether
 
@@ -649,19 +688,22 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
                 tr.t_s,
                 np.asarray(el["e"]),
                 np.degrees(np.asarray(el["i"])),
+                np.degrees(np.unwrap(np.asarray(el["argp"]))),
             )
-        f = filter_trajectory(runs[f"fig7_{att}"], T)
-        curves[f"full_{att}"] = (
+    for key, run in FIG7_FULL_RUNS.items():
+        f = filter_trajectory(runs[run], T)
+        curves[key] = (
             np.asarray(f["t"]),
             np.asarray(f["ecc"]),
             np.degrees(np.asarray(f["i"])),
+            np.degrees(np.unwrap(np.asarray(f["argp"]))),
         )
     pt = system.perturber
     month_s = 2 * math.pi * math.sqrt(pt.distance_km**3 / (pt.mu_km3_s2 + system.primary.mu_km3_s2))
-    fig = new_figure((11, 6.8))
+    fig = new_figure((11, 7.4))
     axs = fig.subplots(2, 2, sharex=True, sharey="row")
     for key, spec in FIG7_SERIES.items():
-        t, e, i = curves[key]
+        t, e, i, _ = curves[key]
         col = 0 if key.endswith("_fixed") else 1
         x = t / DAY / MONTH_DAYS
         for row, y in ((0, e), (1, i)):
@@ -669,7 +711,8 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
             if key.startswith("perturber"):
                 ax.plot(x, y, **_style(ax, spec))
             else:  # monthly terms: the raw curve light, its running mean over one Earth orbit bold
-                ax.plot(x, y, color=spec["color"], lw=0.5, alpha=0.3)
+                if spec.get("raw", True):
+                    ax.plot(x, y, color=spec["color"], lw=0.5, alpha=0.3)
                 ax.plot(
                     x,
                     _monthly_mean(t, y, month_s),
@@ -684,11 +727,13 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         ax.set_xlabel(f"time [months of {MONTH_DAYS:g} days]")
     for ax in axs.flat:
         ax.grid(alpha=0.3)
-    axs[0, 0].legend(fontsize=7, loc="lower left")
+    axs[0, 0].legend(fontsize=6.5, loc="lower left")
     axs[0, 1].legend(fontsize=7, loc="upper left")
+    ref = fig7_refined_design()
     fig.suptitle(
-        rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg, "
-        f"L = 40 km, {days:g} days\ndoubly averaged and full model: light = unsmoothed (the "
+        rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg "
+        f"(first order; refined: {ref['i_deg']:.4f} deg), L = 40 km, {days:g} days\n"
+        "doubly averaged and full model: light = unsmoothed (the "
         f"Earth's terms, twice a month), bold = running mean over one orbit of the Earth "
         f"({month_s / DAY:.1f} days)\ntriply averaged with free precession: i oscillates with "
         "the precession of h",
@@ -702,18 +747,40 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         "i_nominal_deg": i_nom,
         "i_nominal_cable100_deg": _nominal(heavy),
         "sigma_cable100": heavy.sigma,
+        "i_refined_deg": ref["i_deg"],
+        "i_refined_first_order_deg": ref["i_deg_first_order"],
+        "validity_ratio": ref["validity_ratio"],
+        "earth_period_s": month_s,
         "days": days,
         "nominal_orbit": "omega = 90 deg, e = 0.1, a = 2R, L = 40 km, massless cable",
     }
-    for key, (t, e, i) in curves.items():
-        ds = xr.Dataset(
-            {
-                "e": _var("time", e, "1", "mean eccentricity"),
-                "i_deg": _var("time", i, "deg", "mean inclination"),
-            },
-            coords={"time": _time("time", t)},
-            attrs={"curve": key, **attrs},
-        )
+    starts = {
+        "full_fixed": "first-order i_nominal_deg as a mean (orbit-averaged) start, h held",
+        "full_paper_fixed": f"the paper's i = {FIG7['i_deg']} deg as a mean start, h held",
+        "full_refined_fixed": "the refined design's flyable osculating start "
+        "(tetherdyn.frozen.fig7.fig7_refined), h held",
+    }
+    for key, (t, e, i, w) in curves.items():
+        data = {
+            "e": _var("time", e, "1", "mean eccentricity"),
+            "i_deg": _var("time", i, "deg", "mean inclination"),
+            "argp_deg": _var("time", w, "deg", "mean argument of periapsis"),
+        }
+        extra = {}
+        if key.startswith("full"):
+            data["e_earth_mean"] = _var(
+                "time", _monthly_mean(t, e, month_s), "1",
+                "eccentricity, running mean over one Earth period (NaN: window incomplete)",
+            )
+            data["argp_earth_mean_deg"] = _var(
+                "time", _monthly_mean(t, w, month_s), "deg",
+                "argument of periapsis, running mean over one Earth period",
+            )
+            extra = {"start": starts.get(key, "first-order i_nominal_deg, free precession")}
+            if key == "full_refined_fixed":
+                extra.update({f"osculating_{k}": v for k, v in ref["osculating"].items()})
+        ds = xr.Dataset(data, coords={"time": _time("time", t)},
+                        attrs={"curve": key, **attrs, **extra})
         files += _save(ds, out, f"fig7_{key}")
     free = runs["fig7_free"]
     tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))

@@ -87,6 +87,22 @@ def summarize(out: str) -> dict:
         }
         attrs = ds.attrs
     s["fig7"] = f7
+    s["fig7_designs"] = {}
+    for key in ("full_paper_fixed", "full_fixed", "full_refined_fixed"):
+        ds = _open(out, f"fig7_{key}")
+        em, wm = ds["e_earth_mean"].values, ds["argp_earth_mean_deg"].values
+        ok = np.isfinite(em) & np.isfinite(wm)
+        s["fig7_designs"][key] = {
+            "e_dev_max": float(np.max(np.abs(em[ok] - FIG7["e"]))),
+            "e_mean_end": float(em[ok][-1]),
+            "argp_dev_max_deg": float(np.max(np.abs(wm[ok] - FIG7["argp_deg"]))),
+            "mean_span_days": float((ds["time"].values[ok][-1] - ds["time"].values[ok][0]) / 86400),
+        }
+        attrs = ds.attrs
+    s["i_refined_deg"] = float(attrs["i_refined_deg"])
+    s["i_refined_first_order_deg"] = float(attrs["i_refined_first_order_deg"])
+    s["i_refined_start_deg"] = float(attrs["osculating_i_deg"])
+    s["validity_ratio"] = float(attrs["validity_ratio"])
     s["fig7_days"] = float(attrs["days"])
     s["i_nominal_deg"] = float(attrs["i_nominal_deg"])
     s["i_nominal_cable100_deg"] = float(attrs["i_nominal_cable100_deg"])
@@ -276,6 +292,7 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             if f7["full_fixed"]["e_max"] - f7["full_fixed"]["e_min"] > 1e-3
             else "reproduced: the full model's e stays within 0.001 of the triply averaged model's",
         ),
+        *_design_rows(s),
         (
             "Fig. 7",
             "letting the rotation plane precess (green line) changes e and i",
@@ -388,6 +405,70 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
         ),
     ]
     return rows
+
+
+#: frozen in the full model (issue 8): monthly means within these of e = 0.1 and omega = 90 deg
+FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG = 5e-4, 0.3
+
+
+def _drift(d: dict, days: float) -> str:
+    return (
+        f"full model, h held, {days:g} days: means over one Earth period keep |<e> - 0.1| <= "
+        f"{d['e_dev_max']:.1e} (<e> = {d['e_mean_end']:.4f} at the end) and |<omega> - 90| <= "
+        f"{d['argp_dev_max_deg']:.3f} deg"
+    )
+
+
+def _frozen(d: dict) -> bool:
+    return d["e_dev_max"] < FROZEN_E_TOL and d["argp_dev_max_deg"] < FROZEN_ARGP_TOL_DEG
+
+
+def _design_rows(s: dict) -> list[tuple[str, str, str, str]]:
+    """The paper's nominal, our first-order and the refined Fig. 7 design in the full model."""
+    d, days = s["fig7_designs"], s["fig7_days"]
+    p, f, r = d["full_paper_fixed"], d["full_fixed"], d["full_refined_fixed"]
+    nom, ref = s["i_nominal_deg"], s["i_refined_deg"]
+    tol = f"(|<e> - 0.1| < {FROZEN_E_TOL:g} and |<omega> - 90| < {FROZEN_ARGP_TOL_DEG:g} deg)"
+    return [
+        (
+            "Fig. 7 (issue 8)",
+            f"the nominal orbit at i = {FIG7['i_deg']} deg, h held, is a frozen orbit",
+            f"started there (as a mean start): {_drift(p, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(p)
+                else f"differs: not frozen in our model {tol}: the printed i is "
+                f"{nom - FIG7['i_deg']:.4f} deg below our first-order root (a fitted cable "
+                f"would close that), and the first order itself misses the Earth's "
+                f"short-period terms: the frozen orbit lies {ref - FIG7['i_deg']:.4f} deg above it"
+            ),
+        ),
+        (
+            "Fig. 7 (issue 8)",
+            "the first-order (triply averaged) frozen condition, which is the paper's model, "
+            "gives the frozen inclination",
+            f"our first-order root i = {nom:.6f} deg: {_drift(f, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(f)
+                else f"differs: not frozen {tol}; the triple average drops the Earth's "
+                "monthly terms, whose second-order effect moves the frozen point"
+            ),
+        ),
+        (
+            "Fig. 7 (issue 8)",
+            "a frozen orbit exists near the nominal one (the refined design: periodic orbit of "
+            "the doubly averaged problem, not in the paper)",
+            f"refined i = {ref:.4f} deg (doubly-mean, mean over one Earth period; osculating "
+            f"start {s['i_refined_start_deg']:.4f} deg; validity ratio "
+            f"{s['validity_ratio']:.4f}): {_drift(r, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(r)
+                else "differs: the refined design drifts too " + tol
+            ),
+        ),
+    ]
 
 
 def _header(meta: dict) -> str:
