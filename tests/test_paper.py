@@ -53,6 +53,8 @@ def test_data_files_beside_each_figure(paper_out):
         "fig5_fixed_a",
         "fig6_fixed_length",
         "fig6_fixed_a",
+        "fig5_second_order",
+        "fig6_second_order",
         "fig7_full_free",
         "fig7_full_paper_fixed",
         "fig7_full_refined_fixed",
@@ -88,6 +90,13 @@ def test_report_puts_paper_claims_beside_our_numbers(paper_out):
         and abs(full["i_min_deg"] - dbl["i_min_deg"]) < 0.02
     )
     assert "![fig7](fig7.png)" in rep
+    # issue 8: the second-order family of Fig. 6 meets the doubly averaged periodic orbit behind
+    # Fig. 7's refined design to 0.01 deg, and the refined start holds e better than the first order
+    so = _open(paper_out, "fig6_second_order").sel(a_over_R=2.0, root=0)
+    i2 = float(so["i_second_deg"].sel(e=0.1, method="nearest"))
+    assert abs(i2 - res["i_refined_deg"]) < 0.01
+    d = res["fig7_designs"]
+    assert d["full_refined_fixed"]["e_dev_max"] < 0.1 * d["full_fixed"]["e_dev_max"]
 
 
 # ------------------------------------------------------------------ report.md vs data files
@@ -169,7 +178,15 @@ def _pools(out) -> dict[str, list[float]]:
                 np.max(np.abs(wm[ok] - 90)), a["i_refined_deg"], a["i_nominal_deg"],
                 a["validity_ratio"], a.get("osculating_i_deg", 0.0)]
 
+    shifts = [0.1, 40, 2, 0, 1.5]
+    for fig_no, a_R in ((5, 1.5), (6, 2.0)):
+        so = _open(out, f"fig{fig_no}_second_order")
+        sh = so["i_second_deg"].values - so["i_first_deg"].values
+        k = int(np.argmin(np.abs(so["e"].values - 0.1)))
+        shifts += [np.nanmin(sh), np.nanmax(sh), sh[list(so["a_over_R"].values).index(a_R), k, 0]]
+
     return {
+        "frozen families of the triply": shifts,
         "is a frozen orbit": design("full_paper_fixed"),
         "gives the frozen inclination": design("full_fixed"),
         "exists near the nominal": design("full_refined_fixed"),
@@ -291,7 +308,7 @@ def test_figures_fixed_as_listed(paper_out):
         assert any("cos Φ = 0" in t for t in axes[0]["legend"])
     for n in ("fig5.png", "fig6.png"):
         ax = info[n]["axes"]
-        assert len(ax) == 4  # two maps, two colour bars
+        assert len(ax) == 5  # two maps, two colour bars, the second-order shift
         text = json.dumps(info[n])
         assert "omega0" not in text and "omega90" not in text and "impact limit" in text
     f7 = info["fig7.png"]["axes"]

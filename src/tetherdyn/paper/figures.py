@@ -564,18 +564,22 @@ def fig5_6(out: str, quick: bool) -> dict:
     for fig_no, fam in ((5, "omega0"), (6, "omega90")):
         fl = locus_fixed_length(fam, model, FIG7["length_km"], e=e, i_deg=i_deg)
         fa = locus_fixed_a(fam, model, FIG7["a_over_R"] * R, e=e, i_deg=i_deg)
+        so = _second_order_families(fam, model, system)
         png = os.path.join(out, f"fig{fig_no}.png")
         infos[os.path.basename(png)] = plot_loci(
             fl,
             fa,
             png,
             title=f"Fig. {fig_no}: lunar frozen orbits, {FAMILY_SYMBOL[fam]} "
-            f"(left: L = {FIG7['length_km']:g} km; right: a = {FIG7['a_over_R']:g} R)",
+            f"(left: L = {FIG7['length_km']:g} km; middle: a = {FIG7['a_over_R']:g} R; "
+            "lines: first- and second-order families)",
+            second_order=so,
         )
         files += (
             [png]
             + _save(fl, out, f"fig{fig_no}_fixed_length")
             + _save(fa, out, f"fig{fig_no}_fixed_a")
+            + _save(so, out, f"fig{fig_no}_second_order")
         )
     lengths = (0.0, 40.0, 160.0) if quick else SECTION_V_LENGTHS_KM
     n = 120 if quick else 300
@@ -584,6 +588,45 @@ def fig5_6(out: str, quick: bool) -> dict:
     sv = section_v_checks(model, ranges=rng)
     files += _save(_section_v_dataset(sv), out, "section_v")
     return {"files": files, "figure_info": infos}
+
+
+#: semi-major axes [R] of the first- vs second-order families drawn on Figs. 5 and 6 (issue 8);
+#: the omega = 0 family has no orbit at L = 40 km beyond a ~ 2R
+FIG56_SECOND_ORDER_A_OVER_R = {"omega0": (1.25, 1.5, 2.0), "omega90": (1.5, 2.0, 3.0)}
+
+
+def _second_order_families(fam: str, model, system) -> xr.Dataset:
+    """Frozen i(e) at first and second order (:func:`tetherdyn.frozen.second_order.
+    inclination_locus`) at L = 40 km for the a of :data:`FIG56_SECOND_ORDER_A_OVER_R`, both
+    roots; NaN where there is no orbit or the periapsis is below the surface."""
+    from ..frozen.second_order import inclination_locus
+
+    R = system.primary.radius_km
+    n_p = system.perturber.mean_motion_rad_s
+    a_R = FIG56_SECOND_ORDER_A_OVER_R[fam]
+    e = np.linspace(0.01, 0.9, 90)
+    first, second = [], []
+    for aR in a_R:
+        d = inclination_locus(fam, model, n_p, aR * R, FIG7["length_km"], e=e)
+        below = (e < 1 - 1 / aR)[:, None]
+        first.append(np.where(below, d["i_first_deg"], np.nan))
+        second.append(np.where(below, d["i_second_deg"], np.nan))
+    dims = ("a_over_R", "e", "root")
+    return xr.Dataset(
+        {
+            "i_first_deg": _var(dims, first, "deg", "frozen inclination, first order "
+                                "(triply averaged, tetherdyn.frozen.families.solve)"),
+            "i_second_deg": _var(dims, second, "deg", "frozen inclination, second order "
+                                 "(tetherdyn.frozen.second_order)"),
+        },
+        coords={
+            "a_over_R": _var("a_over_R", np.asarray(a_R), "1", "semi-major axis over R"),
+            "e": _var("e", e, "1", "eccentricity"),
+            "root": _var("root", [0, 1], "1", "0: prograde root, 1: retrograde root"),
+        },
+        attrs={"length_km": FIG7["length_km"], "family_argp": fam.replace("omega", "") + " deg",
+               "perturber_mean_motion_rad_s": n_p},
+    )
 
 
 def _section_v_dataset(sv: dict) -> xr.Dataset:

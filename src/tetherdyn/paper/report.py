@@ -104,6 +104,19 @@ def summarize(out: str) -> dict:
     s["i_refined_start_deg"] = float(attrs["osculating_i_deg"])
     s["validity_ratio"] = float(attrs["validity_ratio"])
     s["fig7_days"] = float(attrs["days"])
+    s["second_order"] = {}
+    for fig_no, fam, a_R in ((5, "omega0", 1.5), (6, "omega90", 2.0)):
+        so = _open(out, f"fig{fig_no}_second_order")
+        shift = so["i_second_deg"] - so["i_first_deg"]
+        at = shift.sel(a_over_R=a_R, root=0).sel(e=FIG7["e"], method="nearest")
+        s["second_order"][fam] = {
+            "a_over_R": a_R,
+            "shift_e01_deg": float(at),
+            "shift_min_deg": float(shift.min()),
+            "shift_max_deg": float(shift.max()),
+        }
+    ni = _open(out, "fig6_fixed_length")["i_deg"].values
+    s["loci_i_step_deg"] = float(np.median(np.diff(ni)))
     s["i_nominal_deg"] = float(attrs["i_nominal_deg"])
     s["i_nominal_cable100_deg"] = float(attrs["i_nominal_cable100_deg"])
     s["sigma_cable100"] = float(attrs["sigma_cable100"])
@@ -293,6 +306,7 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             else "reproduced: the full model's e stays within 0.001 of the triply averaged model's",
         ),
         *_design_rows(s),
+        _second_order_row(s),
         (
             "Fig. 7",
             "letting the rotation plane precess (green line) changes e and i",
@@ -438,8 +452,8 @@ def _design_rows(s: dict) -> list[tuple[str, str, str, str]]:
                 "reproduced: frozen in the full model " + tol
                 if _frozen(p)
                 else f"differs: not frozen in our model {tol}: the printed i is "
-                f"{nom - FIG7['i_deg']:.4f} deg below our first-order root (a fitted cable "
-                f"would close that), and the first order itself misses the Earth's "
+                f"{nom - FIG7['i_deg']:.4f} deg below our first-order root (the fitted cable of "
+                f"the row above closes that gap at first order), and the first order itself misses the Earth's "
                 f"short-period terms: the frozen orbit lies {ref - FIG7['i_deg']:.4f} deg above it"
             ),
         ),
@@ -469,6 +483,30 @@ def _design_rows(s: dict) -> list[tuple[str, str, str, str]]:
             ),
         ),
     ]
+
+
+def _second_order_row(s: dict) -> tuple[str, str, str, str]:
+    """Figs. 5 and 6: the second-order families beside the first-order ones (issue 8)."""
+    o0, o9 = s["second_order"]["omega0"], s["second_order"]["omega90"]
+    worst = max(abs(o[k]) for o in (o0, o9) for k in ("shift_min_deg", "shift_max_deg"))
+    step = s["loci_i_step_deg"]
+    return (
+        "Figs. 5, 6 (issue 8)",
+        "the frozen families of the triply averaged model (first order in the Earth's terms)",
+        f"second-order shift of the frozen i, L = {FIG7['length_km']:g} km, e = {FIG7['e']:g}: "
+        f"{o9['shift_e01_deg']:+.4f} deg (omega = pi/2, a = {o9['a_over_R']:g} R), "
+        f"{o0['shift_e01_deg']:+.4f} deg (omega = 0, a = {o0['a_over_R']:g} R); over every a and "
+        f"e drawn: {o9['shift_min_deg']:+.3f} to {o9['shift_max_deg']:+.3f} deg (omega = pi/2), "
+        f"{o0['shift_min_deg']:+.3f} to {o0['shift_max_deg']:+.3f} deg (omega = 0)",
+        (
+            f"reproduced at the maps' resolution: the second-order families lie within "
+            f"{worst:.2f} deg of the first-order ones, less than the {step:g} deg step of the "
+            "maps; a flyable design needs the refined i (Fig. 7 rows)"
+            if worst < step
+            else f"differs: the second-order families lie up to {worst:.2f} deg from the "
+            f"first-order ones, more than the {step:g} deg step of the maps"
+        ),
+    )
 
 
 def _header(meta: dict) -> str:

@@ -22,13 +22,21 @@ FAMILY_SYMBOL = {"omega0": r"$\omega = 0, \pi$", "omega90": r"$\omega = \pi/2, 3
 _IMPACT_GREY = "0.72"
 
 
-def _legend(ax, impact_label: str) -> None:
+#: line styles of the first- and second-order families drawn over the maps (issue 8)
+_ORDER_STYLE = {
+    "i_first_deg": dict(color="k", ls="--", lw=0.9),
+    "i_second_deg": dict(color="cyan", ls="-", lw=0.9),
+}
+
+
+def _legend(ax, impact_label: str, extra=()) -> None:
     from matplotlib.patches import Patch
 
     ax.legend(
         handles=[
             Patch(facecolor=_IMPACT_GREY, edgecolor="0.4", label=impact_label),
             Patch(facecolor="white", edgecolor="0.4", label="no frozen orbit"),
+            *extra,
         ],
         loc="upper center",
         bbox_to_anchor=(0.5, -0.13),
@@ -38,14 +46,50 @@ def _legend(ax, impact_label: str) -> None:
     )
 
 
-def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110) -> dict:
-    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a.
+def _draw_orders(ax, so, a_over_r=None) -> list:
+    """The first- and second-order i(e) lines of ``so`` over a map (all a, or one); handles."""
+    from matplotlib.lines import Line2D
+
+    for aR in so["a_over_R"].values if a_over_r is None else [a_over_r]:
+        sel = so.sel(a_over_R=aR, method="nearest")
+        for var, style in _ORDER_STYLE.items():
+            for root in sel["root"].values:
+                ax.plot(sel[var].sel(root=root).values, sel["e"].values, **style)
+    return [
+        Line2D([], [], **_ORDER_STYLE["i_first_deg"], label="first order (triply averaged)"),
+        Line2D([], [], **_ORDER_STYLE["i_second_deg"], label="second order (refined)"),
+    ]
+
+
+def _draw_shift(ax, so) -> None:
+    """Second minus first-order frozen i versus e, one colour per a, per root."""
+    for k, aR in enumerate(so["a_over_R"].values):
+        sel = so.sel(a_over_R=aR)
+        for root, ls in zip(sel["root"].values, ("-", ":")):
+            d = sel["i_second_deg"].sel(root=root) - sel["i_first_deg"].sel(root=root)
+            ax.plot(d.values, sel["e"].values, color=f"C{k}", ls=ls,
+                    label=f"a = {aR:g} R, {'prograde' if root == 0 else 'retrograde'}")
+    ax.axvline(0.0, color="0.5", lw=0.6)
+    ax.set_xlabel(r"shift $i_2 - i_1$ [deg]")
+    ax.set_ylabel(r"eccentricity $e$")
+    ax.set_title(f"second minus first order, L = {so.attrs['length_km']:g} km", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7, frameon=False)
+
+
+def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110,
+              second_order=None) -> dict:
+    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a; with
+    ``second_order``, the first- and second-order families drawn over both maps and their
+    difference in a third panel (issue 8).
 
     Parameters
     ----------
     fixed_length : :func:`tetherdyn.frozen.loci.locus_fixed_length` dataset (``a_km``)
     fixed_a : :func:`tetherdyn.frozen.loci.locus_fixed_a` dataset (``length_km``)
     path : PNG file to write
+    second_order : optional dataset with ``i_first_deg``, ``i_second_deg`` (a_over_R, e, root)
+        and attrs ``length_km`` (:func:`tetherdyn.paper.figures.fig5_6` writes one)
     title : figure title (default: the family in symbols)
     dpi : resolution
 
@@ -58,8 +102,18 @@ def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: i
     R = float(fixed_length.attrs["radius_km"])
     fam = fixed_length.attrs["family"]
     sym = FAMILY_SYMBOL.get(fam, fam)
-    fig = new_figure((12.5, 5.4))
-    ax = fig.subplots(1, 2)
+    if second_order is None:
+        fig = new_figure((12.5, 5.4))
+        ax = fig.subplots(1, 2)
+        extra_l = extra_a = []
+    else:
+        fig = new_figure((17.5, 5.8))
+        ax = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.0, 1.0, 0.62]})
+        extra_l = _draw_orders(ax[0], second_order)
+        a_fix = float(fixed_a.attrs["a_km"]) / float(fixed_length.attrs["radius_km"])
+        has_a = np.any(np.isclose(second_order["a_over_R"].values, a_fix))
+        extra_a = _draw_orders(ax[1], second_order, a_fix) if has_a else []
+        _draw_shift(ax[2], second_order)
     i_deg, e = fixed_length["i_deg"].values, fixed_length["e"].values
     A = fixed_length["a_km"].values / R
     a_max = float(np.nanmax(A)) if np.isfinite(A).any() else 2.0
@@ -80,7 +134,7 @@ def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: i
     cb = fig.colorbar(cs, ax=ax[0])
     cb.set_label(r"semi-major axis $a/R$")
     ax[0].set_title(f"{sym}: fixed $L$ = {fixed_length.attrs['length_km']:g} km", fontsize=10)
-    _legend(ax[0], r"impact limit: periapsis below the surface, $a(1-e) < R$")
+    _legend(ax[0], r"impact limit: periapsis below the surface, $a(1-e) < R$", extra_l)
 
     a_R = float(fixed_a.attrs["a_km"]) / R
     Lv = fixed_a["length_km"].values
@@ -104,8 +158,8 @@ def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: i
     ax[1].axhspan(e_lim, max(e2.max(), e_lim), color=_IMPACT_GREY, zorder=0.5)
     ax[1].axhline(e_lim, color="0.3", lw=0.8)
     ax[1].set_title(f"{sym}: fixed $a$ = {a_R:g} R", fontsize=10)
-    _legend(ax[1], rf"impact limit: $e > 1 - R/a$ = {e_lim:.3g}")
-    for a_ in ax:
+    _legend(ax[1], rf"impact limit: $e > 1 - R/a$ = {e_lim:.3g}", extra_a)
+    for a_ in ax[:2]:
         a_.set_xlabel(r"inclination $i$ [deg]")
         a_.set_ylabel(r"eccentricity $e$")
         a_.set_xticks(np.arange(0, 181, 30))
