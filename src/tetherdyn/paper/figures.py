@@ -743,8 +743,8 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         )
     pt = system.perturber
     month_s = 2 * math.pi * math.sqrt(pt.distance_km**3 / (pt.mu_km3_s2 + system.primary.mu_km3_s2))
-    fig = new_figure((11, 7.4))
-    axs = fig.subplots(2, 2, sharex=True, sharey="row")
+    fig = new_figure((11, 8.6))
+    axs = fig.subplots(2, 2, sharex=True)  # own e/i scales: held and free differ tenfold
     for key, spec in FIG7_SERIES.items():
         t, e, i, _ = curves[key]
         col = 0 if key.endswith("_fixed") else 1
@@ -770,8 +770,10 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         ax.set_xlabel(f"time [months of {MONTH_DAYS:g} days]")
     for ax in axs.flat:
         ax.grid(alpha=0.3)
-    axs[0, 0].legend(fontsize=6.5, loc="lower left")
-    axs[0, 1].legend(fontsize=7, loc="upper left")
+    for col in (0, 1):  # below the plots: the curves fill the panels
+        handles, labels = axs[0, col].get_legend_handles_labels()
+        axs[1, col].legend(handles, labels, fontsize=7, loc="upper center",
+                           bbox_to_anchor=(0.5, -0.16), frameon=False)
     ref = fig7_refined_design()
     fig.suptitle(
         rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg "
