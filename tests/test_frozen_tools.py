@@ -239,3 +239,27 @@ def test_continuation_in_length_follows_closed_form(m):
     ref = solve("omega90", m, a_km=a, i_rad=i, length_km=Ls)[:, 0]
     np.testing.assert_allclose([b["e"] for b in branch], ref, atol=1e-9)
     assert all(b["stability"] == "centre" for b in branch)
+
+
+def test_cli_locus_order_2_meets_the_periodic_orbit(tmp_path):
+    """`frozen locus --order 2`: the second-order family through the fixed a meets the doubly
+    averaged periodic orbit of `frozen refine` (an independent computation) to 0.01 deg at
+    e = 0.1, where the first order is 0.14 deg off (issue 8)."""
+    import xarray as xr
+
+    r = _cli("locus", "--argp-deg", "90", "--length-km", "40", "--a-km", "3476", "--order", "2",
+             "--out", str(tmp_path / "loc"), "--json")
+    assert r.returncode == 0, r.stderr
+    assert str(tmp_path / "loc_second_order.nc") in json.loads(r.stdout)["files"]
+    with xr.open_dataset(tmp_path / "loc_second_order.nc") as ds:
+        row = ds.sel(a_over_R=2.0, root=0).sel(e=0.1, method="nearest")
+        assert float(row["e"]) == pytest.approx(0.1)
+        i1, i2 = float(row["i_first_deg"]), float(row["i_second_deg"])
+    r = _cli("refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
+             "--zonal-degree", "2", "--json")
+    assert r.returncode == 0, r.stderr
+    ref = json.loads(r.stdout)
+    assert abs(i2 - ref["i_deg"]) < 0.01 and abs(i1 - ref["i_deg"]) > 0.1
+    r = _cli("locus", "--argp-deg", "90", "--order", "2", "--perturber", "none",
+             "--out", str(tmp_path / "none"))
+    assert r.returncode == 2 and "perturber" in r.stderr and not list(tmp_path.glob("none*"))

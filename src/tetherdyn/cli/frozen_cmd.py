@@ -47,6 +47,10 @@ def register(sub) -> None:
     lo.add_argument("--length-km", type=float, default=40.0, help="fixed tether length [km] (default 40)")
     lo.add_argument("--a-km", type=float, help="fixed semi-major axis [km] (default 2 R)")
     lo.add_argument("--out", default="frozen_locus", help="output prefix (PREFIX_fixed_length.{nc,csv}, ..., PREFIX.png)")
+    lo.add_argument("--order", type=int, choices=[1, 2], default=1,
+                    help="1: the paper's first-order maps (default); 2: also the second-order families "
+                         "i(e) at the fixed L for a = 1.5, 2, 3 R and the fixed a (lines over the maps, "
+                         "their shift in a third panel, PREFIX_second_order.{nc,csv}); the maps stay first order")
     lo.set_defaults(func=run_locus)
 
     fd = fs.add_parser("find", help="general finder (non-singular, any zonal degree) at given a, i, L")
@@ -203,11 +207,21 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
+    pt = _system(args).perturber
+    if args.order == 2 and pt is None:
+        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
     require_output_dirs(args.out)
     A = locus_fixed_length(fam, model, args.length_km)
     B = locus_fixed_a(fam, model, a)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
-    plot_loci(A, B, args.out + ".png")
+    so = None
+    if args.order == 2:
+        from ..frozen.loci import second_order_families
+
+        a_R = sorted({1.5, 2.0, 3.0, round(a / model.radius_km, 6)})
+        so = second_order_families(fam, model, pt.mean_motion_rad_s, args.length_km, a_R)
+        files += save_dataset(so, args.out + "_second_order")
+    plot_loci(A, B, args.out + ".png", second_order=so)
     files.append(args.out + ".png")
     if args.json:
         print(json.dumps({"family": fam, "files": files}))

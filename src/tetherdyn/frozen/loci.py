@@ -22,7 +22,7 @@ import xarray as xr
 from .families import SecularModel, residual, solve
 
 __all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_curves",
-           "inclination_ranges",
+           "inclination_ranges", "second_order_families",
            "section_v_checks", "save_dataset"]
 
 FAMILY_LABEL = {"omega0": "ω = 0, π", "omega90": "ω = π/2, 3π/2"}
@@ -106,6 +106,52 @@ def inclination_curves(family: str, model: SecularModel, a_km: float, lengths_km
     ds["i_deg"].attrs.update(units="deg", long_name="inclination of the frozen orbit")
     ds["length_km"].attrs.update(units="km", long_name="tether length")
     ds["e"].attrs.update(units="1", long_name="eccentricity")
+    return ds
+
+
+def second_order_families(family: str, model: SecularModel, perturber_mean_motion_rad_s: float,
+                          length_km: float, a_over_r, e=None) -> xr.Dataset:
+    """Frozen i(a, e, root) [deg] at first and second order in the validity ratio, fixed L
+    (:func:`tetherdyn.frozen.second_order.inclination_locus`; issue 8): the lines drawn over the
+    Fig. 5/6 maps and their shift. NaN where there is no orbit or the periapsis is below the
+    surface (e >= 1 - R/a).
+
+    Parameters
+    ----------
+    family : "omega0" or "omega90"
+    model : the secular model (with a perturber)
+    perturber_mean_motion_rad_s : n_p [rad/s]
+    length_km : tether length [km]
+    a_over_r : semi-major axes over R
+    e : eccentricities (default 0.01 .. 0.9)
+
+    Returns
+    -------
+    xr.Dataset with ``i_first_deg`` and ``i_second_deg`` over (a_over_R, e, root)
+    """
+    from .second_order import inclination_locus
+
+    a_R = np.atleast_1d(np.asarray(a_over_r, float))
+    e = np.linspace(0.01, 0.9, 90) if e is None else np.asarray(e, float)
+    first, second = [], []
+    for aR in a_R:
+        d = inclination_locus(family, model, perturber_mean_motion_rad_s, aR * model.radius_km,
+                              length_km, e=e)
+        above = (e < 1 - 1 / aR)[:, None]
+        first.append(np.where(above, d["i_first_deg"], np.nan))
+        second.append(np.where(above, d["i_second_deg"], np.nan))
+    dims = ("a_over_R", "e", "root")
+    ds = xr.Dataset({"i_first_deg": (dims, np.array(first)), "i_second_deg": (dims, np.array(second))},
+                    coords={"a_over_R": a_R, "e": e, "root": [0, 1]},
+                    attrs={**_attrs(model, family), "length_km": float(length_km),
+                           "perturber_mean_motion_rad_s": perturber_mean_motion_rad_s,
+                           "model": "first order: tetherdyn.frozen.families.solve; second order: "
+                                    "tetherdyn.frozen.second_order (Brown term)"})
+    ds["i_first_deg"].attrs.update(units="deg", long_name="frozen inclination, first order")
+    ds["i_second_deg"].attrs.update(units="deg", long_name="frozen inclination, second order")
+    ds["a_over_R"].attrs.update(units="1", long_name="semi-major axis over R")
+    ds["e"].attrs.update(units="1", long_name="eccentricity")
+    ds["root"].attrs.update(units="1", long_name="0: prograde root, 1: retrograde root")
     return ds
 
 

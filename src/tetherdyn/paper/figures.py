@@ -27,7 +27,13 @@ import xarray as xr
 from ..averaged import make_averaged_propagator, osculating_to_mean
 from ..averaged.mean_osculating import filter_trajectory
 from ..frozen import SecularModel, solve
-from ..frozen.loci import inclination_ranges, locus_fixed_a, locus_fixed_length, section_v_checks
+from ..frozen.loci import (
+    inclination_ranges,
+    locus_fixed_a,
+    locus_fixed_length,
+    second_order_families,
+    section_v_checks,
+)
 from ..ncio import write_dataset
 from ..outputs import atomic_write
 from ..precession import (
@@ -596,37 +602,10 @@ FIG56_SECOND_ORDER_A_OVER_R = {"omega0": (1.25, 1.5, 2.0), "omega90": (1.5, 2.0,
 
 
 def _second_order_families(fam: str, model, system) -> xr.Dataset:
-    """Frozen i(e) at first and second order (:func:`tetherdyn.frozen.second_order.
-    inclination_locus`) at L = 40 km for the a of :data:`FIG56_SECOND_ORDER_A_OVER_R`, both
-    roots; NaN where there is no orbit or the periapsis is below the surface."""
-    from ..frozen.second_order import inclination_locus
-
-    R = system.primary.radius_km
-    n_p = system.perturber.mean_motion_rad_s
-    a_R = FIG56_SECOND_ORDER_A_OVER_R[fam]
-    e = np.linspace(0.01, 0.9, 90)
-    first, second = [], []
-    for aR in a_R:
-        d = inclination_locus(fam, model, n_p, aR * R, FIG7["length_km"], e=e)
-        below = (e < 1 - 1 / aR)[:, None]
-        first.append(np.where(below, d["i_first_deg"], np.nan))
-        second.append(np.where(below, d["i_second_deg"], np.nan))
-    dims = ("a_over_R", "e", "root")
-    return xr.Dataset(
-        {
-            "i_first_deg": _var(dims, first, "deg", "frozen inclination, first order "
-                                "(triply averaged, tetherdyn.frozen.families.solve)"),
-            "i_second_deg": _var(dims, second, "deg", "frozen inclination, second order "
-                                 "(tetherdyn.frozen.second_order)"),
-        },
-        coords={
-            "a_over_R": _var("a_over_R", np.asarray(a_R), "1", "semi-major axis over R"),
-            "e": _var("e", e, "1", "eccentricity"),
-            "root": _var("root", [0, 1], "1", "0: prograde root, 1: retrograde root"),
-        },
-        attrs={"length_km": FIG7["length_km"], "family_argp": fam.replace("omega", "") + " deg",
-               "perturber_mean_motion_rad_s": n_p},
-    )
+    """:func:`tetherdyn.frozen.loci.second_order_families` at L = 40 km for the a of
+    :data:`FIG56_SECOND_ORDER_A_OVER_R`."""
+    return second_order_families(fam, model, system.perturber.mean_motion_rad_s,
+                                 FIG7["length_km"], FIG56_SECOND_ORDER_A_OVER_R[fam])
 
 
 def _section_v_dataset(sv: dict) -> xr.Dataset:
