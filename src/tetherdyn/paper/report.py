@@ -87,7 +87,36 @@ def summarize(out: str) -> dict:
         }
         attrs = ds.attrs
     s["fig7"] = f7
+    s["fig7_designs"] = {}
+    for key in ("full_paper_fixed", "full_fixed", "full_refined_fixed"):
+        ds = _open(out, f"fig7_{key}")
+        em, wm = ds["e_earth_mean"].values, ds["argp_earth_mean_deg"].values
+        ok = np.isfinite(em) & np.isfinite(wm)
+        s["fig7_designs"][key] = {
+            "e_dev_max": float(np.max(np.abs(em[ok] - FIG7["e"]))),
+            "e_mean_end": float(em[ok][-1]),
+            "argp_dev_max_deg": float(np.max(np.abs(wm[ok] - FIG7["argp_deg"]))),
+            "mean_span_days": float((ds["time"].values[ok][-1] - ds["time"].values[ok][0]) / 86400),
+        }
+        attrs = ds.attrs
+    s["i_refined_deg"] = float(attrs["i_refined_deg"])
+    s["i_refined_first_order_deg"] = float(attrs["i_refined_first_order_deg"])
+    s["i_refined_start_deg"] = float(attrs["osculating_i_deg"])
+    s["validity_ratio"] = float(attrs["validity_ratio"])
     s["fig7_days"] = float(attrs["days"])
+    s["second_order"] = {}
+    for fig_no, fam, a_R in ((5, "omega0", 1.5), (6, "omega90", 2.0)):
+        so = _open(out, f"fig{fig_no}_second_order")
+        shift = so["i_second_deg"] - so["i_first_deg"]
+        at = shift.sel(a_over_R=a_R, root=0).sel(e=FIG7["e"], method="nearest")
+        s["second_order"][fam] = {
+            "a_over_R": a_R,
+            "shift_e01_deg": float(at),
+            "shift_min_deg": float(shift.min()),
+            "shift_max_deg": float(shift.max()),
+        }
+    ni = _open(out, "fig6_fixed_length")["i_deg"].values
+    s["loci_i_step_deg"] = float(np.median(np.diff(ni)))
     s["i_nominal_deg"] = float(attrs["i_nominal_deg"])
     s["i_nominal_cable100_deg"] = float(attrs["i_nominal_cable100_deg"])
     s["sigma_cable100"] = float(attrs["sigma_cable100"])
@@ -289,6 +318,8 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             if f7["full_fixed"]["e_max"] - f7["full_fixed"]["e_min"] > 1e-3
             else "reproduced: the full model's e stays within 0.001 of the triply averaged model's",
         ),
+        *_design_rows(s),
+        _second_order_row(s),
         (
             "Fig. 7",
             "letting the rotation plane precess (green line) changes e and i",
@@ -420,6 +451,94 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
         ),
     ]
     return rows
+
+
+#: frozen in the full model (issue 8): monthly means within these of e = 0.1 and omega = 90 deg
+FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG = 5e-4, 0.3
+
+
+def _drift(d: dict, days: float) -> str:
+    return (
+        f"full model, h held, {days:g} days: means over one Earth period keep |<e> - 0.1| <= "
+        f"{d['e_dev_max']:.1e} (<e> = {d['e_mean_end']:.4f} at the end) and |<omega> - 90| <= "
+        f"{d['argp_dev_max_deg']:.3f} deg"
+    )
+
+
+def _frozen(d: dict) -> bool:
+    return d["e_dev_max"] < FROZEN_E_TOL and d["argp_dev_max_deg"] < FROZEN_ARGP_TOL_DEG
+
+
+def _design_rows(s: dict) -> list[tuple[str, str, str, str]]:
+    """The paper's nominal, our first-order and the refined Fig. 7 design in the full model."""
+    d, days = s["fig7_designs"], s["fig7_days"]
+    p, f, r = d["full_paper_fixed"], d["full_fixed"], d["full_refined_fixed"]
+    nom, ref = s["i_nominal_deg"], s["i_refined_deg"]
+    tol = f"(|<e> - 0.1| < {FROZEN_E_TOL:g} and |<omega> - 90| < {FROZEN_ARGP_TOL_DEG:g} deg)"
+    return [
+        (
+            "Fig. 7 (issue 8)",
+            f"the nominal orbit at i = {FIG7['i_deg']} deg, h held, is a frozen orbit",
+            f"started there (as a mean start): {_drift(p, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(p)
+                else f"differs: not frozen in our model {tol}: the printed i is "
+                f"{nom - FIG7['i_deg']:.4f} deg below our first-order root (the fitted cable of "
+                f"the row above closes that gap at first order), and the first order itself misses the Earth's "
+                f"short-period terms: the frozen orbit lies {ref - FIG7['i_deg']:.4f} deg above it"
+            ),
+        ),
+        (
+            "Fig. 7 (issue 8)",
+            "the first-order (triply averaged) frozen condition, which is the paper's model, "
+            "gives the frozen inclination",
+            f"our first-order root i = {nom:.6f} deg: {_drift(f, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(f)
+                else f"differs: not frozen {tol}; the triple average drops the Earth's "
+                "monthly terms, whose second-order effect moves the frozen point"
+            ),
+        ),
+        (
+            "Fig. 7 (issue 8)",
+            "a frozen orbit exists near the nominal one (the refined design: periodic orbit of "
+            "the doubly averaged problem, not in the paper)",
+            f"refined i = {ref:.4f} deg (doubly-mean, mean over one Earth period; osculating "
+            f"start {s['i_refined_start_deg']:.4f} deg; validity ratio "
+            f"{s['validity_ratio']:.4f}): {_drift(r, days)}",
+            (
+                "reproduced: frozen in the full model " + tol
+                if _frozen(r)
+                else "differs: the refined design drifts too " + tol
+            ),
+        ),
+    ]
+
+
+def _second_order_row(s: dict) -> tuple[str, str, str, str]:
+    """Figs. 5 and 6: the second-order families beside the first-order ones (issue 8)."""
+    o0, o9 = s["second_order"]["omega0"], s["second_order"]["omega90"]
+    worst = max(abs(o[k]) for o in (o0, o9) for k in ("shift_min_deg", "shift_max_deg"))
+    step = s["loci_i_step_deg"]
+    return (
+        "Figs. 5, 6 (issue 8)",
+        "the frozen families of the triply averaged model (first order in the Earth's terms)",
+        f"second-order shift of the frozen i, L = {FIG7['length_km']:g} km, e = {FIG7['e']:g}: "
+        f"{o9['shift_e01_deg']:+.4f} deg (omega = pi/2, a = {o9['a_over_R']:g} R), "
+        f"{o0['shift_e01_deg']:+.4f} deg (omega = 0, a = {o0['a_over_R']:g} R); over every a and "
+        f"e drawn: {o9['shift_min_deg']:+.3f} to {o9['shift_max_deg']:+.3f} deg (omega = pi/2), "
+        f"{o0['shift_min_deg']:+.3f} to {o0['shift_max_deg']:+.3f} deg (omega = 0)",
+        (
+            f"reproduced at the maps' resolution: the second-order families lie within "
+            f"{worst:.2f} deg of the first-order ones, less than the {step:g} deg step of the "
+            "maps; a flyable design needs the refined i (Fig. 7 rows)"
+            if worst < step
+            else f"differs: the second-order families lie up to {worst:.2f} deg from the "
+            f"first-order ones, more than the {step:g} deg step of the maps"
+        ),
+    )
 
 
 def _header(meta: dict) -> str:
