@@ -115,7 +115,6 @@ def main() -> None:
         print(f"full model, attitude={att}, rtol=1e-12: 38 months in {w38:.1f} s ({how}; {tr.stats['nsteps']} steps)")
         print(f"RATIO full / perturber-averaged ({att}): {w38 / res[att]:.3g}  (required >= 1e4)")
     # engine cost per averaged derivative
-    rng = np.random.default_rng(0)
     H = np.cross(s0.r_km, s0.v_km_s)
     ev = np.cross(s0.v_km_s, H) / system.primary.mu_km3_s2 - s0.r_km / np.linalg.norm(s0.r_km)
     h = s0.h

@@ -246,7 +246,7 @@ def test_warnings_never_before_the_error_line(tmp_path, capsys):
     from tetherdyn.cli.errors import run_command
 
     def noisy():
-        warnings.warn("something odd")
+        warnings.warn("something odd", stacklevel=2)
         raise InputError("bad")
 
     assert run_command(noisy) == 2
@@ -569,7 +569,7 @@ def test_oem_reader_rejects_malformed_files(tmp_path, capsys):
         "no data": lines[: data[0]],
         "decreasing": lines[: data[1]] + [lines[data[2]], lines[data[1]]] + lines[data[2] + 1 :],
     }
-    for name, ls in bad.items():
+    for ls in bad.values():
         with pytest.raises(InputError):
             parse_oem(ls)
     (tmp_path / "latin1.oem").write_bytes(text.encode() + "COMMENT caf\xe9\n".encode("latin-1"))

@@ -268,7 +268,7 @@ def test_report_every_number_matches_the_data_files(paper_out):
     rows = _table(rep)
     pools = _pools(paper_out)
     used = set()
-    for where, claim, ours, verdict in rows:
+    for _where, claim, ours, verdict in rows:
         assert verdict.split(":")[0].split(" ")[0] in ("reproduced", "differs"), (claim, verdict)
         key = next((k for k in pools if k in claim), None)
         nums = NUMBER.findall(re.sub(r"Figs?\. \d+[a-c]?", "", ours))  # figure numbers are names

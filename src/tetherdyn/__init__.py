@@ -4,7 +4,14 @@ Full 6-DOF roto-translational dynamics, averaged models, attitude analysis
 and frozen orbits with the tether length as a design parameter.
 """
 
+from typing import TYPE_CHECKING
+
 from .errors import InputError, TetherdynError
+
+if TYPE_CHECKING:  # names of the annotations below, for type checkers (imported lazily at run time)
+    from .bodies import System
+    from .tether import Tether
+    from .trajectory import Trajectory
 
 # The public names are imported on first use (PEP 562), so that ``import tetherdyn.cli`` is
 # light: the CLI installs its signal handlers before NumPy and heyoka load, and a Ctrl-C at any

@@ -352,5 +352,5 @@ def run_lifetime(args) -> int:
     if args.json:
         print(json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days}))
     else:
-        print(f"lifetime: {'> %g' % args.max_days if math.isinf(t) else '%.3f' % t} days")
+        print(f"lifetime: {f'> {args.max_days:g}' if math.isinf(t) else f'{t:.3f}'} days")
     return 0

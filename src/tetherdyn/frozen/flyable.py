@@ -136,7 +136,7 @@ def flyable_start(
     grid = W * np.arange(K) / K
     mismatch, it = math.inf, 0
     state = None
-    for it in range(1, max_iterations + 1):
+    for it in range(1, max_iterations + 1):  # noqa: B007 (the count is reported)
         state, phi = _state_of(system, tether, osc, orbit.attitude)
         full = prop.propagate(state, grid)
         if full.termination != "end":

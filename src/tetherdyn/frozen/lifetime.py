@@ -84,7 +84,7 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
         below = np.nonzero(rp[k] <= 0)[0]
         if below.size:
             j = below[0]
-            g = lambda t: a_km * (1 - np.hypot(*sol.sol(t)[[k, N + k]])) - R  # noqa: E731
+            g = lambda t: a_km * (1 - np.hypot(*sol.sol(t)[[k, N + k]])) - R  # noqa: E731, B023
             out[k] = brentq(g, sol.t[j - 1], sol.t[j], xtol=1e-9) if j > 0 else 0.0
     ds = xr.Dataset({"lifetime_days": (("i_deg", "length_km"), out.reshape(len(i), len(L)))},
                     coords={"i_deg": np.asarray(i_deg, float), "length_km": L},
