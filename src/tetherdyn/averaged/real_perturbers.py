@@ -41,7 +41,7 @@ from ..gravity import zonal_acceleration
 from ..perturber_elements import DAY_S, PerturberOrbit, fit_perturber_orbit
 from . import closed_forms as cf
 from .compiled_quadrature import _tide_residual, compiled_orbit_nodes
-from .engine import in_plane_basis
+from .engine import default_orbit_nodes, in_plane_basis
 
 __all__ = ["RealPerturbers", "RealAveragedModel", "KINDS", "SOURCES"]
 
@@ -106,10 +106,12 @@ class RealAveragedModel:
     perturbers : :class:`RealPerturbers`.
     kind : ``"orbit-averaged"`` (doubly) or ``"perturber-averaged"`` (triply averaged).
     a_km : mean semi-major axis (sets the quadrature's node count) [km].
+    e_max : largest eccentricity the quadrature must serve (default: the impact eccentricity
+        1 - R/a); the node count is the engine's rule at 1e-16 for it, +25 %.
     """
 
     def __init__(self, primary: Primary, c_t_km2: float, perturbers: RealPerturbers, kind: str,
-                 a_km: float):
+                 a_km: float, e_max: float | None = None):
         if kind not in KINDS:
             raise InputError(f"kind must be one of {KINDS}, got {kind!r}")
         self.primary, self.c_t, self.pert, self.kind = primary, float(c_t_km2), perturbers, kind
@@ -117,7 +119,10 @@ class RealAveragedModel:
         J = list(primary.zonal)
         self.J2 = J[0] if J else 0.0
         self.J_high = tuple(J[1:])
-        K = compiled_orbit_nodes(a_km, self.R, max(3, len(J) + 1))
+        if e_max is None:
+            K = compiled_orbit_nodes(a_km, self.R, max(3, len(J) + 1))
+        else:
+            K = math.ceil(1.25 * default_orbit_nodes(min(float(e_max), 0.95), max(3, len(J) + 1)))
         self.E = 2 * np.pi * np.arange(K) / K
 
     # ------------------------------------------------------------------ rates

@@ -4,9 +4,12 @@
         [--zonal-degree N] [--mass1-kg M1 --mass2-kg M2 --cable-mass-kg MC] [--spin-period-s S]
         [--attitude held|orbit-plane] [--json]
         [--scenario-out FILE --duration-days D --output-step-s DT]
+        [--ephemeris de421 --epoch T --duration-days D [--raan-deg O] [--bodies earth,sun]]
 
 The unknown is i (:mod:`tetherdyn.frozen.periodic`); the osculating start comes from
 :mod:`tetherdyn.frozen.flyable`. No frozen orbit: one line, exit 2 (InputError).
+With ``--ephemeris de421`` the idealised orbit is then refined for the mission window
+[T, T + D] with the DE421 Earth and Sun (:mod:`tetherdyn.frozen.window`); JSON gets ``window``.
 """
 
 from __future__ import annotations
@@ -59,6 +62,14 @@ def register_refine(fs, common) -> None:
     )
     r.add_argument("--duration-days", type=float, help="scenario duration [days]")
     r.add_argument("--output-step-s", type=float, help="scenario output step [s]")
+    r.add_argument("--ephemeris", choices=["de421"],
+                   help="refine for a mission window with the DE421 Earth and Sun "
+                   "(needs --epoch and --duration-days, the window)")
+    r.add_argument("--epoch", help="window start, ISO 8601 TDB (with --ephemeris)")
+    r.add_argument("--raan-deg", type=float, default=0.0,
+                   help="mean node at the epoch, Moon mean-equator frame [deg] (with --ephemeris)")
+    r.add_argument("--bodies", default="earth,sun",
+                   help="DE421 bodies, comma separated (with --ephemeris; default earth,sun)")
     r.set_defaults(func=run_refine)
 
 
@@ -123,10 +134,34 @@ def refine_result(args: argparse.Namespace) -> dict:
         "osculating": start.osculating,
         "full_model_attitude": start.full_attitude,
     }
+    if getattr(args, "ephemeris", None):
+        out["window"] = _window(args, system, tether, orbit.i_deg)
     return out, (start, system, tether)
 
 
+def _window(args, system, tether, i_deg: float) -> dict:
+    """The window refinement of ``--ephemeris`` (:func:`tetherdyn.frozen.window.refine_window`)."""
+    from ..ephemeris import EPHEMERIS_BODIES, julian_date_tdb
+    from ..frozen.window import refine_window
+
+    if args.epoch is None or args.duration_days is None:
+        raise InputError("--ephemeris needs --epoch and --duration-days (the mission window)")
+    if args.attitude != "held":
+        raise InputError("--ephemeris refines the held attitude only")
+    julian_date_tdb(args.epoch)
+    bodies = tuple(b.strip() for b in args.bodies.split(",") if b.strip())
+    if not bodies or any(b not in EPHEMERIS_BODIES for b in bodies) or len(set(bodies)) != len(bodies):
+        raise InputError(f"--bodies must be distinct names from {list(EPHEMERIS_BODIES)}")
+    if not math.isfinite(args.raan_deg):
+        raise InputError("--raan-deg must be a finite number")
+    w = refine_window(system.primary, tether, args.a_km, args.e, args.argp_deg, args.epoch,
+                      args.duration_days, i_deg, raan_deg=args.raan_deg, bodies=bodies)
+    return {"ephemeris": args.ephemeris, "bodies": list(bodies), **w.to_json()}
+
+
 def run_refine(args) -> int:
+    if args.scenario_out is not None and args.ephemeris:
+        raise InputError("--scenario-out is not available with --ephemeris")
     if args.scenario_out is not None:
         if args.duration_days is None or args.output_step_s is None:
             raise InputError("--scenario-out needs --duration-days and --output-step-s")
@@ -169,4 +204,10 @@ def run_refine(args) -> int:
     print("  osculating start: " + ", ".join(f"{k} = {v:.9g}" for k, v in o.items()))
     if args.scenario_out is not None:
         print(f"  wrote {args.scenario_out}")
+    if "window" in out:
+        w, d = out["window"], out["window"]["window_deviations"]
+        print(f"  window {w['epoch']} + {w['duration_days']:g} d (DE421 {'+'.join(w['bodies'])}): "
+              f"mean start i = {w['i_deg']:.6f} deg, e = {w['e0']:.8g}, argp = {w['argp0_deg']:.6f} deg")
+        print(f"  over the window: |e - e_d| max {d['e_max_dev']:.3g} rms {d['e_rms_dev']:.3g}, "
+              f"|argp - argp_d| max {d['argp_max_dev_deg']:.3g} rms {d['argp_rms_dev_deg']:.3g} deg")
     return 0
