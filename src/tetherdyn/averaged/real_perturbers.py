@@ -78,7 +78,7 @@ class RealPerturbers:
 
     def prepare(self, t_end_s: float) -> None:
         """Build the DE421 splines over [0, t_end_s] (+ 1 day margin)."""
-        if self.source != "de421":
+        if self.source != "de421" or not self.bodies:
             return
         from ..ephemeris import EphemerisPerturber
 

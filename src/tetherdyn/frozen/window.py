@@ -180,7 +180,8 @@ def flyable_window_start(orbit: WindowFrozenOrbit, primary: Primary, tether: Tet
     prop = FullPropagator(system, tt, rtol=1e-12, attitude="fixed")
     grid = W * np.arange(K) / K
     mismatch, it, state = math.inf, 0, None
-    for it in range(1, max_iterations + 1):
+    while it < max_iterations:
+        it += 1
         state = initial_state(system, osc[0], osc[1], osc[2], osc[3] % _TWO_PI, osc[4] % _TWO_PI,
                               0.0, tt)
         full = prop.propagate(state, grid)
