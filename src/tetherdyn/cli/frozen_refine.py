@@ -91,6 +91,7 @@ def refine_result(args: argparse.Namespace) -> dict:
         v = getattr(args, name)
         if not math.isfinite(v):
             raise InputError(f"--{name.replace('_', '-')} must be a finite number")
+    bodies = _window_arguments(args) if getattr(args, "ephemeris", None) else None
     system = truncate_zonal(system_preset(args.preset, args.perturber), args.zonal_degree)
     R = system.primary.radius_km
     if not args.a_km > R:
@@ -135,25 +136,35 @@ def refine_result(args: argparse.Namespace) -> dict:
         "full_model_attitude": start.full_attitude,
     }
     if getattr(args, "ephemeris", None):
-        out["window"] = _window(args, system, tether, orbit.i_deg)
+        out["window"] = _window(args, system, tether, orbit.i_deg, bodies)
     return out, (start, system, tether)
 
 
-def _window(args, system, tether, i_deg: float) -> dict:
-    """The window refinement of ``--ephemeris`` (:func:`tetherdyn.frozen.window.refine_window`)."""
-    from ..ephemeris import EPHEMERIS_BODIES, julian_date_tdb
-    from ..frozen.window import refine_window
+def _window_arguments(args) -> tuple[str, ...]:
+    """Check the ``--ephemeris`` options (before any work); returns the bodies."""
+    from ..ephemeris import DE421_SPAN_JD, EPHEMERIS_BODIES, julian_date_tdb
 
     if args.epoch is None or args.duration_days is None:
         raise InputError("--ephemeris needs --epoch and --duration-days (the mission window)")
     if args.attitude != "held":
         raise InputError("--ephemeris refines the held attitude only")
-    julian_date_tdb(args.epoch)
     bodies = tuple(b.strip() for b in args.bodies.split(",") if b.strip())
     if not bodies or any(b not in EPHEMERIS_BODIES for b in bodies) or len(set(bodies)) != len(bodies):
         raise InputError(f"--bodies must be distinct names from {list(EPHEMERIS_BODIES)}")
     if not math.isfinite(args.raan_deg):
         raise InputError("--raan-deg must be a finite number")
+    if not (math.isfinite(args.duration_days) and args.duration_days > 0):
+        raise InputError("--duration-days must be a positive number")
+    jd = julian_date_tdb(args.epoch)
+    if jd < DE421_SPAN_JD[0] or jd + args.duration_days > DE421_SPAN_JD[1]:
+        raise InputError("the window must lie within DE421's span (1899-12-04 to 2200-02-01)")
+    return bodies
+
+
+def _window(args, system, tether, i_deg: float, bodies) -> dict:
+    """The window refinement of ``--ephemeris`` (:func:`tetherdyn.frozen.window.refine_window`)."""
+    from ..frozen.window import refine_window
+
     w = refine_window(system.primary, tether, args.a_km, args.e, args.argp_deg, args.epoch,
                       args.duration_days, i_deg, raan_deg=args.raan_deg, bodies=bodies)
     return {"ephemeris": args.ephemeris, "bodies": list(bodies), **w.to_json()}
