@@ -182,8 +182,9 @@ class RealAveragedModel:
                   t_grid_s, rtol: float = 1e-10) -> dict[str, np.ndarray]:
         """Mean elements on ``t_grid_s`` from mean elements at t = 0.
 
-        Returns t_s, e, i, raan, argp [rad] (argp unwrapped) and ``impact`` (True if the
-        periapsis reached the surface: the arrays then stop there).
+        Returns t_s, e, i, raan, argp [rad] (argp unwrapped), ``impact`` (True if the
+        periapsis reached the surface: the arrays then stop there) and ``t_impact_s`` (inf
+        without impact).
         """
         from ..elements import kepler_to_cartesian
 
@@ -210,4 +211,5 @@ class RealAveragedModel:
 
         el = elements_from_milankovitch(Hs, es, np.zeros(len(Hs)), self.mu)
         return {"t_s": sol.t, "e": el["e"], "i": el["i"], "raan": el["raan"],
-                "argp": np.unwrap(el["argp"]), "impact": sol.status == 1}
+                "argp": np.unwrap(el["argp"]), "impact": sol.status == 1,
+                "t_impact_s": float(sol.t_events[0][0]) if sol.status == 1 else math.inf}
