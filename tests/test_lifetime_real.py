@@ -35,3 +35,22 @@ def test_bad_input():
         lifetime_map_real(moon(), 1800.0, 0.1, 90.0, [80.0], [0.0], EPOCH)
     with pytest.raises(InputError):
         lifetime_map_real(moon(), 3476.0, 0.1, 90.0, [0.0], [0.0], EPOCH)
+
+
+def test_cli_lifetime_with_the_ephemeris(tmp_path, capsys):
+    import json
+
+    from tetherdyn.cli import main
+
+    argv = ["frozen", "lifetime", "--a-km", "1838", "--e", "0.01", "--argp-deg", "90",
+            "--max-days", "400", "--ephemeris", "de421", "--epoch", EPOCH]
+    assert main([*argv, "--i-deg", "40", "--json"]) == 0
+    t = json.loads(capsys.readouterr().out)["lifetime_days"]
+    direct = lifetime_map_real(moon(), 1838.0, 0.01, 90.0, [40.0], [0.0], EPOCH, max_days=400)
+    assert t == pytest.approx(float(direct.lifetime_days[0, 0]), rel=1e-12) and 20 < t < 400
+    out = tmp_path / "m"
+    assert main([*argv, "--i-deg", "27", "40", "--length-km", "0", "20", "--map", str(out)]) == 0
+    assert (tmp_path / "m.nc").is_file()
+    capsys.readouterr()
+    assert main([*argv[:-2], "--i-deg", "40", "--ephemeris", "de421"]) == 2
+    assert "--epoch" in capsys.readouterr().err

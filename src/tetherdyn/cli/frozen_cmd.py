@@ -81,6 +81,8 @@ def register(sub) -> None:
                     help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
                          "perturber-averaged: the averaged propagator with the primary's whole zonal field")
     lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
+    from .lifetime_real_cmd import add_ephemeris_options
+    add_ephemeris_options(lt)
     lt.set_defaults(func=run_lifetime)
 
     from .frozen_refine import register_refine
@@ -271,6 +273,9 @@ def run_design(args) -> int:
 def run_lifetime(args) -> int:
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
+    if args.ephemeris:
+        from .lifetime_real_cmd import run_lifetime_real
+        return run_lifetime_real(args, _system(args).primary)
     model = _model(args, include_j3=args.j3)
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":

@@ -27,14 +27,16 @@ DAY = 86400.0
 def lifetime_map_real(primary: Primary, a_km: float, e: float, argp_deg: float, i_deg, lengths_km,
                       epoch: str, raan_deg: float = 0.0, max_days: float = 3650.0,
                       kind: str = "perturber-averaged", bodies=("earth", "sun"),
-                      mass_kg: float = 500.0, rtol: float = 1e-9) -> xr.Dataset:
+                      masses_kg: tuple[float, float, float] = (500.0, 500.0, 0.0),
+                      rtol: float = 1e-9) -> xr.Dataset:
     """lifetime_days(i_deg, length_km); inf where no impact within ``max_days``.
 
     Parameters
     ----------
     primary : the primary with its zonal field.
     a_km, e, argp_deg : mean a [km], e and omega [deg] at the epoch.
-    i_deg, lengths_km : the grid (tether of two ``mass_kg`` end masses; L = 0: point mass).
+    i_deg, lengths_km : the grid (L = 0: point mass).
+    masses_kg : the tether's (end 1, end 2, cable) masses [kg] (they set sigma).
     epoch : ISO 8601 TDB epoch; raan_deg : node at the epoch, mean-equator frame [deg].
     kind : ``"perturber-averaged"`` or ``"orbit-averaged"``.
 
@@ -56,7 +58,7 @@ def lifetime_map_real(primary: Primary, a_km: float, e: float, argp_deg: float, 
     out = np.full((len(i), len(L)), np.inf)
     grid = np.array([0.0, max_days * DAY])
     for k, length in enumerate(L):
-        ct = 0.0 if length == 0 else Tether(float(length), mass_kg, mass_kg).inertia_per_mass_km2
+        ct = 0.0 if length == 0 else Tether(float(length), *masses_kg).inertia_per_mass_km2
         m = RealAveragedModel(primary, ct, pert, kind, a_km)
         for j, inc in enumerate(i):
             r = m.propagate(a_km, e, math.radians(inc), math.radians(raan_deg),
