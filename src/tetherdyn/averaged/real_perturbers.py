@@ -203,7 +203,7 @@ class RealAveragedModel:
         def impact(tt, y):
             return a_km * (1 - np.linalg.norm(y[3:])) - self.R
 
-        impact.terminal = True
+        impact.terminal = True  # type: ignore[attr-defined]
         sol = solve_ivp(f, (0.0, float(t[-1])), np.concatenate([H, ev]), method="DOP853",
                         t_eval=t, rtol=rtol, atol=1e-14, events=impact)
         Hs, es = sol.y[:3].T, sol.y[3:].T

@@ -84,6 +84,7 @@ def nominal_real_environment(epoch: str = "2030-01-01T00:00:00", months: float =
         out["window_model"] = win.deviations
     for d in designs:
         if d == "window":
+            assert win is not None
             orbit = win
         else:
             i0, e0, w0 = starts[d]

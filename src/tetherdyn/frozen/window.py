@@ -144,7 +144,7 @@ def ephemeris_system(primary: Primary, epoch: str, bodies=("earth", "sun")) -> S
     """The primary with the DE421 perturbers of ``epoch`` (the full model's real environment)."""
     from ..ephemeris import EphemerisPerturber
 
-    return System(primary, EphemerisPerturber(epoch=epoch, bodies=tuple(bodies)))
+    return System(primary, EphemerisPerturber(epoch=epoch, bodies=tuple(bodies)))  # type: ignore[arg-type]
 
 
 def _orbit_elements(H, ev, r_mid, mu):
