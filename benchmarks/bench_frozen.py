@@ -51,7 +51,11 @@ def main() -> None:
                 roots.append(brentq(f, lo, hi, xtol=1e-15))
         loop[k, : len(roots)] = sorted(roots)
     t_loop = (time.perf_counter() - t0) * N / n_loop
-    agree = np.nanmax(np.abs(np.where(np.isfinite(loop), loop, 0) - np.where(np.isfinite(e[:n_loop]), e[:n_loop], 0)))
+    agree = np.nanmax(
+        np.abs(
+            np.where(np.isfinite(loop), loop, 0) - np.where(np.isfinite(e[:n_loop]), e[:n_loop], 0)
+        )
+    )
     found = int(np.isfinite(e).sum())
     print(f"vectorised e-solve, {N} locus points ({found} roots): {t_vec:.3f} s")
     print(f"vectorised i-solve (closed form), {N} points: {t_i:.4f} s")
@@ -63,7 +67,12 @@ def main() -> None:
 def bench_refined() -> None:
     """Refined (periodic-orbit) frozen orbits, issue 8: one orbit after warm-up and a family of
     200 points by continuation in e; baseline: the first-order closed-form i-solve of the same points."""
-    from tetherdyn.frozen.periodic import continue_family, make_tether, refine_frozen, truncate_zonal
+    from tetherdyn.frozen.periodic import (
+        continue_family,
+        make_tether,
+        refine_frozen,
+        truncate_zonal,
+    )
 
     system = truncate_zonal(system_preset("moon"), 2)
     tether = make_tether(40.0)
@@ -80,12 +89,18 @@ def bench_refined() -> None:
     t0 = time.perf_counter()
     solve("omega90", m, a_km=2 * R, e=es, length_km=40.0)
     t_first = time.perf_counter() - t0
-    print(f"refined frozen orbit (a = 2R, e = 0.1, L = 40 km, J2): {t_one:.3f} s (i = {o.i_deg:.6f} deg, "
-          f"first order {o.i_deg_first_order:.6f} deg)")
-    print(f"family of {len(es)} refined points with Floquet multipliers: {t_fam:.2f} s ({len(fam)} converged); "
-          f"first-order closed form of the same points: {t_first * 1e3:.2f} ms ({t_fam / t_first:.0f}x slower)")
-    print(f"targets: one orbit < 1 s: {'met' if t_one < 1 else 'NOT met'}; family of 200 < 30 s: "
-          f"{'met' if t_fam < 30 else 'NOT met'} (timings depend on the machine's load)")
+    print(
+        f"refined frozen orbit (a = 2R, e = 0.1, L = 40 km, J2): {t_one:.3f} s (i = {o.i_deg:.6f} deg, "
+        f"first order {o.i_deg_first_order:.6f} deg)"
+    )
+    print(
+        f"family of {len(es)} refined points with Floquet multipliers: {t_fam:.2f} s ({len(fam)} converged); "
+        f"first-order closed form of the same points: {t_first * 1e3:.2f} ms ({t_fam / t_first:.0f}x slower)"
+    )
+    print(
+        f"targets: one orbit < 1 s: {'met' if t_one < 1 else 'NOT met'}; family of 200 < 30 s: "
+        f"{'met' if t_fam < 30 else 'NOT met'} (timings depend on the machine's load)"
+    )
 
 
 def bench_second_order() -> None:
@@ -109,9 +124,11 @@ def bench_second_order() -> None:
     i1 = solve("omega90", m, a_km=a, e=e, length_km=L)[..., 0]
     t1 = time.perf_counter() - t0
     ok = np.isfinite(i2)
-    print(f"second-order frozen i, {N} locus points ({int(ok.sum())} found): {t2:.3f} s; first order: "
-          f"{t1:.4f} s ({t2 / t1:.0f}x); mean shift {np.degrees(np.nanmean(i2 - i1)):.3f} deg; "
-          f"target < 1 s: {'met' if t2 < 1 else 'NOT met'}")
+    print(
+        f"second-order frozen i, {N} locus points ({int(ok.sum())} found): {t2:.3f} s; first order: "
+        f"{t1:.4f} s ({t2 / t1:.0f}x); mean shift {np.degrees(np.nanmean(i2 - i1)):.3f} deg; "
+        f"target < 1 s: {'met' if t2 < 1 else 'NOT met'}"
+    )
 
 
 if __name__ == "__main__":

@@ -23,7 +23,6 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, os.path.dirname(__file__))
 from common import fig7_case, numpy_rhs  # noqa: E402
-
 from tetherdyn import FullPropagator, Tether, initial_state, output_grid  # noqa: E402
 
 DAY = 86400.0
@@ -45,9 +44,13 @@ def main() -> None:
     hy_run = FullPropagator(sysm, tt, rtol=1e-10).propagate(s0, grid)
     hy_wall = time.perf_counter() - t0
     hy_err = np.linalg.norm(hy_run.r_km[-1] - ref.r_km[-1])
-    print(f"case: Fig. 7 orbit, Omega_perp/n = 30, {args.days:g} days, LP165P J2..J7 + Earth tide, L = 40 km")
-    print(f"tetherdyn (heyoka Taylor, order {hy_run.stats['order']}) rtol 1e-10: wall {hy_wall:.3f} s, "
-          f"steps {hy_run.stats['nsteps']}, final-position error {hy_err:.3e} km")
+    print(
+        f"case: Fig. 7 orbit, Omega_perp/n = 30, {args.days:g} days, LP165P J2..J7 + Earth tide, L = 40 km"
+    )
+    print(
+        f"tetherdyn (heyoka Taylor, order {hy_run.stats['order']}) rtol 1e-10: wall {hy_wall:.3f} s, "
+        f"steps {hy_run.stats['nsteps']}, final-position error {hy_err:.3e} km"
+    )
 
     rhs = numpy_rhs(sysm, tt)
     y0 = np.concatenate([s0.r_km, s0.v_km_s, s0.u, s0.w])
@@ -58,26 +61,34 @@ def main() -> None:
         sol = solve_ivp(rhs, (0.0, T), y0, method="DOP853", rtol=tol, atol=tol * scale, t_eval=[T])
         wall = time.perf_counter() - t0
         err = np.linalg.norm(sol.y[:3, -1] - ref.r_km[-1])
-        print(f"SciPy DOP853 + NumPy RHS rtol {tol:.0e}: wall {wall:.2f} s, RHS evaluations {sol.nfev}, "
-              f"final-position error {err:.3e} km")
+        print(
+            f"SciPy DOP853 + NumPy RHS rtol {tol:.0e}: wall {wall:.2f} s, RHS evaluations {sol.nfev}, "
+            f"final-position error {err:.3e} km"
+        )
         if err <= hy_err:
             base = wall
             break
         base = wall
-    same = "same accuracy" if err <= hy_err else "baseline still LESS accurate: ratio is a lower bound"
+    same = (
+        "same accuracy" if err <= hy_err else "baseline still LESS accurate: ratio is a lower bound"
+    )
     print(f"RATIO baseline / tetherdyn = {base / hy_wall:.1f}x ({same}; required >= 30x)")
 
     if not args.skip_fig7:
         sysm_f = sysm
         t10 = Tether.from_period(40.0, 600.0)
-        s7 = initial_state(sysm_f, 2 * 1738.0, 0.1, math.radians(51.601812), 0.0, math.pi / 2, 0.0, t10)
+        s7 = initial_state(
+            sysm_f, 2 * 1738.0, 0.1, math.radians(51.601812), 0.0, math.pi / 2, 0.0, t10
+        )
         prop = FullPropagator(sysm_f, t10, rtol=1e-12)
         prop.propagate(s7, np.array([0.0]))
         t0 = time.perf_counter()
         tr = prop.propagate(s7, output_grid(1156 * DAY, 6 * 3600.0))
         wall = time.perf_counter() - t0
-        print(f"Fig. 7 full model, 38 months (1156 d), spin period 600 s, rtol 1e-12: wall {wall:.1f} s, "
-              f"steps {tr.stats['nsteps']} (required < 120 s)")
+        print(
+            f"Fig. 7 full model, 38 months (1156 d), spin period 600 s, rtol 1e-12: wall {wall:.1f} s, "
+            f"steps {tr.stats['nsteps']} (required < 120 s)"
+        )
 
 
 if __name__ == "__main__":

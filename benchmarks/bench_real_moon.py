@@ -31,8 +31,12 @@ DAY = 86400.0
 
 def systems(degree: int):
     base = system_preset("moon")  # LP165P J2..J7, circular Earth in the lunar equator
-    pr = dataclasses.replace(base.primary, harmonics=lp165p(degree, degree), orientation="iau",
-                             orientation_epoch="2030-01-01T00:00:00")
+    pr = dataclasses.replace(
+        base.primary,
+        harmonics=lp165p(degree, degree),
+        orientation="iau",
+        orientation_epoch="2030-01-01T00:00:00",
+    )
     real = System(pr, EphemerisPerturber(epoch="2030-01-01T00:00:00", bodies=("earth", "sun")))
     return base, real
 
@@ -59,20 +63,32 @@ def main(argv=None) -> int:
     R = base.primary.radius_km
     tt = Tether(40.0, 500.0, 500.0, 0.0, spin_rate_rad_s=2 * math.pi / 600.0)
     cases = {
-        "tether (Fig. 7)": (tt, lambda s: initial_state(s, 2 * R, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0,
-                                                        tt, phi1_rad=0.1)),
-        "point mass 100 km": (None, lambda s: initial_state(s, R + 100.0, 0.001, math.radians(60.0), 0.0, 0.0,
-                                                             0.0)),
+        "tether (Fig. 7)": (
+            tt,
+            lambda s: initial_state(
+                s, 2 * R, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.1
+            ),
+        ),
+        "point mass 100 km": (
+            None,
+            lambda s: initial_state(s, R + 100.0, 0.001, math.radians(60.0), 0.0, 0.0, 0.0),
+        ),
     }
-    print(f"full model, rtol 1e-12, {a.days} day(s); zonal = J2..J7 + circular Earth; "
-          f"whole = LP165P {a.degree}x{a.degree} + IAU Moon + DE421 Earth and Sun")
+    print(
+        f"full model, rtol 1e-12, {a.days} day(s); zonal = J2..J7 + circular Earth; "
+        f"whole = LP165P {a.degree}x{a.degree} + IAU Moon + DE421 Earth and Sun"
+    )
     for name, (tether, make) in cases.items():
         cz, pz, nz = run(base, tether, make(base), a.days)
         cw, pw, nw = run(real, tether, make(real), a.days)
         print(f"{name}:")
         print(f"  zonal J2..J7 : compile {cz:6.2f} s, {pz:7.2f} s per day, {nz} steps per day")
-        print(f"  whole {a.degree:2d}x{a.degree:<2d}: compile {cw:6.2f} s, {pw:7.2f} s per day, {nw} steps per day")
-        print(f"  ratio whole / zonal per day: {pw / pz:.1f}x (per step {pw / nw / (pz / nz):.1f}x)")
+        print(
+            f"  whole {a.degree:2d}x{a.degree:<2d}: compile {cw:6.2f} s, {pw:7.2f} s per day, {nw} steps per day"
+        )
+        print(
+            f"  ratio whole / zonal per day: {pw / pz:.1f}x (per step {pw / nw / (pz / nz):.1f}x)"
+        )
     return 0
 
 

@@ -19,7 +19,9 @@ def fig7_case(spin_over_n: float = 30.0):
     a = 2 * R_MOON
     n = math.sqrt(sysm.primary.mu_km3_s2 / a**3)
     tt = Tether(40.0, 500.0, 500.0, 0.0, spin_rate_rad_s=spin_over_n * n)
-    s0 = initial_state(sysm, a, 0.1, math.radians(51.601812), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.1)
+    s0 = initial_state(
+        sysm, a, 0.1, math.radians(51.601812), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.1
+    )
     return sysm, tt, s0
 
 

@@ -23,17 +23,25 @@ def main() -> None:
     args = ap.parse_args()
     t0 = time.perf_counter()
     r = nominal_real_environment(epoch=args.epoch, months=args.months)
-    print(f"epoch {r['epoch']} TDB, {r['duration_days']:.1f} days, {r['field']}, DE421 Earth + Sun, "
-          f"node at the Earth ({r['raan_deg']:.3f} deg)")
-    print(f"{'design':12s} {'i0 [deg]':>10s} {'e0':>9s} {'w0 [deg]':>9s} {'max|de|':>9s} {'rms de':>9s} "
-          f"{'max|dw|':>8s} {'rms dw':>8s}")
+    print(
+        f"epoch {r['epoch']} TDB, {r['duration_days']:.1f} days, {r['field']}, DE421 Earth + Sun, "
+        f"node at the Earth ({r['raan_deg']:.3f} deg)"
+    )
+    print(
+        f"{'design':12s} {'i0 [deg]':>10s} {'e0':>9s} {'w0 [deg]':>9s} {'max|de|':>9s} {'rms de':>9s} "
+        f"{'max|dw|':>8s} {'rms dw':>8s}"
+    )
     for d in DESIGNS:
         s, v = r[d]["start"], r[d]["deviations"]
-        print(f"{d:12s} {s['i_deg']:10.5f} {s['e0']:9.6f} {s['argp0_deg']:9.4f} {v['e_max_dev']:9.2e} "
-              f"{v['e_rms_dev']:9.2e} {v['argp_max_dev_deg']:8.3f} {v['argp_rms_dev_deg']:8.3f}")
+        print(
+            f"{d:12s} {s['i_deg']:10.5f} {s['e0']:9.6f} {s['argp0_deg']:9.4f} {v['e_max_dev']:9.2e} "
+            f"{v['e_rms_dev']:9.2e} {v['argp_max_dev_deg']:8.3f} {v['argp_rms_dev_deg']:8.3f}"
+        )
     w = r["window_model"]
-    print(f"window solution in the doubly averaged model: max|de| {w['e_max_dev']:.2e}, rms "
-          f"{w['e_rms_dev']:.2e}, max|dw| {w['argp_max_dev_deg']:.3f}, rms {w['argp_rms_dev_deg']:.3f} deg")
+    print(
+        f"window solution in the doubly averaged model: max|de| {w['e_max_dev']:.2e}, rms "
+        f"{w['e_rms_dev']:.2e}, max|dw| {w['argp_max_dev_deg']:.3f}, rms {w['argp_rms_dev_deg']:.3f} deg"
+    )
     print(f"({time.perf_counter() - t0:.0f} s)")
 
 

@@ -65,20 +65,32 @@ def main(argv=None) -> int:
         for _ in range(20):
             u = rng.normal(size=3)
             r_icrf = (R + 100.0) * u / np.linalg.norm(u)
-            g_pa = B_pa.T @ np.array(sh_acceleration(*(B_pa @ r_icrf), mu, R, f.C, f.S, f.degree, f.order))
-            g_iau = B_iau.T @ np.array(sh_acceleration(*(B_iau @ r_icrf), mu, R, f.C, f.S, f.degree, f.order))
+            g_pa = B_pa.T @ np.array(
+                sh_acceleration(*(B_pa @ r_icrf), mu, R, f.C, f.S, f.degree, f.order)
+            )
+            g_iau = B_iau.T @ np.array(
+                sh_acceleration(*(B_iau @ r_icrf), mu, R, f.C, f.S, f.degree, f.order)
+            )
             g_h = g_pa + mu * r_icrf / np.linalg.norm(r_icrf) ** 3
             dg.append(np.linalg.norm(g_iau - g_pa))
             dg_rel.append(dg[-1] / np.linalg.norm(g_h))
     ang = np.array(angles)
     print(f"IAU 2009 Moon vs DE421 principal axes, {a.year} (73 dates):")
-    print(f"  rotation angle: mean {np.degrees(ang.mean()) * 3600:.1f} arcsec, max "
-          f"{np.degrees(ang.max()) * 3600:.1f} arcsec = {1e3 * R * ang.max():.0f} m on the surface")
+    print(
+        f"  rotation angle: mean {np.degrees(ang.mean()) * 3600:.1f} arcsec, max "
+        f"{np.degrees(ang.max()) * 3600:.1f} arcsec = {1e3 * R * ang.max():.0f} m on the surface"
+    )
     dg = np.array(dg)
-    print(f"LP165P {f.degree}x{f.order} at 100 km altitude evaluated in the IAU frame instead of PA:")
-    print(f"  |dg| mean {dg.mean():.2e}, max {dg.max():.2e} km/s^2; relative to the harmonics: mean "
-          f"{np.mean(dg_rel):.1e}, max {np.max(dg_rel):.1e}")
-    print(f"  |dg|max t^2/2 over one day: {0.5 * dg.max() * 86400.0**2 * 1e3:.0f} m (bound, not a prediction)")
+    print(
+        f"LP165P {f.degree}x{f.order} at 100 km altitude evaluated in the IAU frame instead of PA:"
+    )
+    print(
+        f"  |dg| mean {dg.mean():.2e}, max {dg.max():.2e} km/s^2; relative to the harmonics: mean "
+        f"{np.mean(dg_rel):.1e}, max {np.max(dg_rel):.1e}"
+    )
+    print(
+        f"  |dg|max t^2/2 over one day: {0.5 * dg.max() * 86400.0**2 * 1e3:.0f} m (bound, not a prediction)"
+    )
     return 0
 
 

@@ -31,8 +31,9 @@ DAY = 86400.0
 
 def run(i_deg: float, days: float, degree: int, alt_km: float, rtol: float = 1e-10):
     epoch = "2030-01-01T00:00:00"
-    pr = dataclasses.replace(moon(), harmonics=lp165p(degree, degree), orientation="iau",
-                             orientation_epoch=epoch)
+    pr = dataclasses.replace(
+        moon(), harmonics=lp165p(degree, degree), orientation="iau", orientation_epoch=epoch
+    )
     system = System(pr, EphemerisPerturber(epoch=epoch, bodies=("earth", "sun")))
     a = pr.radius_km + alt_km
     s0 = initial_state(system, a, 0.01, math.radians(i_deg), 0.0, math.radians(90.0), 0.0)
@@ -56,16 +57,23 @@ def main(argv=None) -> int:
     ap.add_argument("--days", type=float, default=90.0)
     ap.add_argument("--degree", type=int, default=20)
     ap.add_argument("--alt-km", type=float, default=100.0)
-    ap.add_argument("--inclinations", type=float, nargs="+", default=[27.0, 40.0, 50.0, 60.0, 76.0, 86.0])
+    ap.add_argument(
+        "--inclinations", type=float, nargs="+", default=[27.0, 40.0, 50.0, 60.0, 76.0, 86.0]
+    )
     a = ap.parse_args(argv)
-    print(f"point mass, LP165P {a.degree}x{a.degree} (IAU Moon) + DE421 Earth, Sun; alt {a.alt_km} km, "
-          f"e0 = 0.01, argp0 = 90 deg, {a.days} days from 2030-01-01 TDB")
+    print(
+        f"point mass, LP165P {a.degree}x{a.degree} (IAU Moon) + DE421 Earth, Sun; alt {a.alt_km} km, "
+        f"e0 = 0.01, argp0 = 90 deg, {a.days} days from 2030-01-01 TDB"
+    )
     print(" i [deg]  mean e min..max    mean argp min..max [deg]  lifetime [d]  wall [s]")
     for i in a.inclinations:
         w0 = time.perf_counter()
         e, w, life, _ = run(i, a.days, a.degree, a.alt_km)
-        print(f"  {i:5.1f}  {e.min():.4f}..{e.max():.4f}   {w.min():8.1f}..{w.max():8.1f}       "
-              f"{life:8.1f}   {time.perf_counter() - w0:7.1f}", flush=True)
+        print(
+            f"  {i:5.1f}  {e.min():.4f}..{e.max():.4f}   {w.min():8.1f}..{w.max():8.1f}       "
+            f"{life:8.1f}   {time.perf_counter() - w0:7.1f}",
+            flush=True,
+        )
     return 0
 
 

@@ -26,8 +26,11 @@ def module_names() -> tuple[list[str], dict[str, str]]:
     """(importable tetherdyn modules, {module: error} of those that failed to import)."""
     import tetherdyn
 
-    names = ["tetherdyn"] + sorted(m.name for m in pkgutil.walk_packages(tetherdyn.__path__, "tetherdyn.")
-                                   if m.name not in SKIP)
+    names = ["tetherdyn"] + sorted(
+        m.name
+        for m in pkgutil.walk_packages(tetherdyn.__path__, "tetherdyn.")
+        if m.name not in SKIP
+    )
     ok, failed = [], {}
     for name in names:
         try:
@@ -47,8 +50,11 @@ def build(out_dir: Path | str = DEFAULT_OUT) -> tuple[Path, list[str], dict[str,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     mods, failed = module_names()
-    pdoc.render.configure(docformat="numpy", show_source=True,
-                          footer_text="tetherdyn API reference (generated from docstrings by docs/build_api.py)")
+    pdoc.render.configure(
+        docformat="numpy",
+        show_source=True,
+        footer_text="tetherdyn API reference (generated from docstrings by docs/build_api.py)",
+    )
     with warnings.catch_warnings():
         # packages without __all__ (tetherdyn.cli) make pdoc add their submodules itself;
         # listing them as well is harmless and only warns
@@ -59,7 +65,9 @@ def build(out_dir: Path | str = DEFAULT_OUT) -> tuple[Path, list[str], dict[str,
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-o", "--out", default=str(DEFAULT_OUT), help=f"output folder (default {DEFAULT_OUT})")
+    ap.add_argument(
+        "-o", "--out", default=str(DEFAULT_OUT), help=f"output folder (default {DEFAULT_OUT})"
+    )
     args = ap.parse_args(argv)
     out, mods, failed = build(args.out)
     for name, err in failed.items():

@@ -12,7 +12,7 @@ import pytest
 
 from tetherdyn import Tether, system_preset
 from tetherdyn.averaged import closed_forms as cf
-from tetherdyn.averaged.engine import AveragingEngine, RodModel, QuadrupoleRodModel, engine_for
+from tetherdyn.averaged.engine import AveragingEngine, QuadrupoleRodModel, RodModel, engine_for
 from tetherdyn.elements import kepler_to_cartesian
 
 MOON = system_preset("moon")
@@ -43,8 +43,15 @@ def random_state(rng, e_max=0.6):
 
 def params(system, a):
     pt = system.perturber
-    return cf.QuadParams(MU, a, J2 * RM**2, TETHER.inertia_per_mass_km2, TETHER.spin_rate_rad_s,
-                         pt.tidal_strength_s2 if pt else 0.0, tuple(pt.normal) if pt else (0, 0, 1.0))
+    return cf.QuadParams(
+        MU,
+        a,
+        J2 * RM**2,
+        TETHER.inertia_per_mass_km2,
+        TETHER.spin_rate_rad_s,
+        pt.tidal_strength_s2 if pt else 0.0,
+        tuple(pt.normal) if pt else (0, 0, 1.0),
+    )
 
 
 def rel(x, y):
@@ -64,7 +71,9 @@ def test_closed_forms_equal_engine_on_unaveraged_quadrupole(seed):
     rho = system.perturber.position_km(1e5 * rng.random())
     # doubly averaged (perturber at rho)
     num = eng.orbit_averaged_rates(H, ev, h, rho)
-    cl = cf.orbit_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(h), cf.vec(rho / np.linalg.norm(rho)), p)
+    cl = cf.orbit_averaged_rates(
+        cf.vec(H), cf.vec(ev), cf.vec(h), cf.vec(rho / np.linalg.norm(rho)), p
+    )
     for x, y in zip(num, cl[:3]):
         assert rel(x, cf.arr(y)) < 2e-12
     # triply averaged
@@ -78,7 +87,9 @@ def test_closed_forms_equal_engine_at_e0_i0_vectorised():
     system = j2_system()
     eng = engine_for(system, TETHER, "quadrupole", n_orbit=32, n_spin=4, n_perturber=4)
     a = 2 * RM
-    H = np.array([[0, 0, math.sqrt(MU * a)], [0, -math.sqrt(MU * a) * 0.6, math.sqrt(MU * a) * 0.8]])
+    H = np.array(
+        [[0, 0, math.sqrt(MU * a)], [0, -math.sqrt(MU * a) * 0.6, math.sqrt(MU * a) * 0.8]]
+    )
     ev = np.zeros((2, 3))
     h = np.array([[0.6, 0.0, 0.8], [0.0, 0.0, 1.0]])
     p = params(system, a)
@@ -104,16 +115,29 @@ def test_spin_average_closed_form(seed):
     a_num, T_num = eng.spin_average(r, h)  # no perturber: rho None
     x, y, z = r
     from tetherdyn.gravity import zonal_acceleration
-    aJ2 = np.array(zonal_acceleration(x, y, z, MU, RM, (J2,))) + MU * r / np.linalg.norm(r) ** 3  # roundoff ~1e-12
-    a_cl = aJ2 + cf.arr(cf.spin_averaged_tether_acceleration(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2))
-    T_cl = cf.arr(cf.spin_averaged_torque_per_mass(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2))
+
+    aJ2 = (
+        np.array(zonal_acceleration(x, y, z, MU, RM, (J2,))) + MU * r / np.linalg.norm(r) ** 3
+    )  # roundoff ~1e-12
+    a_cl = aJ2 + cf.arr(
+        cf.spin_averaged_tether_acceleration(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2)
+    )
+    T_cl = cf.arr(
+        cf.spin_averaged_torque_per_mass(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2)
+    )
     assert rel(a_num, a_cl) < 2e-11  # floor: eps |g_Kepler| / |a_pert| in aJ2 above
     assert rel(T_num, T_cl) < 1e-12
     # the force is minus the gradient of the closed-form potential (central differences)
-    Vt = lambda rr: cf.spin_averaged_tether_potential(cf.vec(rr), cf.vec(h), MU, TETHER.inertia_per_mass_km2)
+    Vt = lambda rr: cf.spin_averaged_tether_potential(
+        cf.vec(rr), cf.vec(h), MU, TETHER.inertia_per_mass_km2
+    )
     d = 1e-3
-    grad = np.array([(Vt(r + d * np.eye(3)[q]) - Vt(r - d * np.eye(3)[q])) / (2 * d) for q in range(3)])
-    at = cf.arr(cf.spin_averaged_tether_acceleration(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2))
+    grad = np.array(
+        [(Vt(r + d * np.eye(3)[q]) - Vt(r - d * np.eye(3)[q])) / (2 * d) for q in range(3)]
+    )
+    at = cf.arr(
+        cf.spin_averaged_tether_acceleration(cf.vec(r), cf.vec(h), MU, TETHER.inertia_per_mass_km2)
+    )
     assert rel(-grad, at) < 1e-7
 
 
@@ -123,15 +147,26 @@ def test_full_rod_loads_approach_closed_forms():
     point-mass primary the difference falls like L^2."""
     rng = np.random.default_rng(3)
     a, H, ev, h = random_state(rng, 0.3)
-    for system in (j2_system(perturber=False), replace(j2_system(perturber=False), primary=MOON.primary.point_mass())):
+    for system in (
+        j2_system(perturber=False),
+        replace(j2_system(perturber=False), primary=MOON.primary.point_mass()),
+    ):
         errs = []
         for L in (40.0, 20.0):
             t = Tether.from_period(L, 600.0)
-            eng = AveragingEngine(RodModel(system, t), MU, t.inertia_per_mass_km2, t.spin_rate_rad_s, n_orbit=64,
-                                  n_spin=12)
+            eng = AveragingEngine(
+                RodModel(system, t),
+                MU,
+                t.inertia_per_mass_km2,
+                t.spin_rate_rad_s,
+                n_orbit=64,
+                n_spin=12,
+            )
             p = params(system, a)
             p.c_t, p.J2R2 = t.inertia_per_mass_km2, system.primary.J2 * RM**2
-            cl = cf.orbit_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(h), (1.0, 0, 0), p, perturber=False)
+            cl = cf.orbit_averaged_rates(
+                cf.vec(H), cf.vec(ev), cf.vec(h), (1.0, 0, 0), p, perturber=False
+            )
             num = eng.orbit_averaged_rates(H, ev, h)
             errs.append([rel(x, cf.arr(y)) for x, y in zip(num, cl[:3])])
         assert max(errs[0]) < 1e-3
@@ -151,7 +186,9 @@ def test_orbit_average_identities_brute_force():
     H = np.cross(r[0], v[0])
     k = H / np.linalg.norm(H)
     ev = np.cross(v[0], H) / MU - r[0] / rn[0]
-    assert np.max(np.abs(T1 - cf.orbit_average_inverse_cube_tensor(k, a, e))) < 1e-10 * np.max(np.abs(T1))
+    assert np.max(np.abs(T1 - cf.orbit_average_inverse_cube_tensor(k, a, e))) < 1e-10 * np.max(
+        np.abs(T1)
+    )
     assert np.max(np.abs(T2 - cf.orbit_average_rr_tensor(k, ev, a))) < 1e-10 * np.max(np.abs(T2))
 
 
@@ -166,7 +203,9 @@ def _elements_of(H, ev):
     return np.array([e, i, raan, argp])
 
 
-@pytest.mark.parametrize("i_deg,argp_deg,e", [(51.601812, 90.0, 0.1), (30.0, 40.0, 0.3), (100.0, 200.0, 0.05)])
+@pytest.mark.parametrize(
+    "i_deg,argp_deg,e", [(51.601812, 90.0, 0.1), (30.0, 40.0, 0.3), (100.0, 200.0, 0.05)]
+)
 def test_vector_rates_match_classical_element_rates(i_deg, argp_deg, e):
     """h = z, k_p = z: Milankovitch closed forms -> element rates (central differences) equal the
     textbook J2 secular rates and Kozai's third-body rates (paper eqs. 10-13)."""
@@ -180,9 +219,12 @@ def test_vector_rates_match_classical_element_rates(i_deg, argp_deg, e):
     dH, de, dh, dM = cf.perturber_averaged_rates(cf.vec(H), cf.vec(ev), (0.0, 0.0, 1.0), p)
     dH, de = cf.arr(dH), cf.arr(de)
     eps = 1e3
-    num = (_elements_of(H + eps * dH, ev + eps * de) - _elements_of(H - eps * dH, ev - eps * de)) / (2 * eps)
-    ref = cf.classical_element_rates(a, e, i, w, MU, J2 * RM**2, TETHER.inertia_per_mass_km2,
-                                     system.perturber.tidal_strength_s2)
+    num = (
+        _elements_of(H + eps * dH, ev + eps * de) - _elements_of(H - eps * dH, ev - eps * de)
+    ) / (2 * eps)
+    ref = cf.classical_element_rates(
+        a, e, i, w, MU, J2 * RM**2, TETHER.inertia_per_mass_km2, system.perturber.tidal_strength_s2
+    )
     for q, key in enumerate(("de", "di", "draan", "dargp")):
         assert abs(num[q] - ref[key]) < 1e-6 * max(abs(ref[key]), 1e-12), key
     # dH_z = 0: sqrt(mu a (1-e^2)) cos i conserved; |a| fixed: d(H^2/(mu a) + e^2)/dt = 0, d(H.e)/dt = 0
@@ -191,7 +233,9 @@ def test_vector_rates_match_classical_element_rates(i_deg, argp_deg, e):
     assert abs(H @ de + ev @ dH) < 1e-12 * np.linalg.norm(H) * np.linalg.norm(de)
     # J2 + tether mean-anomaly drift (no perturber): the textbook formula
     pn = params(j2_system(perturber=False), a)
-    dMn = cf.perturber_averaged_rates(cf.vec(H), cf.vec(ev), (0.0, 0.0, 1.0), pn, perturber=False)[3]
+    dMn = cf.perturber_averaged_rates(cf.vec(H), cf.vec(ev), (0.0, 0.0, 1.0), pn, perturber=False)[
+        3
+    ]
     assert abs(dMn - ref["dM"]) < 1e-12 * abs(ref["dM"])
 
 
@@ -202,14 +246,22 @@ def test_total_angular_momentum_rate_vanishes(seed):
     a, H, ev, h = random_state(rng)
     for J2R2, comps in ((0.0, slice(0, 3)), (J2 * RM**2, slice(2, 3))):
         p = cf.QuadParams(MU, a, J2R2, TETHER.inertia_per_mass_km2, TETHER.spin_rate_rad_s)
-        dH, de, dh, _ = cf.orbit_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(h), (1.0, 0, 0), p, perturber=False)
+        dH, de, dh, _ = cf.orbit_averaged_rates(
+            cf.vec(H), cf.vec(ev), cf.vec(h), (1.0, 0, 0), p, perturber=False
+        )
         tot = cf.arr(dH) + TETHER.inertia_per_mass_km2 * TETHER.spin_rate_rad_s * cf.arr(dh)
         scale = np.linalg.norm(cf.arr(dH))
         assert np.all(np.abs(tot[comps]) < 1e-12 * scale)
     # and the engine on the full rod loads (point-mass primary) conserves it too
     system = replace(j2_system(perturber=False), primary=MOON.primary.point_mass())
-    eng = AveragingEngine(RodModel(system, TETHER), MU, TETHER.inertia_per_mass_km2, TETHER.spin_rate_rad_s,
-                          n_orbit=48, n_spin=8)
+    eng = AveragingEngine(
+        RodModel(system, TETHER),
+        MU,
+        TETHER.inertia_per_mass_km2,
+        TETHER.spin_rate_rad_s,
+        n_orbit=48,
+        n_spin=8,
+    )
     dH, de, dh = eng.orbit_averaged_rates(H, ev, h)
     tot = dH + TETHER.inertia_per_mass_km2 * TETHER.spin_rate_rad_s * dh
     assert np.linalg.norm(tot) < 1e-9 * np.linalg.norm(dH)
@@ -224,9 +276,20 @@ def test_attitude_rate_from_potential():
     rho = system.perturber.position_km(3e4)
     rh = cf.vec(rho / np.linalg.norm(rho))
     d = 1e-6
-    grad = np.array([(cf.orbit_averaged_potential(cf.vec(H), cf.vec(ev), cf.vec(h + d * np.eye(3)[q]), rh, p)
-                      - cf.orbit_averaged_potential(cf.vec(H), cf.vec(ev), cf.vec(h - d * np.eye(3)[q]), rh, p))
-                     / (2 * d) for q in range(3)])
+    grad = np.array(
+        [
+            (
+                cf.orbit_averaged_potential(
+                    cf.vec(H), cf.vec(ev), cf.vec(h + d * np.eye(3)[q]), rh, p
+                )
+                - cf.orbit_averaged_potential(
+                    cf.vec(H), cf.vec(ev), cf.vec(h - d * np.eye(3)[q]), rh, p
+                )
+            )
+            / (2 * d)
+            for q in range(3)
+        ]
+    )
     dh_pot = -np.cross(h, grad) / (TETHER.inertia_per_mass_km2 * TETHER.spin_rate_rad_s)
     dh = cf.arr(cf.orbit_averaged_rates(cf.vec(H), cf.vec(ev), cf.vec(h), rh, p)[2])
     assert rel(dh_pot, dh) < 1e-6

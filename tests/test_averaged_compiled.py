@@ -18,20 +18,28 @@ from tetherdyn.averaged.propagators import OrbitAveragedPropagator, PerturberAve
 DAY = 86400.0
 MOON = system_preset("moon")
 TETHER = Tether.from_period(40.0, 600.0)
-S0 = initial_state(MOON, 3476.0, 0.1, math.radians(51.6), 0.0, math.radians(90.0), 0.0, tether=TETHER)
+S0 = initial_state(
+    MOON, 3476.0, 0.1, math.radians(51.6), 0.0, math.radians(90.0), 0.0, tether=TETHER
+)
 CLASSES = (OrbitAveragedPropagator, PerturberAveragedPropagator)
 
 
 def _vectors(tr):
     m = tr.mean_elements
-    return np.column_stack([m["Hx"], m["Hy"], m["Hz"]]), np.column_stack([m["ex"], m["ey"], m["ez"]]), tr.h
+    return (
+        np.column_stack([m["Hx"], m["Hy"], m["Hz"]]),
+        np.column_stack([m["ex"], m["ey"], m["ez"]]),
+        tr.h,
+    )
 
 
 def test_method_selection():
     assert MOON.primary.degree > 2
     for cls in CLASSES:
         assert cls(MOON, TETHER, method="compiled").method == "compiled"
-    j2 = MOON.__class__(primary=MOON.primary.with_zonal((MOON.primary.J2,)), perturber=MOON.perturber)
+    j2 = MOON.__class__(
+        primary=MOON.primary.with_zonal((MOON.primary.J2,)), perturber=MOON.perturber
+    )
     assert PerturberAveragedPropagator(j2, TETHER).method == "closed"
 
 
@@ -61,7 +69,9 @@ def _consistent_states(prop, run, rng, n):
         H = math.sqrt(mu * a * (1 - ecc**2)) * k
         h = rng.normal(size=3)
         out.append(np.concatenate([H, e, h / np.linalg.norm(h), [rng.uniform(0, 2 * np.pi)]]))
-    out.append(np.concatenate([y0[0:3] / math.sqrt(1 - y0[3:6] @ y0[3:6]), np.zeros(3), y0[6:]]))  # e = 0
+    out.append(
+        np.concatenate([y0[0:3] / math.sqrt(1 - y0[3:6] @ y0[3:6]), np.zeros(3), y0[6:]])
+    )  # e = 0
     return out
 
 
@@ -76,14 +86,18 @@ def test_compiled_derivative_equals_engine(cls):
     for y in _consistent_states(prop, run, rng, 12):
         t = rng.uniform(0, 30 * DAY)
         got = f(y, pars=run.pars, time=t)
-        ref = prop.rhs(t, y, run)  # method="compiled" has no NumPy rhs of its own: this is the engine's
+        ref = prop.rhs(
+            t, y, run
+        )  # method="compiled" has no NumPy rhs of its own: this is the engine's
         # the orbit's rate nu = |dH|/|H| + |de/dt| [1/s] scales H and e together: near e = 0,
         # de/dt (~1e-10/s) is far smaller than its node terms and the engine's subtraction of
         # the Kepler term from the full field leaves an absolute noise ~1e-20/s in it
         nu = np.linalg.norm(ref[0:3]) / np.linalg.norm(y[0:3]) + np.linalg.norm(ref[3:6])
-        errs = (np.linalg.norm(got[0:3] - ref[0:3]) / (nu * np.linalg.norm(y[0:3])),
-                np.linalg.norm(got[3:6] - ref[3:6]) / nu,
-                np.linalg.norm(got[6:9] - ref[6:9]) / np.linalg.norm(ref[6:9]))
+        errs = (
+            np.linalg.norm(got[0:3] - ref[0:3]) / (nu * np.linalg.norm(y[0:3])),
+            np.linalg.norm(got[3:6] - ref[3:6]) / nu,
+            np.linalg.norm(got[6:9] - ref[6:9]) / np.linalg.norm(ref[6:9]),
+        )
         worst = max(worst, *errs)
         assert got[9] == pytest.approx(ref[9], rel=1e-14)
     print(f"{cls.model_name}: compiled vs engine derivative, worst relative {worst:.1e}")
@@ -101,7 +115,22 @@ def test_quadrature_is_basis_independent_and_converged():
     out = []
     for H0, n in ((y0[0:3], K), (y0[0:3] + np.array([900.0, -400.0, 300.0]), 2 * K)):
         c = cq.basis_parameters(H0)
-        out.append(np.concatenate(cq.quadrature_rates(H, e, prop.mu, c[0:3], c[3:6], c[6:9], n, pr.radius_km,
-                                                      pr.zonal[1:], rhos, pt.mu_km3_s2)))
+        out.append(
+            np.concatenate(
+                cq.quadrature_rates(
+                    H,
+                    e,
+                    prop.mu,
+                    c[0:3],
+                    c[3:6],
+                    c[6:9],
+                    n,
+                    pr.radius_km,
+                    pr.zonal[1:],
+                    rhos,
+                    pt.mu_km3_s2,
+                )
+            )
+        )
     assert np.max(np.abs(out[0] - out[1])) / np.max(np.abs(out[1])) < 1e-11
     assert 16 <= K <= cq.MAX_ORBIT_NODES

@@ -10,8 +10,8 @@ import pytest
 
 from tetherdyn import FullPropagator, Tether, initial_state, system_preset
 from tetherdyn.attitude import spin_axis_angles
-from tetherdyn.averaged import make_averaged_propagator, osculating_to_mean
 from tetherdyn.averaged import closed_forms as cf
+from tetherdyn.averaged import make_averaged_propagator, osculating_to_mean
 from tetherdyn.averaged.mean_osculating import filter_trajectory, mean_to_osculating, moving_average
 from tetherdyn.averaged.propagators import PerturberAveragedPropagator
 
@@ -19,8 +19,14 @@ MOON = system_preset("moon")
 MU, RM, J2 = MOON.primary.mu_km3_s2, MOON.primary.radius_km, MOON.primary.J2
 MOON_J2 = replace(MOON, primary=MOON.primary.with_zonal((J2,)))
 DAY = 86400.0
-FIG7 = dict(a_km=2 * RM, e=0.1, i_rad=math.radians(51.601812), raan_rad=0.0, argp_rad=math.radians(90.0),
-            mean_anomaly_rad=0.0)
+FIG7 = dict(
+    a_km=2 * RM,
+    e=0.1,
+    i_rad=math.radians(51.601812),
+    raan_rad=0.0,
+    argp_rad=math.radians(90.0),
+    mean_anomaly_rad=0.0,
+)
 
 
 def wrap(x):
@@ -35,7 +41,11 @@ def period_of(s0):
 def run_full(system, tether, s0, days, K=256):
     T = period_of(s0)
     grid = np.arange(int(days * DAY / T * K)) * T / K
-    return filter_trajectory(FullPropagator(system, tether, rtol=1e-12).propagate(s0, grid), T), T, grid
+    return (
+        filter_trajectory(FullPropagator(system, tether, rtol=1e-12).propagate(s0, grid), T),
+        T,
+        grid,
+    )
 
 
 def compare(system, tether, s0, filt, model, sub=8, **kw):
@@ -46,7 +56,14 @@ def compare(system, tether, s0, filt, model, sub=8, **kw):
     tr = prop.propagate(m0, np.concatenate([[0.0], tc]))
     me = tr.mean_elements
     p1, p2 = spin_axis_angles(tr.h[1:])
-    got = {"ecc": me["e"][1:], "i": me["i"][1:], "raan": me["raan"][1:], "argp": me["argp"][1:], "phi1": p1, "phi2": p2}
+    got = {
+        "ecc": me["e"][1:],
+        "i": me["i"][1:],
+        "raan": me["raan"][1:],
+        "argp": me["argp"][1:],
+        "phi1": p1,
+        "phi2": p2,
+    }
     return {k: float(np.max(np.abs(wrap(v - filt[k][::sub])))) for k, v in got.items()}, tr
 
 
@@ -77,6 +94,7 @@ def test_fig7_perturber_averaged_tracks_doubly_filtered_full_model(fig7):
     K2 = int(round((math.pi / n_p) / (filt["t"][1] - filt["t"][0])))
     filt2 = {k: moving_average(v, K2) for k, v in filt.items() if k in ("t", "H", "e", "h")}
     from tetherdyn.averaged.mean_osculating import _elements_of
+
     filt2.update(_elements_of(filt2["H"], filt2["e"], MU))
     filt2["h"] /= np.linalg.norm(filt2["h"], axis=1, keepdims=True)
     filt2["phi1"], filt2["phi2"] = spin_axis_angles(filt2["h"])
@@ -98,7 +116,10 @@ def test_fig7_spin_averaged_tracks_full_model(fig7):
     grid = np.arange(int(60 * DAY / T * K)) * T / K
     tr = make_averaged_propagator("spin-averaged", MOON_J2, tether, rtol=1e-11).propagate(m0, grid)
     g = filter_trajectory(tr, T)
-    err = {k: float(np.max(np.abs(wrap(g[k] - filt[k])))) for k in ("ecc", "i", "raan", "argp", "phi1", "phi2")}
+    err = {
+        k: float(np.max(np.abs(wrap(g[k] - filt[k]))))
+        for k in ("ecc", "i", "raan", "argp", "phi1", "phi2")
+    }
     print("Fig7 spin-averaged residuals over 60 d:", err)
     assert err["ecc"] < 1e-5 and err["i"] < 5e-5 and err["raan"] < 5e-5 and err["argp"] < 1e-4
     assert err["phi1"] < 0.05 and err["phi2"] < 0.03
@@ -108,7 +129,9 @@ def test_tilted_spin_axis_moon_field_engine_path():
     """Tilted h (phi1 = 30 deg, phi2 = 20 deg), Moon J2..J7: the orbit-averaged model through the
     numerical engine tracks the full model over 60 days."""
     tether = Tether.from_period(40.0, 600.0)
-    s0 = initial_state(MOON, tether=tether, phi1_rad=math.radians(30), phi2_rad=math.radians(20), **FIG7)
+    s0 = initial_state(
+        MOON, tether=tether, phi1_rad=math.radians(30), phi2_rad=math.radians(20), **FIG7
+    )
     filt, T, _ = run_full(MOON, tether, s0, 60.0)
     for method in ("engine", "auto"):  # auto: the compiled quadrature path for J3..J7
         err, tr = compare(MOON, tether, s0, filt, "orbit-averaged", method=method)
@@ -143,7 +166,9 @@ def test_attitude_period_proportional_to_omega_over_n():
         s0 = initial_state(sysn, tether=tether, phi1_rad=0.3, **FIG7)
         prop = PerturberAveragedPropagator(sysn, tether, rtol=1e-12, frozen_elements=True)
         Om = tether.spin_rate_rad_s
-        cosPhi = float(s0.h @ np.cross(s0.r_km, s0.v_km_s) / np.linalg.norm(np.cross(s0.r_km, s0.v_km_s)))
+        cosPhi = float(
+            s0.h @ np.cross(s0.r_km, s0.v_km_s) / np.linalg.norm(np.cross(s0.r_km, s0.v_km_s))
+        )
         P_exp = 2 * math.pi / (0.75 * n * n / Om * cosPhi / (1 - e * e) ** 1.5)
         t = np.linspace(0, 2.5 * P_exp, 20001)
         tr = prop.propagate(s0, t)
@@ -163,13 +188,17 @@ def test_invariants_perturber_averaged():
     s0 = initial_state(MOON_J2, tether=tether, **FIG7)
     grid = np.linspace(0, 38 * 30.44 * DAY, 400)
     # h = z fixed, k_p = z: H_z = sqrt(mu a (1-e^2)) cos i conserved
-    tr = make_averaged_propagator("perturber-averaged", MOON_J2, tether, attitude="fixed").propagate(s0, grid)
+    tr = make_averaged_propagator(
+        "perturber-averaged", MOON_J2, tether, attitude="fixed"
+    ).propagate(s0, grid)
     me = tr.mean_elements
     Hz = np.sqrt(MU * me["a"] * (1 - me["e"] ** 2)) * np.cos(me["i"])
     assert np.ptp(me["e"]) > 1e-3
     assert np.max(np.abs(Hz / Hz[0] - 1)) < 1e-9
     # h free, k_p = z: H_z + c_t Omega h_z conserved (the tether exchanges angular momentum with the orbit)
-    tr = make_averaged_propagator("perturber-averaged", MOON_J2, tether, attitude="free").propagate(s0, grid)
+    tr = make_averaged_propagator("perturber-averaged", MOON_J2, tether, attitude="free").propagate(
+        s0, grid
+    )
     me = tr.mean_elements
     tot = me["Hz"] + tether.inertia_per_mass_km2 * tether.spin_rate_rad_s * tr.h[:, 2]
     assert np.ptp(tr.h[:, 2]) > 0.1
@@ -183,7 +212,9 @@ def test_orbit_averaged_total_angular_momentum_without_perturber(point_mass):
         sysn = replace(sysn, primary=sysn.primary.point_mass())
     tether = Tether.from_period(40.0, 600.0)
     s0 = initial_state(sysn, tether=tether, phi1_rad=0.7, phi2_rad=-0.4, **FIG7)
-    tr = make_averaged_propagator("orbit-averaged", sysn, tether, rtol=1e-12).propagate(s0, np.linspace(0, 60 * DAY, 300))
+    tr = make_averaged_propagator("orbit-averaged", sysn, tether, rtol=1e-12).propagate(
+        s0, np.linspace(0, 60 * DAY, 300)
+    )
     me = tr.mean_elements
     H = np.column_stack([me["Hx"], me["Hy"], me["Hz"]])
     tot = H + tether.inertia_per_mass_km2 * tether.spin_rate_rad_s * tr.h
@@ -197,10 +228,21 @@ def test_first_integrals_attitude_only(i_deg, phi):
     """Frozen elements: k.h constant; cos(phi1)cos(phi2) (i = 0) and sin(phi1)cos(phi2) (i = 90 deg, node 0)."""
     sysn = MOON_J2.without_perturber()
     tether = Tether.from_period(40.0, 600.0)
-    s0 = initial_state(sysn, 2 * RM, 0.1, math.radians(i_deg), 0.0, 0.5, 0.0, tether=tether, phi1_rad=phi[0],
-                       phi2_rad=phi[1])
-    tr = make_averaged_propagator("orbit-averaged", sysn, tether, rtol=1e-12, frozen_elements=True).propagate(
-        s0, np.linspace(0, 40 * DAY, 500))
+    s0 = initial_state(
+        sysn,
+        2 * RM,
+        0.1,
+        math.radians(i_deg),
+        0.0,
+        0.5,
+        0.0,
+        tether=tether,
+        phi1_rad=phi[0],
+        phi2_rad=phi[1],
+    )
+    tr = make_averaged_propagator(
+        "orbit-averaged", sysn, tether, rtol=1e-12, frozen_elements=True
+    ).propagate(s0, np.linspace(0, 40 * DAY, 500))
     p1, p2 = spin_axis_angles(tr.h)
     k = np.cross(s0.r_km, s0.v_km_s)
     k /= np.linalg.norm(k)
@@ -222,8 +264,9 @@ def test_j2_node_and_perigee_rates_classical(method):
     a, e, i, w = 2 * RM, 0.2, math.radians(40.0), 1.0
     s0 = initial_state(sysn, a, e, i, 0.3, w, 0.0, tether=tether)
     days = 30.0
-    tr = make_averaged_propagator("perturber-averaged", sysn, tether, rtol=1e-12, attitude="fixed",
-                                  method=method).propagate(s0, np.array([0.0, days * DAY]))
+    tr = make_averaged_propagator(
+        "perturber-averaged", sysn, tether, rtol=1e-12, attitude="fixed", method=method
+    ).propagate(s0, np.array([0.0, days * DAY]))
     me = tr.mean_elements
     ref = cf.classical_element_rates(a, e, i, w, MU, J2 * RM**2, tether.inertia_per_mass_km2, 0.0)
     assert abs(wrap(me["raan"][-1] - me["raan"][0]) / (days * DAY) / ref["draan"] - 1) < 1e-6
@@ -233,9 +276,13 @@ def test_j2_node_and_perigee_rates_classical(method):
 
 def test_impact_termination():
     tether = Tether.from_period(40.0, 600.0)
-    s0 = initial_state(MOON_J2, 2 * RM, 0.4, math.radians(85.0), 0.0, math.radians(60.0), 0.0, tether=tether)
+    s0 = initial_state(
+        MOON_J2, 2 * RM, 0.4, math.radians(85.0), 0.0, math.radians(60.0), 0.0, tether=tether
+    )
     for model in ("orbit-averaged", "perturber-averaged"):
-        tr = make_averaged_propagator(model, MOON_J2, tether).propagate(s0, np.linspace(0, 400 * DAY, 401))
+        tr = make_averaged_propagator(model, MOON_J2, tether).propagate(
+            s0, np.linspace(0, 400 * DAY, 401)
+        )
         assert tr.termination == "impact"
         me = tr.mean_elements
         assert abs(me["a"][-1] * (1 - me["e"][-1]) - 20.0 - RM) < 1e-3
@@ -248,7 +295,10 @@ def test_mean_osculating_round_trip():
     m = osculating_to_mean("orbit-averaged", MOON_J2, tether, s0)
     o = mean_to_osculating("orbit-averaged", MOON_J2, tether, m, iterations=3)
     m2 = osculating_to_mean("orbit-averaged", MOON_J2, tether, o)
-    assert np.linalg.norm(m2.r_km - m.r_km) < 1e-3 * np.linalg.norm(np.asarray(m.r_km) - s0.r_km) + 1e-6
+    assert (
+        np.linalg.norm(m2.r_km - m.r_km)
+        < 1e-3 * np.linalg.norm(np.asarray(m.r_km) - s0.r_km) + 1e-6
+    )
     # the mean state differs from the osculating one by the short-period terms (~J2 (R/a)^2 a)
     assert np.linalg.norm(np.asarray(m.r_km) - s0.r_km) > 1e-2
 

@@ -52,8 +52,11 @@ def test_orbit_second_order_closed_form_equals_numerical_averaging(e):
         a = np.cross(h, Xh)
         T = np.cross(a, Yh) + np.cross(h, np.einsum("kij,kj->ki", G, a))
         ref = T.mean(axis=0)
-        got = np.array(so.orbit_second_order_attitude_rate(tuple(H), tuple(ev), tuple(h),
-                                                           cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)))
+        got = np.array(
+            so.orbit_second_order_attitude_rate(
+                tuple(H), tuple(ev), tuple(h), cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)
+            )
+        )
         assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref)) + 1e-30, (got, ref)
 
 
@@ -65,10 +68,17 @@ def test_orbit_average_of_spin_second_order_term(e):
     r, H, ev = _orbit(e, rng)
     h = rng.normal(size=3)
     h /= np.linalg.norm(h)
-    S2 = np.array(so.spin_second_order_attitude_rate(cf.vec(r), cf.vec(np.broadcast_to(h, r.shape)), MU, omega))
+    S2 = np.array(
+        so.spin_second_order_attitude_rate(
+            cf.vec(r), cf.vec(np.broadcast_to(h, r.shape)), MU, omega
+        )
+    )
     ref = S2.mean(axis=1)
-    got = np.array(so.orbit_averaged_spin_second_order_rate(tuple(H), tuple(ev), tuple(h),
-                                                            cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)))
+    got = np.array(
+        so.orbit_averaged_spin_second_order_rate(
+            tuple(H), tuple(ev), tuple(h), cf.QuadParams(MU, A_KM, 0.0, 0.0, omega)
+        )
+    )
     assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
 
 
@@ -81,8 +91,15 @@ def _neumann_run(N, omega0, h0, u0, n_win, K=64):
         u, w = y[:3], y[3:]
         return np.concatenate([np.cross(w, u), np.cross(u, N @ u)])
 
-    sol = solve_ivp(f, (0.0, tg[-1]), np.concatenate([u0, omega0 * h0]), method="DOP853", t_eval=tg,
-                    rtol=1e-13, atol=1e-13)
+    sol = solve_ivp(
+        f,
+        (0.0, tg[-1]),
+        np.concatenate([u0, omega0 * h0]),
+        method="DOP853",
+        t_eval=tg,
+        rtol=1e-13,
+        atol=1e-13,
+    )
     h = sol.y[3:].T / np.linalg.norm(sol.y[3:].T, axis=1, keepdims=True)
     c = np.cumsum(np.vstack([np.zeros(3), h[:-1]]), axis=0)
     hm = (c[K:] - c[:-K]) / K
@@ -103,22 +120,38 @@ def test_spin_second_order_against_exact_rod():
     u0 /= np.linalg.norm(u0)
     tc, hm = _neumann_run(N, omega0, h0, u0, 50, K=32)
     om_mean = so.mean_spin_rate(u0, omega0 * np.cross(h0, u0), N)
-    assert om_mean == pytest.approx(omega0 - 0.25 * (u0 @ N @ u0 - np.cross(h0, u0) @ N @ np.cross(h0, u0)) / omega0)
+    assert om_mean == pytest.approx(
+        omega0 - 0.25 * (u0 @ N @ u0 - np.cross(h0, u0) @ N @ np.cross(h0, u0)) / omega0
+    )
 
     def g(t, h, order, om):
         dh = -np.cross(h, N @ h) / (2 * om)
         if order == 2:
-            dh = dh + np.array(so.spin_second_order_attitude_rate(tuple(rh), tuple(h), nu / 3, om, tuple(d), nup / 3))
+            dh = dh + np.array(
+                so.spin_second_order_attitude_rate(
+                    tuple(rh), tuple(h), nu / 3, om, tuple(d), nup / 3
+                )
+            )
         return dh
 
     errs = {}
     for order, om in ((1, omega0), (2, om_mean)):
-        s = solve_ivp(g, (tc[0], tc[-1]), hm[0], t_eval=tc[::32], args=(order, om), rtol=1e-12, atol=1e-14,
-                      method="DOP853")
+        s = solve_ivp(
+            g,
+            (tc[0], tc[-1]),
+            hm[0],
+            t_eval=tc[::32],
+            args=(order, om),
+            rtol=1e-12,
+            atol=1e-14,
+            method="DOP853",
+        )
         errs[order] = float(np.max(np.arccos(np.clip(np.sum(s.y.T * hm[::32], axis=1), -1, 1))))
     moved = math.acos(float(hm[0] @ hm[-1]))
-    print(f"exact rod, Omega/sqrt(|N|) = 10: axis moves {math.degrees(moved):.1f} deg; error order 1 "
-          f"{math.degrees(errs[1]):.2e} deg, order 2 {math.degrees(errs[2]):.2e} deg")
+    print(
+        f"exact rod, Omega/sqrt(|N|) = 10: axis moves {math.degrees(moved):.1f} deg; error order 1 "
+        f"{math.degrees(errs[1]):.2e} deg, order 2 {math.degrees(errs[2]):.2e} deg"
+    )
     assert moved > 0.1
     assert errs[2] < errs[1] / 50
 
@@ -138,8 +171,15 @@ def test_mean_spin_rate_is_the_filtered_spin_rate():
         u, w = y[:3], y[3:]
         return np.concatenate([np.cross(w, u), np.cross(u, N @ u)])
 
-    sol = solve_ivp(f, (0.0, t[-1]), np.concatenate([u0, omega0 * h0]), t_eval=t, rtol=1e-13, atol=1e-13,
-                    method="DOP853")
+    sol = solve_ivp(
+        f,
+        (0.0, t[-1]),
+        np.concatenate([u0, omega0 * h0]),
+        t_eval=t,
+        rtol=1e-13,
+        atol=1e-13,
+        method="DOP853",
+    )
     filtered = float(np.mean(np.linalg.norm(sol.y[3:], axis=0)))
     om = so.mean_spin_rate(u0, omega0 * np.cross(h0, u0), N)
     delta = 1.0 / omega0**2
@@ -209,11 +249,26 @@ def test_j2_on_the_tether_quadrupole_against_the_engine_on_the_full_rod():
         h /= np.linalg.norm(h)
         d = {}
         for name, sysm in (("J2", s), ("none", s0)):
-            eng = AveragingEngine(RodModel(sysm, tt), sysm.primary.mu_km3_s2, tt.inertia_per_mass_km2,
-                                  tt.spin_rate_rad_s, None, n_spin=16)
+            eng = AveragingEngine(
+                RodModel(sysm, tt),
+                sysm.primary.mu_km3_s2,
+                tt.inertia_per_mass_km2,
+                tt.spin_rate_rad_s,
+                None,
+                n_spin=16,
+            )
             d[name] = eng.spin_averaged_attitude_rate(r, h)
         ref = d["J2"] - d["none"]
-        got = np.array(cf.j2_quadrupole_attitude_rate(tuple(r), tuple(h), s.primary.mu_km3_s2,
-                                                      s.primary.J2 * s.primary.radius_km**2, tt.spin_rate_rad_s))
-        assert np.linalg.norm(ref) > 1e-4 * np.linalg.norm(d["none"])  # not negligible against the noise
+        got = np.array(
+            cf.j2_quadrupole_attitude_rate(
+                tuple(r),
+                tuple(h),
+                s.primary.mu_km3_s2,
+                s.primary.J2 * s.primary.radius_km**2,
+                tt.spin_rate_rad_s,
+            )
+        )
+        assert np.linalg.norm(ref) > 1e-4 * np.linalg.norm(
+            d["none"]
+        )  # not negligible against the noise
         assert np.linalg.norm(got - ref) < 1e-3 * np.linalg.norm(ref)

@@ -34,7 +34,11 @@ def _osc_period(s0) -> float:
 def _full_filtered(tether, s0, days):
     T0 = _osc_period(s0)
     grid = np.arange(int(days * DAY / T0 * K)) * T0 / K
-    return filter_trajectory(FullPropagator(SYSTEM, tether, rtol=1e-12).propagate(s0, grid), T0), grid, T0
+    return (
+        filter_trajectory(FullPropagator(SYSTEM, tether, rtol=1e-12).propagate(s0, grid), T0),
+        grid,
+        T0,
+    )
 
 
 def _averaged(model, order, tether, s0, filt, grid, T0):
@@ -66,8 +70,10 @@ def test_spin_axis_tracks_filtered_full_model_for_60_days(phi1_deg, phi2_deg):
             ang = _angle_deg(h, filt["h"][: len(h)])
             rms[model, order] = float(np.sqrt(np.mean(ang**2)))
     moved = float(_angle_deg(filt["h"][:1], filt["h"][-1:])[0])
-    print(f"phi1 = {phi1_deg}, phi2 = {phi2_deg} deg (axis moves {moved:.1f} deg): RMS axis error [deg] "
-          + ", ".join(f"{m} order {o}: {v:.3f}" for (m, o), v in rms.items()))
+    print(
+        f"phi1 = {phi1_deg}, phi2 = {phi2_deg} deg (axis moves {moved:.1f} deg): RMS axis error [deg] "
+        + ", ".join(f"{m} order {o}: {v:.3f}" for (m, o), v in rms.items())
+    )
     assert rms["orbit-averaged", 2] < 0.5
     assert rms["spin-averaged", 2] < 0.2
     assert rms["orbit-averaged", 1] > 10 * rms["orbit-averaged", 2]
@@ -107,7 +113,10 @@ def period_residuals():
                 t, h, H = _averaged(model, order, tether, s0, filt, grid, T0)
                 res.setdefault((model, order), []).append(_period(t, h, H) / p_full - 1.0)
     for key, v in res.items():
-        print(f"attitude period residual {key}: " + ", ".join(f"{q:g}: {100 * x:+.4f} %" for q, x in zip(RATIOS, v)))
+        print(
+            f"attitude period residual {key}: "
+            + ", ".join(f"{q:g}: {100 * x:+.4f} %" for q, x in zip(RATIOS, v))
+        )
     return {k: np.array(v) for k, v in res.items()}
 
 
@@ -129,8 +138,10 @@ def test_period_residual_falls_at_the_predicted_order(period_residuals):
     at order 2 (eps = n/Omega); the spin average O(eps^2) at order 1 and O(eps^4) at order 2,
     down to the floor set by the rod's finite size."""
     s = {k: _slope(v) for k, v in period_residuals.items()}
-    print("fitted log-log slopes of |period residual| vs n/Omega: "
-          + ", ".join(f"{m} order {o}: {v:.2f}" for (m, o), v in s.items()))
+    print(
+        "fitted log-log slopes of |period residual| vs n/Omega: "
+        + ", ".join(f"{m} order {o}: {v:.2f}" for (m, o), v in s.items())
+    )
     assert 0.8 < s["orbit-averaged", 1] < 1.4
     assert s["orbit-averaged", 2] > 1.8
     assert 1.7 < s["spin-averaged", 1] < 2.4
@@ -148,7 +159,9 @@ def test_paper_series_functions_order_1_and_2():
     tether = fig7_tether(600.0)
     s0 = fig7_state(SYSTEM, tether, FIG7["i_deg"], 20.0)
     T0 = _osc_period(s0)
-    full = FullPropagator(SYSTEM, tether, rtol=1e-11).propagate(s0, np.arange(int(4 * DAY / T0) * 64) * T0 / 64)
+    full = FullPropagator(SYSTEM, tether, rtol=1e-11).propagate(
+        s0, np.arange(int(4 * DAY / T0) * 64) * T0 / 64
+    )
     ser = attitude_series(full, s0, rtol=1e-11)
     for m in ("orbit-averaged", "spin-averaged"):
         assert len(ser[f"phi1_deg_{m}_o2"]) == len(ser[f"err_deg_{m}_o2"]) > 10

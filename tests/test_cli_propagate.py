@@ -37,14 +37,21 @@ rtol = 1e-12
 
 
 def run_cli(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "tetherdyn", *args], capture_output=True, text=True,
-                          timeout=300, **kw)
+    return subprocess.run(
+        [sys.executable, "-m", "tetherdyn", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        **kw,
+    )
 
 
 def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
     sc = tmp_path / "s.toml"
     sc.write_text(BASE)
-    r = run_cli("propagate", str(sc), "--out", str(tmp_path / "run.nc"), "--csv", str(tmp_path / "run.csv"))
+    r = run_cli(
+        "propagate", str(sc), "--out", str(tmp_path / "run.nc"), "--csv", str(tmp_path / "run.csv")
+    )
     assert r.returncode == 0, r.stderr
     ds = xr.open_dataset(tmp_path / "run.nc", decode_times=False)
     assert ds.sizes["time"] == 73 and ds.attrs["termination"] == "end"
@@ -62,7 +69,10 @@ def test_propagate_writes_netcdf_and_full_precision_csv(tmp_path):
     assert dates[0] == "2030-01-01T00:00:00.000" and dates[1] == "2030-01-01T00:10:00.000"
     assert dates[-1] == "2030-01-01T12:00:00.000"
     # the console gives dates beside the seconds
-    assert "t = 43200.0 s (2030-01-01T12:00:00.000 TDB; t = 0 is 2030-01-01T00:00:00.000 TDB)" in r.stdout
+    assert (
+        "t = 43200.0 s (2030-01-01T12:00:00.000 TDB; t = 0 is 2030-01-01T00:00:00.000 TDB)"
+        in r.stdout
+    )
 
 
 BAD = {
@@ -80,8 +90,9 @@ BAD = {
     "unknown model": BASE.replace('model = "full"', 'model = "magic"'),
     "missing orbit key": BASE.replace("i_deg = 51.601812\n", ""),
     "slack at start": BASE.replace("spin_period_s = 600.0", "spin_period_s = 600000.0"),
-    "tether below the surface": BASE.replace("a_km = 3476.0", "a_km = 1950.0").replace("length_km = 40.0",
-                                                                                      "length_km = 900.0"),
+    "tether below the surface": BASE.replace("a_km = 3476.0", "a_km = 1950.0").replace(
+        "length_km = 40.0", "length_km = 900.0"
+    ),
 }
 
 
@@ -99,7 +110,11 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, case):
 
 def test_missing_file_and_bad_arguments(tmp_path):
     r = run_cli("propagate", str(tmp_path / "nope.toml"))
-    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert (
+        r.returncode == 2
+        and "Traceback" not in r.stderr
+        and len(r.stderr.strip().splitlines()) == 1
+    )
     r = run_cli("propagate")
     assert r.returncode == 2 and "Traceback" not in r.stderr
 
@@ -107,11 +122,27 @@ def test_missing_file_and_bad_arguments(tmp_path):
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
     sc = tmp_path / "long.toml"
-    sc.write_text(BASE.replace("duration_days = 0.5", "duration_days = 2000.0").replace(
-        "output_step_s = 600.0", "output_step_s = 3600.0"))
+    sc.write_text(
+        BASE.replace("duration_days = 0.5", "duration_days = 2000.0").replace(
+            "output_step_s = 600.0", "output_step_s = 3600.0"
+        )
+    )
     out = tmp_path / "long.nc"
-    p = subprocess.Popen([sys.executable, "-m", "tetherdyn", "propagate", str(sc), "--out", str(out),
-                          "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "propagate",
+            str(sc),
+            "--out",
+            str(out),
+            "--no-progress",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     time.sleep(12.0)
     assert p.poll() is None, "the run should still be going"
     p.send_signal(sig)
@@ -134,16 +165,24 @@ def test_full_model_from_mean_elements_has_the_mean_orbit_average(tmp_path):
     from tetherdyn.averaged.mean_osculating import filter_trajectory
     from tetherdyn.runner import run_scenario
 
-    sc = scn.loads(BASE.replace("argp_deg = 90.0", "argp_deg = 90.0\nkind = \"mean\"").replace(
-        "duration_days = 0.5", "duration_days = 0.6").replace("output_step_s = 600.0", "output_step_s = 60.0"))
+    sc = scn.loads(
+        BASE.replace("argp_deg = 90.0", 'argp_deg = 90.0\nkind = "mean"')
+        .replace("duration_days = 0.5", "duration_days = 0.6")
+        .replace("output_step_s = 600.0", "output_step_s = 60.0")
+    )
     tr = run_scenario(sc)
     T = 2 * math.pi * math.sqrt(3476.0**3 / sc.primary.mu_km3_s2)
     f = filter_trajectory(tr, 60.0 * round(T / 60.0))
     osc_e0 = tr.elements()["e"][0]
-    assert abs(f["ecc"][0] - 0.1) < 0.1 * abs(osc_e0 - 0.1)  # the mean start is much closer than the osculating one
+    assert abs(f["ecc"][0] - 0.1) < 0.1 * abs(
+        osc_e0 - 0.1
+    )  # the mean start is much closer than the osculating one
     with pytest.raises(Exception, match="needs a \\[tether\\]"):
-        run_scenario(scn.loads(BASE.split("[tether]")[0] + "[propagation]\nmodel = \"full\"\n").with_value(
-            "orbit.kind", "mean"))
+        run_scenario(
+            scn.loads(BASE.split("[tether]")[0] + '[propagation]\nmodel = "full"\n').with_value(
+                "orbit.kind", "mean"
+            )
+        )
 
 
 def test_outputs_have_the_usual_file_mode(tmp_path):
@@ -171,7 +210,11 @@ def test_python_api_entry_points(tmp_path):
     tr.to_csv(tmp_path / "a.csv")
     tr.to_oem(tmp_path / "a.oem")
     assert (tmp_path / "a.oem").read_text().split("\n")[0].split() == ["CCSDS_OEM_VERS", "=", "2.0"]
-    avg = td.make_averaged_propagator("perturber-averaged", sc.system, sc.make_tether(), attitude="fixed")
-    out = avg.propagate(td.initial_state(sc.system, 3476.0, 0.1, 0.9, 0.0, 1.5708, 0.0, sc.make_tether()),
-                        td.output_grid(86400.0 * 365, 86400.0 * 30))
+    avg = td.make_averaged_propagator(
+        "perturber-averaged", sc.system, sc.make_tether(), attitude="fixed"
+    )
+    out = avg.propagate(
+        td.initial_state(sc.system, 3476.0, 0.1, 0.9, 0.0, 1.5708, 0.0, sc.make_tether()),
+        td.output_grid(86400.0 * 365, 86400.0 * 30),
+    )
     assert out.termination == "end" and len(out) == 14  # 0, 30, ..., 360 days and the end, 365 days

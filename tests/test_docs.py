@@ -15,11 +15,22 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 #: pages the API reference must contain (relative to its output folder)
 KEY_PAGES = [
-    "index.html", "tetherdyn.html", "tetherdyn/scenario.html", "tetherdyn/propagator.html",
-    "tetherdyn/trajectory.html", "tetherdyn/full_model.html", "tetherdyn/gravity.html",
-    "tetherdyn/tether_loads.html", "tetherdyn/tether.html", "tetherdyn/attitude.html",
-    "tetherdyn/precession.html", "tetherdyn/averaged/closed_forms.html", "tetherdyn/averaged/engine.html",
-    "tetherdyn/averaged/propagators.html", "tetherdyn/frozen/families.html", "tetherdyn/sweep.html",
+    "index.html",
+    "tetherdyn.html",
+    "tetherdyn/scenario.html",
+    "tetherdyn/propagator.html",
+    "tetherdyn/trajectory.html",
+    "tetherdyn/full_model.html",
+    "tetherdyn/gravity.html",
+    "tetherdyn/tether_loads.html",
+    "tetherdyn/tether.html",
+    "tetherdyn/attitude.html",
+    "tetherdyn/precession.html",
+    "tetherdyn/averaged/closed_forms.html",
+    "tetherdyn/averaged/engine.html",
+    "tetherdyn/averaged/propagators.html",
+    "tetherdyn/frozen/families.html",
+    "tetherdyn/sweep.html",
     "tetherdyn/oem.html",
 ]
 
@@ -102,15 +113,28 @@ def test_guide_commands_parse():
         except SystemExit:
             ok = False
         if ok == must_fail:
-            bad.append(f"guide.md:{n}: {cmd}" + (" (parsed, but is marked as a parse error)" if must_fail else ""))
+            bad.append(
+                f"guide.md:{n}: {cmd}"
+                + (" (parsed, but is marked as a parse error)" if must_fail else "")
+            )
         if ok:
             seen.add(words[0] + (" " + words[1] if words[0] in ("frozen", "precession") else ""))
     assert not bad, "guide.md commands the CLI rejects:\n" + "\n".join(bad)
     # the guide shows every subcommand the brief asks for
-    for c in ("propagate", "precession rate", "precession field", "precession period", "frozen solve",
-              "frozen locus", "frozen find", "frozen design", "frozen lifetime", "sweep", "explore"):
+    for c in (
+        "propagate",
+        "precession rate",
+        "precession field",
+        "precession period",
+        "frozen solve",
+        "frozen locus",
+        "frozen find",
+        "frozen design",
+        "frozen lifetime",
+        "sweep",
+        "explore",
+    ):
         assert c in seen, f"guide.md shows no '{c}' command"
-
 
 
 def test_architecture_page_names_real_modules():

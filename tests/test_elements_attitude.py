@@ -4,8 +4,14 @@ import math
 
 import numpy as np
 
-from tetherdyn.attitude import (angles_from_vectors, rod_direction, rod_state, rotation_matrix, spin_axis,
-                                spin_axis_angles)
+from tetherdyn.attitude import (
+    angles_from_vectors,
+    rod_direction,
+    rod_state,
+    rotation_matrix,
+    spin_axis,
+    spin_axis_angles,
+)
 from tetherdyn.elements import cartesian_to_kepler, kepler_to_cartesian, milankovitch, solve_kepler
 
 MU = 4902.801056
@@ -20,8 +26,14 @@ def test_kepler_equation_residual(rng):
 
 def test_roundtrip_generic(rng):
     for _ in range(200):
-        el = (rng.uniform(2000, 8000), rng.uniform(0.001, 0.9), rng.uniform(0.01, math.pi - 0.01),
-              rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi))
+        el = (
+            rng.uniform(2000, 8000),
+            rng.uniform(0.001, 0.9),
+            rng.uniform(0.01, math.pi - 0.01),
+            rng.uniform(0, 2 * math.pi),
+            rng.uniform(0, 2 * math.pi),
+            rng.uniform(0, 2 * math.pi),
+        )
         r, v = kepler_to_cartesian(*el, MU)
         back = cartesian_to_kepler(r, v, MU)
         assert np.isclose(back[0], el[0], rtol=1e-12)
@@ -79,5 +91,7 @@ def test_spin_axis_formula_and_paper_first_integrals(rng):
 
 def test_phi3_zero_rod():
     u = rod_direction(0.3, 0.2, 0.0)
-    assert np.allclose(u, [math.cos(0.2), math.sin(0.3) * math.sin(0.2), -math.cos(0.3) * math.sin(0.2)])
+    assert np.allclose(
+        u, [math.cos(0.2), math.sin(0.3) * math.sin(0.2), -math.cos(0.3) * math.sin(0.2)]
+    )
     assert np.allclose(spin_axis_angles(spin_axis(0.3, 0.2)), (0.3, 0.2))

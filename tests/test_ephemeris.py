@@ -14,7 +14,9 @@ from tetherdyn.gravity import tidal_acceleration, zonal_acceleration
 def test_earth_distance_and_frame():
     p = EphemerisPerturber(epoch="2030-01-01T00:00:00")
     d = np.linalg.norm(p.position_km(np.linspace(0, 30 * 86400, 200)), axis=1)
-    assert 356000 < d.min() < 370000 and 400000 < d.max() < 407000  # perigee/apogee of the lunar orbit
+    assert (
+        356000 < d.min() < 370000 and 400000 < d.max() < 407000
+    )  # perigee/apogee of the lunar orbit
     # the Earth stays within a few degrees of the Moon's equator (1.54 deg tilt + 5.1 deg orbit inclination)
     z = p.position_km(np.linspace(0, 30 * 86400, 200))
     lat = np.degrees(np.arcsin(z[:, 2] / np.linalg.norm(z, axis=1)))
@@ -51,21 +53,32 @@ def test_full_model_with_de421_matches_independent_integration():
         g += np.array(tidal_acceleration(*y[:3], *P, pert.mu_km3_s2))
         return np.concatenate([y[3:], g])
 
-    ref = solve_ivp(rhs, (0, T), np.concatenate([s0.r_km, s0.v_km_s]), method="DOP853", rtol=1e-13,
-                    atol=1e-12, t_eval=tr.t_s)
+    ref = solve_ivp(
+        rhs,
+        (0, T),
+        np.concatenate([s0.r_km, s0.v_km_s]),
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-12,
+        t_eval=tr.t_s,
+    )
     err = np.max(np.linalg.norm(ref.y[:3].T - tr.r_km, axis=1))
     assert err < 1e-5  # km
     # and the ephemeris matters: a circular-orbit Earth gives a different orbit
     from tetherdyn import system_preset
 
-    circ = FullPropagator(system_preset("moon"), None, rtol=1e-14).propagate(s0, output_grid(T, 3600.0))
+    circ = FullPropagator(system_preset("moon"), None, rtol=1e-14).propagate(
+        s0, output_grid(T, 3600.0)
+    )
     assert np.max(np.linalg.norm(circ.r_km - tr.r_km, axis=1)) > 1e3 * err
 
 
 def test_tether_with_ephemeris_conserves_constraints():
     sysm = System(moon(), EphemerisPerturber())
     tt = Tether.from_period(40.0, 600.0)
-    s0 = initial_state(sysm, 3476.0, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.2)
+    s0 = initial_state(
+        sysm, 3476.0, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.2
+    )
     tr = FullPropagator(sysm, tt, rtol=1e-13).propagate(s0, output_grid(3 * 86400.0, 1800.0))
     assert tr.termination == "end" and len(tr) == 145
     assert np.max(np.abs(np.linalg.norm(tr.u, axis=1) - 1)) < 1e-11
@@ -91,10 +104,16 @@ i_deg = 51.6
 duration_days = 0.2
 """
     sc = scn.loads(text)
-    assert isinstance(sc.perturber, EphemerisPerturber) and sc.perturber.epoch == "2031-03-01T12:00:00"
+    assert (
+        isinstance(sc.perturber, EphemerisPerturber) and sc.perturber.epoch == "2031-03-01T12:00:00"
+    )
     assert scn.loads(scn.dumps(sc)) == sc
     with pytest.raises(InputError):
-        scn.loads(text.replace('preset = "moon"', 'preset = "europa"').replace('preset = "earth"', 'preset = "jupiter"'))
+        scn.loads(
+            text.replace('preset = "moon"', 'preset = "europa"').replace(
+                'preset = "earth"', 'preset = "jupiter"'
+            )
+        )
     with pytest.raises(InputError):
         scn.loads(text.replace('epoch = "2031-03-01T12:00:00"', 'epoch = "soon"'))
     from tetherdyn.runner import run_scenario

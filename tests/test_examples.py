@@ -11,7 +11,10 @@ from tetherdyn import scenario as scn
 from tetherdyn.sweep import expand, load_sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-FILES = sorted(glob.glob(os.path.join(ROOT, "examples", "*.toml")) + glob.glob(os.path.join(ROOT, "docs", "scenarios", "*.toml")))
+FILES = sorted(
+    glob.glob(os.path.join(ROOT, "examples", "*.toml"))
+    + glob.glob(os.path.join(ROOT, "docs", "scenarios", "*.toml"))
+)
 SWEEPS = [f for f in FILES if "sweep" in os.path.basename(f)]
 SCENARIOS = [f for f in FILES if f not in SWEEPS]
 
@@ -25,8 +28,23 @@ def test_example_scenario_runs(path, tmp_path):
     sc = scn.load(path)
     assert scn.loads(scn.dumps(sc)) == sc
     out = tmp_path / "run.nc"
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "propagate", path, "--out", str(out), "--duration-days",
-                        "0.25", "--no-progress"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "propagate",
+            path,
+            "--out",
+            str(out),
+            "--duration-days",
+            "0.25",
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 0 and "termination: end" in r.stdout
 
@@ -42,9 +60,18 @@ def test_presets_command_lists_every_preset():
 
     from tetherdyn.bodies import PERTURBER_PRESETS, PRIMARY_PRESETS
 
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "presets", "--json"], capture_output=True, text=True,
-                       timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "tetherdyn", "presets", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0
     d = json.loads(r.stdout)
-    assert set(d["primaries"]) == set(PRIMARY_PRESETS) and set(d["perturbers"]) == set(PERTURBER_PRESETS)
-    assert d["primaries"]["moon"]["zonal"][0] == 2.032366e-4 and "LP165P" in d["primaries"]["moon"]["source"]
+    assert set(d["primaries"]) == set(PRIMARY_PRESETS) and set(d["perturbers"]) == set(
+        PERTURBER_PRESETS
+    )
+    assert (
+        d["primaries"]["moon"]["zonal"][0] == 2.032366e-4
+        and "LP165P" in d["primaries"]["moon"]["source"]
+    )

@@ -42,7 +42,12 @@ def test_curves_solve_the_family_equation_and_reach_e_zero():
 def test_page_is_small_and_explains_itself():
     page = explorer_html(explorer_data())
     assert len(page.encode()) < 2e6
-    for text in ("How to read it", "impact limit", "mass ratio", "tether length",
-                 "No frozen orbit"):
+    for text in (
+        "How to read it",
+        "impact limit",
+        "mass ratio",
+        "tether length",
+        "No frozen orbit",
+    ):
         assert text in page
     assert "<script src=" not in page

@@ -21,10 +21,23 @@ import time
 
 import pytest
 
-CHROMIUM = next((p for p in (shutil.which("chromium"), "/usr/bin/chromium", shutil.which("chromium-browser"),
-                             shutil.which("google-chrome")) if p and os.path.exists(p)), None)
+CHROMIUM = next(
+    (
+        p
+        for p in (
+            shutil.which("chromium"),
+            "/usr/bin/chromium",
+            shutil.which("chromium-browser"),
+            shutil.which("google-chrome"),
+        )
+        if p and os.path.exists(p)
+    ),
+    None,
+)
 
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None, reason="chromium not installed (apt-get install chromium)"
+)
 
 
 class DevTools:
@@ -38,12 +51,29 @@ class DevTools:
             os.dup2(to_chrome_r, 3)
             os.dup2(from_chrome_w, 4)
 
-        cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-               "--disable-background-networking", "--disable-component-update", "--disable-sync",
-               "--disable-extensions", "--window-size=1200,800", f"--user-data-dir={profile_dir}",
-               "--remote-debugging-pipe", "about:blank"]
-        self.proc = subprocess.Popen(cmd, preexec_fn=child_fds, close_fds=False,
-                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        cmd = [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-extensions",
+            "--window-size=1200,800",
+            f"--user-data-dir={profile_dir}",
+            "--remote-debugging-pipe",
+            "about:blank",
+        ]
+        self.proc = subprocess.Popen(
+            cmd,
+            preexec_fn=child_fds,
+            close_fds=False,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         os.close(to_chrome_r)
         os.close(from_chrome_w)
         self._buf = b""
@@ -65,7 +95,13 @@ class DevTools:
         msg, self._buf = self._buf.split(b"\0", 1)
         return json.loads(msg)
 
-    def send(self, method: str, params: dict | None = None, session: str | None = None, timeout: float = 30) -> dict:
+    def send(
+        self,
+        method: str,
+        params: dict | None = None,
+        session: str | None = None,
+        timeout: float = 30,
+    ) -> dict:
         self._id += 1
         msg = {"id": self._id, "method": method, "params": params or {}}
         if session:
@@ -122,7 +158,9 @@ TRACES = """JSON.stringify(document.getElementById('explorer').data
 
 
 def _eval(dt: DevTools, sid: str, expr: str):
-    r = dt.send("Runtime.evaluate", {"expression": expr, "returnByValue": True, "awaitPromise": True}, sid)
+    r = dt.send(
+        "Runtime.evaluate", {"expression": expr, "returnByValue": True, "awaitPromise": True}, sid
+    )
     if "exceptionDetails" in r:
         raise RuntimeError(r["exceptionDetails"])
     return r["result"].get("value")
@@ -135,7 +173,9 @@ def _errors(events: list[dict]) -> list[str]:
         if meth == "Runtime.exceptionThrown":
             out.append(json.dumps(p.get("exceptionDetails", {}))[:300])
         elif meth == "Runtime.consoleAPICalled" and p.get("type") in ("error", "assert"):
-            out.append(" ".join(str(a.get("value", a.get("description", ""))) for a in p.get("args", [])))
+            out.append(
+                " ".join(str(a.get("value", a.get("description", ""))) for a in p.get("args", []))
+            )
         elif meth == "Log.entryAdded" and p.get("entry", {}).get("level") == "error":
             out.append(p["entry"].get("text", ""))
     return out
@@ -143,12 +183,26 @@ def _errors(events: list[dict]) -> list[str]:
 
 def _click(dt: DevTools, sid: str, element_id: str, fraction: float) -> None:
     """A real mouse click at ``fraction`` of the width of a range input."""
-    box = json.loads(_eval(dt, sid, f"JSON.stringify(document.getElementById('{element_id}')"
-                                    ".getBoundingClientRect())"))
+    box = json.loads(
+        _eval(
+            dt,
+            sid,
+            f"JSON.stringify(document.getElementById('{element_id}').getBoundingClientRect())",
+        )
+    )
     x, y = box["x"] + fraction * box["width"], box["y"] + 0.5 * box["height"]
     for typ in ("mouseMoved", "mousePressed", "mouseReleased"):
-        dt.send("Input.dispatchMouseEvent", {"type": typ, "x": x, "y": y, "button": "left",
-                                             "clickCount": 0 if typ == "mouseMoved" else 1}, sid)
+        dt.send(
+            "Input.dispatchMouseEvent",
+            {
+                "type": typ,
+                "x": x,
+                "y": y,
+                "button": "left",
+                "clickCount": 0 if typ == "mouseMoved" else 1,
+            },
+            sid,
+        )
 
 
 def _wait_change(dt, sid, before):
@@ -167,14 +221,28 @@ def _curve(traces, family):
 
 def test_explorer_renders_and_sliders_change_plot(tmp_path):
     out = tmp_path / "explorer.html"
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "explore", "--out", str(out),
-                        "--length-max-km", "200", "--length-step-km", "10"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "explore",
+            "--out",
+            str(out),
+            "--length-max-km",
+            "200",
+            "--length-step-km",
+            "10",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size < 2e6
     page = out.read_text(encoding="utf-8")
     head = page.split("<body>")[0]
-    assert "src=\"http" not in head  # plotly.js embedded, nothing fetched
+    assert 'src="http' not in head  # plotly.js embedded, nothing fetched
     assert "How to read it" in page and "impact limit" in page
 
     dt = DevTools(str(tmp_path / "profile"))
@@ -190,8 +258,12 @@ def test_explorer_renders_and_sliders_change_plot(tmp_path):
                 break
             time.sleep(0.05)
         before = json.loads(_eval(dt, sid, TRACES))
-        labels = _eval(dt, sid, "JSON.stringify(['xaxis', 'yaxis'].map(function (a) { return "
-                                "document.getElementById('explorer')._fullLayout[a].title.text; }))")
+        labels = _eval(
+            dt,
+            sid,
+            "JSON.stringify(['xaxis', 'yaxis'].map(function (a) { return "
+            "document.getElementById('explorer')._fullLayout[a].title.text; }))",
+        )
         note0 = _eval(dt, sid, "document.getElementById('note').textContent")
         _click(dt, sid, "length", 0.5)
         after_L = _wait_change(dt, sid, before)
@@ -204,8 +276,9 @@ def test_explorer_renders_and_sliders_change_plot(tmp_path):
         if shot:
             import base64
 
-            img = dt.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True},
-                          sid)
+            img = dt.send(
+                "Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True}, sid
+            )
             with open(shot, "wb") as fh:
                 fh.write(base64.b64decode(img["data"]))
         dt.drain(0.3)

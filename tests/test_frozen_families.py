@@ -41,7 +41,9 @@ def test_kozai_condition_without_j2_and_tether(moon_model):
     truth = np.arccos(np.sqrt(0.6 * (1 - e**2)))
     err = np.abs(i[..., 0] - truth)
     assert np.nanmax(np.degrees(err)) < 1e-10
-    np.testing.assert_allclose(i[..., 1], np.broadcast_to(math.pi - truth, i[..., 1].shape), atol=1e-12)
+    np.testing.assert_allclose(
+        i[..., 1], np.broadcast_to(math.pi - truth, i[..., 1].shape), atol=1e-12
+    )
     # and e from i: the Kozai e, whatever a is
     ii = np.radians([40.0, 45.0, 50.0])
     ee = solve("omega90", m, a_km=3 * R, i_rad=ii, length_km=0.0)
@@ -87,6 +89,7 @@ def test_implicit_equation_is_domega_dt_zero(moon_model, family, rng):
 
 # -------------------------------------------------------------- numerical averaging (independent)
 
+
 def _numeric_R(mu, Rp, J2, tether, L, mu_p, rho_p, a, e, i, w, nM=96, nphi=12, nth=48):
     """Triple average of minus the perturbing potentials, by quadrature of the
     unaveraged point-mass / zonal / tidal potentials of tetherdyn.gravity."""
@@ -105,7 +108,9 @@ def _numeric_R(mu, Rp, J2, tether, L, mu_p, rho_p, a, e, i, w, nM=96, nphi=12, n
         Vt = np.mean(np.sum(f * (-mu / d), axis=-1), axis=-1) + mu / rn
     th = np.linspace(0, 2 * np.pi, nth, endpoint=False)
     px, py = rho_p * np.cos(th), rho_p * np.sin(th)
-    Vp = tidal_potential(x[:, None], y[:, None], z[:, None], px[None], py[None], 0.0, mu_p).mean(axis=1)
+    Vp = tidal_potential(x[:, None], y[:, None], z[:, None], px[None], py[None], 0.0, mu_p).mean(
+        axis=1
+    )
     return -np.mean(Vz + Vt + Vp)
 
 
@@ -119,7 +124,9 @@ def test_families_are_fixed_points_of_numerically_averaged_model(family, cable):
     mu, J2 = 4902.801056, 2.032366e-4
     mu_p, rho_p = 398600.4418e3, 384400.0 * 10
     tether = Tether(40.0, 500.0, 500.0, cable)
-    m = SecularModel(mu, R, J2, sigma=tether.sigma, perturber_mu_km3_s2=mu_p, perturber_distance_km=rho_p)
+    m = SecularModel(
+        mu, R, J2, sigma=tether.sigma, perturber_mu_km3_s2=mu_p, perturber_distance_km=rho_p
+    )
     w = 0.0 if family == "omega0" else math.pi / 2
     L = 60.0
     a, e = (1.5 * R, 0.2) if family == "omega0" else (2.5 * R, 0.15)
@@ -148,7 +155,9 @@ def test_families_are_fixed_points_of_numerically_averaged_model(family, cable):
     assert abs(dw2 - dwc) / scale2 < 1e-4
     # closed-form <R> up to a constant: compare differences
     d_num = Rnum(e + 0.02, i + 0.03) - Rnum(e, i)
-    d_cf = disturbing_function(m, a, e + 0.02, i + 0.03, w, L) - disturbing_function(m, a, e, i, w, L)
+    d_cf = disturbing_function(m, a, e + 0.02, i + 0.03, w, L) - disturbing_function(
+        m, a, e, i, w, L
+    )
     assert abs(d_num - d_cf) < 1e-4 * abs(d_cf)
 
 
@@ -174,9 +183,11 @@ def test_nonsingular_partials_complex_step(rng):
         i = rng.uniform(0.2, 3.0)
         L = rng.uniform(0, 100)
         h = 1e-30
-        cs = [disturbing_function_ns(m, a, xi + 1j * h, ze, i, L).imag / h,
-              disturbing_function_ns(m, a, xi, ze + 1j * h, i, L).imag / h,
-              disturbing_function_ns(m, a, xi, ze, i + 1j * h, L).imag / h]
+        cs = [
+            disturbing_function_ns(m, a, xi + 1j * h, ze, i, L).imag / h,
+            disturbing_function_ns(m, a, xi, ze + 1j * h, i, L).imag / h,
+            disturbing_function_ns(m, a, xi, ze, i + 1j * h, L).imag / h,
+        ]
         an = partials_ns(m, a, xi, ze, i, L)
         np.testing.assert_allclose(an, cs, rtol=1e-12, atol=1e-12 * max(map(abs, cs)))
 
@@ -188,8 +199,12 @@ def test_nonsingular_rates_match_classical(rng):
     w = rng.uniform(0, 2 * np.pi, 200)
     de, di, dw, dO = secular_rates(m, a, e, i, w, L)
     dxi, dze, di2, dO2 = rates_ns(m, a, e * np.cos(w), e * np.sin(w), i, L)
-    np.testing.assert_allclose(dxi, np.cos(w) * de - e * np.sin(w) * dw, rtol=1e-9, atol=1e-9 * np.abs(dw).max())
-    np.testing.assert_allclose(dze, np.sin(w) * de + e * np.cos(w) * dw, rtol=1e-9, atol=1e-9 * np.abs(dw).max())
+    np.testing.assert_allclose(
+        dxi, np.cos(w) * de - e * np.sin(w) * dw, rtol=1e-9, atol=1e-9 * np.abs(dw).max()
+    )
+    np.testing.assert_allclose(
+        dze, np.sin(w) * de + e * np.cos(w) * dw, rtol=1e-9, atol=1e-9 * np.abs(dw).max()
+    )
     np.testing.assert_allclose(di2, di, rtol=1e-9, atol=1e-12 * np.abs(dw).max())
     np.testing.assert_allclose(dO2, dO, rtol=1e-9)
 
@@ -209,7 +224,12 @@ def test_fig7_nominal_inclination(moon_model):
 @pytest.mark.parametrize("family", ["omega0", "omega90"])
 def test_solver_returns_every_root(moon_model, family, unknown, rng):
     """Compare the roots with the sign changes of the residual on a dense grid."""
-    ranges = {"a_km": (R * 1.0001, 40 * R), "e": (0.0, 0.999999), "i_rad": (0.0, math.pi), "length_km": (0.0, 3e4)}
+    ranges = {
+        "a_km": (R * 1.0001, 40 * R),
+        "e": (0.0, 0.999999),
+        "i_rad": (0.0, math.pi),
+        "length_km": (0.0, 3e4),
+    }
     grid = np.linspace(*ranges[unknown], 200001)
     n_checked = 0
     for _ in range(40):
@@ -223,7 +243,9 @@ def test_solver_returns_every_root(moon_model, family, unknown, rng):
         roots = roots[(roots >= grid[0]) & (roots <= grid[-1])]
         full = dict(vals)
         full[unknown] = grid
-        res = residual(family, moon_model, full["a_km"], full["e"], full["i_rad"], full["length_km"])
+        res = residual(
+            family, moon_model, full["a_km"], full["e"], full["i_rad"], full["length_km"]
+        )
         # physical range of the unknown
         ok = np.ones_like(grid, bool)
         if unknown in ("a_km", "e"):
@@ -236,8 +258,11 @@ def test_solver_returns_every_root(moon_model, family, unknown, rng):
         # and each root zeroes the residual
         for r_ in roots:
             full[unknown] = r_
-            assert abs(residual(family, moon_model, full["a_km"], full["e"], full["i_rad"], full["length_km"])) \
-                < 1e-8 * moon_model.oblateness_km2(max(L, 100.0))
+            assert abs(
+                residual(
+                    family, moon_model, full["a_km"], full["e"], full["i_rad"], full["length_km"]
+                )
+            ) < 1e-8 * moon_model.oblateness_km2(max(L, 100.0))
         n_checked += len(roots)
     assert n_checked >= 1
 
@@ -266,6 +291,7 @@ def _rhs_classical(m, a, L):
     def f(t, y):
         e, i, w, O = y
         return np.array(secular_rates(m, a, e, i, w, L), dtype=float)
+
     return f
 
 
@@ -274,8 +300,15 @@ def test_frozen_orbit_stays_frozen_10_years(moon_model):
     a, e, L = 2 * R, 0.1, 40.0
     i = solve("omega90", moon_model, a_km=a, e=e, length_km=L)[0]
     y0 = [e, i, math.pi / 2, 0.0]
-    sol = solve_ivp(_rhs_classical(moon_model, a, L), (0, 10 * YEAR), y0, method="DOP853",
-                    rtol=1e-12, atol=1e-14, dense_output=True)
+    sol = solve_ivp(
+        _rhs_classical(moon_model, a, L),
+        (0, 10 * YEAR),
+        y0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+        dense_output=True,
+    )
     assert sol.success
     t = np.linspace(0, 10 * YEAR, 400)
     y = sol.sol(t)
@@ -285,7 +318,14 @@ def test_frozen_orbit_stays_frozen_10_years(moon_model):
     assert abs(y[3, -1]) > 1.0  # the node circulates
     # a non-frozen neighbour drifts by much more
     y0b = [e, i + 0.01, math.pi / 2, 0.0]
-    solb = solve_ivp(_rhs_classical(moon_model, a, L), (0, 1 * YEAR), y0b, method="DOP853", rtol=1e-10, atol=1e-12)
+    solb = solve_ivp(
+        _rhs_classical(moon_model, a, L),
+        (0, 1 * YEAR),
+        y0b,
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-12,
+    )
     assert np.max(np.abs(solb.y[2] - math.pi / 2)) > 1e-3
 
 

@@ -42,13 +42,50 @@ def test_full_field_lifetime_and_cli(systems):
     t_j2 = lifetime_days(SecularModel.from_system(full), a, e, i, 0.0, 0.0)
     assert math.isfinite(t_full) and t_full != pytest.approx(t_j2, rel=1e-6)  # J3..J7 do act
     assert t_full == pytest.approx(t_j2, rel=0.05)  # but the Earth's tide dominates at a = 3R
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "frozen", "lifetime", "--a-km", str(a), "--e", "0.05",
-                        "--i-deg", "80", "--model", "perturber-averaged", "--json"], capture_output=True, text=True,
-                       timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "frozen",
+            "lifetime",
+            "--a-km",
+            str(a),
+            "--e",
+            "0.05",
+            "--i-deg",
+            "80",
+            "--model",
+            "perturber-averaged",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     import json
 
     assert json.loads(r.stdout)["lifetime_days"] == pytest.approx(t_full, rel=1e-6)
-    r = subprocess.run([sys.executable, "-m", "tetherdyn", "frozen", "lifetime", "--a-km", str(a), "--e", "0.05",
-                        "--i-deg", "80", "--model", "perturber-averaged", "--map", "x"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "frozen",
+            "lifetime",
+            "--a-km",
+            str(a),
+            "--e",
+            "0.05",
+            "--i-deg",
+            "80",
+            "--model",
+            "perturber-averaged",
+            "--map",
+            "x",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr

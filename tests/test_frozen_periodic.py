@@ -373,8 +373,16 @@ def test_continuation_in_inclination_inverts_the_e_parametrisation():
     refine at each mean e found along i and get that i back (measured: 7e-10 deg)."""
     system = truncate_zonal(system_preset("moon"), 2)
     tether = make_tether(40.0)
-    fam = continue_family(system, tether, 2 * R, None, 90.0, parameter="i_deg",
-                          values=[51.7, 52.5, 53.5], monodromy=False)
+    fam = continue_family(
+        system,
+        tether,
+        2 * R,
+        None,
+        90.0,
+        parameter="i_deg",
+        values=[51.7, 52.5, 53.5],
+        monodromy=False,
+    )
     assert [round(o.i_deg, 9) for o in fam] == [51.7, 52.5, 53.5]
     assert fam[0].e < fam[1].e < fam[2].e  # e grows with i on this branch (first order too)
     for o in fam:

@@ -18,11 +18,17 @@ from tetherdyn.frozen import SecularModel, secular_rates, solve
 from tetherdyn.frozen.design import design_length
 from tetherdyn.frozen.finder import EngineRates, find_frozen, ns_from_vectors, vectors_from_ns
 from tetherdyn.frozen.lifetime import lifetime_days, lifetime_map
-from tetherdyn.frozen.loci import (eccentricity_curves, inclination_ranges, locus_fixed_a, locus_fixed_length,
-                                   save_dataset, section_v_checks)
-from tetherdyn.plotting.loci import plot_loci
+from tetherdyn.frozen.loci import (
+    eccentricity_curves,
+    inclination_ranges,
+    locus_fixed_a,
+    locus_fixed_length,
+    save_dataset,
+    section_v_checks,
+)
 from tetherdyn.frozen.secular import rates_ns
 from tetherdyn.frozen.stability import family_stability, stability
+from tetherdyn.plotting.loci import plot_loci
 
 R = 1738.0
 
@@ -49,7 +55,9 @@ def test_section_v_claims(m):
 
 
 def test_locus_datasets_roundtrip_and_plot(m, tmp_path):
-    A = locus_fixed_length("omega90", m, 40.0, e=np.linspace(0, 0.5, 11), i_deg=np.linspace(30, 70, 41))
+    A = locus_fixed_length(
+        "omega90", m, 40.0, e=np.linspace(0, 0.5, 11), i_deg=np.linspace(30, 70, 41)
+    )
     B = locus_fixed_a("omega90", m, 2 * R, e=np.linspace(0, 0.5, 11), i_deg=np.linspace(30, 70, 41))
     # each locus point is on the family: re-solve for another unknown
     k = np.argwhere(np.isfinite(A["a_km"].values))[5]
@@ -73,7 +81,9 @@ def test_inclination_range_limits(m):
     ds = inclination_ranges(m.replace(perturber_mu_km3_s2=0.0), [0.0, 40.0], n_a=20, n_e=20)
     crit = math.degrees(math.acos(1 / math.sqrt(5)))
     for v in ds.data_vars:  # omega = 0: one band [i_min, 180 - i_min] about 90 deg
-        np.testing.assert_allclose(ds[v].values, 180 - crit if v == "omega0_i_max_deg" else crit, atol=1e-9)
+        np.testing.assert_allclose(
+            ds[v].values, 180 - crit if v == "omega0_i_max_deg" else crit, atol=1e-9
+        )
         assert ds[v].attrs["units"] == "deg" and ds[v].attrs["long_name"]
 
 
@@ -84,14 +94,24 @@ def test_stability_classification_against_integration(m):
     i = solve("omega90", m, a_km=a, e=e, length_km=L)[0]
     st = family_stability("omega90", m, a, e, i, L)[0]
     assert st.kind == "centre" and math.isfinite(st.libration_period_days)
-    assert abs(np.sort(np.abs(st.eigenvalues))[0]) < 1e-6 * np.max(np.abs(st.eigenvalues))  # H_z conserved
+    assert abs(np.sort(np.abs(st.eigenvalues))[0]) < 1e-6 * np.max(
+        np.abs(st.eigenvalues)
+    )  # H_z conserved
     # integrate a small displacement in e and measure the period of e(t)
     T = 3 * st.libration_period_days * 86400
 
     def f(t, y):
         return np.array(secular_rates(m, a, y[0], y[1], y[2], L)[:3])
 
-    sol = solve_ivp(f, (0, T), [e + 1e-4, i, math.pi / 2], method="DOP853", rtol=1e-11, atol=1e-14, dense_output=True)
+    sol = solve_ivp(
+        f,
+        (0, T),
+        [e + 1e-4, i, math.pi / 2],
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-14,
+        dense_output=True,
+    )
     t = np.linspace(0, T, 20001)
     de = sol.sol(t)[0] - e
     assert np.max(np.abs(de)) < 5e-4  # bounded
@@ -118,13 +138,18 @@ def test_engine_rates_match_closed_forms_far_perturber():
     engine's fixed points."""
     s = system_preset("moon")
     pr = s.primary.with_zonal(s.primary.zonal[:1])
-    pt = dataclasses.replace(s.perturber, mu_km3_s2=s.perturber.mu_km3_s2 * 1e3,
-                             distance_km=s.perturber.distance_km * 10)
+    pt = dataclasses.replace(
+        s.perturber, mu_km3_s2=s.perturber.mu_km3_s2 * 1e3, distance_km=s.perturber.distance_km * 10
+    )
     s2 = dataclasses.replace(s, primary=pr, perturber=pt)
     t = Tether(40.0)
     er = EngineRates(s2, t)
     mm = SecularModel.from_system(s2, tether=t)
-    for a, xi, ze, i in [(2 * R, 0.0, 0.1, 0.9), (3 * R, 0.05, -0.02, 1.3), (1.5 * R, 0.2, 0.1, 2.0)]:
+    for a, xi, ze, i in [
+        (2 * R, 0.0, 0.1, 0.9),
+        (3 * R, 0.05, -0.02, 1.3),
+        (1.5 * R, 0.2, 0.1, 2.0),
+    ]:
         got = np.array(er(a, xi, ze, i))
         ref = np.array(rates_ns(mm, a, xi, ze, i, 40.0))
         assert np.max(np.abs(got - ref)) < 1e-5 * np.max(np.abs(ref))
@@ -179,32 +204,85 @@ def test_lifetime_single_and_map(m):
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "tetherdyn", "frozen", *args], capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "tetherdyn", "frozen", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 def test_cli_solve_json_shape():
-    r = _cli("solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40", "--json")
+    r = _cli(
+        "solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40", "--json"
+    )
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert set(["a_km", "e", "length_km", "i_deg", "family", "sigma"]) <= set(out)
     assert isinstance(out["i_deg"], list) and len(out["i_deg"]) == 2
-    assert abs(out["i_deg"][0] - 51.601812) < 0.1 and abs(out["i_deg"][0] + out["i_deg"][1] - 180) < 1e-9
-    r = _cli("solve", "--argp-deg", "0", "--a-km", "3476", "--e", "0.3", "--i-deg", "85", "--json",
-             "--mass1-kg", "500", "--mass2-kg", "500", "--cable-mass-kg", "200")
+    assert (
+        abs(out["i_deg"][0] - 51.601812) < 0.1
+        and abs(out["i_deg"][0] + out["i_deg"][1] - 180) < 1e-9
+    )
+    r = _cli(
+        "solve",
+        "--argp-deg",
+        "0",
+        "--a-km",
+        "3476",
+        "--e",
+        "0.3",
+        "--i-deg",
+        "85",
+        "--json",
+        "--mass1-kg",
+        "500",
+        "--mass2-kg",
+        "500",
+        "--cable-mass-kg",
+        "200",
+    )
     out = json.loads(r.stdout)
     assert isinstance(out["length_km"], list) and out["sigma"] < 0.25
 
 
-@pytest.mark.parametrize("args", [
-    ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"],                       # two unknowns
-    ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--i-deg", "50", "--length-km", "4"],  # none
-    ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "1.5", "--length-km", "40"],
-    ["solve", "--argp-deg", "90", "--a-km", "1000", "--e", "0.1", "--length-km", "40"],
-    ["solve", "--argp-deg", "45", "--a-km", "3476", "--e", "0.1", "--length-km", "40"],
-    ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "-4"],
-    ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "4", "--mass1-kg", "-1"],
-    ["lifetime", "--a-km", "3476", "--e", "0.9", "--i-deg", "50"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"],  # two unknowns
+        [
+            "solve",
+            "--argp-deg",
+            "90",
+            "--a-km",
+            "3476",
+            "--e",
+            "0.1",
+            "--i-deg",
+            "50",
+            "--length-km",
+            "4",
+        ],  # none
+        ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "1.5", "--length-km", "40"],
+        ["solve", "--argp-deg", "90", "--a-km", "1000", "--e", "0.1", "--length-km", "40"],
+        ["solve", "--argp-deg", "45", "--a-km", "3476", "--e", "0.1", "--length-km", "40"],
+        ["solve", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "-4"],
+        [
+            "solve",
+            "--argp-deg",
+            "90",
+            "--a-km",
+            "3476",
+            "--e",
+            "0.1",
+            "--length-km",
+            "4",
+            "--mass1-kg",
+            "-1",
+        ],
+        ["lifetime", "--a-km", "3476", "--e", "0.9", "--i-deg", "50"],
+    ],
+)
 def test_cli_bad_input_exit_2(args):
     r = _cli(*args)
     assert r.returncode == 2
@@ -212,13 +290,37 @@ def test_cli_bad_input_exit_2(args):
 
 
 def test_cli_locus_and_tools(tmp_path):
-    r = _cli("locus", "--argp-deg", "0", "--length-km", "40", "--out", str(tmp_path / "loc"), "--json")
+    r = _cli(
+        "locus", "--argp-deg", "0", "--length-km", "40", "--out", str(tmp_path / "loc"), "--json"
+    )
     assert r.returncode == 0, r.stderr
     files = json.loads(r.stdout)["files"]
     assert any(f.endswith(".png") for f in files) and any(f.endswith(".csv") for f in files)
-    r = _cli("find", "--a-km", "1838", "--i-deg", "80", "--length-km", "10", "--backend", "closed", "--json")
+    r = _cli(
+        "find",
+        "--a-km",
+        "1838",
+        "--i-deg",
+        "80",
+        "--length-km",
+        "10",
+        "--backend",
+        "closed",
+        "--json",
+    )
     assert r.returncode == 0 and json.loads(r.stdout)["orbits"]
-    r = _cli("design", "--argp-deg", "90", "--a-km", "3476", "--i-deg", "51.7", "--e-target", "0.05", "--json")
+    r = _cli(
+        "design",
+        "--argp-deg",
+        "90",
+        "--a-km",
+        "3476",
+        "--i-deg",
+        "51.7",
+        "--e-target",
+        "0.05",
+        "--json",
+    )
     assert r.returncode == 0 and json.loads(r.stdout)["for_e_target"]["length_km"]
     r = _cli("lifetime", "--a-km", "5214", "--e", "0.05", "--i-deg", "80", "--json")
     assert r.returncode == 0 and json.loads(r.stdout)["lifetime_days"] > 100
@@ -247,19 +349,52 @@ def test_cli_locus_order_2_meets_the_periodic_orbit(tmp_path):
     e = 0.1, where the first order is 0.14 deg off (issue 8)."""
     import xarray as xr
 
-    r = _cli("locus", "--argp-deg", "90", "--length-km", "40", "--a-km", "3476", "--order", "2",
-             "--out", str(tmp_path / "loc"), "--json")
+    r = _cli(
+        "locus",
+        "--argp-deg",
+        "90",
+        "--length-km",
+        "40",
+        "--a-km",
+        "3476",
+        "--order",
+        "2",
+        "--out",
+        str(tmp_path / "loc"),
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     assert str(tmp_path / "loc_second_order.nc") in json.loads(r.stdout)["files"]
     with xr.open_dataset(tmp_path / "loc_second_order.nc") as ds:
         row = ds.sel(a_over_R=2.0, root=0).sel(e=0.1, method="nearest")
         assert float(row["e"]) == pytest.approx(0.1)
         i1, i2 = float(row["i_first_deg"]), float(row["i_second_deg"])
-    r = _cli("refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "40",
-             "--zonal-degree", "2", "--json")
+    r = _cli(
+        "refine",
+        "--argp-deg",
+        "90",
+        "--a-km",
+        "3476",
+        "--e",
+        "0.1",
+        "--length-km",
+        "40",
+        "--zonal-degree",
+        "2",
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     ref = json.loads(r.stdout)
     assert abs(i2 - ref["i_deg"]) < 0.01 and abs(i1 - ref["i_deg"]) > 0.1
-    r = _cli("locus", "--argp-deg", "90", "--order", "2", "--perturber", "none",
-             "--out", str(tmp_path / "none"))
+    r = _cli(
+        "locus",
+        "--argp-deg",
+        "90",
+        "--order",
+        "2",
+        "--perturber",
+        "none",
+        "--out",
+        str(tmp_path / "none"),
+    )
     assert r.returncode == 2 and "perturber" in r.stderr and not list(tmp_path.glob("none*"))

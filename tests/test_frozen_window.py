@@ -11,8 +11,20 @@ from tetherdyn.cli import main
 from tetherdyn.frozen.window import flyable_window_start, full_model_window_means, refine_window
 
 EPOCH = "2030-01-01T00:00:00"
-BASE = ["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1", "--length-km", "0",
-        "--zonal-degree", "2"]
+BASE = [
+    "frozen",
+    "refine",
+    "--argp-deg",
+    "90",
+    "--a-km",
+    "3476",
+    "--e",
+    "0.1",
+    "--length-km",
+    "0",
+    "--zonal-degree",
+    "2",
+]
 
 
 @pytest.mark.slow
@@ -35,13 +47,22 @@ def test_window_refinement_beats_the_design_start_and_holds_in_the_full_model():
     assert np.degrees(np.max(np.abs(f["argp"] - w_avg))) < 0.02
 
 
-@pytest.mark.parametrize("extra,msg", [
-    (["--ephemeris", "de421", "--duration-days", "30"], "--epoch"),
-    (["--ephemeris", "de421", "--epoch", EPOCH, "--duration-days", "30", "--bodies", "mars"], "--bodies"),
-    (["--ephemeris", "de421", "--epoch", "2199-12-01T00:00:00", "--duration-days", "90"], "span"),
-    (["--ephemeris", "de421", "--epoch", "tomorrow", "--duration-days", "30"], "epoch"),
-    (["--ephemeris", "de421", "--epoch", EPOCH, "--duration-days", "-3"], "duration"),
-])
+@pytest.mark.parametrize(
+    "extra,msg",
+    [
+        (["--ephemeris", "de421", "--duration-days", "30"], "--epoch"),
+        (
+            ["--ephemeris", "de421", "--epoch", EPOCH, "--duration-days", "30", "--bodies", "mars"],
+            "--bodies",
+        ),
+        (
+            ["--ephemeris", "de421", "--epoch", "2199-12-01T00:00:00", "--duration-days", "90"],
+            "span",
+        ),
+        (["--ephemeris", "de421", "--epoch", "tomorrow", "--duration-days", "30"], "epoch"),
+        (["--ephemeris", "de421", "--epoch", EPOCH, "--duration-days", "-3"], "duration"),
+    ],
+)
 def test_cli_window_errors_are_one_line(extra, msg, capsys):
     assert main([*BASE, *extra]) == 2
     err = capsys.readouterr().err
@@ -50,8 +71,20 @@ def test_cli_window_errors_are_one_line(extra, msg, capsys):
 
 @pytest.mark.slow
 def test_cli_window_json(capsys):
-    rc = main([*BASE, "--json", "--ephemeris", "de421", "--epoch", EPOCH, "--duration-days", "20",
-               "--bodies", "earth"])
+    rc = main(
+        [
+            *BASE,
+            "--json",
+            "--ephemeris",
+            "de421",
+            "--epoch",
+            EPOCH,
+            "--duration-days",
+            "20",
+            "--bodies",
+            "earth",
+        ]
+    )
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     w = out["window"]

@@ -5,7 +5,16 @@ import math
 import numpy as np
 import pytest
 
-from tetherdyn import FullPropagator, InitialState, Primary, System, Tether, initial_state, moon, output_grid
+from tetherdyn import (
+    FullPropagator,
+    InitialState,
+    Primary,
+    System,
+    Tether,
+    initial_state,
+    moon,
+    output_grid,
+)
 from tetherdyn.attitude import rod_state
 
 from .conftest import R_MOON, fig7_elements
@@ -73,7 +82,9 @@ def test_short_tether_limit_is_point_mass_orbit(moon_earth):
     """L -> 0: the CoM follows the point-mass orbit; the deviation scales like L^2."""
     el = fig7_elements()
     grid = output_grid(3 * DAY, 3600.0)
-    pm = FullPropagator(moon_earth, None, rtol=1e-14).propagate(initial_state(moon_earth, *el), grid)
+    pm = FullPropagator(moon_earth, None, rtol=1e-14).propagate(
+        initial_state(moon_earth, *el), grid
+    )
     dev = []
     for L in (2.0, 1.0):
         tt = Tether.from_period(L, 600.0)
@@ -88,7 +99,10 @@ def test_tolerance_convergence_of_final_state(moon_earth, fig7_tether):
     s0 = initial_state(moon_earth, *fig7_elements(), fig7_tether, phi1_rad=0.2)
     grid = output_grid(5 * DAY, 5 * DAY)
     tols = (1e-5, 1e-6, 1e-7, 1e-13, 1e-15)
-    finals = {tol: FullPropagator(moon_earth, fig7_tether, rtol=tol).propagate(s0, grid).r_km[-1] for tol in tols}
+    finals = {
+        tol: FullPropagator(moon_earth, fig7_tether, rtol=tol).propagate(s0, grid).r_km[-1]
+        for tol in tols
+    }
     ref = finals[1e-15]
     errs = [np.linalg.norm(finals[t] - ref) for t in tols[:-1]]
     # coarse tolerances: the error falls with the tolerance and stays below it
@@ -114,8 +128,9 @@ def test_impact_event_stops_the_run():
     assert abs(lowest - R) < 1e-3
     assert np.all(np.diff(tr.t_s) > 0)
     # the point mass reaches the surface later than the tether's lowest point would
-    pm = FullPropagator(sysm, None, rtol=1e-12).propagate(InitialState(s0.r_km, s0.v_km_s),
-                                                          output_grid(3600.0, 10.0))
+    pm = FullPropagator(sysm, None, rtol=1e-12).propagate(
+        InitialState(s0.r_km, s0.v_km_s), output_grid(3600.0, 10.0)
+    )
     assert pm.termination == "impact" and pm.t_event_s > tr.t_event_s
     assert np.linalg.norm(pm.r_km[-1]) == pytest.approx(R, abs=1e-6)
 
@@ -133,7 +148,9 @@ def test_slack_event_matches_planar_rod_libration():
     a = 2 * R_MOON
     n = math.sqrt(sysm.primary.mu_km3_s2 / a**3)
     tt = Tether(4.0, spin_rate_rad_s=n)
-    s0 = initial_state(sysm, a, 0.0, 0.0, 0.0, 0.0, 0.0, tt, phi1_rad=math.pi)  # h = -z: retrograde spin
+    s0 = initial_state(
+        sysm, a, 0.0, 0.0, 0.0, 0.0, 0.0, tt, phi1_rad=math.pi
+    )  # h = -z: retrograde spin
     tr = FullPropagator(sysm, tt, rtol=1e-13).propagate(s0, output_grid(86400.0, 60.0))
     assert tr.termination == "slack"
 
@@ -141,12 +158,20 @@ def test_slack_event_matches_planar_rod_libration():
         return (y[1] + n) ** 2 + n**2 * (3 * math.cos(y[0]) ** 2 - 1)
 
     tension.terminal = True
-    ref = solve_ivp(lambda t, y: [y[1], -1.5 * n**2 * math.sin(2 * y[0])], (0, 86400.0), [0.0, -2 * n],
-                    events=tension, rtol=1e-12, atol=1e-14)
+    ref = solve_ivp(
+        lambda t, y: [y[1], -1.5 * n**2 * math.sin(2 * y[0])],
+        (0, 86400.0),
+        [0.0, -2 * n],
+        events=tension,
+        rtol=1e-12,
+        atol=1e-14,
+    )
     t_ref = ref.t_events[0][0]
     assert tr.t_event_s == pytest.approx(t_ref, rel=1e-4)
     T1, T2 = tr.tensions_n()
-    assert min(T1[-1], T2[-1]) == pytest.approx(0.0, abs=1e-9 * tt.centrifugal_tension_n()[0] + 1e-12)
+    assert min(T1[-1], T2[-1]) == pytest.approx(
+        0.0, abs=1e-9 * tt.centrifugal_tension_n()[0] + 1e-12
+    )
     assert np.all(T1[:-1] > 0) and np.all(T2[:-1] > 0)
 
 
@@ -177,7 +202,9 @@ def test_fixed_attitude_mode_holds_the_rotation_plane(moon_earth, fig7_tether):
     """attitude = "fixed": h and |w| constant; the same forces (equal to the free run at t = 0+)."""
     s0 = initial_state(moon_earth, *fig7_elements(), fig7_tether, phi1_rad=0.3, phi2_rad=0.1)
     grid = output_grid(10 * DAY, 3600.0)
-    fixed = FullPropagator(moon_earth, fig7_tether, rtol=1e-13, attitude="fixed").propagate(s0, grid)
+    fixed = FullPropagator(moon_earth, fig7_tether, rtol=1e-13, attitude="fixed").propagate(
+        s0, grid
+    )
     free = FullPropagator(moon_earth, fig7_tether, rtol=1e-13).propagate(s0, grid)
     assert fixed.termination == "end"
     assert np.max(np.linalg.norm(fixed.h - fixed.h[0], axis=1)) < 1e-14

@@ -3,8 +3,13 @@
 import numpy as np
 import pytest
 
-from tetherdyn.gravity import (legendre_polynomials, tidal_acceleration, tidal_potential, zonal_acceleration,
-                               zonal_potential)
+from tetherdyn.gravity import (
+    legendre_polynomials,
+    tidal_acceleration,
+    tidal_potential,
+    zonal_acceleration,
+    zonal_potential,
+)
 
 
 def _fd_gradient(f, x, h):
@@ -33,8 +38,9 @@ def test_zonal_acceleration_is_minus_gradient_of_potential(degree, rng):
             cs[k] = -zonal_potential(*xc, mu, R, J).imag / 1e-30
         assert np.allclose(g, cs, rtol=0, atol=1e-14 * np.linalg.norm(g))
         g_harm = g - np.array(zonal_acceleration(*x, mu, R, []))
-        assert np.allclose(g_harm, cs + mu * x / np.linalg.norm(x) ** 3, rtol=0,
-                           atol=1e-9 * np.linalg.norm(g_harm))
+        assert np.allclose(
+            g_harm, cs + mu * x / np.linalg.norm(x) ** 3, rtol=0, atol=1e-9 * np.linalg.norm(g_harm)
+        )
         # and a plain 4th-order finite difference agrees to its own accuracy
         fd = -_fd_gradient(lambda a, b, c: zonal_potential(a, b, c, mu, R, J), x, 0.05)
         assert np.allclose(g, fd, rtol=0, atol=1e-9 * np.linalg.norm(g))
@@ -47,7 +53,9 @@ def test_legendre_against_numpy():
         c = np.zeros(n + 1)
         c[n] = 1
         assert np.allclose(P[n], np.polynomial.legendre.legval(z, c), atol=1e-13)
-        assert np.allclose(dP[n], np.polynomial.legendre.legval(z, np.polynomial.legendre.legder(c)), atol=1e-11)
+        assert np.allclose(
+            dP[n], np.polynomial.legendre.legval(z, np.polynomial.legendre.legder(c)), atol=1e-11
+        )
 
 
 def test_j2_against_textbook_formula(rng):
@@ -55,11 +63,13 @@ def test_j2_against_textbook_formula(rng):
     x, y, z = 7000.0, -1200.0, 3000.0
     r = np.sqrt(x * x + y * y + z * z)
     k = 1.5 * J2 * mu * R**2 / r**5
-    ref = np.array([
-        -mu * x / r**3 + k * x * (5 * z**2 / r**2 - 1),
-        -mu * y / r**3 + k * y * (5 * z**2 / r**2 - 1),
-        -mu * z / r**3 + k * z * (5 * z**2 / r**2 - 3),
-    ])
+    ref = np.array(
+        [
+            -mu * x / r**3 + k * x * (5 * z**2 / r**2 - 1),
+            -mu * y / r**3 + k * y * (5 * z**2 / r**2 - 1),
+            -mu * z / r**3 + k * z * (5 * z**2 / r**2 - 3),
+        ]
+    )
     assert np.allclose(zonal_acceleration(x, y, z, mu, R, [J2]), ref, rtol=1e-14, atol=0)
 
 

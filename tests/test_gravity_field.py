@@ -47,8 +47,13 @@ H = 1e-30  # complex step [km]
 
 def _points():
     rng = np.random.default_rng(10)
-    pts = [np.array([0.0, 0.0, 1740.0]), np.array([0.0, 0.0, -1745.0]), np.array([0.0, 1e-12, 1800.0]),
-           np.array([1750.0, 0.0, 0.0]), np.array([0.0, -1760.0, 0.0])]
+    pts = [
+        np.array([0.0, 0.0, 1740.0]),
+        np.array([0.0, 0.0, -1745.0]),
+        np.array([0.0, 1e-12, 1800.0]),
+        np.array([1750.0, 0.0, 0.0]),
+        np.array([0.0, -1760.0, 0.0]),
+    ]
     for _ in range(12):
         d = rng.normal(size=3)
         pts.append(d / np.linalg.norm(d) * rng.uniform(1738.5, 3500.0))
@@ -121,7 +126,9 @@ def test_iau_rotation_matrix_and_phases():
     a, d, W = angles_rad(t, ph)
     a_ref, d_ref, W_ref = iau_moon_angles_deg(jd + t / 86400.0)
     wrap = (np.degrees(W) - W_ref + 180.0) % 360.0 - 180.0
-    assert np.allclose(np.degrees(a), a_ref, atol=1e-10) and np.allclose(np.degrees(d), d_ref, atol=1e-10)
+    assert np.allclose(np.degrees(a), a_ref, atol=1e-10) and np.allclose(
+        np.degrees(d), d_ref, atol=1e-10
+    )
     assert np.all(np.abs(wrap) < 1e-8)
     B = np.array(icrf_to_body(a[1], d[1], W[1]))
     assert np.allclose(B @ B.T, np.eye(3), atol=1e-15) and np.linalg.det(B) == pytest.approx(1.0)
@@ -133,8 +140,9 @@ def test_iau_rotation_matrix_and_phases():
 
 
 def _real_system(degree, order, bodies=("earth", "sun"), epoch="2030-06-01T00:00:00"):
-    pr = dataclasses.replace(moon(), harmonics=lp165p(degree, order), orientation="iau",
-                             orientation_epoch=epoch)
+    pr = dataclasses.replace(
+        moon(), harmonics=lp165p(degree, order), orientation="iau", orientation_epoch=epoch
+    )
     return System(pr, EphemerisPerturber(epoch=epoch, bodies=bodies))
 
 
@@ -191,7 +199,9 @@ def test_de421_principal_axis_orientation_compiled_equals_numpy():
     epoch = "2030-06-01T00:00:00"
     pert = EphemerisPerturber(epoch=epoch, bodies=("earth",))
     assert pert.fit_error_km(7, body="librations") < 1e-10  # rad
-    pr = dataclasses.replace(moon(), harmonics=lp165p(6, 6), orientation="de421", orientation_epoch=epoch)
+    pr = dataclasses.replace(
+        moon(), harmonics=lp165p(6, 6), orientation="de421", orientation_epoch=epoch
+    )
     sysm = System(pr, pert)
     st = structure_of(sysm, None)
     V, eqs, _ = build_equations(st)
@@ -209,13 +219,36 @@ def test_de421_principal_axis_orientation_compiled_equals_numpy():
 
 
 # values recorded on the main branch (commit 3b1e55d) before the whole field existed
-MAIN_PM = [-517.3263313857644, -1295.6173460456223, -1306.048222426214, 1.50078481860495,
-           -0.03279143608169185, -0.5445989443469827]
-MAIN_TETHER = [-1968.8595534955907, 1559.9654354843037, 1966.992149617498, -1.0586617213158112,
-               -0.45711951519186594, -0.577402583250824, -0.5958237525363529, 0.7922076099749352,
-               0.13191345121442288, -0.008364004600653127, -0.0063207261720800295, 0.00018083649906409439]
-MAIN_DE421 = [-986.7709299421609, 900.6630835548054, 1353.8058332251906, -1.3380839576467016,
-              -0.7648013847287295, -0.4460036946491056]
+MAIN_PM = [
+    -517.3263313857644,
+    -1295.6173460456223,
+    -1306.048222426214,
+    1.50078481860495,
+    -0.03279143608169185,
+    -0.5445989443469827,
+]
+MAIN_TETHER = [
+    -1968.8595534955907,
+    1559.9654354843037,
+    1966.992149617498,
+    -1.0586617213158112,
+    -0.45711951519186594,
+    -0.577402583250824,
+    -0.5958237525363529,
+    0.7922076099749352,
+    0.13191345121442288,
+    -0.008364004600653127,
+    -0.0063207261720800295,
+    0.00018083649906409439,
+]
+MAIN_DE421 = [
+    -986.7709299421609,
+    900.6630835548054,
+    1353.8058332251906,
+    -1.3380839576467016,
+    -0.7648013847287295,
+    -0.4460036946491056,
+]
 
 
 def test_zonal_default_reproduces_main_bit_for_bit():
@@ -224,7 +257,9 @@ def test_zonal_default_reproduces_main_bit_for_bit():
     tr = FullPropagator(sysm, None, rtol=1e-12).propagate(s0, np.linspace(0, 86400, 5))
     assert list(np.r_[tr.r_km[-1], tr.v_km_s[-1]]) == MAIN_PM
     tt = Tether(40.0, 500.0, 500.0, 0.0, spin_rate_rad_s=2 * math.pi / 600)
-    s1 = initial_state(sysm, 3476.0, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.1)
+    s1 = initial_state(
+        sysm, 3476.0, 0.1, math.radians(51.6), 0.0, math.pi / 2, 0.0, tt, phi1_rad=0.1
+    )
     tr = FullPropagator(sysm, tt, rtol=1e-12).propagate(s1, np.linspace(0, 20000, 3))
     assert list(np.r_[tr.r_km[-1], tr.v_km_s[-1], tr.u[-1], tr.w[-1]]) == MAIN_TETHER
     se = System(sysm.primary, EphemerisPerturber(epoch="2031-05-01T00:00:00"))
@@ -239,7 +274,9 @@ def test_sun_tide_and_ephemeris_fit():
     assert 1.46e8 < d_sun < 1.53e8  # about 1 au
     # the Sun's tide at 100 km altitude: mu_s r / d^3 ~ 7e-11 km/s^2, 1/180 of the Earth's
     r = np.array([1838.0, 0.0, 0.0])
-    gs = np.linalg.norm(tidal_acceleration(*r, *p.body_position_km("sun", 0.0), p.body_mu_km3_s2("sun")))
+    gs = np.linalg.norm(
+        tidal_acceleration(*r, *p.body_position_km("sun", 0.0), p.body_mu_km3_s2("sun"))
+    )
     ge = np.linalg.norm(tidal_acceleration(*r, *p.body_position_km("earth", 0.0), p.mu_km3_s2))
     assert 3e-11 < gs < 2e-10 and 80 < ge / gs < 400
 
@@ -278,24 +315,27 @@ def test_scenario_keys_run_and_round_trip(tmp_path):
     assert np.all(np.isfinite(tr.energy_per_mass()))
 
 
-@pytest.mark.parametrize("old,new,msg", [
-    ('field = "lp165p"', 'field = "grail"', "field"),
-    ("degree = 8", "degree = 166", "degree"),
-    ("degree = 8", "degree = 1", "degree"),
-    ("degree = 8", "degree = 8.0", "integer"),
-    ("order = 8", "order = 9", "order"),
-    ("order = 8", "order = -1", "order"),
-    ('orientation = "iau"', 'orientation = "pa"', "orientation"),
-    ('orientation = "iau"', 'orientation = "mean-equator"', "iau"),
-    ('field = "lp165p"', 'zonal = [2e-4]', "field"),
-    ('field = "lp165p"', 'field = "lp165p"\nzonal = [2e-4]', "zonal or field"),
-    ('bodies = ["earth", "sun"]', 'bodies = ["earth", "mars"]', "bodies"),
-    ('bodies = ["earth", "sun"]', 'bodies = []', "bodies"),
-    ('bodies = ["earth", "sun"]', 'bodies = ["sun", "sun"]', "bodies"),
-    ('bodies = ["earth", "sun"]', 'bodies = "sun"', "bodies"),
-    ('epoch = "2030-01-01T00:00:00"', 'epoch = "2030-13-01"', "epoch"),
-    ('preset = "moon"', 'preset = "europa"', "Moon"),
-])
+@pytest.mark.parametrize(
+    "old,new,msg",
+    [
+        ('field = "lp165p"', 'field = "grail"', "field"),
+        ("degree = 8", "degree = 166", "degree"),
+        ("degree = 8", "degree = 1", "degree"),
+        ("degree = 8", "degree = 8.0", "integer"),
+        ("order = 8", "order = 9", "order"),
+        ("order = 8", "order = -1", "order"),
+        ('orientation = "iau"', 'orientation = "pa"', "orientation"),
+        ('orientation = "iau"', 'orientation = "mean-equator"', "iau"),
+        ('field = "lp165p"', "zonal = [2e-4]", "field"),
+        ('field = "lp165p"', 'field = "lp165p"\nzonal = [2e-4]', "zonal or field"),
+        ('bodies = ["earth", "sun"]', 'bodies = ["earth", "mars"]', "bodies"),
+        ('bodies = ["earth", "sun"]', "bodies = []", "bodies"),
+        ('bodies = ["earth", "sun"]', 'bodies = ["sun", "sun"]', "bodies"),
+        ('bodies = ["earth", "sun"]', 'bodies = "sun"', "bodies"),
+        ('epoch = "2030-01-01T00:00:00"', 'epoch = "2030-13-01"', "epoch"),
+        ('preset = "moon"', 'preset = "europa"', "Moon"),
+    ],
+)
 def test_scenario_bad_values_one_line_errors(old, new, msg):
     text = BASE.replace(old, new, 1)
     with pytest.raises(InputError) as exc:
@@ -307,7 +347,9 @@ def test_de421_orientation_key():
     sc = scn.loads(BASE.replace('orientation = "iau"', 'orientation = "de421"'))
     assert sc.primary.orientation == "de421" and scn.loads(scn.dumps(sc)) == sc
     text = BASE.replace('orientation = "iau"', 'orientation = "de421"').replace(
-        'ephemeris = "de421"\nbodies = ["earth", "sun"]\nepoch = "2030-01-01T00:00:00"', 'preset = "none"')
+        'ephemeris = "de421"\nbodies = ["earth", "sun"]\nepoch = "2030-01-01T00:00:00"',
+        'preset = "none"',
+    )
     with pytest.raises(InputError, match="needs \\[perturber\\] ephemeris"):
         scn.loads(text)
 

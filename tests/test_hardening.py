@@ -688,9 +688,21 @@ def test_kill_9_of_a_sweep_leaves_no_orphans(tmp_path):
     )
     (tmp_path / "w.toml").write_text(slow.replace("[40.0, 50.0]", "[20.0, 30.0, 40.0, 50.0]"))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "tetherdyn", "sweep", str(tmp_path / "w.toml"), "--out",
-         str(tmp_path / "w.nc"), "--workers", "2", "--no-progress"],
-        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True,
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "sweep",
+            str(tmp_path / "w.toml"),
+            "--out",
+            str(tmp_path / "w.nc"),
+            "--workers",
+            "2",
+            "--no-progress",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
     )
     line = proc.stdout.readline()  # the pool is about to start
     assert b"process pool" in line

@@ -24,8 +24,9 @@ def test_real_earth_lifetime_close_to_the_idealised_one_and_node_dependent():
     ideal = lifetime_map(SecularModel.moon(), a, 0.1, math.pi / 2, [80.0], [0.0])
     t_real, t_ideal = float(real.lifetime_days[0, 0]), float(ideal.lifetime_days[0, 0])
     assert np.isfinite(t_real) and t_real == pytest.approx(t_ideal, rel=0.1)  # 375.6 vs 392.1 d
-    other = lifetime_map_real(p, a, 0.1, 90.0, [80.0], [0.0], EPOCH, raan_deg=180.0,
-                              bodies=("earth",))
+    other = lifetime_map_real(
+        p, a, 0.1, 90.0, [80.0], [0.0], EPOCH, raan_deg=180.0, bodies=("earth",)
+    )
     assert abs(float(other.lifetime_days[0, 0]) - t_real) > 1.0  # the node now matters
     assert real.attrs["epoch"] == EPOCH and real.attrs["time_scale"] == "TDB"
 
@@ -42,8 +43,22 @@ def test_cli_lifetime_with_the_ephemeris(tmp_path, capsys):
 
     from tetherdyn.cli import main
 
-    argv = ["frozen", "lifetime", "--a-km", "1838", "--e", "0.01", "--argp-deg", "90",
-            "--max-days", "400", "--ephemeris", "de421", "--epoch", EPOCH]
+    argv = [
+        "frozen",
+        "lifetime",
+        "--a-km",
+        "1838",
+        "--e",
+        "0.01",
+        "--argp-deg",
+        "90",
+        "--max-days",
+        "400",
+        "--ephemeris",
+        "de421",
+        "--epoch",
+        EPOCH,
+    ]
     assert main([*argv, "--i-deg", "40", "--json"]) == 0
     t = json.loads(capsys.readouterr().out)["lifetime_days"]
     direct = lifetime_map_real(moon(), 1838.0, 0.01, 90.0, [40.0], [0.0], EPOCH, max_days=400)

@@ -13,10 +13,25 @@ from tetherdyn.ncio import netcdf_engine, write_dataset
 
 #: units we expect on the Trajectory variables (UDUNITS spelling)
 EXPECTED_UNITS = {
-    "r": "km", "v": "km s-1", "a": "km", "e": "1", "i": "rad", "raan": "rad", "argp": "rad",
-    "mean_anomaly": "rad", "phi1": "rad", "phi2": "rad", "phi3": "rad", "spin_rate": "rad s-1",
-    "tension1": "N", "tension2": "N", "energy": "km2 s-2", "angular_momentum": "km2 s-1",
-    "h": "1", "u": "1", "w": "s-1",
+    "r": "km",
+    "v": "km s-1",
+    "a": "km",
+    "e": "1",
+    "i": "rad",
+    "raan": "rad",
+    "argp": "rad",
+    "mean_anomaly": "rad",
+    "phi1": "rad",
+    "phi2": "rad",
+    "phi3": "rad",
+    "spin_rate": "rad s-1",
+    "tension1": "N",
+    "tension2": "N",
+    "energy": "km2 s-2",
+    "angular_momentum": "km2 s-1",
+    "h": "1",
+    "u": "1",
+    "w": "s-1",
 }
 
 
@@ -48,10 +63,15 @@ def _check_attrs(ds: xr.Dataset, tether: bool) -> None:
     assert ds.attrs["Conventions"].startswith("CF-")
     for key in ("title", "source", "model", "termination", "frame", "primary"):
         assert ds.attrs.get(key), key
-    assert ds["time"].attrs["units"].startswith("seconds since ") and ds["time"].attrs["standard_name"] == "time"
+    assert (
+        ds["time"].attrs["units"].startswith("seconds since ")
+        and ds["time"].attrs["standard_name"] == "time"
+    )
     for name, var in ds.data_vars.items():
         assert var.attrs.get("long_name"), f"{name} has no long_name"
-        assert var.attrs.get("units") == EXPECTED_UNITS[name], f"{name}: units {var.attrs.get('units')!r}"
+        assert var.attrs.get("units") == EXPECTED_UNITS[name], (
+            f"{name}: units {var.attrs.get('units')!r}"
+        )
     assert ("u" in ds) == tether and ("h" in ds) == tether
     assert ("tether_length_km" in ds.attrs) == tether
 
@@ -66,7 +86,9 @@ def test_dataset_roundtrip_exact(traj, tmp_path, engine):
         back.load()
     assert back.identical(ds)  # values (NaNs included), dims, coords and variable attributes
     _check_attrs(back, traj.tether is not None)
-    assert np.array_equal(back["r"].values, traj.r_km) and np.array_equal(back["time"].values, traj.t_s)
+    assert np.array_equal(back["r"].values, traj.r_km) and np.array_equal(
+        back["time"].values, traj.t_s
+    )
     for key, val in ds.attrs.items():
         assert np.array_equal(np.asarray(back.attrs[key]), np.asarray(val)), key
 
@@ -115,15 +137,33 @@ def test_cf_complete(traj):
     assert ds.attrs["time_scale"] == "TDB" and ds.attrs["epoch_tdb"] == "2030-01-01T00:00:00"
     assert ds.attrs["time_coverage_start"] == "2030-01-01T00:00:00.000"
     assert ds.attrs["time_coverage_end"] == "2030-01-01T02:24:00.000"  # 0.1 day
-    assert ds.attrs["frame"].startswith("MOON_MEAN_EQUATOR_INERTIAL") and "r_icrf" in ds.attrs["frame_to_icrf"]
+    assert (
+        ds.attrs["frame"].startswith("MOON_MEAN_EQUATOR_INERTIAL")
+        and "r_icrf" in ds.attrs["frame_to_icrf"]
+    )
     R = ds.attrs["frame_rotation_to_icrf"].reshape(3, 3)
-    assert np.allclose(R[:, 2], [np.cos(np.radians(66.5392)) * np.cos(np.radians(269.9949)),
-                                 np.cos(np.radians(66.5392)) * np.sin(np.radians(269.9949)),
-                                 np.sin(np.radians(66.5392))], atol=1e-15)  # z axis = the IAU pole
+    assert np.allclose(
+        R[:, 2],
+        [
+            np.cos(np.radians(66.5392)) * np.cos(np.radians(269.9949)),
+            np.cos(np.radians(66.5392)) * np.sin(np.radians(269.9949)),
+            np.sin(np.radians(66.5392)),
+        ],
+        atol=1e-15,
+    )  # z axis = the IAU pole
     for key in ("institution", "history", "references", "source"):
         assert ds.attrs[key]
-    si = {"km": "m", "km s-1": "m s-1", "km2 s-2": "m2 s-2", "km2 s-1": "m2 s-1", "N": "kg m s-2",
-          "rad": "degree", "rad s-1": "degree s-1", "s-1": "Hz", "1": "1"}
+    si = {
+        "km": "m",
+        "km s-1": "m s-1",
+        "km2 s-2": "m2 s-2",
+        "km2 s-1": "m2 s-1",
+        "N": "kg m s-2",
+        "rad": "degree",
+        "rad s-1": "degree s-1",
+        "s-1": "Hz",
+        "1": "1",
+    }
     for name, var in ds.data_vars.items():
         u = cf_units.Unit(var.attrs["units"])
         assert u.is_convertible(cf_units.Unit(si[var.attrs["units"]])), name
@@ -150,7 +190,9 @@ def test_typed_cable_nodes():
 def test_repr_and_summary(traj):
     text = repr(traj)
     assert len(text) < 250 and "\n" not in text and "array" not in text
-    assert "2030-01-01T00:00:00 .. 2030-01-01T02:24:00 TDB" in text and f"{len(traj)} samples" in text
+    assert (
+        "2030-01-01T00:00:00 .. 2030-01-01T02:24:00 TDB" in text and f"{len(traj)} samples" in text
+    )
     s = traj.summary()
     assert "termination: end" in s and "2030-01-01T02:24:00.000 TDB" in s
     el = traj.elements()

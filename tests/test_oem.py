@@ -7,16 +7,34 @@ import math
 import numpy as np
 import pytest
 
-from tetherdyn import FullPropagator, InputError, Tether, Trajectory, initial_state, output_grid, system_preset
-from tetherdyn.oem import (DEFAULT_EPOCH, epoch_plus, format_oem, native_frame_name, pole_rotation, read_oem,
-                           seconds_between, write_oem)
+from tetherdyn import (
+    FullPropagator,
+    InputError,
+    Tether,
+    Trajectory,
+    initial_state,
+    output_grid,
+    system_preset,
+)
+from tetherdyn.oem import (
+    DEFAULT_EPOCH,
+    epoch_plus,
+    format_oem,
+    native_frame_name,
+    pole_rotation,
+    read_oem,
+    seconds_between,
+    write_oem,
+)
 
 
 @pytest.fixture(scope="module")
 def tether_traj() -> Trajectory:
     sys_ = system_preset("moon")
     T = Tether.from_period(20.0, 600.0)
-    s0 = initial_state(sys_, 3476.0, 0.1, math.radians(50.0), 0.3, 1.0, 0.2, tether=T, phi1_rad=0.1, phi2_rad=0.2)
+    s0 = initial_state(
+        sys_, 3476.0, 0.1, math.radians(50.0), 0.3, 1.0, 0.2, tether=T, phi1_rad=0.1, phi2_rad=0.2
+    )
     # an output step that is not a round number: time tags carry every digit of t_s
     return FullPropagator(sys_, T, rtol=1e-10).propagate(s0, output_grid(0.2 * 86400.0, 333.3))
 
@@ -89,9 +107,18 @@ def test_pypi_ccsds_ndm_reader(tether_traj, tmp_path):
     assert str(msg.version) == "2.0"
     (seg,) = msg.body.segment
     md = seg.metadata
-    assert (md.center_name, md.ref_frame, md.time_system) == ("MOON", "MOON_MEAN_EQUATOR_INERTIAL", "TDB")
+    assert (md.center_name, md.ref_frame, md.time_system) == (
+        "MOON",
+        "MOON_MEAN_EQUATOR_INERTIAL",
+        "TDB",
+    )
     svs = seg.data.state_vector
-    X = np.array([[s.x.value, s.y.value, s.z.value, s.x_dot.value, s.y_dot.value, s.z_dot.value] for s in svs])
+    X = np.array(
+        [
+            [s.x.value, s.y.value, s.z.value, s.x_dot.value, s.y_dot.value, s.z_dot.value]
+            for s in svs
+        ]
+    )
     assert np.array_equal(X, np.hstack([tether_traj.r_km, tether_traj.v_km_s]))
     t = np.array([seconds_between(DEFAULT_EPOCH, str(s.epoch)) for s in svs])
     assert np.array_equal(t, tether_traj.t_s)
@@ -108,13 +135,21 @@ def test_icrf_frame_with_rotation(tmp_path):
     assert seg.metadata["REF_FRAME"] == "ICRF" and seg.metadata["CENTER_NAME"] == "MOON"
     back = seg.r_km @ R  # inverse rotation
     assert np.max(np.abs(back - tr.r_km)) < 1e-12 * np.max(np.abs(tr.r_km))
-    assert np.allclose(np.linalg.norm(seg.v_km_s, axis=1), np.linalg.norm(tr.v_km_s, axis=1), rtol=1e-15)
+    assert np.allclose(
+        np.linalg.norm(seg.v_km_s, axis=1), np.linalg.norm(tr.v_km_s, axis=1), rtol=1e-15
+    )
 
 
 def test_other_primary_utc_and_metadata(tmp_path):
     tr = _random_traj(5, primary="europa")
-    text = format_oem(tr, epoch_utc="2030-06-30T12:00:00", object_name="X", object_id="Y",
-                      creation_date="2030-01-01T00:00:00.000", frame="native")
+    text = format_oem(
+        tr,
+        epoch_utc="2030-06-30T12:00:00",
+        object_name="X",
+        object_id="Y",
+        creation_date="2030-01-01T00:00:00.000",
+        frame="native",
+    )
     assert "CENTER_NAME          = EUROPA" in text
     assert "REF_FRAME            = EUROPA_MEAN_EQUATOR_INERTIAL" in text
     assert "TIME_SYSTEM          = UTC" in text
@@ -129,8 +164,13 @@ def test_duplicate_times_dropped_and_single_state():
     tr.t_s[2] = tr.t_s[1]
     seg_text = format_oem(tr)
     assert seg_text.count("\n2030-") == 3
-    one = Trajectory(t_s=np.array([0.0]), r_km=np.ones((1, 3)) * 2000.0, v_km_s=np.ones((1, 3)),
-                     model="full", system=system_preset("moon"))
+    one = Trajectory(
+        t_s=np.array([0.0]),
+        r_km=np.ones((1, 3)) * 2000.0,
+        v_km_s=np.ones((1, 3)),
+        model="full",
+        system=system_preset("moon"),
+    )
     assert "INTERPOLATION" not in format_oem(one)
 
 
@@ -142,9 +182,17 @@ def test_epoch_arithmetic():
     assert seconds_between(DEFAULT_EPOCH, epoch_plus(DEFAULT_EPOCH, t)) == t
 
 
-@pytest.mark.parametrize("kw", [dict(epoch="2030-13-01T00:00:00"), dict(epoch="yesterday"),
-                                dict(frame="EME2000"), dict(time_system="GPS"),
-                                dict(object_id="A = B"), dict(epoch="2030-01-01T00:00:00", epoch_utc="2030-01-01T00:00:00")])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        dict(epoch="2030-13-01T00:00:00"),
+        dict(epoch="yesterday"),
+        dict(frame="EME2000"),
+        dict(time_system="GPS"),
+        dict(object_id="A = B"),
+        dict(epoch="2030-01-01T00:00:00", epoch_utc="2030-01-01T00:00:00"),
+    ],
+)
 def test_bad_arguments(kw):
     with pytest.raises(InputError):
         format_oem(_random_traj(3), **kw)
@@ -161,8 +209,10 @@ def test_cli_propagate_oem(tmp_path):
     from tetherdyn.cli import main
 
     sc = tmp_path / "pm.toml"
-    sc.write_text("[orbit]\na_km = 3476.0\ne = 0.05\ni_deg = 40.0\n"
-                  "[propagation]\nduration_days = 0.05\noutput_step_s = 600.0\nrtol = 1e-10\n")
+    sc.write_text(
+        "[orbit]\na_km = 3476.0\ne = 0.05\ni_deg = 40.0\n"
+        "[propagation]\nduration_days = 0.05\noutput_step_s = 600.0\nrtol = 1e-10\n"
+    )
     out, oemp = tmp_path / "pm.nc", tmp_path / "pm.oem"
     assert main(["propagate", str(sc), "--out", str(out), "--oem", str(oemp), "--no-progress"]) == 0
     import xarray as xr
@@ -179,7 +229,12 @@ def test_cli_propagate_oem(tmp_path):
 
 def test_icrf_export_defaults_to_the_iau_pole_of_the_preset_body():
     tr = _random_traj(5)
-    explicit = format_oem(tr, frame="ICRF", rotation=pole_rotation(269.9949, 66.5392), creation_date="2030-01-01T00:00:00")
+    explicit = format_oem(
+        tr,
+        frame="ICRF",
+        rotation=pole_rotation(269.9949, 66.5392),
+        creation_date="2030-01-01T00:00:00",
+    )
     default = format_oem(tr, frame="ICRF", creation_date="2030-01-01T00:00:00")
     assert tr.system.primary.name == "moon" and default == explicit
 

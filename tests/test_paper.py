@@ -175,14 +175,24 @@ def _pools(out) -> dict[str, list[float]]:
     slope = np.polyfit(
         np.log(b["omega_over_n"].values), np.log(b["period_averaged_days"].values), 1
     )[0]
+
     def design(key):  # the full-model drift of one Fig. 7 design, from its data file
         ds = _open(out, f"fig7_{key}")
         em, wm = ds["e_earth_mean"].values, ds["argp_earth_mean_deg"].values
         ok = np.isfinite(em)
         a = ds.attrs
-        return [0.1, 90, a["days"], np.max(np.abs(em[ok] - 0.1)), em[ok][-1],
-                np.max(np.abs(wm[ok] - 90)), a["i_refined_deg"], a["i_nominal_deg"],
-                a["validity_ratio"], a.get("osculating_i_deg", 0.0)]
+        return [
+            0.1,
+            90,
+            a["days"],
+            np.max(np.abs(em[ok] - 0.1)),
+            em[ok][-1],
+            np.max(np.abs(wm[ok] - 90)),
+            a["i_refined_deg"],
+            a["i_nominal_deg"],
+            a["validity_ratio"],
+            a.get("osculating_i_deg", 0.0),
+        ]
 
     shifts = [0.1, 40, 2, 0, 1.5]
     for fig_no, a_R in ((5, 1.5), (6, 2.0)):
@@ -226,8 +236,20 @@ def _pools(out) -> dict[str, list[float]]:
             1,
             2,
             9,
-            *(100 * (bf["period_averaged_o1_days"].values / bf["period_full_filtered_days"].values - 1)),
-            *(100 * (bf["period_averaged_o2_days"].values / bf["period_full_filtered_days"].values - 1)),
+            *(
+                100
+                * (
+                    bf["period_averaged_o1_days"].values / bf["period_full_filtered_days"].values
+                    - 1
+                )
+            ),
+            *(
+                100
+                * (
+                    bf["period_averaged_o2_days"].values / bf["period_full_filtered_days"].values
+                    - 1
+                )
+            ),
         ],
         "drift apart": [
             np.max(

@@ -30,7 +30,9 @@ def test_earth_orbit_elements_measured_from_de421(earth):
     assert math.degrees(earth.i_rad) == pytest.approx(5.15, abs=0.05)
     inc = true_equator_inclination_deg(earth, np.linspace(0, 3650, 50))
     assert np.all(np.abs(inc - 6.68) < 0.1)
-    assert 2 * math.pi / earth.n_rad_s / 86400 == pytest.approx(27.3217, abs=0.001)  # sidereal month
+    assert 2 * math.pi / earth.n_rad_s / 86400 == pytest.approx(
+        27.3217, abs=0.001
+    )  # sidereal month
     assert earth.a_km == pytest.approx(384400, rel=1e-3)
     # the measured <1/r^3> and the Kepler orbit's agree to 1e-3
     assert earth.tide_strength_s2 / earth.kepler_tide_strength_s2 == pytest.approx(1.0, abs=1e-3)

@@ -23,17 +23,23 @@ def test_tait_bryan_rates_equal_vector_equation():
     h = spin_axis(p1, p2)
     dh = pc.attitude_rate_tau(h, pc.orbit_normal(i, O), q, e)
     eps = 1e-6
-    dh_num = (spin_axis(p1 + eps * d1, p2 + eps * d2) - spin_axis(p1 - eps * d1, p2 - eps * d2)) / (2 * eps)
+    dh_num = (spin_axis(p1 + eps * d1, p2 + eps * d2) - spin_axis(p1 - eps * d1, p2 - eps * d2)) / (
+        2 * eps
+    )
     assert np.max(np.abs(dh_num - dh)) < 1e-7 * np.max(np.abs(dh))  # central-difference roundoff
     assert np.allclose(d3, 1 / q - np.sin(p2) * d1)
 
 
-@pytest.mark.parametrize("i_deg,integral", [(0.0, pc.first_integral_equatorial), (90.0, pc.first_integral_polar),
-                                            (37.0, None)])
+@pytest.mark.parametrize(
+    "i_deg,integral",
+    [(0.0, pc.first_integral_equatorial), (90.0, pc.first_integral_polar), (37.0, None)],
+)
 def test_first_integrals_along_solutions(i_deg, integral):
     i = math.radians(i_deg)
     f = lambda t, y: pc.tait_bryan_rates(y[0], y[1], i, 0.0, 0.1, 0.03)[:2]
-    sol = solve_ivp(f, (0, 2000.0), [0.4, 0.3], rtol=1e-11, atol=1e-12, t_eval=np.linspace(0, 2000, 400))
+    sol = solve_ivp(
+        f, (0, 2000.0), [0.4, 0.3], rtol=1e-11, atol=1e-12, t_eval=np.linspace(0, 2000, 400)
+    )
     p1, p2 = sol.y
     assert np.ptp(p1) > 0.3
     c = pc.cos_precession_angle(p1, p2, i)
@@ -95,21 +101,57 @@ def test_direction_field_tangent_to_first_integral():
 
 
 def test_cli_precession(tmp_path):
-    assert main(["precession", "rate", "--csv", str(tmp_path / "r.csv"), "--plot", str(tmp_path / "r.png")]) == 0
-    assert main(["precession", "field", "--i-deg", "45", "--n", "11", "--out", str(tmp_path / "f.nc"),
-                 "--plot", str(tmp_path / "f.png")]) == 0
+    assert (
+        main(
+            [
+                "precession",
+                "rate",
+                "--csv",
+                str(tmp_path / "r.csv"),
+                "--plot",
+                str(tmp_path / "r.png"),
+            ]
+        )
+        == 0
+    )
+    assert (
+        main(
+            [
+                "precession",
+                "field",
+                "--i-deg",
+                "45",
+                "--n",
+                "11",
+                "--out",
+                str(tmp_path / "f.nc"),
+                "--plot",
+                str(tmp_path / "f.png"),
+            ]
+        )
+        == 0
+    )
     assert main(["precession", "period", "--csv", str(tmp_path / "p.csv"), "--n", "5"]) == 0
     assert (tmp_path / "r.png").stat().st_size > 0 and (tmp_path / "f.png").stat().st_size > 0
     rows = (tmp_path / "p.csv").read_text().splitlines()
     assert rows[0].startswith("spin_period_s") and len(rows) == 6
     import xarray as xr
+
     ds = xr.open_dataset(tmp_path / "f.nc")
     assert ds["slope"].shape == (11, 11)
     ds.close()
     assert main(["precession", "rate", "--e", "1.5"]) == 2
     assert main(["precession", "period", "--spin-period-min-s", "-1"]) == 2
     (tmp_path / "file").write_text("x")
-    assert main(["precession", "field", "--plot", str(tmp_path / "file" / "x.png")]) == 2  # below a file
-    assert main(["precession", "field", "--n", "5", "--plot", str(tmp_path / "newdir" / "x.png")]) == 0
-    assert (tmp_path / "newdir" / "x.png").read_bytes()[:4] == b"\x89PNG"  # missing folders are created
-    assert main(["precession", "field", "--out", str(tmp_path / "field.png")]) == 2  # netCDF named .png
+    assert (
+        main(["precession", "field", "--plot", str(tmp_path / "file" / "x.png")]) == 2
+    )  # below a file
+    assert (
+        main(["precession", "field", "--n", "5", "--plot", str(tmp_path / "newdir" / "x.png")]) == 0
+    )
+    assert (tmp_path / "newdir" / "x.png").read_bytes()[
+        :4
+    ] == b"\x89PNG"  # missing folders are created
+    assert (
+        main(["precession", "field", "--out", str(tmp_path / "field.png")]) == 2
+    )  # netCDF named .png

@@ -77,7 +77,8 @@ def test_published_j2_node_regression(model):
 
 @pytest.mark.parametrize("model", MODELS)
 @pytest.mark.parametrize(
-    "grid", [np.array([0.0, 10.0, 5.0]), np.array([0.0, np.nan, 20.0]), np.array([])],
+    "grid",
+    [np.array([0.0, 10.0, 5.0]), np.array([0.0, np.nan, 20.0]), np.array([])],
     ids=["decreasing", "nan", "empty"],
 )
 def test_bad_grids_are_refused(model, grid):

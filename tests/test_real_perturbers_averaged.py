@@ -64,7 +64,7 @@ def test_triply_averaged_tracks_the_month_means(full120):
     fe, fi = moving_average(f["ecc"], K), moving_average(f["i"], K)
     fw = moving_average(np.unwrap(f["argp"]), K)
     c, n = K // 2, len(fe)
-    de, di, dw = r["e"][c:c + n] - fe, r["i"][c:c + n] - fi, r["argp"][c:c + n] - fw
+    de, di, dw = r["e"][c : c + n] - fe, r["i"][c : c + n] - fi, r["argp"][c : c + n] - fw
     # the drift over 120 days, start offset (doubly mean vs month mean) removed: measured
     # e 4.9e-4 (of a 4.6e-3 change), i 0.015 deg (of 0.39), omega 0.06 deg (of 1.5)
     assert abs(fe[-1] - fe[0]) > 4e-3
@@ -91,10 +91,14 @@ def test_without_perturbers_the_j2_closed_form_rates():
 
 def test_deviations_and_bad_input():
     d = deviations([0.1, 0.11], [math.pi / 2, math.pi / 2 + 0.01], 0.1, math.pi / 2)
-    assert d["e_max_dev"] == pytest.approx(0.01) and d["argp_max_dev_deg"] == pytest.approx(0.572958, 1e-5)
+    assert d["e_max_dev"] == pytest.approx(0.01) and d["argp_max_dev_deg"] == pytest.approx(
+        0.572958, 1e-5
+    )
     with pytest.raises(InputError):
         RealPerturbers(EPOCH, source="horizons")
-    m = RealAveragedModel(moon(), 0.0, RealPerturbers(EPOCH, bodies=("earth",)), "orbit-averaged", 3476.0)
+    m = RealAveragedModel(
+        moon(), 0.0, RealPerturbers(EPOCH, bodies=("earth",)), "orbit-averaged", 3476.0
+    )
     with pytest.raises(InputError):
         m.propagate(3476.0, 0.1, 0.9, 0.0, 1.0, [1.0, 2.0])
     with pytest.raises(InputError):

@@ -33,16 +33,22 @@ VARIANTS = {
     "tether": ORBIT + TETHER,
     "perturber-none": '[perturber]\npreset = "none"\n' + ORBIT + TETHER,
     "zonal-override": '[primary]\npreset = "moon"\nzonal = [2.0e-4, 0.0, -1.0e-5]\n' + ORBIT,
-    "zonal-empty": '[primary]\nzonal = []\nradius_km = 1737.4\nmu_km3_s2 = 4902.8\n' + ORBIT,
-    "perturber-overrides": ('[perturber]\npreset = "earth"\nmu_km3_s2 = 398600.0\ndistance_km = 380000.0\n'
-                            'phase_deg = 33.3\nnormal = [0.1, 0.2, 0.97]\n') + ORBIT + TETHER,
+    "zonal-empty": "[primary]\nzonal = []\nradius_km = 1737.4\nmu_km3_s2 = 4902.8\n" + ORBIT,
+    "perturber-overrides": (
+        '[perturber]\npreset = "earth"\nmu_km3_s2 = 398600.0\ndistance_km = 380000.0\n'
+        "phase_deg = 33.3\nnormal = [0.1, 0.2, 0.97]\n"
+    )
+    + ORBIT
+    + TETHER,
     "europa": '[primary]\npreset = "europa"\n[perturber]\npreset = "jupiter"\n'
-              '[orbit]\na_km = 1800.0\ne = 0.01\ni_deg = 60.0\n',
+    "[orbit]\na_km = 1800.0\ne = 0.01\ni_deg = 60.0\n",
     "propagation": ORBIT + TETHER + '[propagation]\nmodel = "spin-averaged"\nduration_days = 12.5\n'
-                                    'output_step_s = 3600.0\nrtol = 1e-11\nattitude = "fixed"\n',
+    'output_step_s = 3600.0\nrtol = 1e-11\nattitude = "fixed"\n',
     "mean-elements": ORBIT.replace("[orbit]", '[orbit]\nkind = "mean"'),
-    "odd-floats": ORBIT.replace("3476.0", "3476.123456789012").replace("0.1\n", "0.012345678901234567\n")
-                  + TETHER.replace("40.0", "0.1").replace("12.5", "1e-300"),
+    "odd-floats": ORBIT.replace("3476.0", "3476.123456789012").replace(
+        "0.1\n", "0.012345678901234567\n"
+    )
+    + TETHER.replace("40.0", "0.1").replace("12.5", "1e-300"),
 }
 
 
@@ -72,7 +78,11 @@ def test_variants_differ_where_they_should(tmp_path):
 
 
 def test_with_value_roundtrips(tmp_path):
-    a = scn.loads(VARIANTS["tether"]).with_value("tether.length_km", 12.0).with_value("orbit.i_deg", 70.0)
+    a = (
+        scn.loads(VARIANTS["tether"])
+        .with_value("tether.length_km", 12.0)
+        .with_value("orbit.i_deg", 70.0)
+    )
     p = tmp_path / "w.toml"
     scn.save(a, p)
     assert scn.load(p) == a

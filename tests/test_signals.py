@@ -157,8 +157,9 @@ def test_signals_during_propagate(tmp_path):
 
                 with xr.open_dataset(d / f"{stem}.nc", decode_times=False) as ds:
                     t_nc = ds["time"].values
-                csv = np.loadtxt(d / f"{stem}.csv", delimiter=",", skiprows=1, ndmin=2,
-                                 usecols=[0])  # t_s (the date_tdb column beside it is text)
+                csv = np.loadtxt(
+                    d / f"{stem}.csv", delimiter=",", skiprows=1, ndmin=2, usecols=[0]
+                )  # t_s (the date_tdb column beside it is text)
                 np.testing.assert_array_equal(csv[:, 0], t_nc)  # the two files hold the same run
         for p, data in before.items():
             if "termination: interrupted" in out:

@@ -30,11 +30,14 @@ output_step_s = 3600.0
 rtol = {rtol}
 """
 
-SMALL = POINT_MASS.format(days=3.0, rtol=1e-10) + """
+SMALL = (
+    POINT_MASS.format(days=3.0, rtol=1e-10)
+    + """
 [grid]
 "orbit.i_deg" = [40, 60]
 "orbit.e" = {start = 0.02, stop = 0.1, num = 3}
 """
+)
 
 TETHER = """
 [scenario.orbit]
@@ -56,11 +59,14 @@ stats = ["final", "max"]
 """
 
 #: slow enough points (~0.3 s each) that a kill lands half-way
-SLOW = POINT_MASS.format(days=1000.0, rtol=1e-13) + """
+SLOW = (
+    POINT_MASS.format(days=1000.0, rtol=1e-13)
+    + """
 [grid]
 "orbit.i_deg" = [30, 40, 50, 60]
 "orbit.e" = [0.03, 0.06]
 """
+)
 N_SLOW = 8
 
 
@@ -83,13 +89,23 @@ def _open(path) -> xr.Dataset:
 
 
 def _cli(args, **kw) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "tetherdyn", "sweep", *map(str, args), "--no-progress"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True, **kw)
+    return subprocess.Popen(
+        [sys.executable, "-m", "tetherdyn", "sweep", *map(str, args), "--no-progress"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        **kw,
+    )
 
 
 def _parts(out) -> list[str]:
     d = parts_dir_for(out)
-    return sorted(n for n in os.listdir(d) if n.startswith("p") and n.endswith(".json")) if os.path.isdir(d) else []
+    return (
+        sorted(n for n in os.listdir(d) if n.startswith("p") and n.endswith(".json"))
+        if os.path.isdir(d)
+        else []
+    )
 
 
 def _wait_for_parts(out, n: int, proc: subprocess.Popen, timeout: float = 60.0) -> None:
@@ -126,9 +142,15 @@ def test_pool_equals_serial_and_layout(tmp_path):
     # layout: dims = grid parameters in file order, CF-style attributes everywhere
     assert back["a_km_mean"].dims == ("orbit_i_deg", "orbit_e")
     assert np.array_equal(back["orbit_e"].values, np.linspace(0.02, 0.1, 3))
-    assert back["orbit_i_deg"].attrs == {"long_name": "scenario parameter orbit.i_deg", "parameter_path": "orbit.i_deg",
-                                         "units": "degree"}
-    assert back.attrs["Conventions"].startswith("CF-") and back.attrs["grid_parameters"] == "orbit.i_deg orbit.e"
+    assert back["orbit_i_deg"].attrs == {
+        "long_name": "scenario parameter orbit.i_deg",
+        "parameter_path": "orbit.i_deg",
+        "units": "degree",
+    }
+    assert (
+        back.attrs["Conventions"].startswith("CF-")
+        and back.attrs["grid_parameters"] == "orbit.i_deg orbit.e"
+    )
     for name, v in back.data_vars.items():
         assert v.attrs.get("long_name"), name
         if name != "termination":
@@ -145,15 +167,22 @@ def test_tether_sweep_outputs_and_regrid_reuse(tmp_path):
     out = tmp_path / "t.nc"
     ds, st = run_sweep(load_sweep(f), out, workers=1)
     assert sorted(ds.data_vars) == sorted(
-        [f"{q}_{s}" for q in ("a_km", "phi1_deg", "phi2_deg", "spin_rate_rad_s") for s in ("final", "max")]
-        + ["termination", "lifetime_days", "t_end_days", "nsteps", "wall_s"])
+        [
+            f"{q}_{s}"
+            for q in ("a_km", "phi1_deg", "phi2_deg", "spin_rate_rad_s")
+            for s in ("final", "max")
+        ]
+        + ["termination", "lifetime_days", "t_end_days", "nsteps", "wall_s"]
+    )
     assert np.allclose(ds["phi1_deg_final"].sel(tether_phi1_deg=20.0), 20.0, atol=5.0)
     assert np.allclose(ds["spin_rate_rad_s_max"], 2 * np.pi / 600.0, rtol=1e-3)
     # a grid grown by one value reuses the finished points
-    f.write_text(TETHER.replace('[5.0, 30.0]', '[5.0, 30.0, 40.0]'))
+    f.write_text(TETHER.replace("[5.0, 30.0]", "[5.0, 30.0, 40.0]"))
     ds2, st2 = run_sweep(load_sweep(f), out, workers=1)
     assert (st2.n_reused, st2.n_computed) == (4, 2)
-    xr.testing.assert_equal(_strip(ds2).sel(tether_length_km=[5.0, 30.0]), _strip(ds))  # attrs: n_points differs
+    xr.testing.assert_equal(
+        _strip(ds2).sel(tether_length_km=[5.0, 30.0]), _strip(ds)
+    )  # attrs: n_points differs
 
 
 def test_base_file_relative_and_bad_parts_ignored(tmp_path):
@@ -181,8 +210,13 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path, slow_reference):
     _wait_for_parts(out, 2, proc)
     os.killpg(proc.pid, signal.SIGKILL)  # no chance to clean up
     proc.communicate()
-    before = {n: (Path(parts_dir_for(out), n).read_bytes(), os.stat(Path(parts_dir_for(out), n)).st_mtime_ns)
-              for n in _parts(out)}
+    before = {
+        n: (
+            Path(parts_dir_for(out), n).read_bytes(),
+            os.stat(Path(parts_dir_for(out), n)).st_mtime_ns,
+        )
+        for n in _parts(out)
+    }
     assert 2 <= len(before) < N_SLOW, len(before)
     assert not out.exists()
     for n in before:  # every part is complete JSON (atomic writes)
@@ -231,11 +265,25 @@ def test_dask_scheduler_matches_serial(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     spec = load_sweep(_write(tmp_path, SMALL))
     ref, _ = run_sweep(spec, tmp_path / "serial.nc", workers=1)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cl:
         from tetherdyn.cli import main
 
-        assert main(["sweep", str(tmp_path / "sweep.toml"), "--out", str(tmp_path / "dask.nc"),
-                     "--scheduler", cl.scheduler_address, "--no-progress"]) == 0
+        assert (
+            main(
+                [
+                    "sweep",
+                    str(tmp_path / "sweep.toml"),
+                    "--out",
+                    str(tmp_path / "dask.nc"),
+                    "--scheduler",
+                    cl.scheduler_address,
+                    "--no-progress",
+                ]
+            )
+            == 0
+        )
     xr.testing.assert_identical(_strip(_open(tmp_path / "dask.nc")), _strip(ref))
 
 
@@ -249,15 +297,22 @@ BAD = {
     "unknown-key": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.inc" = [1.0]\n',
     "bad-value": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.5, 1.5]\n',
     "mixed": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1, "x"]\n',
-    "range-keys": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = {start = 0, stop = 0.1}\n',
-    "range-num": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = {start = 0, stop = 0.1, num = 0}\n',
+    "range-keys": POINT_MASS.format(days=1, rtol=1e-10)
+    + '[grid]\n"orbit.e" = {start = 0, stop = 0.1}\n',
+    "range-num": POINT_MASS.format(days=1, rtol=1e-10)
+    + '[grid]\n"orbit.e" = {start = 0, stop = 0.1, num = 0}\n',
     "repeated": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1, 0.1]\n',
     "no-tether": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"tether.length_km" = [1.0]\n',
     "no-base": '[grid]\n"orbit.e" = [0.1]\n',
-    "two-bases": 'base = "x.toml"\n' + POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1]\n',
+    "two-bases": 'base = "x.toml"\n'
+    + POINT_MASS.format(days=1, rtol=1e-10)
+    + '[grid]\n"orbit.e" = [0.1]\n',
     "missing-base": 'base = "nowhere.toml"\n[grid]\n"orbit.e" = [0.1]\n',
-    "top-key": 'grids = 1\n' + POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1]\n',
-    "outputs": POINT_MASS.format(days=1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1]\n[outputs]\nquantities = ["q"]\n',
+    "top-key": "grids = 1\n"
+    + POINT_MASS.format(days=1, rtol=1e-10)
+    + '[grid]\n"orbit.e" = [0.1]\n',
+    "outputs": POINT_MASS.format(days=1, rtol=1e-10)
+    + '[grid]\n"orbit.e" = [0.1]\n[outputs]\nquantities = ["q"]\n',
     "tether-too-long": TETHER.replace("[5.0, 30.0]", "[5.0, 3000.0]"),
     "base-invalid": POINT_MASS.format(days=-1, rtol=1e-10) + '[grid]\n"orbit.e" = [0.1]\n',
 }
@@ -274,8 +329,16 @@ def test_malformed_sweep_one_line_exit_2(case, tmp_path, capsys):
     assert not os.path.exists(parts_dir_for(tmp_path / "sweep.nc"))
 
 
-@pytest.mark.parametrize("args", [["--workers", "0"], ["--out", "/dev/null/dir/x.nc"], ["--workers", "x"],
-                                  ["--out", "."], ["--out", "x.png"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--workers", "0"],
+        ["--out", "/dev/null/dir/x.nc"],
+        ["--workers", "x"],
+        ["--out", "."],
+        ["--out", "x.png"],
+    ],
+)
 def test_bad_arguments_exit_2(args, tmp_path, capsys):
     from tetherdyn.cli import main
 

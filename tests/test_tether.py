@@ -32,15 +32,26 @@ def test_inertia_against_direct_integration():
     assert math.isclose(np.dot(f, s * s), t.inertia_per_mass_km2, rel_tol=1e-13)
 
 
-@pytest.mark.parametrize("bad", [dict(length_km=0), dict(length_km=-1), dict(length_km=1, mass1_kg=0),
-                                 dict(length_km=1, mass2_kg=-5), dict(length_km=1, cable_mass_kg=-1),
-                                 dict(length_km=1, spin_rate_rad_s=0), dict(length_km=float("nan"))])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        dict(length_km=0),
+        dict(length_km=-1),
+        dict(length_km=1, mass1_kg=0),
+        dict(length_km=1, mass2_kg=-5),
+        dict(length_km=1, cable_mass_kg=-1),
+        dict(length_km=1, spin_rate_rad_s=0),
+        dict(length_km=float("nan")),
+    ],
+)
 def test_bad_tether(bad):
     with pytest.raises(InputError):
         Tether(**bad)
 
 
-@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")  # quad at its rounding floor
+@pytest.mark.filterwarnings(
+    "ignore::scipy.integrate.IntegrationWarning"
+)  # quad at its rounding floor
 def test_cable_quadrature_converged_against_adaptive_quad():
     """Force and torque of the cable by Gauss-Legendre vs SciPy's adaptive quad."""
     mu, R, J = 4902.801056, 1738.0, [2.03e-4, 8.5e-6, -9.6e-6, 7.2e-7, -1.36e-5, -2.18e-5]
@@ -55,11 +66,25 @@ def test_cable_quadrature_converged_against_adaptive_quad():
     s1, s2 = t.end_offsets_km
     L = t.length_km
     for k in range(3):
-        ref = quad(lambda q: field(*(r + q * u))[k], s1, s2, epsabs=0, epsrel=1e-13, limit=200)[0] / L
+        ref = (
+            quad(lambda q: field(*(r + q * u))[k], s1, s2, epsabs=0, epsrel=1e-13, limit=200)[0] / L
+        )
         assert math.isclose(a[k], ref, rel_tol=1e-14)
     T = np.array(tq)
-    refT = np.array([quad(lambda q: np.cross(q * u, field(*(r + q * u)))[k], s1, s2, epsabs=0, epsrel=1e-13,
-                          limit=200)[0] / L for k in range(3)])
+    refT = np.array(
+        [
+            quad(
+                lambda q: np.cross(q * u, field(*(r + q * u)))[k],
+                s1,
+                s2,
+                epsabs=0,
+                epsrel=1e-13,
+                limit=200,
+            )[0]
+            / L
+            for k in range(3)
+        ]
+    )
     assert np.allclose(T, refT, rtol=1e-11, atol=1e-13 * np.linalg.norm(refT))
     # more nodes change nothing at double precision
     s8, f8 = t.mass_nodes(n_cable=n + 6)

@@ -17,11 +17,21 @@ if TYPE_CHECKING:  # names of the annotations below, for type checkers (imported
 # light: the CLI installs its signal handlers before NumPy and heyoka load, and a Ctrl-C at any
 # moment of a run gives one line, never a traceback (tetherdyn.interrupts).
 _LAZY = {
-    "Perturber": "bodies", "Primary": "bodies", "System": "bodies", "earth": "bodies", "moon": "bodies",
-    "system_preset": "bodies", "EphemerisPerturber": "ephemeris", "FullPropagator": "propagator",
-    "InitialState": "propagator", "initial_state": "propagator", "output_grid": "propagator",
-    "Tether": "tether", "Trajectory": "trajectory",
+    "Perturber": "bodies",
+    "Primary": "bodies",
+    "System": "bodies",
+    "earth": "bodies",
+    "moon": "bodies",
+    "system_preset": "bodies",
+    "EphemerisPerturber": "ephemeris",
+    "FullPropagator": "propagator",
+    "InitialState": "propagator",
+    "initial_state": "propagator",
+    "output_grid": "propagator",
+    "Tether": "tether",
+    "Trajectory": "trajectory",
 }
+
 
 def __getattr__(name: str):
     if name in _LAZY:
@@ -33,8 +43,14 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'tetherdyn' has no attribute {name!r}")
 
 
-def make_averaged_propagator(model: str, system: "System", tether: "Tether", rtol: float = 1e-10,
-                             attitude: str = "free", **kw):
+def make_averaged_propagator(
+    model: str,
+    system: "System",
+    tether: "Tether",
+    rtol: float = 1e-10,
+    attitude: str = "free",
+    **kw,
+):
     """Spin-, orbit- or perturber-averaged propagator (same interface as :class:`FullPropagator`);
     see :mod:`tetherdyn.averaged`."""
     from .averaged import make_averaged_propagator as _make
@@ -55,11 +71,27 @@ def run_scenario(scenario, progress: bool = False) -> "Trajectory":
 
     return _run(scenario, progress=progress)
 
+
 __version__ = "0.1.0"
 
 __all__ = [
-    "Primary", "Perturber", "System", "moon", "earth", "system_preset",
-    "Tether", "FullPropagator", "InitialState", "initial_state", "output_grid",
-    "Trajectory", "InputError", "TetherdynError", "__version__", "EphemerisPerturber",
-    "make_averaged_propagator", "load_scenario", "run_scenario",
+    "Primary",
+    "Perturber",
+    "System",
+    "moon",
+    "earth",
+    "system_preset",
+    "Tether",
+    "FullPropagator",
+    "InitialState",
+    "initial_state",
+    "output_grid",
+    "Trajectory",
+    "InputError",
+    "TetherdynError",
+    "__version__",
+    "EphemerisPerturber",
+    "make_averaged_propagator",
+    "load_scenario",
+    "run_scenario",
 ]

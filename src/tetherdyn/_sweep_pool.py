@@ -63,7 +63,7 @@ def run(tasks: Sequence[tuple], func: Callable, workers: int) -> Iterator[tuple[
     ctx = multiprocessing.get_context("spawn")
     pool = ctx.Pool(processes=workers, initializer=worker_init, initargs=(os.getpid(),))
     try:
-        for k, res in pool.imap_unordered(_call, [(func, k, args) for k, *args in tasks]):
+        for k, res in pool.imap_unordered(_call, [(func, k, args) for k, *args in tasks]):  # noqa: UP028 (one tuple at a time: a signal lands between points)
             yield k, res
     except BaseException:
         pool.terminate()  # stop the workers now rather than after their current point

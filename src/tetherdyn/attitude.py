@@ -48,7 +48,9 @@ def rotation_matrix(phi1: float, phi2: float, phi3: float) -> np.ndarray:
 def spin_axis(phi1, phi2) -> np.ndarray:
     """h = (sin phi2, -sin phi1 cos phi2, cos phi1 cos phi2); vectorised, shape (..., 3)."""
     phi1, phi2 = np.asarray(phi1, float), np.asarray(phi2, float)
-    return np.stack([np.sin(phi2), -np.sin(phi1) * np.cos(phi2), np.cos(phi1) * np.cos(phi2)], axis=-1)
+    return np.stack(
+        [np.sin(phi2), -np.sin(phi1) * np.cos(phi2), np.cos(phi1) * np.cos(phi2)], axis=-1
+    )
 
 
 def rod_direction(phi1: float, phi2: float, phi3: float) -> np.ndarray:
@@ -56,7 +58,9 @@ def rod_direction(phi1: float, phi2: float, phi3: float) -> np.ndarray:
     return rotation_matrix(phi1, phi2, phi3)[:, 0]
 
 
-def rod_state(phi1: float, phi2: float, phi3: float, spin_rate_rad_s: float) -> tuple[np.ndarray, np.ndarray]:
+def rod_state(
+    phi1: float, phi2: float, phi3: float, spin_rate_rad_s: float
+) -> tuple[np.ndarray, np.ndarray]:
     """(u, w = du/dt) for a rod spinning at Omega_perp about h (w = Omega_perp h x u)."""
     R = rotation_matrix(phi1, phi2, phi3)
     u, h = R[:, 0], R[:, 2]

@@ -79,7 +79,9 @@ class Primary:
     def __post_init__(self) -> None:
         object.__setattr__(self, "zonal", tuple(float(j) for j in self.zonal))
         if not (math.isfinite(self.mu_km3_s2) and self.mu_km3_s2 > 0):
-            raise InputError(f"primary mu must be a positive number, got {self.mu_km3_s2!r} km^3/s^2")
+            raise InputError(
+                f"primary mu must be a positive number, got {self.mu_km3_s2!r} km^3/s^2"
+            )
         if not (math.isfinite(self.radius_km) and self.radius_km > 0):
             raise InputError(f"primary radius must be a positive number, got {self.radius_km!r} km")
         if not all(math.isfinite(j) for j in self.zonal):
@@ -102,10 +104,10 @@ class Primary:
         k = n - 2
         return self.zonal[k] if 0 <= k < len(self.zonal) else 0.0
 
-    def with_zonal(self, zonal) -> "Primary":
+    def with_zonal(self, zonal) -> Primary:
         return replace(self, zonal=tuple(zonal))
 
-    def point_mass(self) -> "Primary":
+    def point_mass(self) -> Primary:
         """The same body without its zonal harmonics (or its whole field)."""
         return replace(self, zonal=(), harmonics=None, orientation="mean-equator")
 
@@ -148,9 +150,13 @@ class Perturber:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mu_km3_s2) and self.mu_km3_s2 > 0):
-            raise InputError(f"perturber mu must be a positive number, got {self.mu_km3_s2!r} km^3/s^2")
+            raise InputError(
+                f"perturber mu must be a positive number, got {self.mu_km3_s2!r} km^3/s^2"
+            )
         if not (math.isfinite(self.distance_km) and self.distance_km > 0):
-            raise InputError(f"perturber distance must be a positive number, got {self.distance_km!r} km")
+            raise InputError(
+                f"perturber distance must be a positive number, got {self.distance_km!r} km"
+            )
         from .validation import check_perturber
 
         check_perturber(self.mu_km3_s2, self.distance_km)
@@ -211,7 +217,7 @@ class System:
                 self, "perturber", replace(pt, primary_mu_km3_s2=self.primary.mu_km3_s2)
             )
 
-    def without_perturber(self) -> "System":
+    def without_perturber(self) -> System:
         return replace(self, perturber=None)
 
 
@@ -241,8 +247,12 @@ def earth(primary_mu_km3_s2: float = 4902.801056) -> Perturber:
     simplification), on +x at t = 0, moving counter-clockwise about +z; mean
     motion from mu + mu_Moon.
     """
-    return Perturber(name="earth", mu_km3_s2=EARTH_MU_KM3_S2, distance_km=384400.0,
-                     primary_mu_km3_s2=primary_mu_km3_s2)
+    return Perturber(
+        name="earth",
+        mu_km3_s2=EARTH_MU_KM3_S2,
+        distance_km=384400.0,
+        primary_mu_km3_s2=primary_mu_km3_s2,
+    )
 
 
 def europa() -> Primary:
@@ -254,8 +264,12 @@ def europa() -> Primary:
 def jupiter_for_europa(primary_mu_km3_s2: float = 3202.739) -> Perturber:
     """Jupiter seen from Europa: GM = 126686534 km^3/s^2 (JUP230), circular orbit
     of radius 671100 km (Europa's semi-major axis) in Europa's equatorial plane."""
-    return Perturber(name="jupiter", mu_km3_s2=126686534.0, distance_km=671100.0,
-                     primary_mu_km3_s2=primary_mu_km3_s2)
+    return Perturber(
+        name="jupiter",
+        mu_km3_s2=126686534.0,
+        distance_km=671100.0,
+        primary_mu_km3_s2=primary_mu_km3_s2,
+    )
 
 
 def ganymede() -> Primary:
@@ -266,21 +280,31 @@ def ganymede() -> Primary:
 
 def jupiter_for_ganymede(primary_mu_km3_s2: float = 9887.834) -> Perturber:
     """Jupiter seen from Ganymede: circular orbit of radius 1070400 km."""
-    return Perturber(name="jupiter", mu_km3_s2=126686534.0, distance_km=1070400.0,
-                     primary_mu_km3_s2=primary_mu_km3_s2)
+    return Perturber(
+        name="jupiter",
+        mu_km3_s2=126686534.0,
+        distance_km=1070400.0,
+        primary_mu_km3_s2=primary_mu_km3_s2,
+    )
 
 
 def enceladus() -> Primary:
     """Enceladus: GM = 7.210443 km^3/s^2, reference radius 254.2 km,
     J2 = 5435.2e-6, J3 = -115.3e-6 (Iess et al. 2014, Science 344)."""
-    return Primary(name="enceladus", mu_km3_s2=7.210443, radius_km=254.2, zonal=(5435.2e-6, -115.3e-6))
+    return Primary(
+        name="enceladus", mu_km3_s2=7.210443, radius_km=254.2, zonal=(5435.2e-6, -115.3e-6)
+    )
 
 
 def saturn_for_enceladus(primary_mu_km3_s2: float = 7.210443) -> Perturber:
     """Saturn seen from Enceladus: GM = 37931207.7 km^3/s^2 (Jacobson et al. 2006),
     circular orbit of radius 238042 km (Enceladus' semi-major axis)."""
-    return Perturber(name="saturn", mu_km3_s2=37931207.7, distance_km=238042.0,
-                     primary_mu_km3_s2=primary_mu_km3_s2)
+    return Perturber(
+        name="saturn",
+        mu_km3_s2=37931207.7,
+        distance_km=238042.0,
+        primary_mu_km3_s2=primary_mu_km3_s2,
+    )
 
 
 def titan() -> Primary:
@@ -291,8 +315,12 @@ def titan() -> Primary:
 
 def saturn_for_titan(primary_mu_km3_s2: float = 8978.1382) -> Perturber:
     """Saturn seen from Titan: circular orbit of radius 1221870 km."""
-    return Perturber(name="saturn", mu_km3_s2=37931207.7, distance_km=1221870.0,
-                     primary_mu_km3_s2=primary_mu_km3_s2)
+    return Perturber(
+        name="saturn",
+        mu_km3_s2=37931207.7,
+        distance_km=1221870.0,
+        primary_mu_km3_s2=primary_mu_km3_s2,
+    )
 
 
 PRIMARY_PRESETS = {
@@ -321,15 +349,19 @@ DEFAULT_PERTURBER = {
 }
 
 #: Aliases accepted for perturber presets (``"jupiter"`` resolves by primary).
-_PERTURBER_ALIASES = {"jupiter": {"europa": "jupiter-europa", "ganymede": "jupiter-ganymede"},
-                      "saturn": {"enceladus": "saturn-enceladus", "titan": "saturn-titan"}}
+_PERTURBER_ALIASES = {
+    "jupiter": {"europa": "jupiter-europa", "ganymede": "jupiter-ganymede"},
+    "saturn": {"enceladus": "saturn-enceladus", "titan": "saturn-titan"},
+}
 
 
 def primary_preset(name: str) -> Primary:
     try:
         return PRIMARY_PRESETS[name.lower()]()
     except KeyError:
-        raise InputError(f"unknown primary preset {name!r}; choose one of {sorted(PRIMARY_PRESETS)}") from None
+        raise InputError(
+            f"unknown primary preset {name!r}; choose one of {sorted(PRIMARY_PRESETS)}"
+        ) from None
 
 
 def perturber_preset(name: str, primary: Primary) -> Perturber | None:
@@ -342,7 +374,9 @@ def perturber_preset(name: str, primary: Primary) -> Perturber | None:
         if key == "none":
             return None
     if key in _PERTURBER_ALIASES:
-        key = _PERTURBER_ALIASES[key].get(primary.name, next(iter(_PERTURBER_ALIASES[key].values())))
+        key = _PERTURBER_ALIASES[key].get(
+            primary.name, next(iter(_PERTURBER_ALIASES[key].values()))
+        )
     try:
         return PERTURBER_PRESETS[key](primary.mu_km3_s2)
     except KeyError:

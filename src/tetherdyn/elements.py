@@ -145,8 +145,9 @@ def cartesian_to_kepler(r, v, mu: float):
     equatorial = Nn < ANGLE_EPS
     raan = np.where(equatorial, 0.0, np.arctan2(N[..., 1], N[..., 0]))
     # in-plane reference direction: node line (or +x for equatorial orbits)
-    ref = np.where(equatorial[..., None], np.array([1.0, 0.0, 0.0]),
-                   N / np.where(Nn > 0, Nn, 1.0)[..., None])
+    ref = np.where(
+        equatorial[..., None], np.array([1.0, 0.0, 0.0]), N / np.where(Nn > 0, Nn, 1.0)[..., None]
+    )
     # a +x reference for retrograde equatorial orbits must still be in the plane: it is.
     ref_perp = np.cross(k, ref)
 
@@ -159,7 +160,14 @@ def cartesian_to_kepler(r, v, mu: float):
     nu = u_lat - argp
     M = mean_from_true(nu, np.where(circular, 0.0, e))
     two_pi = 2 * np.pi
-    return (a, e, i, np.remainder(raan, two_pi), np.remainder(argp, two_pi), np.remainder(M, two_pi))
+    return (
+        a,
+        e,
+        i,
+        np.remainder(raan, two_pi),
+        np.remainder(argp, two_pi),
+        np.remainder(M, two_pi),
+    )
 
 
 # ----------------------------------------------------------------------------- Milankovitch form
@@ -215,12 +223,15 @@ def elements_from_milankovitch(H, ev, M, mu: float) -> dict[str, np.ndarray]:
     Nn = np.hypot(k[:, 0], k[:, 1])
     eq = Nn < ANGLE_EPS
     raan = np.where(eq, 0.0, np.arctan2(k[:, 0], -k[:, 1]))
-    ref = np.where(eq[:, None], np.array([1.0, 0.0, 0.0]),
-                   np.column_stack([-k[:, 1], k[:, 0], np.zeros(len(k))])
-                   / np.where(eq, 1.0, Nn)[:, None])
+    ref = np.where(
+        eq[:, None],
+        np.array([1.0, 0.0, 0.0]),
+        np.column_stack([-k[:, 1], k[:, 0], np.zeros(len(k))]) / np.where(eq, 1.0, Nn)[:, None],
+    )
     perp = np.cross(k, ref)
-    argp = np.where(en < ECC_EPS, 0.0,
-                    np.arctan2(np.sum(ev * perp, axis=1), np.sum(ev * ref, axis=1)))
+    argp = np.where(
+        en < ECC_EPS, 0.0, np.arctan2(np.sum(ev * perp, axis=1), np.sum(ev * ref, axis=1))
+    )
     a = Hn**2 / (mu * (1 - en**2))
     tp = 2 * np.pi
     return {"a": a, "e": en, "i": i, "raan": raan % tp, "argp": argp % tp, "M": np.asarray(M) % tp}
@@ -236,7 +247,7 @@ def cartesian_from_milankovitch(H, ev, M, mu: float, a=None):
     Hn = np.linalg.norm(H, axis=-1, keepdims=True)
     en = np.linalg.norm(ev, axis=-1)
     if a is None:
-        a = (Hn[:, 0] ** 2 / (mu * (1 - en**2)))
+        a = Hn[:, 0] ** 2 / (mu * (1 - en**2))
     a = np.broadcast_to(np.asarray(a, float), en.shape)
     P, Q = in_plane_basis(H / Hn, np.where(en[:, None] > ECC_EPS, ev, 0.0))
     E = solve_kepler(M, en)

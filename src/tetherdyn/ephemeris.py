@@ -26,8 +26,16 @@ from .bodies import EARTH_MU_KM3_S2
 from .epochs import DEFAULT_EPOCH
 from .errors import InputError
 
-__all__ = ["EphemerisPerturber", "moon_mean_equator_matrix", "julian_date_tdb", "earth_from_moon_icrf_km",
-           "sun_from_moon_icrf_km", "moon_libration_angles_rad", "EPHEMERIS_BODIES", "SUN_MU_KM3_S2"]
+__all__ = [
+    "EphemerisPerturber",
+    "moon_mean_equator_matrix",
+    "julian_date_tdb",
+    "earth_from_moon_icrf_km",
+    "sun_from_moon_icrf_km",
+    "moon_libration_angles_rad",
+    "EPHEMERIS_BODIES",
+    "SUN_MU_KM3_S2",
+]
 
 #: bodies the DE421 perturber can carry (``[perturber] bodies``)
 EPHEMERIS_BODIES = ("earth", "sun")
@@ -49,7 +57,9 @@ def julian_date_tdb(epoch: str) -> float:
     try:
         t = _dt.datetime.fromisoformat(epoch.replace("Z", ""))
     except (ValueError, AttributeError):
-        raise InputError(f"epoch must be an ISO 8601 date-time like 2030-01-01T00:00:00, got {epoch!r}") from None
+        raise InputError(
+            f"epoch must be an ISO 8601 date-time like 2030-01-01T00:00:00, got {epoch!r}"
+        ) from None
     if t.tzinfo is not None:
         raise InputError("epoch is read on the TDB scale: give it without a time zone")
     j2000 = _dt.datetime(2000, 1, 1, 12, 0, 0)
@@ -73,8 +83,12 @@ def earth_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
     """
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
-        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
-    moon_geo = _ephemeris().position("moon", np.full_like(d, jd_tdb), d)  # (3, N): the Moon from the Earth
+        raise InputError(
+            "the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)"
+        )
+    moon_geo = _ephemeris().position(
+        "moon", np.full_like(d, jd_tdb), d
+    )  # (3, N): the Moon from the Earth
     out = -np.asarray(moon_geo).T
     return out.reshape(np.shape(days) + (3,))
 
@@ -86,10 +100,14 @@ def sun_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
     """
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
-        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
+        raise InputError(
+            "the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)"
+        )
     e = _ephemeris()
     jd = np.full_like(d, jd_tdb)
-    moon = np.asarray(e.position("earthmoon", jd, d)) + e.moon_share * np.asarray(e.position("moon", jd, d))
+    moon = np.asarray(e.position("earthmoon", jd, d)) + e.moon_share * np.asarray(
+        e.position("moon", jd, d)
+    )
     out = (np.asarray(e.position("sun", jd, d)) - moon).T
     return out.reshape(np.shape(days) + (3,))
 
@@ -99,14 +117,16 @@ def moon_libration_angles_rad(jd_tdb: float, days=0.0) -> np.ndarray:
     principal-axis frame is ``r_PA = Rz(psi) Rx(theta) Rz(phi) r_ICRF`` (psi is not wrapped)."""
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
-        raise InputError("the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)")
+        raise InputError(
+            "the epoch and duration must lie within DE421's span (1899-12-04 to 2200-02-01)"
+        )
     out = np.asarray(_ephemeris().position("librations", np.full_like(d, jd_tdb), d)).T
     return out.reshape(np.shape(days) + (3,))
 
 
 def _sun_mu() -> float:
     e = _ephemeris()
-    return float(e.GMS * e.AU ** 3 / 86400.0 ** 2)
+    return float(e.GMS * e.AU**3 / 86400.0**2)
 
 
 #: the Sun's GM of DE421 (GMS AU^3/day^2) [km^3/s^2]
@@ -140,8 +160,10 @@ class EphemerisPerturber:
             raise InputError(f"perturber mu must be positive, got {self.mu_km3_s2}")
         b = tuple(self.bodies)
         if not b or len(set(b)) != len(b) or any(x not in EPHEMERIS_BODIES for x in b):
-            raise InputError(f"[perturber] bodies must be distinct names from {list(EPHEMERIS_BODIES)}, "
-                             f"got {list(b)}")
+            raise InputError(
+                f"[perturber] bodies must be distinct names from {list(EPHEMERIS_BODIES)}, "
+                f"got {list(b)}"
+            )
         object.__setattr__(self, "bodies", b)
         if b != ("earth",):
             object.__setattr__(self, "name", "+".join(b))
@@ -183,7 +205,9 @@ class EphemerisPerturber:
         """Largest distance between the Chebyshev fit and jplephem on segment k [km]."""
         t_mid, half, c = self.segment_coefficients(k, body)
         t = np.linspace(t_mid - half, t_mid + half, n_check)
-        fit = np.stack([np.polynomial.chebyshev.chebval((t - t_mid) / half, c[j]) for j in range(3)], axis=-1)
+        fit = np.stack(
+            [np.polynomial.chebyshev.chebval((t - t_mid) / half, c[j]) for j in range(3)], axis=-1
+        )
         return float(np.max(np.linalg.norm(fit - self.body_position_km(body, t), axis=-1)))
 
 

@@ -41,9 +41,15 @@ def _sigma(ratio: float, end_mass_kg: float, cable_mass_kg: float) -> float:
     return Tether(1.0, m1, end_mass_kg - m1, cable_mass_kg).sigma
 
 
-def explorer_data(model: SecularModel | None = None, a_km: float | None = None, lengths_km=None,
-                  mass_ratios=None, end_mass_kg: float = 1000.0, cable_mass_kg: float = 0.0,
-                  n_e: int = 160) -> dict:
+def explorer_data(
+    model: SecularModel | None = None,
+    a_km: float | None = None,
+    lengths_km=None,
+    mass_ratios=None,
+    end_mass_kg: float = 1000.0,
+    cable_mass_kg: float = 0.0,
+    n_e: int = 160,
+) -> dict:
     """Every curve the page can show, as plain lists (JSON-ready).
 
     Parameters
@@ -89,18 +95,29 @@ def explorer_data(model: SecularModel | None = None, a_km: float | None = None, 
         m = model.replace(sigma=s)
         for fam in _FAMILIES:
             i = inclination_curves(fam, m, a_km, L, e)["i_deg"].values[..., 0]  # (L, e), prograde
-            out[fam].append([[None if not math.isfinite(v) else round(float(v), 4) for v in row]
-                             for row in i])
+            out[fam].append(
+                [[None if not math.isfinite(v) else round(float(v), 4) for v in row] for row in i]
+            )
             # the bottom of a curve that crosses i = 90 deg (flat there: e(i) = e(180 - i))
             low = eccentricity_curves(fam, m, a_km, L, np.array([90.0]))["e"].values[:, 0, 0]
             e90[fam].append([None if not math.isfinite(v) else round(float(v), 6) for v in low])
-    return {"e": [round(float(x), 6) for x in e], "lengths_km": L.tolist(),
-            "mass_ratios": q.tolist(), "sigma": sig, "i_deg": out, "e_at_90_deg": e90,
-            "a_km": a_km, "radius_km": R, "e_max": e_max,
-            "end_mass_kg": end_mass_kg, "cable_mass_kg": cable_mass_kg, "j2": model.j2,
-            "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
-            "perturber_distance_km": model.perturber_distance_km,
-            "families": {k: {"label": v[0], "colour": v[1]} for k, v in _FAMILIES.items()}}
+    return {
+        "e": [round(float(x), 6) for x in e],
+        "lengths_km": L.tolist(),
+        "mass_ratios": q.tolist(),
+        "sigma": sig,
+        "i_deg": out,
+        "e_at_90_deg": e90,
+        "a_km": a_km,
+        "radius_km": R,
+        "e_max": e_max,
+        "end_mass_kg": end_mass_kg,
+        "cable_mass_kg": cable_mass_kg,
+        "j2": model.j2,
+        "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
+        "perturber_distance_km": model.perturber_distance_km,
+        "families": {k: {"label": v[0], "colour": v[1]} for k, v in _FAMILIES.items()},
+    }
 
 
 _TEXT = """
@@ -204,10 +221,16 @@ def explorer_html(data: dict) -> str:
         plotly_js = fh.read()
     q = data["mass_ratios"]
     k_q = int(np.argmin(np.abs(np.asarray(q) - 1.0)))
-    text = _TEXT.format(a_km=data["a_km"], a_R=data["a_km"] / data["radius_km"], j2=data["j2"],
-                        mu_p=data["perturber_mu_km3_s2"], d_p=data["perturber_distance_km"],
-                        m_end=data["end_mass_kg"], m_c=data["cable_mass_kg"],
-                        version=html.escape(__version__))
+    text = _TEXT.format(
+        a_km=data["a_km"],
+        a_R=data["a_km"] / data["radius_km"],
+        j2=data["j2"],
+        mu_p=data["perturber_mu_km3_s2"],
+        d_p=data["perturber_distance_km"],
+        m_end=data["end_mass_kg"],
+        m_c=data["cable_mass_kg"],
+        version=html.escape(__version__),
+    )
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>tetherdyn frozen-orbit explorer</title>
@@ -221,7 +244,7 @@ input[type=range] {{width: 100%}} #note {{font-style: italic; color: #444}}</sty
 <body>{text}
 <div class="controls">
 <label for="length">tether length L</label>
-<input type="range" id="length" min="0" max="{len(data['lengths_km']) - 1}" step="1" value="0">
+<input type="range" id="length" min="0" max="{len(data["lengths_km"]) - 1}" step="1" value="0">
 <span id="length-value"></span>
 <label for="ratio">end-mass ratio m<sub>2</sub>/m<sub>1</sub></label>
 <input type="range" id="ratio" min="0" max="{len(q) - 1}" step="1" value="{k_q}">

@@ -15,8 +15,14 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["IAU_POLES_DEG", "pole_rotation", "mean_equator_to_icrf", "export_rotation", "native_frame_name",
-           "to_integration_frame"]
+__all__ = [
+    "IAU_POLES_DEG",
+    "pole_rotation",
+    "mean_equator_to_icrf",
+    "export_rotation",
+    "native_frame_name",
+    "to_integration_frame",
+]
 
 #: (right ascension, declination) of the mean pole in ICRF [deg]
 IAU_POLES_DEG = {
@@ -35,7 +41,9 @@ def pole_rotation(pole_ra_deg: float, pole_dec_deg: float) -> np.ndarray:
     """
     a, d = math.radians(pole_ra_deg), math.radians(pole_dec_deg)
     z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
-    x = np.array([-math.sin(a), math.cos(a), 0.0])  # = z_ICRF x pole / |.| (alpha + 90 deg on the equator)
+    x = np.array(
+        [-math.sin(a), math.cos(a), 0.0]
+    )  # = z_ICRF x pole / |.| (alpha + 90 deg on the equator)
     y = np.cross(z, x)
     return np.column_stack([x, y, z])
 
@@ -45,7 +53,9 @@ def mean_equator_to_icrf(body: str) -> np.ndarray:
     try:
         return pole_rotation(*IAU_POLES_DEG[body.lower()])
     except KeyError:
-        raise InputError(f"no IAU pole for {body!r}; known: {sorted(IAU_POLES_DEG)} (give the rotation)") from None
+        raise InputError(
+            f"no IAU pole for {body!r}; known: {sorted(IAU_POLES_DEG)} (give the rotation)"
+        ) from None
 
 
 def native_frame_name(body: str) -> str:
@@ -110,5 +120,7 @@ def to_integration_frame(body: str, ref_frame: str, r_km, v_km_s) -> tuple[np.nd
     if name == "ICRF":
         R = mean_equator_to_icrf(body)
         return R.T @ r, R.T @ v
-    raise InputError(f"frame {ref_frame!r} is not supported for {body}: give ICRF (centred on the body) "
-                     f"or {native_frame_name(body)}")
+    raise InputError(
+        f"frame {ref_frame!r} is not supported for {body}: give ICRF (centred on the body) "
+        f"or {native_frame_name(body)}"
+    )

@@ -26,11 +26,21 @@ import numpy as np
 
 from .bodies import System
 from .gravity import tidal_acceleration, zonal_acceleration
-from .tether import Tether
 from .terminations import Event, heyoka_events
-from .tether_loads import end_tensions_per_mass, rod_angular_acceleration, tether_acceleration_and_torque
+from .tether import Tether
+from .tether_loads import (
+    end_tensions_per_mass,
+    rod_angular_acceleration,
+    tether_acceleration_and_torque,
+)
 
-__all__ = ["ModelStructure", "ParameterLayout", "build_equations", "parameter_values", "compiled_integrator"]
+__all__ = [
+    "ModelStructure",
+    "ParameterLayout",
+    "build_equations",
+    "parameter_values",
+    "compiled_integrator",
+]
 
 
 @dataclass(frozen=True)
@@ -47,7 +57,9 @@ class ModelStructure:
     sh_degree: int = 0  # > 0: the whole field (tetherdyn.gravity_field) instead of the zonal list
     sh_order: int = 0
     iau_orientation: bool = False  # the field turns with the Moon (tetherdyn.moon_orientation)
-    de421_orientation: bool = False  # ... by DE421's libration angles (Chebyshev per ephemeris segment)
+    de421_orientation: bool = (
+        False  # ... by DE421's libration angles (Chebyshev per ephemeris segment)
+    )
 
     @property
     def n_state(self) -> int:
@@ -76,7 +88,9 @@ class ParameterLayout:
             # per body: mu_p, t_mid, half width, then Chebyshev coefficients x(0..d), y(0..d), z(0..d)
             self.perturber = take(st.n_ephemeris_bodies * (3 + 3 * (st.ephemeris_degree + 1)))
         else:
-            self.perturber = take(10) if st.perturber else []  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
+            self.perturber = (
+                take(10) if st.perturber else []
+            )  # mu_p, rho_p, n_p, phase, e1(3), e2(3)
         if st.sh_degree > 0:
             from .gravity_field import coefficient_pairs
 
@@ -101,8 +115,9 @@ def _ephemeris_degree(system: System) -> int:
     return system.perturber.degree if isinstance(system.perturber, EphemerisPerturber) else 0
 
 
-def structure_of(system: System, tether: Tether | None, n_cable: int | None = None,
-                 kinematic: bool = False) -> ModelStructure:
+def structure_of(
+    system: System, tether: Tether | None, n_cable: int | None = None, kinematic: bool = False
+) -> ModelStructure:
     nz = len(system.primary.zonal)
     has_p, deg = system.perturber is not None, _ephemeris_degree(system)
     extra = {}
@@ -111,12 +126,18 @@ def structure_of(system: System, tether: Tether | None, n_cable: int | None = No
     sh = system.primary.harmonics
     if sh is not None:
         nz = 0
-        extra.update(sh_degree=sh.degree, sh_order=sh.order, iau_orientation=system.primary.orientation == "iau",
-                     de421_orientation=system.primary.orientation == "de421")
+        extra.update(
+            sh_degree=sh.degree,
+            sh_order=sh.order,
+            iau_orientation=system.primary.orientation == "iau",
+            de421_orientation=system.primary.orientation == "de421",
+        )
         if extra["de421_orientation"] and deg == 0:
             from .errors import InputError
 
-            raise InputError("orientation = \"de421\" needs the DE421 perturber ([perturber] ephemeris = \"de421\")")
+            raise InputError(
+                'orientation = "de421" needs the DE421 perturber ([perturber] ephemeris = "de421")'
+            )
     if tether is None:
         return ModelStructure(nz, 1, has_p, False, deg, **extra)
     s, _ = tether.mass_nodes(n_cable=n_cable, r_min_km=system.primary.radius_km)
@@ -131,7 +152,7 @@ def kinematic_parameters(st: ModelStructure, pars: np.ndarray, u0, w0) -> None:
     pars[lay.kin] = [om, 0.0, *u0, *(w0 / om)]
 
 
-def kinematic_rod(t, pars, lay: "ParameterLayout", cos=np.cos, sin=np.sin):
+def kinematic_rod(t, pars, lay: ParameterLayout, cos=np.cos, sin=np.sin):
     """(u, w) of the prescribed attitude at time t (any backend)."""
     om, ph = pars[lay.kin[0]], pars[lay.kin[1]]
     e1 = [pars[k] for k in lay.kin[2:5]]
@@ -142,7 +163,9 @@ def kinematic_rod(t, pars, lay: "ParameterLayout", cos=np.cos, sin=np.sin):
     return u, w
 
 
-def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.ndarray, k: int) -> None:
+def ephemeris_segment_parameters(
+    st: ModelStructure, system: System, pars: np.ndarray, k: int
+) -> None:
     """Write segment ``k``'s Chebyshev coefficients of the ephemeris perturber into ``pars`` (in place)."""
     lay = ParameterLayout(st)
     vals = []
@@ -155,8 +178,9 @@ def ephemeris_segment_parameters(st: ModelStructure, system: System, pars: np.nd
         pars[lay.librations] = [t_mid, half, *c.ravel()]
 
 
-def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
-                     n_cable: int | None = None) -> np.ndarray:
+def parameter_values(
+    st: ModelStructure, system: System, tether: Tether | None, n_cable: int | None = None
+) -> np.ndarray:
     """Numerical parameter vector for :func:`build_equations` of structure ``st``."""
     lay = ParameterLayout(st)
     p = np.zeros(lay.size)
@@ -190,7 +214,14 @@ def parameter_values(st: ModelStructure, system: System, tether: Tether | None,
     elif st.perturber:
         pt = system.perturber
         e1, e2, _ = pt.basis()
-        p[lay.perturber] = [pt.mu_km3_s2, pt.distance_km, pt.mean_motion_rad_s, pt.phase_rad, *e1, *e2]
+        p[lay.perturber] = [
+            pt.mu_km3_s2,
+            pt.distance_km,
+            pt.mean_motion_rad_s,
+            pt.phase_rad,
+            *e1,
+            *e2,
+        ]
     p[lay.escape] = escape_radius_km(system) ** -2
     return p
 
@@ -223,18 +254,31 @@ def _field(st: ModelStructure, lay: ParameterLayout):
         d = st.ephemeris_degree
         block = 3 + 3 * (d + 1)
         for b in range(st.n_ephemeris_bodies):
-            ks = lay.perturber[b * block:(b + 1) * block]
+            ks = lay.perturber[b * block : (b + 1) * block]
             mp, t_mid, half = (par[k] for k in ks[:3])
             tau = (hy.time - t_mid) / half
             coef = [par[k] for k in ks[3:]]
-            bodies.append((mp, *(_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3))))
+            bodies.append(
+                (
+                    mp,
+                    *(
+                        _chebyshev_series(tau, coef[j * (d + 1) : (j + 1) * (d + 1)])
+                        for j in range(3)
+                    ),
+                )
+            )
     elif st.perturber:
         mp, rp, n_p, ph, e1x, e1y, e1z, e2x, e2y, e2z = (par[k] for k in lay.perturber)
         th = n_p * hy.time + ph
         c, s = hy.cos(th), hy.sin(th)
-        bodies.append((mp, rp * (c * e1x + s * e2x), rp * (c * e1y + s * e2y), rp * (c * e1z + s * e2z)))
-    primary = _primary_field(st, lay) if st.sh_degree > 0 else (
-        lambda x, y, z: zonal_acceleration(x, y, z, mu, R, J, sqrt=hy.sqrt))
+        bodies.append(
+            (mp, rp * (c * e1x + s * e2x), rp * (c * e1y + s * e2y), rp * (c * e1z + s * e2z))
+        )
+    primary = (
+        _primary_field(st, lay)
+        if st.sh_degree > 0
+        else (lambda x, y, z: zonal_acceleration(x, y, z, mu, R, J, sqrt=hy.sqrt))
+    )
 
     def field(x, y, z):
         g = primary(x, y, z)
@@ -268,11 +312,25 @@ def _primary_field(st: ModelStructure, lay: ParameterLayout):
         t_mid, half = par[lay.librations[0]], par[lay.librations[1]]
         coef = [par[k] for k in lay.librations[2:]]
         tau = (hy.time - t_mid) / half
-        ang = [_chebyshev_series(tau, coef[j * (d + 1):(j + 1) * (d + 1)]) for j in range(3)]
-        matrix = times_matrix(icrf_to_pa(*ang, sin=hy.sin, cos=hy.cos), mean_equator_to_icrf("moon"))
-    return body_field_in_model_frame(par[lay.mu], par[lay.sh_radius], C, S, st.sh_degree, st.sh_order,
-                                     hy.time, phases, sqrt=hy.sqrt, sin=hy.sin, cos=hy.cos, sum_=hy.sum,
-                                     matrix=matrix)
+        ang = [_chebyshev_series(tau, coef[j * (d + 1) : (j + 1) * (d + 1)]) for j in range(3)]
+        matrix = times_matrix(
+            icrf_to_pa(*ang, sin=hy.sin, cos=hy.cos), mean_equator_to_icrf("moon")
+        )
+    return body_field_in_model_frame(
+        par[lay.mu],
+        par[lay.sh_radius],
+        C,
+        S,
+        st.sh_degree,
+        st.sh_order,
+        hy.time,
+        phases,
+        sqrt=hy.sqrt,
+        sin=hy.sin,
+        cos=hy.cos,
+        sum_=hy.sum,
+        matrix=matrix,
+    )
 
 
 def build_equations(st: ModelStructure):
@@ -285,7 +343,9 @@ def build_equations(st: ModelStructure):
     """
     lay = ParameterLayout(st)
     par = hy.par
-    names = ["x", "y", "z", "vx", "vy", "vz"] + (["ux", "uy", "uz", "wx", "wy", "wz"] if st.n_state == 12 else [])
+    names = ["x", "y", "z", "vx", "vy", "vz"] + (
+        ["ux", "uy", "uz", "wx", "wy", "wz"] if st.n_state == 12 else []
+    )
     V = hy.make_vars(*names)
     r, v = V[0:3], V[3:6]
     field = _field(st, lay)
@@ -318,9 +378,14 @@ def build_equations(st: ModelStructure):
     mid = r[0] ** 2 + r[1] ** 2 + r[2] ** 2 - ru * ru - R * R
     t1, t2 = end_tensions_per_mass(u, w, s_nodes[0], s_nodes[1], g_nodes[0], g_nodes[1], a)
     on_rod = _MidImpact(lay.s[0], lay.s[1], lay if st.kinematic else None)
-    events = [Event("impact", ends[0]), Event("impact", ends[1]), Event("impact", mid, callback=on_rod),
-              Event("slack", t1), Event("slack", t2),
-              _escape_event(r[0] ** 2 + r[1] ** 2 + r[2] ** 2, lay)]
+    events = [
+        Event("impact", ends[0]),
+        Event("impact", ends[1]),
+        Event("impact", mid, callback=on_rod),
+        Event("slack", t1),
+        Event("slack", t2),
+        _escape_event(r[0] ** 2 + r[1] ** 2 + r[2] ** 2, lay),
+    ]
     return V, list(zip(V, rhs)), events
 
 
@@ -331,7 +396,7 @@ def build_equations(st: ModelStructure):
 _ESCAPE_SCALE = 1e-9
 
 
-def _escape_event(r2, lay: "ParameterLayout") -> Event:
+def _escape_event(r2, lay: ParameterLayout) -> Event:
     inv_r2 = hy.par[lay.escape]  # 1 / r_H^2 [km^-2]
     return Event("escape", _ESCAPE_SCALE * (r2 * inv_r2 - 1.0), direction="positive")
 
@@ -339,7 +404,7 @@ def _escape_event(r2, lay: "ParameterLayout") -> Event:
 class _MidImpact:
     """Terminal-event callback: stop only if the closest point lies on the rod."""
 
-    def __init__(self, i_s1: int, i_s2: int, layout: "ParameterLayout | None" = None):
+    def __init__(self, i_s1: int, i_s2: int, layout: ParameterLayout | None = None):
         self.i_s1, self.i_s2 = i_s1, i_s2
         self.layout = layout  # set for a prescribed (kinematic) attitude
 
@@ -374,7 +439,9 @@ def _template(st: ModelStructure, tol: float, compact: bool):
     t_events = heyoka_events(ev)
     # heyoka sizes the parameter array from the highest index it sees: unused trailing
     # parameters (e.g. the inertia in point-mass mode) are simply not passed
-    ta = hy.taylor_adaptive(sys_, [0.0] * st.n_state, tol=tol, compact_mode=compact, t_events=t_events)
+    ta = hy.taylor_adaptive(
+        sys_, [0.0] * st.n_state, tol=tol, compact_mode=compact, t_events=t_events
+    )
     return ta
 
 

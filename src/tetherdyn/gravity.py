@@ -16,7 +16,7 @@ g = -grad V uses grad r = x/r and grad zeta = (e_z - zeta x/r)/r.
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -109,4 +109,8 @@ def tidal_acceleration(x, y, z, px, py, pz, mu_p, sqrt: Callable = np.sqrt):
     d3 = d2 * sqrt(d2)
     rp2 = px * px + py * py + pz * pz
     rp3 = rp2 * sqrt(rp2)
-    return (-mu_p * (dx / d3 + px / rp3), -mu_p * (dy / d3 + py / rp3), -mu_p * (dz / d3 + pz / rp3))
+    return (
+        -mu_p * (dx / d3 + px / rp3),
+        -mu_p * (dy / d3 + py / rp3),
+        -mu_p * (dz / d3 + pz / rp3),
+    )

@@ -87,10 +87,13 @@ class SphericalHarmonicField:
         return hash((self.name, self.mu_km3_s2, self.radius_km, self.degree, self.order))
 
     def __eq__(self, other) -> bool:
-        return (isinstance(other, SphericalHarmonicField)
-                and (self.name, self.mu_km3_s2, self.radius_km, self.degree, self.order)
-                == (other.name, other.mu_km3_s2, other.radius_km, other.degree, other.order)
-                and np.array_equal(self.C, other.C) and np.array_equal(self.S, other.S))
+        return (
+            isinstance(other, SphericalHarmonicField)
+            and (self.name, self.mu_km3_s2, self.radius_km, self.degree, self.order)
+            == (other.name, other.mu_km3_s2, other.radius_km, other.degree, other.order)
+            and np.array_equal(self.C, other.C)
+            and np.array_equal(self.S, other.S)
+        )
 
     def zonal_J(self) -> tuple[float, ...]:
         """Unnormalised zonal coefficients (J2..JN), J_n = -sqrt(2n+1) Cbar_n0."""
@@ -134,7 +137,9 @@ def lp165p(degree: int, order: int | None = None) -> SphericalHarmonicField:
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
             raise InputError(f"[primary] {name} must be an integer, got {v!r}")
     if not 2 <= degree <= LP165P_MAX_DEGREE:
-        raise InputError(f"[primary] degree must lie in [2, {LP165P_MAX_DEGREE}] for lp165p, got {degree}")
+        raise InputError(
+            f"[primary] degree must lie in [2, {LP165P_MAX_DEGREE}] for lp165p, got {degree}"
+        )
     if not 0 <= order <= degree:
         raise InputError(f"[primary] order must lie in [0, degree = {degree}], got {order}")
     head, C, S = _lp165p_table()
@@ -143,9 +148,16 @@ def lp165p(degree: int, order: int | None = None) -> SphericalHarmonicField:
     Ct = np.where(keep, C, 0.0)[: degree + 1, : degree + 1]
     St = np.where(keep, S, 0.0)[: degree + 1, : degree + 1]
     return SphericalHarmonicField(
-        name="lp165p", mu_km3_s2=float(head["gm_km3_s2"]), radius_km=float(head["radius_km"]),
-        degree=int(degree), order=int(order), C=Ct, S=St,
-        frame="lunar principal-axis (PA) frame", source="LP165P, Konopliv et al. 2001 (GMAT LP165P.cof)")
+        name="lp165p",
+        mu_km3_s2=float(head["gm_km3_s2"]),
+        radius_km=float(head["radius_km"]),
+        degree=int(degree),
+        order=int(order),
+        C=Ct,
+        S=St,
+        frame="lunar principal-axis (PA) frame",
+        source="LP165P, Konopliv et al. 2001 (GMAT LP165P.cof)",
+    )
 
 
 def solid_harmonics(x, y, z, radius, nmax: int, mmax: int, sqrt: Callable = np.sqrt):
@@ -175,9 +187,13 @@ def solid_harmonics(x, y, z, radius, nmax: int, mmax: int, sqrt: Callable = np.s
                 V[(n, m)] = a * z0 * V[(n - 1, m)]
                 W[(n, m)] = a * z0 * W[(n - 1, m)] if m > 0 else W[(0, 0)]
             else:
-                b = math.sqrt((2 * n + 1) * (n + m - 1) * (n - m - 1) / ((2 * n - 3) * (n + m) * (n - m)))
+                b = math.sqrt(
+                    (2 * n + 1) * (n + m - 1) * (n - m - 1) / ((2 * n - 3) * (n + m) * (n - m))
+                )
                 V[(n, m)] = a * z0 * V[(n - 1, m)] - b * rho * V[(n - 2, m)]
-                W[(n, m)] = (a * z0 * W[(n - 1, m)] - b * rho * W[(n - 2, m)]) if m > 0 else W[(0, 0)]
+                W[(n, m)] = (
+                    (a * z0 * W[(n - 1, m)] - b * rho * W[(n - 2, m)]) if m > 0 else W[(0, 0)]
+                )
     return V, W
 
 
@@ -190,12 +206,25 @@ def _total(terms, sum_):
     return out
 
 
-def sh_potential(x, y, z, mu, radius, C, S, degree: int, order: int, sqrt: Callable = np.sqrt,
-                 sum_: Callable | None = None):
+def sh_potential(
+    x,
+    y,
+    z,
+    mu,
+    radius,
+    C,
+    S,
+    degree: int,
+    order: int,
+    sqrt: Callable = np.sqrt,
+    sum_: Callable | None = None,
+):
     """V(x, y, z) [km^2/s^2] in the body-fixed frame (module docstring); C[n][m], S[n][m]."""
     V, W = solid_harmonics(x, y, z, radius, degree, order, sqrt=sqrt)
-    terms = [C[n][m] * V[(n, m)] + (S[n][m] * W[(n, m)] if m > 0 else 0.0)
-             for n, m in coefficient_pairs(degree, order)]
+    terms = [
+        C[n][m] * V[(n, m)] + (S[n][m] * W[(n, m)] if m > 0 else 0.0)
+        for n, m in coefficient_pairs(degree, order)
+    ]
     U = V[(0, 0)] + (_total(terms, sum_) if terms else 0.0)  # V00 = R/r: the central term
     return -(mu / radius) * U
 
@@ -218,8 +247,19 @@ def _acc_factors(n: int, m: int) -> tuple[float, float, float]:
     return fp, fm, fz
 
 
-def sh_acceleration(x, y, z, mu, radius, C, S, degree: int, order: int, sqrt: Callable = np.sqrt,
-                    sum_: Callable | None = None):
+def sh_acceleration(
+    x,
+    y,
+    z,
+    mu,
+    radius,
+    C,
+    S,
+    degree: int,
+    order: int,
+    sqrt: Callable = np.sqrt,
+    sum_: Callable | None = None,
+):
     """g = -grad V of :func:`sh_potential`, body-fixed frame; returns (gx, gy, gz) [km/s^2].
 
     The central term is -mu x/r^3 exactly as in :func:`tetherdyn.gravity.zonal_acceleration`;
@@ -254,12 +294,28 @@ def sh_acceleration(x, y, z, mu, radius, C, S, degree: int, order: int, sqrt: Ca
                 ty.append(0.5 * (fp * (s * vp - c * wp) + fm * (s * vm - c * wm)))
             tz.append(-fz * (c * V[(n + 1, m)] + s * W[(n + 1, m)]))
     k = mu / (radius * radius)
-    return (g0[0] + k * _total(tx, sum_), g0[1] + k * _total(ty, sum_), g0[2] + k * _total(tz, sum_))
+    return (
+        g0[0] + k * _total(tx, sum_),
+        g0[1] + k * _total(ty, sum_),
+        g0[2] + k * _total(tz, sum_),
+    )
 
 
-def body_field_in_model_frame(mu, radius, C, S, degree: int, order: int, t_s=None, phases=None,
-                              sqrt: Callable = np.sqrt, sin: Callable = np.sin, cos: Callable = np.cos,
-                              sum_: Callable | None = None, matrix=None):
+def body_field_in_model_frame(
+    mu,
+    radius,
+    C,
+    S,
+    degree: int,
+    order: int,
+    t_s=None,
+    phases=None,
+    sqrt: Callable = np.sqrt,
+    sin: Callable = np.sin,
+    cos: Callable = np.cos,
+    sum_: Callable | None = None,
+    matrix=None,
+):
     """``field(x, y, z) -> (gx, gy, gz)`` in the model's inertial frame (any backend).
 
     With ``phases`` (:func:`tetherdyn.moon_orientation.epoch_phases`, numbers or parameters) the
@@ -271,12 +327,17 @@ def body_field_in_model_frame(mu, radius, C, S, degree: int, order: int, t_s=Non
     DE421 principal-axis orientation.
     """
     if phases is None and matrix is None:
-        return lambda x, y, z: sh_acceleration(x, y, z, mu, radius, C, S, degree, order, sqrt=sqrt, sum_=sum_)
+        return lambda x, y, z: sh_acceleration(
+            x, y, z, mu, radius, C, S, degree, order, sqrt=sqrt, sum_=sum_
+        )
     from .frames import mean_equator_to_icrf
     from .moon_orientation import model_to_body
 
-    A = matrix if matrix is not None else model_to_body(t_s, phases, mean_equator_to_icrf("moon"), sin=sin,
-                                                        cos=cos)
+    A = (
+        matrix
+        if matrix is not None
+        else model_to_body(t_s, phases, mean_equator_to_icrf("moon"), sin=sin, cos=cos)
+    )
 
     def field(x, y, z):
         xb = [A[i][0] * x + A[i][1] * y + A[i][2] * z for i in range(3)]
@@ -302,15 +363,24 @@ def model_to_body_numpy(primary, t_s):
     if primary.orientation == "iau":
         return model_to_body(t, epoch_phases(jd), mean_equator_to_icrf("moon"))
     ang = moon_libration_angles_rad(jd, t / 86400.0)
-    return times_matrix(icrf_to_pa(ang[..., 0], ang[..., 1], ang[..., 2]), mean_equator_to_icrf("moon"))
+    return times_matrix(
+        icrf_to_pa(ang[..., 0], ang[..., 1], ang[..., 2]), mean_equator_to_icrf("moon")
+    )
 
 
 def primary_field_numpy(primary, t_s):
     """NumPy ``field(x, y, z)`` of a :class:`~tetherdyn.bodies.Primary` with ``harmonics``, at
     times ``t_s`` [s from its orientation epoch] (broadcast against the positions)."""
     sh = primary.harmonics
-    return body_field_in_model_frame(primary.mu_km3_s2, sh.radius_km, sh.C, sh.S, sh.degree, sh.order,
-                                     matrix=model_to_body_numpy(primary, t_s))
+    return body_field_in_model_frame(
+        primary.mu_km3_s2,
+        sh.radius_km,
+        sh.C,
+        sh.S,
+        sh.degree,
+        sh.order,
+        matrix=model_to_body_numpy(primary, t_s),
+    )
 
 
 def primary_potential_numpy(primary, t_s):
@@ -319,7 +389,9 @@ def primary_potential_numpy(primary, t_s):
     mu = primary.mu_km3_s2
     A = model_to_body_numpy(primary, t_s)
     if A is None:
-        return lambda x, y, z: sh_potential(x, y, z, mu, sh.radius_km, sh.C, sh.S, sh.degree, sh.order)
+        return lambda x, y, z: sh_potential(
+            x, y, z, mu, sh.radius_km, sh.C, sh.S, sh.degree, sh.order
+        )
 
     def potential(x, y, z):
         xb = [A[i][0] * x + A[i][1] * y + A[i][2] * z for i in range(3)]

@@ -45,16 +45,67 @@ DAY_S = 86400.0
 CENTURY_D = 36525.0
 
 #: (E_k0, Edot_k) [deg, deg/day], k = 1..13
-E_ARGS_DEG = ((125.045, -0.0529921), (250.089, -0.1059842), (260.008, 13.0120009),
-              (176.625, 13.3407154), (357.529, 0.9856003), (311.589, 26.4057084),
-              (134.963, 13.0649930), (276.617, 0.3287146), (34.226, 1.7484877),
-              (15.134, -0.1589763), (119.743, 0.0036096), (239.961, 0.1643573),
-              (25.053, 12.9590088))
+E_ARGS_DEG = (
+    (125.045, -0.0529921),
+    (250.089, -0.1059842),
+    (260.008, 13.0120009),
+    (176.625, 13.3407154),
+    (357.529, 0.9856003),
+    (311.589, 26.4057084),
+    (134.963, 13.0649930),
+    (276.617, 0.3287146),
+    (34.226, 1.7484877),
+    (15.134, -0.1589763),
+    (119.743, 0.0036096),
+    (239.961, 0.1643573),
+    (25.053, 12.9590088),
+)
 #: sine coefficients of alpha0, cosine coefficients of delta0, sine coefficients of W [deg]
-ALPHA_SIN_DEG = (-3.8787, -0.1204, 0.0700, -0.0172, 0.0, 0.0072, 0.0, 0.0, 0.0, -0.0052, 0.0, 0.0, 0.0043)
-DELTA_COS_DEG = (1.5419, 0.0239, -0.0278, 0.0068, 0.0, -0.0029, 0.0009, 0.0, 0.0, 0.0008, 0.0, 0.0, -0.0009)
-W_SIN_DEG = (3.5610, 0.1208, -0.0642, 0.0158, 0.0252, -0.0066, -0.0047, -0.0046, 0.0028, 0.0052, 0.0040,
-             0.0019, -0.0044)
+ALPHA_SIN_DEG = (
+    -3.8787,
+    -0.1204,
+    0.0700,
+    -0.0172,
+    0.0,
+    0.0072,
+    0.0,
+    0.0,
+    0.0,
+    -0.0052,
+    0.0,
+    0.0,
+    0.0043,
+)
+DELTA_COS_DEG = (
+    1.5419,
+    0.0239,
+    -0.0278,
+    0.0068,
+    0.0,
+    -0.0029,
+    0.0009,
+    0.0,
+    0.0,
+    0.0008,
+    0.0,
+    0.0,
+    -0.0009,
+)
+W_SIN_DEG = (
+    3.5610,
+    0.1208,
+    -0.0642,
+    0.0158,
+    0.0252,
+    -0.0066,
+    -0.0047,
+    -0.0046,
+    0.0028,
+    0.0052,
+    0.0040,
+    0.0019,
+    -0.0044,
+)
 ALPHA0_DEG, ALPHA_DOT_DEG_CY = 269.9949, 0.0031
 DELTA0_DEG, DELTA_DOT_DEG_CY = 66.5392, 0.0130
 W0_DEG, W_DOT_DEG_D, W_DDOT_DEG_D2 = 38.3213, 13.17635815, -1.4e-12
@@ -75,8 +126,15 @@ def epoch_phases(epoch_jd_tdb: float) -> np.ndarray:
     W_e = math.fmod(W0_DEG + W_DOT_DEG_D * d + W_DDOT_DEG_D2 * d * d, 360.0)
     Wdot = (W_DOT_DEG_D + 2.0 * W_DDOT_DEG_D2 * d) / DAY_S
     E = [rad(math.fmod(e0 + ed * d, 360.0)) for e0, ed in E_ARGS_DEG]
-    return np.array([rad(ALPHA0_DEG + ALPHA_DOT_DEG_CY * T), rad(DELTA0_DEG + DELTA_DOT_DEG_CY * T),
-                     rad(W_e), rad(Wdot), *E])
+    return np.array(
+        [
+            rad(ALPHA0_DEG + ALPHA_DOT_DEG_CY * T),
+            rad(DELTA0_DEG + DELTA_DOT_DEG_CY * T),
+            rad(W_e),
+            rad(Wdot),
+            *E,
+        ]
+    )
 
 
 def angles_rad(t_s, phases: Sequence, sin: Callable = np.sin, cos: Callable = np.cos):
@@ -105,9 +163,11 @@ def icrf_to_body(alpha, delta, W, sin: Callable = np.sin, cos: Callable = np.cos
     cw, sw = cos(W), sin(W)
     # Rz(pi/2 + alpha) rows: (-sa, ca, 0), (-ca, -sa, 0), (0, 0, 1); Rx(pi/2 - delta): c = sd, s = cd
     m1 = [[-sa, ca, 0.0], [-ca * sd, -sa * sd, cd], [ca * cd, sa * cd, sd]]
-    return [[cw * m1[0][j] + sw * m1[1][j] for j in range(3)],
-            [-sw * m1[0][j] + cw * m1[1][j] for j in range(3)],
-            [m1[2][j] for j in range(3)]]
+    return [
+        [cw * m1[0][j] + sw * m1[1][j] for j in range(3)],
+        [-sw * m1[0][j] + cw * m1[1][j] for j in range(3)],
+        [m1[2][j] for j in range(3)],
+    ]
 
 
 def icrf_to_pa(phi, theta, psi, sin: Callable = np.sin, cos: Callable = np.cos):
@@ -116,20 +176,28 @@ def icrf_to_pa(phi, theta, psi, sin: Callable = np.sin, cos: Callable = np.cos):
     ct, st = cos(theta), sin(theta)
     cp, sp = cos(psi), sin(psi)
     m1 = [[cf, sf, 0.0], [-ct * sf, ct * cf, st], [st * sf, -st * cf, ct]]  # Rx(theta) Rz(phi)
-    return [[cp * m1[0][j] + sp * m1[1][j] for j in range(3)],
-            [-sp * m1[0][j] + cp * m1[1][j] for j in range(3)],
-            [m1[2][j] for j in range(3)]]
+    return [
+        [cp * m1[0][j] + sp * m1[1][j] for j in range(3)],
+        [-sp * m1[0][j] + cp * m1[1][j] for j in range(3)],
+        [m1[2][j] for j in range(3)],
+    ]
 
 
 def times_matrix(B, model_to_icrf: np.ndarray):
     """Rows of ``B @ model_to_icrf`` for rows ``B`` of expressions and a numeric 3x3 matrix."""
     Mx = np.asarray(model_to_icrf, float)
-    return [[sum_terms([B[i][k] * float(Mx[k, j]) for k in range(3) if Mx[k, j] != 0.0])
-             for j in range(3)] for i in range(3)]
+    return [
+        [
+            sum_terms([B[i][k] * float(Mx[k, j]) for k in range(3) if Mx[k, j] != 0.0])
+            for j in range(3)
+        ]
+        for i in range(3)
+    ]
 
 
-def model_to_body(t_s, phases: Sequence, model_to_icrf: np.ndarray, sin: Callable = np.sin,
-                  cos: Callable = np.cos):
+def model_to_body(
+    t_s, phases: Sequence, model_to_icrf: np.ndarray, sin: Callable = np.sin, cos: Callable = np.cos
+):
     """Rows of the matrix taking model-frame vectors to body (IAU) axes at ``t_s`` (any backend).
 
     ``model_to_icrf`` (3x3 numbers) has the model axes as columns in ICRF
@@ -154,5 +222,10 @@ def iau_moon_angles_deg(jd_tdb):
     E = [np.radians(e0 + ed * d) for e0, ed in E_ARGS_DEG]
     a = ALPHA0_DEG + ALPHA_DOT_DEG_CY * T + sum(c * np.sin(e) for c, e in zip(ALPHA_SIN_DEG, E))
     dl = DELTA0_DEG + DELTA_DOT_DEG_CY * T + sum(c * np.cos(e) for c, e in zip(DELTA_COS_DEG, E))
-    W = W0_DEG + W_DOT_DEG_D * d + W_DDOT_DEG_D2 * d * d + sum(c * np.sin(e) for c, e in zip(W_SIN_DEG, E))
+    W = (
+        W0_DEG
+        + W_DOT_DEG_D * d
+        + W_DDOT_DEG_D2 * d * d
+        + sum(c * np.sin(e) for c, e in zip(W_SIN_DEG, E))
+    )
     return a, dl, W

@@ -44,8 +44,19 @@ from .outputs import atomic_write
 if TYPE_CHECKING:  # the writer depends on the result type, never the reverse
     from .trajectory import Trajectory
 
-__all__ = ["write_oem", "format_oem", "read_oem", "parse_oem", "OemSegment", "OemFile", "pole_rotation",
-           "native_frame_name", "DEFAULT_EPOCH", "epoch_plus", "seconds_between"]
+__all__ = [
+    "write_oem",
+    "format_oem",
+    "read_oem",
+    "parse_oem",
+    "OemSegment",
+    "OemFile",
+    "pole_rotation",
+    "native_frame_name",
+    "DEFAULT_EPOCH",
+    "epoch_plus",
+    "seconds_between",
+]
 
 #: Default epoch of t = 0 as written in OEM tags (time system TDB unless stated otherwise).
 DEFAULT_EPOCH = _EPOCH0 + ".000"
@@ -63,8 +74,9 @@ def _comment(text: str) -> list[str]:
     return [f"COMMENT {line}".rstrip() for line in text.splitlines()]
 
 
-def header_epoch(traj: Trajectory, epoch: str | None, epoch_utc: str | None,
-                 time_system: str) -> tuple[str, str]:
+def header_epoch(
+    traj: Trajectory, epoch: str | None, epoch_utc: str | None, time_system: str
+) -> tuple[str, str]:
     """(epoch of t = 0, time system) for a CCSDS message of ``traj`` (shared by OEM and AEM)."""
     if epoch_utc is not None:
         if epoch is not None:
@@ -87,15 +99,21 @@ def frame_comment(traj: Trajectory, frame: str, R: np.ndarray) -> str:
 
     body = traj.system.primary.name.upper()
     if frame.upper() == "NATIVE":
-        x_axis = ("the ascending node of that equator on the ICRF equator (IAU mean lunar pole; DE421 Earth)."
-                  if isinstance(traj.system.perturber, EphemerisPerturber) else
-                  "model reference direction in that equator (the perturber's direction at t = 0 for phase 0).")
-        return (f"REF_FRAME {native_frame_name(body)} (not a CCSDS/SANA frame name, defined here): inertial,\n"
-                f"origin the centre of {body}, z axis along the mean spin axis of {body} (normal to its mean\n"
-                f"equator), x axis the {x_axis}")
-    return (f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
-            f"centred on {body} with the rotation matrix (rows; default: IAU mean pole of {body}):\n"
-            + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R))
+        x_axis = (
+            "the ascending node of that equator on the ICRF equator (IAU mean lunar pole; DE421 Earth)."
+            if isinstance(traj.system.perturber, EphemerisPerturber)
+            else "model reference direction in that equator (the perturber's direction at t = 0 for phase 0)."
+        )
+        return (
+            f"REF_FRAME {native_frame_name(body)} (not a CCSDS/SANA frame name, defined here): inertial,\n"
+            f"origin the centre of {body}, z axis along the mean spin axis of {body} (normal to its mean\n"
+            f"equator), x axis the {x_axis}"
+        )
+    return (
+        f"States rotated from the mean-equator inertial frame of {body} to ICRF-aligned axes\n"
+        f"centred on {body} with the rotation matrix (rows; default: IAU mean pole of {body}):\n"
+        + "\n".join("  " + " ".join(repr(float(c)) for c in row) for row in R)
+    )
 
 
 def _unique_times(t: np.ndarray) -> np.ndarray:
@@ -103,10 +121,20 @@ def _unique_times(t: np.ndarray) -> np.ndarray:
     return np.concatenate([[True], np.diff(t) > 0])
 
 
-def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | None = None,
-               object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
-               frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
-               creation_date: str | None = None, interpolation_degree: int = 7) -> str:
+def format_oem(
+    traj: Trajectory,
+    epoch: str | None = None,
+    object_name: str | None = None,
+    object_id: str | None = None,
+    *,
+    epoch_utc: str | None = None,
+    time_system: str = "TDB",
+    frame: str = "ICRF",
+    rotation=None,
+    originator: str = "TETHERDYN",
+    creation_date: str | None = None,
+    interpolation_degree: int = 7,
+) -> str:
     """OEM 2.0 KVN text of ``traj`` (pure; see :func:`write_oem` for the arguments)."""
     epoch, time_system = header_epoch(traj, epoch, epoch_utc, time_system)
     body = traj.system.primary.name.upper()
@@ -130,31 +158,61 @@ def format_oem(traj: Trajectory, epoch: str | None = None, object_name: str | No
         object_name = "TETHERDYN TETHER" if tether is not None else "TETHERDYN POINT MASS"
     if object_id is None:
         object_id = "TETHERDYN-1"
-    for name, val in (("object_name", object_name), ("object_id", object_id), ("originator", originator)):
+    for name, val in (
+        ("object_name", object_name),
+        ("object_id", object_id),
+        ("originator", originator),
+    ):
         if not val or "\n" in val or "=" in val:
             raise InputError(f"{name} must be a non-empty one-line string without '=', got {val!r}")
     tags = [epoch_plus(epoch, x) for x in t]
     desc = f"tetherdyn {traj.model} propagation, termination: {traj.termination}"
     if tether is not None:
         desc += f"; centre of mass of a {tether.length_km} km tether"
-    lines = [_kv("CCSDS_OEM_VERS", "2.0"), *_comment(desc), _kv("CREATION_DATE", creation_date),
-             _kv("ORIGINATOR", originator), "", "META_START", _kv("OBJECT_NAME", object_name),
-             _kv("OBJECT_ID", object_id), _kv("CENTER_NAME", body), _kv("REF_FRAME", ref_frame),
-             _kv("TIME_SYSTEM", time_system), _kv("START_TIME", tags[0]), _kv("STOP_TIME", tags[-1])]
+    lines = [
+        _kv("CCSDS_OEM_VERS", "2.0"),
+        *_comment(desc),
+        _kv("CREATION_DATE", creation_date),
+        _kv("ORIGINATOR", originator),
+        "",
+        "META_START",
+        _kv("OBJECT_NAME", object_name),
+        _kv("OBJECT_ID", object_id),
+        _kv("CENTER_NAME", body),
+        _kv("REF_FRAME", ref_frame),
+        _kv("TIME_SYSTEM", time_system),
+        _kv("START_TIME", tags[0]),
+        _kv("STOP_TIME", tags[-1]),
+    ]
     if len(t) >= 2:
         deg = int(min(interpolation_degree, 2 * len(t) - 1))
         lines += [_kv("INTERPOLATION", "HERMITE"), _kv("INTERPOLATION_DEGREE", deg)]
-    lines += ["META_STOP", "", *_comment(frame_note),
-              *_comment(f"t = 0 of the propagation is {epoch} {time_system}; units km and km/s.")]
+    lines += [
+        "META_STOP",
+        "",
+        *_comment(frame_note),
+        *_comment(f"t = 0 of the propagation is {epoch} {time_system}; units km and km/s."),
+    ]
     for tag, rr, vv in zip(tags, r, v):
         lines.append(" ".join([tag, *(repr(float(c)) for c in rr), *(repr(float(c)) for c in vv)]))
     return "\n".join(lines) + "\n"
 
 
-def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str | None = None,
-              object_id: str | None = None, *, epoch_utc: str | None = None, time_system: str = "TDB",
-              frame: str = "ICRF", rotation=None, originator: str = "TETHERDYN",
-              creation_date: str | None = None, interpolation_degree: int = 7) -> None:
+def write_oem(
+    traj: Trajectory,
+    path,
+    epoch: str | None = None,
+    object_name: str | None = None,
+    object_id: str | None = None,
+    *,
+    epoch_utc: str | None = None,
+    time_system: str = "TDB",
+    frame: str = "ICRF",
+    rotation=None,
+    originator: str = "TETHERDYN",
+    creation_date: str | None = None,
+    interpolation_degree: int = 7,
+) -> None:
     """Write ``traj``'s CoM states as a CCSDS OEM 2.0 (KVN) file, atomically.
 
     Parameters
@@ -177,9 +235,19 @@ def write_oem(traj: Trajectory, path, epoch: str | None = None, object_name: str
         Bad epoch, time system, frame, rotation or names; empty or non-finite trajectory.
     interpolation_degree : advertised Hermite degree (capped by the number of states).
     """
-    text = format_oem(traj, epoch, object_name, object_id, epoch_utc=epoch_utc, time_system=time_system,
-                      frame=frame, rotation=rotation, originator=originator, creation_date=creation_date,
-                      interpolation_degree=interpolation_degree)
+    text = format_oem(
+        traj,
+        epoch,
+        object_name,
+        object_id,
+        epoch_utc=epoch_utc,
+        time_system=time_system,
+        frame=frame,
+        rotation=rotation,
+        originator=originator,
+        creation_date=creation_date,
+        interpolation_degree=interpolation_degree,
+    )
     atomic_write(path, lambda fh: fh.write(text))
 
 
@@ -221,7 +289,15 @@ class OemFile:
     segments: list[OemSegment]
 
 
-_META_REQUIRED = ("OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_SYSTEM", "START_TIME", "STOP_TIME")
+_META_REQUIRED = (
+    "OBJECT_NAME",
+    "OBJECT_ID",
+    "CENTER_NAME",
+    "REF_FRAME",
+    "TIME_SYSTEM",
+    "START_TIME",
+    "STOP_TIME",
+)
 
 
 #: tolerance of the data's coverage of START_TIME..STOP_TIME [s]
@@ -244,8 +320,10 @@ def _check_segment(k: int, seg: OemSegment) -> None:
     if t[0] > COVERAGE_TOL_S or t[0] < -COVERAGE_TOL_S:
         raise InputError(f"{where}: the first epoch {seg.epochs[0]} is not START_TIME {start}")
     if t[-1] < span - COVERAGE_TOL_S:
-        raise InputError(f"{where} is truncated: its last epoch {seg.epochs[-1]} is {span - t[-1]:.6g} s before "
-                         f"STOP_TIME {stop}")
+        raise InputError(
+            f"{where} is truncated: its last epoch {seg.epochs[-1]} is {span - t[-1]:.6g} s before "
+            f"STOP_TIME {stop}"
+        )
     if t[-1] > span + COVERAGE_TOL_S:
         raise InputError(f"{where}: its last epoch {seg.epochs[-1]} is after STOP_TIME {stop}")
 
@@ -265,6 +343,7 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
     def close() -> None:
         if segments:
             segments[-1].states = np.array(rows, dtype=float).reshape(len(rows), -1 if rows else 6)
+
     for n, raw in enumerate(lines, 1):
         line = raw.strip()
         if not line:
@@ -303,7 +382,9 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
             continue
         parts = line.split()
         if len(parts) not in (7, 10):
-            raise InputError(f"OEM line {n}: a data line has an epoch and 6 or 9 numbers, got {line[:80]!r}")
+            raise InputError(
+                f"OEM line {n}: a data line has an epoch and 6 or 9 numbers, got {line[:80]!r}"
+            )
         if rows and len(rows[0]) != len(parts) - 1:
             raise InputError(f"OEM line {n}: data lines mix 6 and 9 values")
         _parse_epoch(parts[0])

@@ -53,8 +53,9 @@ def check_rtol(rtol: float, where: str = "rtol") -> float:
 def check_attitude(attitude: str, where: str = "attitude") -> str:
     """``attitude`` if it is one of :data:`ATTITUDES`, else :class:`InputError`."""
     if attitude not in ATTITUDES:
-        raise InputError(f"{where} must be one of {', '.join(repr(a) for a in ATTITUDES)}, "
-                         f"got {attitude!r}")
+        raise InputError(
+            f"{where} must be one of {', '.join(repr(a) for a in ATTITUDES)}, got {attitude!r}"
+        )
     return attitude
 
 

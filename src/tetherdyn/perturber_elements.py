@@ -41,8 +41,16 @@ import numpy as np
 from .ephemeris import EPHEMERIS_BODIES, SUN_MU_KM3_S2, EphemerisPerturber, julian_date_tdb
 from .errors import InputError
 
-__all__ = ["PerturberOrbit", "fit_perturber_orbit", "fit_residuals", "osculating_elements",
-           "true_equator_inclination_deg", "EARTH_MU_KM3_S2", "MOON_MU_KM3_S2", "DAY_S"]
+__all__ = [
+    "PerturberOrbit",
+    "fit_perturber_orbit",
+    "fit_residuals",
+    "osculating_elements",
+    "true_equator_inclination_deg",
+    "EARTH_MU_KM3_S2",
+    "MOON_MU_KM3_S2",
+    "DAY_S",
+]
 
 #: GMs used for the two-body elements [km^3/s^2]
 EARTH_MU_KM3_S2 = 398600.4418
@@ -70,8 +78,16 @@ def osculating_elements(r_km: np.ndarray, v_km_s: np.ndarray, mu: float) -> dict
     f = u - argp
     E = 2.0 * np.arctan2(np.sqrt(1 - e) * np.sin(f / 2), np.sqrt(1 + e) * np.cos(f / 2))
     M = E - e * np.sin(E)
-    return {"a": a, "e": e, "i": i, "raan": np.unwrap(raan), "varpi": np.unwrap(raan + argp),
-            "lam": np.unwrap(raan + argp + M), "k": k, "r": rn}
+    return {
+        "a": a,
+        "e": e,
+        "i": i,
+        "raan": np.unwrap(raan),
+        "varpi": np.unwrap(raan + argp),
+        "lam": np.unwrap(raan + argp + M),
+        "k": k,
+        "r": rn,
+    }
 
 
 @dataclass(frozen=True)
@@ -121,7 +137,9 @@ class PerturberOrbit:
         varpi = self.varpi0_rad + self.varpi_rate_rad_s * t
         lam = self.lam0_rad + self.n_rad_s * t
         w, M = varpi - W, lam - varpi
-        E = solve_kepler(np.atleast_1d(M % (2 * np.pi)), np.full(np.size(M), self.e)).reshape(np.shape(M))
+        E = solve_kepler(np.atleast_1d(M % (2 * np.pi)), np.full(np.size(M), self.e)).reshape(
+            np.shape(M)
+        )
         xp = self.a_km * (np.cos(E) - self.e)
         yp = self.a_km * math.sqrt(1 - self.e**2) * np.sin(E)
         cw, sw, cW, sW = np.cos(w), np.sin(w), np.cos(W), np.sin(W)
@@ -154,11 +172,14 @@ def _states(body: str, epoch: str, days: np.ndarray, smooth: bool = False):
     t = days * DAY_S
     h = 60.0  # central difference of the Chebyshev-exact jplephem positions (error ~1e-9 km/s)
     if smooth and body == "sun":
+
         def pos(x):
             return _sun_from_barycentre_km(epoch, x)
     else:
+
         def pos(x):
             return pert.body_position_km(body, x)
+
     return pos(t), (pos(t + h) - pos(t - h)) / (2 * h)
 
 
@@ -168,8 +189,9 @@ def _mu(body: str) -> tuple[float, float]:
     return SUN_MU_KM3_S2, SUN_MU_KM3_S2 + EARTH_MU_KM3_S2 + MOON_MU_KM3_S2
 
 
-def fit_perturber_orbit(body: str, epoch: str, span_days: tuple[float, float] | None = None,
-                        step_days: float = 1.0) -> PerturberOrbit:
+def fit_perturber_orbit(
+    body: str, epoch: str, span_days: tuple[float, float] | None = None, step_days: float = 1.0
+) -> PerturberOrbit:
     """Fit (E1) to DE421 over ``span_days`` (days from ``epoch``; default +- 10 years).
 
     Parameters
@@ -191,7 +213,9 @@ def fit_perturber_orbit(body: str, epoch: str, span_days: tuple[float, float] | 
         span_days = (-10 * _YEAR_D, 10 * _YEAR_D)
     t0, t1 = (float(x) for x in span_days)
     if not (t1 - t0 >= 60.0) or not (step_days > 0):
-        raise InputError(f"the fit span must be at least 60 days with a positive step, got {span_days}")
+        raise InputError(
+            f"the fit span must be at least 60 days with a positive step, got {span_days}"
+        )
     days = np.arange(t0, t1 + 0.5 * step_days, step_days)
     r, v = _states(body, epoch, days, smooth=True)
     mu_p, mu_orb = _mu(body)
@@ -199,14 +223,26 @@ def fit_perturber_orbit(body: str, epoch: str, span_days: tuple[float, float] | 
     r_true = np.linalg.norm(_states(body, epoch, days)[0], axis=1)
     t = days * DAY_S
     A = np.column_stack([np.ones_like(t), t])
-    (W0, Wd), (p0, pd), (l0, n) = (np.linalg.lstsq(A, el[q], rcond=None)[0]
-                                   for q in ("raan", "varpi", "lam"))
+    (W0, Wd), (p0, pd), (l0, n) = (
+        np.linalg.lstsq(A, el[q], rcond=None)[0] for q in ("raan", "varpi", "lam")
+    )
     return PerturberOrbit(
-        body=body, epoch=epoch, mu_km3_s2=mu_p, mu_orbit_km3_s2=mu_orb,
-        a_km=float(1.0 / np.mean(1.0 / el["r"])), e=float(np.mean(el["e"])),
-        i_rad=float(np.mean(el["i"])), raan0_rad=float(W0), raan_rate_rad_s=float(Wd),
-        varpi0_rad=float(p0), varpi_rate_rad_s=float(pd), lam0_rad=float(l0), n_rad_s=float(n),
-        tide_strength_s2=float(mu_p * np.mean(r_true ** -3.0)), span_days=(t0, t1))
+        body=body,
+        epoch=epoch,
+        mu_km3_s2=mu_p,
+        mu_orbit_km3_s2=mu_orb,
+        a_km=float(1.0 / np.mean(1.0 / el["r"])),
+        e=float(np.mean(el["e"])),
+        i_rad=float(np.mean(el["i"])),
+        raan0_rad=float(W0),
+        raan_rate_rad_s=float(Wd),
+        varpi0_rad=float(p0),
+        varpi_rate_rad_s=float(pd),
+        lam0_rad=float(l0),
+        n_rad_s=float(n),
+        tide_strength_s2=float(mu_p * np.mean(r_true**-3.0)),
+        span_days=(t0, t1),
+    )
 
 
 def fit_residuals(orbit: PerturberOrbit, days: np.ndarray | None = None) -> dict[str, float]:
@@ -232,8 +268,12 @@ def fit_residuals(orbit: PerturberOrbit, days: np.ndarray | None = None) -> dict
         return float(np.max(np.abs(x))), float(np.sqrt(np.mean(x**2)))
 
     out = {}
-    for name, x in (("position_km", dpos), ("direction_deg", ang), ("tide_rel", tide),
-                    ("normal_deg", kn)):
+    for name, x in (
+        ("position_km", dpos),
+        ("direction_deg", ang),
+        ("tide_rel", tide),
+        ("normal_deg", kn),
+    ):
         out[f"{name}_max"], out[f"{name}_rms"] = mr(x)
     return out
 

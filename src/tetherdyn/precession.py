@@ -26,21 +26,33 @@ Units: rad, s.
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from .attitude import spin_axis, spin_axis_angles
 from .errors import InputError
 
-__all__ = ["orbit_normal", "attitude_rate_tau", "tait_bryan_rates", "precession_rate", "precession_period",
-           "precession_period_orbits", "cos_precession_angle", "first_integral_equatorial", "first_integral_polar",
-           "direction_field", "equilibria", "linear_stability"]
+__all__ = [
+    "orbit_normal",
+    "attitude_rate_tau",
+    "tait_bryan_rates",
+    "precession_rate",
+    "precession_period",
+    "precession_period_orbits",
+    "cos_precession_angle",
+    "first_integral_equatorial",
+    "first_integral_polar",
+    "direction_field",
+    "equilibria",
+    "linear_stability",
+]
 
 
 def orbit_normal(i_rad, raan_rad=0.0) -> np.ndarray:
     """k = (sin i sin raan, -sin i cos raan, cos i)."""
     i, O = np.asarray(i_rad, float), np.asarray(raan_rad, float)
-    return np.stack(np.broadcast_arrays(np.sin(i) * np.sin(O), -np.sin(i) * np.cos(O), np.cos(i)), axis=-1)
+    return np.stack(
+        np.broadcast_arrays(np.sin(i) * np.sin(O), -np.sin(i) * np.cos(O), np.cos(i)), axis=-1
+    )
 
 
 def _check(n_over_omega, e):
@@ -53,15 +65,21 @@ def _check(n_over_omega, e):
 def attitude_rate_tau(h, k, n_over_omega, e=0.0, kp=None, tid_over_n2=0.0) -> np.ndarray:
     """dh/dtau (tau = n t) of the doubly averaged attitude equation; vectorised (..., 3)."""
     h, k = np.asarray(h, float), np.asarray(k, float)
-    c = np.asarray(-0.75 * np.asarray(n_over_omega, float) / (1 - np.asarray(e, float) ** 2) ** 1.5)[..., None]
+    c = np.asarray(
+        -0.75 * np.asarray(n_over_omega, float) / (1 - np.asarray(e, float) ** 2) ** 1.5
+    )[..., None]
     out = c * np.sum(k * h, axis=-1, keepdims=True) * np.cross(k, h)
     if kp is not None and tid_over_n2:
         kp = np.asarray(kp, float)
-        out = out - 0.75 * n_over_omega * tid_over_n2 * np.sum(kp * h, axis=-1, keepdims=True) * np.cross(kp, h)
+        out = out - 0.75 * n_over_omega * tid_over_n2 * np.sum(
+            kp * h, axis=-1, keepdims=True
+        ) * np.cross(kp, h)
     return out
 
 
-def tait_bryan_rates(phi1, phi2, i_rad, raan_rad=0.0, e=0.0, n_over_omega=1.0, kp=None, tid_over_n2=0.0):
+def tait_bryan_rates(
+    phi1, phi2, i_rad, raan_rad=0.0, e=0.0, n_over_omega=1.0, kp=None, tid_over_n2=0.0
+):
     """(dphi1/dtau, dphi2/dtau, dphi3/dtau) [rad per radian of mean anomaly] (paper eqs. 1-3)."""
     _check(n_over_omega, e)
     phi1, phi2 = np.broadcast_arrays(np.asarray(phi1, float), np.asarray(phi2, float))
@@ -93,7 +111,13 @@ def first_integral_polar(phi1, phi2):
 def precession_rate(n_rad_s, omega_rad_s, cos_phi, e=0.0):
     """Angular rate of h about k [rad/s]: -(3/4) (n^2/Omega) cos(Phi)/(1-e^2)^(3/2) (negative: clockwise)."""
     _check(np.asarray(n_rad_s) / np.asarray(omega_rad_s), e)
-    return -0.75 * np.asarray(n_rad_s) ** 2 / omega_rad_s * np.asarray(cos_phi) / (1 - np.asarray(e) ** 2) ** 1.5
+    return (
+        -0.75
+        * np.asarray(n_rad_s) ** 2
+        / omega_rad_s
+        * np.asarray(cos_phi)
+        / (1 - np.asarray(e) ** 2) ** 1.5
+    )
 
 
 def precession_period(n_rad_s, omega_rad_s, cos_phi, e=0.0):
@@ -107,7 +131,12 @@ def precession_period_orbits(n_over_omega, cos_phi, e=0.0):
     """Attitude period in orbital periods: (4/3) (Omega/n) (1-e^2)^(3/2)/|cos Phi| (Fig. 2b)."""
     _check(n_over_omega, e)
     with np.errstate(divide="ignore"):
-        return 4.0 / 3.0 * (1 - np.asarray(e) ** 2) ** 1.5 / (np.asarray(n_over_omega) * np.abs(cos_phi))
+        return (
+            4.0
+            / 3.0
+            * (1 - np.asarray(e) ** 2) ** 1.5
+            / (np.asarray(n_over_omega) * np.abs(cos_phi))
+        )
 
 
 def direction_field(i_rad, phi1, phi2, raan_rad=0.0, e=0.0):
@@ -126,8 +155,14 @@ def equilibria(i_rad, raan_rad=0.0, n_circle: int = 8) -> list[dict]:
     out = []
     for sgn in (1.0, -1.0):
         p1, p2 = spin_axis_angles(sgn * k)
-        out.append({"phi1": float(p1), "phi2": float(p2), "kind": "centre",
-                    **linear_stability(float(p1), float(p2), i_rad, raan_rad)})
+        out.append(
+            {
+                "phi1": float(p1),
+                "phi2": float(p2),
+                "kind": "centre",
+                **linear_stability(float(p1), float(p2), i_rad, raan_rad),
+            }
+        )
     a = np.array([1.0, 0, 0]) if abs(k[0]) < 0.9 else np.array([0, 1.0, 0])
     p = a - (a @ k) * k
     p /= np.linalg.norm(p)
@@ -137,8 +172,14 @@ def equilibria(i_rad, raan_rad=0.0, n_circle: int = 8) -> list[dict]:
         if abs(h[0]) > 0.999:
             continue  # Tait-Bryan singularity (cos phi2 = 0)
         p1, p2 = spin_axis_angles(h)
-        out.append({"phi1": float(p1), "phi2": float(p2), "kind": "degenerate",
-                    **linear_stability(float(p1), float(p2), i_rad, raan_rad)})
+        out.append(
+            {
+                "phi1": float(p1),
+                "phi2": float(p2),
+                "kind": "degenerate",
+                **linear_stability(float(p1), float(p2), i_rad, raan_rad),
+            }
+        )
     return out
 
 

@@ -20,12 +20,20 @@ from .attitude import rod_state
 from .bodies import System
 from .elements import kepler_to_cartesian, validate_elements
 from .errors import InputError, TetherdynError
+from .full_model import (
+    ParameterLayout,
+    compiled_integrator,
+    ephemeris_segment_parameters,
+    event_names,
+    kinematic_parameters,
+    kinematic_rod,
+    parameter_values,
+    structure_of,
+)
 from .options import check_attitude, check_rtol
-from .full_model import (ParameterLayout, compiled_integrator, ephemeris_segment_parameters, event_names,
-                         kinematic_parameters, kinematic_rod, parameter_values, structure_of)
-from .tether import Tether, cable_nodes_needed
 from .progress import progress_bar
 from .terminations import termination_of
+from .tether import Tether, cable_nodes_needed
 from .trajectory import Trajectory
 from .validation import check_count, check_grid, check_orbit_in_hill_sphere, max_output_samples
 
@@ -52,20 +60,38 @@ class InitialState:
         return c / np.linalg.norm(c)
 
 
-def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad: float, argp_rad: float,
-                  mean_anomaly_rad: float, tether: Tether | None = None, phi1_rad: float = 0.0,
-                  phi2_rad: float = 0.0, phi3_rad: float = 0.0) -> InitialState:
+def initial_state(
+    system: System,
+    a_km: float,
+    e: float,
+    i_rad: float,
+    raan_rad: float,
+    argp_rad: float,
+    mean_anomaly_rad: float,
+    tether: Tether | None = None,
+    phi1_rad: float = 0.0,
+    phi2_rad: float = 0.0,
+    phi3_rad: float = 0.0,
+) -> InitialState:
     """State from osculating elements (primary equatorial frame) and Tait-Bryan angles.
 
     Checks that the orbit is elliptic and its periapsis above the surface.
     """
     validate_elements(a_km, e, i_rad, system.primary.radius_km)
     check_orbit_in_hill_sphere(system, a_km, e)
-    for name, v in (("raan", raan_rad), ("argp", argp_rad), ("mean anomaly", mean_anomaly_rad),
-                    ("phi1", phi1_rad), ("phi2", phi2_rad), ("phi3", phi3_rad)):
+    for name, v in (
+        ("raan", raan_rad),
+        ("argp", argp_rad),
+        ("mean anomaly", mean_anomaly_rad),
+        ("phi1", phi1_rad),
+        ("phi2", phi2_rad),
+        ("phi3", phi3_rad),
+    ):
         if not math.isfinite(v):
             raise InputError(f"{name} must be a finite angle, got {v!r}")
-    r, v = kepler_to_cartesian(a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, system.primary.mu_km3_s2)
+    r, v = kepler_to_cartesian(
+        a_km, e, i_rad, raan_rad, argp_rad, mean_anomaly_rad, system.primary.mu_km3_s2
+    )
     if tether is None:
         return InitialState(np.asarray(r), np.asarray(v))
     reach = max(abs(s) for s in tether.end_offsets_km)  # farthest end from the CoM
@@ -73,7 +99,8 @@ def initial_state(system: System, a_km: float, e: float, i_rad: float, raan_rad:
         raise InputError(
             f"the tether (L = {tether.length_km} km, ends up to {reach:.3f} km from the CoM) may reach below the "
             f"surface at periapsis "
-            f"(a(1-e) = {a_km * (1 - e):.3f} km, R = {system.primary.radius_km} km)")
+            f"(a(1-e) = {a_km * (1 - e):.3f} km, R = {system.primary.radius_km} km)"
+        )
     u, w = rod_state(phi1_rad, phi2_rad, phi3_rad, tether.spin_rate_rad_s)
     return InitialState(np.asarray(r), np.asarray(v), u, w)
 
@@ -84,8 +111,12 @@ def output_grid(duration_s: float, step_s: float) -> np.ndarray:
         raise InputError(f"duration must be positive, got {duration_s!r} s")
     if not (math.isfinite(step_s) and step_s > 0):
         raise InputError(f"output step must be positive, got {step_s!r} s")
-    check_count(duration_s / step_s + 1, max_output_samples(), "output samples",
-                "raise the output step or shorten the run")
+    check_count(
+        duration_s / step_s + 1,
+        max_output_samples(),
+        "output samples",
+        "raise the output step or shorten the run",
+    )
     n = int(math.floor(duration_s / step_s + 1e-9))
     grid = step_s * np.arange(n + 1)
     if duration_s - grid[-1] > 1e-9 * duration_s:
@@ -110,8 +141,14 @@ class FullPropagator:
 
     model_name = "full"
 
-    def __init__(self, system: System, tether: Tether | None = None, rtol: float = 1e-12,
-                 n_cable: int | None = None, attitude: str = "free"):
+    def __init__(
+        self,
+        system: System,
+        tether: Tether | None = None,
+        rtol: float = 1e-12,
+        n_cable: int | None = None,
+        attitude: str = "free",
+    ):
         rtol = check_rtol(rtol)
         check_attitude(attitude)
         self.attitude = attitude
@@ -121,7 +158,9 @@ class FullPropagator:
         if tether is not None and tether.cable_mass_kg > 0 and n_cable is None:
             n_cable = cable_nodes_needed(tether.length_km, system.primary.radius_km)
         self.n_cable = n_cable
-        self.structure = structure_of(system, tether, n_cable, kinematic=tether is not None and attitude == "fixed")
+        self.structure = structure_of(
+            system, tether, n_cable, kinematic=tether is not None and attitude == "fixed"
+        )
         self.pars = parameter_values(self.structure, system, tether, n_cable)
 
     def integrator(self, state0: InitialState):
@@ -153,8 +192,13 @@ class FullPropagator:
         nsteps = 0
         wall0 = time.perf_counter()
         pieces = self._pieces(t_grid)
-        bar = progress_bar(progress, total=float(t_grid[-1]), unit="days", scale=1 / 86400.0,
-                           desc=f"propagating ({self.model_name} model)")
+        bar = progress_bar(
+            progress,
+            total=float(t_grid[-1]),
+            unit="days",
+            scale=1 / 86400.0,
+            desc=f"propagating ({self.model_name} model)",
+        )
         try:
             for t_a, t_b, seg in pieces:
                 if seg is not None:
@@ -171,12 +215,12 @@ class FullPropagator:
                 if stop is not None:
                     # heyoka returns the grid rows before the terminal event
                     n_ok = min(len(states) - 1, hi - lo)
-                    out[lo:lo + n_ok] = states[1:1 + n_ok]
+                    out[lo : lo + n_ok] = states[1 : 1 + n_ok]
                     filled = lo + n_ok
                     termination = stop
                     t_event, event_state = float(ta.time), np.array(ta.state)
                     break
-                out[lo:hi] = states[1:1 + hi - lo]
+                out[lo:hi] = states[1 : 1 + hi - lo]
                 filled = hi
                 if not np.all(np.isfinite(ta.state)):
                     raise TetherdynError(f"the state became non-finite at t = {ta.time} s")
@@ -191,8 +235,13 @@ class FullPropagator:
         if event_state is not None:
             t = np.append(t, t_event)
             X = np.vstack([X, event_state])
-        return self._trajectory(t, X, termination, t_event,
-                                {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order})
+        return self._trajectory(
+            t,
+            X,
+            termination,
+            t_event,
+            {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order},
+        )
 
     def _pieces(self, t_grid: np.ndarray) -> list[tuple[float, float, int | None]]:
         """Integration pieces (t_a, t_b, ephemeris segment or None): ~200 chunks of the output grid
@@ -207,21 +256,31 @@ class FullPropagator:
         cuts = sorted(c for c in cuts if 0.0 <= c <= t_grid[-1])
         if len(cuts) == 1:
             return []
-        return [(a, b, self.system.perturber.segment_index(0.5 * (a + b)) if eph else None)
-                for a, b in zip(cuts[:-1], cuts[1:])]
+        return [
+            (a, b, self.system.perturber.segment_index(0.5 * (a + b)) if eph else None)
+            for a, b in zip(cuts[:-1], cuts[1:])
+        ]
 
     def _check_initial(self, state0: InitialState) -> None:
         """Refuse a start with a slack cable or with part of the rod below the surface."""
-        tr = self._trajectory(np.zeros(1), np.concatenate([state0.r_km, state0.v_km_s,
-                                                           *(() if self.tether is None else (state0.u, state0.w))])[None],
-                              "end", None, {})
+        tr = self._trajectory(
+            np.zeros(1),
+            np.concatenate(
+                [state0.r_km, state0.v_km_s, *(() if self.tether is None else (state0.u, state0.w))]
+            )[None],
+            "end",
+            None,
+            {},
+        )
         R = self.system.primary.radius_km
         if self.tether is None:
             if np.linalg.norm(state0.r_km) <= R:
                 raise InputError(f"the initial position is below the surface (R = {R} km)")
             return
         u = np.asarray(state0.u, float)
-        if abs(np.linalg.norm(u) - 1) > 1e-9 or abs(np.dot(u, state0.w)) > 1e-9 * np.linalg.norm(state0.w):
+        if abs(np.linalg.norm(u) - 1) > 1e-9 or abs(np.dot(u, state0.w)) > 1e-9 * np.linalg.norm(
+            state0.w
+        ):
             raise InputError("the rod state needs a unit u and w perpendicular to it")
         s1, s2 = self.tether.end_offsets_km
         lowest = min(np.linalg.norm(state0.r_km + s * u) for s in np.linspace(s1, s2, 201))
@@ -229,20 +288,38 @@ class FullPropagator:
             raise InputError(f"part of the tether starts below the surface (R = {R} km)")
         T1, T2 = tr.tensions_n()
         if min(T1[0], T2[0]) <= 0:
-            raise InputError(f"the cable is slack at t = 0 (tensions {T1[0]:.4g} N, {T2[0]:.4g} N): "
-                             "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)")
+            raise InputError(
+                f"the cable is slack at t = 0 (tensions {T1[0]:.4g} N, {T2[0]:.4g} N): "
+                "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)"
+            )
 
     def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
         kw = {}
         if self.tether is not None and self.structure.kinematic and X.shape[1] == 6:
-            u, w = (np.stack(c, axis=-1) for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure)))
+            u, w = (
+                np.stack(c, axis=-1)
+                for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure))
+            )
             X = np.hstack([X, u, w])
         if self.tether is not None:
             u, w = X[:, 6:9], X[:, 9:12]
             hv = np.cross(u, w)
-            kw = dict(u=u, w=w, h=hv / np.linalg.norm(hv, axis=1, keepdims=True),
-                      spin_rate_rad_s=np.linalg.norm(hv, axis=1) / np.sum(u * u, axis=1))
-        return Trajectory(t_s=t, r_km=X[:, 0:3], v_km_s=X[:, 3:6], model=self.model_name, system=self.system,
-                          tether=self.tether, termination=termination, t_event_s=t_event, stats=stats,
-                          n_cable=self.n_cable, **kw)
-
+            kw = dict(
+                u=u,
+                w=w,
+                h=hv / np.linalg.norm(hv, axis=1, keepdims=True),
+                spin_rate_rad_s=np.linalg.norm(hv, axis=1) / np.sum(u * u, axis=1),
+            )
+        return Trajectory(
+            t_s=t,
+            r_km=X[:, 0:3],
+            v_km_s=X[:, 3:6],
+            model=self.model_name,
+            system=self.system,
+            tether=self.tether,
+            termination=termination,
+            t_event_s=t_event,
+            stats=stats,
+            n_cable=self.n_cable,
+            **kw,
+        )

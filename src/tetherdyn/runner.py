@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import math
 
-from .propagator import InitialState, initial_state, output_grid
 from .errors import InputError
+from .propagator import InitialState, initial_state, output_grid
 from .scenario import Scenario
 from .trajectory import Trajectory
 
@@ -22,14 +22,28 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
     rad = math.radians
     kw = {}
     if t is not None:
-        kw = dict(tether=sc.make_tether(), phi1_rad=rad(t.phi1_deg), phi2_rad=rad(t.phi2_deg),
-                  phi3_rad=rad(t.phi3_deg))
+        kw = dict(
+            tether=sc.make_tether(),
+            phi1_rad=rad(t.phi1_deg),
+            phi2_rad=rad(t.phi2_deg),
+            phi3_rad=rad(t.phi3_deg),
+        )
     if o.state is not None:  # kind cartesian / opm / oem: the state as given, in our frame
         from .state_input import cartesian_initial_state
 
-        return cartesian_initial_state(sc.system, *o.state.in_integration_frame(sc.primary.name), **kw)
-    return initial_state(sc.system, o.a_km, o.e, rad(o.i_deg), rad(o.raan_deg), rad(o.argp_deg),
-                         rad(o.mean_anomaly_deg), **kw)
+        return cartesian_initial_state(
+            sc.system, *o.state.in_integration_frame(sc.primary.name), **kw
+        )
+    return initial_state(
+        sc.system,
+        o.a_km,
+        o.e,
+        rad(o.i_deg),
+        rad(o.raan_deg),
+        rad(o.argp_deg),
+        rad(o.mean_anomaly_deg),
+        **kw,
+    )
 
 
 def with_point_mass_rod(sc: Scenario) -> Scenario:
@@ -52,8 +66,14 @@ def make_propagator(sc: Scenario):
     from .models import make_propagator as build  # the registry: one door for every model
 
     p = sc.propagation
-    return build(p.model, sc.system, sc.make_tether(), rtol=p.rtol, attitude=p.attitude,
-                 averaging_order=p.averaging_order)
+    return build(
+        p.model,
+        sc.system,
+        sc.make_tether(),
+        rtol=p.rtol,
+        attitude=p.attitude,
+        averaging_order=p.averaging_order,
+    )
 
 
 def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
@@ -71,29 +91,47 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
         from .validation import check_step_budget, estimate_full_model_steps
 
         o, t = sc.orbit, sc.make_tether()
-        check_step_budget(estimate_full_model_steps(sc.primary.mu_km3_s2, o.a_km, o.e,
-                                                    sc.propagation.duration_days * 86400.0,
-                                                    t.spin_rate_rad_s if t else None))
+        check_step_budget(
+            estimate_full_model_steps(
+                sc.primary.mu_km3_s2,
+                o.a_km,
+                o.e,
+                sc.propagation.duration_days * 86400.0,
+                t.spin_rate_rad_s if t else None,
+            )
+        )
     if sc.propagation.model == "full" and sc.orbit.kind == "mean":
         if sc.make_tether() is None:
-            raise InputError("[orbit] kind = \"mean\" needs a [tether] (the mean <-> osculating conversion of "
-                             "tetherdyn.averaged); give osculating elements for a point mass")
+            raise InputError(
+                '[orbit] kind = "mean" needs a [tether] (the mean <-> osculating conversion of '
+                "tetherdyn.averaged); give osculating elements for a point mass"
+            )
         from .ephemeris import EphemerisPerturber
 
         if isinstance(sc.perturber, EphemerisPerturber):
-            raise InputError("[orbit] kind = \"mean\" is not available with the DE421 perturber")
+            raise InputError('[orbit] kind = "mean" is not available with the DE421 perturber')
         if sc.primary.harmonics is not None:
-            raise InputError("[orbit] kind = \"mean\" is not available with [primary] field")
+            raise InputError('[orbit] kind = "mean" is not available with [primary] field')
         from .averaged.mean_osculating import mean_to_osculating
 
         # mean (orbit-averaged) elements -> the osculating start whose one-orbit average they are
-        s0 = mean_to_osculating("orbit-averaged", sc.system, sc.make_tether(), s0,
-                                averaging_order=sc.propagation.averaging_order)
+        s0 = mean_to_osculating(
+            "orbit-averaged",
+            sc.system,
+            sc.make_tether(),
+            s0,
+            averaging_order=sc.propagation.averaging_order,
+        )
     if sc.propagation.model != "full" and sc.orbit.kind != "mean":  # osculating elements or a state
         from .averaged import osculating_to_mean
 
-        s0 = osculating_to_mean(sc.propagation.model, sc.system, sc.make_tether(), s0,
-                                averaging_order=sc.propagation.averaging_order)
+        s0 = osculating_to_mean(
+            sc.propagation.model,
+            sc.system,
+            sc.make_tether(),
+            s0,
+            averaging_order=sc.propagation.averaging_order,
+        )
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
     traj = prop.propagate(s0, grid, progress=progress)
     if sc.orbit.state is not None and sc.orbit.state.epoch is not None:

@@ -54,16 +54,23 @@ import os
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
-
 from .bodies import Perturber, Primary, System, perturber_preset, primary_preset
 from .epochs import DEFAULT_EPOCH
 from .errors import InputError
 from .options import ATTITUDES, MODELS, check_averaging_order, check_rtol
 from .tether import Tether
 
-__all__ = ["Scenario", "OrbitSpec", "TetherSpec", "PropagationSpec", "load", "loads", "save", "dumps",
-           "MODELS"]
-
+__all__ = [
+    "Scenario",
+    "OrbitSpec",
+    "TetherSpec",
+    "PropagationSpec",
+    "load",
+    "loads",
+    "save",
+    "dumps",
+    "MODELS",
+]
 
 
 #: ``[orbit] kind`` values: elements (osculating or mean), or a Cartesian state (given or read)
@@ -97,8 +104,12 @@ class OrbitSpec:
         if self.kind in ("opm", "oem"):
             return {"kind": self.kind, "file": self.file}
         if self.kind == "cartesian":
-            d = {"kind": "cartesian", "r_km": list(self.state.r_km), "v_km_s": list(self.state.v_km_s),
-                 "frame": self.state.frame}
+            d = {
+                "kind": "cartesian",
+                "r_km": list(self.state.r_km),
+                "v_km_s": list(self.state.v_km_s),
+                "frame": self.state.frame,
+            }
             if self.state.epoch is not None:
                 d["epoch"] = self.state.epoch
             return d
@@ -119,8 +130,13 @@ class TetherSpec:
     phi3_deg: float = 0.0
 
     def tether(self) -> Tether:
-        return Tether.from_period(self.length_km, self.spin_period_s, mass1_kg=self.mass1_kg,
-                                  mass2_kg=self.mass2_kg, cable_mass_kg=self.cable_mass_kg)
+        return Tether.from_period(
+            self.length_km,
+            self.spin_period_s,
+            mass1_kg=self.mass1_kg,
+            mass2_kg=self.mass2_kg,
+            cable_mass_kg=self.cable_mass_kg,
+        )
 
 
 @dataclass(frozen=True)
@@ -155,33 +171,50 @@ class Scenario:
         """Plain dict in the TOML layout, every value explicit."""
         p = self.primary
         d: dict[str, Any] = {
-            "primary": {"preset": self.primary_preset, "mu_km3_s2": p.mu_km3_s2, "radius_km": p.radius_km,
-                        "zonal": list(p.zonal)},
+            "primary": {
+                "preset": self.primary_preset,
+                "mu_km3_s2": p.mu_km3_s2,
+                "radius_km": p.radius_km,
+                "zonal": list(p.zonal),
+            },
         }
         if p.harmonics is not None:  # the whole field (issue 10): field keys instead of zonal
             del d["primary"]["zonal"]
-            d["primary"].update(field=p.harmonics.name, degree=p.harmonics.degree, order=p.harmonics.order,
-                                orientation=p.orientation)
+            d["primary"].update(
+                field=p.harmonics.name,
+                degree=p.harmonics.degree,
+                order=p.harmonics.order,
+                orientation=p.orientation,
+            )
         from .ephemeris import EphemerisPerturber
 
         if self.perturber is None:
             d["perturber"] = {"preset": "none"}
         elif isinstance(self.perturber, EphemerisPerturber):
             q = self.perturber
-            d["perturber"] = {"preset": self.perturber_preset, "ephemeris": "de421", "epoch": q.epoch,
-                              "mu_km3_s2": q.mu_km3_s2, "bodies": list(q.bodies)}
+            d["perturber"] = {
+                "preset": self.perturber_preset,
+                "ephemeris": "de421",
+                "epoch": q.epoch,
+                "mu_km3_s2": q.mu_km3_s2,
+                "bodies": list(q.bodies),
+            }
         else:
             q = self.perturber
-            d["perturber"] = {"preset": self.perturber_preset, "mu_km3_s2": q.mu_km3_s2,
-                              "distance_km": q.distance_km, "phase_deg": math.degrees(q.phase_rad),
-                              "normal": list(q.normal)}
+            d["perturber"] = {
+                "preset": self.perturber_preset,
+                "mu_km3_s2": q.mu_km3_s2,
+                "distance_km": q.distance_km,
+                "phase_deg": math.degrees(q.phase_rad),
+                "normal": list(q.normal),
+            }
         d["orbit"] = self.orbit.to_dict()
         if self.tether is not None:
             d["tether"] = asdict(self.tether)
         d["propagation"] = asdict(self.propagation)
         return d
 
-    def with_value(self, path: str, value) -> "Scenario":
+    def with_value(self, path: str, value) -> Scenario:
         """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``."""
         return from_dict(set_value(self.to_dict(), path, value))
 
@@ -192,7 +225,9 @@ def set_value(d: dict, path: str, value) -> dict:
     try:
         sec, key = path.split(".")
     except ValueError:
-        raise InputError(f"parameter path must look like 'section.key', got {str(path)[:80]!r}") from None
+        raise InputError(
+            f"parameter path must look like 'section.key', got {str(path)[:80]!r}"
+        ) from None
     if sec == "tether" and "tether" not in d:
         raise InputError(f"{path}: the scenario has no [tether]")
     if not isinstance(d.setdefault(sec, {}), dict):
@@ -204,8 +239,26 @@ def set_value(d: dict, path: str, value) -> dict:
 # ----------------------------------------------------------------------------- parsing
 
 _ALLOWED = {
-    "primary": {"preset", "mu_km3_s2", "radius_km", "zonal", "field", "degree", "order", "orientation"},
-    "perturber": {"preset", "mu_km3_s2", "distance_km", "phase_deg", "normal", "ephemeris", "epoch", "bodies"},
+    "primary": {
+        "preset",
+        "mu_km3_s2",
+        "radius_km",
+        "zonal",
+        "field",
+        "degree",
+        "order",
+        "orientation",
+    },
+    "perturber": {
+        "preset",
+        "mu_km3_s2",
+        "distance_km",
+        "phase_deg",
+        "normal",
+        "ephemeris",
+        "epoch",
+        "bodies",
+    },
     "orbit": {*_ELEMENT_KEYS, "kind", "r_km", "v_km_s", "frame", "epoch", "file"},
     "tether": {f.name for f in fields(TetherSpec)},
     "propagation": {f.name for f in fields(PropagationSpec)},
@@ -239,8 +292,10 @@ def _section(d: dict, name: str, required: bool) -> dict:
         raise InputError(f"[{name}] must be a table")
     unknown = set(sec) - _ALLOWED[name]
     if unknown:
-        raise InputError(f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; "
-                         f"allowed: {', '.join(sorted(_ALLOWED[name]))}")
+        raise InputError(
+            f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; "
+            f"allowed: {', '.join(sorted(_ALLOWED[name]))}"
+        )
     return sec
 
 
@@ -251,7 +306,9 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         raise InputError("scenario must be a table")
     unknown = set(d) - set(_ALLOWED)
     if unknown:
-        raise InputError(f"unknown section(s): {', '.join(sorted(unknown))}; allowed: {', '.join(_ALLOWED)}")
+        raise InputError(
+            f"unknown section(s): {', '.join(sorted(unknown))}; allowed: {', '.join(_ALLOWED)}"
+        )
     # primary
     ps = _section(d, "primary", False)
     pname = _str("primary", "preset", ps.get("preset", "moon"))
@@ -274,7 +331,7 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
     qname = _str("perturber", "preset", qs.get("preset", "default"))
     pert = perturber_preset(qname, prim)
     if "bodies" in qs and not ("ephemeris" in qs or "epoch" in qs):
-        raise InputError("[perturber] bodies needs ephemeris = \"de421\"")
+        raise InputError('[perturber] bodies needs ephemeris = "de421"')
     if "ephemeris" in qs or "epoch" in qs:
         pert = _ephemeris_perturber(qs, prim, pert)
     elif pert is not None:
@@ -292,7 +349,7 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
             over["normal"] = tuple(_num("perturber", "normal", x) for x in n)
         pert = replace(pert, **over)
     elif set(qs) - {"preset"}:
-        raise InputError("[perturber] preset = \"none\" takes no other keys")
+        raise InputError('[perturber] preset = "none" takes no other keys')
     # orbit
     os_ = _section(d, "orbit", True)
     if os_.get("kind") in _STATE_KINDS:
@@ -329,8 +386,12 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
     check_rtol(prop.rtol, "[propagation] rtol")
     from .validation import check_count, max_output_samples
 
-    check_count(prop.duration_days * 86400 / prop.output_step_s + 1, max_output_samples(),
-                "[propagation] output samples", "raise output_step_s or shorten duration_days")
+    check_count(
+        prop.duration_days * 86400 / prop.output_step_s + 1,
+        max_output_samples(),
+        "[propagation] output samples",
+        "raise output_step_s or shorten duration_days",
+    )
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
 
 
@@ -341,9 +402,13 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
             raise InputError(f"[orbit] needs {k}")
     extra = set(os_) - {*_ELEMENT_KEYS, "kind"}
     if extra:
-        raise InputError(f"[orbit] {', '.join(sorted(extra))}: only with kind = \"cartesian\", \"opm\" or \"oem\"")
-    ok = {k: (_str("orbit", k, v, ORBIT_KINDS) if k == "kind" else _num("orbit", k, v))
-          for k, v in os_.items()}
+        raise InputError(
+            f'[orbit] {", ".join(sorted(extra))}: only with kind = "cartesian", "opm" or "oem"'
+        )
+    ok = {
+        k: (_str("orbit", k, v, ORBIT_KINDS) if k == "kind" else _num("orbit", k, v))
+        for k, v in os_.items()
+    }
     orbit = OrbitSpec(**ok)
     if not (0 <= orbit.e < 1):
         raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
@@ -352,8 +417,10 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
     if not (0 <= orbit.i_deg <= 180):
         raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
     if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
-        raise InputError(f"[orbit] periapsis radius a(1-e) = {orbit.a_km * (1 - orbit.e):.3f} km is below "
-                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+        raise InputError(
+            f"[orbit] periapsis radius a(1-e) = {orbit.a_km * (1 - orbit.e):.3f} km is below "
+            f"the surface of {prim.name} (R = {prim.radius_km} km)"
+        )
     return orbit
 
 
@@ -369,7 +436,7 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
         for k in ("r_km", "v_km_s"):
             x = os_.get(k)
             if not (isinstance(x, list) and len(x) == 3):
-                raise InputError(f"[orbit] kind = \"cartesian\" needs {k} = [x, y, z]")
+                raise InputError(f'[orbit] kind = "cartesian" needs {k} = [x, y, z]')
             vecs.append(tuple(_num("orbit", k, c) for c in x))
         frame = _str("orbit", "frame", os_.get("frame", "icrf"), FRAMES)
         epoch = normal_epoch(_str("orbit", "epoch", os_["epoch"])) if "epoch" in os_ else None
@@ -377,20 +444,22 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
     else:
         extra = set(os_) - {"kind", "file"}
         if "file" not in os_:
-            raise InputError(f"[orbit] kind = \"{kind}\" needs file = \"...\"")
+            raise InputError(f'[orbit] kind = "{kind}" needs file = "..."')
         file = _str("orbit", "file", os_["file"])
         state = read_state_file(kind, file, prim.name, base_dir)
         if base_dir is not None and not os.path.isabs(file):
             file = os.path.join(os.fspath(base_dir), file)
     if extra:
-        raise InputError(f"[orbit] kind = \"{kind}\" takes no {', '.join(sorted(extra))}")
+        raise InputError(f'[orbit] kind = "{kind}" takes no {", ".join(sorted(extra))}')
     r, v = state.in_integration_frame(prim.name)
     if 0.5 * v @ v - prim.mu_km3_s2 / math.sqrt(r @ r) >= 0:
         raise InputError("[orbit] the Cartesian state is not on an elliptic orbit (energy >= 0)")
     a, e, i, O, w, M = (float(x) for x in cartesian_to_kepler(r, v, prim.mu_km3_s2))
     if a * (1 - e) <= prim.radius_km:
-        raise InputError(f"[orbit] periapsis radius a(1-e) = {a * (1 - e):.3f} km is below "
-                         f"the surface of {prim.name} (R = {prim.radius_km} km)")
+        raise InputError(
+            f"[orbit] periapsis radius a(1-e) = {a * (1 - e):.3f} km is below "
+            f"the surface of {prim.name} (R = {prim.radius_km} km)"
+        )
     deg = math.degrees
     return OrbitSpec(a, e, deg(i), deg(O), deg(w), deg(M), kind, state, file)
 
@@ -403,7 +472,9 @@ def _epoch_from_state(epoch: str | None, qs: dict, pert):
     if epoch is None or not isinstance(pert, EphemerisPerturber):
         return pert
     if "epoch" in qs and seconds_between(pert.epoch, epoch) != 0.0:
-        raise InputError(f"[perturber] epoch {pert.epoch} differs from the epoch of the [orbit] state {epoch}")
+        raise InputError(
+            f"[perturber] epoch {pert.epoch} differs from the epoch of the [orbit] state {epoch}"
+        )
     return replace(pert, epoch=epoch[:26])
 
 
@@ -413,15 +484,21 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     eph = _str("perturber", "ephemeris", qs.get("ephemeris", "de421"), ("de421",))
     del eph
     if prim.name != "moon" or circular is None or circular.name != "earth":
-        raise InputError("[perturber] ephemeris = \"de421\" is available for the Earth perturbing the Moon")
+        raise InputError(
+            '[perturber] ephemeris = "de421" is available for the Earth perturbing the Moon'
+        )
     extra = set(qs) - {"preset", "ephemeris", "epoch", "mu_km3_s2", "bodies"}
     if extra:
         raise InputError(f"[perturber] with an ephemeris takes no {', '.join(sorted(extra))}")
-    mu = _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
+    mu = (
+        _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
+    )
     epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
     bodies = qs.get("bodies", ["earth"])
     if not (isinstance(bodies, list) and all(isinstance(b, str) for b in bodies)):
-        raise InputError(f"[perturber] bodies must be a list of names like [\"earth\", \"sun\"], got {bodies!r}")
+        raise InputError(
+            f'[perturber] bodies must be a list of names like ["earth", "sun"], got {bodies!r}'
+        )
     return EphemerisPerturber(epoch=epoch, mu_km3_s2=mu, bodies=tuple(bodies))
 
 
@@ -430,28 +507,34 @@ def _primary_field(ps: dict, prim: Primary, qs: dict) -> Primary:
     from .gravity_field import LP165P_MAX_DEGREE, lp165p
 
     if "field" not in ps:
-        raise InputError("[primary] degree, order and orientation need field = \"lp165p\"")
+        raise InputError('[primary] degree, order and orientation need field = "lp165p"')
     _str("primary", "field", ps["field"], ("lp165p",))
     if prim.name != "moon":
         raise InputError(f"[primary] field = \"lp165p\" is the Moon's field, not {prim.name}'s")
     if "zonal" in ps:
         raise InputError("[primary] give either zonal or field, not both")
     if "degree" not in ps:
-        raise InputError(f"[primary] field = \"lp165p\" needs degree = N (2..{LP165P_MAX_DEGREE})")
+        raise InputError(f'[primary] field = "lp165p" needs degree = N (2..{LP165P_MAX_DEGREE})')
     for k in ("degree", "order"):
         if k in ps and (isinstance(ps[k], bool) or not isinstance(ps[k], int)):
             raise InputError(f"[primary] {k} must be an integer, got {ps[k]!r}")
     sh = lp165p(ps["degree"], ps.get("order", ps["degree"]))
-    orientation = _str("primary", "orientation", ps.get("orientation", "iau"), ("iau", "de421", "mean-equator"))
+    orientation = _str(
+        "primary", "orientation", ps.get("orientation", "iau"), ("iau", "de421", "mean-equator")
+    )
     if orientation == "de421" and "ephemeris" not in qs and "epoch" not in qs:
-        raise InputError("[primary] orientation = \"de421\" needs [perturber] ephemeris = \"de421\"")
+        raise InputError('[primary] orientation = "de421" needs [perturber] ephemeris = "de421"')
     if orientation == "mean-equator" and sh.order > 0:
-        raise InputError("[primary] a field with order > 0 turns with the Moon: it needs orientation = \"iau\"")
+        raise InputError(
+            '[primary] a field with order > 0 turns with the Moon: it needs orientation = "iau"'
+        )
     epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
     from .ephemeris import julian_date_tdb
 
     julian_date_tdb(epoch)
-    return replace(prim, zonal=sh.zonal_J(), harmonics=sh, orientation=orientation, orientation_epoch=epoch)
+    return replace(
+        prim, zonal=sh.zonal_J(), harmonics=sh, orientation=orientation, orientation_epoch=epoch
+    )
 
 
 def _toml(text: str) -> dict:

@@ -134,8 +134,16 @@ def _units_of(path: str, value) -> str | None:
     if isinstance(value, str):
         return None
     key = path.split(".")[-1]
-    for suffix, unit in (("_km3_s2", "km3 s-2"), ("_km_s", "km s-1"), ("_rad_s", "rad s-1"), ("_km", "km"),
-                         ("_deg", "degree"), ("_days", "day"), ("_kg", "kg"), ("_s", "s")):
+    for suffix, unit in (
+        ("_km3_s2", "km3 s-2"),
+        ("_km_s", "km s-1"),
+        ("_rad_s", "rad s-1"),
+        ("_km", "km"),
+        ("_deg", "degree"),
+        ("_days", "day"),
+        ("_kg", "kg"),
+        ("_s", "s"),
+    ):
         if key.endswith(suffix):
             return unit
     return "1"
@@ -145,20 +153,26 @@ def _grid_values(path: str, spec) -> tuple:
     where = f"[grid] {path!r}"
     if isinstance(spec, dict):
         if set(spec) != {"start", "stop", "num"}:
-            raise InputError(f"{where}: a range needs exactly start, stop and num, got {sorted(spec)}")
+            raise InputError(
+                f"{where}: a range needs exactly start, stop and num, got {sorted(spec)}"
+            )
         start, stop, num = spec["start"], spec["stop"], spec["num"]
         for k, v in (("start", start), ("stop", stop)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise InputError(f"{where}: {k} must be a finite number, got {v!r}")
         if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_POINTS:
-            raise InputError(f"{where}: num must be an integer in [1, {MAX_POINTS}], got {str(num)[:40]}")
+            raise InputError(
+                f"{where}: num must be an integer in [1, {MAX_POINTS}], got {str(num)[:40]}"
+            )
         with np.errstate(over="ignore", invalid="ignore"):
             vals = tuple(float(x) for x in np.linspace(float(start), float(stop), num))
         if not all(math.isfinite(v) for v in vals):
             raise InputError(f"{where}: the range overflows")
         return vals
     if not isinstance(spec, list) or not spec:
-        raise InputError(f"{where} must be a non-empty list or {{start, stop, num}}, got {str(spec)[:80]}")
+        raise InputError(
+            f"{where} must be a non-empty list or {{start, stop, num}}, got {str(spec)[:80]}"
+        )
     if len(spec) > MAX_POINTS:
         raise InputError(f"{where}: more than {MAX_POINTS} values")
     if all(isinstance(v, str) for v in spec):
@@ -168,7 +182,9 @@ def _grid_values(path: str, spec) -> tuple:
         if not all(math.isfinite(v) for v in vals):
             raise InputError(f"{where}: values must be finite")
     else:
-        raise InputError(f"{where}: values must be all numbers or all strings, got {str(spec)[:80]}")
+        raise InputError(
+            f"{where}: values must be all numbers or all strings, got {str(spec)[:80]}"
+        )
     if len(set(vals)) != len(vals):
         raise InputError(f"{where}: repeated values {list(vals)}")
     return vals
@@ -181,10 +197,14 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
     d = parse_toml(text)
     unknown = set(d) - _TOP_KEYS
     if unknown:
-        raise InputError(f"unknown key(s) in the sweep file: {', '.join(sorted(unknown))}; "
-                         f"allowed: {', '.join(sorted(_TOP_KEYS))}")
+        raise InputError(
+            f"unknown key(s) in the sweep file: {', '.join(sorted(unknown))}; "
+            f"allowed: {', '.join(sorted(_TOP_KEYS))}"
+        )
     if ("base" in d) == ("scenario" in d):
-        raise InputError("the sweep file needs exactly one of base = \"scenario.toml\" or a [scenario] table")
+        raise InputError(
+            'the sweep file needs exactly one of base = "scenario.toml" or a [scenario] table'
+        )
     if "base" in d:
         if not isinstance(d["base"], str):
             raise InputError(f"base must be a file name, got {d['base']!r}")
@@ -208,19 +228,25 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
         raise InputError(f"base scenario: {exc}") from None
     grid_raw = d.get("grid")
     if not isinstance(grid_raw, dict) or not grid_raw:
-        raise InputError("the sweep file needs a non-empty [grid] table of \"section.key\" = [values]")
+        raise InputError(
+            'the sweep file needs a non-empty [grid] table of "section.key" = [values]'
+        )
     grid = {}
     for path, spec in grid_raw.items():
         if isinstance(spec, dict) and set(spec) - {"start", "stop", "num"} and "." not in path:
-            raise InputError(f"[grid] keys are quoted dotted paths like \"orbit.i_deg\", got a table {path!r}")
+            raise InputError(
+                f'[grid] keys are quoted dotted paths like "orbit.i_deg", got a table {path!r}'
+            )
         if path.count(".") != 1:
-            raise InputError(f"[grid] keys must look like \"section.key\", got {path!r}")
+            raise InputError(f'[grid] keys must look like "section.key", got {path!r}')
         grid[path] = _grid_values(path, spec)
     if len({dim_name(p) for p in grid}) != len(grid):
         raise InputError("[grid] parameter names collide")
     n_points = math.prod(len(v) for v in grid.values())
     if n_points > MAX_POINTS:
-        raise InputError(f"the grid has {n_points:.4g} points, more than {MAX_POINTS}: split the sweep")
+        raise InputError(
+            f"the grid has {n_points:.4g} points, more than {MAX_POINTS}: split the sweep"
+        )
     outs = d.get("outputs", {})
     if not isinstance(outs, dict) or set(outs) - {"quantities", "stats"}:
         raise InputError("[outputs] takes only quantities = [...] and stats = [...]")
@@ -232,9 +258,13 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
     bad_q = [x for x in q if x not in QUANTITIES]
     bad_s = [x for x in s if x not in STATS]
     if bad_q or not q:
-        raise InputError(f"[outputs] quantities must be a non-empty subset of {list(QUANTITIES)}, got {list(q)}")
+        raise InputError(
+            f"[outputs] quantities must be a non-empty subset of {list(QUANTITIES)}, got {list(q)}"
+        )
     if bad_s or not s:
-        raise InputError(f"[outputs] stats must be a non-empty subset of {list(STATS)}, got {list(s)}")
+        raise InputError(
+            f"[outputs] stats must be a non-empty subset of {list(STATS)}, got {list(s)}"
+        )
     title = d.get("title", "tetherdyn sweep")
     if not isinstance(title, str):
         raise InputError("title must be a string")
@@ -252,14 +282,24 @@ def load_sweep(path) -> SweepSpec:
     except UnicodeDecodeError:
         raise InputError(f"sweep file {path} is not UTF-8 text") from None
     try:
-        return loads_sweep(text, os.path.dirname(os.path.abspath(path)), source=os.path.basename(path))
+        return loads_sweep(
+            text, os.path.dirname(os.path.abspath(path)), source=os.path.basename(path)
+        )
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
 
 
 def _point_key(sc: Scenario, spec: SweepSpec) -> str:
-    blob = json.dumps({"format": PART_FORMAT, "scenario": sc.to_dict(), "quantities": spec.quantities,
-                       "stats": spec.stats}, sort_keys=True, default=repr)
+    blob = json.dumps(
+        {
+            "format": PART_FORMAT,
+            "scenario": sc.to_dict(),
+            "quantities": spec.quantities,
+            "stats": spec.stats,
+        },
+        sort_keys=True,
+        default=repr,
+    )
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
@@ -295,11 +335,14 @@ def expand(spec: SweepSpec, check: bool = True) -> list[Point]:
 def _stat(x: np.ndarray, how: str) -> float:
     if len(x) == 0 or np.all(np.isnan(x)):
         return math.nan
-    return float({"final": lambda a: a[-1], "mean": np.nanmean, "min": np.nanmin, "max": np.nanmax}[how](x))
+    return float(
+        {"final": lambda a: a[-1], "mean": np.nanmean, "min": np.nanmin, "max": np.nanmax}[how](x)
+    )
 
 
-def summarize(tr: Trajectory, quantities: Iterable[str] = DEFAULT_QUANTITIES,
-              stats: Iterable[str] = STATS) -> dict[str, Any]:
+def summarize(
+    tr: Trajectory, quantities: Iterable[str] = DEFAULT_QUANTITIES, stats: Iterable[str] = STATS
+) -> dict[str, Any]:
     """Scalar summary of a trajectory (pure): ``<quantity>_<stat>`` and the fixed extras.
 
     Angles are in degrees; for raan, argp, phi1 and phi2 the time series is unwrapped before
@@ -309,8 +352,16 @@ def summarize(tr: Trajectory, quantities: Iterable[str] = DEFAULT_QUANTITIES,
     el = tr.elements()
     an = tr.angles()
     spin = tr.spin_rate_rad_s if tr.spin_rate_rad_s is not None else np.full(len(tr), np.nan)
-    series = {"a_km": el["a"], "e": el["e"], "i_deg": el["i"], "raan_deg": el["raan"], "argp_deg": el["argp"],
-              "phi1_deg": an["phi1"], "phi2_deg": an["phi2"], "spin_rate_rad_s": spin}
+    series = {
+        "a_km": el["a"],
+        "e": el["e"],
+        "i_deg": el["i"],
+        "raan_deg": el["raan"],
+        "argp_deg": el["argp"],
+        "phi1_deg": an["phi1"],
+        "phi2_deg": an["phi2"],
+        "spin_rate_rad_s": spin,
+    }
     out: dict[str, Any] = {}
     for q in quantities:
         x = np.asarray(series[q], dtype=float)
@@ -325,16 +376,20 @@ def summarize(tr: Trajectory, quantities: Iterable[str] = DEFAULT_QUANTITIES,
             out[f"{q}_{s}"] = _stat(final if s == "final" else x, s)
     t_end = float(tr.t_s[-1]) if len(tr) else 0.0
     out["termination"] = tr.termination
-    out["lifetime_days"] = (tr.t_event_s if tr.t_event_s is not None else t_end) / 86400.0 \
-        if tr.termination == "impact" else math.nan
+    out["lifetime_days"] = (
+        (tr.t_event_s if tr.t_event_s is not None else t_end) / 86400.0
+        if tr.termination == "impact"
+        else math.nan
+    )
     out["t_end_days"] = t_end / 86400.0
     # the heyoka paths count steps, the SciPy engine path right-hand-side evaluations
     out["nsteps"] = float(tr.stats.get("nsteps", tr.stats.get("nfev", math.nan)))
     return out
 
 
-def run_point(sc: Scenario, quantities: tuple[str, ...] = DEFAULT_QUANTITIES,
-              stats: tuple[str, ...] = STATS) -> dict[str, Any]:
+def run_point(
+    sc: Scenario, quantities: tuple[str, ...] = DEFAULT_QUANTITIES, stats: tuple[str, ...] = STATS
+) -> dict[str, Any]:
     """Propagate one scenario and summarize it (runs in workers; picklable arguments).
 
     A numerical failure (:class:`TetherdynError` other than bad input) is recorded as
@@ -349,8 +404,14 @@ def run_point(sc: Scenario, quantities: tuple[str, ...] = DEFAULT_QUANTITIES,
         raise
     except TetherdynError as exc:
         out = {f"{q}_{s}": math.nan for q in quantities for s in stats}
-        out.update(termination="error", lifetime_days=math.nan, t_end_days=math.nan, nsteps=math.nan,
-                   wall_s=time.perf_counter() - t0, error=str(exc))
+        out.update(
+            termination="error",
+            lifetime_days=math.nan,
+            t_end_days=math.nan,
+            nsteps=math.nan,
+            wall_s=time.perf_counter() - t0,
+            error=str(exc),
+        )
         return out
     if tr.termination == "interrupted":
         raise KeyboardInterrupt
@@ -372,7 +433,13 @@ def _part_name(p: Point) -> str:
 
 
 def _write_part(parts: str, p: Point, result: dict[str, Any]) -> None:
-    rec = {"format": PART_FORMAT, "key": p.key, "index": list(p.index), "values": p.values, "result": result}
+    rec = {
+        "format": PART_FORMAT,
+        "key": p.key,
+        "index": list(p.index),
+        "values": p.values,
+        "result": result,
+    }
     text = json.dumps(rec, allow_nan=True)
     atomic_write(os.path.join(parts, _part_name(p)), lambda fh: fh.write(text))
 
@@ -381,7 +448,11 @@ def _part_problem(rec, p: Point, names: list[str]) -> str | None:
     """Why a part record does not hold point ``p``'s result (None if it does)."""
     if not isinstance(rec, dict):
         return "not a JSON object"
-    if rec.get("format") != PART_FORMAT or rec.get("key") != p.key or rec.get("index") != list(p.index):
+    if (
+        rec.get("format") != PART_FORMAT
+        or rec.get("key") != p.key
+        or rec.get("index") != list(p.index)
+    ):
         return "format, key or index do not match the point"
     res = rec.get("result")
     if not isinstance(res, dict):
@@ -399,8 +470,9 @@ def _part_problem(rec, p: Point, names: list[str]) -> str | None:
     return None
 
 
-def _read_parts(parts: str, points: list[Point], names: list[str],
-                log: Callable[[str], None] | None = None) -> dict[str, dict[str, Any]]:
+def _read_parts(
+    parts: str, points: list[Point], names: list[str], log: Callable[[str], None] | None = None
+) -> dict[str, dict[str, Any]]:
     """key -> result of every valid part of ``points`` in ``parts``; malformed parts are removed
     (so that they are recomputed) and reported through ``log``."""
     found: dict[str, dict[str, Any]] = {}
@@ -452,7 +524,9 @@ SCHEDULERS = ("serial", "processes")
 
 def _strategy(scheduler: str | None, workers: int | None, n_todo: int) -> tuple[str, int]:
     """Validated (strategy, workers): "serial", "processes" or "dask"."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
         raise InputError(f"--workers must be at least 1, got {workers!r}")
     if scheduler is None:
         n = min(workers or os.cpu_count() or 1, max(n_todo, 1))
@@ -469,7 +543,9 @@ def _strategy(scheduler: str | None, workers: int | None, n_todo: int) -> tuple[
     return "dask", 0
 
 
-def _execute(strategy: str, todo: list[Point], spec: SweepSpec, workers: int, scheduler: str | None):
+def _execute(
+    strategy: str, todo: list[Point], spec: SweepSpec, workers: int, scheduler: str | None
+):
     tasks = [(k, p.scenario, spec.quantities, spec.stats) for k, p in enumerate(todo)]
     if strategy == "serial":
         from . import _sweep_serial
@@ -484,8 +560,14 @@ def _execute(strategy: str, todo: list[Point], spec: SweepSpec, workers: int, sc
     return _sweep_dask.run(tasks, run_point, scheduler, [f"tetherdyn-{p.key}" for p in todo])
 
 
-def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: str | None = None,
-              progress: bool = False, log: Callable[[str], None] | None = None):
+def run_sweep(
+    spec: SweepSpec,
+    out_path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    log: Callable[[str], None] | None = None,
+):
     """Run (or resume) a sweep, persist each point in ``OUT.parts/``, write and return the netCDF.
 
     ``workers``: 1 runs in this process; None or >1 a local process pool of that size (default:
@@ -518,13 +600,19 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
         st = SweepStats(n_points=len(points), n_reused=len(points) - len(todo))
         if strategy != "dask":
             strategy, n_workers = _strategy(scheduler, workers, len(todo))
-        st.executor = {"serial": "serial", "processes": f"process pool ({n_workers} workers)",
-                       "dask": f"dask {scheduler}"}[strategy]
+        st.executor = {
+            "serial": "serial",
+            "processes": f"process pool ({n_workers} workers)",
+            "dask": f"dask {scheduler}",
+        }[strategy]
         if log:
-            log(f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
-                f"({st.executor})")
-        bar = progress_bar(progress, total=len(points), initial=st.n_reused, unit="points",
-                           desc="sweep")
+            log(
+                f"sweep: {len(points)} points, {st.n_reused} already done in {parts}, {len(todo)} to run "
+                f"({st.executor})"
+            )
+        bar = progress_bar(
+            progress, total=len(points), initial=st.n_reused, unit="points", desc="sweep"
+        )
         it = _execute(strategy, todo, spec, n_workers, scheduler) if todo else iter(())
         try:
             for k, res in it:
@@ -544,8 +632,6 @@ def run_sweep(spec: SweepSpec, out_path, workers: int | None = None, scheduler: 
             write_dataset(ds, out_path)
     st.wall_s = time.perf_counter() - t0
     return ds, st
-
-
 
 
 # ----------------------------------------------------------------------------- gathering
@@ -588,8 +674,14 @@ def assemble(spec: SweepSpec, points: list[Point], results: dict[str, dict[str, 
         coords[dim] = (dim, np.array(vals), attrs)
     import tomli_w
 
-    attrs = {"Conventions": "CF-1.10", "title": spec.title, "source": f"tetherdyn {__version__} sweep",
-             "sweep_file": spec.source, "grid_parameters": " ".join(spec.grid),
-             "n_points": len(points), "base_scenario_toml": tomli_w.dumps(spec.base),
-             "comment": "angles in degrees; *_final/_mean/_min/_max summarize each propagation"}
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": spec.title,
+        "source": f"tetherdyn {__version__} sweep",
+        "sweep_file": spec.source,
+        "grid_parameters": " ".join(spec.grid),
+        "n_points": len(points),
+        "base_scenario_toml": tomli_w.dumps(spec.base),
+        "comment": "angles in degrees; *_final/_mean/_min/_max summarize each propagation",
+    }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

@@ -20,8 +20,9 @@ mass leaves the primary's Hill sphere, :func:`tetherdyn.validation.hill_radius_k
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 from .errors import TetherdynError
 

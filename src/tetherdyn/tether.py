@@ -54,13 +54,15 @@ class Tether:
 
     # ---------------------------------------------------------------- constructors
     @classmethod
-    def from_period(cls, length_km: float, spin_period_s: float, **kw) -> "Tether":
+    def from_period(cls, length_km: float, spin_period_s: float, **kw) -> Tether:
         """Tether with spin period ``spin_period_s`` [s] (Omega_perp = 2 pi / period)."""
         if not (math.isfinite(spin_period_s) and spin_period_s > 0):
-            raise InputError(f"tether spin period must be a positive number, got {spin_period_s!r} s")
+            raise InputError(
+                f"tether spin period must be a positive number, got {spin_period_s!r} s"
+            )
         return cls(length_km=length_km, spin_rate_rad_s=2 * math.pi / spin_period_s, **kw)
 
-    def with_length(self, length_km: float) -> "Tether":
+    def with_length(self, length_km: float) -> Tether:
         return replace(self, length_km=length_km)
 
     # ---------------------------------------------------------------- mass properties
@@ -93,8 +95,11 @@ class Tether:
         """
         L, xc = self.length_km, self.com_from_mass1_km
         s1, s2 = self.end_offsets_km
-        return (self.mass1_kg * s1**2 + self.mass2_kg * s2**2
-                + self.cable_mass_kg * (L**2 / 3 - L * xc + xc**2))
+        return (
+            self.mass1_kg * s1**2
+            + self.mass2_kg * s2**2
+            + self.cable_mass_kg * (L**2 / 3 - L * xc + xc**2)
+        )
 
     @property
     def sigma(self) -> float:
@@ -126,7 +131,9 @@ class Tether:
         return (1e3 * self.mass1_kg * abs(s1) * w2, 1e3 * self.mass2_kg * abs(s2) * w2)
 
     # ---------------------------------------------------------------- quadrature
-    def mass_nodes(self, n_cable: int | None = None, r_min_km: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def mass_nodes(
+        self, n_cable: int | None = None, r_min_km: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Mass nodes along the rod for force/torque integrals (PHYSICS.md 2).
 
         Returns ``(s_km, fraction)``: positions from the CoM and mass fractions
@@ -160,7 +167,9 @@ def cable_nodes_needed(length_km: float, r_min_km: float, rtol: float = 1e-17) -
     """
     q = length_km / (2.0 * r_min_km)
     if q >= 1:
-        raise InputError(f"tether length {length_km} km is not small against the distance {r_min_km} km")
+        raise InputError(
+            f"tether length {length_km} km is not small against the distance {r_min_km} km"
+        )
     n = 2
     while q ** (2 * n) > rtol and n < 64:
         n += 1

@@ -10,7 +10,7 @@ Returned per unit total mass: acceleration [km/s^2] and torque/M [km^2/s^2].
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 __all__ = ["tether_acceleration_and_torque", "rod_angular_acceleration", "end_tensions_per_mass"]
 
@@ -19,8 +19,9 @@ def _cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def tether_acceleration_and_torque(r: Sequence, u: Sequence, s_nodes: Sequence, f_nodes: Sequence,
-                                   field: Callable):
+def tether_acceleration_and_torque(
+    r: Sequence, u: Sequence, s_nodes: Sequence, f_nodes: Sequence, field: Callable
+):
     """(a_com, T/M, g_at_nodes): CoM acceleration, torque per unit mass, and g at each node.
 
     ``a_com = sum_j f_j g(r + s_j u)``, ``T/M = sum_j f_j s_j u x g(r + s_j u)``.

@@ -92,55 +92,81 @@ class Trajectory:
     # ------------------------------------------------------------------ display
     def __repr__(self) -> str:
         n = len(self.t_s)
-        span = (f"t = 0 .. {self.t_s[-1]:.6g} s ({self.date_tdb(0.0, 0)} .. "
-                f"{self.date_tdb(self.t_s[-1], 0)} TDB)") if n else "empty"
+        span = (
+            (
+                f"t = 0 .. {self.t_s[-1]:.6g} s ({self.date_tdb(0.0, 0)} .. "
+                f"{self.date_tdb(self.t_s[-1], 0)} TDB)"
+            )
+            if n
+            else "empty"
+        )
         who = "point mass" if self.tether is None else f"{self.tether.length_km:g} km tether"
         pert = self.system.perturber.name if self.system.perturber is not None else "no perturber"
-        return (f"<Trajectory {self.model}: {who} about {self.system.primary.name} ({pert}), {n} samples, "
-                f"{span}, termination {self.termination}>")
+        return (
+            f"<Trajectory {self.model}: {who} about {self.system.primary.name} ({pert}), {n} samples, "
+            f"{span}, termination {self.termination}>"
+        )
 
     def summary(self) -> str:
         """Readable multi-line summary: model, set-up, span with dates, samples, termination,
         and the range of each osculating element (degrees for angles, as in TOML/CSV)."""
         n = len(self.t_s)
         pr, pt = self.system.primary, self.system.perturber
-        lines = [f"Trajectory: {self.model} model, {pr.name} (mu {pr.mu_km3_s2:g} km3/s2, "
-                 f"R {pr.radius_km:g} km, zonal degree {pr.degree}), perturber "
-                 f"{pt.name if pt is not None else 'none'}"]
+        lines = [
+            f"Trajectory: {self.model} model, {pr.name} (mu {pr.mu_km3_s2:g} km3/s2, "
+            f"R {pr.radius_km:g} km, zonal degree {pr.degree}), perturber "
+            f"{pt.name if pt is not None else 'none'}"
+        ]
         if self.tether is None:
             lines.append("  body: point mass")
         else:
             t = self.tether
-            lines.append(f"  tether: L = {t.length_km:g} km, m1 = {t.mass1_kg:g} kg, m2 = {t.mass2_kg:g} kg, "
-                         f"cable {t.cable_mass_kg:g} kg"
-                         + (f" ({self.n_cable} cable nodes)" if self.n_cable is not None else ""))
+            lines.append(
+                f"  tether: L = {t.length_km:g} km, m1 = {t.mass1_kg:g} kg, m2 = {t.mass2_kg:g} kg, "
+                f"cable {t.cable_mass_kg:g} kg"
+                + (f" ({self.n_cable} cable nodes)" if self.n_cable is not None else "")
+            )
         if n == 0:
             lines.append("  no samples")
             return "\n".join(lines)
         t0, t1 = float(self.t_s[0]), float(self.t_s[-1])
-        lines.append(f"  span: {t0:.6g} .. {t1:.6g} s = {t1 / 86400:.6g} days, {self.date_tdb(t0)} .. "
-                     f"{self.date_tdb(t1)} TDB; {n} samples")
-        term = self.termination + (f" at t = {self.t_event_s:.6g} s ({self.date_tdb(self.t_event_s)} TDB)"
-                                   if self.t_event_s is not None else "")
+        lines.append(
+            f"  span: {t0:.6g} .. {t1:.6g} s = {t1 / 86400:.6g} days, {self.date_tdb(t0)} .. "
+            f"{self.date_tdb(t1)} TDB; {n} samples"
+        )
+        term = self.termination + (
+            f" at t = {self.t_event_s:.6g} s ({self.date_tdb(self.t_event_s)} TDB)"
+            if self.t_event_s is not None
+            else ""
+        )
         lines.append(f"  termination: {term}")
         el = self.elements()
         k = 180 / np.pi
-        rows = [("a", "km", el["a"], 1.0), ("e", "", el["e"], 1.0), ("i", "deg", el["i"], k),
-                ("raan", "deg", np.unwrap(el["raan"]), k), ("argp", "deg", np.unwrap(el["argp"]), k)]
+        rows = [
+            ("a", "km", el["a"], 1.0),
+            ("e", "", el["e"], 1.0),
+            ("i", "deg", el["i"], k),
+            ("raan", "deg", np.unwrap(el["raan"]), k),
+            ("argp", "deg", np.unwrap(el["argp"]), k),
+        ]
         an = self.angles()
         if not np.all(np.isnan(an["phi1"])):
             rows += [("phi1", "deg", np.unwrap(an["phi1"]), k), ("phi2", "deg", an["phi2"], k)]
         lines.append("  osculating elements (first, min .. max, last; raan, argp, phi1 unwrapped):")
         for name, unit, x, scale in rows:
             x = x * scale
-            lines.append(f"    {name:<5} {x[0]:12.6f}  {np.nanmin(x):12.6f} .. {np.nanmax(x):12.6f}  "
-                         f"{x[-1]:12.6f} {unit}".rstrip())
+            lines.append(
+                f"    {name:<5} {x[0]:12.6f}  {np.nanmin(x):12.6f} .. {np.nanmax(x):12.6f}  "
+                f"{x[-1]:12.6f} {unit}".rstrip()
+            )
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ derived
     def elements(self) -> dict[str, np.ndarray]:
         """Osculating Keplerian elements of the CoM (a [km], e, i, raan, argp, M [rad])."""
-        a, e, i, O, w, M = cartesian_to_kepler(self.r_km, self.v_km_s, self.system.primary.mu_km3_s2)
+        a, e, i, O, w, M = cartesian_to_kepler(
+            self.r_km, self.v_km_s, self.system.primary.mu_km3_s2
+        )
         return {"a": a, "e": e, "i": i, "raan": O, "argp": w, "M": M}
 
     def angles(self) -> dict[str, np.ndarray]:
@@ -158,14 +184,22 @@ class Trajectory:
     def _node_fields(self):
         pr = self.system.primary
         pt = self.system.perturber
-        tides = [] if pt is None else (pt.tide_sources(self.t_s) if hasattr(pt, "tide_sources")
-                                       else [(pt.mu_km3_s2, pt.position_km(self.t_s))])
+        tides = (
+            []
+            if pt is None
+            else (
+                pt.tide_sources(self.t_s)
+                if hasattr(pt, "tide_sources")
+                else [(pt.mu_km3_s2, pt.position_km(self.t_s))]
+            )
+        )
         if pr.harmonics is not None:  # the whole field (tetherdyn.gravity_field)
             from .gravity_field import primary_field_numpy, primary_potential_numpy
 
             g_primary = primary_field_numpy(pr, self.t_s)
             v_primary = primary_potential_numpy(pr, self.t_s)
         else:
+
             def g_primary(x, y, z):
                 return zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
 

@@ -15,7 +15,9 @@ from __future__ import annotations
 __all__ = ["make_averaged_propagator", "osculating_to_mean"]
 
 
-def make_averaged_propagator(model: str, system, tether, rtol: float = 1e-10, attitude: str = "free", **kw):
+def make_averaged_propagator(
+    model: str, system, tether, rtol: float = 1e-10, attitude: str = "free", **kw
+):
     """Propagator for ``model`` in ``"spin-averaged" | "orbit-averaged" | "perturber-averaged"``
     (extra keywords: ``frozen_elements``, ``method``, ``averaging_order``; see :mod:`.propagators`)."""
     from .propagators import make_averaged_propagator as _make

@@ -77,20 +77,36 @@ docs/averaged.md): they only shift the reported position along the orbit.
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
 __all__ = [
-    "vec", "arr", "dot", "cross",
-    "spin_averaged_tether_potential", "spin_averaged_tether_acceleration", "spin_averaged_torque_per_mass",
-    "spin_averaged_attitude_rate", "tidal_attitude_rate",
-    "orbit_average_inverse_cube_tensor", "orbit_average_rr_tensor",
-    "axis_quadrupole_potential", "axis_quadrupole_rates", "axis_quadrupole_mean_anomaly_rate",
-    "orbit_averaged_attitude_rate", "perturber_averaged_attitude_rate",
-    "perturber_quadrupole_potential", "perturber_quadrupole_rates", "perturber_quadrupole_mean_anomaly_rate",
-    "QuadParams", "orbit_averaged_rates", "perturber_averaged_rates", "orbit_averaged_potential",
-    "perturber_averaged_potential", "classical_element_rates",
+    "vec",
+    "arr",
+    "dot",
+    "cross",
+    "spin_averaged_tether_potential",
+    "spin_averaged_tether_acceleration",
+    "spin_averaged_torque_per_mass",
+    "spin_averaged_attitude_rate",
+    "tidal_attitude_rate",
+    "orbit_average_inverse_cube_tensor",
+    "orbit_average_rr_tensor",
+    "axis_quadrupole_potential",
+    "axis_quadrupole_rates",
+    "axis_quadrupole_mean_anomaly_rate",
+    "orbit_averaged_attitude_rate",
+    "perturber_averaged_attitude_rate",
+    "perturber_quadrupole_potential",
+    "perturber_quadrupole_rates",
+    "perturber_quadrupole_mean_anomaly_rate",
+    "QuadParams",
+    "orbit_averaged_rates",
+    "perturber_averaged_rates",
+    "orbit_averaged_potential",
+    "perturber_averaged_potential",
+    "classical_element_rates",
 ]
 
 
@@ -250,14 +266,25 @@ def perturber_quadrupole_rates(H, e, nvec, A, mu, a):
     return dH, de
 
 
-def perturber_quadrupole_mean_anomaly_rate(H, e, nvec, A, mu, a, sqrt: Callable = np.sqrt, tiny: float = 1e-300):
+def perturber_quadrupole_mean_anomaly_rate(
+    H, e, nvec, A, mu, a, sqrt: Callable = np.sqrt, tiny: float = 1e-300
+):
     """dM/dt - n of :func:`perturber_quadrupole_potential` (Lagrange; the (e.n)^2/e^2 term is bounded)."""
     n = sqrt(mu / a**3) if not isinstance(a, float) else math.sqrt(mu / a**3)
     Hn, en = dot(H, nvec), dot(e, nvec)
     e2 = dot(e, e)
     ma = mu * a
-    return A / (n * a * a) * (-8.0 - 12.0 * e2 - 6.0 * Hn * Hn / ma + 60.0 * en * en
-                              + 30.0 * (1.0 - e2) * en * en / (e2 + tiny))
+    return (
+        A
+        / (n * a * a)
+        * (
+            -8.0
+            - 12.0 * e2
+            - 6.0 * Hn * Hn / ma
+            + 60.0 * en * en
+            + 30.0 * (1.0 - e2) * en * en / (e2 + tiny)
+        )
+    )
 
 
 # ----------------------------------------------------------------------------- assembled models
@@ -269,7 +296,15 @@ class QuadParams:
     """
 
     def __init__(self, mu, a, J2R2, c_t, omega, tid=0.0, kp=(0.0, 0.0, 1.0)):
-        self.mu, self.a, self.J2R2, self.c_t, self.omega, self.tid, self.kp = mu, a, J2R2, c_t, omega, tid, kp
+        self.mu, self.a, self.J2R2, self.c_t, self.omega, self.tid, self.kp = (
+            mu,
+            a,
+            J2R2,
+            c_t,
+            omega,
+            tid,
+            kp,
+        )
 
 
 Z_AXIS = (0.0, 0.0, 1.0)
@@ -278,14 +313,27 @@ Z_AXIS = (0.0, 0.0, 1.0)
 def _common(H, e, h, p: QuadParams, sqrt, attitude: bool):
     dH1, de1 = axis_quadrupole_rates(H, e, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
     dH2, de2 = axis_quadrupole_rates(H, e, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
-    dM = (axis_quadrupole_mean_anomaly_rate(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
-          + axis_quadrupole_mean_anomaly_rate(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
-    dh = orbit_averaged_attitude_rate(H, h, p.mu, p.a, p.omega, sqrt) if attitude else (0.0, 0.0, 0.0)
+    dM = axis_quadrupole_mean_anomaly_rate(
+        H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt
+    ) + axis_quadrupole_mean_anomaly_rate(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
+    dh = (
+        orbit_averaged_attitude_rate(H, h, p.mu, p.a, p.omega, sqrt)
+        if attitude
+        else (0.0, 0.0, 0.0)
+    )
     return _lin((1.0, dH1), (1.0, dH2)), _lin((1.0, de1), (1.0, de2)), dh, dM
 
 
-def orbit_averaged_rates(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True,
-                         perturber: bool = True):
+def orbit_averaged_rates(
+    H,
+    e,
+    h,
+    rho_hat,
+    p: QuadParams,
+    sqrt: Callable = np.sqrt,
+    attitude: bool = True,
+    perturber: bool = True,
+):
     """Doubly averaged (dH, de, dh, dM - n): J2 + tether + perturber fixed at direction rho_hat."""
     dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
     if perturber:
@@ -298,8 +346,9 @@ def orbit_averaged_rates(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sq
     return dH, de, dh, dM
 
 
-def perturber_averaged_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True,
-                             perturber: bool = True):
+def perturber_averaged_rates(
+    H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True, perturber: bool = True
+):
     """Triply averaged (dH, de, dh, dM - n): the paper's eqs. (1)-(4), (9)-(13) for any h and k_p."""
     dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
     if perturber:
@@ -314,8 +363,9 @@ def perturber_averaged_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, a
 
 def orbit_averaged_potential(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sqrt):
     """Doubly averaged perturbing potential per unit mass [km^2/s^2] (orbit part + tether-perturber part)."""
-    V = (axis_quadrupole_potential(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
-         + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
+    V = axis_quadrupole_potential(
+        H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt
+    ) + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
     V = V + perturber_quadrupole_potential(H, e, rho_hat, -p.tid * p.a * p.a / 4.0, p.mu, p.a)
     hd = dot(h, rho_hat)
     return V + 0.5 * p.tid * p.c_t * (1.5 * hd * hd - 0.5)
@@ -323,8 +373,9 @@ def orbit_averaged_potential(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = n
 
 def perturber_averaged_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """Triply averaged perturbing potential per unit mass [km^2/s^2]."""
-    V = (axis_quadrupole_potential(H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt)
-         + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt))
+    V = axis_quadrupole_potential(
+        H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt
+    ) + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
     V = V + perturber_quadrupole_potential(H, e, p.kp, p.tid * p.a * p.a / 8.0, p.mu, p.a)
     hk = dot(h, p.kp)
     return V - 0.25 * p.tid * p.c_t * (1.5 * hk * hk - 0.5)
@@ -348,7 +399,9 @@ def classical_element_rates(a, e, i, argp, mu, J2R2, c_t, tid):
     q = tid / n
     de = 15.0 / 8.0 * q * e * eta * s2w * si * si
     di = -15.0 / 16.0 * q * e * e * s2w * math.sin(2 * i) / eta
-    dargp = 0.75 * n * Jeff / p**2 * (5 * ci * ci - 1) + 0.75 * q / eta * (2 * (1 - e * e) + 5 * sw * sw * (e * e - si * si))
+    dargp = 0.75 * n * Jeff / p**2 * (5 * ci * ci - 1) + 0.75 * q / eta * (
+        2 * (1 - e * e) + 5 * sw * sw * (e * e - si * si)
+    )
     draan = -1.5 * n * Jeff / p**2 * ci - 0.75 * q * ci / eta * (1 - e * e + 5 * e * e * sw * sw)
     dM = 0.75 * n * Jeff / p**2 * eta * (3 * ci * ci - 1)
     return {"da": 0.0, "de": de, "di": di, "dargp": dargp, "draan": draan, "dM": dM}

@@ -43,8 +43,14 @@ import numpy as np
 from ..gravity import tidal_acceleration, zonal_acceleration
 from .engine import default_orbit_nodes, in_plane_basis, perturber_nodes
 
-__all__ = ["compiled_orbit_nodes", "basis_parameters", "orbit_points", "gauss_rates", "quadrature_rates",
-           "MAX_ORBIT_NODES"]
+__all__ = [
+    "compiled_orbit_nodes",
+    "basis_parameters",
+    "orbit_points",
+    "gauss_rates",
+    "quadrature_rates",
+    "MAX_ORBIT_NODES",
+]
 
 MAX_ORBIT_NODES = 96
 
@@ -137,7 +143,9 @@ def _tide_residual(r, rho, mu_p, sqrt):
     return tuple(g[i] - tid * (rr * rho[i] - r[i]) for i in range(3))
 
 
-def quadrature_rates(H, e, mu, c, p, q, n_nodes: int, R=None, J_high=(), rhos=(), mu_p=None, sqrt=np.sqrt):
+def quadrature_rates(
+    H, e, mu, c, p, q, n_nodes: int, R=None, J_high=(), rhos=(), mu_p=None, sqrt=np.sqrt
+):
     """Averaged (dH/dt, de/dt) of J3..Jn (``J_high``, radius R) and of the tide beyond the
     quadrupole, averaged over the perturber positions ``rhos`` (a list of 3-tuples [km]:
     one for the orbit-averaged model, the perturber nodes for the perturber-averaged one)."""
@@ -168,8 +176,21 @@ def perturber_phase_positions(e1, e2, rp, n_phases: int):
 # ----------------------------------------------------------------------------- heyoka side
 def extra_parameter_names(n_high: int) -> list[str]:
     """Parameters appended to the closed-form ones (:data:`.equations.MEAN_NAMES`) by the compiled path."""
-    return ["R", "mu_p", "rp", "c0", "c1", "c2", "p0", "p1", "p2", "q0", "q1", "q2",
-            *(f"J{n}" for n in range(3, 3 + n_high))]
+    return [
+        "R",
+        "mu_p",
+        "rp",
+        "c0",
+        "c1",
+        "c2",
+        "p0",
+        "p1",
+        "p2",
+        "q0",
+        "q1",
+        "q2",
+        *(f"J{n}" for n in range(3, 3 + n_high)),
+    ]
 
 
 def extra_parameters(system, H0) -> np.ndarray:
@@ -179,7 +200,9 @@ def extra_parameters(system, H0) -> np.ndarray:
     return np.concatenate([[pr.radius_km, mu_p, rp], basis_parameters(H0), pr.zonal[1:]])
 
 
-def heyoka_terms(kind: str, H, e, P: dict, n_high: int, n_nodes: int, n_phases: int, perturber: bool):
+def heyoka_terms(
+    kind: str, H, e, P: dict, n_high: int, n_nodes: int, n_phases: int, perturber: bool
+):
     """(dH, de) heyoka expressions of :func:`quadrature_rates`; ``P`` maps every parameter name of
     the layout (:func:`tetherdyn.averaged.equations.mean_layout`, the closed-form ones and
     :func:`extra_parameter_names`) to its ``heyoka.par`` entry."""
@@ -198,4 +221,6 @@ def heyoka_terms(kind: str, H, e, P: dict, n_high: int, n_nodes: int, n_phases: 
         else:
             rhos = perturber_phase_positions(e1, e2, X["rp"], n_phases)
     J = tuple(X[f"J{n}"] for n in range(3, 3 + n_high))
-    return quadrature_rates(H, e, P["mu"], c, p, q, n_nodes, X["R"], J, rhos, X["mu_p"], sqrt=hy.sqrt)
+    return quadrature_rates(
+        H, e, P["mu"], c, p, q, n_nodes, X["R"], J, rhos, X["mu_p"], sqrt=hy.sqrt
+    )

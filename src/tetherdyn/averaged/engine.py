@@ -41,8 +41,16 @@ from ..tether import Tether
 from ..tether_loads import tether_acceleration_and_torque
 from . import closed_forms as cf
 
-__all__ = ["RodModel", "QuadrupoleRodModel", "SpinAveragedModel", "AveragingEngine", "orbit_nodes",
-           "spin_nodes", "perturber_nodes", "in_plane_basis"]
+__all__ = [
+    "RodModel",
+    "QuadrupoleRodModel",
+    "SpinAveragedModel",
+    "AveragingEngine",
+    "orbit_nodes",
+    "spin_nodes",
+    "perturber_nodes",
+    "in_plane_basis",
+]
 
 
 def _stack(t):
@@ -77,7 +85,9 @@ class RodModel:
         def field(x, y, z):
             g = zonal_acceleration(x, y, z, pr.mu_km3_s2, pr.radius_km, pr.zonal)
             if pt is not None and rho is not None:
-                gp = tidal_acceleration(x, y, z, rho[..., 0], rho[..., 1], rho[..., 2], pt.mu_km3_s2)
+                gp = tidal_acceleration(
+                    x, y, z, rho[..., 0], rho[..., 1], rho[..., 2], pt.mu_km3_s2
+                )
                 g = (g[0] + gp[0], g[1] + gp[1], g[2] + gp[2])
             return g
 
@@ -108,7 +118,14 @@ class QuadrupoleRodModel:
         r5 = r2 * r2 * np.sqrt(r2)
         # J2 written out (no subtraction of the Kepler term): -grad(mu J2 R^2 P2(z/r)/r^3)
         z = r[..., 2:3]
-        a = 1.5 * mu * self.J2 * self.R**2 / r5 * ((5 * z * z / r2 - 1) * r - 2 * z * np.array([0.0, 0.0, 1.0]))
+        a = (
+            1.5
+            * mu
+            * self.J2
+            * self.R**2
+            / r5
+            * ((5 * z * z / r2 - 1) * r - 2 * z * np.array([0.0, 0.0, 1.0]))
+        )
         a = a + 0.5 * mu * c_t * (6 * ur * u / r5 + (3 - 15 * ur * ur / r2) * r / r5)
         T = 3 * mu * c_t * ur * np.cross(u, r) / r5
         if self.pt is not None and rho is not None:
@@ -143,10 +160,14 @@ class SpinAveragedModel:
         a = a + _stack(cf.spin_averaged_tether_acceleration(rt, ht, mu, c_t))
         T = _stack(cf.spin_averaged_torque_per_mass(rt, ht, mu, c_t))
         if self.pt is not None and rho is not None:
-            gp = tidal_acceleration(x, y, z, rho[..., 0], rho[..., 1], rho[..., 2], self.pt.mu_km3_s2)
+            gp = tidal_acceleration(
+                x, y, z, rho[..., 0], rho[..., 1], rho[..., 2], self.pt.mu_km3_s2
+            )
             a = a + _stack(gp)
             d = rho / np.linalg.norm(rho, axis=-1, keepdims=True)
-            T = T + c_t * _stack(cf.tidal_attitude_rate(_unstack(d), ht, self.pt.tidal_strength_s2, 1.0))
+            T = T + c_t * _stack(
+                cf.tidal_attitude_rate(_unstack(d), ht, self.pt.tidal_strength_s2, 1.0)
+            )
         return a, T
 
 
@@ -254,7 +275,9 @@ class AveragingEngine:
             return self.orbit_averaged_rates(H, e, h, None, attitude)
         e1, e2, _ = self.perturber.basis()
         th = perturber_nodes(self.n_perturber)
-        rho = self.perturber.distance_km * (np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2)  # (Np, 3)
+        rho = self.perturber.distance_km * (
+            np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2
+        )  # (Np, 3)
         shp = H.shape[:-1]
         Hb, eb, hb = (np.broadcast_to(x[..., None, :], shp + (len(th), 3)) for x in (H, e, h))
         rb = np.broadcast_to(rho, shp + (len(th), 3))
@@ -271,7 +294,9 @@ class AveragingEngine:
         return self._attitude(T, np.asarray(h, float))
 
 
-def engine_for(system: System, tether: Tether, kind: str = "spin-averaged", **kw) -> AveragingEngine:
+def engine_for(
+    system: System, tether: Tether, kind: str = "spin-averaged", **kw
+) -> AveragingEngine:
     """Engine on the :class:`SpinAveragedModel` (``kind="spin-averaged"``, fast), the
     :class:`RodModel` (``"rod"``) or the :class:`QuadrupoleRodModel` (``"quadrupole"``)."""
     if kind == "spin-averaged":
@@ -283,5 +308,12 @@ def engine_for(system: System, tether: Tether, kind: str = "spin-averaged", **kw
     else:
         raise ValueError(kind)
     deg = system.primary.degree if kind != "quadrupole" else 2
-    return AveragingEngine(model, system.primary.mu_km3_s2, tether.inertia_per_mass_km2, tether.spin_rate_rad_s,
-                           system.perturber, degree=deg, **kw)
+    return AveragingEngine(
+        model,
+        system.primary.mu_km3_s2,
+        tether.inertia_per_mass_km2,
+        tether.spin_rate_rad_s,
+        system.perturber,
+        degree=deg,
+        **kw,
+    )

@@ -31,8 +31,22 @@ __all__ = [
 ]
 
 _VEC = ("0", "1", "2")
-MEAN_NAMES = ("mu", "a", "J2R2", "c_t", "omega", "tid", "kp0", "kp1", "kp2",
-              *(f"e1{q}" for q in _VEC), *(f"e2{q}" for q in _VEC), "n_p", "phase", "r_imp")
+MEAN_NAMES = (
+    "mu",
+    "a",
+    "J2R2",
+    "c_t",
+    "omega",
+    "tid",
+    "kp0",
+    "kp1",
+    "kp2",
+    *(f"e1{q}" for q in _VEC),
+    *(f"e2{q}" for q in _VEC),
+    "n_p",
+    "phase",
+    "r_imp",
+)
 
 
 @dataclass(frozen=True)
@@ -88,9 +102,22 @@ def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:
 def spin_layout(n_zonal: int) -> ParameterLayout:
     """Layout of the spin-averaged model: mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber
     (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit)."""
-    return ParameterLayout(("mu", "R", *(f"J{n}" for n in range(2, 2 + n_zonal)), "c_t", "omega",
-                            "r_imp", "mu_p", "rp", "n_p", "phase",
-                            *(f"e1{q}" for q in _VEC), *(f"e2{q}" for q in _VEC)))
+    return ParameterLayout(
+        (
+            "mu",
+            "R",
+            *(f"J{n}" for n in range(2, 2 + n_zonal)),
+            "c_t",
+            "omega",
+            "r_imp",
+            "mu_p",
+            "rp",
+            "n_p",
+            "phase",
+            *(f"e1{q}" for q in _VEC),
+            *(f"e2{q}" for q in _VEC),
+        )
+    )
 
 
 def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=None, order: int = 1):
@@ -120,12 +147,14 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
         th = P["n_p"] * hy.time + P["phase"]
         c, s = hy.cos(th), hy.sin(th)
         rho = tuple(c * P[f"e1{q}"] + s * P[f"e2{q}"] for q in range(3))
-        dH, de, dh, dM = cf.orbit_averaged_rates(H, e, h, rho, p, sqrt=hy.sqrt, attitude=free,
-                                                 perturber=perturber)
+        dH, de, dh, dM = cf.orbit_averaged_rates(
+            H, e, h, rho, p, sqrt=hy.sqrt, attitude=free, perturber=perturber
+        )
     else:
         rho = None
-        dH, de, dh, dM = cf.perturber_averaged_rates(H, e, h, p, sqrt=hy.sqrt, attitude=free,
-                                                     perturber=perturber)
+        dH, de, dh, dM = cf.perturber_averaged_rates(
+            H, e, h, p, sqrt=hy.sqrt, attitude=free, perturber=perturber
+        )
     if free and order == 2:
         from . import second_order as so
 
@@ -198,8 +227,16 @@ def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, orde
 
 
 @functools.lru_cache(maxsize=32)
-def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int, tol: float,
-              quad=None, order: int = 1):
+def _template(
+    kind: str,
+    free: bool,
+    frozen: bool,
+    perturber: bool,
+    n_zonal: int,
+    tol: float,
+    quad=None,
+    order: int = 1,
+):
     if kind == "spin-averaged":
         V, rhs, ev = spin_equations(n_zonal, free, frozen, perturber, order)
     else:
@@ -208,12 +245,21 @@ def _template(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int
     # parameters not referenced by the equations (e.g. the impact radius in frozen mode) are
     # dropped by heyoka: the integrator holds the leading ones only (see the propagators).
     # The quadrature templates are large: compact mode compiles them ~10x faster.
-    return hy.taylor_adaptive(list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events,
-                              compact_mode=quad is not None)
+    return hy.taylor_adaptive(
+        list(zip(V, rhs)), [0.0] * len(V), tol=tol, t_events=events, compact_mode=quad is not None
+    )
 
 
-def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber: bool, n_zonal: int,
-                                 tol: float, quad=None, order: int = 1):
+def compiled_averaged_integrator(
+    kind: str,
+    free: bool,
+    frozen: bool,
+    perturber: bool,
+    n_zonal: int,
+    tol: float,
+    quad=None,
+    order: int = 1,
+):
     """A fresh copy of the cached compiled template of this structure (no recompilation).
 
     Parameters
@@ -236,5 +282,15 @@ def compiled_averaged_integrator(kind: str, free: bool, frozen: bool, perturber:
     heyoka.taylor_adaptive
     """
     quad = None if quad is None else tuple(int(x) for x in quad)
-    return copy.deepcopy(_template(kind, bool(free), bool(frozen), bool(perturber), int(n_zonal),
-                                   float(tol), quad, int(order)))
+    return copy.deepcopy(
+        _template(
+            kind,
+            bool(free),
+            bool(frozen),
+            bool(perturber),
+            int(n_zonal),
+            float(tol),
+            quad,
+            int(order),
+        )
+    )

@@ -44,8 +44,14 @@ from ..tether import Tether
 from ..trajectory import Trajectory
 from .propagators import make_averaged_propagator
 
-__all__ = ["osculating_to_mean", "mean_to_osculating", "filter_trajectory", "moving_average", "rod_for_axis",
-           "window_samples"]
+__all__ = [
+    "osculating_to_mean",
+    "mean_to_osculating",
+    "filter_trajectory",
+    "moving_average",
+    "rod_for_axis",
+    "window_samples",
+]
 
 
 def rod_for_axis(h, spin_rate_rad_s: float, u_hint=None) -> tuple[np.ndarray, np.ndarray]:
@@ -82,7 +88,11 @@ def filter_trajectory(tr: Trajectory, window_s: float) -> dict[str, np.ndarray]:
     t = tr.t_s
     dt = t[1] - t[0]
     K = int(round(window_s / dt))
-    if K < 2 or abs(K * dt - window_s) > 1e-6 * window_s or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * dt:
+    if (
+        K < 2
+        or abs(K * dt - window_s) > 1e-6 * window_s
+        or np.max(np.abs(np.diff(t) - dt)) > 1e-9 * dt
+    ):
         raise ValueError("filter_trajectory needs a uniform grid whose step divides the window")
     mu = tr.system.primary.mu_km3_s2
     H = np.cross(tr.r_km, tr.v_km_s)
@@ -99,7 +109,9 @@ def filter_trajectory(tr: Trajectory, window_s: float) -> dict[str, np.ndarray]:
 
 
 def _elements_of(H, ev, mu):
-    el = elements_from_milankovitch(np.atleast_2d(H), np.atleast_2d(ev), np.zeros(len(np.atleast_2d(H))), mu)
+    el = elements_from_milankovitch(
+        np.atleast_2d(H), np.atleast_2d(ev), np.zeros(len(np.atleast_2d(H))), mu
+    )
     return {"a": el["a"], "ecc": el["e"], "i": el["i"], "raan": el["raan"], "argp": el["argp"]}
 
 
@@ -123,8 +135,14 @@ def mean_spin_rate_of(system: System, state: InitialState, t_s: float = 0.0) -> 
     return mean_spin_rate(u, np.asarray(state.w, float) / np.linalg.norm(u), N)
 
 
-def osculating_to_mean(model: str, system: System, tether: Tether, state0: InitialState,
-                       rtol: float = 1e-12, averaging_order: int = 1) -> InitialState:
+def osculating_to_mean(
+    model: str,
+    system: System,
+    tether: Tether,
+    state0: InitialState,
+    rtol: float = 1e-12,
+    averaging_order: int = 1,
+) -> InitialState:
     """Mean initial state of ``model`` from the osculating ``state0`` (module docstring).
 
     ``averaging_order = 2`` integrates back with the second-order equations and gives the
@@ -145,33 +163,47 @@ def osculating_to_mean(model: str, system: System, tether: Tether, state0: Initi
     grid = W * np.arange(K) / K
     full = FullPropagator(system, tether, rtol=rtol).propagate(state0, grid)
     if full.termination != "end":
-        raise InputError(f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
-                         f"within the first filter window ({W:.4g} s); give kind = \"mean\" elements or "
-                         "another start")
+        raise InputError(
+            f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
+            f'within the first filter window ({W:.4g} s); give kind = "mean" elements or '
+            "another start"
+        )
     tc = 0.5 * (K - 1) * W / K
     hm = full.h.mean(axis=0)
     hm /= np.linalg.norm(hm)
-    prop = make_averaged_propagator(model, system, tether, rtol=1e-10, attitude="free",
-                                    averaging_order=averaging_order)
+    prop = make_averaged_propagator(
+        model, system, tether, rtol=1e-10, attitude="free", averaging_order=averaging_order
+    )
     Om_out = Om if Om_model is None else Om_model
     if model == "spin-averaged":
         # r, v at the window centre (exact from the dense output: K even -> interpolate two samples' states)
         c = full_state_at(system, tether, state0, tc, rtol)
         y = np.concatenate([c[0], c[1], hm])
         run = prop.plan_vector(y, Om_model)
-        sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14, args=(run,))
+        sol = solve_ivp(
+            prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14, args=(run,)
+        )
         y0 = sol.y[:, -1]
         u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
         return InitialState(y0[0:3], y0[3:6], u, w)
     H = np.cross(full.r_km, full.v_km_s)
-    ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(full.r_km, axis=1, keepdims=True)
+    ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(
+        full.r_km, axis=1, keepdims=True
+    )
     Hm, em = H.mean(axis=0), ev.mean(axis=0)
     rc, vc = full_state_at(system, tether, state0, tc, rtol)[:2]
     Mc = _mean_anomaly_in_mean_orbit(rc, Hm, em)
     y = np.concatenate([Hm, em, hm, [Mc]])
     run = prop.plan_vector(y, Om_model)
-    sol = solve_ivp(prop.rhs, (tc, 0.0), y, method="DOP853", rtol=1e-12, atol=1e-14 * np.abs(y).max(),
-                    args=(run,))
+    sol = solve_ivp(
+        prop.rhs,
+        (tc, 0.0),
+        y,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14 * np.abs(y).max(),
+        args=(run,),
+    )
     y0 = sol.y[:, -1]
     r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
     u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
@@ -193,8 +225,14 @@ def _mean_anomaly_in_mean_orbit(r, H, ev) -> float:
     return float(mean_from_true(nu, e))
 
 
-def mean_to_osculating(model: str, system: System, tether: Tether, mean_state: InitialState,
-                       iterations: int = 4, averaging_order: int = 1) -> InitialState:
+def mean_to_osculating(
+    model: str,
+    system: System,
+    tether: Tether,
+    mean_state: InitialState,
+    iterations: int = 4,
+    averaging_order: int = 1,
+) -> InitialState:
     """Osculating state whose :func:`osculating_to_mean` is ``mean_state`` (fixed-point iteration
     on r, v and h, and at ``averaging_order = 2`` on the spin rate too; converges linearly with
     ratio O(J2, n/Omega))."""
@@ -208,5 +246,7 @@ def mean_to_osculating(model: str, system: System, tether: Tether, mean_state: I
         if averaging_order == 2:
             Om = Om + (Om_target - osculating_spin_rate(m))
         u, w = rod_for_axis(h, Om, osc.u)
-        osc = InitialState(osc.r_km + (mean_state.r_km - m.r_km), osc.v_km_s + (mean_state.v_km_s - m.v_km_s), u, w)
+        osc = InitialState(
+            osc.r_km + (mean_state.r_km - m.r_km), osc.v_km_s + (mean_state.v_km_s - m.v_km_s), u, w
+        )
     return osc

@@ -52,17 +52,25 @@ from ..elements import (
 from ..errors import InputError, TetherdynError
 from ..options import AVERAGING_ORDERS, check_attitude, check_averaging_order, check_rtol
 from ..propagator import InitialState
-from ..tether import Tether
 from ..terminations import termination_of
+from ..tether import Tether
 from ..trajectory import Trajectory
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
 from .engine import AveragingEngine, SpinAveragedModel
 from .equations import SECOND_ORDER_NAMES, compiled_averaged_integrator, mean_layout, spin_layout
 
-__all__ = ["SpinAveragedPropagator", "OrbitAveragedPropagator", "PerturberAveragedPropagator",
-           "make_averaged_propagator", "mean_state_from_initial", "mean_to_cartesian",
-           "MODEL_CLASSES", "RunPlan", "AVERAGING_ORDERS"]
+__all__ = [
+    "SpinAveragedPropagator",
+    "OrbitAveragedPropagator",
+    "PerturberAveragedPropagator",
+    "make_averaged_propagator",
+    "mean_state_from_initial",
+    "mean_to_cartesian",
+    "MODEL_CLASSES",
+    "RunPlan",
+    "AVERAGING_ORDERS",
+]
 
 #: kept for callers of the old names (both live in :mod:`tetherdyn.elements`)
 mean_to_cartesian = cartesian_from_milankovitch
@@ -123,24 +131,38 @@ class RunPlan:
 class _AveragedBase:
     model_name = "averaged"
 
-    def __init__(self, system: System, tether: Tether, rtol: float = 1e-10, attitude: str = "free",
-                 frozen_elements: bool = False, method: str = "auto",
-                 engine: AveragingEngine | None = None, averaging_order: int = 1):
+    def __init__(
+        self,
+        system: System,
+        tether: Tether,
+        rtol: float = 1e-10,
+        attitude: str = "free",
+        frozen_elements: bool = False,
+        method: str = "auto",
+        engine: AveragingEngine | None = None,
+        averaging_order: int = 1,
+    ):
         if tether is None:
             raise InputError(f"the {self.model_name} model needs a tether")
         check_attitude(attitude)
         rtol = check_rtol(rtol)
         if method not in ("auto", "closed", "engine", "compiled"):
-            raise InputError(f"method must be 'auto', 'closed', 'compiled' or 'engine', got {method!r}")
+            raise InputError(
+                f"method must be 'auto', 'closed', 'compiled' or 'engine', got {method!r}"
+            )
         check_averaging_order(averaging_order)
         self.system, self.tether, self.rtol = system, tether, float(rtol)
         self.attitude, self.frozen = attitude, bool(frozen_elements)
         self.order = int(averaging_order)
         pr = system.primary
         if method == "auto":
-            method = "closed" if len(pr.zonal) <= 1 or self.model_name == "spin-averaged" else "compiled"
+            method = (
+                "closed" if len(pr.zonal) <= 1 or self.model_name == "spin-averaged" else "compiled"
+            )
         if self.model_name == "spin-averaged" and method == "compiled":
-            method = "closed"  # the spin-averaged template already carries the zonal field of any degree
+            method = (
+                "closed"  # the spin-averaged template already carries the zonal field of any degree
+            )
         self.method = method
         self.mu = pr.mu_km3_s2
         self.r_imp = impact_radius_km(system, tether)
@@ -152,9 +174,14 @@ class _AveragedBase:
         it depends on the system and the tether only)."""
         if self._engine is not None:
             return self._engine
-        return AveragingEngine(SpinAveragedModel(self.system, self.tether), self.mu,
-                               self.tether.inertia_per_mass_km2, self.tether.spin_rate_rad_s,
-                               self.system.perturber, degree=self.system.primary.degree)
+        return AveragingEngine(
+            SpinAveragedModel(self.system, self.tether),
+            self.mu,
+            self.tether.inertia_per_mass_km2,
+            self.tether.spin_rate_rad_s,
+            self.system.perturber,
+            degree=self.system.primary.degree,
+        )
 
     def spin_rate_of(self, state0: InitialState) -> float:
         """Omega_perp [rad/s] of the attitude equation: the tether's nominal rate at order 1 (the
@@ -188,16 +215,34 @@ class _AveragedBase:
         wall = time.perf_counter() - wall0
         # the SciPy path counts right-hand-side evaluations, not steps: report them as such
         count = {"nfev": nsteps} if self.method == "engine" else {"nsteps": nsteps}
-        return self._trajectory(run, t, Y, term, t_ev, {**count, "wall_s": wall, "rtol": self.rtol,
-                                                        "method": self.method,
-                                                        "averaging_order": self.order})
+        return self._trajectory(
+            run,
+            t,
+            Y,
+            term,
+            t_ev,
+            {
+                **count,
+                "wall_s": wall,
+                "rtol": self.rtol,
+                "method": self.method,
+                "averaging_order": self.order,
+            },
+        )
 
     # -- heyoka path
     def integrator(self, run: RunPlan):
         """A fresh copy of the compiled template of this run's structure, set to run.y0 at t = 0."""
-        ta = compiled_averaged_integrator(self.model_name, self.attitude == "free", self.frozen,
-                                          self.system.perturber is not None, self._n_zonal(),
-                                          self.rtol, run.quad, self.order)
+        ta = compiled_averaged_integrator(
+            self.model_name,
+            self.attitude == "free",
+            self.frozen,
+            self.system.perturber is not None,
+            self._n_zonal(),
+            self.rtol,
+            run.quad,
+            self.order,
+        )
         ta.state[:] = run.y0
         ta.pars[:] = run.pars[: len(ta.pars)]
         ta.time = 0.0
@@ -226,9 +271,17 @@ class _AveragedBase:
         y0 = run.y0
         if len(t_grid) == 1:
             return t_grid, y0[None, :], "end", None, 0
-        sol = solve_ivp(self.rhs, (0.0, t_grid[-1]), y0, method="DOP853", t_eval=t_grid,
-                        rtol=self.rtol, atol=self.rtol * 1e-3, events=None if self.frozen else ev,
-                        args=(run,))
+        sol = solve_ivp(
+            self.rhs,
+            (0.0, t_grid[-1]),
+            y0,
+            method="DOP853",
+            t_eval=t_grid,
+            rtol=self.rtol,
+            atol=self.rtol * 1e-3,
+            events=None if self.frozen else ev,
+            args=(run,),
+        )
         if sol.status < 0:
             raise TetherdynError(f"integration failed: {sol.message}")
         t, Y = sol.t, sol.y.T
@@ -285,14 +338,25 @@ class _MeanElementBase(_AveragedBase):
         tid = pt.tidal_strength_s2 if pt is not None else 0.0
         kp = tuple(pt.normal) if pt is not None else (0.0, 0.0, 1.0)
         om = self.tether.spin_rate_rad_s if omega_rad_s is None else omega_rad_s
-        return cf.QuadParams(self.mu, a_km, pr.J2 * pr.radius_km**2, self.tether.inertia_per_mass_km2,
-                             om, tid, kp)
+        return cf.QuadParams(
+            self.mu, a_km, pr.J2 * pr.radius_km**2, self.tether.inertia_per_mass_km2, om, tid, kp
+        )
 
     def parameters(self, y0, a_km: float, quad, omega_rad_s: float) -> np.ndarray:
         """Runtime parameter vector (layout :func:`.equations.mean_layout`)."""
         q = self.quad_params(a_km, omega_rad_s)
-        vals = {"mu": q.mu, "a": q.a, "J2R2": q.J2R2, "c_t": q.c_t, "omega": q.omega, "tid": q.tid,
-                "kp0": q.kp[0], "kp1": q.kp[1], "kp2": q.kp[2], "r_imp": self.r_imp}
+        vals = {
+            "mu": q.mu,
+            "a": q.a,
+            "J2R2": q.J2R2,
+            "c_t": q.c_t,
+            "omega": q.omega,
+            "tid": q.tid,
+            "kp0": q.kp[0],
+            "kp1": q.kp[1],
+            "kp2": q.kp[2],
+            "r_imp": self.r_imp,
+        }
         pt = self.system.perturber
         if pt is not None:
             e1, e2, _ = pt.basis()
@@ -340,12 +404,31 @@ class _MeanElementBase(_AveragedBase):
         H, e, h, M = Y[:, 0:3], Y[:, 3:6], _unit(Y[:, 6:9]), Y[:, 9]
         r, v = cartesian_from_milankovitch(H, e, M, self.mu, run.a_km)
         me = elements_from_milankovitch(H, e, M, self.mu)
-        me.update({"Hx": H[:, 0], "Hy": H[:, 1], "Hz": H[:, 2], "ex": e[:, 0], "ey": e[:, 1],
-                   "ez": e[:, 2]})
+        me.update(
+            {
+                "Hx": H[:, 0],
+                "Hy": H[:, 1],
+                "Hz": H[:, 2],
+                "ex": e[:, 0],
+                "ey": e[:, 1],
+                "ez": e[:, 2],
+            }
+        )
         spin = np.full(len(t), run.omega_rad_s)
-        return Trajectory(t_s=t, r_km=r, v_km_s=v, model=self.model_name, system=self.system,
-                          tether=self.tether, h=h, spin_rate_rad_s=spin, termination=term,
-                          t_event_s=t_ev, stats=stats, mean_elements=me)
+        return Trajectory(
+            t_s=t,
+            r_km=r,
+            v_km_s=v,
+            model=self.model_name,
+            system=self.system,
+            tether=self.tether,
+            h=h,
+            spin_rate_rad_s=spin,
+            termination=term,
+            t_event_s=t_ev,
+            stats=stats,
+            mean_elements=me,
+        )
 
 
 class OrbitAveragedPropagator(_MeanElementBase):
@@ -415,13 +498,24 @@ class SpinAveragedPropagator(_AveragedBase):
         """Runtime parameter vector (layout :func:`.equations.spin_layout`)."""
         pr, pt, tt = self.system.primary, self.system.perturber, self.tether
         lay = spin_layout(len(pr.zonal))
-        vals = {"mu": pr.mu_km3_s2, "R": pr.radius_km, "c_t": tt.inertia_per_mass_km2,
-                "omega": omega_rad_s, "r_imp": self.r_imp}
+        vals = {
+            "mu": pr.mu_km3_s2,
+            "R": pr.radius_km,
+            "c_t": tt.inertia_per_mass_km2,
+            "omega": omega_rad_s,
+            "r_imp": self.r_imp,
+        }
         vals.update({f"J{n}": J for n, J in zip(range(2, 2 + len(pr.zonal)), pr.zonal)})
         if pt is not None:
             e1, e2, _ = pt.basis()
-            vals.update({"mu_p": pt.mu_km3_s2, "rp": pt.distance_km, "n_p": pt.mean_motion_rad_s,
-                         "phase": pt.phase_rad})
+            vals.update(
+                {
+                    "mu_p": pt.mu_km3_s2,
+                    "rp": pt.distance_km,
+                    "n_p": pt.mean_motion_rad_s,
+                    "phase": pt.phase_rad,
+                }
+            )
             vals.update({f"e1{i}": e1[i] for i in range(3)})
             vals.update({f"e2{i}": e2[i] for i in range(3)})
         else:
@@ -443,34 +537,56 @@ class SpinAveragedPropagator(_AveragedBase):
             a, _ = model(r, h, rho)
         a = a - self.mu * r / np.linalg.norm(r) ** 3
         if self.attitude == "free":
-            dh = self.engine.spin_averaged_attitude_rate(r, h, rho) * (self.engine.omega / run.omega_rad_s)
+            dh = self.engine.spin_averaged_attitude_rate(r, h, rho) * (
+                self.engine.omega / run.omega_rad_s
+            )
             if self.order == 2:
                 from . import second_order as so
 
                 d = None if rho is None else cf.vec(_unit(rho))
                 tid = 0.0 if pt is None else pt.tidal_strength_s2
-                dh = dh + cf.arr(so.spin_second_order_attitude_rate(cf.vec(r), cf.vec(h), self.mu,
-                                                                    run.omega_rad_s, d, tid))
+                dh = dh + cf.arr(
+                    so.spin_second_order_attitude_rate(
+                        cf.vec(r), cf.vec(h), self.mu, run.omega_rad_s, d, tid
+                    )
+                )
                 pr = self.system.primary
-                dh = dh + cf.arr(cf.j2_quadrupole_attitude_rate(cf.vec(r), cf.vec(h), self.mu,
-                                                                pr.J2 * pr.radius_km**2, run.omega_rad_s))
+                dh = dh + cf.arr(
+                    cf.j2_quadrupole_attitude_rate(
+                        cf.vec(r), cf.vec(h), self.mu, pr.J2 * pr.radius_km**2, run.omega_rad_s
+                    )
+                )
         else:
             dh = np.zeros(3)
         return np.concatenate([v, a, dh])
 
     def _trajectory(self, run: RunPlan, t, Y, term, t_ev, stats) -> Trajectory:
         spin = np.full(len(t), run.omega_rad_s)
-        return Trajectory(t_s=t, r_km=Y[:, 0:3], v_km_s=Y[:, 3:6], model=self.model_name,
-                          system=self.system, tether=self.tether, h=_unit(Y[:, 6:9]),
-                          spin_rate_rad_s=spin, termination=term, t_event_s=t_ev, stats=stats)
+        return Trajectory(
+            t_s=t,
+            r_km=Y[:, 0:3],
+            v_km_s=Y[:, 3:6],
+            model=self.model_name,
+            system=self.system,
+            tether=self.tether,
+            h=_unit(Y[:, 6:9]),
+            spin_rate_rad_s=spin,
+            termination=term,
+            t_event_s=t_ev,
+            stats=stats,
+        )
 
 
-MODEL_CLASSES = {"spin-averaged": SpinAveragedPropagator, "orbit-averaged": OrbitAveragedPropagator,
-                 "perturber-averaged": PerturberAveragedPropagator}
+MODEL_CLASSES = {
+    "spin-averaged": SpinAveragedPropagator,
+    "orbit-averaged": OrbitAveragedPropagator,
+    "perturber-averaged": PerturberAveragedPropagator,
+}
 
 
-def make_averaged_propagator(model: str, system: System, tether: Tether, rtol: float = 1e-10,
-                             attitude: str = "free", **kw):
+def make_averaged_propagator(
+    model: str, system: System, tether: Tether, rtol: float = 1e-10, attitude: str = "free", **kw
+):
     """Propagator object for ``model`` (one of :data:`MODEL_CLASSES`).
 
     Extra keywords: ``frozen_elements``, ``method``, ``engine``, ``averaging_order`` (1: the
@@ -485,5 +601,7 @@ def make_averaged_propagator(model: str, system: System, tether: Tether, rtol: f
     try:
         cls = MODEL_CLASSES[model]
     except KeyError:
-        raise InputError(f"unknown averaged model {model!r}; choose one of {sorted(MODEL_CLASSES)}") from None
+        raise InputError(
+            f"unknown averaged model {model!r}; choose one of {sorted(MODEL_CLASSES)}"
+        ) from None
     return cls(system, tether, rtol=rtol, attitude=attitude, **kw)

@@ -110,8 +110,15 @@ class RealAveragedModel:
         1 - R/a); the node count is the engine's rule at 1e-16 for it, +25 %.
     """
 
-    def __init__(self, primary: Primary, c_t_km2: float, perturbers: RealPerturbers, kind: str,
-                 a_km: float, e_max: float | None = None):
+    def __init__(
+        self,
+        primary: Primary,
+        c_t_km2: float,
+        perturbers: RealPerturbers,
+        kind: str,
+        a_km: float,
+        e_max: float | None = None,
+    ):
         if kind not in KINDS:
             raise InputError(f"kind must be one of {KINDS}, got {kind!r}")
         self.primary, self.c_t, self.pert, self.kind = primary, float(c_t_km2), perturbers, kind
@@ -178,8 +185,16 @@ class RealAveragedModel:
         return dH, de
 
     # ------------------------------------------------------------------ propagation
-    def propagate(self, a_km: float, e: float, i_rad: float, raan_rad: float, argp_rad: float,
-                  t_grid_s, rtol: float = 1e-10) -> dict[str, np.ndarray]:
+    def propagate(
+        self,
+        a_km: float,
+        e: float,
+        i_rad: float,
+        raan_rad: float,
+        argp_rad: float,
+        t_grid_s,
+        rtol: float = 1e-10,
+    ) -> dict[str, np.ndarray]:
         """Mean elements on ``t_grid_s`` from mean elements at t = 0.
 
         Returns t_s, e, i, raan, argp [rad] (argp unwrapped), ``impact`` (True if the
@@ -204,12 +219,26 @@ class RealAveragedModel:
             return a_km * (1 - np.linalg.norm(y[3:])) - self.R
 
         impact.terminal = True  # type: ignore[attr-defined]
-        sol = solve_ivp(f, (0.0, float(t[-1])), np.concatenate([H, ev]), method="DOP853",
-                        t_eval=t, rtol=rtol, atol=1e-14, events=impact)
+        sol = solve_ivp(
+            f,
+            (0.0, float(t[-1])),
+            np.concatenate([H, ev]),
+            method="DOP853",
+            t_eval=t,
+            rtol=rtol,
+            atol=1e-14,
+            events=impact,
+        )
         Hs, es = sol.y[:3].T, sol.y[3:].T
         from .propagators import elements_from_milankovitch
 
         el = elements_from_milankovitch(Hs, es, np.zeros(len(Hs)), self.mu)
-        return {"t_s": sol.t, "e": el["e"], "i": el["i"], "raan": el["raan"],
-                "argp": np.unwrap(el["argp"]), "impact": sol.status == 1,
-                "t_impact_s": float(sol.t_events[0][0]) if sol.status == 1 else math.inf}
+        return {
+            "t_s": sol.t,
+            "e": el["e"],
+            "i": el["i"],
+            "raan": el["raan"],
+            "argp": np.unwrap(el["argp"]),
+            "impact": sol.status == 1,
+            "t_impact_s": float(sol.t_events[0][0]) if sol.status == 1 else math.inf,
+        }

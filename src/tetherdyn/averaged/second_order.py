@@ -119,8 +119,7 @@ def mean_spin_rate(u, w, N) -> float:
     return om - float(u @ N @ u - v @ N @ v) / (4.0 * om)
 
 
-def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0,
-                                    sqrt: Callable = np.sqrt):
+def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0, sqrt: Callable = np.sqrt):
     """Second-order spin-average term of dh/dt [1/s], eq. (S2).
 
     Parameters
@@ -160,7 +159,9 @@ def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0,
         trN = trN + nup
         hNh = hNh + nup * dh_ * dh_
         # N^2 h = nu^2 (r.h) r2 r + nu nu_p [(r.h)(r.d) d + (d.h)(r.d) r] + nu_p^2 (d.h) d
-        N2h = _add(N2h, _scale(nu * nup * rh * rd + nup * nup * dh_, d_hat), _scale(nu * nup * dh_ * rd, r))
+        N2h = _add(
+            N2h, _scale(nu * nup * rh * rd + nup * nup * dh_, d_hat), _scale(nu * nup * dh_ * rd, r)
+        )
     c = 5.0 * hNh + trN
     x = _add(_scale(4.0, N2h), _scale(-c, Nh))
     return _scale(1.0 / (16.0 * omega * omega * omega), cross(h, x))
@@ -202,8 +203,12 @@ def orbit_second_order_attitude_rate(H, e, h, p: QuadParams, sqrt: Callable = np
     kxh = _scale(-1.0, hxk)
     cb = (3.0 * eta2 + 10.0 * eta + 5.0) / ((1.0 + eta) * (1.0 + eta))
     t_ab = _scale((3.0 + 2.0 * e2) * (1.0 - 3.0 * g * g), hxk)
-    t_ib = _add(_scale(-4.0 * he * hq * g, k), _scale(2.0 * g * g * hq, e), _scale(2.0 * g * g * he, q),
-                _scale(-(he * he - hq * hq), kxh))
+    t_ib = _add(
+        _scale(-4.0 * he * hq * g, k),
+        _scale(2.0 * g * g * hq, e),
+        _scale(2.0 * g * g * he, q),
+        _scale(-(he * he - hq * hq), kxh),
+    )
     return _scale(coef, _add(t_ab, _scale(cb, t_ib)))
 
 
@@ -249,8 +254,14 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
     A, B = dot(h, e), dot(h, q)
     D = _add(_scale(A, e), _scale(-B, q))
     F = A * A - B * B
-    c_hp = (-1.5 + 1.875 * s2 + e2 * (-4.5 + 5.625 * s2) + 1.875 * F
-            + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2) + e2 * F * (40.0 / 128.0))
+    c_hp = (
+        -1.5
+        + 1.875 * s2
+        + e2 * (-4.5 + 5.625 * s2)
+        + 1.875 * F
+        + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2)
+        + e2 * F * (40.0 / 128.0)
+    )
     c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
     m = _add(_scale(c_hp, hp), _scale(c_D, D))
     a3 = p.a * p.a * p.a
@@ -262,8 +273,10 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
 def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """What ``averaging_order = 2`` adds to dh/dt of the orbit- and perturber-averaged models
     [1/s]: eq. (O2) + eq. (O3)."""
-    return _add(orbit_second_order_attitude_rate(H, e, h, p, sqrt),
-                orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt))
+    return _add(
+        orbit_second_order_attitude_rate(H, e, h, p, sqrt),
+        orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt),
+    )
 
 
 def second_order_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
@@ -336,12 +349,22 @@ def second_order_constants(p: QuadParams) -> tuple:
     n3 = n2 * np.sqrt(n2)
     a3 = p.a * p.a * p.a
     om = p.omega
-    return (3.0 * n3 / (64.0 * om * om), 3.0 * p.c_t * n3 / (64.0 * om),
-            9.0 * p.mu * p.mu / (16.0 * om * om * om * a3 * a3))
+    return (
+        3.0 * n3 / (64.0 * om * om),
+        3.0 * p.c_t * n3 / (64.0 * om),
+        9.0 * p.mu * p.mu / (16.0 * om * om * om * a3 * a3),
+    )
 
 
-def mean_second_order_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, orbit: bool = True,
-                            consts: tuple | None = None):
+def mean_second_order_rates(
+    H,
+    e,
+    h,
+    p: QuadParams,
+    sqrt: Callable = np.sqrt,
+    orbit: bool = True,
+    consts: tuple | None = None,
+):
     """(dH/dt, de/dt, dh/dt) that ``averaging_order = 2`` adds to the orbit- and perturber-averaged
     models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) in dh/dt.
 
@@ -372,8 +395,14 @@ def mean_second_order_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, or
     # attitude, eq. (O3)
     hp = _add(h, _scale(-g, k))
     s2 = 1.0 - g * g
-    c_hp = (-1.5 + 1.875 * s2 + e2 * (-4.5 + 5.625 * s2) + 1.875 * F
-            + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2) + e2 * F * (40.0 / 128.0))
+    c_hp = (
+        -1.5
+        + 1.875 * s2
+        + e2 * (-4.5 + 5.625 * s2)
+        + 1.875 * F
+        + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2)
+        + e2 * F * (40.0 / 128.0)
+    )
     c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
     c3 = kO3 * ie6 / (eta2 * eta)
     dh = _add(dh, _scale(c3, cross(_add(_scale(c_hp, hp), _scale(c_D, D)), h)))

@@ -10,8 +10,8 @@ options are checked (finite, in range) by :mod:`tetherdyn.cli.options`.
 from __future__ import annotations
 
 import argparse
-import signal
 import importlib
+import signal
 import sys
 
 from .errors import one_line, run_command
@@ -43,8 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = _Parser(prog="tetherdyn", description="Rotating tethers around planetary satellites.")
     parser.add_argument("--version", action="version", version=f"tetherdyn {__version__}")
-    parser.add_argument("--debug", action="store_true",
-                        help="show a traceback on errors and warnings as they come")
+    parser.add_argument(
+        "--debug", action="store_true", help="show a traceback on errors and warnings as they come"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
         try:

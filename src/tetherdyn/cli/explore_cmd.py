@@ -6,18 +6,34 @@ import os
 
 
 def register(sub) -> None:
-    p = sub.add_parser("explore", help="write the frozen-orbit design explorer (one offline HTML page)",
-                       description="Frozen-orbit loci e(i) of both families with sliders for the tether "
-                                   "length and the end-mass ratio m2/m1 (one offline HTML page).")
-    p.add_argument("--out", default="explorer.html", help="output HTML file (default explorer.html)")
+    p = sub.add_parser(
+        "explore",
+        help="write the frozen-orbit design explorer (one offline HTML page)",
+        description="Frozen-orbit loci e(i) of both families with sliders for the tether "
+        "length and the end-mass ratio m2/m1 (one offline HTML page).",
+    )
+    p.add_argument(
+        "--out", default="explorer.html", help="output HTML file (default explorer.html)"
+    )
     p.add_argument("--preset", default="moon", help="primary preset (default moon)")
     p.add_argument("--a-km", type=float, help="semi-major axis [km] (default 2 R)")
-    p.add_argument("--length-max-km", type=float, default=200.0, help="largest tether length on the slider [km]")
+    p.add_argument(
+        "--length-max-km",
+        type=float,
+        default=200.0,
+        help="largest tether length on the slider [km]",
+    )
     p.add_argument("--length-step-km", type=float, default=10.0, help="slider step [km]")
-    p.add_argument("--mass1-kg", type=float, default=500.0,
-                   help="end mass m1 [kg] (default 500); m1 + m2 is held as the ratio slider moves")
+    p.add_argument(
+        "--mass1-kg",
+        type=float,
+        default=500.0,
+        help="end mass m1 [kg] (default 500); m1 + m2 is held as the ratio slider moves",
+    )
     p.add_argument("--mass2-kg", type=float, default=500.0, help="end mass m2 [kg] (default 500)")
-    p.add_argument("--cable-mass-kg", type=float, default=0.0, help="cable mass [kg] (default 0; sets sigma)")
+    p.add_argument(
+        "--cable-mass-kg", type=float, default=0.0, help="cable mass [kg] (default 0; sets sigma)"
+    )
     p.set_defaults(func=run)
 
 
@@ -28,15 +44,18 @@ def run(args) -> int:
     from ..errors import InputError
     from ..explore import MASS_RATIOS, write_explorer
     from ..frozen import SecularModel
-    from ..tether import Tether
-
     from ..output_paths import check_output_path
+    from ..tether import Tether
     from ..validation import check_count
 
     if not (args.length_step_km > 0 and args.length_max_km >= 0):
         raise InputError("--length-step-km must be > 0 and --length-max-km >= 0")
-    check_count(args.length_max_km / args.length_step_km + 1, 101, "tether lengths on the slider",
-                "raise --length-step-km")
+    check_count(
+        args.length_max_km / args.length_step_km + 1,
+        101,
+        "tether lengths on the slider",
+        "raise --length-step-km",
+    )
     check_output_path(args.out, "html", "--out")
     t = Tether(1.0, args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
     system = system_preset(args.preset)
@@ -48,9 +67,18 @@ def run(args) -> int:
     L = np.arange(0.0, args.length_max_km + 0.5 * args.length_step_km, args.length_step_km)
     own = min(args.mass1_kg, args.mass2_kg) / max(args.mass1_kg, args.mass2_kg)
     ratios = sorted({*MASS_RATIOS, round(own, 6)})
-    write_explorer(args.out, model=model, a_km=args.a_km, lengths_km=L, mass_ratios=ratios,
-                   end_mass_kg=args.mass1_kg + args.mass2_kg, cable_mass_kg=args.cable_mass_kg)
+    write_explorer(
+        args.out,
+        model=model,
+        a_km=args.a_km,
+        lengths_km=L,
+        mass_ratios=ratios,
+        end_mass_kg=args.mass1_kg + args.mass2_kg,
+        cable_mass_kg=args.cable_mass_kg,
+    )
     size_mb = os.path.getsize(args.out) / 1e6
-    print(f"wrote {args.out} ({len(L)} tether lengths x {len(ratios)} mass ratios, {size_mb:.1f} MB; "
-          "open it in any browser, no server needed)")
+    print(
+        f"wrote {args.out} ({len(L)} tether lengths x {len(ratios)} mass ratios, {size_mb:.1f} MB; "
+        "open it in any browser, no server needed)"
+    )
     return 0

@@ -16,9 +16,16 @@ from ..output_paths import check_output_prefix
 
 def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
     if argp:
-        p.add_argument("--argp-deg", type=float, required=True, choices=[0.0, 90.0, 180.0, 270.0],
-                       help="family: argument of periapsis 0/180 (omega = 0, pi) or 90/270 (omega = pi/2, 3pi/2)")
-    p.add_argument("--preset", default="moon", help="primary preset (default moon, with its default perturber)")
+        p.add_argument(
+            "--argp-deg",
+            type=float,
+            required=True,
+            choices=[0.0, 90.0, 180.0, 270.0],
+            help="family: argument of periapsis 0/180 (omega = 0, pi) or 90/270 (omega = pi/2, 3pi/2)",
+        )
+    p.add_argument(
+        "--preset", default="moon", help="primary preset (default moon, with its default perturber)"
+    )
     p.add_argument("--perturber", default="default", help="perturber preset or 'none'")
     p.add_argument("--mass1-kg", type=float, default=500.0, help="end mass m1 [kg] (default 500)")
     p.add_argument("--mass2-kg", type=float, default=500.0, help="end mass m2 [kg] (default 500)")
@@ -27,8 +34,11 @@ def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("frozen", help="frozen orbits (families, loci, finder, design, lifetime)",
-                       description="Frozen orbits of the triply averaged problem with the tether length as a design parameter.")
+    p = sub.add_parser(
+        "frozen",
+        help="frozen orbits (families, loci, finder, design, lifetime)",
+        description="Frozen orbits of the triply averaged problem with the tether length as a design parameter.",
+    )
     fs = p.add_subparsers(dest="frozen_command", metavar="ACTION")
 
     s = fs.add_parser("solve", help="solve the family equation for the one of a, e, i, L left out")
@@ -37,56 +47,102 @@ def register(sub) -> None:
     s.add_argument("--e", type=float, help="eccentricity")
     s.add_argument("--i-deg", type=float, help="inclination [deg]")
     s.add_argument("--length-km", type=float, help="tether length L [km]")
-    s.add_argument("--order", type=int, choices=[1, 2], default=1,
-                   help="1: the paper's first-order model (default); 2: with the perturber's second-order "
-                        "(Brown) term, unknown i only (tetherdyn.frozen.second_order)")
+    s.add_argument(
+        "--order",
+        type=int,
+        choices=[1, 2],
+        default=1,
+        help="1: the paper's first-order model (default); 2: with the perturber's second-order "
+        "(Brown) term, unknown i only (tetherdyn.frozen.second_order)",
+    )
     s.set_defaults(func=run_solve)
 
-    lo = fs.add_parser("locus", help="locus of a family for a fixed L and a fixed a (CSV, netCDF, PNG)")
+    lo = fs.add_parser(
+        "locus", help="locus of a family for a fixed L and a fixed a (CSV, netCDF, PNG)"
+    )
     _common(lo)
-    lo.add_argument("--length-km", type=float, default=40.0, help="fixed tether length [km] (default 40)")
+    lo.add_argument(
+        "--length-km", type=float, default=40.0, help="fixed tether length [km] (default 40)"
+    )
     lo.add_argument("--a-km", type=float, help="fixed semi-major axis [km] (default 2 R)")
-    lo.add_argument("--out", default="frozen_locus", help="output prefix (PREFIX_fixed_length.{nc,csv}, ..., PREFIX.png)")
-    lo.add_argument("--order", type=int, choices=[1, 2], default=1,
-                    help="1: the paper's first-order maps (default); 2: also the second-order families "
-                         "i(e) at the fixed L for a = 1.5, 2, 3 R and the fixed a (lines over the maps, "
-                         "their shift in a third panel, PREFIX_second_order.{nc,csv}); the maps stay first order")
+    lo.add_argument(
+        "--out",
+        default="frozen_locus",
+        help="output prefix (PREFIX_fixed_length.{nc,csv}, ..., PREFIX.png)",
+    )
+    lo.add_argument(
+        "--order",
+        type=int,
+        choices=[1, 2],
+        default=1,
+        help="1: the paper's first-order maps (default); 2: also the second-order families "
+        "i(e) at the fixed L for a = 1.5, 2, 3 R and the fixed a (lines over the maps, "
+        "their shift in a third panel, PREFIX_second_order.{nc,csv}); the maps stay first order",
+    )
     lo.set_defaults(func=run_locus)
 
-    fd = fs.add_parser("find", help="general finder (non-singular, any zonal degree) at given a, i, L")
+    fd = fs.add_parser(
+        "find", help="general finder (non-singular, any zonal degree) at given a, i, L"
+    )
     _common(fd, argp=False)
     fd.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
     fd.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
     fd.add_argument("--length-km", type=float, default=0.0, help="tether length L [km]")
-    fd.add_argument("--backend", choices=["engine", "closed"], default="engine",
-                    help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms")
+    fd.add_argument(
+        "--backend",
+        choices=["engine", "closed"],
+        default="engine",
+        help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms",
+    )
     fd.add_argument("--zonal-degree", type=int, help="truncate the zonal field at this degree")
     fd.set_defaults(func=run_find)
 
-    dg = fs.add_parser("design", help="tether length for the lowest / a required e, or periapsis above h")
+    dg = fs.add_parser(
+        "design", help="tether length for the lowest / a required e, or periapsis above h"
+    )
     _common(dg)
     dg.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
     dg.add_argument("--i-deg", type=float, required=True, help="inclination [deg]")
     dg.add_argument("--e-target", type=float, help="eccentricity wanted: the lengths that give it")
-    dg.add_argument("--min-periapsis-alt-km", type=float, help="lowest periapsis altitude allowed [km]")
-    dg.add_argument("--length-max-km", type=float, default=500.0, help="longest tether considered [km]")
+    dg.add_argument(
+        "--min-periapsis-alt-km", type=float, help="lowest periapsis altitude allowed [km]"
+    )
+    dg.add_argument(
+        "--length-max-km", type=float, default=500.0, help="longest tether considered [km]"
+    )
     dg.set_defaults(func=run_design)
 
-    lt = fs.add_parser("lifetime", help="time to impact with the averaged model; --map for a (i, L) map")
+    lt = fs.add_parser(
+        "lifetime", help="time to impact with the averaged model; --map for a (i, L) map"
+    )
     _common(lt, argp=False)
     lt.add_argument("--a-km", type=float, required=True, help="semi-major axis [km]")
     lt.add_argument("--e", type=float, required=True, help="initial eccentricity")
-    lt.add_argument("--argp-deg", type=float, default=0.0, help="initial argument of periapsis [deg]")
-    lt.add_argument("--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map")
-    lt.add_argument("--length-km", type=float, nargs="+", default=[0.0],
-                    help="tether length(s) L [km]; several for --map")
+    lt.add_argument(
+        "--argp-deg", type=float, default=0.0, help="initial argument of periapsis [deg]"
+    )
+    lt.add_argument(
+        "--i-deg", type=float, nargs="+", required=True, help="one value, or several for --map"
+    )
+    lt.add_argument(
+        "--length-km",
+        type=float,
+        nargs="+",
+        default=[0.0],
+        help="tether length(s) L [km]; several for --map",
+    )
     lt.add_argument("--max-days", type=float, default=3650.0, help="longest time followed [days]")
     lt.add_argument("--j3", action="store_true", help="include the primary's J3 (secular model)")
-    lt.add_argument("--model", choices=["secular", "perturber-averaged"], default="secular",
-                    help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
-                         "perturber-averaged: the averaged propagator with the primary's whole zonal field")
+    lt.add_argument(
+        "--model",
+        choices=["secular", "perturber-averaged"],
+        default="secular",
+        help="secular: J2 (+J3) closed-form secular equations, vectorised maps (default); "
+        "perturber-averaged: the averaged propagator with the primary's whole zonal field",
+    )
     lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
     from .lifetime_real_cmd import add_ephemeris_options
+
     add_ephemeris_options(lt)
     lt.set_defaults(func=run_lifetime)
 
@@ -137,7 +193,9 @@ def run_solve(args) -> int:
         _check_finite(k.replace("_", "-"), v)
     missing = [k for k, v in vals.items() if v is None]
     if len(missing) != 1:
-        raise InputError(f"give exactly three of --a-km, --e, --i-deg, --length-km (left out: {', '.join(missing) or 'none'})")
+        raise InputError(
+            f"give exactly three of --a-km, --e, --i-deg, --length-km (left out: {', '.join(missing) or 'none'})"
+        )
     model = _model(args)
     R = model.radius_km
     _check_orbit(args, args.a_km, args.e)
@@ -152,8 +210,12 @@ def run_solve(args) -> int:
     if args.length_km is not None and args.length_km < 0:
         raise InputError("--length-km must be >= 0")
     unknown = missing[0]
-    kw = {"a_km": args.a_km, "e": args.e, "length_km": args.length_km,
-          "i_rad": None if args.i_deg is None else math.radians(args.i_deg)}
+    kw = {
+        "a_km": args.a_km,
+        "e": args.e,
+        "length_km": args.length_km,
+        "i_rad": None if args.i_deg is None else math.radians(args.i_deg),
+    }
     if args.order == 2:
         roots = _solve_second_order(args, model, fam, unknown, kw)
     else:
@@ -162,10 +224,20 @@ def run_solve(args) -> int:
     if unknown == "i_deg":
         roots = [math.degrees(r) for r in roots]
     pt = _system(args).perturber
-    out = {"family": fam, "argp_deg": args.argp_deg, "preset": args.preset,
-           "perturber": pt.name if pt is not None else "none",
-           "mass1_kg": args.mass1_kg, "mass2_kg": args.mass2_kg, "cable_mass_kg": args.cable_mass_kg,
-           "sigma": model.sigma, "J2": model.j2, "radius_km": R, "unknown": unknown, "order": args.order}
+    out = {
+        "family": fam,
+        "argp_deg": args.argp_deg,
+        "preset": args.preset,
+        "perturber": pt.name if pt is not None else "none",
+        "mass1_kg": args.mass1_kg,
+        "mass2_kg": args.mass2_kg,
+        "cable_mass_kg": args.cable_mass_kg,
+        "sigma": model.sigma,
+        "J2": model.j2,
+        "radius_km": R,
+        "unknown": unknown,
+        "order": args.order,
+    }
     out.update({k: v for k, v in vals.items() if v is not None})
     out[unknown] = roots
     out["validity_ratio"] = _validity_ratios(args, model, fam, vals, unknown, roots)
@@ -177,7 +249,10 @@ def run_solve(args) -> int:
         if not roots:
             print(f"  no frozen orbit: no {unknown} in its physical range")
         for r, v in zip(roots, out["validity_ratio"]):
-            print(f"  {unknown} = {r:.10g}" + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})"))
+            print(
+                f"  {unknown} = {r:.10g}"
+                + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})")
+            )
     return 0
 
 
@@ -186,12 +261,26 @@ def _solve_second_order(args, model, fam, unknown, kw) -> list:
     from ..frozen.second_order import solve_i_second_order
 
     if unknown != "i_deg":
-        raise InputError("--order 2 solves for the inclination only: give --a-km, --e and --length-km")
+        raise InputError(
+            "--order 2 solves for the inclination only: give --a-km, --e and --length-km"
+        )
     pt = _system(args).perturber
     if pt is None:
         raise InputError("--order 2 needs a perturber (without one the first order is exact)")
-    return [float(solve_i_second_order(fam, model, pt.mean_motion_rad_s, a_km=kw["a_km"], e=kw["e"],
-                                       length_km=kw["length_km"], root=k)) for k in (0, 1)]
+    return [
+        float(
+            solve_i_second_order(
+                fam,
+                model,
+                pt.mean_motion_rad_s,
+                a_km=kw["a_km"],
+                e=kw["e"],
+                length_km=kw["length_km"],
+                root=k,
+            )
+        )
+        for k in (0, 1)
+    ]
 
 
 def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
@@ -205,8 +294,14 @@ def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
     out = []
     for r in roots:
         v = dict(vals, **{unknown: r})
-        rates = secular_rates(model, v["a_km"], v["e"], math.radians(v["i_deg"]), math.radians(args.argp_deg),
-                              v["length_km"])
+        rates = secular_rates(
+            model,
+            v["a_km"],
+            v["e"],
+            math.radians(v["i_deg"]),
+            math.radians(args.argp_deg),
+            v["length_km"],
+        )
         out.append(abs(float(rates[3])) / pt.mean_motion_rad_s)
     return out
 
@@ -255,26 +350,50 @@ def run_find(args) -> int:
         if args.zonal_degree < 2:
             raise InputError("--zonal-degree must be >= 2")
         if args.zonal_degree > system.primary.degree:
-            raise InputError(f"--zonal-degree {args.zonal_degree}: the {args.preset} preset has zonal terms up to "
-                             f"degree {system.primary.degree}")
-        system = dataclasses.replace(system, primary=system.primary.with_zonal(system.primary.zonal[: args.zonal_degree - 1]))
+            raise InputError(
+                f"--zonal-degree {args.zonal_degree}: the {args.preset} preset has zonal terms up to "
+                f"degree {system.primary.degree}"
+            )
+        system = dataclasses.replace(
+            system, primary=system.primary.with_zonal(system.primary.zonal[: args.zonal_degree - 1])
+        )
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
     if args.length_km < 0:
         raise InputError("--length-km must be >= 0")
     _check_orbit(args, args.a_km)
-    sols = find_frozen(args.a_km, math.radians(args.i_deg), args.length_km, system=system,
-                       tether=_tether(args, args.length_km), backend=args.backend)
+    sols = find_frozen(
+        args.a_km,
+        math.radians(args.i_deg),
+        args.length_km,
+        system=system,
+        tether=_tether(args, args.length_km),
+        backend=args.backend,
+    )
     rows = [dataclasses.asdict(s) for s in sols]
     degree = system.primary.degree if args.backend == "engine" else min(system.primary.degree, 3)
     if args.json:
-        print(json.dumps({"a_km": args.a_km, "i_deg": args.i_deg, "length_km": args.length_km,
-                          "zonal_degree": degree, "backend": args.backend, "orbits": rows}))
+        print(
+            json.dumps(
+                {
+                    "a_km": args.a_km,
+                    "i_deg": args.i_deg,
+                    "length_km": args.length_km,
+                    "zonal_degree": degree,
+                    "backend": args.backend,
+                    "orbits": rows,
+                }
+            )
+        )
     else:
-        print(f"{len(rows)} frozen orbit(s) at a = {args.a_km:g} km, i = {args.i_deg:g} deg, L = {args.length_km:g} km"
-              f" (zonal degree {degree}, {args.backend}):")
+        print(
+            f"{len(rows)} frozen orbit(s) at a = {args.a_km:g} km, i = {args.i_deg:g} deg, L = {args.length_km:g} km"
+            f" (zonal degree {degree}, {args.backend}):"
+        )
         for r in rows:
-            print(f"  e = {r['e']:.8g}, argp = {r['argp_deg']:.6g} deg (residual {r['residual']:.1e})")
+            print(
+                f"  e = {r['e']:.8g}, argp = {r['argp_deg']:.6g} deg (residual {r['residual']:.1e})"
+            )
     return 0
 
 
@@ -286,22 +405,46 @@ def run_design(args) -> int:
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
     _check_orbit(args, args.a_km)
-    res = design_length(fam, _model(args), args.a_km, math.radians(args.i_deg), e_target=args.e_target,
-                        min_periapsis_alt_km=args.min_periapsis_alt_km, length_max_km=args.length_max_km)
+    res = design_length(
+        fam,
+        _model(args),
+        args.a_km,
+        math.radians(args.i_deg),
+        e_target=args.e_target,
+        min_periapsis_alt_km=args.min_periapsis_alt_km,
+        length_max_km=args.length_max_km,
+    )
     if args.json:
         print(json.dumps(res))
     else:
         low = res["lowest"]
-        rows = [("lowest e", f"{low['e']:.6g} at L = {low['length_km']:.6g} km" if low
-                 else "no frozen orbit for L in range")]
+        rows = [
+            (
+                "lowest e",
+                f"{low['e']:.6g} at L = {low['length_km']:.6g} km"
+                if low
+                else "no frozen orbit for L in range",
+            )
+        ]
         if "for_e_target" in res:
             Ls = res["for_e_target"]["length_km"]
-            rows.append((f"L for e = {args.e_target:g}", ", ".join(f"{x:.6g} km" for x in Ls) or "none in range"))
+            rows.append(
+                (
+                    f"L for e = {args.e_target:g}",
+                    ", ".join(f"{x:.6g} km" for x in Ls) or "none in range",
+                )
+            )
         if "periapsis_ok_km" in res:
             iv = res["periapsis_ok_km"]["length_intervals_km"]
-            rows.append((f"L with periapsis alt >= {args.min_periapsis_alt_km:g} km",
-                         ", ".join(f"{a:.6g} .. {b:.6g} km" for a, b in iv) or "none"))
-        print(f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km:")
+            rows.append(
+                (
+                    f"L with periapsis alt >= {args.min_periapsis_alt_km:g} km",
+                    ", ".join(f"{a:.6g} .. {b:.6g} km" for a, b in iv) or "none",
+                )
+            )
+        print(
+            f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km:"
+        )
         width = max(len(k) for k, _ in rows)
         for k, v in rows:
             print(f"  {k:<{width}}  {v}")
@@ -313,6 +456,7 @@ def run_lifetime(args) -> int:
 
     if args.ephemeris:
         from .lifetime_real_cmd import run_lifetime_real
+
         return run_lifetime_real(args, _system(args).primary)
     model = _model(args, include_j3=args.j3)
     _check_orbit(args, args.a_km, args.e)
@@ -324,7 +468,9 @@ def run_lifetime(args) -> int:
 
         check_output_prefix(args.map, "--map")
 
-        ds = lifetime_map(model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days)
+        ds = lifetime_map(
+            model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days
+        )
         files = save_dataset(ds, args.map)
         import numpy as np
 
@@ -333,7 +479,9 @@ def run_lifetime(args) -> int:
         fig = new_figure((7, 4.5))
         ax = fig.subplots()
         v = ds["lifetime_days"].values
-        m = ax.pcolormesh(ds["length_km"], ds["i_deg"], np.where(np.isfinite(v), v, np.nan), shading="auto")
+        m = ax.pcolormesh(
+            ds["length_km"], ds["i_deg"], np.where(np.isfinite(v), v, np.nan), shading="auto"
+        )
         fig.colorbar(m, ax=ax, label=f"lifetime [days] (blank: > {args.max_days:g})")
         ax.set_xlabel("tether length L [km]")
         ax.set_ylabel("inclination i [deg]")
@@ -349,13 +497,29 @@ def run_lifetime(args) -> int:
 
         L = args.length_km[0]
         tether = _tether(args, L) if L > 0 else None
-        t = lifetime_days_averaged(_system(args), tether, args.a_km, args.e, math.radians(args.i_deg[0]), w,
-                                   max_days=args.max_days)
+        t = lifetime_days_averaged(
+            _system(args),
+            tether,
+            args.a_km,
+            args.e,
+            math.radians(args.i_deg[0]),
+            w,
+            max_days=args.max_days,
+        )
     else:
-        t = lifetime_days(model, args.a_km, args.e, math.radians(args.i_deg[0]), w, args.length_km[0],
-                          max_days=args.max_days)
+        t = lifetime_days(
+            model,
+            args.a_km,
+            args.e,
+            math.radians(args.i_deg[0]),
+            w,
+            args.length_km[0],
+            max_days=args.max_days,
+        )
     if args.json:
-        print(json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days}))
+        print(
+            json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days})
+        )
     else:
         print(f"lifetime: {f'> {args.max_days:g}' if math.isinf(t) else f'{t:.3f}'} days")
     return 0

@@ -62,14 +62,24 @@ def register_refine(fs, common) -> None:
     )
     r.add_argument("--duration-days", type=float, help="scenario duration [days]")
     r.add_argument("--output-step-s", type=float, help="scenario output step [s]")
-    r.add_argument("--ephemeris", choices=["de421"],
-                   help="refine for a mission window with the DE421 Earth and Sun "
-                   "(needs --epoch and --duration-days, the window)")
+    r.add_argument(
+        "--ephemeris",
+        choices=["de421"],
+        help="refine for a mission window with the DE421 Earth and Sun "
+        "(needs --epoch and --duration-days, the window)",
+    )
     r.add_argument("--epoch", help="window start, ISO 8601 TDB (with --ephemeris)")
-    r.add_argument("--raan-deg", type=float, default=0.0,
-                   help="mean node at the epoch, Moon mean-equator frame [deg] (with --ephemeris)")
-    r.add_argument("--bodies", default="earth,sun",
-                   help="DE421 bodies, comma separated (with --ephemeris; default earth,sun)")
+    r.add_argument(
+        "--raan-deg",
+        type=float,
+        default=0.0,
+        help="mean node at the epoch, Moon mean-equator frame [deg] (with --ephemeris)",
+    )
+    r.add_argument(
+        "--bodies",
+        default="earth,sun",
+        help="DE421 bodies, comma separated (with --ephemeris; default earth,sun)",
+    )
     r.set_defaults(func=run_refine)
 
 
@@ -149,7 +159,11 @@ def _window_arguments(args) -> tuple[str, ...]:
     if args.attitude != "held":
         raise InputError("--ephemeris refines the held attitude only")
     bodies = tuple(b.strip() for b in args.bodies.split(",") if b.strip())
-    if not bodies or any(b not in EPHEMERIS_BODIES for b in bodies) or len(set(bodies)) != len(bodies):
+    if (
+        not bodies
+        or any(b not in EPHEMERIS_BODIES for b in bodies)
+        or len(set(bodies)) != len(bodies)
+    ):
         raise InputError(f"--bodies must be distinct names from {list(EPHEMERIS_BODIES)}")
     if not math.isfinite(args.raan_deg):
         raise InputError("--raan-deg must be a finite number")
@@ -165,8 +179,18 @@ def _window(args, system, tether, i_deg: float, bodies) -> dict:
     """The window refinement of ``--ephemeris`` (:func:`tetherdyn.frozen.window.refine_window`)."""
     from ..frozen.window import refine_window
 
-    w = refine_window(system.primary, tether, args.a_km, args.e, args.argp_deg, args.epoch,
-                      args.duration_days, i_deg, raan_deg=args.raan_deg, bodies=bodies)
+    w = refine_window(
+        system.primary,
+        tether,
+        args.a_km,
+        args.e,
+        args.argp_deg,
+        args.epoch,
+        args.duration_days,
+        i_deg,
+        raan_deg=args.raan_deg,
+        bodies=bodies,
+    )
     return {"ephemeris": args.ephemeris, "bodies": list(bodies), **w.to_json()}
 
 
@@ -217,8 +241,12 @@ def run_refine(args) -> int:
         print(f"  wrote {args.scenario_out}")
     if "window" in out:
         w, d = out["window"], out["window"]["window_deviations"]
-        print(f"  window {w['epoch']} + {w['duration_days']:g} d (DE421 {'+'.join(w['bodies'])}): "
-              f"mean start i = {w['i_deg']:.6f} deg, e = {w['e0']:.8g}, argp = {w['argp0_deg']:.6f} deg")
-        print(f"  over the window: |e - e_d| max {d['e_max_dev']:.3g} rms {d['e_rms_dev']:.3g}, "
-              f"|argp - argp_d| max {d['argp_max_dev_deg']:.3g} rms {d['argp_rms_dev_deg']:.3g} deg")
+        print(
+            f"  window {w['epoch']} + {w['duration_days']:g} d (DE421 {'+'.join(w['bodies'])}): "
+            f"mean start i = {w['i_deg']:.6f} deg, e = {w['e0']:.8g}, argp = {w['argp0_deg']:.6f} deg"
+        )
+        print(
+            f"  over the window: |e - e_d| max {d['e_max_dev']:.3g} rms {d['e_rms_dev']:.3g}, "
+            f"|argp - argp_d| max {d['argp_max_dev_deg']:.3g} rms {d['argp_rms_dev_deg']:.3g} deg"
+        )
     return 0

@@ -13,11 +13,18 @@ from ..errors import InputError
 
 def add_ephemeris_options(lt) -> None:
     """The ``--ephemeris`` options of ``frozen lifetime``."""
-    lt.add_argument("--ephemeris", choices=["de421"],
-                    help="the DE421 Earth and Sun for --epoch (triply averaged real model)")
+    lt.add_argument(
+        "--ephemeris",
+        choices=["de421"],
+        help="the DE421 Earth and Sun for --epoch (triply averaged real model)",
+    )
     lt.add_argument("--epoch", help="ISO 8601 TDB epoch of the start (with --ephemeris)")
-    lt.add_argument("--raan-deg", type=float, default=0.0,
-                    help="node at the epoch, Moon mean-equator frame [deg] (with --ephemeris)")
+    lt.add_argument(
+        "--raan-deg",
+        type=float,
+        default=0.0,
+        help="node at the epoch, Moon mean-equator frame [deg] (with --ephemeris)",
+    )
 
 
 def run_lifetime_real(args, primary) -> int:
@@ -32,9 +39,18 @@ def run_lifetime_real(args, primary) -> int:
         raise InputError("--raan-deg must be a finite number")
     if not args.map and (len(args.i_deg) != 1 or len(args.length_km) != 1):
         raise InputError("give one --i-deg and one --length-km (or --map)")
-    ds = lifetime_map_real(primary, args.a_km, args.e, args.argp_deg, args.i_deg, args.length_km,
-                           args.epoch, raan_deg=args.raan_deg, max_days=args.max_days,
-                           masses_kg=(args.mass1_kg, args.mass2_kg, args.cable_mass_kg))
+    ds = lifetime_map_real(
+        primary,
+        args.a_km,
+        args.e,
+        args.argp_deg,
+        args.i_deg,
+        args.length_km,
+        args.epoch,
+        raan_deg=args.raan_deg,
+        max_days=args.max_days,
+        masses_kg=(args.mass1_kg, args.mass2_kg, args.cable_mass_kg),
+    )
     if args.map:
         from ..frozen.loci import save_dataset
 
@@ -43,8 +59,16 @@ def run_lifetime_real(args, primary) -> int:
         return 0
     t = float(ds["lifetime_days"].values[0, 0])
     if args.json:
-        print(json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days,
-                          "epoch": args.epoch, "ephemeris": args.ephemeris}))
+        print(
+            json.dumps(
+                {
+                    "lifetime_days": None if math.isinf(t) else t,
+                    "max_days": args.max_days,
+                    "epoch": args.epoch,
+                    "ephemeris": args.ephemeris,
+                }
+            )
+        )
     else:
         v = f"> {args.max_days:g}" if math.isinf(t) else f"{t:.3f}"
         print(f"lifetime: {v} days (DE421 Earth + Sun from {args.epoch} TDB)")

@@ -8,14 +8,24 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("paper", help="regenerate the paper's figures (2a, 2b, 3a-c, 5, 6, 7) and report.md",
-                       description="Regenerate every figure of the paper as PNG with its data (netCDF + CSV), "
-                                   "and DIR/report.md with the paper's claims beside our numbers.")
+    p = sub.add_parser(
+        "paper",
+        help="regenerate the paper's figures (2a, 2b, 3a-c, 5, 6, 7) and report.md",
+        description="Regenerate every figure of the paper as PNG with its data (netCDF + CSV), "
+        "and DIR/report.md with the paper's claims beside our numbers.",
+    )
     p.add_argument("--out", default="paper-out", help="output folder (default: paper-out)")
-    p.add_argument("--quick", action="store_true", help="coarse, fast version (short runs, coarse grids)")
-    p.add_argument("--workers", type=int, default=2, help="processes for the full-model runs (default 2)")
-    p.add_argument("--no-progress", action="store_true",
-                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
+    p.add_argument(
+        "--quick", action="store_true", help="coarse, fast version (short runs, coarse grids)"
+    )
+    p.add_argument(
+        "--workers", type=int, default=2, help="processes for the full-model runs (default 2)"
+    )
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)",
+    )
     p.set_defaults(func=run)
 
 
@@ -29,7 +39,6 @@ def run(args) -> int:
         raise InputError(f"the parent folder of {args.out} does not exist")
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         raise InputError(f"{args.out} exists and is not a folder")
-    res = reproduce(args.out, quick=args.quick, workers=args.workers,
-                    progress=not args.no_progress)
+    res = reproduce(args.out, quick=args.quick, workers=args.workers, progress=not args.no_progress)
     print(f"paper reproduced in {res['wall_s']:.0f} s -> {os.path.join(args.out, 'report.md')}")
     return 0

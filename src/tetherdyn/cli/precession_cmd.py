@@ -18,13 +18,18 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("precession", help="precession of the tether's rotation plane (rates, fields, periods)",
-                       description="Attitude analysis of the averaged attitude equations (paper section IV).")
+    p = sub.add_parser(
+        "precession",
+        help="precession of the tether's rotation plane (rates, fields, periods)",
+        description="Attitude analysis of the averaged attitude equations (paper section IV).",
+    )
     ps = p.add_subparsers(dest="precession_command", metavar="WHAT")
 
     def common(q):
         q.add_argument("--preset", default="moon", help="primary preset (default moon)")
-        q.add_argument("--primary", dest="preset", default=argparse.SUPPRESS, help=argparse.SUPPRESS)  # deprecated alias of --preset
+        q.add_argument(
+            "--primary", dest="preset", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+        )  # deprecated alias of --preset
         q.add_argument("--a-km", type=float, default=3476.0, help="semi-major axis [km]")
         q.add_argument("--e", type=float, default=0.1, help="eccentricity")
         q.add_argument("--i-deg", type=float, default=51.601812, help="inclination [deg]")
@@ -36,8 +41,12 @@ def register(sub) -> None:
     r = ps.add_parser("rate", help="precession rate and period for one case")
     common(r)
     r.add_argument("--spin-period-s", type=float, default=600.0, help="tether spin period [s]")
-    r.add_argument("--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]")
-    r.add_argument("--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]")
+    r.add_argument(
+        "--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]"
+    )
+    r.add_argument(
+        "--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]"
+    )
     r.set_defaults(func=run_rate)
     f = ps.add_parser("field", help="direction field dphi2/dphi1 (Fig. 3)")
     common(f)
@@ -45,10 +54,16 @@ def register(sub) -> None:
     f.set_defaults(func=run_field)
     q = ps.add_parser("period", help="attitude period versus spin period (Fig. 2b)")
     common(q)
-    q.add_argument("--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]")
-    q.add_argument("--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]")
+    q.add_argument(
+        "--phi1-deg", type=float, default=0.0, help="Tait-Bryan angle phi1 of the spin axis [deg]"
+    )
+    q.add_argument(
+        "--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]"
+    )
     q.add_argument("--spin-period-min-s", type=float, default=60.0, help="shortest spin period [s]")
-    q.add_argument("--spin-period-max-s", type=float, default=1200.0, help="longest spin period [s]")
+    q.add_argument(
+        "--spin-period-max-s", type=float, default=1200.0, help="longest spin period [s]"
+    )
     q.add_argument("--n", type=int, default=20, help="number of spin periods")
     q.set_defaults(func=run_period)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
@@ -74,7 +89,11 @@ def _orbit(args):
 def _check_out(args):
     from ..output_paths import check_distinct, check_output_path
 
-    for path, fmt, opt in ((args.csv, "csv", "--csv"), (args.out, "netcdf", "--out"), (args.plot, "png", "--plot")):
+    for path, fmt, opt in (
+        (args.csv, "csv", "--csv"),
+        (args.out, "netcdf", "--out"),
+        (args.plot, "png", "--plot"),
+    ):
         if path is not None:
             check_output_path(path, fmt, opt)
     check_distinct(args.csv, args.out, args.plot)
@@ -99,7 +118,9 @@ def _write(args, columns: dict, attrs: dict, dims=None):
         if dims is None:
             ds = xr.Dataset({k: ("row", np.ravel(v)) for k, v in columns.items()}, attrs=attrs)
         else:
-            ds = xr.Dataset({k: (dims, v) for k, v in columns.items() if np.ndim(v) == len(dims)}, attrs=attrs)
+            ds = xr.Dataset(
+                {k: (dims, v) for k, v in columns.items() if np.ndim(v) == len(dims)}, attrs=attrs
+            )
         atomic_write(args.out, lambda tmp: ds.to_netcdf(tmp), text=False, pass_path=True)
 
 
@@ -134,16 +155,31 @@ def run_rate(args) -> int:
     rate = float(pc.precession_rate(n, om, cphi, args.e))
     per = float(pc.precession_period(n, om, cphi, args.e))
     d1, d2, _ = pc.tait_bryan_rates(p1, p2, i, O, args.e, n / om)
-    cols = {"n_over_omega": n / om, "cos_Phi": cphi, "rate_rad_s": rate, "period_s": per,
-            "period_days": per / 86400, "dphi1_dtau": float(d1), "dphi2_dtau": float(d2)}
+    cols = {
+        "n_over_omega": n / om,
+        "cos_Phi": cphi,
+        "rate_rad_s": rate,
+        "period_s": per,
+        "period_days": per / 86400,
+        "dphi1_dtau": float(d1),
+        "dphi2_dtau": float(d2),
+    }
     print(", ".join(f"{k} = {v:.6g}" for k, v in cols.items()))
-    _write(args, {k: np.array([v]) for k, v in cols.items()}, {"title": "tetherdyn precession rate"})
+    _write(
+        args, {k: np.array([v]) for k, v in cols.items()}, {"title": "tetherdyn precession rate"}
+    )
     if args.plot:
         tau = np.linspace(0, 2 * abs(per) * n if math.isfinite(per) else 100.0, 400)
         from scipy.integrate import solve_ivp
 
-        sol = solve_ivp(lambda t, y: pc.tait_bryan_rates(y[0], y[1], i, O, args.e, n / om)[:2], (0, tau[-1]),
-                        [p1, p2], t_eval=tau, rtol=1e-10, atol=1e-12)
+        sol = solve_ivp(
+            lambda t, y: pc.tait_bryan_rates(y[0], y[1], i, O, args.e, n / om)[:2],
+            (0, tau[-1]),
+            [p1, p2],
+            t_eval=tau,
+            rtol=1e-10,
+            atol=1e-12,
+        )
         fig, ax = _axes()
         ax.plot(sol.t / n / 86400, np.degrees(sol.y[0]), label="phi1")
         ax.plot(sol.t / n / 86400, np.degrees(sol.y[1]), label="phi2")
@@ -166,15 +202,27 @@ def run_field(args) -> int:
     P1, P2 = np.meshgrid(g1, g2, indexing="ij")
     i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
     d1, d2, slope = pc.direction_field(i, P1, P2, O, args.e)
-    cols = {"phi1_rad": P1, "phi2_rad": P2, "dphi1": d1, "dphi2": d2, "slope": slope,
-            "cos_Phi": pc.cos_precession_angle(P1, P2, i, O)}
-    _write(args, cols, {"title": "tetherdyn precession direction field", "i_deg": args.i_deg},
-           dims=("phi1", "phi2"))
+    cols = {
+        "phi1_rad": P1,
+        "phi2_rad": P2,
+        "dphi1": d1,
+        "dphi2": d2,
+        "slope": slope,
+        "cos_Phi": pc.cos_precession_angle(P1, P2, i, O),
+    }
+    _write(
+        args,
+        cols,
+        {"title": "tetherdyn precession direction field", "i_deg": args.i_deg},
+        dims=("phi1", "phi2"),
+    )
     if args.plot:
         fig, ax = _axes()
         m = np.hypot(d1, d2)
         m = np.where(m > 0, m, 1.0)
-        ax.quiver(np.degrees(P1), np.degrees(P2), d1 / m, d2 / m, angles="xy", pivot="mid", scale=60)
+        ax.quiver(
+            np.degrees(P1), np.degrees(P2), d1 / m, d2 / m, angles="xy", pivot="mid", scale=60
+        )
         ax.contour(np.degrees(P1), np.degrees(P2), cols["cos_Phi"], levels=11, linewidths=0.6)
         ax.set_xlabel("phi1 [deg]")
         ax.set_ylabel("phi2 [deg]")
@@ -196,12 +244,18 @@ def run_period(args) -> int:
     if lo >= hi:
         raise InputError("--spin-period-min-s must be below --spin-period-max-s")
     i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
-    cphi = float(pc.cos_precession_angle(math.radians(args.phi1_deg), math.radians(args.phi2_deg), i, O))
+    cphi = float(
+        pc.cos_precession_angle(math.radians(args.phi1_deg), math.radians(args.phi2_deg), i, O)
+    )
     P = np.linspace(lo, hi, args.n)
     om = 2 * np.pi / P
     per = pc.precession_period(n, om, cphi, args.e)
-    cols = {"spin_period_s": P, "omega_over_n": om / n, "attitude_period_days": per / 86400,
-            "attitude_period_orbits": per * n / (2 * np.pi)}
+    cols = {
+        "spin_period_s": P,
+        "omega_over_n": om / n,
+        "attitude_period_days": per / 86400,
+        "attitude_period_orbits": per * n / (2 * np.pi),
+    }
     _write(args, cols, {"title": "tetherdyn attitude period vs spin rate", "cos_Phi": cphi})
     if args.plot:
         fig, ax = _axes()
@@ -209,5 +263,7 @@ def run_period(args) -> int:
         ax.set_xlabel("Omega_perp / n")
         ax.set_ylabel("attitude period [days]")
         _save_plot(fig, args.plot)
-    print(f"attitude period from {per[-1] / 86400:.3g} to {per[0] / 86400:.3g} days (cos Phi = {cphi:.4g})")
+    print(
+        f"attitude period from {per[-1] / 86400:.3g} to {per[0] / 86400:.3g} days (cos Phi = {cphi:.4g})"
+    )
     return 0

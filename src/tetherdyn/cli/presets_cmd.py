@@ -6,9 +6,12 @@ import json
 
 
 def register(sub) -> None:
-    p = sub.add_parser("presets", help="list the primary and perturber presets and their constants",
-                       description="Constants of every preset (mu [km^3/s^2], radius and distance [km], zonal J_n) "
-                                   "and where they come from.")
+    p = sub.add_parser(
+        "presets",
+        help="list the primary and perturber presets and their constants",
+        description="Constants of every preset (mu [km^3/s^2], radius and distance [km], zonal J_n) "
+        "and where they come from.",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -24,25 +27,36 @@ def run(args) -> int:
     prim = {}
     for name, fn in PRIMARY_PRESETS.items():
         p = fn()
-        prim[name] = {"mu_km3_s2": p.mu_km3_s2, "radius_km": p.radius_km, "zonal": list(p.zonal),
-                      "default_perturber": DEFAULT_PERTURBER.get(name, "none"), "source": _first_line(fn)}
+        prim[name] = {
+            "mu_km3_s2": p.mu_km3_s2,
+            "radius_km": p.radius_km,
+            "zonal": list(p.zonal),
+            "default_perturber": DEFAULT_PERTURBER.get(name, "none"),
+            "source": _first_line(fn),
+        }
     pert = {}
     for name, fn in PERTURBER_PRESETS.items():
         q = fn()
-        pert[name] = {"mu_km3_s2": q.mu_km3_s2, "distance_km": q.distance_km, "normal": list(q.normal),
-                      "source": _first_line(fn)}
+        pert[name] = {
+            "mu_km3_s2": q.mu_km3_s2,
+            "distance_km": q.distance_km,
+            "normal": list(q.normal),
+            "source": _first_line(fn),
+        }
     if args.json:
         print(json.dumps({"primaries": prim, "perturbers": pert}))
         return 0
     print("primaries (mu [km^3/s^2], R [km], J2..Jn):")
     for name, d in prim.items():
         js = ", ".join(f"J{k + 2} = {j:.7g}" for k, j in enumerate(d["zonal"]))
-        print(f"  {name:10s} mu = {d['mu_km3_s2']:.10g}, R = {d['radius_km']:g}, {js}; "
-              f"perturber: {d['default_perturber']}")
+        print(
+            f"  {name:10s} mu = {d['mu_km3_s2']:.10g}, R = {d['radius_km']:g}, {js}; "
+            f"perturber: {d['default_perturber']}"
+        )
         print(f"  {'':10s} source: {d['source']}")
     print("perturbers (mu [km^3/s^2], circular orbit radius [km]; 'none' turns the perturber off):")
     for name, d in pert.items():
         print(f"  {name:17s} mu = {d['mu_km3_s2']:.10g}, distance = {d['distance_km']:g}")
         print(f"  {'':17s} source: {d['source']}")
-    print("the Earth can also come from JPL DE421: [perturber] ephemeris = \"de421\" (full model)")
+    print('the Earth can also come from JPL DE421: [perturber] ephemeris = "de421" (full model)')
     return 0

@@ -13,29 +13,53 @@ from ..output_paths import check_distinct, check_output_path, default_output
 
 
 def register(sub) -> None:
-    p = sub.add_parser("propagate", help="propagate a scenario (full or averaged model)",
-                       description="Propagate the scenario file with the model it names and write the results.")
+    p = sub.add_parser(
+        "propagate",
+        help="propagate a scenario (full or averaged model)",
+        description="Propagate the scenario file with the model it names and write the results.",
+    )
     p.add_argument("scenario", help="scenario TOML file")
-    p.add_argument("--out", help="netCDF output (default: the scenario's name with .nc, in the current folder)")
+    p.add_argument(
+        "--out", help="netCDF output (default: the scenario's name with .nc, in the current folder)"
+    )
     p.add_argument("--csv", help="CSV output (full double precision)")
     p.add_argument("--oem", help="CCSDS OEM 2.0 (KVN) ephemeris output")
-    p.add_argument("--aem", help="CCSDS AEM 1.0 (KVN) attitude: rod direction and spin axis (full model)")
-    p.add_argument("--spk", help="SPICE SPK kernel (type 13) of the centre of mass: object -10001, "
-                                 "centre the primary (Moon 301), frame J2000 = ICRF axes")
-    p.add_argument("--oem-frame", choices=["icrf", "native"], default="icrf",
-                   help="OEM/AEM axes: ICRF centred on the primary (default; Orekit, GMAT, SPICE "
-                        "resolve it) or the primary's mean-equator frame as integrated (native, "
-                        "not a CCSDS frame name)")
+    p.add_argument(
+        "--aem", help="CCSDS AEM 1.0 (KVN) attitude: rod direction and spin axis (full model)"
+    )
+    p.add_argument(
+        "--spk",
+        help="SPICE SPK kernel (type 13) of the centre of mass: object -10001, "
+        "centre the primary (Moon 301), frame J2000 = ICRF axes",
+    )
+    p.add_argument(
+        "--oem-frame",
+        choices=["icrf", "native"],
+        default="icrf",
+        help="OEM/AEM axes: ICRF centred on the primary (default; Orekit, GMAT, SPICE "
+        "resolve it) or the primary's mean-equator frame as integrated (native, "
+        "not a CCSDS frame name)",
+    )
     p.add_argument("--model", help="override [propagation] model")
     p.add_argument("--duration-days", type=float, help="override [propagation] duration_days")
-    p.add_argument("--averaging-order", type=int, choices=[1, 2],
-                   help="override [propagation] averaging_order (averaged models: 1 = the paper's, "
-                        "2 = spin axis to second order in n/Omega_perp)")
-    p.add_argument("--no-progress", action="store_true",
-                   help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)")
-    p.add_argument("--overwrite", action="store_true",
-                   help="let an interrupted run replace complete earlier outputs (default: it writes "
-                        "NAME.interrupted.EXT beside them)")
+    p.add_argument(
+        "--averaging-order",
+        type=int,
+        choices=[1, 2],
+        help="override [propagation] averaging_order (averaged models: 1 = the paper's, "
+        "2 = spin axis to second order in n/Omega_perp)",
+    )
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)",
+    )
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="let an interrupted run replace complete earlier outputs (default: it writes "
+        "NAME.interrupted.EXT beside them)",
+    )
     p.set_defaults(func=run)
 
 
@@ -57,8 +81,11 @@ def run(args) -> int:
         sc = sc.with_value("propagation.averaging_order", args.averaging_order)
     if args.duration_days is not None:
         sc = sc.with_value("propagation.duration_days", args.duration_days)
-    targets = {"netcdf": check_output_path(args.out or default_output(args.scenario, "netcdf"),
-                                           "netcdf", "--out")}
+    targets = {
+        "netcdf": check_output_path(
+            args.out or default_output(args.scenario, "netcdf"), "netcdf", "--out"
+        )
+    }
     for fmt in ("csv", "oem", "aem", "spk"):
         if getattr(args, fmt):
             targets[fmt] = check_output_path(getattr(args, fmt), fmt, f"--{fmt}")
@@ -76,20 +103,32 @@ def run(args) -> int:
 
         write_oem(tr, tmp, frame=frame)
 
-    writers = {"netcdf": tr.to_netcdf, "csv": tr.to_csv, "oem": oem_writer,
-               "aem": lambda tmp: tr.to_aem(tmp, frame=frame), "spk": tr.to_spk}
+    writers = {
+        "netcdf": tr.to_netcdf,
+        "csv": tr.to_csv,
+        "oem": oem_writer,
+        "aem": lambda tmp: tr.to_aem(tmp, frame=frame),
+        "spk": tr.to_spk,
+    }
     written = write_set([(p, writers[k], False, True) for k, p in targets.items()])
     late_signal = interrupts.take_pending()
-    msg = (f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s "
-           f"({tr.date_tdb(tr.t_s[-1])} TDB; t = 0 is {tr.date_tdb(0.0)} TDB), "
-           f"termination: {tr.termination}"
-           + (f", steps: {tr.stats['nsteps']}" if "nsteps" in tr.stats else
-              f", RHS evaluations: {tr.stats.get('nfev', '?')}")
-           + f", wall: {tr.stats.get('wall_s', float('nan')):.2f} s -> {', '.join(written)}")
+    msg = (
+        f"{sc.propagation.model}: {len(tr)} samples to t = {tr.t_s[-1]:.1f} s "
+        f"({tr.date_tdb(tr.t_s[-1])} TDB; t = 0 is {tr.date_tdb(0.0)} TDB), "
+        f"termination: {tr.termination}"
+        + (
+            f", steps: {tr.stats['nsteps']}"
+            if "nsteps" in tr.stats
+            else f", RHS evaluations: {tr.stats.get('nfev', '?')}"
+        )
+        + f", wall: {tr.stats.get('wall_s', float('nan')):.2f} s -> {', '.join(written)}"
+    )
     print(msg, flush=True)
     if interrupted or late_signal:
-        what = ("the samples computed so far" if interrupted else "the complete run")
-        print(f"tetherdyn: interrupted; {what} were written to {', '.join(written)}", file=sys.stderr)
+        what = "the samples computed so far" if interrupted else "the complete run"
+        print(
+            f"tetherdyn: interrupted; {what} were written to {', '.join(written)}", file=sys.stderr
+        )
         return 130
     return 0
 
@@ -101,7 +140,9 @@ def _check_exports(args, sc) -> None:
     from ..spk import NAIF_IDS
 
     if args.aem and (sc.propagation.model != "full" or sc.tether is None):
-        raise InputError("--aem needs the rod's phase: the full model with a [tether] "
-                         f"(this run: {sc.propagation.model}{'' if sc.tether else ', point mass'})")
+        raise InputError(
+            "--aem needs the rod's phase: the full model with a [tether] "
+            f"(this run: {sc.propagation.model}{'' if sc.tether else ', point mass'})"
+        )
     if args.spk and sc.primary.name.lower() not in NAIF_IDS:
         raise InputError(f"--spk: no NAIF id for the primary {sc.primary.name!r}")

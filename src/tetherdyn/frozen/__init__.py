@@ -12,8 +12,22 @@
 * :mod:`.second_order` - the second-order triply averaged model (Brown's term) and its map.
 """
 
-from .families import (FAMILIES, SecularModel, disturbing_function, family_for_argp, residual,
-                       secular_rates, solve)
+from .families import (
+    FAMILIES,
+    SecularModel,
+    disturbing_function,
+    family_for_argp,
+    residual,
+    secular_rates,
+    solve,
+)
 
-__all__ = ["FAMILIES", "SecularModel", "disturbing_function", "family_for_argp", "residual",
-           "secular_rates", "solve"]
+__all__ = [
+    "FAMILIES",
+    "SecularModel",
+    "disturbing_function",
+    "family_for_argp",
+    "residual",
+    "secular_rates",
+    "solve",
+]

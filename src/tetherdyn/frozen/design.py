@@ -18,14 +18,25 @@ from .families import SecularModel, solve
 __all__ = ["eccentricity_vs_length", "design_length"]
 
 
-def eccentricity_vs_length(family: str, model: SecularModel, a_km: float, i_rad: float, lengths_km) -> np.ndarray:
+def eccentricity_vs_length(
+    family: str, model: SecularModel, a_km: float, i_rad: float, lengths_km
+) -> np.ndarray:
     """Frozen e (low-e root) for each L [km]; NaN where the family has no orbit."""
     e = solve(family, model, a_km=a_km, i_rad=i_rad, length_km=np.asarray(lengths_km, float))
     return e[..., 0]
 
 
-def design_length(family: str, model: SecularModel, a_km: float, i_rad: float, *, e_target: float | None = None,
-                  min_periapsis_alt_km: float | None = None, length_max_km: float = 500.0, n: int = 5001) -> dict:
+def design_length(
+    family: str,
+    model: SecularModel,
+    a_km: float,
+    i_rad: float,
+    *,
+    e_target: float | None = None,
+    min_periapsis_alt_km: float | None = None,
+    length_max_km: float = 500.0,
+    n: int = 5001,
+) -> dict:
     """Answer "for this a and i, what tether length gives the lowest (or a required) e,
     or keeps periapsis above h km".
 
@@ -39,7 +50,12 @@ def design_length(family: str, model: SecularModel, a_km: float, i_rad: float, *
         raise InputError(f"a = {a_km} km must exceed the radius {R} km")
     L = np.linspace(0.0, length_max_km, n)
     e = eccentricity_vs_length(family, model, a_km, i_rad, L)
-    out: dict = {"family": family, "a_km": a_km, "i_deg": math.degrees(i_rad), "length_max_km": length_max_km}
+    out: dict = {
+        "family": family,
+        "a_km": a_km,
+        "i_deg": math.degrees(i_rad),
+        "length_max_km": length_max_km,
+    }
     f = np.isfinite(e)
     if f.any():
         k = int(np.nanargmin(e))
@@ -69,6 +85,12 @@ def design_length(family: str, model: SecularModel, a_km: float, i_rad: float, *
                 k = j + 1
             else:
                 k += 1
-        out["periapsis_ok_km"] = {"min_periapsis_alt_km": min_periapsis_alt_km, "length_intervals_km": intervals}
-    out["curve"] = {"length_km": L[:: max(1, n // 200)].tolist(), "e": e[:: max(1, n // 200)].tolist()}
+        out["periapsis_ok_km"] = {
+            "min_periapsis_alt_km": min_periapsis_alt_km,
+            "length_intervals_km": intervals,
+        }
+    out["curve"] = {
+        "length_km": L[:: max(1, n // 200)].tolist(),
+        "e": e[:: max(1, n // 200)].tolist(),
+    }
     return out

@@ -89,7 +89,9 @@ def family_for_argp(argp_deg: float) -> str:
     try:
         k = float(argp_deg)
     except (TypeError, ValueError):
-        raise InputError(f"argument of periapsis must be 0, 90, 180 or 270 deg, got {argp_deg!r}") from None
+        raise InputError(
+            f"argument of periapsis must be 0, 90, 180 or 270 deg, got {argp_deg!r}"
+        ) from None
     k = k % 360.0
     if k in (0.0, 180.0):
         return "omega0"
@@ -138,8 +140,13 @@ class SecularModel:
             raise InputError("sigma and perturber mu must be >= 0")
 
     @classmethod
-    def from_system(cls, system: System, tether: Tether | None = None, sigma: float | None = None,
-                    include_j3: bool = False) -> "SecularModel":
+    def from_system(
+        cls,
+        system: System,
+        tether: Tether | None = None,
+        sigma: float | None = None,
+        include_j3: bool = False,
+    ) -> SecularModel:
         """Model from a :class:`~tetherdyn.bodies.System`; sigma from ``tether`` (its
         mass distribution; the length is a separate argument everywhere) or given,
         default 1/4."""
@@ -147,20 +154,27 @@ class SecularModel:
         if sigma is None:
             sigma = tether.sigma if tether is not None else 0.25
         pert = system.perturber
-        return cls(mu_km3_s2=p.mu_km3_s2, radius_km=p.radius_km, j2=p.J2, sigma=float(sigma),
-                   perturber_mu_km3_s2=pert.mu_km3_s2 if pert else 0.0,
-                   perturber_distance_km=pert.distance_km if pert else 384400.0,
-                   j3=p.J(3) if include_j3 else 0.0)
+        return cls(
+            mu_km3_s2=p.mu_km3_s2,
+            radius_km=p.radius_km,
+            j2=p.J2,
+            sigma=float(sigma),
+            perturber_mu_km3_s2=pert.mu_km3_s2 if pert else 0.0,
+            perturber_distance_km=pert.distance_km if pert else 384400.0,
+            j3=p.J(3) if include_j3 else 0.0,
+        )
 
     @classmethod
-    def moon(cls, sigma: float = 0.25, perturber: bool = True, include_j3: bool = False) -> "SecularModel":
+    def moon(
+        cls, sigma: float = 0.25, perturber: bool = True, include_j3: bool = False
+    ) -> SecularModel:
         """Default Moon preset (LP165P J2, Earth at 384400 km)."""
         from ..bodies import system_preset
 
         s = system_preset("moon", "default" if perturber else "none")
         return cls.from_system(s, sigma=sigma, include_j3=include_j3)
 
-    def replace(self, **kw) -> "SecularModel":
+    def replace(self, **kw) -> SecularModel:
         return replace(self, **kw)
 
     @property
@@ -176,7 +190,9 @@ class SecularModel:
 
 def disturbing_function(model: SecularModel, a_km, e, i_rad, argp_rad, length_km):
     """Triply averaged disturbing function <R> [km^2/s^2], eqs. (R1)+(R2)."""
-    a, e, i, w, L = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km)))
+    a, e, i, w, L = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km))
+    )
     eta2 = 1.0 - e * e
     c2 = np.cos(i) ** 2
     s2 = 1.0 - c2
@@ -189,7 +205,9 @@ def disturbing_function(model: SecularModel, a_km, e, i_rad, argp_rad, length_km
 
 def secular_rates(model: SecularModel, a_km, e, i_rad, argp_rad, length_km):
     """(de/dt [1/s], di/dt, domega/dt, dOmega/dt [rad/s]) from eqs. (L1)-(L4)."""
-    a, e, i, w, L = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km)))
+    a, e, i, w, L = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km))
+    )
     mu = model.mu_km3_s2
     n = np.sqrt(mu / a**3)
     eta2 = 1.0 - e * e
@@ -201,10 +219,12 @@ def secular_rates(model: SecularModel, a_km, e, i_rad, argp_rad, length_km):
     s2w = np.sin(2 * w)
     de = 15 * tp / (8 * n) * e * eta * s * s * s2w
     di = -15 * tp / (16 * n) * e * e * s2w * np.sin(2 * i) / eta
-    dw = (3 * mu * P * (5 * c * c - 1) / (8 * n * a**5 * eta2 * eta2)
-          + 3 * tp / (4 * n * eta) * (2 * eta2 + 5 * sw2 * (e * e - s * s)))
-    dO = (-3 * mu * P * c / (4 * n * a**5 * eta2 * eta2)
-          - 3 * tp * c / (4 * n * eta) * (1 - e * e + 5 * e * e * sw2))
+    dw = 3 * mu * P * (5 * c * c - 1) / (8 * n * a**5 * eta2 * eta2) + 3 * tp / (4 * n * eta) * (
+        2 * eta2 + 5 * sw2 * (e * e - s * s)
+    )
+    dO = -3 * mu * P * c / (4 * n * a**5 * eta2 * eta2) - 3 * tp * c / (4 * n * eta) * (
+        1 - e * e + 5 * e * e * sw2
+    )
     return de, di, dw, dO
 
 
@@ -215,7 +235,9 @@ def _q(model: SecularModel, a):
 def residual(family: str, model: SecularModel, a_km, e, i_rad, length_km):
     """Left-hand side of (F0) or (F90) [km^2]; zero on the family."""
     family_argp_rad(family)
-    a, e, i, L = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, length_km)))
+    a, e, i, L = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, length_km))
+    )
     P = model.oblateness_km2(L)
     c2 = np.cos(i) ** 2
     eta2 = 1.0 - e * e
@@ -255,7 +277,9 @@ def _bisect(f, lo, hi, n_iter: int = 64):
     return 0.5 * (lo + hi)
 
 
-def solve(family: str, model: SecularModel, *, a_km=None, e=None, i_rad=None, length_km=None) -> np.ndarray:
+def solve(
+    family: str, model: SecularModel, *, a_km=None, e=None, i_rad=None, length_km=None
+) -> np.ndarray:
     """Every solution of (F0)/(F90) for the one of (a_km, e, i_rad, length_km) left as None.
 
     The three given arguments broadcast to a common shape S; the result has shape
@@ -267,7 +291,9 @@ def solve(family: str, model: SecularModel, *, a_km=None, e=None, i_rad=None, le
     given = {"a_km": a_km, "e": e, "i_rad": i_rad, "length_km": length_km}
     missing = [k for k, v in given.items() if v is None]
     if len(missing) != 1:
-        raise InputError(f"give exactly three of a_km, e, i_rad, length_km (missing: {missing or 'none'})")
+        raise InputError(
+            f"give exactly three of a_km, e, i_rad, length_km (missing: {missing or 'none'})"
+        )
     unknown = missing[0]
     arrs = {k: np.asarray(v, dtype=float) for k, v in given.items() if v is not None}
     shape = np.broadcast_shapes(*(v.shape for v in arrs.values()))
@@ -344,8 +370,10 @@ def solve(family: str, model: SecularModel, *, a_km=None, e=None, i_rad=None, le
 
                 cx = np.sqrt(x)
                 roots = []
-                for lo, hi in ((eta_min, np.maximum(np.minimum(cx, 1.0), eta_min)),
-                               (np.minimum(np.maximum(cx, eta_min), 1.0), np.ones(shape))):
+                for lo, hi in (
+                    (eta_min, np.maximum(np.minimum(cx, 1.0), eta_min)),
+                    (np.minimum(np.maximum(cx, eta_min), 1.0), np.ones(shape)),
+                ):
                     flo, fhi = f(lo), f(hi)
                     has = ok & (q > 0) & (hi > lo) & (np.sign(flo) * np.sign(fhi) <= 0) & (flo != 0)
                     y = _bisect(f, lo, hi)

@@ -23,8 +23,15 @@ __all__ = ["PAPER_FIG7_I_DEG", "fig7_nominal", "fig7_refined", "cable_mass_sensi
 PAPER_FIG7_I_DEG = 51.601812
 
 
-def fig7_nominal(preset: str = "moon", length_km: float = 40.0, e: float = 0.1, a_over_r: float = 2.0,
-                 mass1_kg: float = 500.0, mass2_kg: float = 500.0, cable_mass_kg: float = 0.0) -> dict:
+def fig7_nominal(
+    preset: str = "moon",
+    length_km: float = 40.0,
+    e: float = 0.1,
+    a_over_r: float = 2.0,
+    mass1_kg: float = 500.0,
+    mass2_kg: float = 500.0,
+    cable_mass_kg: float = 0.0,
+) -> dict:
     """Nominal Fig. 7 frozen orbit: solves (F90) for i (prograde root).
 
     Returns a dict with a_km, e, i_deg, argp_deg (= 90), length_km, sigma and the
@@ -36,21 +43,40 @@ def fig7_nominal(preset: str = "moon", length_km: float = 40.0, e: float = 0.1, 
     a = a_over_r * model.radius_km
     i = float(solve("omega90", model, a_km=a, e=e, length_km=length_km)[0])
     i_deg = math.degrees(i)
-    return {"a_km": a, "e": e, "i_deg": i_deg, "argp_deg": 90.0, "length_km": length_km,
-            "sigma": tether.sigma, "mass1_kg": mass1_kg, "mass2_kg": mass2_kg, "cable_mass_kg": cable_mass_kg,
-            "paper_i_deg": PAPER_FIG7_I_DEG, "delta_deg": i_deg - PAPER_FIG7_I_DEG}
+    return {
+        "a_km": a,
+        "e": e,
+        "i_deg": i_deg,
+        "argp_deg": 90.0,
+        "length_km": length_km,
+        "sigma": tether.sigma,
+        "mass1_kg": mass1_kg,
+        "mass2_kg": mass2_kg,
+        "cable_mass_kg": cable_mass_kg,
+        "paper_i_deg": PAPER_FIG7_I_DEG,
+        "delta_deg": i_deg - PAPER_FIG7_I_DEG,
+    }
 
 
 def cable_mass_sensitivity(cable_mass_kg=None, end_mass_kg: float = 500.0, **kw) -> list[dict]:
     """Fig. 7 nominal inclination for a range of cable masses (default 0 .. 2 x end mass)."""
     if cable_mass_kg is None:
         cable_mass_kg = np.array([0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0]) * end_mass_kg
-    return [fig7_nominal(mass1_kg=end_mass_kg, mass2_kg=end_mass_kg, cable_mass_kg=float(mc), **kw)
-            for mc in np.atleast_1d(cable_mass_kg)]
+    return [
+        fig7_nominal(mass1_kg=end_mass_kg, mass2_kg=end_mass_kg, cable_mass_kg=float(mc), **kw)
+        for mc in np.atleast_1d(cable_mass_kg)
+    ]
 
 
-def fig7_refined(preset: str = "moon", zonal_degree: int | None = 2, length_km: float = 40.0, e: float = 0.1,
-                 a_over_r: float = 2.0, spin_period_s: float = 600.0, attitude: str = "held") -> dict:
+def fig7_refined(
+    preset: str = "moon",
+    zonal_degree: int | None = 2,
+    length_km: float = 40.0,
+    e: float = 0.1,
+    a_over_r: float = 2.0,
+    spin_period_s: float = 600.0,
+    attitude: str = "held",
+) -> dict:
     """The Fig. 7 case refined (issue 8): the frozen orbit of the doubly averaged problem and its
     flyable full-model start, beside the first-order value.
 
@@ -69,9 +95,18 @@ def fig7_refined(preset: str = "moon", zonal_degree: int | None = 2, length_km: 
     a = a_over_r * system.primary.radius_km
     orbit = refine_frozen(system, tether, a, e, 90.0, attitude=attitude)
     start = flyable_start(orbit, system, tether)
-    return {"a_km": a, "e": orbit.e, "argp_deg": orbit.argp_deg, "length_km": length_km,
-            "i_deg": orbit.i_deg, "i_deg_first_order": orbit.i_deg_first_order,
-            "paper_i_deg": PAPER_FIG7_I_DEG, "floquet_moduli": orbit.floquet_moduli,
-            "validity_ratio": orbit.validity_ratio, "osculating": start.osculating,
-            "scenario": lambda duration_days, output_step_s: scenario_for(start, system, tether, duration_days,
-                                                                          output_step_s, primary_preset=preset)}
+    return {
+        "a_km": a,
+        "e": orbit.e,
+        "argp_deg": orbit.argp_deg,
+        "length_km": length_km,
+        "i_deg": orbit.i_deg,
+        "i_deg_first_order": orbit.i_deg_first_order,
+        "paper_i_deg": PAPER_FIG7_I_DEG,
+        "floquet_moduli": orbit.floquet_moduli,
+        "validity_ratio": orbit.validity_ratio,
+        "osculating": start.osculating,
+        "scenario": lambda duration_days, output_step_s: scenario_for(
+            start, system, tether, duration_days, output_step_s, primary_preset=preset
+        ),
+    }

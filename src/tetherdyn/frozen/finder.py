@@ -29,7 +29,14 @@ from ..tether import Tether
 from .families import SecularModel
 from .secular import rates_ns
 
-__all__ = ["FrozenOrbit", "vectors_from_ns", "ns_from_vectors", "EngineRates", "find_frozen", "continue_in_length"]
+__all__ = [
+    "FrozenOrbit",
+    "vectors_from_ns",
+    "ns_from_vectors",
+    "EngineRates",
+    "find_frozen",
+    "continue_in_length",
+]
 
 
 @dataclass(frozen=True)
@@ -44,7 +51,9 @@ class FrozenOrbit:
 
 def vectors_from_ns(mu: float, a_km, xi, zeta, i_rad, raan_rad=0.0):
     """Milankovitch vectors H [km^2/s], e from (a, xi, zeta, i, Omega)."""
-    a, xi, zeta, i, O = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, xi, zeta, i_rad, raan_rad)))
+    a, xi, zeta, i, O = np.broadcast_arrays(
+        *(np.asarray(v, float) for v in (a_km, xi, zeta, i_rad, raan_rad))
+    )
     N = np.stack([np.cos(O), np.sin(O), 0 * O], -1)
     k = np.stack([np.sin(O) * np.sin(i), -np.cos(O) * np.sin(i), np.cos(i)], -1)
     Mv = np.cross(k, N)
@@ -79,17 +88,31 @@ class EngineRates:
 
     def __call__(self, a_km, xi, zeta, i_rad):
         H, ev = vectors_from_ns(self.mu, a_km, xi, zeta, i_rad)
-        dH, de, _ = self.engine.perturber_averaged_rates(H, ev, np.broadcast_to(self.h, H.shape), attitude=False)
-        scale = np.maximum(np.linalg.norm(dH, axis=-1) / np.linalg.norm(H, axis=-1), np.linalg.norm(de, axis=-1))
+        dH, de, _ = self.engine.perturber_averaged_rates(
+            H, ev, np.broadcast_to(self.h, H.shape), attitude=False
+        )
+        scale = np.maximum(
+            np.linalg.norm(dH, axis=-1) / np.linalg.norm(H, axis=-1), np.linalg.norm(de, axis=-1)
+        )
         eps = (1e-7 / np.maximum(scale, 1e-300))[..., None]
         p = ns_from_vectors(H + eps * dH, ev + eps * de)
         m = ns_from_vectors(H - eps * dH, ev - eps * de)
         return tuple((pp - mm) / (2 * eps[..., 0]) for pp, mm in zip(p, m))
 
 
-def find_frozen(a_km: float, i_rad: float, length_km: float, *, system: System, tether: Tether | None = None,
-                backend: str = "engine", h=(0.0, 0.0, 1.0), e_max: float | None = None,
-                starts=None, tol: float = 1e-9) -> list[FrozenOrbit]:
+def find_frozen(
+    a_km: float,
+    i_rad: float,
+    length_km: float,
+    *,
+    system: System,
+    tether: Tether | None = None,
+    backend: str = "engine",
+    h=(0.0, 0.0, 1.0),
+    e_max: float | None = None,
+    starts=None,
+    tol: float = 1e-9,
+) -> list[FrozenOrbit]:
     """Every frozen orbit found at (a, i, L) from a spread of starts (xi, zeta).
 
     ``backend``: ``"engine"`` (numerical averaging, full zonal degree of ``system``,
@@ -129,8 +152,12 @@ def find_frozen(a_km: float, i_rad: float, length_km: float, *, system: System, 
         return np.array([r[0], r[1]], dtype=float) / scale
 
     if starts is None:
-        starts = [(0.0, 0.0)] + [(e * math.cos(w), e * math.sin(w)) for e in (0.01, 0.05, 0.15, 0.3, 0.5)
-                                 for w in (0, math.pi / 2, math.pi, 1.5 * math.pi) if e < e_max]
+        starts = [(0.0, 0.0)] + [
+            (e * math.cos(w), e * math.sin(w))
+            for e in (0.01, 0.05, 0.15, 0.3, 0.5)
+            for w in (0, math.pi / 2, math.pi, 1.5 * math.pi)
+            if e < e_max
+        ]
     found: list[FrozenOrbit] = []
     for s in starts:
         try:
@@ -145,14 +172,25 @@ def find_frozen(a_km: float, i_rad: float, length_km: float, *, system: System, 
         if resid > tol:
             continue
         w = math.degrees(math.atan2(ze, xi)) % 360.0
-        if any(abs(f.e - e) < 1e-7 and (abs(f.argp_deg - w) % 360 < 1e-3 or e < 1e-7) for f in found):
+        if any(
+            abs(f.e - e) < 1e-7 and (abs(f.argp_deg - w) % 360 < 1e-3 or e < 1e-7) for f in found
+        ):
             continue
         found.append(FrozenOrbit(a_km, e, math.degrees(i_rad), w, length_km, resid))
     return sorted(found, key=lambda f: f.e)
 
 
-def continue_in_length(a_km: float, i_rad: float, lengths_km, start: tuple[float, float], *, system: System,
-                       tether: Tether | None = None, backend: str = "engine", h=(0.0, 0.0, 1.0)) -> list[dict]:
+def continue_in_length(
+    a_km: float,
+    i_rad: float,
+    lengths_km,
+    start: tuple[float, float],
+    *,
+    system: System,
+    tether: Tether | None = None,
+    backend: str = "engine",
+    h=(0.0, 0.0, 1.0),
+) -> list[dict]:
     """Natural-parameter continuation of one frozen orbit in L: at each length the root
     search starts from the previous solution (xi, zeta); each point gets its linear
     stability (:mod:`.stability`, Jacobian of the same rates). Stops when the branch is lost
@@ -162,8 +200,16 @@ def continue_in_length(a_km: float, i_rad: float, lengths_km, start: tuple[float
     out: list[dict] = []
     guess = tuple(start)
     for L in np.asarray(lengths_km, float):
-        sols = find_frozen(a_km, i_rad, float(L), system=system, tether=tether, backend=backend, h=h,
-                           starts=[guess])
+        sols = find_frozen(
+            a_km,
+            i_rad,
+            float(L),
+            system=system,
+            tether=tether,
+            backend=backend,
+            h=h,
+            starts=[guess],
+        )
         if not sols:
             break
         s = sols[0]
@@ -180,7 +226,16 @@ def continue_in_length(a_km: float, i_rad: float, lengths_km, start: tuple[float
 
             def r3(y, model=model, L=float(L)):
                 return np.array(rates_ns(model, a_km, y[0], y[1], y[2], L)[:3], dtype=float)
+
         st = stability(jacobian_ns(None, a_km, guess[0], guess[1], i_rad, float(L), rates=r3))
-        out.append({"length_km": float(L), "e": s.e, "argp_deg": s.argp_deg, "stability": st.kind,
-                    "libration_period_days": st.libration_period_days, "growth_rate_s": st.growth_rate_s})
+        out.append(
+            {
+                "length_km": float(L),
+                "e": s.e,
+                "argp_deg": s.argp_deg,
+                "stability": st.kind,
+                "libration_period_days": st.libration_period_days,
+                "growth_rate_s": st.growth_rate_s,
+            }
+        )
     return out

@@ -31,12 +31,24 @@ def _check(model, a_km, e, i_rad, length_km: float = 0.0):
     if not 0 < i_rad < math.pi:
         raise InputError("inclination must be strictly between 0 and 180 deg")
     alt = a_km * (1 - e) - model.radius_km
-    if not 0 <= length_km < alt:  # beyond, the secular theory (L << a) has no meaning and its rates diverge
-        raise InputError(f"tether length {length_km:g} km must lie in [0, {alt:.6g}) km, the periapsis altitude")
+    if (
+        not 0 <= length_km < alt
+    ):  # beyond, the secular theory (L << a) has no meaning and its rates diverge
+        raise InputError(
+            f"tether length {length_km:g} km must lie in [0, {alt:.6g}) km, the periapsis altitude"
+        )
 
 
-def lifetime_days(model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float, length_km: float,
-                  max_days: float = 3650.0, rtol: float = 1e-10) -> float:
+def lifetime_days(
+    model: SecularModel,
+    a_km: float,
+    e: float,
+    i_rad: float,
+    argp_rad: float,
+    length_km: float,
+    max_days: float = 3650.0,
+    rtol: float = 1e-10,
+) -> float:
     """Days until the periapsis reaches the surface (inf if not within ``max_days``)."""
     _check(model, a_km, e, i_rad, length_km)
     R = model.radius_km
@@ -56,8 +68,16 @@ def lifetime_days(model: SecularModel, a_km: float, e: float, i_rad: float, argp
     return math.inf
 
 
-def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_deg, lengths_km,
-                 max_days: float = 3650.0, rtol: float = 1e-9) -> xr.Dataset:
+def lifetime_map(
+    model: SecularModel,
+    a_km: float,
+    e: float,
+    argp_rad: float,
+    i_deg,
+    lengths_km,
+    max_days: float = 3650.0,
+    rtol: float = 1e-9,
+) -> xr.Dataset:
     """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``."""
     R = model.radius_km
     i = np.radians(np.asarray(i_deg, float))
@@ -71,14 +91,16 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
     y0 = np.concatenate([np.full(N, e * math.cos(argp_rad)), np.full(N, e * math.sin(argp_rad)), I])
 
     def f(t, y):
-        xi, ze, ii = y[:N], y[N:2 * N], y[2 * N:]
+        xi, ze, ii = y[:N], y[N : 2 * N], y[2 * N :]
         alive = a_km * (1 - np.hypot(xi, ze)) > R
         xs, zs = np.where(alive, xi, 0.0), np.where(alive, ze, 0.0)
         d = rates_ns(model, a_km, xs, zs, ii, LL)
         return np.concatenate([np.where(alive, d[k], 0.0) for k in range(3)]) * DAY
 
-    sol = solve_ivp(f, (0.0, max_days), y0, method="DOP853", rtol=rtol, atol=1e-12, dense_output=True)
-    rp = a_km * (1 - np.hypot(sol.y[:N], sol.y[N:2 * N])) - R  # (N, nt)
+    sol = solve_ivp(
+        f, (0.0, max_days), y0, method="DOP853", rtol=rtol, atol=1e-12, dense_output=True
+    )
+    rp = a_km * (1 - np.hypot(sol.y[:N], sol.y[N : 2 * N])) - R  # (N, nt)
     out = np.full(N, np.inf)
     for k in range(N):
         below = np.nonzero(rp[k] <= 0)[0]
@@ -86,17 +108,35 @@ def lifetime_map(model: SecularModel, a_km: float, e: float, argp_rad: float, i_
             j = below[0]
             g = lambda t: a_km * (1 - np.hypot(*sol.sol(t)[[k, N + k]])) - R  # noqa: E731, B023
             out[k] = brentq(g, sol.t[j - 1], sol.t[j], xtol=1e-9) if j > 0 else 0.0
-    ds = xr.Dataset({"lifetime_days": (("i_deg", "length_km"), out.reshape(len(i), len(L)))},
-                    coords={"i_deg": np.asarray(i_deg, float), "length_km": L},
-                    attrs={"a_km": a_km, "e0": e, "argp0_deg": math.degrees(argp_rad), "max_days": max_days,
-                           "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else "")})
-    ds["lifetime_days"].attrs.update(units="day", long_name="time to impact (periapsis below the surface)")
+    ds = xr.Dataset(
+        {"lifetime_days": (("i_deg", "length_km"), out.reshape(len(i), len(L)))},
+        coords={"i_deg": np.asarray(i_deg, float), "length_km": L},
+        attrs={
+            "a_km": a_km,
+            "e0": e,
+            "argp0_deg": math.degrees(argp_rad),
+            "max_days": max_days,
+            "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else ""),
+        },
+    )
+    ds["lifetime_days"].attrs.update(
+        units="day", long_name="time to impact (periapsis below the surface)"
+    )
     return ds
 
 
-def lifetime_days_averaged(system, tether, a_km: float, e: float, i_rad: float, argp_rad: float,
-                           raan_rad: float = 0.0, max_days: float = 3650.0, rtol: float = 1e-9,
-                           attitude: str = "fixed") -> float:
+def lifetime_days_averaged(
+    system,
+    tether,
+    a_km: float,
+    e: float,
+    i_rad: float,
+    argp_rad: float,
+    raan_rad: float = 0.0,
+    max_days: float = 3650.0,
+    rtol: float = 1e-9,
+    attitude: str = "fixed",
+) -> float:
     """Days to impact with the perturber-averaged propagator of :mod:`tetherdyn.averaged`.
 
     Unlike :func:`lifetime_days` this takes the primary's whole zonal field (e.g. LP165P J2..J7,
@@ -113,8 +153,12 @@ def lifetime_days_averaged(system, tether, a_km: float, e: float, i_rad: float, 
         tether = Tether(1e-3)
     R = system.primary.radius_km
     if not (a_km > R and 0 <= e < 1 and a_km * (1 - e) > R and 0 < i_rad < math.pi):
-        raise InputError("initial orbit must have 0 <= e < 1, periapsis above the surface and 0 < i < 180 deg")
+        raise InputError(
+            "initial orbit must have 0 <= e < 1, periapsis above the surface and 0 < i < 180 deg"
+        )
     s0 = initial_state(system, a_km, e, i_rad, raan_rad, argp_rad, 0.0, tether)
-    prop = make_averaged_propagator("perturber-averaged", system, tether, rtol=rtol, attitude=attitude)
+    prop = make_averaged_propagator(
+        "perturber-averaged", system, tether, rtol=rtol, attitude=attitude
+    )
     tr = prop.propagate(s0, output_grid(max_days * DAY, max_days * DAY / 64))
     return tr.t_event_s / DAY if tr.termination == "impact" else math.inf

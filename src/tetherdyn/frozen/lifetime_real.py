@@ -24,11 +24,21 @@ __all__ = ["lifetime_map_real"]
 DAY = 86400.0
 
 
-def lifetime_map_real(primary: Primary, a_km: float, e: float, argp_deg: float, i_deg, lengths_km,
-                      epoch: str, raan_deg: float = 0.0, max_days: float = 3650.0,
-                      kind: str = "perturber-averaged", bodies=("earth", "sun"),
-                      masses_kg: tuple[float, float, float] = (500.0, 500.0, 0.0),
-                      rtol: float = 1e-9) -> xr.Dataset:
+def lifetime_map_real(
+    primary: Primary,
+    a_km: float,
+    e: float,
+    argp_deg: float,
+    i_deg,
+    lengths_km,
+    epoch: str,
+    raan_deg: float = 0.0,
+    max_days: float = 3650.0,
+    kind: str = "perturber-averaged",
+    bodies=("earth", "sun"),
+    masses_kg: tuple[float, float, float] = (500.0, 500.0, 0.0),
+    rtol: float = 1e-9,
+) -> xr.Dataset:
     """lifetime_days(i_deg, length_km); inf where no impact within ``max_days``.
 
     Parameters
@@ -61,14 +71,32 @@ def lifetime_map_real(primary: Primary, a_km: float, e: float, argp_deg: float, 
         ct = 0.0 if length == 0 else Tether(float(length), *masses_kg).inertia_per_mass_km2
         m = RealAveragedModel(primary, ct, pert, kind, a_km)
         for j, inc in enumerate(i):
-            r = m.propagate(a_km, e, math.radians(inc), math.radians(raan_deg),
-                            math.radians(argp_deg), grid, rtol=rtol)
+            r = m.propagate(
+                a_km,
+                e,
+                math.radians(inc),
+                math.radians(raan_deg),
+                math.radians(argp_deg),
+                grid,
+                rtol=rtol,
+            )
             out[j, k] = r["t_impact_s"] / DAY
-    ds = xr.Dataset({"lifetime_days": (("i_deg", "length_km"), out)},
-                    coords={"i_deg": i, "length_km": L},
-                    attrs={"a_km": a_km, "e0": e, "argp0_deg": argp_deg, "raan0_deg": raan_deg,
-                           "epoch": epoch, "time_scale": "TDB", "max_days": max_days,
-                           "frame": "MOON_MEAN_EQUATOR_INERTIAL",
-                           "model": f"{kind}, zonal J2..J{primary.degree}, DE421 {'+'.join(bodies)}"})
-    ds["lifetime_days"].attrs.update(units="day", long_name="time to impact (periapsis below the surface)")
+    ds = xr.Dataset(
+        {"lifetime_days": (("i_deg", "length_km"), out)},
+        coords={"i_deg": i, "length_km": L},
+        attrs={
+            "a_km": a_km,
+            "e0": e,
+            "argp0_deg": argp_deg,
+            "raan0_deg": raan_deg,
+            "epoch": epoch,
+            "time_scale": "TDB",
+            "max_days": max_days,
+            "frame": "MOON_MEAN_EQUATOR_INERTIAL",
+            "model": f"{kind}, zonal J2..J{primary.degree}, DE421 {'+'.join(bodies)}",
+        },
+    )
+    ds["lifetime_days"].attrs.update(
+        units="day", long_name="time to impact (periapsis below the surface)"
+    )
     return ds

@@ -20,18 +20,31 @@ import xarray as xr
 
 from .families import SecularModel, residual, solve
 
-__all__ = ["locus_fixed_length", "locus_fixed_a", "eccentricity_curves", "inclination_curves",
-           "inclination_ranges", "second_order_families",
-           "section_v_checks", "save_dataset"]
+__all__ = [
+    "locus_fixed_length",
+    "locus_fixed_a",
+    "eccentricity_curves",
+    "inclination_curves",
+    "inclination_ranges",
+    "second_order_families",
+    "section_v_checks",
+    "save_dataset",
+]
 
 FAMILY_LABEL = {"omega0": "ω = 0, π", "omega90": "ω = π/2, 3π/2"}
 
 
 def _attrs(model: SecularModel, family: str) -> dict:
-    return {"family": family, "mu_km3_s2": model.mu_km3_s2, "radius_km": model.radius_km, "J2": model.j2,
-            "sigma": model.sigma, "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
-            "perturber_distance_km": model.perturber_distance_km,
-            "model": "triply averaged, h = z, k_p = z (PHYSICS.md 4, eqs. F0/F90 of tetherdyn.frozen.families)"}
+    return {
+        "family": family,
+        "mu_km3_s2": model.mu_km3_s2,
+        "radius_km": model.radius_km,
+        "J2": model.j2,
+        "sigma": model.sigma,
+        "perturber_mu_km3_s2": model.perturber_mu_km3_s2,
+        "perturber_distance_km": model.perturber_distance_km,
+        "model": "triply averaged, h = z, k_p = z (PHYSICS.md 4, eqs. F0/F90 of tetherdyn.frozen.families)",
+    }
 
 
 def _grids(e, i_deg, n_e=101, n_i=181):
@@ -40,15 +53,31 @@ def _grids(e, i_deg, n_e=101, n_i=181):
     return e, i_deg
 
 
-def locus_fixed_length(family: str, model: SecularModel, length_km: float, e=None, i_deg=None) -> xr.Dataset:
+def locus_fixed_length(
+    family: str, model: SecularModel, length_km: float, e=None, i_deg=None
+) -> xr.Dataset:
     """a_km(e, i_deg) on the family for a fixed L [km] (NaN: no frozen orbit)."""
     e, i_deg = _grids(e, i_deg)
-    a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[..., 0]
-    ds = xr.Dataset({"a_km": (("e", "i_deg"), a), "periapsis_alt_km": (("e", "i_deg"), a * (1 - e[:, None]) - model.radius_km)},
-                    coords={"e": e, "i_deg": i_deg}, attrs={**_attrs(model, family), "length_km": float(length_km)})
-    ds["impact"] = (("e", "i_deg"), _impact_only(family, model, length_km, e, i_deg) & ~np.isfinite(a))
-    ds["impact"].attrs.update(units="1", long_name="1 where frozen orbits exist only with the periapsis "
-                                                     "below the surface (a (1 - e) <= R)")
+    a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[
+        ..., 0
+    ]
+    ds = xr.Dataset(
+        {
+            "a_km": (("e", "i_deg"), a),
+            "periapsis_alt_km": (("e", "i_deg"), a * (1 - e[:, None]) - model.radius_km),
+        },
+        coords={"e": e, "i_deg": i_deg},
+        attrs={**_attrs(model, family), "length_km": float(length_km)},
+    )
+    ds["impact"] = (
+        ("e", "i_deg"),
+        _impact_only(family, model, length_km, e, i_deg) & ~np.isfinite(a),
+    )
+    ds["impact"].attrs.update(
+        units="1",
+        long_name="1 where frozen orbits exist only with the periapsis "
+        "below the surface (a (1 - e) <= R)",
+    )
     ds["a_km"].attrs.update(units="km", long_name="semi-major axis")
     ds["periapsis_alt_km"].attrs.update(units="km", long_name="periapsis altitude")
     ds["i_deg"].attrs.update(units="deg", long_name="inclination")
@@ -56,7 +85,9 @@ def locus_fixed_length(family: str, model: SecularModel, length_km: float, e=Non
     return ds
 
 
-def _impact_only(family: str, model: SecularModel, length_km: float, e, i_deg, n: int = 48) -> np.ndarray:
+def _impact_only(
+    family: str, model: SecularModel, length_km: float, e, i_deg, n: int = 48
+) -> np.ndarray:
     """(e, i) mask: the family equation has a root a in (R, R / (1 - e)], i.e. a frozen orbit
     whose periapsis lies below the surface (sign change of :func:`.families.residual` on n points)."""
     R = model.radius_km
@@ -64,7 +95,14 @@ def _impact_only(family: str, model: SecularModel, length_km: float, e, i_deg, n
     hi = R / np.maximum(1 - e, 1e-12)
     u = np.linspace(0.0, 1.0, n)[:, None, None]
     a = R * (1 + 1e-9) + u * (hi - R * (1 + 1e-9))[None, :, None]
-    f = residual(family, model, a, e[None, :, None], np.radians(np.asarray(i_deg, float))[None, None, :], length_km)
+    f = residual(
+        family,
+        model,
+        a,
+        e[None, :, None],
+        np.radians(np.asarray(i_deg, float))[None, None, :],
+        length_km,
+    )
     return np.any(np.sign(f[1:]) * np.sign(f[:-1]) < 0, axis=0) & (e[:, None] > 0)
 
 
@@ -72,22 +110,29 @@ def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=N
     """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit)."""
     e, i_deg = _grids(e, i_deg)
     L = solve(family, model, a_km=a_km, e=e[:, None], i_rad=np.radians(i_deg)[None, :])[..., 0]
-    ds = xr.Dataset({"length_km": (("e", "i_deg"), L)}, coords={"e": e, "i_deg": i_deg},
-                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds = xr.Dataset(
+        {"length_km": (("e", "i_deg"), L)},
+        coords={"e": e, "i_deg": i_deg},
+        attrs={**_attrs(model, family), "a_km": float(a_km)},
+    )
     ds["length_km"].attrs.update(units="km", long_name="tether length")
     ds["i_deg"].attrs.update(units="deg", long_name="inclination")
     ds["e"].attrs.update(units="1", long_name="eccentricity")
     return ds
 
 
-def eccentricity_curves(family: str, model: SecularModel, a_km: float, lengths_km, i_deg=None) -> xr.Dataset:
+def eccentricity_curves(
+    family: str, model: SecularModel, a_km: float, lengths_km, i_deg=None
+) -> xr.Dataset:
     """e(length_km, i_deg, root) on the family at fixed a (up to two roots per point)."""
     i_deg = np.linspace(0.0, 180.0, 721) if i_deg is None else np.asarray(i_deg, float)
     L = np.asarray(lengths_km, float)
     e = solve(family, model, a_km=a_km, i_rad=np.radians(i_deg)[None, :], length_km=L[:, None])
-    ds = xr.Dataset({"e": (("length_km", "i_deg", "root"), e)},
-                    coords={"length_km": L, "i_deg": i_deg, "root": [0, 1]},
-                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds = xr.Dataset(
+        {"e": (("length_km", "i_deg", "root"), e)},
+        coords={"length_km": L, "i_deg": i_deg, "root": [0, 1]},
+        attrs={**_attrs(model, family), "a_km": float(a_km)},
+    )
     ds["e"].attrs.update(units="1", long_name="eccentricity of the frozen orbit")
     return ds
 
@@ -99,17 +144,25 @@ def inclination_curves(family: str, model: SecularModel, a_km: float, lengths_km
     L = np.asarray(lengths_km, float)
     e = np.asarray(e, float)
     i = solve(family, model, a_km=a_km, e=e[None, :], length_km=L[:, None])
-    ds = xr.Dataset({"i_deg": (("length_km", "e", "root"), np.degrees(i))},
-                    coords={"length_km": L, "e": e, "root": [0, 1]},
-                    attrs={**_attrs(model, family), "a_km": float(a_km)})
+    ds = xr.Dataset(
+        {"i_deg": (("length_km", "e", "root"), np.degrees(i))},
+        coords={"length_km": L, "e": e, "root": [0, 1]},
+        attrs={**_attrs(model, family), "a_km": float(a_km)},
+    )
     ds["i_deg"].attrs.update(units="deg", long_name="inclination of the frozen orbit")
     ds["length_km"].attrs.update(units="km", long_name="tether length")
     ds["e"].attrs.update(units="1", long_name="eccentricity")
     return ds
 
 
-def second_order_families(family: str, model: SecularModel, perturber_mean_motion_rad_s: float,
-                          length_km: float, a_over_r, e=None) -> xr.Dataset:
+def second_order_families(
+    family: str,
+    model: SecularModel,
+    perturber_mean_motion_rad_s: float,
+    length_km: float,
+    a_over_r,
+    e=None,
+) -> xr.Dataset:
     """Frozen i(a, e, root) [deg] at first and second order in the validity ratio, fixed L
     (:func:`tetherdyn.frozen.second_order.inclination_locus`; issue 8): the lines drawn over the
     Fig. 5/6 maps and their shift. NaN where there is no orbit or the periapsis is below the
@@ -134,18 +187,24 @@ def second_order_families(family: str, model: SecularModel, perturber_mean_motio
     e = np.linspace(0.01, 0.9, 90) if e is None else np.asarray(e, float)
     first, second = [], []
     for aR in a_R:
-        d = inclination_locus(family, model, perturber_mean_motion_rad_s, aR * model.radius_km,
-                              length_km, e=e)
+        d = inclination_locus(
+            family, model, perturber_mean_motion_rad_s, aR * model.radius_km, length_km, e=e
+        )
         above = (e < 1 - 1 / aR)[:, None]
         first.append(np.where(above, d["i_first_deg"], np.nan))
         second.append(np.where(above, d["i_second_deg"], np.nan))
     dims = ("a_over_R", "e", "root")
-    ds = xr.Dataset({"i_first_deg": (dims, np.array(first)), "i_second_deg": (dims, np.array(second))},
-                    coords={"a_over_R": a_R, "e": e, "root": [0, 1]},
-                    attrs={**_attrs(model, family), "length_km": float(length_km),
-                           "perturber_mean_motion_rad_s": perturber_mean_motion_rad_s,
-                           "model": "first order: tetherdyn.frozen.families.solve; second order: "
-                                    "tetherdyn.frozen.second_order (Brown term)"})
+    ds = xr.Dataset(
+        {"i_first_deg": (dims, np.array(first)), "i_second_deg": (dims, np.array(second))},
+        coords={"a_over_R": a_R, "e": e, "root": [0, 1]},
+        attrs={
+            **_attrs(model, family),
+            "length_km": float(length_km),
+            "perturber_mean_motion_rad_s": perturber_mean_motion_rad_s,
+            "model": "first order: tetherdyn.frozen.families.solve; second order: "
+            "tetherdyn.frozen.second_order (Brown term)",
+        },
+    )
     ds["i_first_deg"].attrs.update(units="deg", long_name="frozen inclination, first order")
     ds["i_second_deg"].attrs.update(units="deg", long_name="frozen inclination, second order")
     ds["a_over_R"].attrs.update(units="1", long_name="semi-major axis over R")
@@ -154,8 +213,14 @@ def second_order_families(family: str, model: SecularModel, perturber_mean_motio
     return ds
 
 
-def inclination_ranges(model: SecularModel, lengths_km, a_max_km: float | None = None, e_max: float = 0.95,
-                       n_a: int = 400, n_e: int = 400) -> xr.Dataset:
+def inclination_ranges(
+    model: SecularModel,
+    lengths_km,
+    a_max_km: float | None = None,
+    e_max: float = 0.95,
+    n_a: int = 400,
+    n_e: int = 400,
+) -> xr.Dataset:
     """Inclination range [i_min, i_max] (deg) where each family has frozen orbits
     with R < a <= a_max (default 4 R), 0 <= e <= e_max and periapsis above the surface,
     as a function of L.
@@ -184,21 +249,31 @@ def inclination_ranges(model: SecularModel, lengths_km, a_max_km: float | None =
             hi = [180.0 - x for x in lo]
         out[f"{fam}_i_min_deg"] = ("length_km", np.array(lo))
         out[f"{fam}_i_max_deg"] = ("length_km", np.array(hi))
-    ds = xr.Dataset(out, coords={"length_km": L},
-                    attrs={**_attrs(model, "both"), "a_max_km": a_max_km, "e_max": e_max,
-                           "grid": f"{n_a} x {n_e} points in (a, periapsis radius)"})
-    names = {"omega0_i_min_deg": "lowest inclination of the omega = 0 frozen orbits",
-             "omega0_i_max_deg": "highest inclination of the omega = 0 frozen orbits (180 deg - lowest)",
-             "omega90_i_min_deg": "lowest inclination of the prograde omega = pi/2 frozen orbits",
-             "omega90_i_max_deg": "highest inclination of the prograde omega = pi/2 frozen orbits"}
+    ds = xr.Dataset(
+        out,
+        coords={"length_km": L},
+        attrs={
+            **_attrs(model, "both"),
+            "a_max_km": a_max_km,
+            "e_max": e_max,
+            "grid": f"{n_a} x {n_e} points in (a, periapsis radius)",
+        },
+    )
+    names = {
+        "omega0_i_min_deg": "lowest inclination of the omega = 0 frozen orbits",
+        "omega0_i_max_deg": "highest inclination of the omega = 0 frozen orbits (180 deg - lowest)",
+        "omega90_i_min_deg": "lowest inclination of the prograde omega = pi/2 frozen orbits",
+        "omega90_i_max_deg": "highest inclination of the prograde omega = pi/2 frozen orbits",
+    }
     for v in ds.data_vars:
         ds[v].attrs.update(units="deg", long_name=names[v])
     ds["length_km"].attrs.update(units="km", long_name="tether length")
     return ds
 
 
-def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160.0),
-                     ranges: xr.Dataset | None = None) -> dict:
+def section_v_checks(
+    model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160.0), ranges: xr.Dataset | None = None
+) -> dict:
     """Section V's claims, checked on the families (each entry: bool and the numbers).
 
     I   (omega0) the inclination range broadens with L: i_min(L) decreases;
@@ -218,11 +293,17 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
     res: dict = {"lengths_km": L.tolist()}
     i0 = rng["omega0_i_min_deg"].values
     res["I_omega0_range_broadens"] = bool(np.all(np.diff(i0) < 0))
-    res["omega0_range_deg"] = [[float(a), float(b)] for a, b in zip(i0, rng["omega0_i_max_deg"].values)]
-    res["omega90_range_deg"] = [[float(a), float(b)] for a, b in zip(rng["omega90_i_min_deg"].values,
-                                                                     rng["omega90_i_max_deg"].values)]
-    cases = {"omega0": [(2.0 * R, 70.0), (2.0 * R, 90.0), (2.5 * R, 85.0)],
-             "omega90": [(2.0 * R, 52.0), (1.5 * R, 58.0), (3.0 * R, 45.0)]}
+    res["omega0_range_deg"] = [
+        [float(a), float(b)] for a, b in zip(i0, rng["omega0_i_max_deg"].values)
+    ]
+    res["omega90_range_deg"] = [
+        [float(a), float(b)]
+        for a, b in zip(rng["omega90_i_min_deg"].values, rng["omega90_i_max_deg"].values)
+    ]
+    cases = {
+        "omega0": [(2.0 * R, 70.0), (2.0 * R, 90.0), (2.5 * R, 85.0)],
+        "omega90": [(2.0 * R, 52.0), (1.5 * R, 58.0), (3.0 * R, 45.0)],
+    }
     ok_e, ev = True, {}
     Le = np.linspace(0.0, 160.0, 9)
     res["II_lengths_km"] = Le.tolist()
@@ -235,7 +316,10 @@ def section_v_checks(model: SecularModel, lengths_km=(0.0, 20.0, 40.0, 80.0, 160
     res["II_e_drops"] = ok_e
     res["II_values"] = ev
     ok_a, av = True, {}
-    for fam, pts in {"omega0": [(0.1, 75.0), (0.3, 100.0)], "omega90": [(0.1, 50.0), (0.3, 55.0)]}.items():
+    for fam, pts in {
+        "omega0": [(0.1, 75.0), (0.3, 100.0)],
+        "omega90": [(0.1, 50.0), (0.3, 55.0)],
+    }.items():
         for e, i in pts:
             a = solve(fam, model, e=e, i_rad=math.radians(i), length_km=L)[:, 0]
             f = np.isfinite(a)
@@ -257,7 +341,16 @@ def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
 
     nc, csv = prefix + ".nc", prefix + ".csv"
     eng = netcdf_engine()
-    return write_set([(nc, lambda tmp: ds.to_netcdf(tmp, engine=eng), False, True),
-                      (csv, lambda tmp: ds.to_dataframe().reset_index().to_csv(tmp, index=False,
-                                                                              float_format="%.17g"), False, True)])
-
+    return write_set(
+        [
+            (nc, lambda tmp: ds.to_netcdf(tmp, engine=eng), False, True),
+            (
+                csv,
+                lambda tmp: (
+                    ds.to_dataframe().reset_index().to_csv(tmp, index=False, float_format="%.17g")
+                ),
+                False,
+                True,
+            ),
+        ]
+    )

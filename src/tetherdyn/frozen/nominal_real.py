@@ -49,9 +49,15 @@ def earth_longitude_deg(epoch: str) -> float:
     return math.degrees(math.atan2(float(p[1]), float(p[0]))) % 360.0
 
 
-def nominal_real_environment(epoch: str = "2030-01-01T00:00:00", months: float = 38.0,
-                             designs=DESIGNS, length_km: float = 40.0, e: float = 0.1,
-                             a_over_r: float = 2.0, spin_period_s: float = 600.0) -> dict:
+def nominal_real_environment(
+    epoch: str = "2030-01-01T00:00:00",
+    months: float = 38.0,
+    designs=DESIGNS,
+    length_km: float = 40.0,
+    e: float = 0.1,
+    a_over_r: float = 2.0,
+    spin_period_s: float = 600.0,
+) -> dict:
     """Series of the one-orbit mean e, i, omega of each design in the full model.
 
     Returns
@@ -74,10 +80,16 @@ def nominal_real_environment(epoch: str = "2030-01-01T00:00:00", months: float =
     D = months * MONTH_DAYS
     raan = earth_longitude_deg(epoch)
     ideal = refine_frozen(system, tether, a, e, 90.0, attitude="held", length_km=length_km)
-    starts = {"first-order": (ideal.i_deg_first_order, e, 90.0),
-              "idealised": (ideal.start["i_deg"], ideal.start["e"], ideal.start["argp_deg"])}
-    out: dict = {"epoch": epoch, "duration_days": D, "raan_deg": raan,
-                 "field": f"zonal J2..J{primary.degree}, mean-equator orientation"}
+    starts = {
+        "first-order": (ideal.i_deg_first_order, e, 90.0),
+        "idealised": (ideal.start["i_deg"], ideal.start["e"], ideal.start["argp_deg"]),
+    }
+    out: dict = {
+        "epoch": epoch,
+        "duration_days": D,
+        "raan_deg": raan,
+        "field": f"zonal J2..J{primary.degree}, mean-equator orientation",
+    }
     win = None
     if "window" in designs:
         win = refine_window(primary, tether, a, e, 90.0, epoch, D, ideal.i_deg, raan_deg=raan)
@@ -91,9 +103,18 @@ def nominal_real_environment(epoch: str = "2030-01-01T00:00:00", months: float =
             orbit = WindowFrozenOrbit(a, e, 90.0, raan, epoch, D, i0, e0, w0, {}, {}, i0)
         state, osc, _, _ = flyable_window_start(orbit, primary, tether)
         f = full_model_window_means(primary, tether, state, epoch, D)
-        out[d] = {"start": {"i_deg": orbit.i_deg, "e0": orbit.e0, "argp0_deg": orbit.argp0_deg,
-                            "raan_deg": raan}, "osculating": osc,
-                  "t_days": f["t_s"] / 86400.0, "e": f["e"], "i_deg": np.degrees(f["i"]),
-                  "argp_deg": np.degrees(f["argp"]),
-                  "deviations": deviations(f["e"], f["argp"], e, math.pi / 2)}
+        out[d] = {
+            "start": {
+                "i_deg": orbit.i_deg,
+                "e0": orbit.e0,
+                "argp0_deg": orbit.argp0_deg,
+                "raan_deg": raan,
+            },
+            "osculating": osc,
+            "t_days": f["t_s"] / 86400.0,
+            "e": f["e"],
+            "i_deg": np.degrees(f["i"]),
+            "argp_deg": np.degrees(f["argp"]),
+            "deviations": deviations(f["e"], f["argp"], e, math.pi / 2),
+        }
     return out

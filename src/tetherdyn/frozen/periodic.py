@@ -636,7 +636,13 @@ def continue_family(
         for v in np.atleast_1d(values if values is not None else e_values):
             try:
                 o = refine_frozen_at_inclination(
-                    system, tether, a_km, float(v), argp_deg, root=root, guess=guess,
+                    system,
+                    tether,
+                    a_km,
+                    float(v),
+                    argp_deg,
+                    root=root,
+                    guess=guess,
                     monodromy=monodromy,
                 )
             except InputError:

@@ -39,7 +39,13 @@ import numpy as np
 
 from .families import SecularModel
 
-__all__ = ["disturbing_function_ns", "partials_ns", "rates_ns", "state_from_classical", "classical_from_state"]
+__all__ = [
+    "disturbing_function_ns",
+    "partials_ns",
+    "rates_ns",
+    "state_from_classical",
+    "classical_from_state",
+]
 
 
 def _coeffs(model: SecularModel, a, L):
@@ -56,9 +62,11 @@ def disturbing_function_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km
     e2 = xi * xi + zeta * zeta
     eta2 = 1 - e2
     c, s = np.cos(i_rad), np.sin(i_rad)
-    return (A * (3 * c * c - 1) * eta2**-1.5
-            + B * (2 + 3 * e2 - 3 * s * s * (1 - e2 + 5 * zeta * zeta))
-            + D * s * (1 - 1.25 * s * s) * zeta * eta2**-2.5)
+    return (
+        A * (3 * c * c - 1) * eta2**-1.5
+        + B * (2 + 3 * e2 - 3 * s * s * (1 - e2 + 5 * zeta * zeta))
+        + D * s * (1 - 1.25 * s * s) * zeta * eta2**-2.5
+    )
 
 
 def partials_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
@@ -75,8 +83,11 @@ def partials_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
     Dp = D * s * (1 - 1.25 * s2)
     Rx = 3 * A * g * xi * em5 + 6 * B * (1 + s2) * xi + 5 * Dp * zeta * xi * em7
     Rz = 3 * A * g * zeta * em5 + 6 * B * (1 - 4 * s2) * zeta + Dp * (em5 + 5 * zeta * zeta * em7)
-    Ri = (-6 * A * c * s * eta2**-1.5 - 6 * B * s * c * (1 - e2 + 5 * zeta * zeta)
-          + D * c * (1 - 3.75 * s2) * zeta * em5)
+    Ri = (
+        -6 * A * c * s * eta2**-1.5
+        - 6 * B * s * c * (1 - e2 + 5 * zeta * zeta)
+        + D * c * (1 - 3.75 * s2) * zeta * em5
+    )
     return Rx, Rz, Ri
 
 

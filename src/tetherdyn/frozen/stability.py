@@ -23,9 +23,9 @@ __all__ = ["Stability", "jacobian_ns", "stability", "family_stability"]
 
 @dataclass(frozen=True)
 class Stability:
-    eigenvalues: np.ndarray      # of the 3x3 Jacobian [1/s]
-    kind: str                    # "centre" (linearly stable) or "saddle" (unstable)
-    growth_rate_s: float         # max real part [1/s]
+    eigenvalues: np.ndarray  # of the 3x3 Jacobian [1/s]
+    kind: str  # "centre" (linearly stable) or "saddle" (unstable)
+    growth_rate_s: float  # max real part [1/s]
     libration_period_days: float  # 2 pi / max imaginary part [days] (inf for a saddle)
 
     @property
@@ -33,13 +33,23 @@ class Stability:
         return self.kind == "centre"
 
 
-def jacobian_ns(model: SecularModel, a_km: float, xi: float, zeta: float, i_rad: float, length_km: float,
-                rates=None, h: float = 1e-6) -> np.ndarray:
+def jacobian_ns(
+    model: SecularModel,
+    a_km: float,
+    xi: float,
+    zeta: float,
+    i_rad: float,
+    length_km: float,
+    rates=None,
+    h: float = 1e-6,
+) -> np.ndarray:
     """d(dxi/dt, dzeta/dt, di/dt)/d(xi, zeta, i) [1/s] by central differences; ``rates``
     defaults to :func:`.secular.rates_ns` (any callable (x3,) -> (3,) may be given)."""
     if rates is None:
+
         def rates(y):
             return np.array(rates_ns(model, a_km, y[0], y[1], y[2], length_km)[:3], dtype=float)
+
     y0 = np.array([xi, zeta, i_rad], dtype=float)
     J = np.empty((3, 3))
     for k in range(3):
@@ -60,7 +70,9 @@ def stability(J: np.ndarray, rel_tol: float = 1e-4) -> Stability:
     return Stability(ev, kind, re if kind == "saddle" else 0.0, period)
 
 
-def family_stability(family: str, model: SecularModel, a_km, e, i_rad, length_km) -> list[Stability]:
+def family_stability(
+    family: str, model: SecularModel, a_km, e, i_rad, length_km
+) -> list[Stability]:
     """Stability of orbits on a family (w = 0 or pi/2), arrays broadcast; flat list."""
     w = 0.0 if family == "omega0" else math.pi / 2
     out = []

@@ -34,8 +34,14 @@ from ..bodies import Primary, System
 from ..errors import InputError
 from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 
-__all__ = ["WindowFrozenOrbit", "refine_window", "deviations", "flyable_window_start",
-           "full_model_window_means", "ephemeris_system"]
+__all__ = [
+    "WindowFrozenOrbit",
+    "refine_window",
+    "deviations",
+    "flyable_window_start",
+    "full_model_window_means",
+    "ephemeris_system",
+]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -44,9 +50,12 @@ def deviations(e, argp_rad, e_design: float, argp_design_rad: float) -> dict[str
     """max and RMS of |e - e_d| and |omega - omega_d| [deg] over a series."""
     de = np.asarray(e) - e_design
     dw = np.degrees((np.asarray(argp_rad) - argp_design_rad + math.pi) % _TWO_PI - math.pi)
-    return {"e_max_dev": float(np.max(np.abs(de))), "e_rms_dev": float(np.sqrt(np.mean(de**2))),
-            "argp_max_dev_deg": float(np.max(np.abs(dw))),
-            "argp_rms_dev_deg": float(np.sqrt(np.mean(dw**2)))}
+    return {
+        "e_max_dev": float(np.max(np.abs(de))),
+        "e_rms_dev": float(np.sqrt(np.mean(de**2))),
+        "argp_max_dev_deg": float(np.max(np.abs(dw))),
+        "argp_rms_dev_deg": float(np.sqrt(np.mean(dw**2))),
+    }
 
 
 @dataclass
@@ -68,27 +77,59 @@ class WindowFrozenOrbit:
     series: dict = field(repr=False, default_factory=dict)  #: t_s, e, i, argp (refined start)
 
     def to_json(self) -> dict:
-        return {"epoch": self.epoch, "duration_days": self.duration_days, "a_km": self.a_km,
-                "raan_deg": self.raan_deg, "i_deg": self.i_deg, "e0": self.e0,
-                "argp0_deg": self.argp0_deg, "i_deg_idealised": self.i_guess_deg,
-                "window_deviations": self.deviations,
-                "idealised_start_deviations": self.design_deviations}
+        return {
+            "epoch": self.epoch,
+            "duration_days": self.duration_days,
+            "a_km": self.a_km,
+            "raan_deg": self.raan_deg,
+            "i_deg": self.i_deg,
+            "e0": self.e0,
+            "argp0_deg": self.argp0_deg,
+            "i_deg_idealised": self.i_guess_deg,
+            "window_deviations": self.deviations,
+            "idealised_start_deviations": self.design_deviations,
+        }
 
 
-def _model(primary: Primary, tether: Tether | None, epoch: str, a_km: float, bodies,
-           e_max: float | None = None):
+def _model(
+    primary: Primary,
+    tether: Tether | None,
+    epoch: str,
+    a_km: float,
+    bodies,
+    e_max: float | None = None,
+):
     from ..averaged.real_perturbers import RealAveragedModel, RealPerturbers
 
-    ct = 0.0 if tether is None or tether.length_km <= POINT_MASS_ROD_LENGTH_KM else \
-        tether.inertia_per_mass_km2
-    return RealAveragedModel(primary, ct, RealPerturbers(epoch, tuple(bodies), "de421"),
-                             "orbit-averaged", a_km, e_max=e_max)
+    ct = (
+        0.0
+        if tether is None or tether.length_km <= POINT_MASS_ROD_LENGTH_KM
+        else tether.inertia_per_mass_km2
+    )
+    return RealAveragedModel(
+        primary,
+        ct,
+        RealPerturbers(epoch, tuple(bodies), "de421"),
+        "orbit-averaged",
+        a_km,
+        e_max=e_max,
+    )
 
 
-def refine_window(primary: Primary, tether: Tether | None, a_km: float, e_design: float,
-                  argp_design_deg: float, epoch: str, duration_days: float, i_guess_deg: float,
-                  raan_deg: float = 0.0, bodies=("earth", "sun"), n_samples: int = 121,
-                  rtol: float = 1e-9) -> WindowFrozenOrbit:
+def refine_window(
+    primary: Primary,
+    tether: Tether | None,
+    a_km: float,
+    e_design: float,
+    argp_design_deg: float,
+    epoch: str,
+    duration_days: float,
+    i_guess_deg: float,
+    raan_deg: float = 0.0,
+    bodies=("earth", "sun"),
+    n_samples: int = 121,
+    rtol: float = 1e-9,
+) -> WindowFrozenOrbit:
     """Solve (W1) (module docstring).
 
     Parameters
@@ -127,17 +168,31 @@ def refine_window(primary: Primary, tether: Tether | None, a_km: float, e_design
         return np.concatenate([r["e"] - e_design, e_design * dw])
 
     x0 = np.array([math.radians(i_guess_deg), e_design, wd])
-    sol = least_squares(res, x0, x_scale=np.array([1e-3, 1e-3, 1e-2]), diff_step=1e-7,
-                        xtol=1e-8, ftol=1e-10, max_nfev=20)
+    sol = least_squares(
+        res,
+        x0,
+        x_scale=np.array([1e-3, 1e-3, 1e-2]),
+        diff_step=1e-7,
+        xtol=1e-8,
+        ftol=1e-10,
+        max_nfev=20,
+    )
     r, r0 = run(sol.x), run(x0)
     return WindowFrozenOrbit(
-        a_km=a_km, e_design=e_design, argp_design_deg=argp_design_deg, raan_deg=raan_deg,
-        epoch=epoch, duration_days=float(duration_days), i_deg=math.degrees(sol.x[0]),
-        e0=float(sol.x[1]), argp0_deg=math.degrees(sol.x[2]),
+        a_km=a_km,
+        e_design=e_design,
+        argp_design_deg=argp_design_deg,
+        raan_deg=raan_deg,
+        epoch=epoch,
+        duration_days=float(duration_days),
+        i_deg=math.degrees(sol.x[0]),
+        e0=float(sol.x[1]),
+        argp0_deg=math.degrees(sol.x[2]),
         deviations=deviations(r["e"], r["argp"], e_design, wd),
         design_deviations=deviations(r0["e"], r0["argp"], e_design, wd),
         i_guess_deg=float(i_guess_deg),
-        series={"t_s": r["t_s"], "e": r["e"], "i": r["i"], "argp": r["argp"]})
+        series={"t_s": r["t_s"], "e": r["e"], "i": r["i"], "argp": r["argp"]},
+    )
 
 
 def ephemeris_system(primary: Primary, epoch: str, bodies=("earth", "sun")) -> System:
@@ -154,9 +209,15 @@ def _orbit_elements(H, ev, r_mid, mu):
     return np.array([el["a"][0], el["e"][0], el["i"][0], el["raan"][0], el["argp"][0]])
 
 
-def flyable_window_start(orbit: WindowFrozenOrbit, primary: Primary, tether: Tether | None,
-                         bodies=("earth", "sun"), samples_per_orbit: int = 64,
-                         max_iterations: int = 8, tol: float = 1e-10):
+def flyable_window_start(
+    orbit: WindowFrozenOrbit,
+    primary: Primary,
+    tether: Tether | None,
+    bodies=("earth", "sun"),
+    samples_per_orbit: int = 64,
+    max_iterations: int = 8,
+    tol: float = 1e-10,
+):
     """Osculating full-model start (held attitude) whose one-orbit mean, at the window centre
     t_c of the first orbit, equals the doubly averaged orbit of ``orbit`` at t_c: the fixed
     point (I1) of :mod:`.flyable` on (a, e, i, Omega, omega) with the DE421 system (M = 0).
@@ -171,19 +232,34 @@ def flyable_window_start(orbit: WindowFrozenOrbit, primary: Primary, tether: Tet
     K = samples_per_orbit
     tc = 0.5 * (K - 1) * W / K
     m = _model(primary, tether, orbit.epoch, orbit.a_km, bodies)
-    tr = m.propagate(orbit.a_km, orbit.e0, math.radians(orbit.i_deg), math.radians(orbit.raan_deg),
-                     math.radians(orbit.argp0_deg), np.array([0.0, tc]), rtol=1e-11)
+    tr = m.propagate(
+        orbit.a_km,
+        orbit.e0,
+        math.radians(orbit.i_deg),
+        math.radians(orbit.raan_deg),
+        math.radians(orbit.argp0_deg),
+        np.array([0.0, tc]),
+        rtol=1e-11,
+    )
     target = np.array([orbit.a_km, tr["e"][-1], tr["i"][-1], tr["raan"][-1], tr["argp"][-1]])
-    osc = np.array([orbit.a_km, orbit.e0, math.radians(orbit.i_deg), math.radians(orbit.raan_deg),
-                    math.radians(orbit.argp0_deg)])
+    osc = np.array(
+        [
+            orbit.a_km,
+            orbit.e0,
+            math.radians(orbit.i_deg),
+            math.radians(orbit.raan_deg),
+            math.radians(orbit.argp0_deg),
+        ]
+    )
     tt = None if tether is None or tether.length_km <= POINT_MASS_ROD_LENGTH_KM else tether
     prop = FullPropagator(system, tt, rtol=1e-12, attitude="fixed")
     grid = W * np.arange(K) / K
     mismatch, it, state = math.inf, 0, None
     while it < max_iterations:
         it += 1
-        state = initial_state(system, osc[0], osc[1], osc[2], osc[3] % _TWO_PI, osc[4] % _TWO_PI,
-                              0.0, tt)
+        state = initial_state(
+            system, osc[0], osc[1], osc[2], osc[3] % _TWO_PI, osc[4] % _TWO_PI, 0.0, tt
+        )
         full = prop.propagate(state, grid)
         if full.termination != "end":
             raise InputError(f"the full model stops ({full.termination}) within the first orbit")
@@ -196,16 +272,30 @@ def flyable_window_start(orbit: WindowFrozenOrbit, primary: Primary, tether: Tet
         mismatch = float(max(abs(d[0]) / orbit.a_km, np.max(np.abs(d[1:]))))
         if mismatch < tol:
             break
-    state = initial_state(system, osc[0], osc[1], osc[2], osc[3] % _TWO_PI, osc[4] % _TWO_PI, 0.0, tt)
-    oe = {"a_km": float(osc[0]), "e": float(osc[1]), "i_deg": math.degrees(osc[2]),
-          "raan_deg": math.degrees(osc[3]) % 360.0, "argp_deg": math.degrees(osc[4]) % 360.0,
-          "mean_anomaly_deg": 0.0}
+    state = initial_state(
+        system, osc[0], osc[1], osc[2], osc[3] % _TWO_PI, osc[4] % _TWO_PI, 0.0, tt
+    )
+    oe = {
+        "a_km": float(osc[0]),
+        "e": float(osc[1]),
+        "i_deg": math.degrees(osc[2]),
+        "raan_deg": math.degrees(osc[3]) % 360.0,
+        "argp_deg": math.degrees(osc[4]) % 360.0,
+        "mean_anomaly_deg": 0.0,
+    }
     return state, oe, it, mismatch
 
 
-def full_model_window_means(primary: Primary, tether: Tether | None, state, epoch: str,
-                            duration_days: float, bodies=("earth", "sun"),
-                            samples_per_orbit: int = 32, rtol: float = 1e-12) -> dict:
+def full_model_window_means(
+    primary: Primary,
+    tether: Tether | None,
+    state,
+    epoch: str,
+    duration_days: float,
+    bodies=("earth", "sun"),
+    samples_per_orbit: int = 32,
+    rtol: float = 1e-12,
+) -> dict:
     """The full model (DE421 Earth and Sun, held attitude) over the window: one-orbit means
     (running mean over the start's osculating period) of e, i, omega; t_s the window centres."""
     from ..averaged.mean_osculating import filter_trajectory
@@ -221,7 +311,14 @@ def full_model_window_means(primary: Primary, tether: Tether | None, state, epoc
     tt = None if tether is None or tether.length_km <= POINT_MASS_ROD_LENGTH_KM else tether
     tr = FullPropagator(system, tt, rtol=rtol, attitude="fixed").propagate(state, grid)
     if tr.termination != "end":
-        raise InputError(f"the full model stopped ({tr.termination}) at t = {tr.t_s[-1] / 86400:.1f} d")
+        raise InputError(
+            f"the full model stopped ({tr.termination}) at t = {tr.t_s[-1] / 86400:.1f} d"
+        )
     f = filter_trajectory(tr, W)
-    return {"t_s": f["t"], "e": f["ecc"], "i": f["i"], "argp": np.unwrap(f["argp"]),
-            "raan": f["raan"]}
+    return {
+        "t_s": f["t"],
+        "e": f["ecc"],
+        "i": f["i"],
+        "argp": np.unwrap(f["argp"]),
+        "raan": f["raan"],
+    }

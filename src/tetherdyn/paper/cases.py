@@ -36,12 +36,28 @@ def fig7_tether(spin_period_s: float = SPIN_PERIOD_S, length_km: float = 40.0) -
     return Tether.from_period(length_km, spin_period_s)
 
 
-def fig7_state(system: System, tether: Tether, i_deg: float, phi1_deg: float = 0.0, phi2_deg: float = 0.0,
-               e: float = FIG7["e"]) -> InitialState:
+def fig7_state(
+    system: System,
+    tether: Tether,
+    i_deg: float,
+    phi1_deg: float = 0.0,
+    phi2_deg: float = 0.0,
+    e: float = FIG7["e"],
+) -> InitialState:
     """State on the Fig. 7 orbit (a = 2R, argp = 90 deg, raan = M = 0) with the given attitude."""
     R = system.primary.radius_km
-    return initial_state(system, FIG7["a_over_R"] * R, e, math.radians(i_deg), 0.0, math.radians(FIG7["argp_deg"]),
-                         0.0, tether, phi1_rad=math.radians(phi1_deg), phi2_rad=math.radians(phi2_deg))
+    return initial_state(
+        system,
+        FIG7["a_over_R"] * R,
+        e,
+        math.radians(i_deg),
+        0.0,
+        math.radians(FIG7["argp_deg"]),
+        0.0,
+        tether,
+        phi1_rad=math.radians(phi1_deg),
+        phi2_rad=math.radians(phi2_deg),
+    )
 
 
 def full_run(job: dict):
@@ -55,15 +71,28 @@ def full_run(job: dict):
     tt = fig7_tether(job.get("spin_period_s", SPIN_PERIOD_S))
     if "osculating" in job:  # an explicit osculating start (the refined design, issue 8)
         o = job["osculating"]
-        s0 = initial_state(system, o["a_km"], o["e"], math.radians(o["i_deg"]), math.radians(o["raan_deg"]),
-                           math.radians(o["argp_deg"]), math.radians(o["mean_anomaly_deg"]), tt,
-                           phi1_rad=math.radians(o["phi1_deg"]), phi2_rad=math.radians(o["phi2_deg"]))
+        s0 = initial_state(
+            system,
+            o["a_km"],
+            o["e"],
+            math.radians(o["i_deg"]),
+            math.radians(o["raan_deg"]),
+            math.radians(o["argp_deg"]),
+            math.radians(o["mean_anomaly_deg"]),
+            tt,
+            phi1_rad=math.radians(o["phi1_deg"]),
+            phi2_rad=math.radians(o["phi2_deg"]),
+        )
     else:
-        s0 = fig7_state(system, tt, job["i_deg"], job.get("phi1_deg", 0.0), job.get("phi2_deg", 0.0))
+        s0 = fig7_state(
+            system, tt, job["i_deg"], job.get("phi1_deg", 0.0), job.get("phi2_deg", 0.0)
+        )
     if job.get("mean_start"):
         from ..averaged.mean_osculating import mean_to_osculating
 
         s0 = mean_to_osculating("orbit-averaged", system, tt, s0)
     grid = np.arange(0.0, job["days"] * 86400.0 + 0.5 * job["step_s"], job["step_s"])
-    prop = FullPropagator(system, tt, rtol=job.get("rtol", 1e-11), attitude=job.get("attitude", "free"))
+    prop = FullPropagator(
+        system, tt, rtol=job.get("rtol", 1e-11), attitude=job.get("attitude", "free")
+    )
     return prop.propagate(s0, grid)

@@ -230,7 +230,9 @@ FIG2A_SERIES = {
     "averaged_constant": dict(
         color="tab:green", ls="--", lw=1.4, label="averaged, constant elements"
     ),
-    "averaged_varying": dict(color="k", lw=1.4, label="averaged (order 1, the paper's), varying elements"),
+    "averaged_varying": dict(
+        color="k", lw=1.4, label="averaged (order 1, the paper's), varying elements"
+    ),
     "averaged_varying_o2": dict(
         color="tab:blue", lw=1.4, ls="-.", label="averaged at order 2 (issue 9), varying elements"
     ),
@@ -355,7 +357,11 @@ FIG2B_SERIES = {
         ls="none", marker="x", color="tab:gray", label="orbit-averaged, order 1, varying elements"
     ),
     "averaged_o2": dict(
-        ls="none", marker="+", ms=9, color="tab:red", label="orbit-averaged, order 2, varying elements"
+        ls="none",
+        marker="+",
+        ms=9,
+        color="tab:red",
+        label="orbit-averaged, order 2, varying elements",
     ),
 }
 
@@ -414,7 +420,9 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
     if full:
         series["full"] = (np.array([q for q, _ in full]), np.array([p for _, p in full]))
         orders = _period_orders(
-            sorted((float(k.split("_")[1]), tr) for k, tr in runs.items() if k.startswith("fig2b_")),
+            sorted(
+                (float(k.split("_")[1]), tr) for k, tr in runs.items() if k.startswith("fig2b_")
+            ),
             system,
         )
         series["averaged_o1"] = (orders["q"], orders[1])
@@ -456,8 +464,9 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
         ax_res.xaxis.set_minor_formatter(FormatStrFormatter("%g"))
         ax_res.set_xlabel(r"$\Omega_\perp / n$ (log scale)")
         ax_res.set_ylabel("averaged / full - 1 [%]")
-        ax_res.set_title("orbit-averaged attitude period against the full model's (orbit-filtered)",
-                         fontsize=8)
+        ax_res.set_title(
+            "orbit-averaged attitude period against the full model's (orbit-filtered)", fontsize=8
+        )
         ax_res.grid(alpha=0.3, which="both")
         ax_res.legend(fontsize=7)
     png = os.path.join(out, "fig2b.png")
@@ -689,8 +698,13 @@ FIG56_SECOND_ORDER_A_OVER_R = {"omega0": (1.25, 1.5, 2.0), "omega90": (1.5, 2.0,
 def _second_order_families(fam: str, model, system) -> xr.Dataset:
     """:func:`tetherdyn.frozen.loci.second_order_families` at L = 40 km for the a of
     :data:`FIG56_SECOND_ORDER_A_OVER_R`."""
-    return second_order_families(fam, model, system.perturber.mean_motion_rad_s,
-                                 FIG7["length_km"], FIG56_SECOND_ORDER_A_OVER_R[fam])
+    return second_order_families(
+        fam,
+        model,
+        system.perturber.mean_motion_rad_s,
+        FIG7["length_km"],
+        FIG56_SECOND_ORDER_A_OVER_R[fam],
+    )
 
 
 def _section_v_dataset(sv: dict) -> xr.Dataset:
@@ -738,7 +752,10 @@ FIG7_SERIES = {
         color="tab:red", lw=1.6, ls=":", label="full model, first-order design (orbit-filtered)"
     ),
     "full_paper_fixed": dict(
-        color="tab:orange", lw=1.4, ls="-.", raw=False,
+        color="tab:orange",
+        lw=1.4,
+        ls="-.",
+        raw=False,
         label=f"full model from the paper's i = {FIG7['i_deg']} deg",
     ),
     "full_refined_fixed": dict(
@@ -836,8 +853,14 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         ax.grid(alpha=0.3)
     for col in (0, 1):  # below the plots: the curves fill the panels
         handles, labels = axs[0, col].get_legend_handles_labels()
-        axs[1, col].legend(handles, labels, fontsize=7, loc="upper center",
-                           bbox_to_anchor=(0.5, -0.16), frameon=False)
+        axs[1, col].legend(
+            handles,
+            labels,
+            fontsize=7,
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.16),
+            frameon=False,
+        )
     ref = fig7_refined_design()
     fig.suptitle(
         rf"Fig. 7: nominal frozen orbit $\omega$ = 90 deg, e = 0.1, a = 2R, i = {i_nom:.6f} deg "
@@ -878,18 +901,23 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         extra = {}
         if key.startswith("full"):
             data["e_earth_mean"] = _var(
-                "time", _monthly_mean(t, e, month_s), "1",
+                "time",
+                _monthly_mean(t, e, month_s),
+                "1",
                 "eccentricity, running mean over one Earth period (NaN: window incomplete)",
             )
             data["argp_earth_mean_deg"] = _var(
-                "time", _monthly_mean(t, w, month_s), "deg",
+                "time",
+                _monthly_mean(t, w, month_s),
+                "deg",
                 "argument of periapsis, running mean over one Earth period",
             )
             extra = {"start": starts.get(key, "first-order i_nominal_deg, free precession")}
             if key == "full_refined_fixed":
                 extra.update({f"osculating_{k}": v for k, v in ref["osculating"].items()})
-        ds = xr.Dataset(data, coords={"time": _time("time", t)},
-                        attrs={"curve": key, **attrs, **extra})
+        ds = xr.Dataset(
+            data, coords={"time": _time("time", t)}, attrs={"curve": key, **attrs, **extra}
+        )
         files += _save(ds, out, f"fig7_{key}")
     free = runs["fig7_free"]
     tilt = np.degrees(np.arccos(np.clip(free.h[:, 2], -1.0, 1.0)))

@@ -365,7 +365,11 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             "the full model's attitude period is longer than the averaged one (Fig. 2b: "
             + ", ".join(f"{100 * x:+.1f} %" for x in rel)
             + "); the second-order model follows the full model"
-            + (" (reproduced at order 2)" if s["fig2a_rms_full_vs_o2_deg"] < 0.5 else " only roughly"),
+            + (
+                " (reproduced at order 2)"
+                if s["fig2a_rms_full_vs_o2_deg"] < 0.5
+                else " only roughly"
+            ),
         ),
         (
             "Fig. 2b",

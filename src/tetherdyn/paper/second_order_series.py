@@ -29,7 +29,9 @@ def _orbit_period_s(state: InitialState, mu: float) -> float:
     return 2 * math.pi * math.sqrt(a**3 / mu)
 
 
-def _averaged_filtered(model: str, order: int, full: Trajectory, s0: InitialState, T0: float, rtol: float):
+def _averaged_filtered(
+    model: str, order: int, full: Trajectory, s0: InitialState, T0: float, rtol: float
+):
     """(t, h, H) of ``model`` at ``order`` on the filtered full run's window centres."""
     system, tether = full.system, full.tether
     m0 = osculating_to_mean(model, system, tether, s0, averaging_order=order)
@@ -43,8 +45,9 @@ def _averaged_filtered(model: str, order: int, full: Trajectory, s0: InitialStat
     return tr.t_s[1:], tr.h[1:], H
 
 
-def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
-                    window_s: float | None = None) -> dict[str, np.ndarray]:
+def attitude_series(
+    full: Trajectory, s0: InitialState, rtol: float = 1e-12, window_s: float | None = None
+) -> dict[str, np.ndarray]:
     """Spin-axis angles of the filtered full run and of both averaged models at orders 1 and 2.
 
     Parameters
@@ -75,8 +78,11 @@ def attitude_series(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
     mu = full.system.primary.mu_km3_s2
     T0 = _orbit_period_s(s0, mu) if window_s is None else window_s
     filt = filter_trajectory(full, T0)
-    out = {"t_days": filt["t"] / 86400.0, "phi1_deg": np.degrees(filt["phi1"]),
-           "phi2_deg": np.degrees(filt["phi2"])}
+    out = {
+        "t_days": filt["t"] / 86400.0,
+        "phi1_deg": np.degrees(filt["phi1"]),
+        "phi2_deg": np.degrees(filt["phi2"]),
+    }
     for model in MODELS:
         for order in ORDERS:
             _, h, _ = _averaged_filtered(model, order, full, s0, T0, rtol)
@@ -101,8 +107,9 @@ def attitude_period_s(t_s, h, H) -> float:
     return 2 * math.pi / abs(float(np.polyfit(t_s, az, 1)[0]))
 
 
-def period_residuals(full: Trajectory, s0: InitialState, rtol: float = 1e-12,
-                     window_s: float | None = None) -> dict[str, float]:
+def period_residuals(
+    full: Trajectory, s0: InitialState, rtol: float = 1e-12, window_s: float | None = None
+) -> dict[str, float]:
     """Attitude periods [s] of the filtered full run and of both averaged models at orders 1 and 2,
     and their relative residuals ``res_{m}_o{o}`` = averaged / full - 1 (Fig. 2b at one ratio);
     ``window_s`` as in :func:`attitude_series`."""

@@ -67,8 +67,13 @@ def _draw_shift(ax, so) -> None:
         sel = so.sel(a_over_R=aR)
         for root, ls in zip(sel["root"].values, ("-", ":")):
             d = sel["i_second_deg"].sel(root=root) - sel["i_first_deg"].sel(root=root)
-            ax.plot(d.values, sel["e"].values, color=f"C{k}", ls=ls,
-                    label=f"a = {aR:g} R, {'prograde' if root == 0 else 'retrograde'}")
+            ax.plot(
+                d.values,
+                sel["e"].values,
+                color=f"C{k}",
+                ls=ls,
+                label=f"a = {aR:g} R, {'prograde' if root == 0 else 'retrograde'}",
+            )
     ax.axvline(0.0, color="0.5", lw=0.6)
     ax.set_xlabel(r"shift $i_2 - i_1$ [deg]")
     ax.set_ylabel(r"eccentricity $e$")
@@ -77,8 +82,9 @@ def _draw_shift(ax, so) -> None:
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7, frameon=False)
 
 
-def plot_loci(fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110,
-              second_order=None) -> dict:
+def plot_loci(
+    fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110, second_order=None
+) -> dict:
     """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a; with
     ``second_order``, the first- and second-order families drawn over both maps and their
     difference in a third panel (issue 8).
