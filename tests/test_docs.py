@@ -157,3 +157,25 @@ def test_architecture_page_names_real_modules():
         if py.name in ("__init__.py", "__main__.py") or rel.split("/")[0] in packages:
             continue
         assert rel in named, f"{rel} is in no layer of docs/architecture.md"
+
+
+def test_every_public_object_has_a_docstring():
+    """Every public function and class of every public module has a docstring (issue 13)."""
+    import inspect
+    import pkgutil
+
+    import tetherdyn
+
+    missing = []
+    for info in pkgutil.walk_packages(tetherdyn.__path__, "tetherdyn."):
+        if info.name.split(".")[-1].startswith("_"):
+            continue
+        mod = importlib.import_module(info.name)
+        names = getattr(mod, "__all__", None) or [n for n in vars(mod) if not n.startswith("_")]
+        for name in names:
+            obj = getattr(mod, name, None)
+            if (inspect.isfunction(obj) or inspect.isclass(obj)) and (
+                getattr(obj, "__module__", None) == mod.__name__ and not inspect.getdoc(obj)
+            ):
+                missing.append(f"{info.name}.{name}")
+    assert not missing, f"public objects without a docstring: {missing}"

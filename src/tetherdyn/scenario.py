@@ -566,12 +566,14 @@ def load(path) -> Scenario:
 
 
 def dumps(sc: Scenario) -> str:
+    """Scenario TOML text of ``sc`` (the inverse of :func:`loads`)."""
     import tomli_w
 
     return tomli_w.dumps(sc.to_dict())
 
 
 def save(sc: Scenario, path) -> None:
+    """Write ``sc`` as a scenario TOML file, atomically (load(save(sc)) == sc)."""
     from .trajectory import atomic_write
 
     text = dumps(sc)

@@ -123,10 +123,12 @@ def arr(t) -> np.ndarray:
 
 
 def dot(a, b):
+    """Dot product of two 3-tuples (any backend: floats, arrays, heyoka expressions)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def cross(a, b):
+    """Cross product of two 3-tuples (any backend)."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 

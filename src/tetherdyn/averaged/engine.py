@@ -179,10 +179,12 @@ def orbit_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def spin_nodes(n: int) -> np.ndarray:
+    """Nodes and weights of the quadrature over the spin angle (trapezoidal, spectrally accurate for periodic integrands)."""
     return 2 * np.pi * (np.arange(n) + 0.5) / n
 
 
 def perturber_nodes(n: int) -> np.ndarray:
+    """Nodes and weights of the quadrature over the perturber's phase (trapezoidal, periodic)."""
     return 2 * np.pi * (np.arange(n) + 0.25) / n
 
 

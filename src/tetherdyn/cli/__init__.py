@@ -39,6 +39,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``tetherdyn`` argument parser with every subcommand of :data:`SUBCOMMANDS`."""
     from .. import __version__
 
     parser = _Parser(prog="tetherdyn", description="Rotating tethers around planetary satellites.")
@@ -59,6 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Entry point of the ``tetherdyn`` console script; returns the exit code (0, 1, 2 or 130)."""
     from .. import interrupts
 
     # SIGINT/SIGTERM from the first moment: stop once, then let the outputs be saved. As the

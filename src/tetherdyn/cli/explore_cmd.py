@@ -6,6 +6,7 @@ import os
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn explore`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "explore",
         help="write the frozen-orbit design explorer (one offline HTML page)",
@@ -38,6 +39,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn explore`` on the parsed ``args``; returns the exit code."""
     import numpy as np
 
     from ..bodies import system_preset

@@ -34,6 +34,7 @@ def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn frozen`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "frozen",
         help="frozen orbits (families, loci, finder, design, lifetime)",
@@ -185,6 +186,7 @@ def _check_finite(name, v):
 
 
 def run_solve(args) -> int:
+    """Run ``tetherdyn frozen solve`` on the parsed ``args``; returns the exit code."""
     from ..frozen import family_for_argp, solve
 
     fam = family_for_argp(args.argp_deg)
@@ -307,6 +309,7 @@ def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
 
 
 def run_locus(args) -> int:
+    """Run ``tetherdyn frozen locus`` on the parsed ``args``; returns the exit code."""
     from ..frozen import family_for_argp
     from ..frozen.loci import locus_fixed_a, locus_fixed_length, save_dataset
     from ..plotting.loci import plot_loci
@@ -341,6 +344,7 @@ def run_locus(args) -> int:
 
 
 def run_find(args) -> int:
+    """Run ``tetherdyn frozen find`` on the parsed ``args``; returns the exit code."""
     import dataclasses
 
     from ..frozen.finder import find_frozen
@@ -398,6 +402,7 @@ def run_find(args) -> int:
 
 
 def run_design(args) -> int:
+    """Run ``tetherdyn frozen design`` on the parsed ``args``; returns the exit code."""
     from ..frozen import family_for_argp
     from ..frozen.design import design_length
 
@@ -452,6 +457,7 @@ def run_design(args) -> int:
 
 
 def run_lifetime(args) -> int:
+    """Run ``tetherdyn frozen lifetime`` on the parsed ``args``; returns the exit code."""
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
     if args.ephemeris:

@@ -195,6 +195,7 @@ def _window(args, system, tether, i_deg: float, bodies) -> dict:
 
 
 def run_refine(args) -> int:
+    """Run ``tetherdyn frozen refine refine`` on the parsed ``args``; returns the exit code."""
     if args.scenario_out is not None and args.ephemeris:
         raise InputError("--scenario-out is not available with --ephemeris")
     if args.scenario_out is not None:

@@ -8,6 +8,7 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn paper`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "paper",
         help="regenerate the paper's figures (2a, 2b, 3a-c, 5, 6, 7) and report.md",
@@ -30,6 +31,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn paper`` on the parsed ``args``; returns the exit code."""
     from ..paper import reproduce
 
     if args.workers < 1:

@@ -6,6 +6,7 @@ import os
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn plot`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "plot",
         help="quick-look PNG of a run file (elements, spin-axis angles, tension)",
@@ -21,6 +22,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn plot`` on the parsed ``args``; returns the exit code."""
     from ..errors import InputError
     from ..outputs import require_output_dirs
     from ..plotting.run import plot_run

@@ -18,6 +18,7 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn precession`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "precession",
         help="precession of the tether's rotation plane (rates, fields, periods)",
@@ -144,6 +145,7 @@ def _spin(period):
 
 
 def run_rate(args) -> int:
+    """Run ``tetherdyn precession rate`` on the parsed ``args``; returns the exit code."""
     from .. import precession as pc
 
     pr, n = _orbit(args)
@@ -191,6 +193,7 @@ def run_rate(args) -> int:
 
 
 def run_field(args) -> int:
+    """Run ``tetherdyn precession field`` on the parsed ``args``; returns the exit code."""
     from .. import precession as pc
 
     _orbit(args)
@@ -233,6 +236,7 @@ def run_field(args) -> int:
 
 
 def run_period(args) -> int:
+    """Run ``tetherdyn precession period`` on the parsed ``args``; returns the exit code."""
     from .. import precession as pc
 
     _, n = _orbit(args)

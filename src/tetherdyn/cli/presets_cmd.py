@@ -6,6 +6,7 @@ import json
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn presets`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "presets",
         help="list the primary and perturber presets and their constants",
@@ -22,6 +23,7 @@ def _first_line(fn) -> str:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn presets`` on the parsed ``args``; returns the exit code."""
     from ..bodies import DEFAULT_PERTURBER, PERTURBER_PRESETS, PRIMARY_PRESETS
 
     prim = {}

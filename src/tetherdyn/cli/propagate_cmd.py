@@ -13,6 +13,7 @@ from ..output_paths import check_distinct, check_output_path, default_output
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn propagate`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "propagate",
         help="propagate a scenario (full or averaged model)",
@@ -69,6 +70,7 @@ def _interrupted_name(path: str) -> str:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn propagate`` on the parsed ``args``; returns the exit code."""
     from .. import interrupts
     from .. import scenario as scn
     from ..outputs import write_set

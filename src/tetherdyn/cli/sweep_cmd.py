@@ -6,6 +6,7 @@ import sys
 
 
 def register(sub) -> None:
+    """Add ``tetherdyn sweep`` to the subparsers ``sub``."""
     p = sub.add_parser(
         "sweep",
         help="run a parameter sweep (grid of scenarios) into one netCDF",
@@ -43,6 +44,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    """Run ``tetherdyn sweep`` on the parsed ``args``; returns the exit code."""
     from ..sweep import load_sweep, parts_dir_for, run_sweep
 
     spec = load_sweep(args.sweep)

@@ -101,6 +101,7 @@ def family_for_argp(argp_deg: float) -> str:
 
 
 def family_argp_rad(family: str) -> float:
+    """Argument of periapsis [rad] of a family name (``omega0``: 0, ``omega90``: pi/2)."""
     if family not in FAMILIES:
         raise InputError(f"unknown family {family!r}; choose one of {sorted(FAMILIES)}")
     return FAMILIES[family]
