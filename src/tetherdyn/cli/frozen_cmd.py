@@ -111,6 +111,14 @@ def register(sub) -> None:
     dg.add_argument(
         "--length-max-km", type=float, default=500.0, help="longest tether considered [km]"
     )
+    dg.add_argument(
+        "--order",
+        type=int,
+        choices=[1, 2],
+        default=1,
+        help="1: the paper's first-order model (default); 2: with the perturber's second-order "
+        "(Brown) term (tetherdyn.frozen.second_order)",
+    )
     dg.set_defaults(func=run_design)
 
     lt = fs.add_parser(
@@ -409,6 +417,9 @@ def run_design(args) -> int:
     fam = family_for_argp(args.argp_deg)
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
+    pt = _system(args).perturber
+    if args.order == 2 and pt is None:
+        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
     _check_orbit(args, args.a_km)
     res = design_length(
         fam,
@@ -418,6 +429,8 @@ def run_design(args) -> int:
         e_target=args.e_target,
         min_periapsis_alt_km=args.min_periapsis_alt_km,
         length_max_km=args.length_max_km,
+        order=args.order,
+        perturber_mean_motion_rad_s=None if pt is None else pt.mean_motion_rad_s,
     )
     if args.json:
         print(json.dumps(res))
@@ -448,7 +461,8 @@ def run_design(args) -> int:
                 )
             )
         print(
-            f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km:"
+            f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km"
+            f" (order {args.order}):"
         )
         width = max(len(k) for k, _ in rows)
         for k, v in rows:

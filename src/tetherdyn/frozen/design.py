@@ -4,6 +4,11 @@ For a family and a given (a, i): the frozen eccentricity as a function of L
 (:func:`.families.solve` for e on an L grid, then the exact L of a required e by
 the closed form for L), the length that minimises e, and the lengths that keep
 the periapsis altitude a (1 - e) - R above h. Units: km, rad.
+
+``order=2`` uses the second-order model of :mod:`.second_order` (issue 8): its frozen condition
+d omega/dt = 0 ((L3) + (S5)) is linear in L^2 at fixed (a, e, i), so the L of a given e is exact
+(two evaluations); e(L) is bracketed around the first-order root (widening until the condition
+changes sign) and found by ``scipy.optimize.elementwise.find_root`` (vectorised bracketing).
 """
 
 from __future__ import annotations
@@ -13,17 +18,75 @@ import math
 import numpy as np
 
 from ..errors import InputError
-from .families import SecularModel, solve
+from .families import SecularModel, family_argp_rad, solve
 
-__all__ = ["eccentricity_vs_length", "design_length"]
+__all__ = ["eccentricity_vs_length", "design_length", "length_for_e_second_order"]
+
+
+_E_MIN = 1e-9  # e -> 0 limit of the second-order condition ((S5) divides R2_e ~ e by e)
+
+
+def _condition_2(model, n_p, family, a_km, e, i_rad, length_km):
+    """d omega/dt [rad/s] of the second-order model ((L3) + (S5), :mod:`.second_order`)."""
+    from .second_order import _domega_dt
+
+    e = np.maximum(np.asarray(e, float), _E_MIN)
+    return _domega_dt(model, n_p, a_km, e, i_rad, family_argp_rad(family), length_km, "held")
+
+
+def length_for_e_second_order(family, model, n_p, a_km, e, i_rad) -> float:
+    """L [km] with d omega/dt = 0 at second order for (a, e, i); NaN if none (L^2 < 0).
+
+    The condition is F0 + k L^2 (only the axis term holds L), so L^2 = -F0 / k exactly."""
+    f0 = float(_condition_2(model, n_p, family, a_km, e, i_rad, 0.0))
+    k = float(_condition_2(model, n_p, family, a_km, e, i_rad, 1.0)) - f0
+    L2 = -f0 / k if k != 0 else math.nan
+    return math.sqrt(L2) if L2 >= 0 else math.nan
 
 
 def eccentricity_vs_length(
-    family: str, model: SecularModel, a_km: float, i_rad: float, lengths_km
+    family: str,
+    model: SecularModel,
+    a_km: float,
+    i_rad: float,
+    lengths_km,
+    *,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> np.ndarray:
-    """Frozen e (low-e root) for each L [km]; NaN where the family has no orbit."""
-    e = solve(family, model, a_km=a_km, i_rad=i_rad, length_km=np.asarray(lengths_km, float))
-    return e[..., 0]
+    """Frozen e (low-e root) for each L [km]; NaN where the family has no orbit.
+
+    ``order=2``: the root of the second-order condition bracketed around the first-order root
+    (NaN where there is no first-order root or no sign change within +-0.2 of it)."""
+    L = np.asarray(lengths_km, float)
+    e1 = solve(family, model, a_km=a_km, i_rad=i_rad, length_km=L)[..., 0]
+    if order == 1:
+        return e1
+    from scipy.optimize.elementwise import find_root
+
+    n_p = perturber_mean_motion_rad_s
+    e1, L = np.broadcast_arrays(e1, L)
+
+    def f(e, LL):
+        return _condition_2(model, n_p, family, a_km, e, i_rad, LL)
+
+    lo = np.full(e1.shape, np.nan)
+    hi = np.full(e1.shape, np.nan)
+    todo = np.isfinite(e1)
+    emax = 1.0 - model.radius_km / a_km
+    for d in (0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2):
+        a_ = np.clip(e1 - d, 0.0, emax)
+        b_ = np.clip(e1 + d, 0.0, emax)
+        with np.errstate(all="ignore"):
+            ok = todo & (np.sign(f(a_, L)) != np.sign(f(b_, L)))
+        lo[ok], hi[ok] = a_[ok], b_[ok]
+        todo &= ~ok
+    out = np.full(e1.shape, np.nan)
+    g = np.isfinite(lo)
+    if g.any():
+        r = find_root(f, (lo[g], hi[g]), args=(L[g],), tolerances={"xatol": 1e-13, "xrtol": 1e-13})
+        out[g] = np.where(r.success, r.x, np.nan)
+    return out
 
 
 def design_length(
@@ -36,6 +99,8 @@ def design_length(
     min_periapsis_alt_km: float | None = None,
     length_max_km: float = 500.0,
     n: int = 5001,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> dict:
     """Answer "for this a and i, what tether length gives the lowest (or a required) e,
     or keeps periapsis above h km".
@@ -43,25 +108,38 @@ def design_length(
     Returns a dict: ``lowest`` (min e over 0 <= L <= length_max and the L achieving it),
     ``for_e_target`` (every L with exactly e = e_target, closed form),
     ``periapsis_ok_km`` (intervals of L in which the frozen orbit exists with periapsis
-    altitude >= h), and the sampled curve.
+    altitude >= h), and the sampled curve. ``order=2`` (needs the perturber's mean motion
+    [rad/s]): the same answers from the second-order model (module docstring).
     """
     R = model.radius_km
     if not a_km > R:
         raise InputError(f"a = {a_km} km must exceed the radius {R} km")
+    n_p = perturber_mean_motion_rad_s
+    if order == 2 and n_p is None:
+        raise InputError("order 2 needs a perturber (without one the first order is exact)")
     L = np.linspace(0.0, length_max_km, n)
-    e = eccentricity_vs_length(family, model, a_km, i_rad, L)
+    e = eccentricity_vs_length(
+        family, model, a_km, i_rad, L, order=order, perturber_mean_motion_rad_s=n_p
+    )
+
+    def length_for(e_):
+        if order == 2:
+            return length_for_e_second_order(family, model, n_p, a_km, e_, i_rad)
+        return solve(family, model, a_km=a_km, e=e_, i_rad=i_rad)[0]
+
     out: dict = {
         "family": family,
         "a_km": a_km,
         "i_deg": math.degrees(i_rad),
         "length_max_km": length_max_km,
+        "order": order,
     }
     f = np.isfinite(e)
     if f.any():
         k = int(np.nanargmin(e))
         out["lowest"] = {"e": float(e[k]), "length_km": float(L[k])}
         # refine: where e reaches 0, the exact length follows from the closed form
-        L0 = solve(family, model, a_km=a_km, e=0.0, i_rad=i_rad)[0]
+        L0 = length_for(0.0)
         if np.isfinite(L0) and L0 <= length_max_km:
             out["lowest"] = {"e": 0.0, "length_km": float(L0)}
     else:
@@ -69,7 +147,7 @@ def design_length(
     if e_target is not None:
         if not 0 <= e_target < 1:
             raise InputError(f"e_target must be in [0, 1), got {e_target}")
-        Lt = solve(family, model, a_km=a_km, e=e_target, i_rad=i_rad)[0]
+        Lt = length_for(e_target)
         out["for_e_target"] = {"e": e_target, "length_km": [float(Lt)] if np.isfinite(Lt) else []}
     if min_periapsis_alt_km is not None:
         alt = a_km * (1 - e) - R
