@@ -51,3 +51,27 @@ def test_page_is_small_and_explains_itself():
     ):
         assert text in page
     assert "<script src=" not in page
+
+
+def test_second_order_curves_meet_the_refined_frozen_orbit():
+    # issue 8: the dashed (order 2) omega = pi/2 curve at L = 40 km, equal masses, a = 2R passes
+    # through the doubly averaged periodic orbit of Fig. 7 (refine_frozen, J2 + Earth: i at e = 0.1
+    # = 51.8317 deg, tests/test_frozen_second_order.py), which the first-order curve misses
+    from tetherdyn import system_preset
+    from tetherdyn.frozen.periodic import make_tether, refine_frozen, truncate_zonal
+
+    s = truncate_zonal(system_preset("moon"), 2)
+    m = SecularModel.from_system(s, tether=make_tether(40.0))
+    d = explorer_data(m, lengths_km=[40.0], mass_ratios=[1.0], n_e=160)
+    o = refine_frozen(s, make_tether(40.0), d["a_km"], 0.1, 90.0, monodromy=False)
+    e2 = np.asarray(d["e2"])
+    rows = d["i2_deg"]["omega90"][0][0]
+    i2 = np.interp(0.1, e2, [np.nan if r[0] is None else r[0] for r in rows])
+    i1 = np.interp(
+        0.1, np.asarray(d["e"]), [np.nan if v is None else v for v in d["i_deg"]["omega90"][0][0]]
+    )
+    assert abs(i2 - o.i_deg) < 0.01 < abs(i1 - o.i_deg)
+    # the retrograde second-order root is not the mirror 180 - i of the prograde one
+    assert abs(rows[10][1] - (180 - rows[10][0])) > 0.05
+    page = explorer_html(d)
+    assert "order 2" in page and "dashed" in page

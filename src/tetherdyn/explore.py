@@ -7,7 +7,10 @@ ratio m2/m1 (at fixed total end mass and cable mass), which sets sigma = I / (M 
 are computed here, in Python, for every slider position, with the eccentricity as the curve
 parameter (:func:`tetherdyn.frozen.loci.inclination_curves`), so they reach e = 0 at every L;
 the page only switches between them. Text on the page says what the curves are, how to read
-them, and when a family has no frozen orbit at the chosen a and L.
+them, and when a family has no frozen orbit at the chosen a and L. Beside each first-order
+curve, dashed in the same colour, the second-order family (issue 8: the perturber's monthly
+terms removed to second order, :func:`tetherdyn.frozen.second_order.solve_i_second_order`; both
+roots, since the second order breaks the i -> 180 - i mirror), on every third e of the grid (the page stays < 2 MB).
 
 Plots: Plotly's basic bundle (scatter only, ~1.2 MB), shipped in ``tetherdyn/data``.
 Units: km, deg.
@@ -49,6 +52,7 @@ def explorer_data(
     end_mass_kg: float = 1000.0,
     cable_mass_kg: float = 0.0,
     n_e: int = 160,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> dict:
     """Every curve the page can show, as plain lists (JSON-ready).
 
@@ -60,13 +64,18 @@ def explorer_data(
     mass_ratios : end-mass ratios m2/m1 on the slider, in (0, 1] (default :data:`MASS_RATIOS`)
     end_mass_kg, cable_mass_kg : total end mass m1 + m2 and cable mass [kg]
     n_e : eccentricities per curve (0, then log-spaced from 1e-3 to the impact limit 1 - R/a)
+    perturber_mean_motion_rad_s : n_p [rad/s] of the second-order curves (default
+        sqrt((mu + mu_p) / rho_p^3), :attr:`tetherdyn.bodies.Perturber.mean_motion_rad_s`);
+        no second-order curves without a perturber
 
     Returns
     -------
     dict with ``e`` (the shared grid), ``lengths_km``, ``mass_ratios``, ``sigma`` (per ratio),
     ``i_deg[family][k_ratio][k_length]`` (prograde inclinations [deg], None where the family has
     no frozen orbit; the retrograde branch is 180 - i), ``e_at_90_deg[family][k_ratio][k_length]``
-    (the lowest frozen e at i = 90 deg, where a curve crossing it joins its mirror), and the
+    (the lowest frozen e at i = 90 deg, where a curve crossing it joins its mirror),
+    ``e2`` (every third e of the grid) and ``i2_deg[family][k_ratio][k_length]`` (second-order
+    inclinations [deg] on ``e2``, pairs [prograde, retrograde], None where none), and the
     constants shown on the page.
 
     Raises
@@ -91,6 +100,13 @@ def explorer_data(
     sig = [_sigma(float(x), end_mass_kg, cable_mass_kg) for x in q]
     out: dict = {fam: [] for fam in _FAMILIES}
     e90: dict = {fam: [] for fam in _FAMILIES}
+    i2: dict = {fam: [] for fam in _FAMILIES}
+    e2 = e[::3]
+    n_p = perturber_mean_motion_rad_s
+    if n_p is None and model.perturber_mu_km3_s2 > 0:
+        n_p = math.sqrt(
+            (model.mu_km3_s2 + model.perturber_mu_km3_s2) / model.perturber_distance_km**3
+        )
     for s in sig:
         m = model.replace(sigma=s)
         for fam in _FAMILIES:
@@ -101,6 +117,8 @@ def explorer_data(
             # the bottom of a curve that crosses i = 90 deg (flat there: e(i) = e(180 - i))
             low = eccentricity_curves(fam, m, a_km, L, np.array([90.0]))["e"].values[:, 0, 0]
             e90[fam].append([None if not math.isfinite(v) else round(float(v), 6) for v in low])
+            if n_p is not None:
+                i2[fam].append(_second_order_rows(fam, m, n_p, a_km, L, e2))
     return {
         "e": [round(float(x), 6) for x in e],
         "lengths_km": L.tolist(),
@@ -108,6 +126,8 @@ def explorer_data(
         "sigma": sig,
         "i_deg": out,
         "e_at_90_deg": e90,
+        "e2": [round(float(x), 6) for x in e2],
+        "i2_deg": i2 if n_p is not None else None,
         "a_km": a_km,
         "radius_km": R,
         "e_max": e_max,
@@ -118,6 +138,26 @@ def explorer_data(
         "perturber_distance_km": model.perturber_distance_km,
         "families": {k: {"label": v[0], "colour": v[1]} for k, v in _FAMILIES.items()},
     }
+
+
+def _second_order_rows(fam, m, n_p, a_km, L, e2) -> list:
+    """Second-order i [deg] (rounded to 1e-3) on e2 for each L: [[[prograde, retrograde], ...]]."""
+    from .frozen.second_order import solve_i_second_order
+
+    ee, LL = np.meshgrid(e2, L)
+    # e = 0: the e -> 0 limit ((S5) divides by e)
+    ee = np.maximum(ee, 1e-9)
+    roots = [
+        np.degrees(solve_i_second_order(fam, m, n_p, a_km=a_km, e=ee, length_km=LL, root=k))
+        for k in (0, 1)
+    ]
+    return [
+        [
+            [None if not math.isfinite(v) else round(float(v), 3) for v in pair]
+            for pair in zip(*rows)
+        ]
+        for rows in zip(*roots)
+    ]
 
 
 _TEXT = """
@@ -141,6 +181,14 @@ product &sigma;&nbsp;L<sup>2</sup> matters, so an uneven tether acts like a shor
 line is the <b>impact limit</b> e = 1 &minus; R/a: above it the periapsis lies below the surface.
 A family that has no frozen orbit at this a and L is named in the note under the plot instead
 of drawing nothing.</p>
+<p><b>Solid and dashed.</b> The <b>solid</b> curves are the <b>first-order</b> (the paper's)
+families. The <b>dashed</b> curve of the same colour is the same family at <b>order 2</b>: the
+perturber's (the Earth's, at the Moon) monthly terms removed to second order instead of simply
+averaged out, which adds a small shift in i (a tenth of a degree at a = 2&nbsp;R) and breaks
+the mirror i &harr; 180&deg; &minus; i. A dashed point is the design whose refined frozen orbit
+(<code>tetherdyn frozen refine</code>, the exact periodic orbit of the doubly averaged model)
+stays frozen in the full model; the solid one is off by that shift. Reproduce a dashed point
+with <code>tetherdyn frozen solve --order 2</code>.</p>
 <p class="small">Computed by tetherdyn ({version}) with
 <code>tetherdyn.frozen.loci.inclination_curves</code>; reproduce a point with
 <code>tetherdyn frozen solve --argp-deg 90 --a-km {a_km:g} --e 0.1 --length-km 40</code>.</p>
@@ -183,6 +231,22 @@ function draw() {
                  line: {color: f.colour, width: 2.5},
                  meta: {length_km: L, mass_ratio: q, family: fam},
                  hovertemplate: 'i = %{x:.2f}°<br>e = %{y:.4f}<extra>' + f.label + '</extra>'});
+  }
+  for (const fam of Object.keys(D.families)) {  // dashed: order 2, both roots
+    if (!D.i2_deg) break;
+    const rows = D.i2_deg[fam][kq][kL], f = D.families[fam], x = [], y = [];
+    for (let k = rows.length - 1; k >= 0; k--) { x.push(rows[k][0]); y.push(D.e2[k]); }
+    const pro = x.filter(v => v !== null), n0 = x.length;
+    rows.forEach((r, k) => { x.push(r[1]); y.push(D.e2[k]); });
+    const ret = x.slice(n0).filter(v => v !== null);
+    // join the two roots where the curve crosses i = 90 deg (as the first-order mirror does)
+    if (!(pro.length && ret.length && Math.abs(pro[pro.length - 1] - 90) < 5 &&
+          Math.abs(ret[0] - 90) < 5)) { x.splice(n0, 0, null); y.splice(n0, 0, null); }
+    traces.push({x: x, y: y, mode: 'lines', name: f.label + ', order 2',
+                 line: {color: f.colour, width: 1.8, dash: 'dash'},
+                 meta: {length_km: L, mass_ratio: q, family: fam, order: 2},
+                 hovertemplate: 'order 2: i = %{x:.3f}°<br>e = %{y:.4f}<extra>' + f.label +
+                                '</extra>'});
   }
   traces.push({x: [0, 180], y: [D.e_max, D.e_max], mode: 'lines', name: 'impact limit e = 1 − R/a',
                line: {color: '#555', dash: 'dash', width: 1.5}, hoverinfo: 'skip',

@@ -77,6 +77,9 @@ def run(args) -> int:
         mass_ratios=ratios,
         end_mass_kg=args.mass1_kg + args.mass2_kg,
         cable_mass_kg=args.cable_mass_kg,
+        perturber_mean_motion_rad_s=(
+            None if system.perturber is None else system.perturber.mean_motion_rad_s
+        ),
     )
     size_mb = os.path.getsize(args.out) / 1e6
     print(
