@@ -167,6 +167,27 @@ def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0, sqrt: 
     return _scale(1.0 / (16.0 * omega * omega * omega), cross(h, x))
 
 
+def _orbit_frame(H, e, h, sqrt: Callable = np.sqrt):
+    """Quantities shared by the second-order orbit terms (any backend).
+
+    Returns (e^2, eta^2, eta, |H|, k, g, q, A, B, F, 1 + eta, c(eta)) with eta = sqrt(1 - e^2),
+    k = H/|H|, g = h.k, q = k x e, A = h.e, B = h.q, F = A^2 - B^2 and
+    c(eta) = (3 eta^2 + 10 eta + 5)/(1 + eta)^2 of eq. (O2). Unused ones cost nothing in the
+    compiled templates (heyoka keeps only what an equation uses).
+    """
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    Hn = sqrt(dot(H, H))
+    k = _scale(1.0 / Hn, H)
+    g = dot(h, k)
+    q = cross(k, e)
+    A, B = dot(h, e), dot(h, q)
+    op = 1.0 + eta
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    return e2, eta2, eta, Hn, k, g, q, A, B, A * A - B * B, op, cb
+
+
 def orbit_second_order_attitude_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """Second-order orbit-average term of dh/dt [1/s], eq. (O2).
 
@@ -188,20 +209,12 @@ def orbit_second_order_attitude_rate(H, e, h, p: QuadParams, sqrt: Callable = np
     3-tuple
         The O((n/Omega)^2 n) precession term; regular at e = 0 and i = 0.
     """
-    e2 = dot(e, e)
-    eta2 = 1.0 - e2
-    eta = sqrt(eta2)
-    Hn = sqrt(dot(H, H))
-    k = _scale(1.0 / Hn, H)
+    e2, eta2, _, _, k, g, q, he, hq, _, _, cb = _orbit_frame(H, e, h, sqrt)
     n2 = p.mu / (p.a * p.a * p.a)
     n3 = n2 * sqrt(n2)
     coef = 3.0 * n3 / (64.0 * p.omega * p.omega * eta2 * eta2 * eta2)
-    g = dot(h, k)
-    q = cross(k, e)
-    he, hq = dot(h, e), dot(h, q)
     hxk = cross(h, k)
     kxh = _scale(-1.0, hxk)
-    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / ((1.0 + eta) * (1.0 + eta))
     t_ab = _scale((3.0 + 2.0 * e2) * (1.0 - 3.0 * g * g), hxk)
     t_ib = _add(
         _scale(-4.0 * he * hq * g, k),
@@ -242,18 +255,10 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
     3-tuple
         The O((n/Omega)^3 n) term [1/s].
     """
-    e2 = dot(e, e)
-    eta2 = 1.0 - e2
-    eta = sqrt(eta2)
-    Hn = sqrt(dot(H, H))
-    k = _scale(1.0 / Hn, H)
-    g = dot(h, k)
+    e2, eta2, eta, _Hn, k, g, q, A, B, F, _, _ = _orbit_frame(H, e, h, sqrt)
     hp = _add(h, _scale(-g, k))
     s2 = 1.0 - g * g
-    q = cross(k, e)
-    A, B = dot(h, e), dot(h, q)
     D = _add(_scale(A, e), _scale(-B, q))
-    F = A * A - B * B
     c_hp = (
         -1.5
         + 1.875 * s2
@@ -289,14 +294,7 @@ def second_order_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     equations of Phi2 (:func:`second_order_orbit_rates`) are the reaction of the spin axis's
     short-period motion on the orbit. Odd in g: it depends on the sense of the spin.
     """
-    e2 = dot(e, e)
-    eta2 = 1.0 - e2
-    eta = sqrt(eta2)
-    Hn = sqrt(dot(H, H))
-    k = _scale(1.0 / Hn, H)
-    g = dot(h, k)
-    A, B = dot(h, e), dot(h, cross(k, e))
-    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / ((1.0 + eta) * (1.0 + eta))
+    e2, eta2, _, _, _, g, _, A, B, _, _, cb = _orbit_frame(H, e, h, sqrt)
     n2 = p.mu / (p.a * p.a * p.a)
     C = -3.0 * p.c_t * n2 * sqrt(n2) / (64.0 * p.omega)
     S = (3.0 + 2.0 * e2) * (1.0 - g * g) + cb * (A * A - B * B)
@@ -309,17 +307,7 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     dH/dt = -(H x dPhi2/dH + e x dPhi2/de),  de/dt = -(H x dPhi2/de)/(mu a) - e x dPhi2/dH,
     with the gradients of the extension written in :func:`second_order_potential` (a fixed).
     """
-    e2 = dot(e, e)
-    eta2 = 1.0 - e2
-    eta = sqrt(eta2)
-    Hn = sqrt(dot(H, H))
-    k = _scale(1.0 / Hn, H)
-    g = dot(h, k)
-    q = cross(k, e)
-    A, B = dot(h, e), dot(h, q)
-    F = A * A - B * B
-    op = 1.0 + eta
-    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    e2, eta2, _eta, Hn, k, g, _q, A, B, F, op, cb = _orbit_frame(H, e, h, sqrt)
     n2 = p.mu / (p.a * p.a * p.a)
     C = -3.0 * p.c_t * n2 * sqrt(n2) / (64.0 * p.omega)
     ie6 = 1.0 / (eta2 * eta2 * eta2)
@@ -373,17 +361,7 @@ def mean_second_order_rates(
     -h x dPhi2/dh/(c_t Omega) so that the three share their subexpressions (half the operations
     in the compiled templates).
     """
-    e2 = dot(e, e)
-    eta2 = 1.0 - e2
-    eta = sqrt(eta2)
-    Hn = sqrt(dot(H, H))
-    k = _scale(1.0 / Hn, H)
-    g = dot(h, k)
-    q = cross(k, e)
-    A, B = dot(h, e), dot(h, q)
-    F = A * A - B * B
-    op = 1.0 + eta
-    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    e2, eta2, eta, Hn, k, g, q, A, B, F, op, cb = _orbit_frame(H, e, h, sqrt)
     kO2, kP2, kO3 = second_order_constants(p) if consts is None else consts
     ie6 = 1.0 / (eta2 * eta2 * eta2)
     w = 3.0 + 2.0 * e2
