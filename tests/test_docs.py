@@ -179,3 +179,49 @@ def test_every_public_object_has_a_docstring():
             ):
                 missing.append(f"{info.name}.{name}")
     assert not missing, f"public objects without a docstring: {missing}"
+
+
+_FAST_SAMPLE = re.compile(
+    r"^tetherdyn (frozen (solve|design)|precession rate)\b(?!.*--(plot|csv|out|map))"
+)
+_NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
+
+
+def guide_samples() -> list[tuple[int, list[str], str]]:
+    """(line, commands, shown output) for every ``sh`` block of guide.md that is directly followed
+    by a ``text`` or ``json`` block and whose commands are all fast and write no files."""
+    text = (DOCS / "guide.md").read_text(encoding="utf-8")
+    out = []
+    for m in re.finditer(
+        r"```sh\n((?:(?!```).)*?)```\n\n```(?:text|json)\n((?:(?!```).)*?)```", text, re.S
+    ):
+        cmds = [c.strip() for c in m.group(1).splitlines() if c.strip()]
+        if cmds and all(_FAST_SAMPLE.match(c) for c in cmds):
+            out.append((text[: m.start()].count("\n") + 1, cmds, m.group(2)))
+    return out
+
+
+def _same_output(got: str, shown: str) -> bool:
+    """Equal text with every number equal to 9 significant digits (libm may differ below)."""
+    if _NUMBER.sub("#", got).split() != _NUMBER.sub("#", shown).split():
+        return False
+    a, b = _NUMBER.findall(got), _NUMBER.findall(shown)
+    return all(abs(float(x) - float(y)) <= 1e-9 * max(1.0, abs(float(y))) for x, y in zip(a, b))
+
+
+def test_guide_sample_outputs_are_what_the_commands_print(capsys):
+    """The guide's sample outputs of the fast commands (frozen solve/design, precession rate) are
+    what those commands print today (a changed output format must update the guide)."""
+    from tetherdyn.cli import main
+
+    samples = guide_samples()
+    assert len(samples) >= 3
+    bad = []
+    for line, cmds, shown in samples:
+        got = []
+        for cmd in cmds:
+            assert main(shlex.split(cmd)[1:]) == 0, cmd
+            got.append(capsys.readouterr().out)
+        if not _same_output("".join(got), shown):
+            bad.append(f"guide.md:{line}: {cmds}\nshown:\n{shown}\nprinted:\n{''.join(got)}")
+    assert not bad, "\n".join(bad)
