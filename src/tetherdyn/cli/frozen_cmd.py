@@ -150,6 +150,15 @@ def register(sub) -> None:
         "perturber-averaged: the averaged propagator with the primary's whole zonal field",
     )
     lt.add_argument("--map", help="write a lifetime map over (i, L) to MAP.nc / MAP.csv / MAP.png")
+    lt.add_argument(
+        "--order",
+        type=int,
+        choices=[1, 2],
+        default=1,
+        help="secular model only: 1, the paper's first-order triply averaged model (default); "
+        "2, with the perturber's second-order (Brown) term and its full Lagrange equations "
+        "(tetherdyn.frozen.second_order)",
+    )
     from .lifetime_real_cmd import add_ephemeris_options
 
     add_ephemeris_options(lt)
@@ -475,6 +484,8 @@ def run_lifetime(args) -> int:
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
     if args.ephemeris:
+        if args.order != 1:
+            raise InputError("--ephemeris runs the first-order real model: drop --order 2")
         from .lifetime_real_cmd import run_lifetime_real
 
         return run_lifetime_real(args, _system(args).primary)
@@ -483,13 +494,24 @@ def run_lifetime(args) -> int:
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":
         raise InputError("--map runs the vectorised secular model: drop --model or --map")
+    pt = _system(args).perturber
+    if args.order == 2 and args.model != "secular":
+        raise InputError(
+            "--order 2 is for the secular model (the averaged propagator has all orders)"
+        )
+    if args.order == 2 and pt is None:
+        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    okw = {
+        "order": args.order,
+        "perturber_mean_motion_rad_s": None if pt is None else pt.mean_motion_rad_s,
+    }
     if args.map:
         from ..frozen.loci import save_dataset
 
         check_output_prefix(args.map, "--map")
 
         ds = lifetime_map(
-            model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days
+            model, args.a_km, args.e, w, args.i_deg, args.length_km, max_days=args.max_days, **okw
         )
         files = save_dataset(ds, args.map)
         import numpy as np
@@ -505,7 +527,7 @@ def run_lifetime(args) -> int:
         fig.colorbar(m, ax=ax, label=f"lifetime [days] (blank: > {args.max_days:g})")
         ax.set_xlabel("tether length L [km]")
         ax.set_ylabel("inclination i [deg]")
-        ax.set_title(f"Time to impact, a = {args.a_km:g} km, e0 = {args.e:g}")
+        ax.set_title(f"Time to impact, a = {args.a_km:g} km, e0 = {args.e:g} (order {args.order})")
         save_figure(fig, args.map + ".png", dpi=110)
         files.append(args.map + ".png")
         print(json.dumps({"files": files}) if args.json else "wrote " + ", ".join(files))
@@ -535,10 +557,17 @@ def run_lifetime(args) -> int:
             w,
             args.length_km[0],
             max_days=args.max_days,
+            **okw,
         )
     if args.json:
         print(
-            json.dumps({"lifetime_days": None if math.isinf(t) else t, "max_days": args.max_days})
+            json.dumps(
+                {
+                    "lifetime_days": None if math.isinf(t) else t,
+                    "max_days": args.max_days,
+                    "order": args.order,
+                }
+            )
         )
     else:
         print(f"lifetime: {f'> {args.max_days:g}' if math.isinf(t) else f'{t:.3f}'} days")

@@ -5,6 +5,11 @@ Integrates the non-singular secular equations (N1)-(N4) of :mod:`.secular`
 and a terminal event at a (1 - e) = R. Lifetime maps over (i, L) integrate every
 grid point in ONE vectorised DOP853 run (points that have impacted are frozen)
 and locate each impact on the dense output. Units: km, s, rad; lifetimes in days.
+
+``order=1`` (default, the paper's model) is the first-order triply averaged model; ``order=2``
+adds the perturber's second-order (Brown) term K2 of :mod:`.second_order` with its full
+Lagrange equations in (xi, zeta, i, Omega) (eq. (S7), the d/d omega part included;
+:func:`.second_order.second_order_rates_ns`). Order 2 needs the perturber's mean motion n_p.
 """
 
 from __future__ import annotations
@@ -23,6 +28,26 @@ from .secular import rates_ns
 __all__ = ["lifetime_days", "lifetime_map", "lifetime_days_averaged"]
 
 DAY = 86400.0
+
+
+def _rates(order: int, n_p: float | None, model: SecularModel, a_km, xi, zeta, i, L):
+    """(dxi, dzeta, di, dOmega)/dt [1/s, rad/s] of the triply averaged model at ``order``."""
+    d = rates_ns(model, a_km, xi, zeta, i, L)
+    if order == 1:
+        return d
+    from .second_order import second_order_rates_ns
+
+    d2 = second_order_rates_ns(model, float(n_p), a_km, xi, zeta, i)  # type: ignore[arg-type]
+    return tuple(x + y for x, y in zip(d, d2))
+
+
+def _check_order(model: SecularModel, order: int, n_p: float | None) -> None:
+    if order not in (1, 2):
+        raise InputError(f"order must be 1 or 2, got {order!r}")
+    if order == 2 and (
+        n_p is None or not (math.isfinite(n_p) and n_p > 0) or model.perturber_mu_km3_s2 == 0
+    ):
+        raise InputError("order 2 needs a perturber and its mean motion (rad/s)")
 
 
 def _check(model, a_km, e, i_rad, length_km: float = 0.0):
@@ -48,13 +73,33 @@ def lifetime_days(
     length_km: float,
     max_days: float = 3650.0,
     rtol: float = 1e-10,
+    *,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> float:
-    """Days until the periapsis reaches the surface (inf if not within ``max_days``)."""
+    """Days until the periapsis reaches the surface (inf if not within ``max_days``).
+
+    Parameters
+    ----------
+    model : the triply averaged model's constants.
+    a_km, e, i_rad, argp_rad, length_km : initial mean a [km], e, i [rad], omega [rad], L [km].
+    max_days : longest time followed [days].
+    rtol : DOP853 relative tolerance.
+    order : 1 (first-order triply averaged, the paper's) or 2 (with the Brown term (S4)).
+    perturber_mean_motion_rad_s : n_p [rad/s], needed for ``order=2``.
+
+    Raises
+    ------
+    InputError : orbit outside the physical range, or order 2 without a perturber.
+    """
     _check(model, a_km, e, i_rad, length_km)
+    _check_order(model, order, perturber_mean_motion_rad_s)
     R = model.radius_km
+    n_p = perturber_mean_motion_rad_s
 
     def f(t, y):
-        return np.array(rates_ns(model, a_km, y[0], y[1], y[2], length_km), dtype=float) * DAY
+        d = _rates(order, n_p, model, a_km, y[0], y[1], y[2], length_km)
+        return np.array(d, dtype=float) * DAY
 
     def impact(t, y):
         return a_km * (1 - math.hypot(y[0], y[1])) - R
@@ -77,8 +122,16 @@ def lifetime_map(
     lengths_km,
     max_days: float = 3650.0,
     rtol: float = 1e-9,
+    *,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> xr.Dataset:
-    """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``."""
+    """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``.
+
+    ``order`` and ``perturber_mean_motion_rad_s`` as in :func:`lifetime_days` (the dataset's
+    ``order`` attribute records it)."""
+    _check_order(model, order, perturber_mean_motion_rad_s)
+    n_p = perturber_mean_motion_rad_s
     R = model.radius_km
     i = np.radians(np.asarray(i_deg, float))
     L = np.asarray(lengths_km, float)
@@ -94,7 +147,7 @@ def lifetime_map(
         xi, ze, ii = y[:N], y[N : 2 * N], y[2 * N :]
         alive = a_km * (1 - np.hypot(xi, ze)) > R
         xs, zs = np.where(alive, xi, 0.0), np.where(alive, ze, 0.0)
-        d = rates_ns(model, a_km, xs, zs, ii, LL)
+        d = _rates(order, n_p, model, a_km, xs, zs, ii, LL)
         return np.concatenate([np.where(alive, d[k], 0.0) for k in range(3)]) * DAY
 
     sol = solve_ivp(
@@ -116,7 +169,10 @@ def lifetime_map(
             "e0": e,
             "argp0_deg": math.degrees(argp_rad),
             "max_days": max_days,
-            "model": "triply averaged non-singular (N1)-(N4), J2" + ("+J3" if model.j3 else ""),
+            "model": "triply averaged non-singular (N1)-(N4), J2"
+            + ("+J3" if model.j3 else "")
+            + (", second order (Brown term S4/S7)" if order == 2 else ", first order"),
+            "order": order,
         },
     )
     ds["lifetime_days"].attrs.update(

@@ -39,6 +39,19 @@ j_z = eta cos i, e_z = e sin i sin omega and R2 = -K2, Lagrange's equations add 
     d omega/dt += (eta/(n a^2 e)) dR2/de - (cos i/(n a^2 eta sin i)) dR2/di                 (S5)
     dOmega/dt  += (1/(n a^2 eta sin i)) dR2/di
 
+Off the families the d/d omega partial of R2 does not vanish; in the non-singular variables
+xi = e cos omega, zeta = e sin omega (e^2 = xi^2 + zeta^2, e_z = zeta sin i) R2 = B2 j_z Q,
+Q = 1 - j_z^2 + 24 e^2 - 15 zeta^2 s^2, and (nothing divided by e)::
+
+    dR2/dxi   = B2 xi   [-(c/eta) Q + j_z (2 j_z c/eta + 48)]
+    dR2/dzeta = B2 zeta [-(c/eta) Q + j_z (2 j_z c/eta + 48 - 30 s^2)]                   (S7)
+    dR2/di    = B2 [-eta s Q + j_z (2 j_z eta s - 30 s c zeta^2)]
+
+enter Lagrange's equations (N1)-(N4) of :mod:`.secular` (:func:`second_order_rates_ns`; the
+lifetime maps at order 2, :mod:`.lifetime`). Off sin 2 omega = 0 they add, e.g.,
+de/dt = -(eta/(n a^2 e)) dR2/domega = 15 B2 eta j_z e s^2 sin 2 omega / (n a^2), i.e. (L1)
+times (9/8) (mu_p/rho_p^3) eta cos i / (n n_p).
+
 The mean elements of this model are the doubly-mean elements averaged over the perturber period
 (to first order the transformation (S2) has zero mean). The map between the two levels,
 
@@ -64,7 +77,9 @@ __all__ = [
     "brown_coefficient",
     "inclination_locus",
     "second_order_potential",
+    "second_order_partials_ns",
     "second_order_rates",
+    "second_order_rates_ns",
     "solve_i_second_order",
     "triply_to_doubly",
 ]
@@ -106,6 +121,34 @@ def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad
     Ri = B2 * (-eta * s * Q + jz * (2 * jz * eta * s - 30 * ez * e * c * sw))
     na2 = np.sqrt(model.mu_km3_s2 * a)
     return eta / (na2 * e) * Re - c / (na2 * eta * s) * Ri, Ri / (na2 * eta * s)
+
+
+def second_order_partials_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad):
+    """(dR2/dxi, dR2/dzeta, dR2/di) [km^2/s^2] of R2 = -K2, eq. (S7) (analytic; checked against
+    complex-step derivatives of :func:`second_order_potential` in the tests)."""
+    a, x, z, i = (np.asarray(v, float) for v in (a_km, xi, zeta, i_rad))
+    B2 = brown_coefficient(model, n_p, a)
+    e2 = x * x + z * z
+    eta = np.sqrt(1 - e2)
+    c, s = np.cos(i), np.sin(i)
+    jz = eta * c
+    Q = 1 - jz * jz + 24 * e2 - 15 * z * z * s * s
+    common = -(c / eta) * Q + jz * (2 * jz * c / eta + 48)
+    Rx = B2 * x * common
+    Rz = B2 * z * (common - 30 * jz * s * s)
+    Ri = B2 * (-eta * s * Q + jz * (2 * jz * eta * s - 30 * s * c * z * z))
+    return Rx, Rz, Ri
+
+
+def second_order_rates_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad):
+    """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s] added by K2: Lagrange's
+    equations (N1)-(N4) of :mod:`.secular` with the partials (S7), valid off the families (the
+    d/d omega part included) and at e = 0. Add them to :func:`tetherdyn.frozen.secular.rates_ns`
+    for the second-order triply averaged model."""
+    from .secular import lagrange_ns
+
+    Rx, Rz, Ri = second_order_partials_ns(model, n_p, a_km, xi, zeta, i_rad)
+    return lagrange_ns(model.mu_km3_s2, a_km, xi, zeta, i_rad, Rx, Rz, Ri)
 
 
 def _domega_dt(model, n_p, a, e, i, w, L, attitude):

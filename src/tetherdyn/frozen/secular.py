@@ -43,6 +43,7 @@ __all__ = [
     "disturbing_function_ns",
     "partials_ns",
     "rates_ns",
+    "lagrange_ns",
     "state_from_classical",
     "classical_from_state",
 ]
@@ -94,8 +95,20 @@ def partials_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
 def rates_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
     """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s], eqs. (N1)-(N4)."""
     a = np.asarray(a_km, dtype=float)
-    n = np.sqrt(model.mu_km3_s2 / a**3)
     Rx, Rz, Ri = partials_ns(model, a, xi, zeta, i_rad, length_km)
+    return lagrange_ns(model.mu_km3_s2, a, xi, zeta, i_rad, Rx, Rz, Ri)
+
+
+def lagrange_ns(mu_km3_s2: float, a_km, xi, zeta, i_rad, Rx, Rz, Ri):
+    """Lagrange's equations (N1)-(N4) for any disturbing function R(xi, zeta, i) independent of
+    Omega and M, from its partials (R_xi, R_zeta, R_i) [km^2/s^2].
+
+    Returns
+    -------
+    (dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s]
+    """
+    a = np.asarray(a_km, dtype=float)
+    n = np.sqrt(mu_km3_s2 / a**3)
     eta = np.sqrt(1 - xi * xi - zeta * zeta)
     c, s = np.cos(i_rad), np.sin(i_rad)
     na2 = n * a * a
