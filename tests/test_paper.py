@@ -55,6 +55,8 @@ def test_data_files_beside_each_figure(paper_out):
         "fig6_fixed_a",
         "fig5_second_order",
         "fig6_second_order",
+        "fig5_fixed_length_order2",
+        "fig6_fixed_a_order2",
         "fig7_full_free",
         "fig7_full_paper_fixed",
         "fig7_full_refined_fixed",

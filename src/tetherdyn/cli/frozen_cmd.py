@@ -76,9 +76,11 @@ def register(sub) -> None:
         type=int,
         choices=[1, 2],
         default=1,
-        help="1: the paper's first-order maps (default); 2: also the second-order families "
-        "i(e) at the fixed L for a = 1.5, 2, 3 R and the fixed a (lines over the maps, "
-        "their shift in a third panel, PREFIX_second_order.{nc,csv}); the maps stay first order",
+        help="1: the paper's first-order maps (default); 2: the maps of the second-order "
+        "model (with the perturber's Brown term: L(e, i) exact, a(e, i) by a bracketed root "
+        "from the first-order a) plus the first- and second-order families i(e) at the fixed L "
+        "for a = 1.5, 2, 3 R and the fixed a (lines over the maps, their shift in a third "
+        "panel, PREFIX_second_order.{nc,csv})",
     )
     lo.set_defaults(func=run_locus)
 
@@ -341,8 +343,12 @@ def run_locus(args) -> int:
         raise InputError("--order 2 needs a perturber (without one the first order is exact)")
     _check_orbit(args, a)
     check_output_prefix(args.out, "--out")
-    A = locus_fixed_length(fam, model, args.length_km)
-    B = locus_fixed_a(fam, model, a)
+    okw = {
+        "order": args.order,
+        "perturber_mean_motion_rad_s": None if pt is None else pt.mean_motion_rad_s,
+    }
+    A = locus_fixed_length(fam, model, args.length_km, **okw)
+    B = locus_fixed_a(fam, model, a, **okw)
     files = save_dataset(A, args.out + "_fixed_length") + save_dataset(B, args.out + "_fixed_a")
     so = None
     if args.order == 2:

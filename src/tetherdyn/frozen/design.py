@@ -18,30 +18,27 @@ import math
 import numpy as np
 
 from ..errors import InputError
-from .families import SecularModel, family_argp_rad, solve
+from .families import SecularModel, solve
 
 __all__ = ["eccentricity_vs_length", "design_length", "length_for_e_second_order"]
 
 
-_E_MIN = 1e-9  # e -> 0 limit of the second-order condition ((S5) divides R2_e ~ e by e)
-
-
 def _condition_2(model, n_p, family, a_km, e, i_rad, length_km):
-    """d omega/dt [rad/s] of the second-order model ((L3) + (S5), :mod:`.second_order`)."""
-    from .second_order import _domega_dt
+    """d omega/dt [rad/s] of the second-order model ((L3) + (S5),
+    :func:`.second_order.condition_second_order`)."""
+    from .second_order import condition_second_order
 
-    e = np.maximum(np.asarray(e, float), _E_MIN)
-    return _domega_dt(model, n_p, a_km, e, i_rad, family_argp_rad(family), length_km, "held")
+    return condition_second_order(family, model, n_p, a_km, e, i_rad, length_km)
 
 
 def length_for_e_second_order(family, model, n_p, a_km, e, i_rad) -> float:
     """L [km] with d omega/dt = 0 at second order for (a, e, i); NaN if none (L^2 < 0).
 
-    The condition is F0 + k L^2 (only the axis term holds L), so L^2 = -F0 / k exactly."""
-    f0 = float(_condition_2(model, n_p, family, a_km, e, i_rad, 0.0))
-    k = float(_condition_2(model, n_p, family, a_km, e, i_rad, 1.0)) - f0
-    L2 = -f0 / k if k != 0 else math.nan
-    return math.sqrt(L2) if L2 >= 0 else math.nan
+    The condition is F0 + k L^2 (only the axis term holds L), so L^2 = -F0 / k exactly
+    (:func:`.second_order.solve_length_second_order`)."""
+    from .second_order import solve_length_second_order
+
+    return float(solve_length_second_order(family, model, n_p, a_km=a_km, e=e, i_rad=i_rad))
 
 
 def eccentricity_vs_length(

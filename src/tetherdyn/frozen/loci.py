@@ -53,25 +53,73 @@ def _grids(e, i_deg, n_e=101, n_i=181):
     return e, i_deg
 
 
+def _check_order(model: SecularModel, order: int, n_p) -> None:
+    from ..errors import InputError
+
+    if order not in (1, 2):
+        raise InputError(f"order must be 1 or 2, got {order!r}")
+    if order == 2 and (n_p is None or model.perturber_mu_km3_s2 == 0):
+        raise InputError("order 2 needs a perturber and its mean motion (rad/s)")
+
+
+def _order_attrs(order: int, n_p) -> dict:
+    if order == 1:
+        return {"order": 1}
+    return {
+        "order": 2,
+        "perturber_mean_motion_rad_s": float(n_p),
+        "model": "second-order triply averaged (Brown term S4 of tetherdyn.frozen.second_order)",
+    }
+
+
 def locus_fixed_length(
-    family: str, model: SecularModel, length_km: float, e=None, i_deg=None
+    family: str,
+    model: SecularModel,
+    length_km: float,
+    e=None,
+    i_deg=None,
+    *,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
 ) -> xr.Dataset:
-    """a_km(e, i_deg) on the family for a fixed L [km] (NaN: no frozen orbit)."""
+    """a_km(e, i_deg) on the family for a fixed L [km] (NaN: no frozen orbit).
+
+    ``order=2`` (needs the perturber's mean motion n_p [rad/s]): the second-order model's a
+    (:func:`tetherdyn.frozen.second_order.solve_a_second_order`, where the first order has a
+    root), and its impact mask from the second-order condition."""
+    _check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
-    a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[
-        ..., 0
-    ]
+    if order == 2:
+        from .second_order import solve_a_second_order
+
+        a = solve_a_second_order(
+            family,
+            model,
+            float(perturber_mean_motion_rad_s),  # type: ignore[arg-type]
+            e=e[:, None],
+            i_rad=np.radians(i_deg)[None, :],
+            length_km=length_km,
+        )
+    else:
+        a = solve(
+            family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km
+        )[..., 0]
     ds = xr.Dataset(
         {
             "a_km": (("e", "i_deg"), a),
             "periapsis_alt_km": (("e", "i_deg"), a * (1 - e[:, None]) - model.radius_km),
         },
         coords={"e": e, "i_deg": i_deg},
-        attrs={**_attrs(model, family), "length_km": float(length_km)},
+        attrs={
+            **_attrs(model, family),
+            "length_km": float(length_km),
+            **_order_attrs(order, perturber_mean_motion_rad_s),
+        },
     )
     ds["impact"] = (
         ("e", "i_deg"),
-        _impact_only(family, model, length_km, e, i_deg) & ~np.isfinite(a),
+        _impact_only(family, model, length_km, e, i_deg, n_p=perturber_mean_motion_rad_s)
+        & ~np.isfinite(a),
     )
     ds["impact"].attrs.update(
         units="1",
@@ -86,34 +134,64 @@ def locus_fixed_length(
 
 
 def _impact_only(
-    family: str, model: SecularModel, length_km: float, e, i_deg, n: int = 48
+    family: str, model: SecularModel, length_km: float, e, i_deg, n: int = 48, n_p=None
 ) -> np.ndarray:
     """(e, i) mask: the family equation has a root a in (R, R / (1 - e)], i.e. a frozen orbit
-    whose periapsis lies below the surface (sign change of :func:`.families.residual` on n points)."""
+    whose periapsis lies below the surface (sign change of :func:`.families.residual` on n points;
+    with ``n_p`` given, of the second-order condition)."""
     R = model.radius_km
     e = np.asarray(e, float)
     hi = R / np.maximum(1 - e, 1e-12)
     u = np.linspace(0.0, 1.0, n)[:, None, None]
     a = R * (1 + 1e-9) + u * (hi - R * (1 + 1e-9))[None, :, None]
-    f = residual(
-        family,
-        model,
-        a,
-        e[None, :, None],
-        np.radians(np.asarray(i_deg, float))[None, None, :],
-        length_km,
-    )
+    i_rad = np.radians(np.asarray(i_deg, float))[None, None, :]
+    if n_p is not None:
+        from .second_order import condition_second_order
+
+        with np.errstate(all="ignore"):  # i = 0, pi: (S5) has sin i below (NaN: no sign change)
+            f = condition_second_order(family, model, n_p, a, e[None, :, None], i_rad, length_km)
+    else:
+        f = residual(family, model, a, e[None, :, None], i_rad, length_km)
     return np.any(np.sign(f[1:]) * np.sign(f[:-1]) < 0, axis=0) & (e[:, None] > 0)
 
 
-def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=None) -> xr.Dataset:
-    """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit)."""
+def locus_fixed_a(
+    family: str,
+    model: SecularModel,
+    a_km: float,
+    e=None,
+    i_deg=None,
+    *,
+    order: int = 1,
+    perturber_mean_motion_rad_s: float | None = None,
+) -> xr.Dataset:
+    """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit).
+
+    ``order=2`` (needs n_p [rad/s]): the second-order model's L, exact (the condition is linear
+    in L^2, :func:`tetherdyn.frozen.second_order.solve_length_second_order`)."""
+    _check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
-    L = solve(family, model, a_km=a_km, e=e[:, None], i_rad=np.radians(i_deg)[None, :])[..., 0]
+    if order == 2:
+        from .second_order import solve_length_second_order
+
+        L = solve_length_second_order(
+            family,
+            model,
+            float(perturber_mean_motion_rad_s),  # type: ignore[arg-type]
+            a_km=a_km,
+            e=e[:, None],
+            i_rad=np.radians(i_deg)[None, :],
+        )
+    else:
+        L = solve(family, model, a_km=a_km, e=e[:, None], i_rad=np.radians(i_deg)[None, :])[..., 0]
     ds = xr.Dataset(
         {"length_km": (("e", "i_deg"), L)},
         coords={"e": e, "i_deg": i_deg},
-        attrs={**_attrs(model, family), "a_km": float(a_km)},
+        attrs={
+            **_attrs(model, family),
+            "a_km": float(a_km),
+            **_order_attrs(order, perturber_mean_motion_rad_s),
+        },
     )
     ds["length_km"].attrs.update(units="km", long_name="tether length")
     ds["i_deg"].attrs.update(units="deg", long_name="inclination")

@@ -74,13 +74,17 @@ import numpy as np
 from .families import SecularModel, family_argp_rad, solve
 
 __all__ = [
+    "E_MIN",
     "brown_coefficient",
+    "condition_second_order",
     "inclination_locus",
     "second_order_potential",
     "second_order_partials_ns",
     "second_order_rates",
     "second_order_rates_ns",
+    "solve_a_second_order",
     "solve_i_second_order",
+    "solve_length_second_order",
     "triply_to_doubly",
 ]
 
@@ -207,6 +211,97 @@ def solve_i_second_order(
             i0, f0, i1 = i1, f1, i1 - step
         i = i1
     return np.where((i > 0) & (i < math.pi), i, np.nan)
+
+
+#: e -> 0 limit of the second-order condition ((S5) divides R2_e ~ e by e)
+E_MIN = 1e-9
+
+
+def condition_second_order(
+    family: str, model: SecularModel, n_p: float, a_km, e, i_rad, length_km, attitude="held"
+):
+    """d omega/dt [rad/s] of the second-order model on the family ((L3) + (S5)); zero on its
+    frozen orbits; vectorised (e below :data:`E_MIN` is evaluated at E_MIN, the e -> 0 limit)."""
+    e = np.maximum(np.asarray(e, float), E_MIN)
+    a, i, L = (np.asarray(v, float) for v in (a_km, i_rad, length_km))
+    return _domega_dt(model, n_p, a, e, i, family_argp_rad(family), L, attitude)
+
+
+def solve_length_second_order(
+    family: str, model: SecularModel, n_p: float, *, a_km, e, i_rad, attitude: str = "held"
+) -> np.ndarray:
+    """Frozen tether length L [km] of the second-order model at (a, e, i); vectorised, exact.
+
+    The condition d omega/dt = 0 holds L only through the axis term, F0 + k L^2 = 0 (held and
+    orbit plane alike), so L^2 = -F0 / k from two evaluations. NaN where L^2 < 0, the periapsis
+    is below the surface or the inputs are out of range (as :func:`.families.solve`)."""
+    a, ee, i = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, i_rad)))
+    with np.errstate(all="ignore"):
+        f0 = condition_second_order(family, model, n_p, a, ee, i, 0.0, attitude)
+        k = condition_second_order(family, model, n_p, a, ee, i, 1.0, attitude) - f0
+        L2 = np.where(k != 0, -f0 / k, np.nan)
+        ok = (
+            np.isfinite(L2)
+            & (L2 >= 0)
+            & (a > model.radius_km)
+            & (ee >= 0)
+            & (ee < 1)
+            & (a * (1 - ee) > model.radius_km)
+            & (i >= 0)
+            & (i <= math.pi)
+        )
+        return np.where(ok, np.sqrt(np.abs(L2)), np.nan)
+
+
+def _a_coefficients(family, model, n_p, e, i, L, attitude):
+    """(c0, c1, c2) with a^3.5 d omega/dt = c0 + c1 u^5 + c2 u^6.5, u = a/R, exactly: the axis
+    term of (L3) scales as a^-3.5, the tide as a^1.5, Brown's (S5) as a^3 (:func:`_domega_dt`
+    split into its three parts at a = R)."""
+    R = model.radius_km
+    e = np.maximum(e, E_MIN)
+    w = family_argp_rad(family)
+    total = _domega_dt(model, n_p, R, e, i, w, L, attitude)
+    axis = _domega_dt(model.replace(perturber_mu_km3_s2=0.0), n_p, R, e, i, w, L, attitude)
+    brown = second_order_rates(model, n_p, R, e, i, w)[0]
+    return axis, total - axis - brown, brown
+
+
+def solve_a_second_order(
+    family: str,
+    model: SecularModel,
+    n_p: float,
+    *,
+    e,
+    i_rad,
+    length_km,
+    attitude: str = "held",
+) -> np.ndarray:
+    """Frozen semi-major axis a [km] of the second-order model at (e, i, L); vectorised.
+
+    With u = a/R the condition is g(u) = c0 + c1 u^5 + c2 u^6.5 = 0 exactly (axis, tide and
+    Brown terms, :func:`_a_coefficients`); g' = u^4 (5 c1 + 6.5 c2 u^1.5) vanishes at most once,
+    at u* = (-5 c1 / (6.5 c2))^(2/3), so g is monotone on (0, u*) and holds there at most one
+    root, the one that tends to the first-order root (c2 = 0) as the perturber weakens; the other
+    root (beyond u*, where the Brown term is as large as the tide) is not a frozen orbit of this
+    expansion. Found by vectorised bisection on (R/(1 - e), u*) where the first-order root
+    exists (:func:`.families.solve`); NaN elsewhere or where the periapsis is below the surface."""
+    from .families import _bisect
+
+    ee, i, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (e, i_rad, length_km)))
+    a1 = solve(family, model, e=ee, i_rad=i, length_km=L)[..., 0]
+    R = model.radius_km
+    with np.errstate(all="ignore"):
+        c0, c1, c2 = _a_coefficients(family, model, n_p, ee, i, L, attitude)
+        ustar = np.where(c1 * c2 < 0, np.abs(5 * c1 / (6.5 * c2)) ** (2 / 3), np.inf)
+        lo = 1.0 / np.maximum(1.0 - ee, 1e-300)
+        hi = np.minimum(ustar, 1e3 * np.maximum(a1 / R, lo))
+
+        def g(u):
+            return c0 + c1 * u**5 + c2 * u**6.5
+
+        has = np.isfinite(a1) & (hi > lo) & (np.sign(g(lo)) * np.sign(g(hi)) < 0)
+        u = _bisect(g, np.where(has, lo, 1.0), np.where(has, hi, 2.0), n_iter=80)
+    return np.where(has, u * R, np.nan)
 
 
 def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda_rad):

@@ -651,7 +651,8 @@ def fig3(out: str, quick: bool) -> dict:
 def fig5_6(out: str, quick: bool) -> dict:
     """Frozen-orbit loci for omega = 0 (Fig. 5) and omega = pi/2 (Fig. 6), fixed L and fixed a;
     the inclination ranges and the section V checks (one computation, ``inclination_ranges.nc``
-    and ``section_v.nc``)."""
+    and ``section_v.nc``). The maps drawn are the paper's first order; the second-order maps
+    (issue 8) are written beside them as data (``fig5_fixed_length_order2.nc``, ...)."""
     from ..plotting.loci import FAMILY_SYMBOL, plot_loci
 
     system = paper_system()
@@ -665,6 +666,9 @@ def fig5_6(out: str, quick: bool) -> dict:
         fl = locus_fixed_length(fam, model, FIG7["length_km"], e=e, i_deg=i_deg)
         fa = locus_fixed_a(fam, model, FIG7["a_over_R"] * R, e=e, i_deg=i_deg)
         so = _second_order_families(fam, model, system)
+        n_p = {"order": 2, "perturber_mean_motion_rad_s": system.perturber.mean_motion_rad_s}
+        fl2 = locus_fixed_length(fam, model, FIG7["length_km"], e=e, i_deg=i_deg, **n_p)
+        fa2 = locus_fixed_a(fam, model, FIG7["a_over_R"] * R, e=e, i_deg=i_deg, **n_p)
         png = os.path.join(out, f"fig{fig_no}.png")
         infos[os.path.basename(png)] = plot_loci(
             fl,
@@ -680,6 +684,8 @@ def fig5_6(out: str, quick: bool) -> dict:
             + _save(fl, out, f"fig{fig_no}_fixed_length")
             + _save(fa, out, f"fig{fig_no}_fixed_a")
             + _save(so, out, f"fig{fig_no}_second_order")
+            + _save(fl2, out, f"fig{fig_no}_fixed_length_order2")
+            + _save(fa2, out, f"fig{fig_no}_fixed_a_order2")
         )
     lengths = (0.0, 40.0, 160.0) if quick else SECTION_V_LENGTHS_KM
     n = 120 if quick else 300

@@ -139,7 +139,12 @@ def plot_loci(
         )
     cb = fig.colorbar(cs, ax=ax[0])
     cb.set_label(r"semi-major axis $a/R$")
-    ax[0].set_title(f"{sym}: fixed $L$ = {fixed_length.attrs['length_km']:g} km", fontsize=10)
+    order_tag = {1: "", 2: ", second-order map"}
+    tag_l = order_tag.get(int(fixed_length.attrs.get("order", 1)), "")
+    tag_a = order_tag.get(int(fixed_a.attrs.get("order", 1)), "")
+    ax[0].set_title(
+        f"{sym}: fixed $L$ = {fixed_length.attrs['length_km']:g} km{tag_l}", fontsize=10
+    )
     _legend(ax[0], r"impact limit: periapsis below the surface, $a(1-e) < R$", extra_l)
 
     a_R = float(fixed_a.attrs["a_km"]) / R
@@ -163,7 +168,7 @@ def plot_loci(
     cb2.set_label(r"tether length $L$ [km] (log scale)")
     ax[1].axhspan(e_lim, max(e2.max(), e_lim), color=_IMPACT_GREY, zorder=0.5)
     ax[1].axhline(e_lim, color="0.3", lw=0.8)
-    ax[1].set_title(f"{sym}: fixed $a$ = {a_R:g} R", fontsize=10)
+    ax[1].set_title(f"{sym}: fixed $a$ = {a_R:g} R{tag_a}", fontsize=10)
     _legend(ax[1], rf"impact limit: $e > 1 - R/a$ = {e_lim:.3g}", extra_a)
     for a_ in ax[:2]:
         a_.set_xlabel(r"inclination $i$ [deg]")
