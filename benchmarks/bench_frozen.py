@@ -131,7 +131,48 @@ def bench_second_order() -> None:
     )
 
 
+def bench_second_order_maps() -> None:
+    """Second-order maps' unknowns L (exact) and a (bisection), 10^5 points each; baseline: the
+    first-order closed forms of the same points, same run."""
+    from tetherdyn.frozen.second_order import solve_a_second_order, solve_length_second_order
+
+    system = system_preset("moon")
+    m = SecularModel.from_system(system)
+    n_p = system.perturber.mean_motion_rad_s
+    R = m.radius_km
+    rng = np.random.default_rng(4)
+    a = R * rng.uniform(1.5, 3.0, N)
+    e = rng.uniform(0.0, 0.3, N)
+    i = np.radians(rng.uniform(40.0, 62.0, N))
+    L = rng.uniform(0.0, 100.0, N)
+    solve_a_second_order("omega90", m, n_p, e=e[:10], i_rad=i[:10], length_km=L[:10])  # warm-up
+    for name, f2, f1 in (
+        (
+            "L",
+            lambda: solve_length_second_order("omega90", m, n_p, a_km=a, e=e, i_rad=i),
+            lambda: solve("omega90", m, a_km=a, e=e, i_rad=i),
+        ),
+        (
+            "a",
+            lambda: solve_a_second_order("omega90", m, n_p, e=e, i_rad=i, length_km=L),
+            lambda: solve("omega90", m, e=e, i_rad=i, length_km=L),
+        ),
+    ):
+        t0 = time.perf_counter()
+        x2 = f2()
+        t2 = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        f1()
+        t1 = time.perf_counter() - t0
+        print(
+            f"second-order map unknown {name}, {N} points ({int(np.isfinite(x2).sum())} found): "
+            f"{t2:.3f} s; first order {t1:.4f} s ({t2 / t1:.0f}x); target < 1 s: "
+            f"{'met' if t2 < 1 else 'NOT met'}"
+        )
+
+
 if __name__ == "__main__":
     main()
     bench_refined()
     bench_second_order()
+    bench_second_order_maps()

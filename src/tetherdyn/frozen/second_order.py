@@ -297,10 +297,11 @@ def solve_a_second_order(
         hi = np.minimum(ustar, 1e3 * np.maximum(a1 / R, lo))
 
         def g(u):
-            return c0 + c1 * u**5 + c2 * u**6.5
+            u5 = u * u * u * u * u
+            return c0 + u5 * (c1 + c2 * u * np.sqrt(u))
 
         has = np.isfinite(a1) & (hi > lo) & (np.sign(g(lo)) * np.sign(g(hi)) < 0)
-        u = _bisect(g, np.where(has, lo, 1.0), np.where(has, hi, 2.0), n_iter=80)
+        u = _bisect(g, np.where(has, lo, 1.0), np.where(has, hi, 2.0))
     return np.where(has, u * R, np.nan)
 
 
