@@ -39,6 +39,19 @@ j_z = eta cos i, e_z = e sin i sin omega and R2 = -K2, Lagrange's equations add 
     d omega/dt += (eta/(n a^2 e)) dR2/de - (cos i/(n a^2 eta sin i)) dR2/di                 (S5)
     dOmega/dt  += (1/(n a^2 eta sin i)) dR2/di
 
+Off the families the d/d omega partial of R2 does not vanish; in the non-singular variables
+xi = e cos omega, zeta = e sin omega (e^2 = xi^2 + zeta^2, e_z = zeta sin i) R2 = B2 j_z Q,
+Q = 1 - j_z^2 + 24 e^2 - 15 zeta^2 s^2, and (nothing divided by e)::
+
+    dR2/dxi   = B2 xi   [-(c/eta) Q + j_z (2 j_z c/eta + 48)]
+    dR2/dzeta = B2 zeta [-(c/eta) Q + j_z (2 j_z c/eta + 48 - 30 s^2)]                   (S7)
+    dR2/di    = B2 [-eta s Q + j_z (2 j_z eta s - 30 s c zeta^2)]
+
+enter Lagrange's equations (N1)-(N4) of :mod:`.secular` (:func:`second_order_rates_ns`; the
+lifetime maps at order 2, :mod:`.lifetime`). Off sin 2 omega = 0 they add, e.g.,
+de/dt = -(eta/(n a^2 e)) dR2/domega = 15 B2 eta j_z e s^2 sin 2 omega / (n a^2), i.e. (L1)
+times (9/8) (mu_p/rho_p^3) eta cos i / (n n_p).
+
 The mean elements of this model are the doubly-mean elements averaged over the perturber period
 (to first order the transformation (S2) has zero mean). The map between the two levels,
 
@@ -61,11 +74,17 @@ import numpy as np
 from .families import SecularModel, family_argp_rad, solve
 
 __all__ = [
+    "E_MIN",
     "brown_coefficient",
+    "condition_second_order",
     "inclination_locus",
     "second_order_potential",
+    "second_order_partials_ns",
     "second_order_rates",
+    "second_order_rates_ns",
+    "solve_a_second_order",
     "solve_i_second_order",
+    "solve_length_second_order",
     "triply_to_doubly",
 ]
 
@@ -106,6 +125,34 @@ def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad
     Ri = B2 * (-eta * s * Q + jz * (2 * jz * eta * s - 30 * ez * e * c * sw))
     na2 = np.sqrt(model.mu_km3_s2 * a)
     return eta / (na2 * e) * Re - c / (na2 * eta * s) * Ri, Ri / (na2 * eta * s)
+
+
+def second_order_partials_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad):
+    """(dR2/dxi, dR2/dzeta, dR2/di) [km^2/s^2] of R2 = -K2, eq. (S7) (analytic; checked against
+    complex-step derivatives of :func:`second_order_potential` in the tests)."""
+    a, x, z, i = (np.asarray(v, float) for v in (a_km, xi, zeta, i_rad))
+    B2 = brown_coefficient(model, n_p, a)
+    e2 = x * x + z * z
+    eta = np.sqrt(1 - e2)
+    c, s = np.cos(i), np.sin(i)
+    jz = eta * c
+    Q = 1 - jz * jz + 24 * e2 - 15 * z * z * s * s
+    common = -(c / eta) * Q + jz * (2 * jz * c / eta + 48)
+    Rx = B2 * x * common
+    Rz = B2 * z * (common - 30 * jz * s * s)
+    Ri = B2 * (-eta * s * Q + jz * (2 * jz * eta * s - 30 * s * c * z * z))
+    return Rx, Rz, Ri
+
+
+def second_order_rates_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad):
+    """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s] added by K2: Lagrange's
+    equations (N1)-(N4) of :mod:`.secular` with the partials (S7), valid off the families (the
+    d/d omega part included) and at e = 0. Add them to :func:`tetherdyn.frozen.secular.rates_ns`
+    for the second-order triply averaged model."""
+    from .secular import lagrange_ns
+
+    Rx, Rz, Ri = second_order_partials_ns(model, n_p, a_km, xi, zeta, i_rad)
+    return lagrange_ns(model.mu_km3_s2, a_km, xi, zeta, i_rad, Rx, Rz, Ri)
 
 
 def _domega_dt(model, n_p, a, e, i, w, L, attitude):
@@ -164,6 +211,98 @@ def solve_i_second_order(
             i0, f0, i1 = i1, f1, i1 - step
         i = i1
     return np.where((i > 0) & (i < math.pi), i, np.nan)
+
+
+#: e -> 0 limit of the second-order condition ((S5) divides R2_e ~ e by e)
+E_MIN = 1e-9
+
+
+def condition_second_order(
+    family: str, model: SecularModel, n_p: float, a_km, e, i_rad, length_km, attitude="held"
+):
+    """d omega/dt [rad/s] of the second-order model on the family ((L3) + (S5)); zero on its
+    frozen orbits; vectorised (e below :data:`E_MIN` is evaluated at E_MIN, the e -> 0 limit)."""
+    e = np.maximum(np.asarray(e, float), E_MIN)
+    a, i, L = (np.asarray(v, float) for v in (a_km, i_rad, length_km))
+    return _domega_dt(model, n_p, a, e, i, family_argp_rad(family), L, attitude)
+
+
+def solve_length_second_order(
+    family: str, model: SecularModel, n_p: float, *, a_km, e, i_rad, attitude: str = "held"
+) -> np.ndarray:
+    """Frozen tether length L [km] of the second-order model at (a, e, i); vectorised, exact.
+
+    The condition d omega/dt = 0 holds L only through the axis term, F0 + k L^2 = 0 (held and
+    orbit plane alike), so L^2 = -F0 / k from two evaluations. NaN where L^2 < 0, the periapsis
+    is below the surface or the inputs are out of range (as :func:`.families.solve`)."""
+    a, ee, i = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, i_rad)))
+    with np.errstate(all="ignore"):
+        f0 = condition_second_order(family, model, n_p, a, ee, i, 0.0, attitude)
+        k = condition_second_order(family, model, n_p, a, ee, i, 1.0, attitude) - f0
+        L2 = np.where(k != 0, -f0 / k, np.nan)
+        ok = (
+            np.isfinite(L2)
+            & (L2 >= 0)
+            & (a > model.radius_km)
+            & (ee >= 0)
+            & (ee < 1)
+            & (a * (1 - ee) > model.radius_km)
+            & (i >= 0)
+            & (i <= math.pi)
+        )
+        return np.where(ok, np.sqrt(np.abs(L2)), np.nan)
+
+
+def _a_coefficients(family, model, n_p, e, i, L, attitude):
+    """(c0, c1, c2) with a^3.5 d omega/dt = c0 + c1 u^5 + c2 u^6.5, u = a/R, exactly: the axis
+    term of (L3) scales as a^-3.5, the tide as a^1.5, Brown's (S5) as a^3 (:func:`_domega_dt`
+    split into its three parts at a = R)."""
+    R = model.radius_km
+    e = np.maximum(e, E_MIN)
+    w = family_argp_rad(family)
+    total = _domega_dt(model, n_p, R, e, i, w, L, attitude)
+    axis = _domega_dt(model.replace(perturber_mu_km3_s2=0.0), n_p, R, e, i, w, L, attitude)
+    brown = second_order_rates(model, n_p, R, e, i, w)[0]
+    return axis, total - axis - brown, brown
+
+
+def solve_a_second_order(
+    family: str,
+    model: SecularModel,
+    n_p: float,
+    *,
+    e,
+    i_rad,
+    length_km,
+    attitude: str = "held",
+) -> np.ndarray:
+    """Frozen semi-major axis a [km] of the second-order model at (e, i, L); vectorised.
+
+    With u = a/R the condition is g(u) = c0 + c1 u^5 + c2 u^6.5 = 0 exactly (axis, tide and
+    Brown terms, :func:`_a_coefficients`); g' = u^4 (5 c1 + 6.5 c2 u^1.5) vanishes at most once,
+    at u* = (-5 c1 / (6.5 c2))^(2/3), so g is monotone on (0, u*) and holds there at most one
+    root, the one that tends to the first-order root (c2 = 0) as the perturber weakens; the other
+    root (beyond u*, where the Brown term is as large as the tide) is not a frozen orbit of this
+    expansion. Found by vectorised bisection on (R/(1 - e), u*) where the first-order root
+    exists (:func:`.families.solve`); NaN elsewhere or where the periapsis is below the surface."""
+    from .families import _bisect
+
+    ee, i, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (e, i_rad, length_km)))
+    a1 = solve(family, model, e=ee, i_rad=i, length_km=L)[..., 0]
+    R = model.radius_km
+    with np.errstate(all="ignore"):
+        c0, c1, c2 = _a_coefficients(family, model, n_p, ee, i, L, attitude)
+        ustar = np.where(c1 * c2 < 0, np.abs(5 * c1 / (6.5 * c2)) ** (2 / 3), np.inf)
+        lo = 1.0 / np.maximum(1.0 - ee, 1e-300)
+        hi = np.minimum(ustar, 1e3 * np.maximum(a1 / R, lo))
+
+        def g(u):
+            u5 = u * u * u * u * u
+            return c0 + u5 * (c1 + c2 * u * np.sqrt(u))
+
+        has = np.isfinite(a1) & (hi > lo) & (np.sign(g(lo)) * np.sign(g(hi)) < 0)
+        u = _bisect(g, np.where(has, lo, 1.0), np.where(has, hi, 2.0))
+    return np.where(has, u * R, np.nan)
 
 
 def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda_rad):
