@@ -179,3 +179,111 @@ def test_every_public_object_has_a_docstring():
             ):
                 missing.append(f"{info.name}.{name}")
     assert not missing, f"public objects without a docstring: {missing}"
+
+
+# --- numpydoc sections (issue 13; the decision is in docs/decisions.md, "numpydoc docstrings") ---
+
+#: pydoclint codes enforced on every public function, method and class: every argument named in
+#: ``Parameters`` with a type, in signature order (101-104, 109, 110); ``Returns`` exactly when
+#: something is returned (201, 202); ``Yields`` for generators (402, 403); ``Raises`` naming the
+#: exceptions the body raises (501-503). Not enforced: docstring types equal to the annotation
+#: (105, 203: the core's formulas take floats, arrays and heyoka expressions alike and are not
+#: annotated) and annotations on every argument (106, 107).
+NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 502, 503}
+
+#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet: NOT checked
+#: by the rule above until they leave this list (only a docstring is required there). Shrink it,
+#: never grow it: a new module is written to the rule from the start.
+NUMPYDOC_NOT_YET = {
+    "__init__.py", "aem.py", "attitude.py", "averaged/__init__.py", "averaged/closed_forms.py",
+    "averaged/compiled_quadrature.py", "averaged/engine.py", "averaged/equations.py",
+    "averaged/mean_osculating.py", "averaged/propagators.py", "averaged/real_perturbers.py",
+    "averaged/second_order.py", "bodies.py", "cli/__init__.py", "cli/errors.py",
+    "cli/explore_cmd.py", "cli/frozen_cmd.py", "cli/frozen_refine.py", "cli/lifetime_real_cmd.py",
+    "cli/options.py", "cli/paper_cmd.py", "cli/plot_cmd.py", "cli/precession_cmd.py",
+    "cli/presets_cmd.py", "cli/propagate_cmd.py", "cli/sweep_cmd.py", "elements.py",
+    "ephemeris.py", "epochs.py", "explore.py", "frames.py", "frozen/design.py",
+    "frozen/families.py", "frozen/fig7.py", "frozen/finder.py", "frozen/flyable.py",
+    "frozen/lifetime.py", "frozen/lifetime_real.py", "frozen/loci.py", "frozen/nominal_real.py",
+    "frozen/orbit_plane.py", "frozen/periodic.py", "frozen/second_order.py", "frozen/secular.py",
+    "frozen/stability.py", "frozen/window.py", "full_model.py", "gravity.py", "gravity_field.py",
+    "interrupts.py", "models.py", "moon_orientation.py", "ncio.py", "oem.py", "options.py",
+    "output_paths.py", "outputs.py", "paper/cases.py", "paper/figures.py",
+    "paper/second_order_series.py", "perturber_elements.py", "plotting/__init__.py",
+    "plotting/loci.py", "plotting/run.py", "precession.py", "progress.py", "propagator.py",
+    "runner.py", "scenario.py", "state_input.py", "sweep.py", "terminations.py", "tether.py",
+    "tether_loads.py", "trajectory.py", "trajectory_csv.py", "trajectory_netcdf.py",
+    "validation.py",
+}  # fmt: skip
+
+#: physics modules: each public function also names the equation or source it implements in a
+#: ``References`` section (a paper equation, a textbook page, a section of docs/physics.md)
+PHYSICS_MODULES = {
+    "elements.py", "attitude.py", "gravity.py", "tether.py", "tether_loads.py", "bodies.py",
+    "frames.py", "epochs.py", "moon_orientation.py", "gravity_field.py", "precession.py",
+    "full_model.py",
+}  # fmt: skip
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "tetherdyn"
+
+
+def _public_modules() -> list[str]:
+    return sorted(
+        rel
+        for rel in (p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py"))
+        if not any(part.startswith("_") and part != "__init__.py" for part in rel.split("/"))
+    )
+
+
+def _public_defs(tree):
+    """(line, node) of the module's public functions and classes and their public methods."""
+    import ast
+
+    out = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef | ast.ClassDef) and not node.name.startswith("_"):
+            out.append(node)
+            if isinstance(node, ast.ClassDef):
+                out += [
+                    m
+                    for m in node.body
+                    if isinstance(m, ast.FunctionDef)
+                    and (not m.name.startswith("_") or m.name == "__init__")
+                ]
+    return {n.lineno: n for n in out}
+
+
+def test_not_yet_list_names_real_modules():
+    assert NUMPYDOC_NOT_YET <= set(_public_modules())
+    assert PHYSICS_MODULES <= set(_public_modules())
+
+
+@pytest.mark.parametrize(
+    "rel", [m for m in _public_modules() if m not in NUMPYDOC_NOT_YET], ids=str
+)
+def test_numpydoc_sections(rel):
+    """pydoclint (numpy style) on the public objects of one module, the codes above enforced."""
+    import ast
+
+    visitor_mod = pytest.importorskip("pydoclint.visitor")
+    tree = ast.parse((SRC / rel).read_text(encoding="utf-8"))
+    defs = _public_defs(tree)
+    v = visitor_mod.Visitor(
+        style="numpy", skipCheckingShortDocstrings=False, checkClassAttributes=False
+    )
+    v.visit(tree)
+    bad = [
+        f"{rel}:{x.line}: {x.fullErrorCode} {x.msg}"
+        for x in v.violations
+        if x.code in NUMPYDOC_CODES and x.line in defs
+    ]
+    if rel in PHYSICS_MODULES:
+        for line, node in defs.items():
+            doc = ast.get_docstring(node) or ""
+            if (
+                node in tree.body
+                and isinstance(node, ast.FunctionDef)
+                and ("References\n----------" not in doc)
+            ):
+                bad.append(f"{rel}:{line}: {node.name} has no References section")
+    assert not bad, "numpydoc sections missing:\n" + "\n".join(bad)

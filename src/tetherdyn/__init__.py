@@ -8,9 +8,8 @@ from typing import TYPE_CHECKING
 
 from .errors import InputError, TetherdynError
 
-if TYPE_CHECKING:  # names of the annotations below, for type checkers (imported lazily at run time)
-    from .bodies import System
-    from .tether import Tether
+if TYPE_CHECKING:  # the lazy names below, for type checkers (imported on first use at run time)
+    from .averaged.propagators import make_averaged_propagator
     from .trajectory import Trajectory
 
 # The public names are imported on first use (PEP 562), so that ``import tetherdyn.cli`` is
@@ -30,6 +29,8 @@ _LAZY = {
     "output_grid": "propagator",
     "Tether": "tether",
     "Trajectory": "trajectory",
+    # defined once, in tetherdyn.averaged.propagators (this door restates no signature)
+    "make_averaged_propagator": "averaged.propagators",
 }
 
 
@@ -41,21 +42,6 @@ def __getattr__(name: str):
         globals()[name] = value
         return value
     raise AttributeError(f"module 'tetherdyn' has no attribute {name!r}")
-
-
-def make_averaged_propagator(
-    model: str,
-    system: "System",
-    tether: "Tether",
-    rtol: float = 1e-10,
-    attitude: str = "free",
-    **kw,
-):
-    """Spin-, orbit- or perturber-averaged propagator (same interface as :class:`FullPropagator`);
-    see :mod:`tetherdyn.averaged`."""
-    from .averaged import make_averaged_propagator as _make
-
-    return _make(model, system, tether, rtol=rtol, attitude=attitude, **kw)
 
 
 def load_scenario(path):

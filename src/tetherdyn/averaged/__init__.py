@@ -12,22 +12,24 @@ The runner calls :func:`make_averaged_propagator` and :func:`osculating_to_mean`
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the lazy names below, for type checkers
+    from .mean_osculating import osculating_to_mean
+    from .propagators import make_averaged_propagator
+
 __all__ = ["make_averaged_propagator", "osculating_to_mean"]
 
-
-def make_averaged_propagator(
-    model: str, system, tether, rtol: float = 1e-10, attitude: str = "free", **kw
-):
-    """Propagator for ``model`` in ``"spin-averaged" | "orbit-averaged" | "perturber-averaged"``
-    (extra keywords: ``frozen_elements``, ``method``, ``averaging_order``; see :mod:`.propagators`)."""
-    from .propagators import make_averaged_propagator as _make
-
-    return _make(model, system, tether, rtol=rtol, attitude=attitude, **kw)
+# Each door is defined once, in the module named here, and imported on first use (PEP 562), so
+# that importing a light submodule (closed forms, second order) loads no heyoka propagator.
+_LAZY = {"make_averaged_propagator": "propagators", "osculating_to_mean": "mean_osculating"}
 
 
-def osculating_to_mean(model: str, system, tether, state0, averaging_order: int = 1):
-    """Mean initial state of ``model`` from an osculating :class:`~tetherdyn.propagator.InitialState`
-    (``averaging_order = 2``: second-order mean attitude and spin rate, :mod:`.second_order`)."""
-    from .mean_osculating import osculating_to_mean as _o2m
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
 
-    return _o2m(model, system, tether, state0, averaging_order=averaging_order)
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
