@@ -41,7 +41,33 @@ ANGLE_EPS = 1e-11
 
 
 def solve_kepler(M, e, tol: float = 1e-15, maxiter: int = 50):
-    """Eccentric anomaly E from M = E - e sin E (vectorised Newton-Raphson, e < 1)."""
+    """Eccentric anomaly from the mean anomaly: solve Kepler's equation M = E - e sin E.
+
+    Vectorised Newton-Raphson from Danby's starter E0 = M + 0.85 e sign(sin M), which
+    converges for every elliptic orbit; M is reduced to [-pi, pi) for the iteration and the
+    whole turns are added back, so E and M share their number of revolutions.
+
+    Parameters
+    ----------
+    M : float or numpy.ndarray
+        Mean anomaly (rad), any real value.
+    e : float or numpy.ndarray
+        Eccentricity (-), 0 <= e < 1, broadcast against ``M``.
+    tol : float
+        Stop when every Newton step is below ``tol (1 + |E|)`` (rad).
+    maxiter : int
+        Largest number of Newton steps.
+
+    Returns
+    -------
+    numpy.ndarray
+        Eccentric anomaly E (rad), shape of ``M`` and ``e`` broadcast.
+
+    References
+    ----------
+    Danby, Fundamentals of Celestial Mechanics, 2nd ed. (1988), sec. 6.6 (starter);
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., Algorithm 2 (KepEqtnE).
+    """
     M = np.asarray(M, float)
     e = np.asarray(e, float)
     Mr = np.remainder(M + np.pi, 2 * np.pi) - np.pi
@@ -56,14 +82,50 @@ def solve_kepler(M, e, tol: float = 1e-15, maxiter: int = 50):
 
 
 def true_from_mean(M, e):
-    """True anomaly nu from mean anomaly M [rad]."""
+    """True anomaly from the mean anomaly (through Kepler's equation).
+
+    Parameters
+    ----------
+    M : float or numpy.ndarray
+        Mean anomaly (rad).
+    e : float or numpy.ndarray
+        Eccentricity (-), 0 <= e < 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        True anomaly nu (rad), on the same revolution as ``M``, in (-pi, pi] per turn.
+
+    References
+    ----------
+    tan(nu/2) = sqrt((1 + e)/(1 - e)) tan(E/2): Vallado, Fundamentals of Astrodynamics and
+    Applications, 4th ed., eq. 2-14; docs/physics.md section 0.
+    """
     E = solve_kepler(M, e)
     e = np.asarray(e, float)
     return 2 * np.arctan2(np.sqrt(1 + e) * np.sin(E / 2), np.sqrt(1 - e) * np.cos(E / 2))
 
 
 def mean_from_true(nu, e):
-    """Mean anomaly M from true anomaly nu [rad]."""
+    """Mean anomaly from the true anomaly.
+
+    Parameters
+    ----------
+    nu : float or numpy.ndarray
+        True anomaly (rad).
+    e : float or numpy.ndarray
+        Eccentricity (-), 0 <= e < 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        Mean anomaly M = E - e sin E (rad), E in (-pi, pi].
+
+    References
+    ----------
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., eqs. 2-14 and 2-4
+    (Kepler's equation); docs/physics.md section 0.
+    """
     nu = np.asarray(nu, float)
     e = np.asarray(e, float)
     E = 2 * np.arctan2(np.sqrt(1 - e) * np.sin(nu / 2), np.sqrt(1 + e) * np.cos(nu / 2))
@@ -71,7 +133,29 @@ def mean_from_true(nu, e):
 
 
 def validate_elements(a_km: float, e: float, i_rad: float, radius_km: float | None = None) -> None:
-    """Raise :class:`InputError` for non-elliptic, non-finite or sub-surface orbits."""
+    """Check that an orbit is elliptic, finite and clears the surface.
+
+    Parameters
+    ----------
+    a_km : float
+        Semi-major axis (km), > 0.
+    e : float
+        Eccentricity (-), 0 <= e < 1.
+    i_rad : float
+        Inclination (rad), in [0, pi].
+    radius_km : float | None
+        Radius of the primary (km); the periapsis a (1 - e) must lie above it. None: not checked.
+
+    Raises
+    ------
+    InputError
+        For a non-finite element, a <= 0, e outside [0, 1), i outside [0, 180] deg or a periapsis
+        at or below ``radius_km``.
+
+    References
+    ----------
+    Elliptic orbits only: the conventions of docs/physics.md section 0.
+    """
     for name, v in (("a_km", a_km), ("e", e), ("i", i_rad)):
         if not np.isfinite(v):
             raise InputError(f"orbit element {name} must be a finite number, got {v!r}")
@@ -97,7 +181,38 @@ def _pqw_basis(i, raan, argp):
 
 
 def kepler_to_cartesian(a, e, i, raan, argp, M, mu: float):
-    """Cartesian (r [km], v [km/s]) from Keplerian elements; vectorised, shapes (..., 3)."""
+    """Cartesian state from Keplerian elements, vectorised.
+
+    Parameters
+    ----------
+    a : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-), 0 <= e < 1.
+    i : float or numpy.ndarray
+        Inclination (rad).
+    raan : float or numpy.ndarray
+        Right ascension of the ascending node (rad); from +x when i = 0.
+    argp : float or numpy.ndarray
+        Argument of periapsis (rad); from the node when e = 0.
+    M : float or numpy.ndarray
+        Mean anomaly (rad).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+
+    Returns
+    -------
+    r : numpy.ndarray
+        Position (km), shape (..., 3) of the broadcast elements.
+    v : numpy.ndarray
+        Velocity (km/s), same shape.
+
+    References
+    ----------
+    Perifocal position a (cos E - e, sqrt(1 - e^2) sin E) and its rate, rotated by the P, Q
+    vectors: Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., Algorithm 10
+    (COE2RV), written with E instead of nu; docs/physics.md section 0.
+    """
     a, e, i, raan, argp, M = (np.asarray(x, float) for x in (a, e, i, raan, argp, M))
     E = solve_kepler(M, e)
     cE, sE = np.cos(E), np.sin(E)
@@ -114,8 +229,29 @@ def kepler_to_cartesian(a, e, i, raan, argp, M, mu: float):
 
 
 def milankovitch(r, v, mu: float):
-    """Milankovitch vectors: specific angular momentum H = r x v [km^2/s] and
-    eccentricity vector e = v x H / mu - r/|r|; shapes (..., 3)."""
+    """Milankovitch vectors of a Cartesian state, vectorised.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Position (km), shape (..., 3).
+    v : numpy.ndarray
+        Velocity (km/s), shape (..., 3).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+
+    Returns
+    -------
+    H : numpy.ndarray
+        Specific angular momentum r x v (km^2/s), shape (..., 3).
+    ev : numpy.ndarray
+        Eccentricity vector v x H / mu - r/|r| (-), shape (..., 3).
+
+    References
+    ----------
+    Rosengren and Scheeres, Celest. Mech. Dyn. Astr. 118 (2014), 197-220 (Milankovitch elements);
+    docs/physics.md section 0.
+    """
     r = np.asarray(r, float)
     v = np.asarray(v, float)
     H = np.cross(r, v)
@@ -124,10 +260,39 @@ def milankovitch(r, v, mu: float):
 
 
 def cartesian_to_kepler(r, v, mu: float):
-    """Osculating (a, e, i, raan, argp, M) from Cartesian state; vectorised.
+    """Osculating Keplerian elements of a Cartesian state, vectorised.
 
-    Uses the Milankovitch vectors and atan2 throughout, with the conventions of
-    the module docstring at e -> 0 and i -> 0. Angles in [0, 2 pi).
+    Uses the Milankovitch vectors and atan2 throughout, with the conventions of the module
+    docstring at e -> 0 (argp = 0, M from the node) and i -> 0 (raan = 0, angles from +x).
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Position (km), shape (..., 3).
+    v : numpy.ndarray
+        Velocity (km/s), shape (..., 3).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+
+    Returns
+    -------
+    a : numpy.ndarray
+        Semi-major axis (km), from the vis-viva equation.
+    e : numpy.ndarray
+        Eccentricity (-).
+    i : numpy.ndarray
+        Inclination (rad), in [0, pi].
+    raan : numpy.ndarray
+        Right ascension of the ascending node (rad), in [0, 2 pi).
+    argp : numpy.ndarray
+        Argument of periapsis (rad), in [0, 2 pi).
+    M : numpy.ndarray
+        Mean anomaly (rad), in [0, 2 pi).
+
+    References
+    ----------
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., Algorithm 9 (RV2COE), with
+    atan2 in place of arccos; docs/physics.md section 0.
     """
     r = np.asarray(r, float)
     v = np.asarray(v, float)
@@ -172,10 +337,30 @@ def cartesian_to_kepler(r, v, mu: float):
 
 # ----------------------------------------------------------------------------- Milankovitch form
 def in_plane_basis(k: np.ndarray, evec: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Orthonormal (P, Q) spanning the plane normal to the unit vector k (..., 3).
+    """Orthonormal basis (P, Q) of the plane normal to a unit vector.
 
-    P is along ``evec`` where |evec| > 0, otherwise the projection of +x (or +y when
-    |k_x| >= 0.9) on the plane; Q = k x P.
+    P is along ``evec`` where |evec| > 0, otherwise the projection on the plane of +x (or of +y
+    when |k_x| >= 0.9); Q = k x P.
+
+    Parameters
+    ----------
+    k : numpy.ndarray
+        Unit normal of the plane (-), shape (..., 3).
+    evec : numpy.ndarray | None
+        Direction wanted for P (any length, e.g. the eccentricity vector), shape (..., 3);
+        None: the projected axis.
+
+    Returns
+    -------
+    P : numpy.ndarray
+        Unit vector in the plane (-), shape (..., 3).
+    Q : numpy.ndarray
+        Unit vector k x P (-), shape (..., 3).
+
+    References
+    ----------
+    The reference direction of circular orbits in this module's singular-case conventions;
+    docs/physics.md section 0.
     """
     k = np.asarray(k, float)
     ref = np.where((np.abs(k[..., :1]) < 0.9), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
@@ -189,11 +374,34 @@ def in_plane_basis(k: np.ndarray, evec: np.ndarray | None = None) -> tuple[np.nd
 
 
 def milankovitch_mean_anomaly(r, v, mu: float) -> tuple[np.ndarray, np.ndarray, float]:
-    """(H [km^2/s], e, M [rad]) of one Cartesian state (r [km], v [km/s]), shapes (3,).
+    """Milankovitch vectors and mean anomaly of one Cartesian state.
 
-    M is measured from the periapsis (the eccentricity vector); for e < ``ECC_EPS`` from
-    the reference direction of :func:`in_plane_basis` -- the conventions of
-    :func:`cartesian_from_milankovitch`, so the round trip is exact. M in [0, 2 pi).
+    M is measured from the periapsis (the eccentricity vector); for e < ``ECC_EPS`` from the
+    reference direction of :func:`in_plane_basis` -- the conventions of
+    :func:`cartesian_from_milankovitch`, so the round trip is exact.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Position (km), shape (3,).
+    v : numpy.ndarray
+        Velocity (km/s), shape (3,).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+
+    Returns
+    -------
+    H : numpy.ndarray
+        Specific angular momentum (km^2/s), shape (3,).
+    ev : numpy.ndarray
+        Eccentricity vector (-), shape (3,).
+    M : float
+        Mean anomaly (rad), in [0, 2 pi).
+
+    References
+    ----------
+    E = atan2(r.v / sqrt(mu a), 1 - r/a), M = E - e sin E: Vallado, Fundamentals of
+    Astrodynamics and Applications, 4th ed., sec. 2.2; docs/physics.md section 0.
     """
     r, v = np.asarray(r, float), np.asarray(v, float)
     H = np.cross(r, v)
@@ -211,10 +419,32 @@ def milankovitch_mean_anomaly(r, v, mu: float) -> tuple[np.ndarray, np.ndarray, 
 
 
 def elements_from_milankovitch(H, ev, M, mu: float) -> dict[str, np.ndarray]:
-    """Keplerian elements (a, e, i, raan, argp, M) [km, rad] of (N, 3) Milankovitch vectors.
+    """Keplerian elements of Milankovitch vectors and mean anomalies (N states).
 
     Node 0 for equatorial orbits (argp then from +x, i < ``ANGLE_EPS``), argp 0 for
     e < ``ECC_EPS`` (the module's conventions); a = |H|^2 / (mu (1 - e^2)).
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Specific angular momentum (km^2/s), shape (N, 3).
+    ev : numpy.ndarray
+        Eccentricity vector (-), shape (N, 3).
+    M : numpy.ndarray
+        Mean anomaly (rad), shape (N,).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+
+    Returns
+    -------
+    dict[str, numpy.ndarray]
+        ``"a"`` (km), ``"e"`` (-), ``"i"``, ``"raan"``, ``"argp"``, ``"M"`` (rad, angles in
+        [0, 2 pi) and i in [0, pi]), each of shape (N,).
+
+    References
+    ----------
+    Rosengren and Scheeres, Celest. Mech. Dyn. Astr. 118 (2014), 197-220; docs/physics.md
+    section 0.
     """
     Hn = np.linalg.norm(H, axis=1)
     en = np.linalg.norm(ev, axis=1)
@@ -238,10 +468,35 @@ def elements_from_milankovitch(H, ev, M, mu: float) -> dict[str, np.ndarray]:
 
 
 def cartesian_from_milankovitch(H, ev, M, mu: float, a=None):
-    """Cartesian (r [km], v [km/s]) of Milankovitch vectors and mean anomaly; vectorised (N, 3).
+    """Cartesian state of Milankovitch vectors and mean anomalies, vectorised over N states.
 
-    ``a`` [km] overrides |H|^2/(mu (1-e^2)) (the averaged models hold a constant); M is
-    measured from e, or for e <= ``ECC_EPS`` from the :func:`in_plane_basis` direction.
+    M is measured from e, or for e <= ``ECC_EPS`` from the :func:`in_plane_basis` direction.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Specific angular momentum (km^2/s), shape (3,) or (N, 3).
+    ev : numpy.ndarray
+        Eccentricity vector (-), shape (3,) or (N, 3).
+    M : float or numpy.ndarray
+        Mean anomaly (rad), scalar or shape (N,).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float, numpy.ndarray or None
+        Semi-major axis (km) overriding |H|^2 / (mu (1 - e^2)) (the averaged models hold a
+        constant); None: from H and e.
+
+    Returns
+    -------
+    r : numpy.ndarray
+        Position (km), shape (N, 3).
+    v : numpy.ndarray
+        Velocity (km/s), shape (N, 3).
+
+    References
+    ----------
+    Perifocal state in the (P, Q) basis, as :func:`kepler_to_cartesian`: Vallado, Fundamentals of
+    Astrodynamics and Applications, 4th ed., Algorithm 10; docs/physics.md section 0.
     """
     H, ev, M = np.atleast_2d(H), np.atleast_2d(ev), np.atleast_1d(M)
     Hn = np.linalg.norm(H, axis=-1, keepdims=True)
