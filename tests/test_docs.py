@@ -197,7 +197,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 502, 50
 NUMPYDOC_NOT_YET = {
     "__init__.py",
     "aem.py",
-    "attitude.py",
     "averaged/__init__.py",
     "averaged/closed_forms.py",
     "averaged/compiled_quadrature.py",
@@ -241,7 +240,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/stability.py",
     "frozen/window.py",
     "full_model.py",
-    "gravity.py",
     "gravity_field.py",
     "interrupts.py",
     "models.py",
@@ -266,8 +264,6 @@ NUMPYDOC_NOT_YET = {
     "state_input.py",
     "sweep.py",
     "terminations.py",
-    "tether.py",
-    "tether_loads.py",
     "trajectory.py",
     "trajectory_csv.py",
     "trajectory_netcdf.py",
@@ -320,7 +316,8 @@ def test_not_yet_list_names_real_modules():
     "rel", [m for m in _public_modules() if m not in NUMPYDOC_NOT_YET], ids=str
 )
 def test_numpydoc_sections(rel):
-    """pydoclint (numpy style) on the public objects of one module, the codes above enforced."""
+    """pydoclint (numpy style) on the public objects of one module, the codes above enforced;
+    every public method has a docstring too (pydoclint skips those without one)."""
     import ast
 
     visitor_mod = pytest.importorskip("pydoclint.visitor")
@@ -334,6 +331,11 @@ def test_numpydoc_sections(rel):
         f"{rel}:{x.line}: {x.fullErrorCode} {x.msg}"
         for x in v.violations
         if x.code in NUMPYDOC_CODES and x.line in defs
+    ]
+    bad += [
+        f"{rel}:{ln}: {n.name} has no docstring"
+        for ln, n in defs.items()
+        if not ast.get_docstring(n)
     ]
     if rel in PHYSICS_MODULES:
         for line, node in defs.items():

@@ -41,12 +41,49 @@ def _rz(a):
 
 
 def rotation_matrix(phi1: float, phi2: float, phi3: float) -> np.ndarray:
-    """Body-to-inertial rotation R = Rx(phi1) Ry(phi2) Rz(phi3)."""
+    """Body-to-inertial rotation R = Rx(phi1) Ry(phi2) Rz(phi3).
+
+    Parameters
+    ----------
+    phi1 : float
+        First Tait-Bryan angle, about x (rad).
+    phi2 : float
+        Second, about the new y (rad).
+    phi3 : float
+        Third, about the new z = the spin axis (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        R (-), shape (3, 3); its columns are the body axes in the inertial frame.
+
+    References
+    ----------
+    PHYSICS.md 1 (the paper's phi1, phi2, phi3); docs/physics.md section 0.
+    """
     return _rx(phi1) @ _ry(phi2) @ _rz(phi3)
 
 
 def spin_axis(phi1, phi2) -> np.ndarray:
-    """h = (sin phi2, -sin phi1 cos phi2, cos phi1 cos phi2); vectorised, shape (..., 3)."""
+    """Spin axis h = R z_hat = (sin phi2, -sin phi1 cos phi2, cos phi1 cos phi2), vectorised.
+
+    Parameters
+    ----------
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        Unit vector h (-), shape (..., 3).
+
+    References
+    ----------
+    PHYSICS.md 1; paper eqs. (7)-(8) for its projections on the orbit normal; docs/physics.md
+    section 0.
+    """
     phi1, phi2 = np.asarray(phi1, float), np.asarray(phi2, float)
     return np.stack(
         [np.sin(phi2), -np.sin(phi1) * np.cos(phi2), np.cos(phi1) * np.cos(phi2)], axis=-1
@@ -54,21 +91,80 @@ def spin_axis(phi1, phi2) -> np.ndarray:
 
 
 def rod_direction(phi1: float, phi2: float, phi3: float) -> np.ndarray:
-    """u = R x_hat (unit vector from m1 to m2)."""
+    """Rod direction u = R x_hat (unit vector from m1 to m2).
+
+    Parameters
+    ----------
+    phi1 : float
+        First Tait-Bryan angle (rad).
+    phi2 : float
+        Second Tait-Bryan angle (rad).
+    phi3 : float
+        Third Tait-Bryan angle, the spin phase (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        Unit vector u (-), shape (3,).
+
+    References
+    ----------
+    PHYSICS.md 1; docs/physics.md section 0.
+    """
     return rotation_matrix(phi1, phi2, phi3)[:, 0]
 
 
 def rod_state(
     phi1: float, phi2: float, phi3: float, spin_rate_rad_s: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(u, w = du/dt) for a rod spinning at Omega_perp about h (w = Omega_perp h x u)."""
+    """Rod direction and rate for a rod spinning about h: (u, w = Omega_perp h x u).
+
+    Parameters
+    ----------
+    phi1 : float
+        First Tait-Bryan angle (rad).
+    phi2 : float
+        Second Tait-Bryan angle (rad).
+    phi3 : float
+        Third Tait-Bryan angle, the spin phase (rad).
+    spin_rate_rad_s : float
+        Spin rate Omega_perp (rad/s).
+
+    Returns
+    -------
+    u : numpy.ndarray
+        Unit vector along the rod (-), shape (3,).
+    w : numpy.ndarray
+        du/dt (1/s), shape (3,).
+
+    References
+    ----------
+    PHYSICS.md 1 (right-handed spin, du/dt = Omega_perp h x u); docs/physics.md section 0.
+    """
     R = rotation_matrix(phi1, phi2, phi3)
     u, h = R[:, 0], R[:, 2]
     return u, spin_rate_rad_s * np.cross(h, u)
 
 
 def spin_axis_angles(h) -> tuple[np.ndarray, np.ndarray]:
-    """(phi1, phi2) of a unit spin axis h (inverse of :func:`spin_axis`), shape (...)."""
+    """Tait-Bryan angles (phi1, phi2) of a spin axis (inverse of :func:`spin_axis`).
+
+    Parameters
+    ----------
+    h : numpy.ndarray
+        Spin axis (-), any length (normalised here), shape (..., 3).
+
+    Returns
+    -------
+    phi1 : numpy.ndarray
+        First angle atan2(-h_y, h_z) (rad), in (-pi, pi].
+    phi2 : numpy.ndarray
+        Second angle arcsin(h_x) (rad), in [-pi/2, pi/2].
+
+    References
+    ----------
+    PHYSICS.md 1; docs/physics.md section 0.
+    """
     h = np.asarray(h, float)
     h = h / np.linalg.norm(h, axis=-1, keepdims=True)
     phi2 = np.arcsin(np.clip(h[..., 0], -1.0, 1.0))
@@ -77,11 +173,33 @@ def spin_axis_angles(h) -> tuple[np.ndarray, np.ndarray]:
 
 
 def angles_from_vectors(u, w) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(phi1, phi2, phi3, Omega_perp) from rod direction u and its rate w = du/dt.
+    """Tait-Bryan angles and spin rate from the rod direction and its rate.
 
-    h = u x w / |u x w|; phi3 is the angle of u from the body x axis about h,
-    i.e. the third Tait-Bryan angle: with R12 = Rx(phi1) Ry(phi2),
-    ``u = R12 (cos phi3, sin phi3, 0)``. Vectorised over leading axes.
+    h = u x w / |u x w|; phi3 is the angle of u from the body x axis about h, i.e. the third
+    Tait-Bryan angle: with R12 = Rx(phi1) Ry(phi2), u = R12 (cos phi3, sin phi3, 0).
+    Vectorised over leading axes.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Rod direction (-), shape (..., 3).
+    w : numpy.ndarray
+        Its rate du/dt (1/s), shape (..., 3).
+
+    Returns
+    -------
+    phi1 : numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : numpy.ndarray
+        Second Tait-Bryan angle (rad).
+    phi3 : numpy.ndarray
+        Spin phase (rad), in (-pi, pi].
+    spin_rate : numpy.ndarray
+        Omega_perp = |u x w| / |u|^2 (rad/s).
+
+    References
+    ----------
+    PHYSICS.md 1; docs/physics.md section 0.
     """
     u = np.asarray(u, float)
     w = np.asarray(w, float)

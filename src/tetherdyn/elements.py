@@ -65,7 +65,7 @@ def solve_kepler(M, e, tol: float = 1e-15, maxiter: int = 50):
 
     References
     ----------
-    Danby, Fundamentals of Celestial Mechanics, 2nd ed. (1988), sec. 6.6 (starter);
+    Danby, Fundamentals of Celestial Mechanics, 2nd ed. (1988), ch. 6 (the starter);
     Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., Algorithm 2 (KepEqtnE).
     """
     M = np.asarray(M, float)
@@ -99,7 +99,7 @@ def true_from_mean(M, e):
     References
     ----------
     tan(nu/2) = sqrt((1 + e)/(1 - e)) tan(E/2): Vallado, Fundamentals of Astrodynamics and
-    Applications, 4th ed., eq. 2-14; docs/physics.md section 0.
+    Applications, 4th ed., ch. 2; docs/physics.md section 0.
     """
     E = solve_kepler(M, e)
     e = np.asarray(e, float)
@@ -123,8 +123,8 @@ def mean_from_true(nu, e):
 
     References
     ----------
-    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., eqs. 2-14 and 2-4
-    (Kepler's equation); docs/physics.md section 0.
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., ch. 2 (Kepler's
+    equation); docs/physics.md section 0.
     """
     nu = np.asarray(nu, float)
     e = np.asarray(e, float)

@@ -30,7 +30,28 @@ __all__ = [
 
 
 def legendre_polynomials(zeta, nmax: int):
-    """Lists [P_0..P_nmax] and [P'_0..P'_nmax] at zeta by the three-term recursion."""
+    """Legendre polynomials P_0..P_nmax and their derivatives by the three-term recursion.
+
+    Parameters
+    ----------
+    zeta : float, numpy.ndarray or heyoka.expression
+        Argument z/r (-), in [-1, 1].
+    nmax : int
+        Highest degree (>= 1).
+
+    Returns
+    -------
+    P : list
+        [P_0(zeta), ..., P_nmax(zeta)] (-).
+    dP : list
+        [P'_0(zeta), ..., P'_nmax(zeta)] (-).
+
+    References
+    ----------
+    n P_n = (2n - 1) zeta P_{n-1} - (n - 1) P_{n-2}, P'_n = zeta P'_{n-1} + n P_{n-1}:
+    Abramowitz and Stegun, Handbook of Mathematical Functions, chs. 8 and 22;
+    docs/physics.md section 2.
+    """
     P = [1.0 + 0.0 * zeta, zeta]
     dP = [0.0 * zeta, 1.0 + 0.0 * zeta]
     for n in range(2, nmax + 1):
@@ -40,7 +61,37 @@ def legendre_polynomials(zeta, nmax: int):
 
 
 def zonal_potential(x, y, z, mu, radius, zonal: Sequence, sqrt: Callable = np.sqrt):
-    """V(x, y, z) [km^2/s^2] of a zonal field with coefficients ``zonal = (J2, J3, ...)``."""
+    """Potential per unit mass of a zonal field of any degree.
+
+    V = -mu/r + sum_{n>=2} mu J_n R^n r^-(n+1) P_n(z/r).
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Position component along the primary's x axis (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Position component along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Position component along the spin axis z (km).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+    radius : float
+        Reference radius R of the coefficients (km).
+    zonal : Sequence
+        Unnormalised zonal coefficients (J2, J3, ...) (-).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        V (km^2/s^2).
+
+    References
+    ----------
+    PHYSICS.md 2; Montenbruck and Gill, Satellite Orbits (2000), sec. 3.2 (zonal terms);
+    docs/physics.md section 2.
+    """
     r2 = x * x + y * y + z * z
     r = sqrt(r2)
     inv_r = 1.0 / r
@@ -59,7 +110,36 @@ def zonal_potential(x, y, z, mu, radius, zonal: Sequence, sqrt: Callable = np.sq
 
 
 def zonal_acceleration(x, y, z, mu, radius, zonal: Sequence, sqrt: Callable = np.sqrt):
-    """g = -grad V of :func:`zonal_potential`; returns (gx, gy, gz) [km/s^2]."""
+    """Acceleration g = -grad V of :func:`zonal_potential`.
+
+    Uses grad r = x/r and grad zeta = (e_z - zeta x/r)/r, which stay regular at the poles.
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Position component along the primary's x axis (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Position component along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Position component along the spin axis z (km).
+    mu : float
+        Gravitational parameter of the primary (km^3/s^2).
+    radius : float
+        Reference radius R of the coefficients (km).
+    zonal : Sequence
+        Unnormalised zonal coefficients (J2, J3, ...) (-).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        (gx, gy, gz) (km/s^2).
+
+    References
+    ----------
+    PHYSICS.md 2; docs/physics.md section 2 (gradient of the zonal potential).
+    """
     r2 = x * x + y * y + z * z
     r = sqrt(r2)
     inv_r = 1.0 / r
@@ -90,10 +170,38 @@ def zonal_acceleration(x, y, z, mu, radius, zonal: Sequence, sqrt: Callable = np
 
 
 def tidal_potential(x, y, z, px, py, pz, mu_p, sqrt: Callable = np.sqrt):
-    """Perturber's tidal potential per unit mass at (x, y, z) for a perturber at (px, py, pz).
+    """Tidal potential per unit mass of a point-mass perturber (direct minus indirect term).
 
-    V_p = -mu_p (1/|x - rho| - x.rho/|rho|^3) (direct minus indirect term; the
-    constant -mu_p/|rho| is dropped).
+    V_p = -mu_p (1/|x - rho| - x.rho/|rho|^3); the constant -mu_p/|rho| is dropped.
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Position component of the field point along x (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Position component along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Position component along z (km).
+    px : float, numpy.ndarray or heyoka.expression
+        Perturber's position rho along x, from the primary's centre (km).
+    py : float, numpy.ndarray or heyoka.expression
+        Perturber's position along y (km).
+    pz : float, numpy.ndarray or heyoka.expression
+        Perturber's position along z (km).
+    mu_p : float
+        Gravitational parameter of the perturber (km^3/s^2).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        V_p (km^2/s^2).
+
+    References
+    ----------
+    Third-body perturbation in a frame centred on the primary: Montenbruck and Gill, Satellite
+    Orbits (2000), sec. 3.3; PHYSICS.md 2; docs/physics.md section 2.
     """
     dx, dy, dz = x - px, y - py, z - pz
     d = sqrt(dx * dx + dy * dy + dz * dz)
@@ -103,7 +211,37 @@ def tidal_potential(x, y, z, px, py, pz, mu_p, sqrt: Callable = np.sqrt):
 
 
 def tidal_acceleration(x, y, z, px, py, pz, mu_p, sqrt: Callable = np.sqrt):
-    """Perturber's tidal acceleration: -mu_p [(x - rho)/|x - rho|^3 + rho/|rho|^3]."""
+    """Tidal acceleration of a point-mass perturber: -mu_p [(x - rho)/|x - rho|^3 + rho/|rho|^3].
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Position component of the field point along x (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Position component along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Position component along z (km).
+    px : float, numpy.ndarray or heyoka.expression
+        Perturber's position rho along x, from the primary's centre (km).
+    py : float, numpy.ndarray or heyoka.expression
+        Perturber's position along y (km).
+    pz : float, numpy.ndarray or heyoka.expression
+        Perturber's position along z (km).
+    mu_p : float
+        Gravitational parameter of the perturber (km^3/s^2).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        (gx, gy, gz) (km/s^2).
+
+    References
+    ----------
+    Montenbruck and Gill, Satellite Orbits (2000), sec. 3.3 (direct and indirect terms);
+    PHYSICS.md 2; docs/physics.md section 2.
+    """
     dx, dy, dz = x - px, y - py, z - pz
     d2 = dx * dx + dy * dy + dz * dz
     d3 = d2 * sqrt(d2)

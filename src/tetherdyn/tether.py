@@ -55,7 +55,27 @@ class Tether:
     # ---------------------------------------------------------------- constructors
     @classmethod
     def from_period(cls, length_km: float, spin_period_s: float, **kw) -> Tether:
-        """Tether with spin period ``spin_period_s`` [s] (Omega_perp = 2 pi / period)."""
+        """Tether spinning with a given period (Omega_perp = 2 pi / period).
+
+        Parameters
+        ----------
+        length_km : float
+            Cable length L (km).
+        spin_period_s : float
+            Spin period 2 pi / Omega_perp (s), > 0.
+        **kw
+            The other fields of :class:`Tether` (``mass1_kg``, ``mass2_kg``, ``cable_mass_kg``).
+
+        Returns
+        -------
+        Tether
+            The tether, validated as by its constructor.
+
+        Raises
+        ------
+        InputError
+            For a non-finite or non-positive period (and, from the constructor, bad fields).
+        """
         if not (math.isfinite(spin_period_s) and spin_period_s > 0):
             raise InputError(
                 f"tether spin period must be a positive number, got {spin_period_s!r} s"
@@ -63,11 +83,24 @@ class Tether:
         return cls(length_km=length_km, spin_rate_rad_s=2 * math.pi / spin_period_s, **kw)
 
     def with_length(self, length_km: float) -> Tether:
+        """The same tether with another cable length (masses and spin rate kept).
+
+        Parameters
+        ----------
+        length_km : float
+            New cable length L (km).
+
+        Returns
+        -------
+        Tether
+            A new, validated tether.
+        """
         return replace(self, length_km=length_km)
 
     # ---------------------------------------------------------------- mass properties
     @property
     def spin_period_s(self) -> float:
+        """Spin period 2 pi / Omega_perp (s)."""
         return 2 * math.pi / self.spin_rate_rad_s
 
     @property
@@ -122,9 +155,14 @@ class Tether:
         return self.inertia_per_mass_km2 * self.spin_rate_rad_s
 
     def centrifugal_tension_n(self) -> tuple[float, float]:
-        """Cable tension at the two attachment points from the spin alone [N].
+        """Cable tension at the two attachment points from the spin alone.
 
-        T_j = m_j |s_j| Omega_perp^2 (km/s^2 * kg -> N with the factor 1e3).
+        T_j = m_j |s_j| Omega_perp^2, with the factor 1e3 from kg km/s^2 to N.
+
+        Returns
+        -------
+        tuple[float, float]
+            Tension at m1 and at m2 (N).
         """
         s1, s2 = self.end_offsets_km
         w2 = self.spin_rate_rad_s**2
@@ -134,13 +172,32 @@ class Tether:
     def mass_nodes(
         self, n_cable: int | None = None, r_min_km: float | None = None
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Mass nodes along the rod for force/torque integrals (PHYSICS.md 2).
+        """Mass nodes along the rod for the force and torque integrals (PHYSICS.md 2).
 
-        Returns ``(s_km, fraction)``: positions from the CoM and mass fractions
-        (summing to 1). The end masses are point nodes; the cable integral uses
-        ``n_cable`` Gauss-Legendre nodes (chosen by :func:`cable_nodes_needed`
-        when None, which needs ``r_min_km``). A massless cable gives only the
-        two end nodes.
+        The end masses are point nodes; the cable integral uses ``n_cable`` Gauss-Legendre nodes
+        (chosen by :func:`cable_nodes_needed` when None, which needs ``r_min_km``). A massless
+        cable gives only the two end nodes.
+
+        Parameters
+        ----------
+        n_cable : int | None
+            Gauss-Legendre nodes on the cable; None: the smallest count that reaches round-off
+            at distance ``r_min_km``.
+        r_min_km : float | None
+            Smallest distance from the primary's centre the rod comes to (km), used when
+            ``n_cable`` is None (typically the primary's radius).
+
+        Returns
+        -------
+        s_km : numpy.ndarray
+            Signed positions of the nodes from the CoM along u (km).
+        fraction : numpy.ndarray
+            Mass fraction m_j / M of each node (-), summing to 1.
+
+        Raises
+        ------
+        ValueError
+            If the cable has mass and neither ``n_cable`` nor ``r_min_km`` is given.
         """
         s1, s2 = self.end_offsets_km
         M = self.total_mass_kg
@@ -158,12 +215,35 @@ class Tether:
 
 
 def cable_nodes_needed(length_km: float, r_min_km: float, rtol: float = 1e-17) -> int:
-    """Gauss-Legendre nodes for the cable integral of ``g(r + s u)``.
+    """Gauss-Legendre nodes for the cable integral of g(r + s u).
 
-    ``g`` is analytic in ``s`` with radius of convergence ~ ``r``; an n-node rule is
-    exact to degree 2n-1, so its error is of order ``(L / (2 r))^(2n)`` relative.
-    Returns the smallest n (>= 2) with that bound below ``rtol``; the convergence
-    is verified in the test-suite.
+    g is analytic in s with radius of convergence ~ r; an n-node rule is exact to degree
+    2n - 1, so its relative error is of order (L / (2 r))^(2n). The smallest n (>= 2, at most
+    64) with that bound below ``rtol`` is returned; the convergence is verified in the tests.
+
+    Parameters
+    ----------
+    length_km : float
+        Cable length L (km).
+    r_min_km : float
+        Smallest distance of the rod's centre from the primary's centre (km).
+    rtol : float
+        Relative error bound wanted (-).
+
+    Returns
+    -------
+    int
+        Number of nodes n.
+
+    Raises
+    ------
+    InputError
+        If L >= 2 r_min (the field is not analytic along the rod).
+
+    References
+    ----------
+    Gauss-Legendre error for analytic integrands: Trefethen, SIAM Review 50 (2008), 67-87;
+    docs/physics.md section 3.
     """
     q = length_km / (2.0 * r_min_km)
     if q >= 1:
