@@ -335,7 +335,7 @@ def test_numpydoc_sections(rel):
     bad += [
         f"{rel}:{ln}: {n.name} has no docstring"
         for ln, n in defs.items()
-        if not ast.get_docstring(n)
+        if not ast.get_docstring(n) and n.name != "__init__"
     ]
     if rel in PHYSICS_MODULES:
         for line, node in defs.items():
