@@ -206,7 +206,6 @@ NUMPYDOC_NOT_YET = {
     "averaged/propagators.py",
     "averaged/real_perturbers.py",
     "averaged/second_order.py",
-    "bodies.py",
     "cli/__init__.py",
     "cli/errors.py",
     "cli/explore_cmd.py",
@@ -221,7 +220,6 @@ NUMPYDOC_NOT_YET = {
     "cli/propagate_cmd.py",
     "cli/sweep_cmd.py",
     "ephemeris.py",
-    "epochs.py",
     "explore.py",
     "frames.py",
     "frozen/design.py",
@@ -320,16 +318,17 @@ def test_numpydoc_sections(rel):
     every public method has a docstring too (pydoclint skips those without one)."""
     import ast
 
-    visitor_mod = pytest.importorskip("pydoclint.visitor")
+    pydoclint_main = pytest.importorskip("pydoclint.main")
     tree = ast.parse((SRC / rel).read_text(encoding="utf-8"))
     defs = _public_defs(tree)
-    v = visitor_mod.Visitor(
-        style="numpy", skipCheckingShortDocstrings=False, checkClassAttributes=False
+    # pydoclint's file check (it honours ``# noqa: DOCnnn`` on a docstring's closing line, for
+    # an exception raised and caught inside the body)
+    violations = pydoclint_main._checkFile(
+        SRC / rel, style="numpy", skipCheckingShortDocstrings=False, checkClassAttributes=False
     )
-    v.visit(tree)
     bad = [
         f"{rel}:{x.line}: {x.fullErrorCode} {x.msg}"
-        for x in v.violations
+        for x in violations
         if x.code in NUMPYDOC_CODES and x.line in defs
     ]
     bad += [

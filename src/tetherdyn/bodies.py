@@ -97,18 +97,49 @@ class Primary:
 
     @property
     def J2(self) -> float:
+        """Zonal coefficient J2 (-), 0 for a point mass."""
         return self.zonal[0] if self.zonal else 0.0
 
     def J(self, n: int) -> float:
-        """Zonal coefficient J_n (0 when not retained)."""
+        """Zonal coefficient J_n (0 when not retained).
+
+        Parameters
+        ----------
+        n : int
+            Degree n (>= 2 for a retained term).
+
+        Returns
+        -------
+        float
+            J_n (-), unnormalised.
+        """
         k = n - 2
         return self.zonal[k] if 0 <= k < len(self.zonal) else 0.0
 
     def with_zonal(self, zonal) -> Primary:
+        """The same body with other zonal coefficients.
+
+        Parameters
+        ----------
+        zonal : Sequence[float]
+            Unnormalised (J2, J3, ...) (-).
+
+        Returns
+        -------
+        Primary
+            A new, validated primary.
+        """
         return replace(self, zonal=tuple(zonal))
 
     def point_mass(self) -> Primary:
-        """The same body without its zonal harmonics (or its whole field)."""
+        """The same body without its zonal harmonics (or its whole field).
+
+        Returns
+        -------
+        Primary
+            mu and radius kept, no zonal terms, no spherical-harmonic field, mean-equator
+            orientation.
+        """
         return replace(self, zonal=(), harmonics=None, orientation="mean-equator")
 
 
@@ -181,7 +212,23 @@ class Perturber:
         return self.mu_km3_s2 / self.distance_km**3
 
     def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Unit vectors (e1, e2, k_p) of the perturber's orbit plane."""
+        """Unit vectors (e1, e2, k_p) of the perturber's orbit plane, right-handed.
+
+        Returns
+        -------
+        e1 : numpy.ndarray
+            Direction of phase 0 (-): ``e1`` of the dataclass orthogonalised against the normal, or
+            the x axis projected on the plane (y when x is within 0.9 of the normal).
+        e2 : numpy.ndarray
+            k_p x e1 (-).
+        k : numpy.ndarray
+            Unit normal of the orbit (-).
+
+        Raises
+        ------
+        InputError
+            If the given ``e1`` is parallel to the normal.
+        """
         k = np.asarray(self.normal)
         if self.e1 is not None:
             a = np.asarray(self.e1, dtype=float)
@@ -195,7 +242,18 @@ class Perturber:
         return e1, e2, k
 
     def position_km(self, t_s) -> np.ndarray:
-        """Perturber position at times ``t_s`` [s]; shape (..., 3) [km]."""
+        """Perturber position rho(t) = rho_p (cos theta e1 + sin theta e2), theta = n_p t + phase.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Position from the primary's centre (km), shape (..., 3) for ``t_s`` of shape (...).
+        """
         e1, e2, _ = self.basis()
         th = self.mean_motion_rad_s * np.asarray(t_s, dtype=float) + self.phase_rad
         return self.distance_km * (np.cos(th)[..., None] * e1 + np.sin(th)[..., None] * e2)
@@ -218,6 +276,13 @@ class System:
             )
 
     def without_perturber(self) -> System:
+        """The same primary with no perturber.
+
+        Returns
+        -------
+        System
+            A new system whose ``perturber`` is None.
+        """
         return replace(self, perturber=None)
 
 
@@ -227,9 +292,18 @@ class System:
 def moon() -> Primary:
     """The Moon with the LP165P field, degrees 2..7.
 
-    mu = 4902.801056 km^3/s^2, R = 1738.0 km (Konopliv et al. 2001, "Recent
-    gravity models as a result of the Lunar Prospector mission", Icarus 150;
-    LP165P). J_n = -sqrt(2n+1) C_n0 from the normalised C_n0 of LP165P.
+    mu = 4902.801056 km^3/s^2, R = 1738.0 km; J_n = -sqrt(2n+1) C_n0 from the normalised C_n0
+    of LP165P.
+
+    Returns
+    -------
+    Primary
+        The preset ``"moon"``.
+
+    References
+    ----------
+    Konopliv et al. 2001, "Recent gravity models as a result of the Lunar Prospector
+    mission", Icarus 150, 1-18 (LP165P).
     """
     return Primary(
         name="moon",
@@ -242,10 +316,24 @@ def moon() -> Primary:
 def earth(primary_mu_km3_s2: float = 4902.801056) -> Perturber:
     """The Earth as the Moon's perturber.
 
-    mu = 398600.4418 km^3/s^2 (IERS 2010 conventions, GM of the Earth), circular
-    orbit of radius 384400 km in the Moon's equatorial plane (the paper's
-    simplification), on +x at t = 0, moving counter-clockwise about +z; mean
-    motion from mu + mu_Moon.
+    mu = 398600.4418 km^3/s^2, circular orbit of radius 384400 km in the Moon's equatorial plane
+    (the paper's simplification), on +x at t = 0, moving counter-clockwise about +z; mean motion
+    from mu + mu_Moon.
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of the primary it circles (km^3/s^2), for the mean motion.
+
+    Returns
+    -------
+    Perturber
+        The preset ``"earth"``.
+
+    References
+    ----------
+    IERS Conventions (2010), IERS Technical Note 36, table 1.1 (GM of the Earth); the paper's
+    circular Earth, PHYSICS.md 1.
     """
     return Perturber(
         name="earth",
@@ -256,14 +344,37 @@ def earth(primary_mu_km3_s2: float = 4902.801056) -> Perturber:
 
 
 def europa() -> Primary:
-    """Europa: GM = 3202.739 km^3/s^2 (Jacobson 2003, JUP230), R = 1562.6 km,
-    J2 = 435.5e-6 (Anderson et al. 1998, Science 281, hydrostatic solution)."""
+    """Europa: GM = 3202.739 km^3/s^2, R = 1562.6 km, J2 = 435.5e-6.
+
+    Returns
+    -------
+    Primary
+        The preset ``"europa"``.
+
+    References
+    ----------
+    Jacobson 2003, JUP230 (GM); Anderson et al. 1998, Science 281 (J2, hydrostatic solution).
+    """
     return Primary(name="europa", mu_km3_s2=3202.739, radius_km=1562.6, zonal=(435.5e-6,))
 
 
 def jupiter_for_europa(primary_mu_km3_s2: float = 3202.739) -> Perturber:
-    """Jupiter seen from Europa: GM = 126686534 km^3/s^2 (JUP230), circular orbit
-    of radius 671100 km (Europa's semi-major axis) in Europa's equatorial plane."""
+    """Jupiter seen from Europa: GM = 126686534 km^3/s^2, circular orbit of radius 671100 km.
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of Europa (km^3/s^2), for the mean motion.
+
+    Returns
+    -------
+    Perturber
+        Jupiter on Europa's semi-major axis, in Europa's equatorial plane.
+
+    References
+    ----------
+    Jacobson 2003, JUP230.
+    """
     return Perturber(
         name="jupiter",
         mu_km3_s2=126686534.0,
@@ -273,13 +384,37 @@ def jupiter_for_europa(primary_mu_km3_s2: float = 3202.739) -> Perturber:
 
 
 def ganymede() -> Primary:
-    """Ganymede: GM = 9887.834 km^3/s^2 (JUP230), R = 2631.2 km,
-    J2 = 127.53e-6 (Anderson et al. 1996, Nature 384)."""
+    """Ganymede: GM = 9887.834 km^3/s^2, R = 2631.2 km, J2 = 127.53e-6.
+
+    Returns
+    -------
+    Primary
+        The preset ``"ganymede"``.
+
+    References
+    ----------
+    Jacobson 2003, JUP230 (GM); Anderson et al. 1996, Nature 384 (J2).
+    """
     return Primary(name="ganymede", mu_km3_s2=9887.834, radius_km=2631.2, zonal=(127.53e-6,))
 
 
 def jupiter_for_ganymede(primary_mu_km3_s2: float = 9887.834) -> Perturber:
-    """Jupiter seen from Ganymede: circular orbit of radius 1070400 km."""
+    """Jupiter seen from Ganymede: circular orbit of radius 1070400 km.
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of Ganymede (km^3/s^2), for the mean motion.
+
+    Returns
+    -------
+    Perturber
+        Jupiter (GM 126686534 km^3/s^2) on Ganymede's semi-major axis.
+
+    References
+    ----------
+    Jacobson 2003, JUP230.
+    """
     return Perturber(
         name="jupiter",
         mu_km3_s2=126686534.0,
@@ -289,16 +424,39 @@ def jupiter_for_ganymede(primary_mu_km3_s2: float = 9887.834) -> Perturber:
 
 
 def enceladus() -> Primary:
-    """Enceladus: GM = 7.210443 km^3/s^2, reference radius 254.2 km,
-    J2 = 5435.2e-6, J3 = -115.3e-6 (Iess et al. 2014, Science 344)."""
+    """Enceladus: GM = 7.210443 km^3/s^2, R = 254.2 km, J2 = 5435.2e-6, J3 = -115.3e-6.
+
+    Returns
+    -------
+    Primary
+        The preset ``"enceladus"``.
+
+    References
+    ----------
+    Iess et al. 2014, Science 344.
+    """
     return Primary(
         name="enceladus", mu_km3_s2=7.210443, radius_km=254.2, zonal=(5435.2e-6, -115.3e-6)
     )
 
 
 def saturn_for_enceladus(primary_mu_km3_s2: float = 7.210443) -> Perturber:
-    """Saturn seen from Enceladus: GM = 37931207.7 km^3/s^2 (Jacobson et al. 2006),
-    circular orbit of radius 238042 km (Enceladus' semi-major axis)."""
+    """Saturn seen from Enceladus: GM = 37931207.7 km^3/s^2, circular orbit of radius 238042 km.
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of Enceladus (km^3/s^2), for the mean motion.
+
+    Returns
+    -------
+    Perturber
+        Saturn on Enceladus' semi-major axis.
+
+    References
+    ----------
+    Jacobson et al. 2006 (GM of Saturn).
+    """
     return Perturber(
         name="saturn",
         mu_km3_s2=37931207.7,
@@ -308,13 +466,37 @@ def saturn_for_enceladus(primary_mu_km3_s2: float = 7.210443) -> Perturber:
 
 
 def titan() -> Primary:
-    """Titan: GM = 8978.1382 km^3/s^2, R = 2575.0 km, J2 = 31.808e-6
-    (Iess et al. 2012, Science 337)."""
+    """Titan: GM = 8978.1382 km^3/s^2, R = 2575.0 km, J2 = 31.808e-6.
+
+    Returns
+    -------
+    Primary
+        The preset ``"titan"``.
+
+    References
+    ----------
+    Iess et al. 2012, Science 337.
+    """
     return Primary(name="titan", mu_km3_s2=8978.1382, radius_km=2575.0, zonal=(31.808e-6,))
 
 
 def saturn_for_titan(primary_mu_km3_s2: float = 8978.1382) -> Perturber:
-    """Saturn seen from Titan: circular orbit of radius 1221870 km."""
+    """Saturn seen from Titan: circular orbit of radius 1221870 km.
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of Titan (km^3/s^2), for the mean motion.
+
+    Returns
+    -------
+    Perturber
+        Saturn (GM 37931207.7 km^3/s^2) on Titan's semi-major axis.
+
+    References
+    ----------
+    Jacobson et al. 2006 (GM of Saturn).
+    """
     return Perturber(
         name="saturn",
         mu_km3_s2=37931207.7,
@@ -356,6 +538,27 @@ _PERTURBER_ALIASES = {
 
 
 def primary_preset(name: str) -> Primary:
+    """Primary preset by name (case-insensitive): a key of :data:`PRIMARY_PRESETS`.
+
+    Parameters
+    ----------
+    name : str
+        ``"moon"``, ``"europa"``, ``"ganymede"``, ``"enceladus"`` or ``"titan"``.
+
+    Returns
+    -------
+    Primary
+        The preset body.
+
+    Raises
+    ------
+    InputError
+        For an unknown name.
+
+    References
+    ----------
+    The sources in each preset's docstring.
+    """
     try:
         return PRIMARY_PRESETS[name.lower()]()
     except KeyError:
@@ -365,7 +568,30 @@ def primary_preset(name: str) -> Primary:
 
 
 def perturber_preset(name: str, primary: Primary) -> Perturber | None:
-    """Perturber preset by name for ``primary`` (``"none"`` gives None)."""
+    """Perturber preset by name for ``primary``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PERTURBER_PRESETS`, ``"jupiter"``/``"saturn"`` (resolved by the
+        primary), ``"default"`` (the primary's default perturber) or ``"none"``.
+    primary : Primary
+        The body it perturbs (its GM sets the mean motion).
+
+    Returns
+    -------
+    Perturber | None
+        The perturber, or None for ``"none"`` or a primary without a default.
+
+    Raises
+    ------
+    InputError
+        For an unknown name.
+
+    References
+    ----------
+    The sources in each preset's docstring.
+    """
     key = name.lower()
     if key == "none":
         return None
@@ -386,6 +612,23 @@ def perturber_preset(name: str, primary: Primary) -> Perturber | None:
 
 
 def system_preset(name: str = "moon", perturber: str = "default") -> System:
-    """Primary preset with its default perturber (e.g. ``system_preset("moon")``)."""
+    """Primary preset with its default (or a named) perturber.
+
+    Parameters
+    ----------
+    name : str
+        Primary preset (:func:`primary_preset`), e.g. ``"moon"``.
+    perturber : str
+        Perturber preset (:func:`perturber_preset`), ``"default"`` or ``"none"``.
+
+    Returns
+    -------
+    System
+        E.g. ``system_preset("moon")``: LP165P J2..J7 and the circular Earth.
+
+    References
+    ----------
+    The sources in each preset's docstring.
+    """
     p = primary_preset(name)
     return System(p, perturber_preset(perturber, p))

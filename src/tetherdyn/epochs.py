@@ -38,17 +38,30 @@ _EPOCH_RE = re.compile(
 
 
 def parse_epoch(text: str) -> tuple[int, Decimal]:
-    """(proleptic Gregorian ordinal day, exact seconds of day) of a calendar epoch.
+    """Ordinal day and exact seconds of day of a calendar epoch.
 
     Parameters
     ----------
-    text : ``YYYY-MM-DDThh:mm:ss[.fff]`` or ``YYYY-DDDThh:mm:ss[.fff]`` (CCSDS ASCII time code A/B).
+    text : str
+        ``YYYY-MM-DDThh:mm:ss[.fff]`` or ``YYYY-DDDThh:mm:ss[.fff]`` (CCSDS ASCII time code
+        A or B), an optional trailing ``Z``; TDB.
+
+    Returns
+    -------
+    day : int
+        Proleptic Gregorian ordinal of the date (:meth:`datetime.date.toordinal`).
+    seconds_of_day : decimal.Decimal
+        Seconds since the start of that day (s), exact.
 
     Raises
     ------
     InputError
-        If the text is not such an epoch.
-    """
+        If the text is not such an epoch (bad pattern, date, day of year or time of day).
+
+    References
+    ----------
+    CCSDS 301.0-B-4, Time Code Formats (2010), sec. 3.5 (ASCII calendar segmented time code).
+    """  # noqa: DOC503 (the ValueError of a bad date is caught and raised as InputError)
     m = _EPOCH_RE.match(text.strip()) if isinstance(text, str) else None
     if not m:
         raise InputError(
@@ -72,13 +85,48 @@ def parse_epoch(text: str) -> tuple[int, Decimal]:
 
 
 def check_epoch(text: str) -> str:
-    """Return ``text`` if it is a valid calendar epoch (see :func:`parse_epoch`), else raise."""
+    """A valid calendar epoch, unchanged (see :func:`parse_epoch`).
+
+    Parameters
+    ----------
+    text : str
+        The epoch.
+
+    Returns
+    -------
+    str
+        ``text``.
+
+    References
+    ----------
+    CCSDS 301.0-B-4, Time Code Formats (2010), sec. 3.5; :func:`parse_epoch` raises the
+    InputError.
+    """
     parse_epoch(text)
     return text
 
 
 def format_epoch(day: int, sod: Decimal, min_frac: int = 3) -> str:
-    """Calendar epoch ``YYYY-MM-DDThh:mm:ss.fff...`` from ordinal day and exact seconds of day."""
+    """Calendar epoch ``YYYY-MM-DDThh:mm:ss.fff...`` from an ordinal day and seconds of day.
+
+    Parameters
+    ----------
+    day : int
+        Proleptic Gregorian ordinal of the date.
+    sod : decimal.Decimal
+        Seconds of day (s), exact; whole days beyond 86400 s carry into the date.
+    min_frac : int
+        Fewest decimals of the second written (trailing zeros stripped down to this).
+
+    Returns
+    -------
+    str
+        The epoch, every exact decimal of ``sod`` kept.
+
+    References
+    ----------
+    CCSDS 301.0-B-4, Time Code Formats (2010), sec. 3.5 (ASCII time code A).
+    """
     extra, sod = divmod(sod, Decimal(86400))
     d = _dt.date.fromordinal(day + int(extra))
     hh, rem = divmod(sod, 3600)
@@ -90,7 +138,24 @@ def format_epoch(day: int, sod: Decimal, min_frac: int = 3) -> str:
 
 
 def epoch_plus(epoch: str, t_s: float) -> str:
-    """Calendar tag of ``epoch + t_s`` [s], exact (``t_s`` read as the decimal ``repr(t_s)``)."""
+    """Calendar tag of ``epoch + t_s``, exact (``t_s`` read as the decimal ``repr(t_s)``).
+
+    Parameters
+    ----------
+    epoch : str
+        Epoch of t = 0 (TDB), as :func:`parse_epoch` reads it.
+    t_s : float
+        Model time since the epoch (s).
+
+    Returns
+    -------
+    str
+        The calendar epoch, exact to the decimals of ``repr(t_s)``.
+
+    References
+    ----------
+    TDB is uniform (no leap seconds): the sum is exact decimal arithmetic; CCSDS 301.0-B-4.
+    """
     day, sod = parse_epoch(epoch)
     return format_epoch(day, sod + Decimal(repr(float(t_s))))
 
@@ -99,6 +164,24 @@ def iso_tdb(epoch: str, t_s: float = 0.0, digits: int = 3) -> str:
     """Short ISO 8601 date of ``epoch + t_s`` rounded to ``digits`` decimals of a second.
 
     For display (console, CSV): e.g. ``"2030-01-31T00:00:00.000"``; the time scale is TDB.
+
+    Parameters
+    ----------
+    epoch : str
+        Epoch of t = 0 (TDB).
+    t_s : float
+        Model time since the epoch (s).
+    digits : int
+        Decimals of the second (0: none, no decimal point).
+
+    Returns
+    -------
+    str
+        The rounded epoch.
+
+    References
+    ----------
+    ISO 8601-1:2019 (extended calendar format); CCSDS 301.0-B-4.
     """
     day, sod = parse_epoch(epoch)
     q = Decimal(1).scaleb(-digits)
@@ -108,17 +191,50 @@ def iso_tdb(epoch: str, t_s: float = 0.0, digits: int = 3) -> str:
 
 
 def seconds_between(epoch0: str, epoch1: str) -> float:
-    """``epoch1 - epoch0`` [s] on a uniform time scale, correctly rounded to a double."""
+    """Interval ``epoch1 - epoch0`` on a uniform time scale, correctly rounded to a double.
+
+    Parameters
+    ----------
+    epoch0 : str
+        Start epoch (TDB).
+    epoch1 : str
+        End epoch (TDB).
+
+    Returns
+    -------
+    float
+        epoch1 - epoch0 (s).
+
+    References
+    ----------
+    TDB is uniform (86400 s a day, no leap seconds): IAU 2006 Resolution B3.
+    """
     d0, s0 = parse_epoch(epoch0)
     d1, s1 = parse_epoch(epoch1)
     return float((d1 - d0) * Decimal(86400) + (s1 - s0))
 
 
 def ephemeris_time_s(epoch: str, t_s=0.0):
-    """SPICE ephemeris time of ``epoch + t_s``: seconds of TDB past J2000 [s].
+    """SPICE ephemeris time of ``epoch + t_s``: seconds of TDB past J2000.
 
     ``epoch - J2000`` is computed exactly, then ``t_s`` (scalar or array) is added in double
     precision (rounding <= 1.2e-7 s near 2030).
+
+    Parameters
+    ----------
+    epoch : str
+        Epoch of t = 0 (TDB).
+    t_s : float or numpy.ndarray
+        Model time since the epoch (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        ET (s past 2000-01-01T12:00:00 TDB), shape of ``t_s``.
+
+    References
+    ----------
+    NAIF, SPICE Time Required Reading (ET = TDB seconds past J2000).
     """
     import numpy as np
 
