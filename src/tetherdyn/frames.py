@@ -35,9 +35,26 @@ IAU_POLES_DEG = {
 
 
 def pole_rotation(pole_ra_deg: float, pole_dec_deg: float) -> np.ndarray:
-    """3x3 matrix from body mean-equator axes to ICRF axes, x along the IAU node.
+    """Rotation from body mean-equator axes to ICRF axes, x along the IAU node.
 
-    Columns are the body axes expressed in ICRF: ``r_icrf = R @ r_body``.
+    Columns are the body axes expressed in ICRF: ``r_icrf = R @ r_body``; x = z_ICRF x pole
+    normalised (right ascension alpha + 90 deg on the ICRF equator), z the pole, y = z x x.
+
+    Parameters
+    ----------
+    pole_ra_deg : float
+        Right ascension alpha_0 of the body's mean pole in ICRF (deg).
+    pole_dec_deg : float
+        Declination delta_0 of the pole (deg).
+
+    Returns
+    -------
+    numpy.ndarray
+        R (-), shape (3, 3), proper orthogonal.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135 (IAU/WGCCRE pole and node).
     """
     a, d = math.radians(pole_ra_deg), math.radians(pole_dec_deg)
     z = np.array([math.cos(d) * math.cos(a), math.cos(d) * math.sin(a), math.sin(d)])
@@ -49,7 +66,27 @@ def pole_rotation(pole_ra_deg: float, pole_dec_deg: float) -> np.ndarray:
 
 
 def mean_equator_to_icrf(body: str) -> np.ndarray:
-    """:func:`pole_rotation` of a preset body by name (e.g. ``"moon"``)."""
+    """:func:`pole_rotation` of a preset body by name (e.g. ``"moon"``).
+
+    Parameters
+    ----------
+    body : str
+        A key of :data:`IAU_POLES_DEG` (case-insensitive).
+
+    Returns
+    -------
+    numpy.ndarray
+        R (-), shape (3, 3): ``r_icrf = R @ r_body``.
+
+    Raises
+    ------
+    InputError
+        For a body without an IAU pole here.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135 (constant pole terms).
+    """
     try:
         return pole_rotation(*IAU_POLES_DEG[body.lower()])
     except KeyError:
@@ -63,6 +100,21 @@ def native_frame_name(body: str) -> str:
 
     Not a CCSDS/SANA ``REF_FRAME`` value: tetherdyn defines it (files that carry it say so in
     ``COMMENT`` lines); Orekit refuses it ("not valid in this CCSDS file context").
+
+    Parameters
+    ----------
+    body : str
+        Primary name (``"moon"``, ...).
+
+    Returns
+    -------
+    str
+        ``<BODY>_MEAN_EQUATOR_INERTIAL``.
+
+    References
+    ----------
+    CCSDS 502.0-B-3, Orbit Data Messages (2023), and the SANA registry of ``REF_FRAME``
+    values, which does not hold this name.
     """
     return f"{body.upper()}_MEAN_EQUATOR_INERTIAL"
 
@@ -72,20 +124,30 @@ def export_rotation(body: str, frame: str = "ICRF", rotation=None) -> tuple[np.n
 
     Parameters
     ----------
-    body : primary name (``"moon"``, ...).
-    frame : ``"ICRF"`` (ICRF axes, centred on the body) or ``"native"`` (the body mean-equator
-        inertial frame we integrate in; returned rotation is the identity).
-    rotation : 3x3 matrix from mean-equator axes to ICRF axes (``frame="ICRF"`` only; default
-        :func:`mean_equator_to_icrf` of the preset body).
+    body : str
+        Primary name (``"moon"``, ...).
+    frame : str
+        ``"ICRF"`` (ICRF axes, centred on the body) or ``"native"`` (the body mean-equator
+        inertial frame we integrate in; the rotation is then the identity).
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from mean-equator axes to ICRF axes (``frame="ICRF"`` only);
+        None: :func:`mean_equator_to_icrf` of the preset body.
 
     Returns
     -------
-    (R, name) : ``r_export = R @ r_model``; name ``"ICRF"`` or :func:`native_frame_name`.
+    R : numpy.ndarray
+        ``r_export = R @ r_model`` (-), shape (3, 3).
+    name : str
+        ``"ICRF"`` or :func:`native_frame_name`.
 
     Raises
     ------
     InputError
-        Unknown frame, rotation with the native frame, or a rotation that is not proper.
+        Unknown frame, a rotation with the native frame, or a rotation that is not proper.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135 (IAU node as the x axis).
     """
     f = str(frame).upper()
     if f == "NATIVE":
@@ -105,13 +167,31 @@ def to_integration_frame(body: str, ref_frame: str, r_km, v_km_s) -> tuple[np.nd
 
     Parameters
     ----------
-    body : primary name; ref_frame : ``"ICRF"`` or :func:`native_frame_name` of the body.
-    r_km, v_km_s : position [km] and velocity [km/s] in ``ref_frame``.
+    body : str
+        Primary name (``"moon"``, ...).
+    ref_frame : str
+        ``"ICRF"`` or :func:`native_frame_name` of the body (case-insensitive).
+    r_km : numpy.ndarray
+        Position in ``ref_frame`` (km), shape (3,) or (3, N).
+    v_km_s : numpy.ndarray
+        Velocity in ``ref_frame`` (km/s), same shape.
+
+    Returns
+    -------
+    r : numpy.ndarray
+        Position in the mean-equator integration frame (km).
+    v : numpy.ndarray
+        Velocity in that frame (km/s).
 
     Raises
     ------
     InputError
         Any other frame (EME2000, body-fixed frames, ... are not converted).
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135; the inverse of
+    :func:`pole_rotation` (R^T).
     """
     r, v = np.asarray(r_km, dtype=float), np.asarray(v_km_s, dtype=float)
     name = str(ref_frame).strip().upper()

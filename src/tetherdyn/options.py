@@ -35,6 +35,18 @@ RTOL_RANGE = (1e-16, 1e-3)
 def check_rtol(rtol: float, where: str = "rtol") -> float:
     """``rtol`` as a float, if it lies in :data:`RTOL_RANGE`.
 
+    Parameters
+    ----------
+    rtol : float
+        Relative tolerance of an integrator (-).
+    where : str
+        Name of the setting in the error message (e.g. a scenario key).
+
+    Returns
+    -------
+    float
+        ``float(rtol)``.
+
     Raises
     ------
     InputError
@@ -51,7 +63,25 @@ def check_rtol(rtol: float, where: str = "rtol") -> float:
 
 
 def check_attitude(attitude: str, where: str = "attitude") -> str:
-    """``attitude`` if it is one of :data:`ATTITUDES`, else :class:`InputError`."""
+    """``attitude`` if it is one of :data:`ATTITUDES`.
+
+    Parameters
+    ----------
+    attitude : str
+        Spin-axis mode, ``"free"`` or ``"fixed"``.
+    where : str
+        Name of the setting in the error message.
+
+    Returns
+    -------
+    str
+        ``attitude``.
+
+    Raises
+    ------
+    InputError
+        For any other value.
+    """
     if attitude not in ATTITUDES:
         raise InputError(
             f"{where} must be one of {', '.join(repr(a) for a in ATTITUDES)}, got {attitude!r}"
@@ -60,7 +90,25 @@ def check_attitude(attitude: str, where: str = "attitude") -> str:
 
 
 def check_averaging_order(order: int, where: str = "averaging_order") -> int:
-    """``order`` if it is one of :data:`AVERAGING_ORDERS`, else :class:`InputError`."""
+    """``order`` if it is one of :data:`AVERAGING_ORDERS`.
+
+    Parameters
+    ----------
+    order : int
+        Averaging order of the averaged models, 1 or 2 (booleans refused).
+    where : str
+        Name of the setting in the error message.
+
+    Returns
+    -------
+    int
+        ``int(order)``.
+
+    Raises
+    ------
+    InputError
+        For any other value.
+    """
     if isinstance(order, bool) or order not in AVERAGING_ORDERS:
         raise InputError(f"{where} must be 1 or 2, got {order!r}")
     return int(order)
