@@ -186,10 +186,11 @@ def test_every_public_object_has_a_docstring():
 #: pydoclint codes enforced on every public function, method and class: every argument named in
 #: ``Parameters`` with a type, in signature order (101-104, 109, 110); ``Returns`` exactly when
 #: something is returned (201, 202); ``Yields`` for generators (402, 403); ``Raises`` naming the
-#: exceptions the body raises (501-503). Not enforced: docstring types equal to the annotation
+#: exceptions the body raises (501, 503; 502 is off: a function may document the InputError its
+#: validators raise, which pydoclint cannot see). Not enforced: docstring types equal to the annotation
 #: (105, 203: the core's formulas take floats, arrays and heyoka expressions alike and are not
 #: annotated) and annotations on every argument (106, 107).
-NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 502, 503}
+NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 
 #: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet: NOT checked
 #: by the rule above until they leave this list (only a docstring is required there). Shrink it,
@@ -263,7 +264,6 @@ NUMPYDOC_NOT_YET = {
     "trajectory.py",
     "trajectory_csv.py",
     "trajectory_netcdf.py",
-    "validation.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -84,7 +84,22 @@ def _in(name: str, v: float, lo: float, hi: float, unit: str) -> None:
 
 
 def check_primary(mu_km3_s2: float, radius_km: float, zonal) -> None:
-    """Physical ranges of a primary: mu, R and |J_n| <= :data:`MAX_ABS_ZONAL`."""
+    """Physical ranges of a primary: mu, R and |J_n| <= :data:`MAX_ABS_ZONAL`.
+
+    Parameters
+    ----------
+    mu_km3_s2 : float
+        Gravitational parameter (km^3/s^2), in :data:`MU_RANGE_KM3_S2`.
+    radius_km : float
+        Reference radius (km), in :data:`RADIUS_RANGE_KM`.
+    zonal : Sequence[float]
+        Unnormalised (J2, J3, ...) (-).
+
+    Raises
+    ------
+    InputError
+        For a value outside its range or not finite.
+    """
     _in("primary mu", mu_km3_s2, *MU_RANGE_KM3_S2, "km^3/s^2")
     _in("primary radius", radius_km, *RADIUS_RANGE_KM, "km")
     for k, j in enumerate(zonal):
@@ -96,7 +111,20 @@ def check_primary(mu_km3_s2: float, radius_km: float, zonal) -> None:
 
 
 def check_perturber(mu_km3_s2: float, distance_km: float) -> None:
-    """Physical ranges of a circular perturber."""
+    """Physical ranges of a circular perturber.
+
+    Parameters
+    ----------
+    mu_km3_s2 : float
+        Gravitational parameter (km^3/s^2), in :data:`MU_RANGE_KM3_S2`.
+    distance_km : float
+        Orbit radius (km), in [1e-3, :data:`MAX_PERTURBER_DISTANCE_KM`].
+
+    Raises
+    ------
+    InputError
+        For a value outside its range or not finite.
+    """
     _in("perturber mu", mu_km3_s2, *MU_RANGE_KM3_S2, "km^3/s^2")
     _in("perturber distance", distance_km, 1e-3, MAX_PERTURBER_DISTANCE_KM, "km")
 
@@ -104,13 +132,54 @@ def check_perturber(mu_km3_s2: float, distance_km: float) -> None:
 def hill_radius_km(
     primary_mu_km3_s2: float, perturber_mu_km3_s2: float, distance_km: float
 ) -> float:
-    """Hill radius of the primary in the perturber's field, rho_p (mu / (3 mu_p))^(1/3) [km]."""
+    """Hill radius of the primary in the perturber's field, r_H = rho_p (mu / (3 mu_p))^(1/3).
+
+    Parameters
+    ----------
+    primary_mu_km3_s2 : float
+        GM of the primary (km^3/s^2).
+    perturber_mu_km3_s2 : float
+        GM of the perturber (km^3/s^2).
+    distance_km : float
+        Distance between them (km).
+
+    Returns
+    -------
+    float
+        r_H (km).
+
+    References
+    ----------
+    Hamilton and Burns 1992, Icarus 96; Murray and Dermott, Solar System Dynamics (1999),
+    eq. 3.75.
+    """
     return distance_km * (primary_mu_km3_s2 / (3.0 * perturber_mu_km3_s2)) ** (1.0 / 3.0)
 
 
 def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
-    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past
-    half of it."""
+    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past half.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber (circular: ``distance_km``; DE421: ``mean_distance_km``); no
+        perturber: nothing is checked.
+    a_km : float
+        Semi-major axis of the orbit (km).
+    e : float
+        Eccentricity (-).
+
+    Raises
+    ------
+    InputError
+        Perturber inside the primary, Hill sphere inside the surface, or apoapsis a (1 + e)
+        beyond r_H.
+
+    Warns
+    -----
+    CostWarning
+        Apoapsis beyond r_H / 2 (orbits there are rarely bound for long).
+    """  # noqa: DOC503 (pydoclint 0.12 reads Warns as Raises)
     pt = system.perturber
     if pt is None:
         return
@@ -147,7 +216,20 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
 
 
 def check_tether(length_km: float, spin_rate_rad_s: float) -> None:
-    """Length in :data:`LENGTH_RANGE_KM` and tip speed below :data:`MAX_TIP_SPEED_KM_S`."""
+    """Length in :data:`LENGTH_RANGE_KM` and tip speed Omega L below :data:`MAX_TIP_SPEED_KM_S`.
+
+    Parameters
+    ----------
+    length_km : float
+        Cable length L (km).
+    spin_rate_rad_s : float
+        Spin rate Omega_perp (rad/s).
+
+    Raises
+    ------
+    InputError
+        Length outside the range, or tip speed too high (or not a number).
+    """
     _in("tether length_km", length_km, *LENGTH_RANGE_KM, "km")
     tip = spin_rate_rad_s * length_km
     if not tip <= MAX_TIP_SPEED_KM_S:
@@ -162,8 +244,26 @@ def estimate_full_model_steps(
 ) -> float:
     """Estimated Taylor steps of a full-model run: :data:`STEPS_PER_PERIOD` per shortest period.
 
-    The shortest period is the spin period or the orbital period (scaled by (1-e)^1.5 for the
+    The shortest period is the spin period or the orbital period (scaled by (1 - e)^1.5 for the
     faster periapsis passage), whichever is shorter.
+
+    Parameters
+    ----------
+    mu_km3_s2 : float
+        GM of the primary (km^3/s^2).
+    a_km : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-).
+    duration_s : float
+        Length of the run (s).
+    spin_rate_rad_s : float | None
+        Spin rate Omega_perp (rad/s); None or 0: a point mass (orbit period only).
+
+    Returns
+    -------
+    float
+        Steps (-), a budget estimate (measured 15-17 steps per spin period at rtol 1e-12).
     """
     t_orbit = 2 * math.pi * math.sqrt(a_km**3 / mu_km3_s2) * (1.0 - e) ** 1.5
     t_min = t_orbit if not spin_rate_rad_s else min(t_orbit, 2 * math.pi / spin_rate_rad_s)
@@ -185,7 +285,25 @@ def _duration_text(s: float) -> str:
 
 
 def check_step_budget(steps: float, what: str = "the full model") -> None:
-    """Refuse above the step limit, warn above :data:`WARN_STEPS`, with steps and wall time."""
+    """Refuse above the step limit, warn above :data:`WARN_STEPS`, with steps and wall time.
+
+    Parameters
+    ----------
+    steps : float
+        Estimated steps (:func:`estimate_full_model_steps`).
+    what : str
+        The run named in the message.
+
+    Raises
+    ------
+    InputError
+        Above :data:`MAX_STEPS` (or the environment's ``TETHERDYN_MAX_STEPS``).
+
+    Warns
+    -----
+    CostWarning
+        Above :data:`WARN_STEPS`.
+    """  # noqa: DOC503 (pydoclint 0.12 reads Warns as Raises)
     wall = steps * SECONDS_PER_STEP
     text = f"{what} needs about {steps:.3g} integrator steps (~{_duration_text(wall)} of wall time)"
     limit = _max_steps()
@@ -200,8 +318,13 @@ def check_step_budget(steps: float, what: str = "the full model") -> None:
 
 
 def max_output_samples() -> int:
-    """Samples one run may keep: a quarter of the physical memory at :data:`BYTES_PER_SAMPLE`
-    each (at most 5e7)."""
+    """Samples one run may keep: a quarter of the physical memory at :data:`BYTES_PER_SAMPLE` each.
+
+    Returns
+    -------
+    int
+        The cap (at most 5e7; 4 GiB of memory assumed where the system does not say).
+    """
     try:
         mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (ValueError, OSError, AttributeError):
@@ -225,11 +348,26 @@ def _depth(x, level: int = 0) -> int:
 
 
 def parse_toml(text: str) -> dict:
-    """``tomllib.loads`` with every failure as one-line :class:`InputError`.
+    """``tomllib.loads`` with every failure as a one-line :class:`InputError`.
 
     Malformed syntax, numbers too long to convert (Python's 4300-digit limit), nesting deeper
     than :data:`MAX_TOML_DEPTH` (or deep enough to exhaust the parser's recursion) and texts
     longer than :data:`MAX_TOML_CHARS` are refused.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+
+    Returns
+    -------
+    dict
+        The parsed tables.
+
+    Raises
+    ------
+    InputError
+        For any of the failures above.
     """
     import tomllib
 
@@ -249,21 +387,53 @@ def parse_toml(text: str) -> dict:
 
 
 def check_count(n: float, limit: float, what: str, remedy: str) -> int:
-    """Refuse a count above ``limit`` (before anything is allocated); return it as an int."""
+    """Refuse a count above ``limit`` (before anything is allocated).
+
+    Parameters
+    ----------
+    n : float
+        The count (e.g. grid points or samples), possibly a float estimate.
+    limit : float
+        Largest count allowed.
+    what : str
+        What is counted, for the message.
+    remedy : str
+        What the user can do, for the message.
+
+    Returns
+    -------
+    int
+        ``int(n)``.
+
+    Raises
+    ------
+    InputError
+        Above the limit or not finite.
+    """
     if not (math.isfinite(n) and n <= limit):
         raise InputError(f"{n:.4g} {what} exceed the limit of {limit:.4g}: {remedy}")
     return int(n)
 
 
 def check_grid(t_grid: Any) -> Any:
-    """An output grid [s] as a float array: one-dimensional, finite, starting at 0, increasing.
+    """An output grid as a float array: one-dimensional, finite, starting at 0, increasing.
 
     The one grid rule of every propagator (:mod:`tetherdyn.models`).
+
+    Parameters
+    ----------
+    t_grid : array_like
+        Output times (s) since the epoch of t = 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        The grid as float64 (s).
 
     Raises
     ------
     InputError
-        Otherwise.
+        Otherwise (empty, not 1-D, non-finite, not increasing or not starting at 0).
     """
     import numpy as np
 
