@@ -241,7 +241,6 @@ NUMPYDOC_NOT_YET = {
     "gravity_field.py",
     "interrupts.py",
     "models.py",
-    "moon_orientation.py",
     "ncio.py",
     "oem.py",
     "output_paths.py",

@@ -115,10 +115,25 @@ N_PHASES = 4 + len(E_ARGS_DEG)
 
 
 def epoch_phases(epoch_jd_tdb: float) -> np.ndarray:
-    """Epoch-dependent parts of the model [rad, rad/s]: alpha_e, delta_e, W_e, Wdot_e, E_k(epoch).
+    """Epoch-dependent parts of the IAU Moon model, for the time-dependent parts to stay small.
 
     Secular parts at the epoch reduced modulo 2 pi (W, E_k) in double precision; the rate of W
     includes the d^2 term's 2 Wddot d_e.
+
+    Parameters
+    ----------
+    epoch_jd_tdb : float
+        Julian date of the epoch of t = 0 (days, TDB).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (4 + 13,): alpha_e, delta_e, W_e (rad), Wdot_e (rad/s), then E_1..E_13 at the
+        epoch (rad).
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, Table 2 (the Moon).
     """
     d = epoch_jd_tdb - J2000_JD
     T = d / CENTURY_D
@@ -138,7 +153,32 @@ def epoch_phases(epoch_jd_tdb: float) -> np.ndarray:
 
 
 def angles_rad(t_s, phases: Sequence, sin: Callable = np.sin, cos: Callable = np.cos):
-    """(alpha0, delta0, W) [rad] at ``t_s`` seconds after the epoch of ``phases`` (any backend)."""
+    """Pole right ascension, declination and prime meridian of the Moon at ``t_s`` (any backend).
+
+    Parameters
+    ----------
+    t_s : float, numpy.ndarray or heyoka.expression
+        Time since the epoch of ``phases`` (s, TDB).
+    phases : Sequence
+        :func:`epoch_phases` of the epoch (numbers or heyoka parameters).
+    sin : Callable
+        Sine of the backend (``numpy.sin`` or ``heyoka.sin``).
+    cos : Callable
+        Cosine of the backend.
+
+    Returns
+    -------
+    alpha0 : float, numpy.ndarray or heyoka.expression
+        Right ascension of the pole in ICRF (rad).
+    delta0 : float, numpy.ndarray or heyoka.expression
+        Declination of the pole (rad).
+    W : float, numpy.ndarray or heyoka.expression
+        Prime-meridian angle (rad), not reduced.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, Table 2 (the Moon).
+    """
     rad = math.pi / 180.0
     tau = t_s / DAY_S  # days from the epoch
     a = phases[0] + (ALPHA_DOT_DEG_CY * rad / CENTURY_D) * tau
@@ -157,7 +197,31 @@ def angles_rad(t_s, phases: Sequence, sin: Callable = np.sin, cos: Callable = np
 
 
 def icrf_to_body(alpha, delta, W, sin: Callable = np.sin, cos: Callable = np.cos):
-    """Rows of ``Rz(W) Rx(pi/2 - delta) Rz(pi/2 + alpha)`` (ICRF -> body), nested lists (any backend)."""
+    """Rows of Rz(W) Rx(pi/2 - delta) Rz(pi/2 + alpha), the ICRF -> body (IAU) rotation.
+
+    Parameters
+    ----------
+    alpha : float, numpy.ndarray or heyoka.expression
+        Right ascension of the pole (rad).
+    delta : float, numpy.ndarray or heyoka.expression
+        Declination of the pole (rad).
+    W : float, numpy.ndarray or heyoka.expression
+        Prime-meridian angle (rad).
+    sin : Callable
+        Sine of the backend.
+    cos : Callable
+        Cosine of the backend.
+
+    Returns
+    -------
+    list
+        Three rows of three entries (-): ``r_body = M r_ICRF``.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, sec. 2 (the rotation from ICRF
+    to body axes).
+    """
     ca, sa = cos(alpha), sin(alpha)
     cd, sd = cos(delta), sin(delta)
     cw, sw = cos(W), sin(W)
@@ -171,7 +235,31 @@ def icrf_to_body(alpha, delta, W, sin: Callable = np.sin, cos: Callable = np.cos
 
 
 def icrf_to_pa(phi, theta, psi, sin: Callable = np.sin, cos: Callable = np.cos):
-    """Rows of ``Rz(psi) Rx(theta) Rz(phi)`` (ICRF -> DE421 principal axes; any backend)."""
+    """Rows of Rz(psi) Rx(theta) Rz(phi), the ICRF -> DE421 principal-axis rotation.
+
+    Parameters
+    ----------
+    phi : float, numpy.ndarray or heyoka.expression
+        First Euler angle of the lunar librations (rad).
+    theta : float, numpy.ndarray or heyoka.expression
+        Second Euler angle (rad).
+    psi : float, numpy.ndarray or heyoka.expression
+        Third Euler angle (rad).
+    sin : Callable
+        Sine of the backend.
+    cos : Callable
+        Cosine of the backend.
+
+    Returns
+    -------
+    list
+        Three rows of three entries (-): ``r_PA = M r_ICRF``.
+
+    References
+    ----------
+    Williams et al. 2008, "DE421 lunar orbit, physical librations, and surface coordinates",
+    JPL IOM 335-JW,DB,WF-20080314-001 (the 3-1-3 Euler angles).
+    """
     cf, sf = cos(phi), sin(phi)
     ct, st = cos(theta), sin(theta)
     cp, sp = cos(psi), sin(psi)
@@ -184,7 +272,26 @@ def icrf_to_pa(phi, theta, psi, sin: Callable = np.sin, cos: Callable = np.cos):
 
 
 def times_matrix(B, model_to_icrf: np.ndarray):
-    """Rows of ``B @ model_to_icrf`` for rows ``B`` of expressions and a numeric 3x3 matrix."""
+    """Rows of ``B @ model_to_icrf`` for rows ``B`` of expressions and a numeric 3x3 matrix.
+
+    Zero entries of the numeric matrix add no term, so heyoka expressions stay short.
+
+    Parameters
+    ----------
+    B : list
+        Three rows of three entries (floats, arrays or heyoka expressions).
+    model_to_icrf : numpy.ndarray
+        Numeric rotation (-), shape (3, 3).
+
+    Returns
+    -------
+    list
+        Three rows of three entries (-).
+
+    References
+    ----------
+    Matrix product; :func:`tetherdyn.frames.mean_equator_to_icrf` for the numeric factor.
+    """
     Mx = np.asarray(model_to_icrf, float)
     return [
         [
@@ -200,8 +307,29 @@ def model_to_body(
 ):
     """Rows of the matrix taking model-frame vectors to body (IAU) axes at ``t_s`` (any backend).
 
-    ``model_to_icrf`` (3x3 numbers) has the model axes as columns in ICRF
-    (:func:`tetherdyn.frames.mean_equator_to_icrf`).
+    Parameters
+    ----------
+    t_s : float, numpy.ndarray or heyoka.expression
+        Time since the epoch of ``phases`` (s, TDB).
+    phases : Sequence
+        :func:`epoch_phases` of the epoch.
+    model_to_icrf : numpy.ndarray
+        Model axes as columns in ICRF (-), shape (3, 3)
+        (:func:`tetherdyn.frames.mean_equator_to_icrf`).
+    sin : Callable
+        Sine of the backend.
+    cos : Callable
+        Cosine of the backend.
+
+    Returns
+    -------
+    list
+        Three rows of three entries (-): ``r_body = M r_model``.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, Table 2; docs/physics.md
+    section 12.
     """
     alpha, delta, W = angles_rad(t_s, phases, sin=sin, cos=cos)
     B = icrf_to_body(alpha, delta, W, sin=sin, cos=cos)
@@ -209,6 +337,22 @@ def model_to_body(
 
 
 def sum_terms(terms):
+    """Left-to-right sum of a non-empty list (floats or heyoka expressions).
+
+    Parameters
+    ----------
+    terms : list
+        The terms.
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        terms[0] + terms[1] + ...
+
+    References
+    ----------
+    Plain arithmetic (``sum`` would start from the integer 0).
+    """
     out = terms[0]
     for t in terms[1:]:
         out = out + t
@@ -216,7 +360,27 @@ def sum_terms(terms):
 
 
 def iau_moon_angles_deg(jd_tdb):
-    """(alpha0, delta0, W) [deg] straight from the published series at JD ``jd_tdb`` (TDB)."""
+    """Pole and prime meridian of the Moon straight from the published series (the check of
+    :func:`angles_rad`).
+
+    Parameters
+    ----------
+    jd_tdb : float or numpy.ndarray
+        Julian date (days, TDB).
+
+    Returns
+    -------
+    alpha0 : numpy.ndarray
+        Right ascension of the pole in ICRF (deg).
+    delta0 : numpy.ndarray
+        Declination of the pole (deg).
+    W : numpy.ndarray
+        Prime-meridian angle (deg), not reduced.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, Table 2 (the Moon).
+    """
     d = np.asarray(jd_tdb, float) - J2000_JD
     T = d / CENTURY_D
     E = [np.radians(e0 + ed * d) for e0, ed in E_ARGS_DEG]
