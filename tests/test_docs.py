@@ -238,7 +238,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/stability.py",
     "frozen/window.py",
     "full_model.py",
-    "gravity_field.py",
     "interrupts.py",
     "models.py",
     "ncio.py",

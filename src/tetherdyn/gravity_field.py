@@ -96,12 +96,36 @@ class SphericalHarmonicField:
         )
 
     def zonal_J(self) -> tuple[float, ...]:
-        """Unnormalised zonal coefficients (J2..JN), J_n = -sqrt(2n+1) Cbar_n0."""
+        """Unnormalised zonal coefficients (J2..JN), J_n = -sqrt(2n+1) Cbar_n0.
+
+        Returns
+        -------
+        tuple[float, ...]
+            J_2..J_N (-).
+        """
         return tuple(-math.sqrt(2 * n + 1) * float(self.C[n, 0]) for n in range(2, self.degree + 1))
 
 
 def coefficient_pairs(degree: int, order: int) -> list[tuple[int, int]]:
-    """The (n, m) retained by a (degree, order) truncation, n = 2..N, m = 0..min(n, M), in order."""
+    """The (n, m) retained by a (degree, order) truncation, n = 2..N, m = 0..min(n, M), in order.
+
+    Parameters
+    ----------
+    degree : int
+        Highest degree N.
+    order : int
+        Highest order M.
+
+    Returns
+    -------
+    list[tuple[int, int]]
+        The pairs, degree-major.
+
+    References
+    ----------
+    The truncation of the series in the module docstring (Montenbruck and Gill, Satellite
+    Orbits (2000), eq. 3.29).
+    """
     return [(n, m) for n in range(2, degree + 1) for m in range(min(n, order) + 1)]
 
 
@@ -125,12 +149,31 @@ def _lp165p_table() -> tuple[dict, np.ndarray, np.ndarray]:
 
 
 def lp165p(degree: int, order: int | None = None) -> SphericalHarmonicField:
-    """LP165P (Konopliv et al. 2001) truncated at ``degree`` and ``order`` (default: = degree).
+    """LP165P truncated at ``degree`` and ``order`` (default: order = degree).
+
+    Parameters
+    ----------
+    degree : int
+        Highest degree N, 2..165.
+    order : int | None
+        Highest order M, 0..N; None: N.
+
+    Returns
+    -------
+    SphericalHarmonicField
+        Normalised coefficients of the lunar principal-axis frame, GM and reference radius of
+        the solution (from the shipped file).
 
     Raises
     ------
     InputError
-        If 2 <= degree <= 165 and 0 <= order <= degree do not hold.
+        If the degree or order is not an integer, or 2 <= degree <= 165 and
+        0 <= order <= degree do not hold.
+
+    References
+    ----------
+    Konopliv et al. 2001, "Recent gravity models as a result of the Lunar Prospector mission",
+    Icarus 150, 1-18 (LP165P; the file shipped in tetherdyn/data, from GMAT's LP165P.cof).
     """
     order = degree if order is None else order
     for name, v in (("degree", degree), ("order", order)):
@@ -161,13 +204,36 @@ def lp165p(degree: int, order: int | None = None) -> SphericalHarmonicField:
 
 
 def solid_harmonics(x, y, z, radius, nmax: int, mmax: int, sqrt: Callable = np.sqrt):
-    """Normalised Cunningham functions: dicts V[(n, m)], W[(n, m)] for n <= nmax, m <= min(n, mmax).
+    """Normalised Cunningham functions V[(n, m)], W[(n, m)] for n <= nmax, m <= min(n, mmax).
 
     Parameters
     ----------
-    x, y, z : body-fixed position [km] (arrays or expressions).
-    radius : reference radius R [km].
-    nmax, mmax : highest degree and order wanted.
+    x : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along x (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along z (km).
+    radius : float
+        Reference radius R (km).
+    nmax : int
+        Highest degree wanted.
+    mmax : int
+        Highest order wanted.
+    sqrt : Callable
+        Square root of the backend.
+
+    Returns
+    -------
+    V : dict
+        Vbar_nm (-) keyed by (n, m).
+    W : dict
+        Wbar_nm (-) keyed by (n, m) (a plain 0.0 for m = 0).
+
+    References
+    ----------
+    Cunningham 1970, Celest. Mech. 2; Montenbruck and Gill, Satellite Orbits (2000),
+    eqs. 3.30-3.31, normalised as in the module docstring.
     """
     r2 = x * x + y * y + z * z
     inv_r2 = 1.0 / r2
@@ -219,7 +285,43 @@ def sh_potential(
     sqrt: Callable = np.sqrt,
     sum_: Callable | None = None,
 ):
-    """V(x, y, z) [km^2/s^2] in the body-fixed frame (module docstring); C[n][m], S[n][m]."""
+    """Potential per unit mass of a spherical-harmonic field, in the body-fixed frame.
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along x (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along z (km).
+    mu : float
+        Gravitational parameter (km^3/s^2).
+    radius : float
+        Reference radius R (km).
+    C : numpy.ndarray
+        Normalised Cbar_nm (-), indexed ``C[n][m]`` (numbers or heyoka parameters).
+    S : numpy.ndarray
+        Normalised Sbar_nm (-), indexed ``S[n][m]``.
+    degree : int
+        Highest degree N.
+    order : int
+        Highest order M.
+    sqrt : Callable
+        Square root of the backend.
+    sum_ : Callable | None
+        Sum of a list of terms (e.g. ``heyoka.sum``); None: left-to-right additions.
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        V (km^2/s^2), central term -mu/r included.
+
+    References
+    ----------
+    Montenbruck and Gill, Satellite Orbits (2000), eq. 3.29 with the normalised solid harmonics
+    (module docstring).
+    """
     V, W = solid_harmonics(x, y, z, radius, degree, order, sqrt=sqrt)
     terms = [
         C[n][m] * V[(n, m)] + (S[n][m] * W[(n, m)] if m > 0 else 0.0)
@@ -260,10 +362,45 @@ def sh_acceleration(
     sqrt: Callable = np.sqrt,
     sum_: Callable | None = None,
 ):
-    """g = -grad V of :func:`sh_potential`, body-fixed frame; returns (gx, gy, gz) [km/s^2].
+    """Acceleration g = -grad V of :func:`sh_potential`, in the body-fixed frame.
 
     The central term is -mu x/r^3 exactly as in :func:`tetherdyn.gravity.zonal_acceleration`;
     the harmonics n = 2..degree, m = 0..min(n, order) follow eq. 3.33 of Montenbruck & Gill.
+
+    Parameters
+    ----------
+    x : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along x (km).
+    y : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along y (km).
+    z : float, numpy.ndarray or heyoka.expression
+        Body-fixed position along z (km).
+    mu : float
+        Gravitational parameter (km^3/s^2).
+    radius : float
+        Reference radius R (km).
+    C : numpy.ndarray
+        Normalised Cbar_nm (-), indexed ``C[n][m]``.
+    S : numpy.ndarray
+        Normalised Sbar_nm (-), indexed ``S[n][m]``.
+    degree : int
+        Highest degree N.
+    order : int
+        Highest order M.
+    sqrt : Callable
+        Square root of the backend.
+    sum_ : Callable | None
+        Sum of a list of terms (e.g. ``heyoka.sum``); None: left-to-right additions.
+
+    Returns
+    -------
+    tuple
+        (gx, gy, gz) in body axes (km/s^2).
+
+    References
+    ----------
+    Montenbruck and Gill, Satellite Orbits (2000), eq. 3.33, with the normalisation ratios of
+    ``_acc_factors``.
     """
     r2 = x * x + y * y + z * z
     r = sqrt(r2)
@@ -316,15 +453,52 @@ def body_field_in_model_frame(
     sum_: Callable | None = None,
     matrix=None,
 ):
-    """``field(x, y, z) -> (gx, gy, gz)`` in the model's inertial frame (any backend).
+    """Gravity field ``field(x, y, z) -> (gx, gy, gz)`` in the model's inertial frame.
 
-    With ``phases`` (:func:`tetherdyn.moon_orientation.epoch_phases`, numbers or parameters) the
-    position is turned into the IAU body axes at time ``t_s``, the field evaluated there by
-    :func:`sh_acceleration` and turned back (g_model = A^T g_body, A the model -> body matrix of
-    :func:`tetherdyn.moon_orientation.model_to_body`, model axes = the Moon's mean equator of
-    :func:`tetherdyn.frames.mean_equator_to_icrf`). Without ``phases`` the body axes are the
-    model's axes. ``matrix`` (rows of the model -> body matrix) replaces ``phases`` for the
-    DE421 principal-axis orientation.
+    With ``phases`` the position is turned into the IAU body axes at time ``t_s``, the field
+    evaluated there by :func:`sh_acceleration` and turned back (g_model = A^T g_body, A the
+    model -> body matrix of :func:`tetherdyn.moon_orientation.model_to_body`, model axes = the
+    Moon's mean equator of :func:`tetherdyn.frames.mean_equator_to_icrf`). Without ``phases``
+    or ``matrix`` the body axes are the model's axes.
+
+    Parameters
+    ----------
+    mu : float
+        Gravitational parameter (km^3/s^2).
+    radius : float
+        Reference radius R (km).
+    C : numpy.ndarray
+        Normalised Cbar_nm (-).
+    S : numpy.ndarray
+        Normalised Sbar_nm (-).
+    degree : int
+        Highest degree N.
+    order : int
+        Highest order M.
+    t_s : float, numpy.ndarray, heyoka.expression or None
+        Time since the orientation epoch (s), with ``phases``.
+    phases : Sequence or None
+        :func:`tetherdyn.moon_orientation.epoch_phases` (numbers or heyoka parameters).
+    sqrt : Callable
+        Square root of the backend.
+    sin : Callable
+        Sine of the backend.
+    cos : Callable
+        Cosine of the backend.
+    sum_ : Callable | None
+        Sum of a list of terms; None: left-to-right additions.
+    matrix : list or None
+        Rows of the model -> body matrix (-), replacing ``phases`` (the DE421 principal-axis
+        orientation).
+
+    Returns
+    -------
+    Callable
+        ``field(x, y, z)``: position in the model frame (km) -> acceleration (km/s^2).
+
+    References
+    ----------
+    docs/physics.md section 12 (the whole field and its orientation).
     """
     if phases is None and matrix is None:
         return lambda x, y, z: sh_acceleration(
@@ -350,7 +524,23 @@ def body_field_in_model_frame(
 def model_to_body_numpy(primary, t_s):
     """Rows of the model -> body matrix of ``primary``'s orientation at ``t_s`` (NumPy), or None.
 
-    ``"iau"``: IAU/WGCCRE 2009; ``"de421"``: DE421's libration angles (exact, from jplephem).
+    Parameters
+    ----------
+    primary : Primary
+        Its ``orientation``: ``"iau"`` (IAU/WGCCRE 2009) or ``"de421"`` (DE421's libration
+        angles, from jplephem); anything else gives None (body axes = model axes).
+    t_s : float or numpy.ndarray
+        Time since ``primary.orientation_epoch`` (s, TDB).
+
+    Returns
+    -------
+    list or None
+        Three rows of three entries (-), arrays of the shape of ``t_s``.
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135; Williams et al. 2008, JPL IOM
+    335-JW,DB,WF-20080314-001 (DE421 librations).
     """
     if primary.orientation not in ("iau", "de421"):
         return None
@@ -369,8 +559,24 @@ def model_to_body_numpy(primary, t_s):
 
 
 def primary_field_numpy(primary, t_s):
-    """NumPy ``field(x, y, z)`` of a :class:`~tetherdyn.bodies.Primary` with ``harmonics``, at
-    times ``t_s`` [s from its orientation epoch] (broadcast against the positions)."""
+    """NumPy ``field(x, y, z)`` of a primary with a spherical-harmonic field.
+
+    Parameters
+    ----------
+    primary : Primary
+        A primary whose ``harmonics`` is a :class:`SphericalHarmonicField`.
+    t_s : float or numpy.ndarray
+        Time since its orientation epoch (s), broadcast against the positions.
+
+    Returns
+    -------
+    Callable
+        ``field(x, y, z)``: model-frame position (km) -> acceleration (km/s^2).
+
+    References
+    ----------
+    :func:`body_field_in_model_frame`; docs/physics.md section 12.
+    """
     sh = primary.harmonics
     return body_field_in_model_frame(
         primary.mu_km3_s2,
@@ -384,7 +590,24 @@ def primary_field_numpy(primary, t_s):
 
 
 def primary_potential_numpy(primary, t_s):
-    """NumPy ``potential(x, y, z)`` [km^2/s^2] matching :func:`primary_field_numpy`."""
+    """NumPy ``potential(x, y, z)`` matching :func:`primary_field_numpy`.
+
+    Parameters
+    ----------
+    primary : Primary
+        A primary whose ``harmonics`` is a :class:`SphericalHarmonicField`.
+    t_s : float or numpy.ndarray
+        Time since its orientation epoch (s).
+
+    Returns
+    -------
+    Callable
+        ``potential(x, y, z)``: model-frame position (km) -> V (km^2/s^2).
+
+    References
+    ----------
+    :func:`sh_potential`; docs/physics.md section 12.
+    """
     sh = primary.harmonics
     mu = primary.mu_km3_s2
     A = model_to_body_numpy(primary, t_s)
