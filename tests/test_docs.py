@@ -251,7 +251,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/__init__.py",
     "plotting/loci.py",
     "plotting/run.py",
-    "precession.py",
     "progress.py",
     "propagator.py",
     "runner.py",

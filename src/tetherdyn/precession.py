@@ -48,7 +48,25 @@ __all__ = [
 
 
 def orbit_normal(i_rad, raan_rad=0.0) -> np.ndarray:
-    """k = (sin i sin raan, -sin i cos raan, cos i)."""
+    """Unit orbit normal k = (sin i sin raan, -sin i cos raan, cos i), vectorised.
+
+    Parameters
+    ----------
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    raan_rad : float or numpy.ndarray
+        Right ascension of the ascending node (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        k (-), shape (..., 3) of the broadcast angles.
+
+    References
+    ----------
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., ch. 2 (the W vector of
+    the perifocal frame); PHYSICS.md 3.
+    """
     i, O = np.asarray(i_rad, float), np.asarray(raan_rad, float)
     return np.stack(
         np.broadcast_arrays(np.sin(i) * np.sin(O), -np.sin(i) * np.cos(O), np.cos(i)), axis=-1
@@ -63,7 +81,36 @@ def _check(n_over_omega, e):
 
 
 def attitude_rate_tau(h, k, n_over_omega, e=0.0, kp=None, tid_over_n2=0.0) -> np.ndarray:
-    """dh/dtau (tau = n t) of the doubly averaged attitude equation; vectorised (..., 3)."""
+    """dh/dtau (tau = n t) of the doubly averaged attitude equation, vectorised (..., 3).
+
+    dh/dtau = -(3/4) (n/Omega) (k.h)(k x h) / (1 - e^2)^(3/2) - (3/4) (n/Omega) (tid/n^2)
+    (k_p.h)(k_p x h).
+
+    Parameters
+    ----------
+    h : numpy.ndarray
+        Unit spin axis (-), shape (..., 3).
+    k : numpy.ndarray
+        Unit orbit normal (-), shape (..., 3).
+    n_over_omega : float or numpy.ndarray
+        Mean motion over spin rate n / Omega_perp (-).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    kp : numpy.ndarray or None
+        Unit normal of the perturber's orbit (-); None: no perturber term.
+    tid_over_n2 : float
+        Perturber's tidal strength over n^2, (mu_p / rho_p^3) / n^2 (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        dh/dtau (per radian of mean anomaly), shape (..., 3).
+
+    References
+    ----------
+    Paper section IV; PHYSICS.md 3 (the spin and orbit averages of the torque); docs/physics.md
+    section 9.
+    """
     h, k = np.asarray(h, float), np.asarray(k, float)
     c = np.asarray(
         -0.75 * np.asarray(n_over_omega, float) / (1 - np.asarray(e, float) ** 2) ** 1.5
@@ -80,7 +127,45 @@ def attitude_rate_tau(h, k, n_over_omega, e=0.0, kp=None, tid_over_n2=0.0) -> np
 def tait_bryan_rates(
     phi1, phi2, i_rad, raan_rad=0.0, e=0.0, n_over_omega=1.0, kp=None, tid_over_n2=0.0
 ):
-    """(dphi1/dtau, dphi2/dtau, dphi3/dtau) [rad per radian of mean anomaly] (paper eqs. 1-3)."""
+    """Rates of the Tait-Bryan angles per radian of mean anomaly (paper eqs. 1-3).
+
+    Parameters
+    ----------
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad), |phi2| < pi/2.
+    i_rad : float
+        Orbit inclination (rad).
+    raan_rad : float
+        Orbit node (rad).
+    e : float
+        Eccentricity (-).
+    n_over_omega : float
+        n / Omega_perp (-), > 0.
+    kp : numpy.ndarray or None
+        Unit normal of the perturber's orbit (-); None: no perturber term.
+    tid_over_n2 : float
+        (mu_p / rho_p^3) / n^2 (-).
+
+    Returns
+    -------
+    dphi1 : numpy.ndarray
+        dphi1/dtau (rad per rad of mean anomaly).
+    dphi2 : numpy.ndarray
+        dphi2/dtau (rad/rad).
+    dphi3 : numpy.ndarray
+        dphi3/dtau = Omega/n - sin phi2 dphi1/dtau (rad/rad).
+
+    Raises
+    ------
+    InputError
+        For n/Omega <= 0 or not finite, or e outside [0, 1).
+
+    References
+    ----------
+    Paper eqs. (1)-(3); docs/physics.md section 9.
+    """
     _check(n_over_omega, e)
     phi1, phi2 = np.broadcast_arrays(np.asarray(phi1, float), np.asarray(phi2, float))
     h = spin_axis(phi1, phi2)
@@ -94,22 +179,103 @@ def tait_bryan_rates(
 
 
 def cos_precession_angle(phi1, phi2, i_rad, raan_rad=0.0):
-    """cos(Phi) = k . h: the first integral of the fixed-orbit attitude motion."""
+    """cos Phi = k . h: the first integral of the fixed-orbit attitude motion.
+
+    Parameters
+    ----------
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad).
+    i_rad : float or numpy.ndarray
+        Orbit inclination (rad).
+    raan_rad : float or numpy.ndarray
+        Orbit node (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        cos Phi (-).
+
+    References
+    ----------
+    Paper section IV (eqs. 7-8 are its equatorial and polar cases); docs/physics.md section 9.
+    """
     return np.sum(spin_axis(phi1, phi2) * orbit_normal(i_rad, raan_rad), axis=-1)
 
 
 def first_integral_equatorial(phi1, phi2):
-    """cos(phi1) cos(phi2) (= cos Phi for an equatorial orbit, paper eq. 7)."""
+    """cos(phi1) cos(phi2): cos Phi for an equatorial orbit.
+
+    Parameters
+    ----------
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The first integral (-).
+
+    References
+    ----------
+    Paper eq. (7).
+    """
     return np.cos(phi1) * np.cos(phi2)
 
 
 def first_integral_polar(phi1, phi2):
-    """sin(phi1) cos(phi2) (= cos Phi for a polar orbit with node 0, paper eq. 8)."""
+    """sin(phi1) cos(phi2): cos Phi for a polar orbit with node 0.
+
+    Parameters
+    ----------
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The first integral (-).
+
+    References
+    ----------
+    Paper eq. (8).
+    """
     return np.sin(phi1) * np.cos(phi2)
 
 
 def precession_rate(n_rad_s, omega_rad_s, cos_phi, e=0.0):
-    """Angular rate of h about k [rad/s]: -(3/4) (n^2/Omega) cos(Phi)/(1-e^2)^(3/2) (negative: clockwise)."""
+    """Angular rate of h about k: -(3/4) (n^2/Omega) cos(Phi)/(1 - e^2)^(3/2).
+
+    Parameters
+    ----------
+    n_rad_s : float or numpy.ndarray
+        Orbital mean motion n (rad/s).
+    omega_rad_s : float or numpy.ndarray
+        Spin rate Omega_perp (rad/s).
+    cos_phi : float or numpy.ndarray
+        cos Phi = k . h (-).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        Rate (rad/s), negative: clockwise about k.
+
+    Raises
+    ------
+    InputError
+        For n/Omega <= 0 or not finite, or e outside [0, 1).
+
+    References
+    ----------
+    Paper section IV; docs/physics.md section 9.
+    """
     _check(np.asarray(n_rad_s) / np.asarray(omega_rad_s), e)
     return (
         -0.75
@@ -121,14 +287,64 @@ def precession_rate(n_rad_s, omega_rad_s, cos_phi, e=0.0):
 
 
 def precession_period(n_rad_s, omega_rad_s, cos_phi, e=0.0):
-    """Attitude period 2 pi/|rate| [s] (infinite at cos Phi = 0)."""
+    """Attitude period 2 pi / |rate| (infinite at cos Phi = 0).
+
+    Parameters
+    ----------
+    n_rad_s : float or numpy.ndarray
+        Orbital mean motion n (rad/s).
+    omega_rad_s : float or numpy.ndarray
+        Spin rate Omega_perp (rad/s).
+    cos_phi : float or numpy.ndarray
+        cos Phi = k . h (-).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        P = (8 pi / 3) (Omega / n^2) (1 - e^2)^(3/2) / |cos Phi| (s).
+
+    Raises
+    ------
+    InputError
+        As :func:`precession_rate`.
+
+    References
+    ----------
+    Paper section IV, Fig. 2b; docs/physics.md section 9.
+    """
     r = np.abs(precession_rate(n_rad_s, omega_rad_s, cos_phi, e))
     with np.errstate(divide="ignore"):
         return np.where(r > 0, 2 * np.pi / np.where(r > 0, r, 1.0), np.inf)
 
 
 def precession_period_orbits(n_over_omega, cos_phi, e=0.0):
-    """Attitude period in orbital periods: (4/3) (Omega/n) (1-e^2)^(3/2)/|cos Phi| (Fig. 2b)."""
+    """Attitude period in orbital periods: (4/3) (Omega/n) (1 - e^2)^(3/2) / |cos Phi|.
+
+    Parameters
+    ----------
+    n_over_omega : float or numpy.ndarray
+        n / Omega_perp (-).
+    cos_phi : float or numpy.ndarray
+        cos Phi = k . h (-).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        P / T_orbit (-), infinite at cos Phi = 0.
+
+    Raises
+    ------
+    InputError
+        For n/Omega <= 0 or not finite, or e outside [0, 1).
+
+    References
+    ----------
+    Paper Fig. 2b (proportional to Omega / n); docs/physics.md section 9.
+    """
     _check(n_over_omega, e)
     with np.errstate(divide="ignore"):
         return (
@@ -140,8 +356,41 @@ def precession_period_orbits(n_over_omega, cos_phi, e=0.0):
 
 
 def direction_field(i_rad, phi1, phi2, raan_rad=0.0, e=0.0):
-    """(dphi1, dphi2, slope dphi2/dphi1) on a (phi1, phi2) grid (Fig. 3a-c); scaled so that
-    n/Omega = 1 (the direction does not depend on it). Arrays broadcast."""
+    """Direction field of the attitude motion on a (phi1, phi2) grid (Fig. 3a-c).
+
+    Scaled so that n/Omega = 1 (the direction does not depend on it); arrays broadcast.
+
+    Parameters
+    ----------
+    i_rad : float
+        Orbit inclination (rad).
+    phi1 : float or numpy.ndarray
+        First Tait-Bryan angle (rad).
+    phi2 : float or numpy.ndarray
+        Second Tait-Bryan angle (rad).
+    raan_rad : float
+        Orbit node (rad).
+    e : float
+        Eccentricity (-).
+
+    Returns
+    -------
+    dphi1 : numpy.ndarray
+        dphi1/dtau at n/Omega = 1 (rad/rad).
+    dphi2 : numpy.ndarray
+        dphi2/dtau at n/Omega = 1 (rad/rad).
+    slope : numpy.ndarray
+        dphi2/dphi1 (-), inf or nan where dphi1 = 0.
+
+    Raises
+    ------
+    InputError
+        For e outside [0, 1).
+
+    References
+    ----------
+    Paper eqs. (1)-(2) and Figs. 3a-c.
+    """
     d1, d2, _ = tait_bryan_rates(phi1, phi2, i_rad, raan_rad, e, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = d2 / d1
@@ -149,8 +398,30 @@ def direction_field(i_rad, phi1, phi2, raan_rad=0.0, e=0.0):
 
 
 def equilibria(i_rad, raan_rad=0.0, n_circle: int = 8) -> list[dict]:
-    """Equilibria of the fixed-orbit attitude motion in (phi1, phi2) with their stability:
-    h = +k and -k (centres) and ``n_circle`` samples of the circle h . k = 0 (unstable)."""
+    """Equilibria of the fixed-orbit attitude motion in (phi1, phi2), with their stability.
+
+    h = +k and -k (centres) and ``n_circle`` samples of the circle h . k = 0 (degenerate,
+    unstable; samples at the Tait-Bryan singularity cos phi2 = 0 are skipped).
+
+    Parameters
+    ----------
+    i_rad : float
+        Orbit inclination (rad).
+    raan_rad : float
+        Orbit node (rad).
+    n_circle : int
+        Samples of the circle h . k = 0.
+
+    Returns
+    -------
+    list[dict]
+        ``{"phi1", "phi2"}`` (rad), ``"kind"`` (``"centre"`` or ``"degenerate"``) and the
+        entries of :func:`linear_stability`.
+
+    References
+    ----------
+    Paper section IV (Figs. 3a-c); docs/physics.md section 9.
+    """
     k = orbit_normal(i_rad, raan_rad)
     out = []
     for sgn in (1.0, -1.0):
@@ -184,9 +455,37 @@ def equilibria(i_rad, raan_rad=0.0, n_circle: int = 8) -> list[dict]:
 
 
 def linear_stability(phi1, phi2, i_rad, raan_rad=0.0, e=0.0, step=1e-6) -> dict:
-    """Jacobian of (dphi1/dtau, dphi2/dtau) at (phi1, phi2) (central differences, n/Omega = 1),
-    its eigenvalues and a verdict: 'stable (centre)' for purely imaginary non-zero eigenvalues,
-    'unstable' for a positive real part or a non-zero nilpotent Jacobian (linear drift)."""
+    """Jacobian of (dphi1/dtau, dphi2/dtau) at a point, its eigenvalues and a verdict.
+
+    Central differences at n/Omega = 1; ``"stable (centre)"`` for purely imaginary non-zero
+    eigenvalues, ``"unstable"`` for a positive real part or a non-zero nilpotent Jacobian
+    (linear drift), ``"neutral"`` otherwise.
+
+    Parameters
+    ----------
+    phi1 : float
+        First Tait-Bryan angle (rad).
+    phi2 : float
+        Second Tait-Bryan angle (rad).
+    i_rad : float
+        Orbit inclination (rad).
+    raan_rad : float
+        Orbit node (rad).
+    e : float
+        Eccentricity (-).
+    step : float
+        Difference step (rad).
+
+    Returns
+    -------
+    dict
+        ``"jacobian"`` (2x2, per radian of mean anomaly), ``"eigenvalues"`` (complex) and
+        ``"stability"`` (str).
+
+    References
+    ----------
+    Paper section IV (the stability of the equilibria); docs/physics.md section 9.
+    """
     J = np.empty((2, 2))
     for j, (a, b) in enumerate(((step, 0.0), (0.0, step))):
         fp = tait_bryan_rates(phi1 + a, phi2 + b, i_rad, raan_rad, e)[:2]
