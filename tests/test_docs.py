@@ -237,7 +237,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/secular.py",
     "frozen/stability.py",
     "frozen/window.py",
-    "full_model.py",
     "interrupts.py",
     "models.py",
     "ncio.py",
@@ -268,7 +267,6 @@ NUMPYDOC_NOT_YET = {
 PHYSICS_MODULES = {
     "elements.py", "attitude.py", "gravity.py", "tether.py", "tether_loads.py", "bodies.py",
     "frames.py", "epochs.py", "moon_orientation.py", "gravity_field.py", "precession.py",
-    "full_model.py",
 }  # fmt: skip
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "tetherdyn"

@@ -63,11 +63,23 @@ class ModelStructure:
 
     @property
     def n_state(self) -> int:
+        """Number of state variables: 12 (r, v, u, w) with a free rod, 6 (r, v) otherwise."""
         return 12 if self.tether and not self.kinematic else 6
 
 
 class ParameterLayout:
-    """Indices of the runtime parameters (``heyoka.par[k]``) of a structure."""
+    """Indices of the runtime parameters (``heyoka.par[k]``) of a structure.
+
+    Attributes hold the index (or list of indices) of each constant: ``mu``, ``radius``,
+    ``zonal``, ``inertia``, ``kin``, ``s``, ``f``, ``perturber``, the whole field's
+    ``sh_radius``/``sh_C``/``sh_S``, ``orientation``, ``librations``, ``escape``; ``size`` is the
+    length of the parameter vector (:func:`parameter_values` fills it).
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure whose parameters are laid out.
+    """
 
     def __init__(self, st: ModelStructure):
         k = 0
@@ -118,6 +130,35 @@ def _ephemeris_degree(system: System) -> int:
 def structure_of(
     system: System, tether: Tether | None, n_cable: int | None = None, kinematic: bool = False
 ) -> ModelStructure:
+    """The compiled structure of a set-up: what the generated code depends on.
+
+    Parameters
+    ----------
+    system : System
+        Primary (zonal list or whole field and its orientation) and perturber (none, circular or
+        DE421).
+    tether : Tether | None
+        The tether; None: point-mass mode.
+    n_cable : int | None
+        Gauss-Legendre nodes on a massive cable; None: :func:`tetherdyn.tether.cable_nodes_needed`.
+    kinematic : bool
+        Attitude prescribed (``attitude = "fixed"``): the rod spins at a constant rate in a
+        fixed plane.
+
+    Returns
+    -------
+    ModelStructure
+        The cache key of the compiled integrator.
+
+    Raises
+    ------
+    InputError
+        ``orientation = "de421"`` without the DE421 perturber.
+
+    References
+    ----------
+    docs/physics.md section 3 (one compiled integrator per structure).
+    """
     nz = len(system.primary.zonal)
     has_p, deg = system.perturber is not None, _ephemeris_degree(system)
     extra = {}
@@ -145,7 +186,23 @@ def structure_of(
 
 
 def kinematic_parameters(st: ModelStructure, pars: np.ndarray, u0, w0) -> None:
-    """Prescribed attitude u(t) = cos(Omega t) u0 + sin(Omega t) w0/|w0| (in place in ``pars``)."""
+    """Write the prescribed attitude u(t) = cos(Omega t) u0 + sin(Omega t) w0/|w0| into ``pars``.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        A kinematic structure.
+    pars : numpy.ndarray
+        Parameter vector (:func:`parameter_values`), changed in place.
+    u0 : numpy.ndarray
+        Rod direction at t = 0 (-), shape (3,).
+    w0 : numpy.ndarray
+        Its rate at t = 0 (1/s), shape (3,); |w0| = Omega_perp.
+
+    References
+    ----------
+    docs/physics.md section 3 (``attitude = "fixed"``: a rod spinning in a held plane).
+    """
     lay = ParameterLayout(st)
     u0, w0 = np.asarray(u0, float), np.asarray(w0, float)
     om = float(np.linalg.norm(w0))
@@ -153,7 +210,32 @@ def kinematic_parameters(st: ModelStructure, pars: np.ndarray, u0, w0) -> None:
 
 
 def kinematic_rod(t, pars, lay: ParameterLayout, cos=np.cos, sin=np.sin):
-    """(u, w) of the prescribed attitude at time t (any backend)."""
+    """Rod direction and rate of the prescribed attitude at time t (any backend).
+
+    Parameters
+    ----------
+    t : float or heyoka.expression
+        Time (s).
+    pars : Sequence
+        Parameter values or ``heyoka.par``.
+    lay : ParameterLayout
+        Layout of ``pars``.
+    cos : Callable
+        Cosine of the backend.
+    sin : Callable
+        Sine of the backend.
+
+    Returns
+    -------
+    u : list
+        Rod direction (-), three components.
+    w : list
+        du/dt (1/s), three components.
+
+    References
+    ----------
+    u = cos(Omega t + phase) e1 + sin(Omega t + phase) e2; docs/physics.md section 3.
+    """
     om, ph = pars[lay.kin[0]], pars[lay.kin[1]]
     e1 = [pars[k] for k in lay.kin[2:5]]
     e2 = [pars[k] for k in lay.kin[5:8]]
@@ -166,7 +248,25 @@ def kinematic_rod(t, pars, lay: ParameterLayout, cos=np.cos, sin=np.sin):
 def ephemeris_segment_parameters(
     st: ModelStructure, system: System, pars: np.ndarray, k: int
 ) -> None:
-    """Write segment ``k``'s Chebyshev coefficients of the ephemeris perturber into ``pars`` (in place)."""
+    """Write segment ``k``'s Chebyshev coefficients of the ephemeris perturber into ``pars``.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        A structure with ``ephemeris_degree > 0``.
+    system : System
+        Its perturber an :class:`tetherdyn.ephemeris.EphemerisPerturber`.
+    pars : numpy.ndarray
+        Parameter vector, changed in place (perturber bodies, and the librations with the
+        DE421 orientation).
+    k : int
+        Index of the ephemeris segment.
+
+    References
+    ----------
+    docs/physics.md section 12; docs/decisions.md, "Ephemeris perturber" (Chebyshev segments
+    as runtime parameters).
+    """
     lay = ParameterLayout(st)
     vals = []
     for body in system.perturber.bodies:
@@ -181,7 +281,29 @@ def ephemeris_segment_parameters(
 def parameter_values(
     st: ModelStructure, system: System, tether: Tether | None, n_cable: int | None = None
 ) -> np.ndarray:
-    """Numerical parameter vector for :func:`build_equations` of structure ``st``."""
+    """Numerical parameter vector for :func:`build_equations` of structure ``st``.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure (:func:`structure_of`).
+    system : System
+        Primary and perturber whose constants fill the vector.
+    tether : Tether | None
+        The tether (mass nodes and I/M); None: one node at s = 0 with fraction 1.
+    n_cable : int | None
+        Gauss-Legendre nodes on a massive cable; None: the automatic count.
+
+    Returns
+    -------
+    numpy.ndarray
+        The values in :class:`ParameterLayout` order (km, km^3/s^2, s, rad; I/M in km^2, mass
+        fractions and coefficients dimensionless).
+
+    References
+    ----------
+    docs/physics.md section 3 (every constant a runtime parameter).
+    """
     lay = ParameterLayout(st)
     p = np.zeros(lay.size)
     pr = system.primary
@@ -227,7 +349,23 @@ def parameter_values(
 
 
 def escape_radius_km(system: System) -> float:
-    """Radius of the escape event: the primary's Hill sphere, or 1e12 km without a perturber."""
+    """Radius of the escape event: the primary's Hill sphere, or 1e12 km without a perturber.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber (circular ``distance_km`` or DE421 ``mean_distance_km``).
+
+    Returns
+    -------
+    float
+        r_H (km).
+
+    References
+    ----------
+    Murray and Dermott, Solar System Dynamics (1999), eq. 3.75
+    (:func:`tetherdyn.validation.hill_radius_km`).
+    """
     from .validation import hill_radius_km
 
     pt = system.perturber
@@ -334,12 +472,30 @@ def _primary_field(st: ModelStructure, lay: ParameterLayout):
 
 
 def build_equations(st: ModelStructure):
-    """(variables, system of (var, rhs) pairs, events) for structure ``st``.
+    """Variables, equations of motion and events of the full model for structure ``st``.
 
     Events (:class:`tetherdyn.terminations.Event`, declared here once, in heyoka's order):
     ``impact`` |r + s_j u|^2 - R^2 at the two ends and |r|^2 - (r.u)^2 - R^2 (the rod's
     closest point, stopping only when it lies inside the segment), ``slack`` the two end
     tensions per unit end mass, ``escape`` |r|^2 - r_H^2 crossed outwards (the Hill sphere).
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure; constants are ``heyoka.par`` entries of :class:`ParameterLayout`.
+
+    Returns
+    -------
+    variables : list
+        heyoka variables x, y, z, vx, vy, vz (km, km/s) [, ux, uy, uz, wx, wy, wz (-, 1/s)].
+    system : list
+        (variable, right-hand side) pairs.
+    events : list
+        The :class:`tetherdyn.terminations.Event` list.
+
+    References
+    ----------
+    PHYSICS.md 2; docs/physics.md sections 3 and 4.
     """
     lay = ParameterLayout(st)
     par = hy.par
@@ -428,8 +584,24 @@ def _event_table(st: ModelStructure) -> tuple[Event, ...]:
 
 
 def event_names(st: ModelStructure) -> list[str]:
-    """Termination name of each event, in the order they are passed to heyoka (from
-    :func:`build_equations`, so the two cannot drift)."""
+    """Termination name of each event, in the order they are passed to heyoka.
+
+    Taken from :func:`build_equations`, so the two cannot drift.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure.
+
+    Returns
+    -------
+    list[str]
+        ``"impact"``, ``"slack"`` or ``"escape"`` per event.
+
+    References
+    ----------
+    docs/physics.md section 4 (terminal events).
+    """
     return [ev.name for ev in _event_table(st)]
 
 
@@ -448,8 +620,26 @@ def _template(st: ModelStructure, tol: float, compact: bool):
 def compiled_integrator(st: ModelStructure, tol: float):
     """A fresh heyoka Taylor integrator for ``st`` at tolerance ``tol``.
 
-    The compiled template is cached per (structure, tolerance) in the process;
-    each call returns an independent deep copy (no recompilation).
+    The compiled template is cached per (structure, tolerance) in the process; each call
+    returns an independent deep copy (no recompilation). Compact mode is used for massive
+    cables, more than 12 zonal terms and the whole field.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure.
+    tol : float
+        heyoka's tolerance (-), the propagator's rtol.
+
+    Returns
+    -------
+    heyoka.taylor_adaptive
+        The integrator, state and parameters to be set by the caller.
+
+    References
+    ----------
+    Biscani and Izzo 2021, MNRAS 504, 2614-2628 (heyoka's Taylor method); docs/decisions.md
+    (compact mode).
     """
     # compact mode compiles ~30x faster for many nodes and runs ~1.5x slower (measured,
     # docs/decisions.md): used for massive cables and high degrees only
