@@ -186,8 +186,10 @@ def test_every_public_object_has_a_docstring():
 #: pydoclint codes enforced on every public function, method and class: every argument named in
 #: ``Parameters`` with a type, in signature order (101-104, 109, 110); ``Returns`` exactly when
 #: something is returned (201, 202); ``Yields`` for generators (402, 403); ``Raises`` naming the
-#: exceptions the body raises (501, 503; 502 is off: a function may document the InputError its
-#: validators raise, which pydoclint cannot see). Not enforced: docstring types equal to the annotation
+#: exceptions the body raises (501, and 503 read as "every exception raised in the body is
+#: named": the section may name more, e.g. the InputError of a validator the function calls,
+#: which pydoclint cannot see; 502 is off for the same reason). Not enforced: docstring types
+#: equal to the annotation
 #: (105, 203: the core's formulas take floats, arrays and heyoka expressions alike and are not
 #: annotated) and annotations on every argument (106, 107).
 NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
@@ -256,7 +258,6 @@ NUMPYDOC_NOT_YET = {
     "scenario.py",
     "state_input.py",
     "sweep.py",
-    "terminations.py",
     "trajectory.py",
     "trajectory_csv.py",
     "trajectory_netcdf.py",
@@ -298,6 +299,15 @@ def _public_defs(tree):
     return {n.lineno: n for n in out}
 
 
+def _only_extra_raises(violation) -> bool:
+    """A DOC503 whose docstring names every exception of the body, and more (allowed)."""
+    if violation.code != 503:
+        return False
+    found = re.findall(r"Raised exceptions in the (docstring|body): \[([^\]]*)\]", violation.msg)
+    names = {k: set(re.findall(r"'(\w+)'", v)) for k, v in found}
+    return names.get("body", set()) <= names.get("docstring", set())
+
+
 def test_not_yet_list_names_real_modules():
     assert NUMPYDOC_NOT_YET <= set(_public_modules())
     assert PHYSICS_MODULES <= set(_public_modules())
@@ -322,7 +332,7 @@ def test_numpydoc_sections(rel):
     bad = [
         f"{rel}:{x.line}: {x.fullErrorCode} {x.msg}"
         for x in violations
-        if x.code in NUMPYDOC_CODES and x.line in defs
+        if x.code in NUMPYDOC_CODES and x.line in defs and not _only_extra_raises(x)
     ]
     bad += [
         f"{rel}:{ln}: {n.name} has no docstring"

@@ -55,7 +55,19 @@ class Event:
 
 
 def heyoka_events(events: Sequence[Event]) -> list:
-    """The ``heyoka.t_event`` objects of ``events``, in order."""
+    """The ``heyoka.t_event`` objects of ``events``, in order.
+
+    Parameters
+    ----------
+    events : Sequence[Event]
+        The model's events, as declared.
+
+    Returns
+    -------
+    list
+        ``heyoka.t_event`` objects (direction and callback carried over), for
+        ``heyoka.taylor_adaptive(..., t_events=...)``.
+    """
     import heyoka as hy
 
     out = []
@@ -68,7 +80,21 @@ def heyoka_events(events: Sequence[Event]) -> list:
 
 
 def termination_of(outcome, names: Sequence[str], t_s: float | None = None) -> str | None:
-    """Termination for a heyoka outcome (module docstring); ``names`` in event order.
+    """Termination for a heyoka outcome (module docstring).
+
+    Parameters
+    ----------
+    outcome : heyoka.taylor_outcome
+        The outcome returned by heyoka's ``propagate_*``.
+    names : Sequence[str]
+        Termination name of each event, in event order.
+    t_s : float | None
+        Time of the outcome (s), for the error message.
+
+    Returns
+    -------
+    str | None
+        None at the time limit (keep going), else the name of the terminal event that fired.
 
     Raises
     ------

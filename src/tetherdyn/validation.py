@@ -179,7 +179,7 @@ def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
     -----
     CostWarning
         Apoapsis beyond r_H / 2 (orbits there are rarely bound for long).
-    """  # noqa: DOC503 (pydoclint 0.12 reads Warns as Raises)
+    """
     pt = system.perturber
     if pt is None:
         return
@@ -303,7 +303,7 @@ def check_step_budget(steps: float, what: str = "the full model") -> None:
     -----
     CostWarning
         Above :data:`WARN_STEPS`.
-    """  # noqa: DOC503 (pydoclint 0.12 reads Warns as Raises)
+    """
     wall = steps * SECONDS_PER_STEP
     text = f"{what} needs about {steps:.3g} integrator steps (~{_duration_text(wall)} of wall time)"
     limit = _max_steps()
