@@ -198,7 +198,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: by the rule above until they leave this list (only a docstring is required there). Shrink it,
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
-    "__init__.py",
     "aem.py",
     "averaged/__init__.py",
     "averaged/closed_forms.py",
@@ -240,7 +239,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/stability.py",
     "frozen/window.py",
     "interrupts.py",
-    "models.py",
     "ncio.py",
     "oem.py",
     "output_paths.py",
@@ -253,7 +251,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/loci.py",
     "plotting/run.py",
     "progress.py",
-    "propagator.py",
     "runner.py",
     "scenario.py",
     "state_input.py",

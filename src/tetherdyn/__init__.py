@@ -45,14 +45,44 @@ def __getattr__(name: str):
 
 
 def load_scenario(path):
-    """Read and validate a scenario TOML file (:mod:`tetherdyn.scenario`)."""
+    """Read and validate a scenario TOML file (:mod:`tetherdyn.scenario`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The scenario file.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    InputError
+        For a missing file, malformed TOML or a bad key or value (from
+        :func:`tetherdyn.scenario.load`).
+    """
     from .scenario import load
 
     return load(path)
 
 
 def run_scenario(scenario, progress: bool = False) -> "Trajectory":
-    """Propagate a :class:`~tetherdyn.scenario.Scenario` with the model it names."""
+    """Propagate a :class:`~tetherdyn.scenario.Scenario` with the model it names.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From :func:`load_scenario` (or built in code).
+    progress : bool
+        Show a progress bar on the terminal.
+
+    Returns
+    -------
+    Trajectory
+        The run's result (the runner's :func:`tetherdyn.runner.run_scenario`).
+    """
     from .runner import run_scenario as _run
 
     return _run(scenario, progress=progress)

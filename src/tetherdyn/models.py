@@ -36,8 +36,23 @@ class Propagator(Protocol):
     def propagate(
         self, state0: InitialState, t_grid: np.ndarray, progress: bool = False
     ) -> Trajectory:
-        """Integrate from ``state0`` (osculating for the full model, mean for averaged ones)
-        and sample on ``t_grid`` [s] (increasing, finite, starting at 0)."""
+        """Integrate from ``state0`` and sample on ``t_grid``.
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating state for the full model, mean state for averaged ones.
+        t_grid : np.ndarray
+            Output times (s): finite, increasing, starting at 0.
+        progress : bool
+            Show a progress bar on the terminal.
+
+        Returns
+        -------
+        Trajectory
+            The samples, the termination (:func:`tetherdyn.terminations.termination_of`) and the
+            run's ``stats``.
+        """
         ...
 
 
@@ -98,7 +113,23 @@ assert tuple(REGISTRY) == MODELS  # one list of names
 
 
 def model_info(name: str) -> ModelInfo:
-    """The registry row of ``name``; :class:`InputError` for an unknown model."""
+    """The registry row of ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A model name (:data:`tetherdyn.options.MODELS`).
+
+    Returns
+    -------
+    ModelInfo
+        Its row of :data:`REGISTRY`.
+
+    Raises
+    ------
+    InputError
+        For an unknown model.
+    """
     try:
         return REGISTRY[name]
     except KeyError:
@@ -121,14 +152,16 @@ def make_propagator(
     ----------
     name : str
         A key of :data:`REGISTRY`.
-    system, tether : System, Tether or None
-        The set-up (``tether`` None: a point mass; averaged models then need the vanishing rod
-        of :func:`tetherdyn.runner.with_point_mass_rod`).
-    rtol : float, optional
-        Relative tolerance (default: the model's ``default_rtol``).
-    attitude : {"free", "fixed"}
-        Spin-axis mode (:data:`tetherdyn.options.ATTITUDES`).
-    averaging_order : {1, 2}
+    system : System
+        Primary and perturber.
+    tether : Tether | None
+        The tether; None: a point mass (averaged models then need the vanishing rod of
+        :func:`tetherdyn.runner.with_point_mass_rod`).
+    rtol : float | None
+        Relative tolerance (-); None: the model's ``default_rtol``.
+    attitude : str
+        Spin-axis mode, ``"free"`` or ``"fixed"`` (:data:`tetherdyn.options.ATTITUDES`).
+    averaging_order : int
         Averaged models only: 1 = the paper's, 2 = the spin axis to second order.
     **options
         Model-specific options (``n_cable`` for the full model; ``method``, ``frozen_elements``,
@@ -137,12 +170,13 @@ def make_propagator(
     Returns
     -------
     Propagator
+        A :class:`~tetherdyn.propagator.FullPropagator` or an averaged propagator.
 
     Raises
     ------
     InputError
-        Unknown model, bad option, or an environment the model does not take (the whole field
-        or the DE421 perturber in an averaged model).
+        Unknown model, bad option, an averaged model without a tether, or an environment the
+        model does not take (the whole field or the DE421 perturber in an averaged model).
     """
     info = model_info(name)
     rtol = check_rtol(info.default_rtol if rtol is None else rtol)

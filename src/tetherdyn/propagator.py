@@ -42,9 +42,18 @@ __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
 
 @dataclass(frozen=True)
 class InitialState:
-    """CoM state and, for a tether, rod direction u and rate w = du/dt at t = 0.
+    """State at t = 0: the CoM's position and velocity and, for a tether, the rod direction and rate.
 
-    r_km, v_km_s: (3,) arrays; u: unit (3,), w: (3,) [rad/s], u . w = 0.
+    Attributes
+    ----------
+    r_km : numpy.ndarray
+        CoM position (km), shape (3,), in the primary's inertial frame.
+    v_km_s : numpy.ndarray
+        CoM velocity (km/s), shape (3,).
+    u : numpy.ndarray or None
+        Unit vector along the rod, m1 -> m2 (-), shape (3,); None: a point mass.
+    w : numpy.ndarray or None
+        du/dt (1/s), shape (3,), u . w = 0.
     """
 
     r_km: np.ndarray
@@ -54,6 +63,7 @@ class InitialState:
 
     @property
     def h(self) -> np.ndarray | None:
+        """Unit spin axis u x w / |u x w| (-), or None for a point mass."""
         if self.u is None:
             return None
         c = np.cross(self.u, self.w)
@@ -75,7 +85,41 @@ def initial_state(
 ) -> InitialState:
     """State from osculating elements (primary equatorial frame) and Tait-Bryan angles.
 
-    Checks that the orbit is elliptic and its periapsis above the surface.
+    Parameters
+    ----------
+    system : System
+        Primary (its mu, radius) and perturber (the Hill-sphere check).
+    a_km : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-), 0 <= e < 1.
+    i_rad : float
+        Inclination (rad).
+    raan_rad : float
+        Right ascension of the ascending node (rad).
+    argp_rad : float
+        Argument of periapsis (rad).
+    mean_anomaly_rad : float
+        Mean anomaly (rad).
+    tether : Tether | None
+        The tether; None: a point mass (no rod state).
+    phi1_rad : float
+        First Tait-Bryan angle of the rotation plane (rad).
+    phi2_rad : float
+        Second Tait-Bryan angle (rad).
+    phi3_rad : float
+        Spin phase (rad).
+
+    Returns
+    -------
+    InitialState
+        r (km), v (km/s) and, with a tether, u and w = Omega_perp h x u (1/s).
+
+    Raises
+    ------
+    InputError
+        A non-elliptic or sub-surface orbit, an apoapsis beyond the Hill sphere, a non-finite
+        angle, or a tether that may reach below the surface at periapsis.
     """
     validate_elements(a_km, e, i_rad, system.primary.radius_km)
     check_orbit_in_hill_sphere(system, a_km, e)
@@ -106,7 +150,26 @@ def initial_state(
 
 
 def output_grid(duration_s: float, step_s: float) -> np.ndarray:
-    """0, step, 2 step, ..., duration (the end time always included)."""
+    """Output grid 0, step, 2 step, ..., duration (the end time always included).
+
+    Parameters
+    ----------
+    duration_s : float
+        Length of the run (s), > 0.
+    step_s : float
+        Sampling step (s), > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Times (s), increasing, from 0 to ``duration_s``.
+
+    Raises
+    ------
+    InputError
+        For a non-positive or non-finite duration or step, or more samples than memory allows
+        (:func:`tetherdyn.validation.max_output_samples`).
+    """
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise InputError(f"duration must be positive, got {duration_s!r} s")
     if not (math.isfinite(step_s) and step_s > 0):
@@ -129,14 +192,25 @@ class FullPropagator:
 
     Parameters
     ----------
-    system : primary (+ perturber).
-    tether : the tether, or None for the point-mass mode (same code path, one node at s = 0).
-    attitude : ``"free"`` (rotational dynamics integrated) or ``"fixed"``: the rod spins at its
-        initial rate in its initial plane (attitude held by control torques; the paper's
+    system : System
+        Primary (zonal list or whole field) and perturber (none, circular or DE421).
+    tether : Tether | None
+        The tether, or None for the point-mass mode (same code path, one node at s = 0).
+    rtol : float
+        Integrator tolerance (-): heyoka's ``tol``, relative and absolute on the Taylor
+        coefficients; 1e-10..1e-15 in practice, :data:`tetherdyn.options.RTOL_RANGE` accepted.
+    n_cable : int | None
+        Gauss-Legendre nodes on a massive cable; None: converged to 1e-17.
+    attitude : str
+        ``"free"`` (rotational dynamics integrated) or ``"fixed"``: the rod spins at its initial
+        rate in its initial plane (attitude held by control torques; the paper's
         "phi1 = phi2 = 0 forced" strategy of Fig. 7), forces still integrated along the rod.
-    rtol : integrator tolerance (heyoka's ``tol``: relative and absolute on the Taylor
-        coefficients; 1e-10..1e-15).
-    n_cable : Gauss-Legendre nodes on a massive cable (default: converged to 1e-17).
+
+    Raises
+    ------
+    InputError
+        For an rtol outside the range, an unknown attitude, or a structure the model cannot
+        build (from :func:`tetherdyn.full_model.structure_of`).
     """
 
     model_name = "full"
@@ -164,6 +238,23 @@ class FullPropagator:
         self.pars = parameter_values(self.structure, system, tether, n_cable)
 
     def integrator(self, state0: InitialState):
+        """A fresh compiled integrator set to ``state0`` at t = 0 (state and parameters).
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating initial state (with u, w for a tether).
+
+        Returns
+        -------
+        heyoka.taylor_adaptive
+            An independent copy of the cached template.
+
+        Raises
+        ------
+        InputError
+            A tether propagation without the rod state.
+        """
         ta = compiled_integrator(self.structure, self.rtol)
         x0 = [*state0.r_km, *state0.v_km_s]
         if self.tether is not None:
@@ -179,7 +270,32 @@ class FullPropagator:
         return ta
 
     def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
-        """Integrate from t = 0 and sample on ``t_grid`` [s] (increasing, starting at 0)."""
+        """Integrate from t = 0 and sample on ``t_grid``.
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating initial state (with u, w for a tether).
+        t_grid : numpy.ndarray
+            Output times (s): finite, increasing, starting at 0.
+        progress : bool
+            Show a progress bar on the terminal.
+
+        Returns
+        -------
+        Trajectory
+            Samples on ``t_grid`` up to the termination (``"end"``, ``"impact"``, ``"slack"``,
+            ``"escape"`` or ``"interrupted"``), the event state appended; ``stats`` with
+            ``nsteps``, ``wall_s`` (s), ``rtol`` and the Taylor ``order``.
+
+        Raises
+        ------
+        InputError
+            A bad grid, or a start with a slack cable, part of the rod below the surface or a rod
+            state that is not a unit u with w perpendicular to it.
+        TetherdynError
+            The state became non-finite, or heyoka failed.
+        """
         t_grid = check_grid(t_grid)
         ta = self.integrator(state0)
         self._check_initial(state0)
