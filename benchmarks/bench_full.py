@@ -22,7 +22,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import fig7_case, numpy_rhs  # noqa: E402
+from common import environment_line, fig7_case, numpy_rhs  # noqa: E402
 from tetherdyn import FullPropagator, Tether, initial_state, output_grid  # noqa: E402
 
 DAY = 86400.0
@@ -33,6 +33,7 @@ def main() -> None:
     ap.add_argument("--days", type=float, default=30.0)
     ap.add_argument("--skip-fig7", action="store_true")
     args = ap.parse_args()
+    print(environment_line())
     T = args.days * DAY
     sysm, tt, s0 = fig7_case(30.0)
     grid = np.array([0.0, T])
@@ -56,6 +57,7 @@ def main() -> None:
     y0 = np.concatenate([s0.r_km, s0.v_km_s, s0.u, s0.w])
     scale = np.array([1e3] * 3 + [1.0] * 3 + [1.0] * 3 + [tt.spin_rate_rad_s] * 3)
     base = None
+    walls = []
     for tol in (1e-10, 1e-11, 1e-12, 1e-13):
         t0 = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, T), y0, method="DOP853", rtol=tol, atol=tol * scale, t_eval=[T])
@@ -65,6 +67,7 @@ def main() -> None:
             f"SciPy DOP853 + NumPy RHS rtol {tol:.0e}: wall {wall:.2f} s, RHS evaluations {sol.nfev}, "
             f"final-position error {err:.3e} km"
         )
+        walls.append((tol, wall))
         if err <= hy_err:
             base = wall
             break
@@ -73,6 +76,14 @@ def main() -> None:
         "same accuracy" if err <= hy_err else "baseline still LESS accurate: ratio is a lower bound"
     )
     print(f"RATIO baseline / tetherdyn = {base / hy_wall:.1f}x ({same}; required >= 30x)")
+    if len(walls) > 1 and err <= hy_err:
+        # the tolerances step by decades: the run before the baseline was less accurate than
+        # tetherdyn, so the ratio at equal accuracy lies between the two
+        tol_prev, wall_prev = walls[-2]
+        print(
+            f"  bracket: {wall_prev / hy_wall:.1f}x against rtol {tol_prev:.0e} (less accurate) "
+            f"to {base / hy_wall:.1f}x against rtol {walls[-1][0]:.0e}"
+        )
 
     if not args.skip_fig7:
         sysm_f = sysm

@@ -13,6 +13,21 @@ from tetherdyn.tether_loads import rod_angular_acceleration, tether_acceleration
 R_MOON = 1738.0
 
 
+def environment_line() -> str:
+    """Versions of the numerical libraries and the machine's load: a figure measured on another
+    set of versions (a rebuilt environment) or under another load is not comparable."""
+    import os
+
+    import heyoka
+    import scipy
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    return (
+        f"environment: heyoka {heyoka.__version__}, SciPy {scipy.__version__}, NumPy "
+        f"{np.__version__}; {os.cpu_count()} CPUs, load average {load:.2f} at start"
+    )
+
+
 def fig7_case(spin_over_n: float = 30.0):
     """System, tether and initial state of Fig. 7 with Omega_perp / n = ``spin_over_n``."""
     sysm = system_preset("moon")
