@@ -255,7 +255,6 @@ NUMPYDOC_NOT_YET = {
     "scenario.py",
     "state_input.py",
     "sweep.py",
-    "trajectory.py",
     "trajectory_csv.py",
     "trajectory_netcdf.py",
 }  # fmt: skip

@@ -86,7 +86,20 @@ class Trajectory:
         return DEFAULT_EPOCH
 
     def date_tdb(self, t_s: float, digits: int = 3) -> str:
-        """ISO 8601 date (TDB) of model time ``t_s`` [s], e.g. ``"2030-01-31T00:00:00.000"``."""
+        """ISO 8601 date (TDB) of a model time, e.g. ``"2030-01-31T00:00:00.000"``.
+
+        Parameters
+        ----------
+        t_s : float
+            Model time since the epoch (s).
+        digits : int
+            Decimals of the second.
+
+        Returns
+        -------
+        str
+            The date of :attr:`epoch` + ``t_s``.
+        """
         return iso_tdb(self.epoch, t_s, digits)
 
     # ------------------------------------------------------------------ display
@@ -108,8 +121,16 @@ class Trajectory:
         )
 
     def summary(self) -> str:
-        """Readable multi-line summary: model, set-up, span with dates, samples, termination,
-        and the range of each osculating element (degrees for angles, as in TOML/CSV)."""
+        """Readable multi-line summary of the run.
+
+        Model, set-up, span with dates, samples, termination, and the range of each osculating
+        element (degrees for angles, as in TOML/CSV).
+
+        Returns
+        -------
+        str
+            The summary, lines joined by newlines.
+        """
         n = len(self.t_s)
         pr, pt = self.system.primary, self.system.perturber
         lines = [
@@ -163,14 +184,28 @@ class Trajectory:
 
     # ------------------------------------------------------------------ derived
     def elements(self) -> dict[str, np.ndarray]:
-        """Osculating Keplerian elements of the CoM (a [km], e, i, raan, argp, M [rad])."""
+        """Osculating Keplerian elements of the CoM at every sample.
+
+        Returns
+        -------
+        dict[str, np.ndarray]
+            ``"a"`` (km), ``"e"`` (-), ``"i"``, ``"raan"``, ``"argp"``, ``"M"`` (rad), each (N,)
+            (:func:`tetherdyn.elements.cartesian_to_kepler`).
+        """
         a, e, i, O, w, M = cartesian_to_kepler(
             self.r_km, self.v_km_s, self.system.primary.mu_km3_s2
         )
         return {"a": a, "e": e, "i": i, "raan": O, "argp": w, "M": M}
 
     def angles(self) -> dict[str, np.ndarray]:
-        """Tait-Bryan angles phi1, phi2, phi3 [rad] (phi3 NaN where the rod phase is not modelled)."""
+        """Tait-Bryan angles of the rod (or of the spin axis) at every sample.
+
+        Returns
+        -------
+        dict[str, np.ndarray]
+            ``"phi1"``, ``"phi2"``, ``"phi3"`` (rad), each (N,); phi3 is NaN where the rod phase is
+            not modelled (averaged models), all NaN for a point mass.
+        """
         n = len(self.t_s)
         if self.u is not None and self.w is not None:
             p1, p2, p3, _ = angles_from_vectors(self.u, self.w)
@@ -227,7 +262,15 @@ class Trajectory:
         return self.tether.mass_nodes(n_cable=self.n_cable, r_min_km=self.system.primary.radius_km)
 
     def tensions_n(self) -> tuple[np.ndarray, np.ndarray]:
-        """Cable tension at the m1 and m2 attachments [N] (NaN without rod state)."""
+        """Cable tension at the m1 and m2 attachments at every sample.
+
+        Returns
+        -------
+        T1 : np.ndarray
+            Tension at m1 (N), (N,); NaN without a rod state.
+        T2 : np.ndarray
+            Tension at m2 (N), (N,).
+        """
         n = len(self.t_s)
         if self.tether is None or self.u is None:
             return np.full(n, np.nan), np.full(n, np.nan)
@@ -239,7 +282,16 @@ class Trajectory:
         return 1e3 * self.tether.mass1_kg * t1, 1e3 * self.tether.mass2_kg * t2
 
     def energy_per_mass(self) -> np.ndarray:
-        """(M v^2/2 + I |w|^2/2 + INT V dm) / M [km^2/s^2] (conserved without perturber)."""
+        """Energy per unit mass (M v^2/2 + I |w|^2/2 + INT V dm) / M at every sample.
+
+        Conserved without a perturber; with one, its time-dependent tide is included and the
+        energy is not conserved.
+
+        Returns
+        -------
+        np.ndarray
+            E (km^2/s^2), (N,).
+        """
         _, potential = self._node_fields()
         s, f = self._nodes()
         r = self.r_km
@@ -254,7 +306,13 @@ class Trajectory:
         return E
 
     def angular_momentum_per_mass(self) -> np.ndarray:
-        """Total (orbital + spin) angular momentum / M: r x v + (I/M) u x w [km^2/s], (N, 3)."""
+        """Total (orbital + spin) angular momentum per unit mass, r x v + (I/M) u x w.
+
+        Returns
+        -------
+        np.ndarray
+            H (km^2/s), (N, 3); its z component is conserved in a zonal field.
+        """
         H = np.cross(self.r_km, self.v_km_s)
         if self.u is not None:
             H = H + self.tether.inertia_per_mass_km2 * np.cross(self.u, self.w)
@@ -262,43 +320,91 @@ class Trajectory:
 
     # ------------------------------------------------------------------ thin doors to the writers
     def to_dataset(self):
-        """CF-1.10 xarray Dataset (:func:`tetherdyn.trajectory_netcdf.trajectory_dataset`)."""
+        """CF-1.10 xarray Dataset of the run (:func:`tetherdyn.trajectory_netcdf.trajectory_dataset`).
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables with units and the run's settings as attributes.
+        """
         from .trajectory_netcdf import trajectory_dataset
 
         return trajectory_dataset(self)
 
     def to_netcdf(self, path) -> None:
-        """netCDF-4 file of :meth:`to_dataset`, written atomically."""
+        """Write the netCDF-4 file of :meth:`to_dataset`, atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Output file.
+        """
         from .trajectory_netcdf import write_netcdf
 
         write_netcdf(self, path)
 
     def csv_table(self) -> np.ndarray:
-        """(N, columns) array of the numeric CSV columns (:mod:`tetherdyn.trajectory_csv`)."""
+        """Numeric CSV columns of the run (:mod:`tetherdyn.trajectory_csv`).
+
+        Returns
+        -------
+        np.ndarray
+            (N, columns) array, in the units of the column names.
+        """
         from .trajectory_csv import csv_table
 
         return csv_table(self)
 
     def to_csv(self, path) -> None:
-        """CSV file (:func:`tetherdyn.trajectory_csv.write_csv`)."""
+        """Write the CSV file (:func:`tetherdyn.trajectory_csv.write_csv`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Output file.
+        """
         from .trajectory_csv import write_csv
 
         write_csv(self, path)
 
     def to_oem(self, path, **kw) -> None:
-        """CCSDS OEM 2.0 (KVN) file of the CoM states (:func:`tetherdyn.oem.write_oem`)."""
+        """Write a CCSDS OEM 2.0 (KVN) file of the CoM states (:func:`tetherdyn.oem.write_oem`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Output file.
+        **kw
+            Options of :func:`tetherdyn.oem.write_oem` (frame, rotation, ...).
+        """
         from .oem import write_oem
 
         write_oem(self, path, **kw)
 
     def to_aem(self, path, **kw) -> None:
-        """CCSDS AEM 1.0 (KVN) file of the rod attitude (:func:`tetherdyn.aem.write_aem`)."""
+        """Write a CCSDS AEM 1.0 (KVN) file of the rod attitude (:func:`tetherdyn.aem.write_aem`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Output file.
+        **kw
+            Options of :func:`tetherdyn.aem.write_aem`.
+        """
         from .aem import write_aem
 
         write_aem(self, path, **kw)
 
     def to_spk(self, path, **kw) -> None:
-        """SPICE SPK (type 13) kernel of the CoM states (:func:`tetherdyn.spk.write_spk`)."""
+        """Write a SPICE SPK (type 13) kernel of the CoM states (:func:`tetherdyn.spk.write_spk`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Output file.
+        **kw
+            Options of :func:`tetherdyn.spk.write_spk`.
+        """
         from .spk import write_spk
 
         write_spk(self, path, **kw)
