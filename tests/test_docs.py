@@ -239,10 +239,8 @@ NUMPYDOC_NOT_YET = {
     "frozen/stability.py",
     "frozen/window.py",
     "interrupts.py",
-    "ncio.py",
     "oem.py",
     "output_paths.py",
-    "outputs.py",
     "paper/cases.py",
     "paper/figures.py",
     "paper/second_order_series.py",
@@ -255,8 +253,6 @@ NUMPYDOC_NOT_YET = {
     "scenario.py",
     "state_input.py",
     "sweep.py",
-    "trajectory_csv.py",
-    "trajectory_netcdf.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -17,7 +17,13 @@ __all__ = ["netcdf_engine", "write_dataset"]
 
 
 def netcdf_engine() -> str:
-    """First writable xarray netCDF engine: "netcdf4", "h5netcdf" (with h5py), else "scipy"."""
+    """First writable xarray netCDF engine: "netcdf4", "h5netcdf" (with h5py), else "scipy".
+
+    Returns
+    -------
+    str
+        The engine name for ``xarray.Dataset.to_netcdf``.
+    """
     if importlib.util.find_spec("netCDF4"):
         return "netcdf4"
     if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
@@ -26,6 +32,16 @@ def netcdf_engine() -> str:
 
 
 def write_dataset(ds, path, engine: str | None = None) -> None:
-    """Write an xarray Dataset to ``path`` atomically (temporary file + rename)."""
+    """Write an xarray Dataset to ``path`` atomically (temporary file + rename).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The data.
+    path : str or os.PathLike
+        Output file.
+    engine : str | None
+        xarray engine; None: :func:`netcdf_engine`.
+    """
     eng = engine or netcdf_engine()
     atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=eng), text=False, pass_path=True)

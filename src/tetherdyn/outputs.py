@@ -26,7 +26,21 @@ def _umask() -> int:
 def atomic_write(path, writer, text: bool = True, pass_path: bool = False) -> None:
     """Write via a temporary file in the same folder, then rename: never a half-written file.
 
-    ``writer(fh)`` gets an open file, or ``writer(tmp_path)`` with ``pass_path=True``.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output file (its folder is created if missing).
+    writer : Callable
+        ``writer(fh)`` gets an open file, or ``writer(tmp_path)`` with ``pass_path=True``.
+    text : bool
+        Open the temporary file in text mode (else binary).
+    pass_path : bool
+        Give ``writer`` the temporary path instead of an open file.
+
+    Raises
+    ------
+    BaseException
+        Whatever ``writer`` raised (the temporary file is removed, ``path`` left as it was).
     """
     path = os.fspath(path)
     d = os.path.dirname(os.path.abspath(path))
@@ -71,17 +85,17 @@ def write_set(items) -> list[str]:
 
     Parameters
     ----------
-    items : iterable of (path, writer, text, pass_path)
-        As for :func:`atomic_write`, one tuple per file.
+    items : Iterable[tuple]
+        ``(path, writer, text, pass_path)`` per file, as for :func:`atomic_write`.
 
     Returns
     -------
-    list of str
+    list[str]
         The paths written, in order.
 
     Raises
     ------
-    OSError, Exception
+    BaseException
         Whatever a writer raised; then no file of the set was replaced and no temporary is left.
     KeyboardInterrupt
         After the set was committed, if a signal arrived meanwhile and the CLI's handler
@@ -108,7 +122,18 @@ def write_set(items) -> list[str]:
 
 
 def require_output_dirs(*paths) -> None:
-    """Raise :class:`InputError` unless the folder of every given output path exists (None skipped)."""
+    """Refuse output paths whose folders do not exist.
+
+    Parameters
+    ----------
+    *paths : str, os.PathLike or None
+        Output paths (None skipped).
+
+    Raises
+    ------
+    InputError
+        For the first path whose folder is missing.
+    """
     for path in paths:
         if path is None:
             continue

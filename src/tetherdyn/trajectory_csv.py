@@ -50,7 +50,20 @@ NUMERIC_COLUMNS = [c for c in CSV_COLUMNS if c != "date_tdb"]
 
 
 def csv_table(traj: Trajectory) -> np.ndarray:
-    """(N, len(NUMERIC_COLUMNS)) array of the numeric CSV columns (angles in degrees)."""
+    """Numeric CSV columns of a trajectory (angles in degrees).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+
+    Returns
+    -------
+    np.ndarray
+        (N, len(NUMERIC_COLUMNS)) array: t (s), r (km), v (km/s), a (km), e, i, raan, argp,
+        M, phi1..3 (deg), spin rate (rad/s), tensions (N), energy per mass (km^2/s^2) and
+        H_z per mass (km^2/s).
+    """
     el = traj.elements()
     an = traj.angles()
     t1, t2 = traj.tensions_n()
@@ -79,7 +92,15 @@ def csv_table(traj: Trajectory) -> np.ndarray:
 
 
 def write_csv(traj: Trajectory, path) -> None:
-    """Write the CSV of ``traj`` atomically (header row :data:`CSV_COLUMNS`, ``repr`` numbers)."""
+    """Write the CSV of ``traj`` atomically (header row :data:`CSV_COLUMNS`, ``repr`` numbers).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+    path : str or os.PathLike
+        Output file.
+    """
     table = csv_table(traj)
     dates = [traj.date_tdb(t) for t in traj.t_s]
 

@@ -64,9 +64,15 @@ def _var(dims, data, units: str, long_name: str, **extra):
 def trajectory_dataset(traj: Trajectory):
     """xarray Dataset of ``traj`` with CF-1.10 metadata (netCDF-ready).
 
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+
     Returns
     -------
-    xarray.Dataset with dimensions ``time`` (seconds since the epoch, TDB) and ``xyz``.
+    xarray.Dataset
+        Dimensions ``time`` (seconds since the epoch, TDB) and ``xyz``; units on every variable.
     """
     import xarray as xr
 
@@ -211,5 +217,13 @@ def trajectory_dataset(traj: Trajectory):
 
 
 def write_netcdf(traj: Trajectory, path) -> None:
-    """Write :func:`trajectory_dataset` of ``traj`` to a netCDF-4 file, atomically."""
+    """Write :func:`trajectory_dataset` of ``traj`` to a netCDF-4 file, atomically.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+    path : str or os.PathLike
+        Output file.
+    """
     write_dataset(trajectory_dataset(traj), path)
