@@ -45,7 +45,13 @@ def install() -> None:
 
 @contextmanager
 def installed() -> Iterator[None]:
-    """:func:`install` for the block, the previous handlers restored after it."""
+    """:func:`install` for the block, the previous handlers restored after it.
+
+    Yields
+    ------
+    None
+        Control, with the handlers installed (nothing outside the main thread).
+    """
     if not _main_thread():
         yield
         return
@@ -60,7 +66,13 @@ def installed() -> Iterator[None]:
 
 @contextmanager
 def deferred() -> Iterator[None]:
-    """Hold SIGINT/SIGTERM until the block ends; the signal is then in :func:`take_pending`."""
+    """Hold SIGINT/SIGTERM until the block ends; the signal is then in :func:`take_pending`.
+
+    Yields
+    ------
+    None
+        Control, with signals held (nothing outside the main thread).
+    """
     if not _main_thread():
         yield
         return
@@ -80,19 +92,37 @@ def deferred() -> Iterator[None]:
 
 
 def cli_installed() -> bool:
-    """True when :func:`install` owns SIGINT (then the command takes pending signals itself)."""
+    """Whether :func:`install` owns SIGINT (then the command takes pending signals itself).
+
+    Returns
+    -------
+    bool
+        True in the main thread with our handler installed and no deferral open.
+    """
     return (
         _main_thread() and signal.getsignal(signal.SIGINT) is _handler and not _state["deferring"]
     )
 
 
 def fired() -> bool:
-    """True once a SIGINT/SIGTERM was turned into KeyboardInterrupt (under :func:`install`)."""
+    """Whether a SIGINT/SIGTERM was turned into KeyboardInterrupt (under :func:`install`).
+
+    Returns
+    -------
+    bool
+        True once it happened.
+    """
     return bool(_state["fired"])
 
 
 def take_pending() -> bool:
-    """True (once) if a signal arrived while deferred or after the first; clears it."""
+    """Take a signal that arrived while deferred or after the first (once; clears it).
+
+    Returns
+    -------
+    bool
+        True if there was one.
+    """
     got = _state["pending"] is not None
     _state["pending"] = None
     if got:

@@ -60,7 +60,7 @@ def _show(option: str | None, path: str) -> str:
 
 
 def check_output_path(path, fmt: str, option: str | None = None) -> str:
-    """Check one output file before the run; return it as a string.
+    """Check one output file before the run.
 
     Parameters
     ----------
@@ -68,8 +68,13 @@ def check_output_path(path, fmt: str, option: str | None = None) -> str:
         The output file.
     fmt : str
         Its format, a key of :data:`FORMATS`.
-    option : str, optional
+    option : str | None
         The option that named it (``"--csv"``), for the message.
+
+    Returns
+    -------
+    str
+        ``path`` as a string.
 
     Raises
     ------
@@ -92,7 +97,25 @@ def check_output_path(path, fmt: str, option: str | None = None) -> str:
 
 
 def check_output_prefix(prefix, option: str | None = None) -> str:
-    """Check an output prefix (``PREFIX_x.nc``, ``PREFIX.png``, ...) before the run."""
+    """Check an output prefix (``PREFIX_x.nc``, ``PREFIX.png``, ...) before the run.
+
+    Parameters
+    ----------
+    prefix : str or os.PathLike
+        The prefix.
+    option : str | None
+        The option that named it, for the message.
+
+    Returns
+    -------
+    str
+        ``prefix`` as a string.
+
+    Raises
+    ------
+    InputError
+        A folder instead of a prefix, or a folder that cannot be written.
+    """
     prefix = os.fspath(prefix)
     shown = _show(option, prefix)
     if (
@@ -109,7 +132,18 @@ def check_output_prefix(prefix, option: str | None = None) -> str:
 
 
 def check_distinct(*paths) -> None:
-    """Raise :class:`InputError` if two of the given outputs (None skipped) are the same file."""
+    """Refuse two outputs that are the same file.
+
+    Parameters
+    ----------
+    *paths : str, os.PathLike or None
+        The outputs (None skipped); compared by their real paths.
+
+    Raises
+    ------
+    InputError
+        For the first repeated file.
+    """
     seen: dict[str, str] = {}
     for p in paths:
         if p is None:
@@ -121,6 +155,19 @@ def check_distinct(*paths) -> None:
 
 
 def default_output(input_path, fmt: str) -> str:
-    """The default output of a run of ``input_path``: its base name in the current folder."""
+    """The default output of a run of ``input_path``: its base name in the current folder.
+
+    Parameters
+    ----------
+    input_path : str or os.PathLike
+        The input (scenario) file.
+    fmt : str
+        Output format, a key of :data:`FORMATS`.
+
+    Returns
+    -------
+    str
+        ``<stem><extension>`` (``tetherdyn`` when the stem is empty).
+    """
     stem = os.path.splitext(os.path.basename(os.fspath(input_path)))[0] or "tetherdyn"
     return stem + FORMATS[fmt][0][0]

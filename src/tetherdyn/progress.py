@@ -20,7 +20,18 @@ __all__ = ["Progress", "progress_bar", "format_duration"]
 
 
 def format_duration(seconds: float) -> str:
-    """``42 s``, ``3 min 05 s`` or ``1 h 02 min`` for a wall-clock duration [s]."""
+    """``42 s``, ``3 min 05 s`` or ``1 h 02 min`` for a wall-clock duration.
+
+    Parameters
+    ----------
+    seconds : float
+        Duration (s).
+
+    Returns
+    -------
+    str
+        The text (``"?"`` for NaN or infinity).
+    """
     if not seconds == seconds or seconds == float("inf"):
         return "?"
     s = int(round(max(seconds, 0.0)))
@@ -36,15 +47,24 @@ class Progress:
 
     Parameters
     ----------
-    total : amount of work in the caller's unit (e.g. simulated seconds)
-    desc : what is running ("propagating", "sweep")
-    unit : the shown unit ("days", "points")
-    scale : shown value = scale * internal value (e.g. 1/86400 for seconds -> days)
-    initial : work already done at the start
-    stream : text stream (default ``sys.stderr``)
-    tty : override the terminal detection (None: ``stream.isatty()``)
-    log_interval_s : wall time between lines when not a terminal [s]
-    delay_s : print nothing before this much wall time [s]
+    total : float
+        Amount of work in the caller's unit (e.g. simulated seconds).
+    desc : str
+        What is running ("propagating", "sweep").
+    unit : str
+        The shown unit ("days", "points").
+    scale : float
+        Shown value = scale * internal value (e.g. 1/86400 for seconds -> days).
+    initial : float
+        Work already done at the start.
+    stream : TextIO or None
+        Text stream (None: ``sys.stderr``).
+    tty : bool | None
+        Override the terminal detection (None: ``stream.isatty()``).
+    log_interval_s : float
+        Wall time between lines when not a terminal (s).
+    delay_s : float
+        Print nothing before this much wall time (s).
     """
 
     def __init__(
@@ -102,7 +122,13 @@ class Progress:
         self._shown = True
 
     def update(self, x: float = 1.0) -> None:
-        """Add ``x`` units of work done; print if the interval has passed."""
+        """Add ``x`` units of work done; print if the interval has passed.
+
+        Parameters
+        ----------
+        x : float
+            Work done since the last call, in the caller's unit.
+        """
         self.n += x
         now = time.monotonic()
         if now - self._t0 >= self.delay and now - self._last >= self.interval:
@@ -110,7 +136,13 @@ class Progress:
             self._emit()
 
     def set_description(self, desc: str) -> None:
-        """Change what the line says is running."""
+        """Change what the line says is running.
+
+        Parameters
+        ----------
+        desc : str
+            The new description.
+        """
         self.desc = desc
 
     def close(self) -> None:
@@ -149,7 +181,27 @@ def progress_bar(
 ):
     """A :class:`Progress` on stderr, or a silent stand-in when ``enabled`` is false.
 
-    ``options`` go to :class:`Progress` (stream, tty, log_interval_s, delay_s).
+    Parameters
+    ----------
+    enabled : bool
+        Show progress.
+    total : float
+        Amount of work in the caller's unit.
+    desc : str
+        What is running.
+    unit : str
+        The shown unit.
+    scale : float
+        Shown value = scale * internal value.
+    initial : float
+        Work already done.
+    **options
+        More :class:`Progress` arguments (``stream``, ``tty``, ``log_interval_s``, ``delay_s``).
+
+    Returns
+    -------
+    Progress or _Silent
+        An object with ``update``, ``set_description``, ``close`` and ``n``.
     """
     if not enabled:
         return _Silent(initial)
