@@ -246,7 +246,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/__init__.py",
     "plotting/loci.py",
     "plotting/run.py",
-    "runner.py",
     "scenario.py",
     "state_input.py",
     "sweep.py",

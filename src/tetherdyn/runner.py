@@ -17,7 +17,24 @@ __all__ = ["run_scenario", "make_propagator", "scenario_initial_state"]
 
 
 def scenario_initial_state(sc: Scenario) -> InitialState:
-    """Cartesian initial state from the scenario's elements and Tait-Bryan angles."""
+    """Cartesian initial state from the scenario's elements (or given state) and Tait-Bryan angles.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario: ``[orbit]`` elements in km and deg or a Cartesian/OPM/OEM state, and
+        ``[tether]`` angles in deg.
+
+    Returns
+    -------
+    InitialState
+        r (km), v (km/s) and, with a tether, u and w (1/s), in the integration frame.
+
+    Raises
+    ------
+    InputError
+        For an orbit or tether start that :func:`tetherdyn.propagator.initial_state` refuses.
+    """
     o, t = sc.orbit, sc.tether
     rad = math.radians
     kw = {}
@@ -47,9 +64,22 @@ def scenario_initial_state(sc: Scenario) -> InitialState:
 
 
 def with_point_mass_rod(sc: Scenario) -> Scenario:
-    """``sc`` itself, or for an averaged model of a point mass (no [tether], or length_km = 0) the
-    same scenario with a vanishing rod (:data:`tetherdyn.tether.POINT_MASS_ROD_LENGTH_KM`): the
-    averaged models integrate a spin axis; the rod's loads vanish to round-off (issue 8 item 4)."""
+    """The scenario, with a vanishing rod when an averaged model is asked for a point mass.
+
+    For an averaged model of a point mass (no ``[tether]``, or ``length_km = 0``) the same
+    scenario with a rod of :data:`tetherdyn.tether.POINT_MASS_ROD_LENGTH_KM`: the averaged
+    models integrate a spin axis; the rod's loads vanish to round-off (issue 8 item 4).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+
+    Returns
+    -------
+    Scenario
+        ``sc`` itself, or the copy with the vanishing rod.
+    """
     if sc.propagation.model == "full" or sc.make_tether() is not None:
         return sc
     from dataclasses import replace
@@ -61,7 +91,23 @@ def with_point_mass_rod(sc: Scenario) -> Scenario:
 
 
 def make_propagator(sc: Scenario):
-    """The propagator object for ``sc.propagation.model``."""
+    """The propagator object for ``sc.propagation.model`` (through :func:`tetherdyn.models.make_propagator`).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario (model, rtol, attitude, averaging order, system and tether).
+
+    Returns
+    -------
+    Propagator
+        The registered model's propagator.
+
+    Raises
+    ------
+    InputError
+        For a model or option the registry refuses.
+    """
     sc = with_point_mass_rod(sc)
     from .models import make_propagator as build  # the registry: one door for every model
 
@@ -79,10 +125,29 @@ def make_propagator(sc: Scenario):
 def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     """Propagate ``sc`` on its output grid and return the trajectory.
 
-    For averaged models the ``[orbit]`` elements are converted from osculating
-    to mean first unless ``kind = "mean"``; for the full model, ``kind = "mean"``
-    elements are converted to the osculating start whose orbit average they are
-    (see :mod:`tetherdyn.averaged.mean_osculating`).
+    For averaged models the ``[orbit]`` elements are converted from osculating to mean first
+    unless ``kind = "mean"``; for the full model, ``kind = "mean"`` elements are converted to the
+    osculating start whose orbit average they are (see
+    :mod:`tetherdyn.averaged.mean_osculating`). Full-model runs are checked against the step
+    budget first (:func:`tetherdyn.validation.check_step_budget`).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+    progress : bool
+        Show a progress bar on the terminal.
+
+    Returns
+    -------
+    Trajectory
+        The run, its epoch set from a given state's epoch.
+
+    Raises
+    ------
+    InputError
+        ``kind = "mean"`` with the full model and a point mass, the DE421 perturber or the
+        whole field; or any refusal of the start, the budget or the propagator.
     """
     sc = with_point_mass_rod(sc)
     prop = make_propagator(sc)
