@@ -247,7 +247,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/loci.py",
     "plotting/run.py",
     "scenario.py",
-    "state_input.py",
     "sweep.py",
 }  # fmt: skip
 

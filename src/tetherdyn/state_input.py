@@ -51,13 +51,37 @@ class StateSpec:
     epoch: str | None = None
 
     def in_integration_frame(self, body: str) -> tuple[np.ndarray, np.ndarray]:
-        """(r [km], v [km/s]) in the primary's mean-equator inertial frame."""
+        """The state in the primary's mean-equator inertial frame.
+
+        Parameters
+        ----------
+        body : str
+            Primary name (``"moon"``, ...).
+
+        Returns
+        -------
+        r : np.ndarray
+            Position (km), shape (3,).
+        v : np.ndarray
+            Velocity (km/s), shape (3,).
+        """
         name = "ICRF" if self.frame == "icrf" else native_frame_name(body)
         return to_integration_frame(body, name, self.r_km, self.v_km_s)
 
 
 def normal_epoch(epoch: str) -> str:
-    """``YYYY-MM-DDThh:mm:ss.fff...`` form of a CCSDS/ISO epoch (day-of-year accepted)."""
+    """``YYYY-MM-DDThh:mm:ss.fff...`` form of a CCSDS/ISO epoch (day-of-year accepted).
+
+    Parameters
+    ----------
+    epoch : str
+        The epoch (TDB), as :func:`tetherdyn.epochs.parse_epoch` reads it.
+
+    Returns
+    -------
+    str
+        The calendar form, exact.
+    """
     day, sod = parse_epoch(epoch)
     return format_epoch(day, sod)
 
@@ -107,13 +131,26 @@ def _number(text: str, key: str, where: str) -> float:
 def read_opm_state(path, body: str) -> StateSpec:
     """State vector of a CCSDS OPM (KVN, versions 1.0-3.0) centred on ``body``.
 
-    Reads ``CENTER_NAME``, ``REF_FRAME``, ``TIME_SYSTEM``, ``EPOCH`` and ``X .. Z_DOT`` [km, km/s];
-    other blocks (Keplerian elements, spacecraft parameters, covariance, manoeuvres) are ignored.
+    Reads ``CENTER_NAME``, ``REF_FRAME``, ``TIME_SYSTEM``, ``EPOCH`` and ``X .. Z_DOT``; other
+    blocks (Keplerian elements, spacecraft parameters, covariance, manoeuvres) are ignored.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The OPM file.
+    body : str
+        The primary the state must be centred on.
+
+    Returns
+    -------
+    StateSpec
+        r (km), v (km/s), frame key and epoch (TDB).
 
     Raises
     ------
     InputError
-        Unreadable file, not an OPM, a missing key, another centre, frame or time system.
+        Unreadable file, not an OPM, a missing key, another centre, frame or time system, a
+        number that is not finite or in other units than km and km/s.
     """
     where = f"OPM {path}"
     try:
@@ -142,6 +179,18 @@ def read_opm_state(path, body: str) -> StateSpec:
 def read_oem_first_state(path, body: str) -> StateSpec:
     """First state of the first segment of a CCSDS OEM (KVN) centred on ``body``.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The OEM file.
+    body : str
+        The primary the state must be centred on.
+
+    Returns
+    -------
+    StateSpec
+        r (km), v (km/s), frame key and epoch (TDB).
+
     Raises
     ------
     InputError
@@ -164,8 +213,24 @@ def read_oem_first_state(path, body: str) -> StateSpec:
 
 
 def read_state_file(kind: str, file: str, body: str, base_dir=None) -> StateSpec:
-    """:func:`read_opm_state` or :func:`read_oem_first_state` of ``file`` (relative to
-    ``base_dir``)."""
+    """:func:`read_opm_state` or :func:`read_oem_first_state` of ``file``.
+
+    Parameters
+    ----------
+    kind : str
+        ``"opm"`` or ``"oem"``.
+    file : str
+        The file, relative to ``base_dir`` unless absolute.
+    body : str
+        The primary the state must be centred on.
+    base_dir : str or None
+        Folder of the scenario that names the file; None: the current folder.
+
+    Returns
+    -------
+    StateSpec
+        The state as given.
+    """
     path = file if base_dir is None or os.path.isabs(file) else os.path.join(base_dir, file)
     return read_opm_state(path, body) if kind == "opm" else read_oem_first_state(path, body)
 
@@ -185,10 +250,33 @@ def cartesian_initial_state(
     elements (elliptic, periapsis above the surface, the tether's ends too); the state itself is
     used as given, bit for bit.
 
+    Parameters
+    ----------
+    system : System
+        Primary (mu, radius).
+    r_km : np.ndarray
+        Position (km), 3 components.
+    v_km_s : np.ndarray
+        Velocity (km/s), 3 components.
+    tether : Tether or None
+        The tether; None: a point mass.
+    phi1_rad : float
+        First Tait-Bryan angle of the rotation plane (rad).
+    phi2_rad : float
+        Second Tait-Bryan angle (rad).
+    phi3_rad : float
+        Spin phase (rad).
+
+    Returns
+    -------
+    InitialState
+        The state, with u and w (1/s) for a tether.
+
     Raises
     ------
     InputError
-        Non-finite, hyperbolic or sub-surface states.
+        Non-finite, hyperbolic or sub-surface states, or a tether that may reach below the
+        surface at periapsis.
     """
     from .attitude import rod_state
     from .propagator import InitialState
