@@ -246,7 +246,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/__init__.py",
     "plotting/loci.py",
     "plotting/run.py",
-    "scenario.py",
     "sweep.py",
 }  # fmt: skip
 

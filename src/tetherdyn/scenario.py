@@ -100,7 +100,14 @@ class OrbitSpec:
     file: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``[orbit]`` table as written in TOML."""
+        """The ``[orbit]`` table as written in TOML.
+
+        Returns
+        -------
+        dict[str, Any]
+            Elements in km and deg with ``kind``; or ``kind`` and ``file`` for OPM/OEM; or
+            ``r_km``, ``v_km_s`` (km, km/s), ``frame`` and ``epoch`` for a Cartesian state.
+        """
         if self.kind in ("opm", "oem"):
             return {"kind": self.kind, "file": self.file}
         if self.kind == "cartesian":
@@ -130,6 +137,13 @@ class TetherSpec:
     phi3_deg: float = 0.0
 
     def tether(self) -> Tether:
+        """The :class:`~tetherdyn.tether.Tether` of these data (spin rate from the period).
+
+        Returns
+        -------
+        Tether
+            The validated tether.
+        """
         return Tether.from_period(
             self.length_km,
             self.spin_period_s,
@@ -141,6 +155,25 @@ class TetherSpec:
 
 @dataclass(frozen=True)
 class PropagationSpec:
+    """The ``[propagation]`` table of a scenario.
+
+    Attributes
+    ----------
+    model : str
+        A model of :data:`tetherdyn.options.MODELS` (``"full"``, ``"spin-averaged"``,
+        ``"orbit-averaged"``, ``"perturber-averaged"``).
+    duration_days : float
+        Length of the run (days).
+    output_step_s : float
+        Sampling step of the output grid (s).
+    rtol : float
+        Integrator tolerance (-), in :data:`tetherdyn.options.RTOL_RANGE`.
+    attitude : str
+        ``"free"`` or ``"fixed"`` (:data:`tetherdyn.options.ATTITUDES`).
+    averaging_order : int
+        Averaged models: 1 (the paper's) or 2 (the spin axis to second order).
+    """
+
     model: str = "full"
     duration_days: float = 1.0
     output_step_s: float = 600.0
@@ -151,6 +184,29 @@ class PropagationSpec:
 
 @dataclass(frozen=True)
 class Scenario:
+    """A validated scenario: the bodies, the start, the tether and the propagation settings.
+
+    Built by :func:`load`, :func:`loads` or :func:`from_dict`; immutable (:meth:`with_value`
+    makes a changed copy); :func:`save` writes it back so that ``load(save(sc)) == sc``.
+
+    Attributes
+    ----------
+    primary : Primary
+        The primary (zonal list or whole field).
+    perturber : Perturber, EphemerisPerturber or None
+        The perturber.
+    orbit : OrbitSpec
+        The start of the CoM (km, deg) or its Cartesian state.
+    tether : TetherSpec or None
+        The tether (km, kg, s, deg); None: a point mass.
+    propagation : PropagationSpec
+        Model and run settings.
+    primary_preset : str
+        Name of the preset the primary came from (kept for the TOML round trip).
+    perturber_preset : str
+        Name of the perturber preset.
+    """
+
     primary: Primary
     perturber: Perturber | None
     orbit: OrbitSpec
@@ -161,14 +217,27 @@ class Scenario:
 
     @property
     def system(self) -> System:
+        """The :class:`~tetherdyn.bodies.System` of the primary and perturber."""
         return System(self.primary, self.perturber)
 
     def make_tether(self) -> Tether | None:
-        """The tether, or None for a point mass (no [tether], or length_km = 0)."""
+        """The tether, or None for a point mass (no [tether], or length_km = 0).
+
+        Returns
+        -------
+        Tether | None
+            The validated tether.
+        """
         return self.tether.tether() if self.tether and self.tether.length_km > 0 else None
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict in the TOML layout, every value explicit."""
+        """Plain dict in the TOML layout, every value explicit (the inverse of :func:`from_dict`).
+
+        Returns
+        -------
+        dict[str, Any]
+            Sections ``primary``, ``perturber``, ``orbit``, ``tether`` (if any), ``propagation``.
+        """
         p = self.primary
         d: dict[str, Any] = {
             "primary": {
@@ -215,13 +284,48 @@ class Scenario:
         return d
 
     def with_value(self, path: str, value) -> Scenario:
-        """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``."""
+        """Copy with one parameter set by dotted path, e.g. ``"tether.length_km"``.
+
+        Parameters
+        ----------
+        path : str
+            ``"section.key"`` of the TOML layout.
+        value : Any
+            The new value, in the key's unit.
+
+        Returns
+        -------
+        Scenario
+            The validated copy.
+        """
         return from_dict(set_value(self.to_dict(), path, value))
 
 
 def set_value(d: dict, path: str, value) -> dict:
-    """Set ``"section.key"`` in a TOML-layout dict (in place; returned). The one rule behind
-    :meth:`Scenario.with_value` and the grid points of sweeps."""
+    """Set ``"section.key"`` in a TOML-layout dict (in place; returned).
+
+    The one rule behind :meth:`Scenario.with_value` and the grid points of sweeps.
+
+    Parameters
+    ----------
+    d : dict
+        The TOML-layout dict (changed in place).
+    path : str
+        ``"section.key"``.
+    value : Any
+        The new value.
+
+    Returns
+    -------
+    dict
+        ``d``.
+
+    Raises
+    ------
+    InputError
+        A path that is not ``section.key``, a ``tether`` key without a ``[tether]``, or a
+        section that is not a table.
+    """
     try:
         sec, key = path.split(".")
     except ValueError:
@@ -300,8 +404,25 @@ def _section(d: dict, name: str, required: bool) -> dict:
 
 
 def from_dict(d: dict, base_dir=None) -> Scenario:
-    """Validate a TOML-layout dict and build a :class:`Scenario` (``[orbit] file`` relative to
-    ``base_dir``, default the current folder)."""
+    """Validate a TOML-layout dict and build a :class:`Scenario`.
+
+    Parameters
+    ----------
+    d : dict
+        Sections ``primary``, ``perturber``, ``orbit``, ``tether``, ``propagation``.
+    base_dir : str or None
+        Folder for a relative ``[orbit] file``; None: the current folder.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    InputError
+        An unknown section or key, a missing or bad value (the message names the key).
+    """
     if not isinstance(d, dict):
         raise InputError("scenario must be a table")
     unknown = set(d) - set(_ALLOWED)
@@ -544,12 +665,42 @@ def _toml(text: str) -> dict:
 
 
 def loads(text: str, base_dir=None) -> Scenario:
-    """Parse scenario TOML text (``[orbit] file`` relative to ``base_dir``)."""
+    """Parse scenario TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+    base_dir : str or None
+        Folder for a relative ``[orbit] file``.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+    """
     return from_dict(_toml(text), base_dir)
 
 
 def load(path) -> Scenario:
-    """Read and validate a scenario file."""
+    """Read and validate a scenario file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file (a relative ``[orbit] file`` is read from its folder).
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    InputError
+        Unreadable file, not UTF-8, malformed TOML or a bad key or value (prefixed with the
+        path).
+    """
     try:
         with open(path, "rb") as fh:
             raw = fh.read()
@@ -566,14 +717,33 @@ def load(path) -> Scenario:
 
 
 def dumps(sc: Scenario) -> str:
-    """Scenario TOML text of ``sc`` (the inverse of :func:`loads`)."""
+    """Scenario TOML text of ``sc`` (the inverse of :func:`loads`).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+
+    Returns
+    -------
+    str
+        The TOML text.
+    """
     import tomli_w
 
     return tomli_w.dumps(sc.to_dict())
 
 
 def save(sc: Scenario, path) -> None:
-    """Write ``sc`` as a scenario TOML file, atomically (load(save(sc)) == sc)."""
+    """Write ``sc`` as a scenario TOML file, atomically (``load(save(sc)) == sc``).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+    path : str or os.PathLike
+        Output file.
+    """
     from .trajectory import atomic_write
 
     text = dumps(sc)
