@@ -225,3 +225,159 @@ def test_guide_sample_outputs_are_what_the_commands_print(capsys):
         if not _same_output("".join(got), shown):
             bad.append(f"guide.md:{line}: {cmds}\nshown:\n{shown}\nprinted:\n{''.join(got)}")
     assert not bad, "\n".join(bad)
+
+
+# --- numpydoc sections (issue 13; the decision is in docs/decisions.md, "numpydoc docstrings") ---
+
+#: pydoclint codes enforced on every public function, method and class: every argument named in
+#: ``Parameters`` with a type, in signature order (101-104, 109, 110); ``Returns`` exactly when
+#: something is returned (201, 202); ``Yields`` for generators (402, 403); ``Raises`` naming the
+#: exceptions the body raises (501, and 503 read as "every exception raised in the body is
+#: named": the section may name more, e.g. the InputError of a validator the function calls,
+#: which pydoclint cannot see; 502 is off for the same reason). Not enforced: docstring types
+#: equal to the annotation
+#: (105, 203: the core's formulas take floats, arrays and heyoka expressions alike and are not
+#: annotated) and annotations on every argument (106, 107).
+NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
+
+#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet: NOT checked
+#: by the rule above until they leave this list (only a docstring is required there). Shrink it,
+#: never grow it: a new module is written to the rule from the start.
+NUMPYDOC_NOT_YET = {
+    "aem.py",
+    "averaged/__init__.py",
+    "averaged/closed_forms.py",
+    "averaged/compiled_quadrature.py",
+    "averaged/engine.py",
+    "averaged/equations.py",
+    "averaged/mean_osculating.py",
+    "averaged/propagators.py",
+    "averaged/real_perturbers.py",
+    "averaged/second_order.py",
+    "cli/__init__.py",
+    "cli/errors.py",
+    "cli/explore_cmd.py",
+    "cli/frozen_cmd.py",
+    "cli/frozen_refine.py",
+    "cli/lifetime_real_cmd.py",
+    "cli/options.py",
+    "cli/paper_cmd.py",
+    "cli/plot_cmd.py",
+    "cli/precession_cmd.py",
+    "cli/presets_cmd.py",
+    "cli/propagate_cmd.py",
+    "cli/sweep_cmd.py",
+    "ephemeris.py",
+    "explore.py",
+    "frozen/design.py",
+    "frozen/families.py",
+    "frozen/fig7.py",
+    "frozen/finder.py",
+    "frozen/flyable.py",
+    "frozen/lifetime.py",
+    "frozen/lifetime_real.py",
+    "frozen/loci.py",
+    "frozen/nominal_real.py",
+    "frozen/orbit_plane.py",
+    "frozen/periodic.py",
+    "frozen/second_order.py",
+    "frozen/secular.py",
+    "frozen/stability.py",
+    "frozen/window.py",
+    "oem.py",
+    "paper/cases.py",
+    "paper/figures.py",
+    "paper/second_order_series.py",
+    "perturber_elements.py",
+    "plotting/__init__.py",
+    "plotting/loci.py",
+    "plotting/run.py",
+    "sweep.py",
+}  # fmt: skip
+
+#: physics modules: each public function also names the equation or source it implements in a
+#: ``References`` section (a paper equation, a textbook page, a section of docs/physics.md)
+PHYSICS_MODULES = {
+    "elements.py", "attitude.py", "gravity.py", "tether.py", "tether_loads.py", "bodies.py",
+    "frames.py", "epochs.py", "moon_orientation.py", "gravity_field.py", "precession.py",
+}  # fmt: skip
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "tetherdyn"
+
+
+def _public_modules() -> list[str]:
+    return sorted(
+        rel
+        for rel in (p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py"))
+        if not any(part.startswith("_") and part != "__init__.py" for part in rel.split("/"))
+    )
+
+
+def _public_defs(tree):
+    """(line, node) of the module's public functions and classes and their public methods."""
+    import ast
+
+    out = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef | ast.ClassDef) and not node.name.startswith("_"):
+            out.append(node)
+            if isinstance(node, ast.ClassDef):
+                out += [
+                    m
+                    for m in node.body
+                    if isinstance(m, ast.FunctionDef)
+                    and (not m.name.startswith("_") or m.name == "__init__")
+                ]
+    return {n.lineno: n for n in out}
+
+
+def _only_extra_raises(violation) -> bool:
+    """A DOC503 whose docstring names every exception of the body, and more (allowed)."""
+    if violation.code != 503:
+        return False
+    found = re.findall(r"Raised exceptions in the (docstring|body): \[([^\]]*)\]", violation.msg)
+    names = {k: set(re.findall(r"'(\w+)'", v)) for k, v in found}
+    return names.get("body", set()) <= names.get("docstring", set())
+
+
+def test_not_yet_list_names_real_modules():
+    assert NUMPYDOC_NOT_YET <= set(_public_modules())
+    assert PHYSICS_MODULES <= set(_public_modules())
+
+
+@pytest.mark.parametrize(
+    "rel", [m for m in _public_modules() if m not in NUMPYDOC_NOT_YET], ids=str
+)
+def test_numpydoc_sections(rel):
+    """pydoclint (numpy style) on the public objects of one module, the codes above enforced;
+    every public method has a docstring too (pydoclint skips those without one)."""
+    import ast
+
+    pydoclint_main = pytest.importorskip("pydoclint.main")
+    tree = ast.parse((SRC / rel).read_text(encoding="utf-8"))
+    defs = _public_defs(tree)
+    # pydoclint's file check (it honours ``# noqa: DOCnnn`` on a docstring's closing line, for
+    # an exception raised and caught inside the body)
+    violations = pydoclint_main._checkFile(
+        SRC / rel, style="numpy", skipCheckingShortDocstrings=False, checkClassAttributes=False
+    )
+    bad = [
+        f"{rel}:{x.line}: {x.fullErrorCode} {x.msg}"
+        for x in violations
+        if x.code in NUMPYDOC_CODES and x.line in defs and not _only_extra_raises(x)
+    ]
+    bad += [
+        f"{rel}:{ln}: {n.name} has no docstring"
+        for ln, n in defs.items()
+        if not ast.get_docstring(n) and n.name != "__init__"
+    ]
+    if rel in PHYSICS_MODULES:
+        for line, node in defs.items():
+            doc = ast.get_docstring(node) or ""
+            if (
+                node in tree.body
+                and isinstance(node, ast.FunctionDef)
+                and ("References\n----------" not in doc)
+            ):
+                bad.append(f"{rel}:{line}: {node.name} has no References section")
+    assert not bad, "numpydoc sections missing:\n" + "\n".join(bad)
