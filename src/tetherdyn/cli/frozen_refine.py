@@ -2,12 +2,13 @@
 
     tetherdyn frozen refine --argp-deg {0,90,180,270} --a-km A --e E --length-km L [--preset P]
         [--zonal-degree N] [--mass1-kg M1 --mass2-kg M2 --cable-mass-kg MC] [--spin-period-s S]
-        [--attitude held|orbit-plane] [--json]
+        [--attitude held|orbit-plane] [--json] [--full-model]
         [--scenario-out FILE --duration-days D --output-step-s DT]
         [--ephemeris de421 --epoch T --duration-days D [--raan-deg O] [--bodies earth,sun]]
 
 The unknown is i (:mod:`tetherdyn.frozen.periodic`); the osculating start comes from
-:mod:`tetherdyn.frozen.flyable`. No frozen orbit: one line, exit 2 (InputError).
+:mod:`tetherdyn.frozen.flyable`, corrected in the full model with ``--full-model``
+(:mod:`tetherdyn.frozen.full_refine`). No frozen orbit: one line, exit 2 (InputError).
 With ``--ephemeris de421`` the idealised orbit is then refined for the mission window
 [T, T + D] with the DE421 Earth and Sun (:mod:`tetherdyn.frozen.window`); JSON gets ``window``.
 """
@@ -59,6 +60,14 @@ def register_refine(fs, common) -> None:
     r.add_argument(
         "--scenario-out",
         help="write a `tetherdyn propagate` full-model scenario (TOML) from the start",
+    )
+    r.add_argument(
+        "--full-model",
+        action="store_true",
+        help="correct the start in the full model itself (shooting on its one-orbit means "
+        "over two perturber periods, tetherdyn.frozen.full_refine): needed where the doubly "
+        "averaged model's missing (n_p/n)^2 terms matter (Europa, Ganymede); costs ~12 "
+        "full-model runs of two perturber periods (seconds at Europa, ~30 s at the Moon)",
     )
     r.add_argument("--duration-days", type=float, help="scenario duration [days]")
     r.add_argument("--output-step-s", type=float, help="scenario output step [s]")
@@ -123,6 +132,12 @@ def refine_result(args: argparse.Namespace) -> dict:
         length_km=args.length_km,
     )
     start = flyable_start(orbit, system, tether)
+    full = None
+    if getattr(args, "full_model", False):
+        from ..frozen.full_refine import refine_in_full_model
+
+        full = refine_in_full_model(orbit, start, system, tether)
+        start = full.start
     out = {
         "family": orbit.family,
         "attitude": args.attitude,
@@ -145,6 +160,15 @@ def refine_result(args: argparse.Namespace) -> dict:
         "osculating": start.osculating,
         "full_model_attitude": start.full_attitude,
     }
+    if full is not None:
+        out["full_model"] = {
+            "i_deg": full.means["i_deg"],
+            "means": full.means,
+            "period_s": full.period_s,
+            "correction": full.correction,
+            "residual": full.residual,
+            "iterations": full.iterations,
+        }
     if getattr(args, "ephemeris", None):
         out["window"] = _window(args, system, tether, orbit.i_deg, bodies)
     return out, (start, system, tether)
@@ -198,6 +222,8 @@ def run_refine(args) -> int:
     """Run ``tetherdyn frozen refine refine`` on the parsed ``args``; returns the exit code."""
     if args.scenario_out is not None and args.ephemeris:
         raise InputError("--scenario-out is not available with --ephemeris")
+    if args.full_model and args.ephemeris:
+        raise InputError("--full-model corrects the idealised orbit: drop --ephemeris")
     if args.scenario_out is not None:
         if args.duration_days is None or args.output_step_s is None:
             raise InputError("--scenario-out needs --duration-days and --output-step-s")
@@ -237,6 +263,13 @@ def run_refine(args) -> int:
         + (f" (stable, libration period {lib:.0f} days)" if out["stable"] else " (unstable)")
     )
     print(f"  validity ratio |dOmega/dt| / n_p = {out['validity_ratio']:.4g}")
+    if "full_model" in out:
+        fm = out["full_model"]
+        print(
+            f"  full model (start corrected by shooting): i = {fm['i_deg']:.6f} deg (mean over "
+            f"one perturber period of the one-orbit means), osculating i changed by "
+            f"{fm['correction']['i_deg']:+.4f} deg"
+        )
     print("  osculating start: " + ", ".join(f"{k} = {v:.9g}" for k, v in o.items()))
     if args.scenario_out is not None:
         print(f"  wrote {args.scenario_out}")

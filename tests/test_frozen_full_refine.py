@@ -1,0 +1,89 @@
+"""Frozen orbits of the full model at Europa (issue 8, "Europa where a frozen orbit exists"): why
+the doubly averaged design drifts there (the Hill-Brown apsidal series, a published truth) and
+the full-model correction of `frozen refine --full-model` checked in the full model."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+from tetherdyn import system_preset
+from tetherdyn.averaged.mean_osculating import filter_trajectory
+from tetherdyn.cli import main
+from tetherdyn.frozen.flyable import full_model_means
+from tetherdyn.frozen.periodic import DoublyAveragedFlow, make_tether
+from tetherdyn.propagator import FullPropagator, initial_state
+
+
+@pytest.mark.slow
+def test_doubly_averaged_model_misses_the_m4_term_of_the_apsidal_motion():
+    """Near-circular, near-equatorial point mass about Europa, Jupiter's tide alone (J2 off),
+    a = 1.25 R (m = n_p/n = 0.0312). Hill-Brown series of the apsidal motion (Brown 1896; the
+    lunar theory's c): d varpi/dt / n = (3/4) m^2 + (225/32) m^3 + (4071/128) m^4
+    + (265493/2048) m^5 + ... The full model follows the series through m^4 (measured
+    9.777e-4 against 9.759e-4 through m^4, 9.797e-4 through m^5); the doubly averaged model stops
+    after Brown's m^3 term (9.503e-4 against 9.456e-4): it misses 2.9 % of the rate."""
+    s = system_preset("europa")
+    s = dataclasses.replace(s, primary=s.primary.with_zonal(()))
+    t = make_tether(0.0)
+    mu, R = s.primary.mu_km3_s2, s.primary.radius_km
+    a = 1.25 * R
+    n = math.sqrt(mu / a**3)
+    m = s.perturber.mean_motion_rad_s / n
+    W = 2 * math.pi / n
+    grid = W / 64 * np.arange(int(30 * 86400 / (W / 64)) + 1)
+    st = initial_state(s, a, 0.02, math.radians(1.0), 0.0, 0.0, 0.0, t)
+    tr = FullPropagator(s, t, rtol=1e-12, attitude="fixed").propagate(st, grid)
+    f = filter_trajectory(tr, W)
+    full = np.polyfit(f["t"], np.unwrap(f["raan"] + f["argp"]), 1)[0] / n
+    av = DoublyAveragedFlow(s, t, a).prop.propagate(st, grid[::64])
+    me = av.mean_elements
+    doubly = np.polyfit(av.t_s, np.unwrap(me["raan"] + me["argp"]), 1)[0] / n
+    terms = np.array([0.75 * m**2, 225 / 32 * m**3, 4071 / 128 * m**4, 265493 / 2048 * m**5])
+    s3, s4 = terms[:2].sum(), terms[:3].sum()
+    assert abs(full - s4) < 1.5 * terms[3]  # the full model has the m^4 term
+    assert abs(doubly - s3) < 0.25 * terms[2]  # the doubly averaged model does not
+    assert full - doubly > 0.7 * terms[2]
+
+
+@pytest.mark.slow
+def test_europa_full_model_correction_stays_frozen(tmp_path, capsys):
+    """Europa, a = 1.25 R, e = 0.1, L = 40 km, J2, held (validity ratio 0.028): the start of
+    `frozen refine --full-model --scenario-out` keeps the full model's means over one perturber
+    period within 5e-4 of e and 0.3 deg of omega (40 days here; measured over 38 months: 1.5e-4
+    and 0.063 deg), while the doubly averaged design's flyable start leaves by > 3e-3 within 40
+    days (3.2e-2 and 2.1 deg over 38 months)."""
+    from tetherdyn.runner import scenario_initial_state
+    from tetherdyn.scenario import load
+
+    out = tmp_path / "europa.toml"
+    args = ["frozen", "refine", "--preset", "europa", "--argp-deg", "90", "--a-km", "1953.25"]
+    args += ["--e", "0.1", "--length-km", "40", "--zonal-degree", "2", "--full-model", "--json"]
+    args += ["--scenario-out", str(out), "--duration-days", "40", "--output-step-s", "3600"]
+    assert main(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    fm = d["full_model"]
+    # the full model's frozen i lies 0.15 deg above the doubly averaged one (measured)
+    assert 0.1 < fm["i_deg"] - d["i_deg"] < 0.2 and fm["residual"] < 1e-8
+    sc = load(out)
+    m = full_model_means(sc.system, sc.make_tether(), scenario_initial_state(sc), 40.0)
+    assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
+    assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
+    # the doubly averaged design's flyable start: the corrected one minus the correction
+    o, c = d["osculating"], fm["correction"]
+    st0 = initial_state(
+        sc.system,
+        o["a_km"] - c["a_km"],
+        o["e"] - c["e"],
+        math.radians(o["i_deg"] - c["i_deg"]),
+        math.radians(o["raan_deg"]),
+        math.radians(o["argp_deg"] - c["argp_deg"]),
+        math.radians(o["mean_anomaly_deg"]),
+        sc.make_tether(),
+    )
+    m0 = full_model_means(sc.system, sc.make_tether(), st0, 40.0)
+    assert np.max(np.abs(m0["e"] - 0.1)) > 3e-3
