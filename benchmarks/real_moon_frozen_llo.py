@@ -1,80 +1,106 @@
 """Low lunar orbits in the real Moon: the frozen inclinations near 27, 50, 76, 86 deg.
 
-Run:  python benchmarks/real_moon_frozen_llo.py [--days 90] [--degree 20] [--alt-km 100]
+Run:  python benchmarks/real_moon_frozen_llo.py [--days 90] [--degree 30] [--alt-km 100]
 
-Published fact (Ely 2005, J. Astronaut. Sci. 53; Folta & Quinn 2006, AIAA 2006-6749; Ramanan &
-Adimurthy 2005): low lunar orbits keep their mean eccentricity and argument of periapsis nearly
-constant for months near i = 27, 50, 76 and 86 deg, and at other inclinations (e.g. 40 deg) the
-eccentricity grows until the orbit hits the surface within weeks to months. Here: point mass in
-LP165P (degree x degree, IAU Moon) + DE421 Earth and Sun, full model, start e = 0.01,
-argp = 90 deg, a = R + alt; prints per inclination the range of the one-orbit mean e and argp
-and the lifetime.
+Published fact (NASA Science News, "Bizarre lunar orbits", 6 Nov 2006; Ely 2005, J. Astronaut.
+Sci. 53; Folta & Quinn 2006, AIAA 2006-6749): low lunar orbits keep their mean eccentricity and
+argument of periapsis nearly constant for months near i = 27, 50, 76 and 86 deg, and at other
+inclinations the eccentricity grows until the orbit hits the surface (PFS-2, i = 11 deg: 35 days).
+
+Part 1: the frozen (mean e, omega) per inclination from the triply averaged model with LP165P's
+zonals to degree 10..165 and the Earth and Sun (tetherdyn.frozen.llo.frozen_llo): its
+convergence with the degree, and whether a circular orbit (whose eccentricity vector circles
+the frozen point, so e reaches about 2 e_f) stays above the surface (2 e_f < 1 - R/a).
+Part 2: the full model (point mass, LP165P degree x degree, IAU Moon, DE421 Earth and Sun, from
+2030-01-01 TDB) from the frozen start of the same degree, and from a circular start: range of
+the one-orbit mean e and omega, and the lifetime. Elements in the Moon's true equator of the
+epoch.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 import sys
 import time
 
 import numpy as np
 
-from tetherdyn.bodies import System, moon
-from tetherdyn.ephemeris import EphemerisPerturber
-from tetherdyn.gravity_field import lp165p
-from tetherdyn.propagator import FullPropagator, initial_state
+from tetherdyn.errors import InputError
+from tetherdyn.frozen.llo import frozen_llo, frozen_llo_full, llo_full_model, node_month_s
 
-DAY = 86400.0
+INCLINATIONS_DEG = (11.0, 20.0, 27.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0, 76.0)
+INCLINATIONS_DEG += (80.0, 86.0, 90.0)
+DEGREES = (10, 20, 30, 50, 80, 165)
 
 
-def run(i_deg: float, days: float, degree: int, alt_km: float, rtol: float = 1e-10):
-    epoch = "2030-01-01T00:00:00"
-    pr = dataclasses.replace(
-        moon(), harmonics=lp165p(degree, degree), orientation="iau", orientation_epoch=epoch
-    )
-    system = System(pr, EphemerisPerturber(epoch=epoch, bodies=("earth", "sun")))
-    a = pr.radius_km + alt_km
-    s0 = initial_state(system, a, 0.01, math.radians(i_deg), 0.0, math.radians(90.0), 0.0)
-    period = 2 * math.pi * math.sqrt(a**3 / pr.mu_km3_s2)
-    k = 16  # samples per orbit: the one-orbit mean is the mean of 16 equally spaced samples
-    t = np.arange(0.0, days * DAY, period / k)
-    tr = FullPropagator(system, None, rtol=rtol).propagate(s0, t)
-    el = tr.elements()
-    n = (len(tr.t_s) // k) * k
-    e = el["e"][:n].reshape(-1, k).mean(axis=1)
-    # mean argp from the mean eccentricity vector in the orbit plane
-    ev = np.stack([el["e"][:n] * np.cos(el["argp"][:n]), el["e"][:n] * np.sin(el["argp"][:n])], -1)
-    ev = ev.reshape(-1, k, 2).mean(axis=1)
-    w = np.degrees(np.unwrap(np.arctan2(ev[:, 1], ev[:, 0])))
-    life = tr.t_event_s / DAY if tr.termination == "impact" else float("nan")
-    return e, w, life, tr
+def _fmt(fz) -> str:
+    return "none" if not fz else " ".join(f"{f.e:.4f}@{f.argp_deg:.0f}" for f in fz)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--days", type=float, default=90.0)
+    ap.add_argument("--days", type=float, default=120.0)
     ap.add_argument("--degree", type=int, default=20)
     ap.add_argument("--alt-km", type=float, default=100.0)
+    ap.add_argument("--no-part1", action="store_true", help="skip the averaged table")
     ap.add_argument(
-        "--inclinations", type=float, nargs="+", default=[27.0, 40.0, 50.0, 60.0, 76.0, 86.0]
+        "--no-circular", action="store_true", help="circular starts only where none is frozen"
     )
+    ap.add_argument("--full", type=float, nargs="*", default=[27.0, 40.0, 50.0, 60.0, 76.0, 86.0])
     a = ap.parse_args(argv)
+    e_imp = 1.0 - 1738.0 / (1738.0 + a.alt_km)
+    print(f"Part 1: frozen (mean e @ omega [deg]), triply averaged, alt {a.alt_km} km, ")
+    print(f"        impact e = {e_imp:.4f}; 'circ ok' = 2 e_f below it at degree 165")
+    print(" i [deg] " + "".join(f"  N={n:<12d}" for n in DEGREES) + " circ ok")
+    for i in () if a.no_part1 else INCLINATIONS_DEG:
+        fz = {n: frozen_llo(i, a.alt_km, n) for n in DEGREES}
+        ok = bool(fz[165]) and 2 * fz[165][0].e < e_imp
+        print(f"  {i:5.1f} " + "".join(f"  {_fmt(fz[n]):14s}" for n in DEGREES) + f" {ok}")
     print(
-        f"point mass, LP165P {a.degree}x{a.degree} (IAU Moon) + DE421 Earth, Sun; alt {a.alt_km} km, "
-        f"e0 = 0.01, argp0 = 90 deg, {a.days} days from 2030-01-01 TDB"
+        f"\nPart 2: full model, point mass, LP165P {a.degree}x{a.degree} + IAU Moon + DE421 "
+        f"Earth, Sun, {a.days} days from 2030-01-01 TDB. Frozen start: fixed point of the "
+        "node-month map (frozen_llo_full); month-mean = running mean over that month"
     )
-    print(" i [deg]  mean e min..max    mean argp min..max [deg]  lifetime [d]  wall [s]")
-    for i in a.inclinations:
-        w0 = time.perf_counter()
-        e, w, life, _ = run(i, a.days, a.degree, a.alt_km)
-        print(
-            f"  {i:5.1f}  {e.min():.4f}..{e.max():.4f}   {w.min():8.1f}..{w.max():8.1f}       "
-            f"{life:8.1f}   {time.perf_counter() - w0:7.1f}",
-            flush=True,
-        )
+    print(
+        " i [deg]  start         frozen mean e@w  map rot  orbit-mean e    month-mean e    "
+        "month-mean w [deg]  life [d]  cpu [s]"
+    )
+    for i in a.full:
+        c0 = time.process_time()
+        try:
+            f = frozen_llo_full(i, a.degree, a.alt_km)
+            starts = [("frozen", f.e0, f.argp0_deg, f.n_orbits)]
+            head = f"{f.e:.4f}@{f.argp_deg:3.0f}  {f.map_rotation_deg:5.1f}"
+        except InputError:  # impact within the fit's month
+            starts, head = [], "none (impact < 1 month)"
+        n_month = round(node_month_s(i, 1738.0 + a.alt_km) / (2 * math.pi) * _n(a.alt_km))
+        if not (a.no_circular and starts):
+            starts.append(("circular", 0.0, 0.0, n_month))
+        for name, e0, w0, N in starts:
+            r = llo_full_model(i, e0, w0, a.days, a.degree, a.alt_km)
+            mx, my = _running(r["ex"], N), _running(r["ey"], N)
+            em, wm = np.hypot(mx, my), np.degrees(np.unwrap(np.arctan2(my, mx)))
+            mm = (
+                f"{em.min():.4f}..{em.max():.4f}  {wm.min():7.1f}..{wm.max():7.1f}"
+                if len(em)
+                else "(less than a month)        "
+            )
+            print(
+                f"  {i:5.1f}  {name:9s}  {head:22s}  {r['e'].min():.4f}..{r['e'].max():.4f}  "
+                f"{mm}   {r['lifetime_d']:7.1f}  {time.process_time() - c0:6.1f}",
+                flush=True,
+            )
+            head = ""
     return 0
+
+
+def _n(alt_km: float) -> float:
+    return math.sqrt(4902.801056 / (1738.0 + alt_km) ** 3)
+
+
+def _running(x: np.ndarray, n: int) -> np.ndarray:
+    return np.convolve(x, np.ones(n) / n, "valid") if len(x) >= n else np.array([])
 
 
 if __name__ == "__main__":

@@ -391,3 +391,11 @@ assert plt.get_fignums() == []
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "x.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_default_report_says_how_to_get_the_real_moon_section(paper_out):
+    from tetherdyn.paper.real_moon import HOW_TO
+
+    text = (paper_out / "report.md").read_text()
+    assert HOW_TO in text and "`tetherdyn paper --real-moon`" in HOW_TO
+    assert "Fig. 8" not in text.replace(HOW_TO, "") and not (paper_out / "fig8.png").exists()

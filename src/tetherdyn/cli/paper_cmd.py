@@ -1,7 +1,10 @@
-"""``tetherdyn paper --out DIR [--quick] [--workers N]``: regenerate the paper's figures and report."""
+"""``tetherdyn paper --out DIR [--quick] [--workers N] [--real-moon]``: regenerate the paper's
+figures and report (``--real-moon``: also Fig. 8, the nominal orbit in the real environment)."""
 
 from __future__ import annotations
 
+import argparse
+import math
 import os
 
 from ..errors import InputError
@@ -27,6 +30,14 @@ def register(sub) -> None:
         action="store_true",
         help="no progress on stderr (default: a line every 5 s in logs, a live line on a terminal)",
     )
+    p.add_argument(
+        "--real-moon",
+        action="store_true",
+        help="also Fig. 8 and its report rows: the nominal orbit for 38 months in the full model "
+        "with the DE421 Earth and Sun, from three designs (about 20 minutes more)",
+    )
+    # the duration of --real-moon's runs [months]: for the tests (a short variant), not for users
+    p.add_argument("--real-moon-months", type=float, default=None, help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
 
@@ -41,6 +52,21 @@ def run(args) -> int:
         raise InputError(f"the parent folder of {args.out} does not exist")
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         raise InputError(f"{args.out} exists and is not a folder")
-    res = reproduce(args.out, quick=args.quick, workers=args.workers, progress=not args.no_progress)
+    months = None
+    if args.real_moon or args.real_moon_months is not None:
+        from ..paper.real_moon import DEFAULT_MONTHS
+
+        months = DEFAULT_MONTHS if args.real_moon_months is None else args.real_moon_months
+        if not (math.isfinite(months) and 0 < months <= DEFAULT_MONTHS):
+            raise InputError(
+                f"--real-moon-months must lie in (0, {DEFAULT_MONTHS:g}], got {months:g}"
+            )
+    res = reproduce(
+        args.out,
+        quick=args.quick,
+        workers=args.workers,
+        progress=not args.no_progress,
+        real_moon_months=months,
+    )
     print(f"paper reproduced in {res['wall_s']:.0f} s -> {os.path.join(args.out, 'report.md')}")
     return 0

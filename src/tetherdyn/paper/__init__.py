@@ -32,7 +32,13 @@ def _wait(future, bar, poll_s: float = 2.0):
             bar.update(0)
 
 
-def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: bool = False) -> dict:
+def reproduce(
+    out_dir: str,
+    quick: bool = False,
+    workers: int = 2,
+    progress: bool = False,
+    real_moon_months: float | None = None,
+) -> dict:
     """Make every figure and the report in ``out_dir``.
 
     Parameters
@@ -41,6 +47,8 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
     quick : coarse grids and short runs (seconds instead of a minute)
     workers : processes for the full-model runs (1: run them here)
     progress : report progress on stderr (:mod:`tetherdyn.progress`)
+    real_moon_months : also make Fig. 8, the nominal orbit in the real environment for this many
+        months (:mod:`.real_moon`; ``tetherdyn paper --real-moon``: 38); None: leave it out
 
     Returns
     -------
@@ -83,10 +91,16 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
         bar.set_description(f"paper ({step})")
         parts[step] = fn()
         bar.update(1)
+    if real_moon_months is not None:
+        from . import real_moon
+
+        bar.set_description("paper (fig8: real environment)")
+        parts["fig8"] = real_moon.fig8(out_dir, real_moon_months, workers)
     results = {
         "figure_info": {k: v for p in parts.values() for k, v in p["figure_info"].items()},
         "files": [f for p in parts.values() for f in p["files"]],
         "quick": quick,
+        "real_moon_months": real_moon_months,
         "full_runs": {
             k: {
                 "days": jobs[k]["days"],

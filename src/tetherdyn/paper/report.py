@@ -600,6 +600,16 @@ def write_report(out: str, meta: dict) -> dict:
         "| --- | --- | --- | --- |",
     ]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in _rows(s)]
+    from . import real_moon
+
+    real = real_moon.summarize(out) if meta.get("real_moon_months") is not None else None
+    if real is not None:
+        s["real_moon"] = real
+        rr = real_moon.rows(real, FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG)
+        # the cells' own "|" escaped, so that Markdown keeps the four columns
+        lines += ["| " + " | ".join(c.replace("|", r"\|") for c in row) + " |" for row in rr]
+    else:
+        lines += ["", real_moon.HOW_TO]
     lines += ["", "## Figures", ""]
     for name, title in (
         ("fig2a", "Fig. 2a: attitude, averaged vs unaveraged"),
@@ -610,6 +620,7 @@ def write_report(out: str, meta: dict) -> dict:
         ("fig5", "Fig. 5: frozen orbits omega = 0"),
         ("fig6", "Fig. 6: frozen orbits omega = pi/2"),
         ("fig7", "Fig. 7: 38 months of e and i"),
+        *([("fig8", "Fig. 8: the nominal orbit in the real environment")] if real else []),
     ):
         lines.append(f"### {title}\n\n![{name}]({name}.png)\n")
     lines += [
