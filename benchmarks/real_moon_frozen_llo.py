@@ -1,6 +1,6 @@
 """Low lunar orbits in the real Moon: the frozen inclinations near 27, 50, 76, 86 deg.
 
-Run:  python benchmarks/real_moon_frozen_llo.py [--days 90] [--degree 30] [--alt-km 100]
+Run:  python benchmarks/real_moon_frozen_llo.py [--days 120] [--degree 20] [--alt-km 100]
 
 Published fact (NASA Science News, "Bizarre lunar orbits", 6 Nov 2006; Ely 2005, J. Astronaut.
 Sci. 53; Folta & Quinn 2006, AIAA 2006-6749): low lunar orbits keep their mean eccentricity and
@@ -12,9 +12,11 @@ zonals to degree 10..165 and the Earth and Sun (tetherdyn.frozen.llo.frozen_llo)
 convergence with the degree, and whether a circular orbit (whose eccentricity vector circles
 the frozen point, so e reaches about 2 e_f) stays above the surface (2 e_f < 1 - R/a).
 Part 2: the full model (point mass, LP165P degree x degree, IAU Moon, DE421 Earth and Sun, from
-2030-01-01 TDB) from the frozen start of the same degree, and from a circular start: range of
-the one-orbit mean e and omega, and the lifetime. Elements in the Moon's true equator of the
-epoch.
+2030-01-01 TDB) from the full field's frozen orbit of the same degree (the fixed point of the
+node-month map, tetherdyn.frozen.llo.frozen_llo_full) and from a circular start: ranges of the
+one-orbit mean e, of the month-mean (running mean over the node month) e and omega, and the
+lifetime. Elements in the Moon's true equator of the epoch. Measured table: docs/physics.md
+section 12 ("Low lunar orbits"); ~15 minutes of CPU with the defaults.
 """
 
 from __future__ import annotations
