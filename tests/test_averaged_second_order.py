@@ -272,3 +272,58 @@ def test_j2_on_the_tether_quadrupole_against_the_engine_on_the_full_rod():
             d["none"]
         )  # not negligible against the noise
         assert np.linalg.norm(got - ref) < 1e-3 * np.linalg.norm(ref)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.1, 0.45, 0.8])
+def test_orbit_average_of_j2_on_the_tether_quadrupole(e):
+    """(J2Q) = the mean over uniform mean anomalies of the spin-averaged J2-on-quadrupole rate
+    (closed_forms.j2_quadrupole_attitude_rate) along the orbit, and what the compiled models add."""
+    rng = np.random.default_rng(31 + int(10 * e))
+    omega, J2R2 = 30.0 * N_MEAN, 2.032e-4 * 1738.0**2
+    r, H, ev = _orbit(e, rng)
+    for _ in range(3):
+        h = rng.normal(size=3)
+        h /= np.linalg.norm(h)
+        hb = cf.vec(np.broadcast_to(h, r.shape))
+        ref = np.array(cf.j2_quadrupole_attitude_rate(cf.vec(r), hb, MU, J2R2, omega)).mean(axis=1)
+        p = cf.QuadParams(MU, A_KM, J2R2, 400.0, omega)
+        args = (tuple(H), tuple(ev), tuple(h))
+        got = np.array(so.orbit_averaged_j2_quadrupole_rate(*args, p))
+        assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
+        p0 = cf.QuadParams(MU, A_KM, 0.0, 400.0, omega)
+        added = np.array(so.mean_second_order_rates(*args, p)[2]) - np.array(
+            so.mean_second_order_rates(*args, p0)[2]
+        )
+        assert np.max(np.abs(added - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
+def test_orbit_averaged_j2_quadrupole_against_the_engine_on_the_full_rod():
+    """(J2Q) = the J2 part of the engine's orbit and spin average of the full rod loads (RodModel
+    with J2 minus without), to the rod's next multipole, on the Fig. 7 orbit."""
+    from dataclasses import replace
+
+    from tetherdyn.averaged.engine import AveragingEngine, RodModel
+    from tetherdyn.bodies import System
+    from tetherdyn.paper.cases import fig7_tether, paper_system
+
+    s = paper_system(perturber=False)
+    s0 = System(replace(s.primary, zonal=(0.0,)), None)
+    tt = fig7_tether()
+    mu, J2R2 = s.primary.mu_km3_s2, s.primary.J2 * s.primary.radius_km**2
+    rng = np.random.default_rng(5)
+    for e in (0.1, 0.4):
+        r, v = kepler_to_cartesian(2 * 1738.0, e, 0.9, 0.3, 1.6, 0.0, mu)
+        H, ev = milankovitch(r, v, mu)
+        h = rng.normal(size=3)
+        h /= np.linalg.norm(h)
+        d = {}
+        for name, sysm in (("J2", s), ("none", s0)):
+            eng = AveragingEngine(
+                RodModel(sysm, tt), mu, tt.inertia_per_mass_km2, tt.spin_rate_rad_s, None, n_spin=16
+            )
+            d[name] = eng.orbit_averaged_rates(H, ev, h)[2]
+        ref = d["J2"] - d["none"]
+        p = cf.QuadParams(mu, 2 * 1738.0, J2R2, tt.inertia_per_mass_km2, tt.spin_rate_rad_s)
+        got = np.array(so.orbit_averaged_j2_quadrupole_rate(tuple(H), tuple(ev), tuple(h), p))
+        assert np.linalg.norm(ref) > 1e-4 * np.linalg.norm(d["none"])
+        assert np.linalg.norm(got - ref) < 1e-3 * np.linalg.norm(ref)

@@ -88,7 +88,7 @@ class ParameterLayout:
         return p
 
 
-SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_O3")
+SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_O3", "k_J2q")
 
 
 def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:

@@ -331,8 +331,9 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
 
 
 def second_order_constants(p: QuadParams) -> tuple:
-    """(3 n^3/(64 Omega^2), 3 c_t n^3/(64 Omega), 9 mu^2/(16 Omega^3 a^6)) of eqs. (O2), (P2), (O3)
-    (numbers, or heyoka parameters precomputed per run: the templates then skip these products)."""
+    """(3 n^3/(64 Omega^2), 3 c_t n^3/(64 Omega), 9 mu^2/(16 Omega^3 a^6), mu J2 R^2/(4 Omega a^5))
+    of eqs. (O2), (P2), (O3), (J2Q) (numbers, or heyoka parameters precomputed per run: the
+    templates then skip these products)."""
     n2 = p.mu / (p.a * p.a * p.a)
     n3 = n2 * np.sqrt(n2)
     a3 = p.a * p.a * p.a
@@ -341,7 +342,76 @@ def second_order_constants(p: QuadParams) -> tuple:
         3.0 * n3 / (64.0 * om * om),
         3.0 * p.c_t * n3 / (64.0 * om),
         9.0 * p.mu * p.mu / (16.0 * om * om * om * a3 * a3),
+        p.mu * p.J2R2 / (4.0 * om * a3 * p.a * p.a),
     )
+
+
+def _j2q_direction(e, h, frame):
+    """eta^7 (h x <Y>) of eq. (J2Q) from the shared orbit-frame quantities (any backend)."""
+    e2, _, _, _, k, g, q, A, B, _, _, _ = frame
+    sk = k[2]  # s = z, the primary's pole
+    ez, qz = e[2], q[2]
+    sig2 = 1.0 - sk * sk
+    beta = h[2] - sk * g  # s_p . h_p
+    w = 1.0 + 1.5 * e2
+    c_hp = w * (13.125 * sig2 - 7.5) + 8.4375 * (ez * ez - qz * qz)
+    c_sp = w * (2.25 * beta - 9.0 * g * sk)
+    c_k = w * sk * (6.0 * g * sk - 9.0 * beta) - 11.25 * sk * (ez * A - qz * B)
+    c_D = 8.4375 * sig2 - 5.625
+    c_E = -11.25 * g * sk
+    D = _add(_scale(A, e), _scale(-B, q))
+    Ez = _add(_scale(ez, e), _scale(-qz, q))
+    hxk = cross(h, k)
+    hxz = (h[1], -h[0], 0.0)
+    return _add(
+        _scale(c_k - g * c_hp - sk * c_sp, hxk),
+        _scale(c_sp, hxz),
+        _scale(c_D, cross(h, D)),
+        _scale(c_E, cross(h, Ez)),
+    )
+
+
+def orbit_averaged_j2_quadrupole_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
+    """Orbit average of J2 on the tether's quadrupole, <dh/dt>_M [1/s], eq. (J2Q).
+
+    The spin average (:func:`.closed_forms.j2_quadrupole_attitude_rate`) is
+    dh/dt = (mu J2 R^2/(4 Omega)) h x Y(r)/r^5 with, for the pole s = z and u = r/r,
+
+        Y = 6 (s.h) s - 30 (s.u) ((u.h) s + (s.h) u) + 105 (s.u)^2 (u.h) u - 15 (u.h) u.
+
+    With dM = r^2 df/(a^2 eta) the weight of the average is (1 + e cos f)^3/(a^5 eta^7), a
+    trigonometric polynomial of the true anomaly, integrated exactly (sympy, as a dev tool):
+
+        <dh/dt>_M = (mu J2 R^2/(4 Omega a^5 eta^7)) h x <Y>,
+        <Y> = (1 + 3 e^2/2) [(105 s^2/8 - 15/2) h_p + (9 b/4 - 9 g s_k) s_p
+                             + s_k (6 g s_k - 9 b) k]
+              + (135/16) (s^2 D + ((s.e)^2 - (s.q)^2) h_p) - (45/8) D
+              - (45/4) g s_k ((s.e) e - (s.q) q) - (45/4) s_k ((s.e)(h.e) - (s.q)(h.q)) k
+
+    with k = H/|H|, g = h.k, s_k = s.k, s_p = s - s_k k, h_p = h - g k, s^2 = |s_p|^2,
+    b = s_p.h_p, q = k x e, D = (h.e) e - (h.q) q (no division by e). It is (2.5-3.5)e-4 of the
+    tether's first-order precession on the Fig. 7 orbit (the rod's force on the CoM that goes
+    with it, ~c_t/a^2 ~ 3e-5 of J2's, is left out, as in the spin-averaged model).
+
+    Parameters
+    ----------
+    H, e, h : 3-tuples
+        Mean orbital angular momentum [km^2/s], eccentricity vector, unit spin axis.
+    p : QuadParams
+        Uses ``mu``, ``a`` [km], ``J2R2`` [km^2] and ``omega`` (mean spin rate) [rad/s].
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The O(J2 (R/a)^2 (n/Omega) n) term [1/s]; regular at e = 0 and i = 0.
+    """
+    frame = _orbit_frame(H, e, h, sqrt)
+    eta2, eta = frame[1], frame[2]
+    a2 = p.a * p.a
+    c = p.mu * p.J2R2 / (4.0 * p.omega * a2 * a2 * p.a)
+    return _scale(c / (eta2 * eta2 * eta2 * eta), _j2q_direction(e, h, frame))
 
 
 def mean_second_order_rates(
@@ -354,15 +424,17 @@ def mean_second_order_rates(
     consts: tuple | None = None,
 ):
     """(dH/dt, de/dt, dh/dt) that ``averaging_order = 2`` adds to the orbit- and perturber-averaged
-    models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) in dh/dt.
+    models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) + eq. (J2Q)
+    in dh/dt.
 
     The same sums as :func:`second_order_orbit_rates`, :func:`orbit_second_order_attitude_rate`
     and :func:`orbit_averaged_spin_second_order_rate`, with (O2) written as
     -h x dPhi2/dh/(c_t Omega) so that the three share their subexpressions (half the operations
     in the compiled templates).
     """
-    e2, eta2, eta, Hn, k, g, q, A, B, F, op, cb = _orbit_frame(H, e, h, sqrt)
-    kO2, kP2, kO3 = second_order_constants(p) if consts is None else consts
+    frame = _orbit_frame(H, e, h, sqrt)
+    e2, eta2, eta, Hn, k, g, q, A, B, F, op, cb = frame
+    kO2, kP2, kO3, kJ = second_order_constants(p) if consts is None else consts
     ie6 = 1.0 / (eta2 * eta2 * eta2)
     w = 3.0 + 2.0 * e2
     S = w * (1.0 - g * g) + cb * F
@@ -384,6 +456,8 @@ def mean_second_order_rates(
     c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
     c3 = kO3 * ie6 / (eta2 * eta)
     dh = _add(dh, _scale(c3, cross(_add(_scale(c_hp, hp), _scale(c_D, D)), h)))
+    # attitude, eq. (J2Q): J2 on the tether's quadrupole
+    dh = _add(dh, _scale(kJ * ie6 / eta, _j2q_direction(e, h, frame)))
     if not orbit:
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dh
     # orbit, eq. (P2): Milankovitch equations of Phi2 = c_t Cp g S
