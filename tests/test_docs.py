@@ -246,7 +246,6 @@ NUMPYDOC_NOT_YET = {
     "plotting/__init__.py",
     "plotting/loci.py",
     "plotting/run.py",
-    "sweep.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -94,7 +94,23 @@ _TOP_KEYS = {"title", "base", "scenario", "grid", "outputs"}
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A parsed sweep: base scenario (TOML-layout dict), ordered grid, outputs."""
+    """A parsed sweep: base scenario (TOML-layout dict), ordered grid, outputs.
+
+    Attributes
+    ----------
+    base : dict[str, Any]
+        The base scenario in the TOML layout.
+    grid : dict[str, tuple]
+        Dotted parameter path -> its values (in the key's unit), in file order.
+    quantities : tuple[str, ...]
+        Summarised quantities (keys of :data:`QUANTITIES`).
+    stats : tuple[str, ...]
+        Statistics of each (``final``, ``mean``, ``min``, ``max``).
+    title : str
+        Title of the output dataset.
+    source : str
+        Name of the sweep file.
+    """
 
     base: dict[str, Any]
     grid: dict[str, tuple]  # dotted path -> values, in file order
@@ -105,13 +121,22 @@ class SweepSpec:
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """Number of values of each grid parameter."""
         return tuple(len(v) for v in self.grid.values())
 
     @property
     def dims(self) -> tuple[str, ...]:
+        """netCDF dimension name of each grid parameter."""
         return tuple(dim_name(p) for p in self.grid)
 
     def output_names(self) -> list[str]:
+        """Names of the output variables: ``<quantity>_<stat>`` and the fixed extras.
+
+        Returns
+        -------
+        list[str]
+            The names, in dataset order.
+        """
         return [f"{q}_{s}" for q in self.quantities for s in self.stats] + list(_EXTRA)
 
 
@@ -126,7 +151,18 @@ class Point:
 
 
 def dim_name(path: str) -> str:
-    """netCDF dimension name of a dotted parameter path: ``orbit.i_deg`` -> ``orbit_i_deg``."""
+    """netCDF dimension name of a dotted parameter path: ``orbit.i_deg`` -> ``orbit_i_deg``.
+
+    Parameters
+    ----------
+    path : str
+        The dotted path.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return path.replace(".", "_")
 
 
@@ -191,7 +227,27 @@ def _grid_values(path: str, spec) -> tuple:
 
 
 def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
-    """Parse sweep TOML text; ``base = "file"`` is resolved against ``base_dir``."""
+    """Parse sweep TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The sweep document (``base``, ``[grid]``, ``[outputs]``, ``title``).
+    base_dir : str
+        Folder against which ``base = "file"`` is resolved.
+    source : str
+        Name of the sweep file, kept in the dataset.
+
+    Returns
+    -------
+    SweepSpec
+        The validated sweep.
+
+    Raises
+    ------
+    InputError
+        An unknown key, a bad base, grid or output entry.
+    """
     from .validation import parse_toml
 
     d = parse_toml(text)
@@ -272,7 +328,23 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
 
 
 def load_sweep(path) -> SweepSpec:
-    """Read and validate a sweep file."""
+    """Read and validate a sweep file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep TOML file.
+
+    Returns
+    -------
+    SweepSpec
+        The validated sweep.
+
+    Raises
+    ------
+    InputError
+        Unreadable file, not UTF-8, or a bad sweep (prefixed with the path).
+    """
     path = os.fspath(path)
     try:
         with open(path, "rb") as fh:
@@ -308,6 +380,23 @@ def expand(spec: SweepSpec, check: bool = True) -> list[Point]:
 
     Every point is the base scenario with its values set by :func:`tetherdyn.scenario.set_value`
     (the rule of :meth:`Scenario.with_value`).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    check : bool
+        Build each point's initial state too (refuses bad points before anything runs).
+
+    Returns
+    -------
+    list[Point]
+        The points, with their scenario and part key.
+
+    Raises
+    ------
+    InputError
+        For the first bad point, named by its parameter values.
     """
     from .runner import scenario_initial_state
 
@@ -348,6 +437,22 @@ def summarize(
     Angles are in degrees; for raan, argp, phi1 and phi2 the time series is unwrapped before
     mean/min/max (so a circulating angle gives its swept range) while ``final`` is the last
     value in [0, 360) (raan, argp) or as returned by the attitude (phi1, phi2).
+
+    Parameters
+    ----------
+    tr : Trajectory
+        The run.
+    quantities : Iterable[str]
+        Keys of :data:`QUANTITIES` (a_km, e, i_deg, ..., spin_rate_rad_s).
+    stats : Iterable[str]
+        ``final``, ``mean``, ``min``, ``max``.
+
+    Returns
+    -------
+    dict[str, Any]
+        The summaries (units of the quantity names), ``termination``, ``lifetime_days`` (days,
+        impacts only), ``t_end_days`` (days) and ``nsteps`` (steps, or RHS evaluations of the
+        SciPy engine path).
     """
     el = tr.elements()
     an = tr.angles()
@@ -393,7 +498,28 @@ def run_point(
     """Propagate one scenario and summarize it (runs in workers; picklable arguments).
 
     A numerical failure (:class:`TetherdynError` other than bad input) is recorded as
-    ``termination = "error"`` with NaN outputs; an interrupted run raises KeyboardInterrupt.
+    ``termination = "error"`` with NaN outputs.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The grid point's scenario.
+    quantities : tuple[str, ...]
+        Summarised quantities.
+    stats : tuple[str, ...]
+        Their statistics.
+
+    Returns
+    -------
+    dict[str, Any]
+        :func:`summarize` of the run plus ``wall_s`` (s) (and ``error`` for a failure).
+
+    Raises
+    ------
+    InputError
+        Bad input (passed on).
+    KeyboardInterrupt
+        The run was interrupted.
     """
     from .runner import run_scenario
 
@@ -424,7 +550,18 @@ def run_point(
 
 
 def parts_dir_for(out_path) -> str:
-    """Folder of the per-point files of the sweep whose netCDF is ``out_path``."""
+    """Folder of the per-point files of the sweep whose netCDF is ``out_path``.
+
+    Parameters
+    ----------
+    out_path : str or os.PathLike
+        The sweep's netCDF output.
+
+    Returns
+    -------
+    str
+        ``OUT.parts``.
+    """
     return os.fspath(out_path) + ".parts"
 
 
@@ -570,17 +707,37 @@ def run_sweep(
 ):
     """Run (or resume) a sweep, persist each point in ``OUT.parts/``, write and return the netCDF.
 
-    ``workers``: 1 runs in this process; None or >1 a local process pool of that size (default:
-    CPU count). ``scheduler``: None (chosen from ``workers``), ``"serial"``, ``"processes"`` or
-    the address of a Dask scheduler (``tcp://host:port``), checked before anything runs.
-    The output is locked (:mod:`tetherdyn._sweep_lock`): a second sweep on it is refused.
-    Part files are validated; a malformed one is recomputed and said through ``log``.
-    Returns ``(dataset, SweepStats)``.
+    The output is locked (:mod:`tetherdyn._sweep_lock`): a second sweep on it is refused. Part
+    files are validated; a malformed one is recomputed and said through ``log``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    out_path : str or os.PathLike
+        The netCDF output.
+    workers : int | None
+        1 runs in this process; None or > 1 a local process pool of that size (default: the
+        CPU count).
+    scheduler : str | None
+        None (chosen from ``workers``), ``"serial"``, ``"processes"`` or the address of a Dask
+        scheduler (``tcp://host:port``), checked before anything runs.
+    progress : bool
+        Show a progress bar on the terminal.
+    log : Callable[[str], None] | None
+        Where messages go (None: nowhere).
+
+    Returns
+    -------
+    dataset : xarray.Dataset
+        The sweep's dataset (:func:`assemble`), also written to ``out_path``.
+    stats : SweepStats
+        Points reused, computed and failed, wall time (s), executor.
 
     Raises
     ------
     InputError
-        Bad sweep, workers or scheduler.
+        Bad sweep, output path, workers or scheduler.
     TetherdynError
         Another sweep holds the output, or a scheduler cannot be reached.
     """
@@ -638,7 +795,27 @@ def run_sweep(
 
 
 def assemble(spec: SweepSpec, points: list[Point], results: dict[str, dict[str, Any]]):
-    """xarray Dataset of the sweep (dims = grid parameters, CF-style attributes); pure."""
+    """xarray Dataset of the sweep (dims = grid parameters, CF-style attributes); pure.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    points : list[Point]
+        Its grid points (:func:`expand`).
+    results : dict[str, dict[str, Any]]
+        Summary of each point by its part key.
+
+    Returns
+    -------
+    xarray.Dataset
+        One variable per output name with units, coordinates with the parameters' units.
+
+    Raises
+    ------
+    TetherdynError
+        If a grid point has no result.
+    """
     import xarray as xr
 
     from . import __version__
