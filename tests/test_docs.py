@@ -238,7 +238,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/secular.py",
     "frozen/stability.py",
     "frozen/window.py",
-    "oem.py",
     "paper/cases.py",
     "paper/figures.py",
     "paper/second_order_series.py",

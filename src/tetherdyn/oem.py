@@ -77,7 +77,31 @@ def _comment(text: str) -> list[str]:
 def header_epoch(
     traj: Trajectory, epoch: str | None, epoch_utc: str | None, time_system: str
 ) -> tuple[str, str]:
-    """(epoch of t = 0, time system) for a CCSDS message of ``traj`` (shared by OEM and AEM)."""
+    """Epoch of t = 0 and time system for a CCSDS message of ``traj`` (shared by OEM and AEM).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run (its :attr:`~tetherdyn.trajectory.Trajectory.epoch` is the default).
+    epoch : str | None
+        Calendar epoch of t = 0 in ``time_system``.
+    epoch_utc : str | None
+        Alternative to ``epoch`` that also sets the time system to UTC.
+    time_system : str
+        "TDB", "UTC", "TT" or "TAI" (case-insensitive).
+
+    Returns
+    -------
+    epoch : str
+        The epoch, with decimals of the second.
+    time_system : str
+        The time system, upper case.
+
+    Raises
+    ------
+    InputError
+        Both epochs given, a bad epoch or an unknown time system.
+    """
     if epoch_utc is not None:
         if epoch is not None:
             raise InputError("give either epoch or epoch_utc, not both")
@@ -94,7 +118,22 @@ def header_epoch(
 
 
 def frame_comment(traj: Trajectory, frame: str, R: np.ndarray) -> str:
-    """COMMENT text defining the axes of a CCSDS message of ``traj`` (OEM and AEM)."""
+    """COMMENT text defining the axes of a CCSDS message of ``traj`` (OEM and AEM).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run (its primary names the frame).
+    frame : str
+        "ICRF" or "native".
+    R : np.ndarray
+        Rotation (-), 3x3, model axes -> written axes (listed for ICRF).
+
+    Returns
+    -------
+    str
+        The comment text, lines joined by newlines.
+    """
     from .ephemeris import EphemerisPerturber
 
     body = traj.system.primary.name.upper()
@@ -135,7 +174,47 @@ def format_oem(
     creation_date: str | None = None,
     interpolation_degree: int = 7,
 ) -> str:
-    """OEM 2.0 KVN text of ``traj`` (pure; see :func:`write_oem` for the arguments)."""
+    """OEM 2.0 KVN text of ``traj`` (pure; :func:`write_oem` writes it).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        Any trajectory (full, averaged or point-mass model).
+    epoch : str | None
+        Calendar epoch of t = 0 in ``time_system``; None: the trajectory's epoch (the DE421
+        perturber's epoch or 2030-01-01T00:00:00.000).
+    object_name : str | None
+        OEM ``OBJECT_NAME``; None: "TETHERDYN TETHER" or "TETHERDYN POINT MASS".
+    object_id : str | None
+        OEM ``OBJECT_ID``; None: "TETHERDYN-1".
+    epoch_utc : str | None
+        Alternative to ``epoch`` that also sets ``time_system = "UTC"``.
+    time_system : str
+        "TDB" (default), "UTC", "TT" or "TAI".
+    frame : str
+        "ICRF" (ICRF axes centred on the primary, rotated by ``rotation``) or "native" (the
+        body mean-equator inertial frame as integrated, unrotated; not a CCSDS frame name).
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from body mean-equator axes to ICRF axes (``frame="ICRF"`` only);
+        None: the preset body's IAU mean pole (:func:`tetherdyn.frames.mean_equator_to_icrf`).
+    originator : str
+        OEM ``ORIGINATOR``.
+    creation_date : str | None
+        OEM ``CREATION_DATE``; None: now (UTC).
+    interpolation_degree : int
+        Advertised Hermite degree (capped by the number of states).
+
+    Returns
+    -------
+    str
+        The OEM text: one segment, epochs from t = 0 (repeated event times dropped), r (km) and
+        v (km/s) at full precision.
+
+    Raises
+    ------
+    InputError
+        Bad epoch, time system, frame, rotation or names; empty or non-finite trajectory.
+    """
     epoch, time_system = header_epoch(traj, epoch, epoch_utc, time_system)
     body = traj.system.primary.name.upper()
     t = np.asarray(traj.t_s, dtype=float)
@@ -217,23 +296,42 @@ def write_oem(
 
     Parameters
     ----------
-    traj : any trajectory (full, averaged or point-mass model).
-    path : output file.
-    epoch : calendar epoch of t = 0 in ``time_system`` (default: the trajectory's epoch, i.e. the DE421
+    traj : Trajectory
+        Any trajectory (full, averaged or point-mass model).
+    path : str or os.PathLike
+        Output file.
+    epoch : str | None
+        Calendar epoch of t = 0 in ``time_system``; None: the trajectory's epoch (the DE421
         perturber's epoch or 2030-01-01T00:00:00.000).
-    object_name, object_id : OEM metadata (defaults: "TETHERDYN TETHER"/"... POINT MASS", "TETHERDYN-1").
-    epoch_utc : alternative to ``epoch`` that also sets ``time_system = "UTC"``.
-    time_system : "TDB" (default), "UTC", "TT" or "TAI".
-    frame : "ICRF" (default: ICRF axes centred on the primary, rotated by ``rotation``) or "native"
-        (the body mean-equator inertial frame as integrated, unrotated; not a CCSDS frame name).
-    rotation : 3x3 matrix from body mean-equator axes to ICRF axes (``frame="ICRF"`` only; default
-        the preset body's IAU mean pole, :func:`tetherdyn.frames.mean_equator_to_icrf`).
+    object_name : str | None
+        OEM ``OBJECT_NAME``; None: "TETHERDYN TETHER" or "TETHERDYN POINT MASS".
+    object_id : str | None
+        OEM ``OBJECT_ID``; None: "TETHERDYN-1".
+    epoch_utc : str | None
+        Alternative to ``epoch`` that also sets ``time_system = "UTC"``.
+    time_system : str
+        "TDB" (default), "UTC", "TT" or "TAI".
+    frame : str
+        "ICRF" (ICRF axes centred on the primary, rotated by ``rotation``) or "native" (the
+        body mean-equator inertial frame as integrated, unrotated; not a CCSDS frame name).
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from body mean-equator axes to ICRF axes (``frame="ICRF"`` only);
+        None: the preset body's IAU mean pole (:func:`tetherdyn.frames.mean_equator_to_icrf`).
+    originator : str
+        OEM ``ORIGINATOR``.
+    creation_date : str | None
+        OEM ``CREATION_DATE``; None: now (UTC).
+    interpolation_degree : int
+        Advertised Hermite degree (capped by the number of states).
 
     Raises
     ------
     InputError
         Bad epoch, time system, frame, rotation or names; empty or non-finite trajectory.
-    interpolation_degree : advertised Hermite degree (capped by the number of states).
+
+    References
+    ----------
+    CCSDS 502.0-B-3, Orbit Data Messages (2023): the OEM, KVN form.
     """
     text = format_oem(
         traj,
@@ -265,19 +363,32 @@ class OemSegment:
 
     @property
     def t_s(self) -> np.ndarray:
-        """Seconds since the first data epoch (uniform time) [s]."""
+        """Seconds since the first data epoch (uniform time scale) (s)."""
         return self.seconds_since(self.epochs[0])
 
     def seconds_since(self, epoch: str) -> np.ndarray:
-        """Time tags as seconds since ``epoch`` (same time system) [s]."""
+        """Time tags as seconds since ``epoch`` (same time system).
+
+        Parameters
+        ----------
+        epoch : str
+            Reference epoch.
+
+        Returns
+        -------
+        np.ndarray
+            Seconds (s), one per data line.
+        """
         return np.array([seconds_between(epoch, e) for e in self.epochs])
 
     @property
     def r_km(self) -> np.ndarray:
+        """Positions (km), (N, 3)."""
         return self.states[:, 0:3]
 
     @property
     def v_km_s(self) -> np.ndarray:
+        """Velocities (km/s), (N, 3)."""
         return self.states[:, 3:6]
 
 
@@ -329,10 +440,25 @@ def _check_segment(k: int, seg: OemSegment) -> None:
 
 
 def parse_oem(lines: Iterable[str]) -> OemFile:
-    """Parse OEM KVN text (no covariance blocks in tetherdyn's own files, but they are skipped).
+    """Parse OEM KVN text (covariance blocks are skipped).
 
-    Every segment is checked (:func:`_check_segment`): data lines present, finite states,
-    increasing epochs covering START_TIME..STOP_TIME; a violation is :class:`InputError`.
+    Every segment is checked: data lines present, finite states, increasing epochs covering
+    START_TIME..STOP_TIME.
+
+    Parameters
+    ----------
+    lines : Iterable[str]
+        The text, line by line.
+
+    Returns
+    -------
+    OemFile
+        Header keywords and segments (states in km, km/s[, km/s^2]).
+
+    Raises
+    ------
+    InputError
+        A malformed line or block, missing metadata, or a segment that breaks the checks.
     """
     header: dict[str, str] = {}
     segments: list[OemSegment] = []
@@ -406,7 +532,23 @@ def parse_oem(lines: Iterable[str]) -> OemFile:
 
 
 def read_oem(path) -> OemFile:
-    """Read an OEM KVN file (see :func:`parse_oem`)."""
+    """Read an OEM KVN file (see :func:`parse_oem`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+
+    Returns
+    -------
+    OemFile
+        The parsed file.
+
+    Raises
+    ------
+    InputError
+        Unreadable, not UTF-8 text, or malformed (prefixed with the path).
+    """
     try:
         with open(path, encoding="utf-8") as fh:
             text = fh.read()
