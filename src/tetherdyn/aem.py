@@ -52,16 +52,20 @@ __all__ = [
 
 
 def body_frame_dcm(u, h) -> np.ndarray:
-    """(N, 3, 3) direction cosine matrices ``C`` of the tether body frame: rows x_B, y_B, z_B.
+    """Direction cosine matrices of the tether body frame: rows x_B, y_B, z_B.
 
     Parameters
     ----------
-    u : (N, 3) rod direction m1 -> m2 (any length; normalised).
-    h : (N, 3) spin axis (made orthogonal to u, normalised).
+    u : numpy.ndarray
+        Rod direction m1 -> m2 (any length; normalised), shape (N, 3).
+    h : numpy.ndarray
+        Spin axis (made orthogonal to u, normalised), shape (N, 3).
 
     Returns
     -------
-    C with ``v_B = C @ v_A``: ``C[k, 0] = u_k``, ``C[k, 2] = h_k``, ``C[k, 1] = h_k x u_k``.
+    np.ndarray
+        C (-), shape (N, 3, 3), with ``v_B = C @ v_A``: ``C[k, 0] = u_k``, ``C[k, 2] = h_k``,
+        ``C[k, 1] = h_k x u_k``.
     """
     u = np.asarray(u, dtype=float)
     h = np.asarray(h, dtype=float)
@@ -75,9 +79,22 @@ def body_frame_dcm(u, h) -> np.ndarray:
 def dcm_to_quaternion(C) -> np.ndarray:
     """CCSDS A2B quaternions (q1, q2, q3, qc; scalar last) of direction cosine matrices ``C``.
 
-    The passive DCM of ``q`` is the transpose of the active rotation matrix of ``q``
-    (Shuster 1993, J. Astronaut. Sci. 41, 439), so ``q = scipy quaternion of C^T``; the signs are
-    made continuous along the sequence.
+    The passive DCM of ``q`` is the transpose of the active rotation matrix of ``q``, so
+    ``q = scipy quaternion of C^T``; the signs are made continuous along the sequence.
+
+    Parameters
+    ----------
+    C : numpy.ndarray
+        DCMs (-), shape (3, 3) or (N, 3, 3).
+
+    Returns
+    -------
+    np.ndarray
+        Unit quaternions (-), shape (N, 4).
+
+    References
+    ----------
+    Shuster 1993, "A survey of attitude representations", J. Astronaut. Sci. 41, 439-517.
     """
     from scipy.spatial.transform import Rotation
 
@@ -93,7 +110,21 @@ def dcm_to_quaternion(C) -> np.ndarray:
 def quaternion_to_dcm(q) -> np.ndarray:
     """Direction cosine matrices ``C`` (``v_B = C v_A``) of CCSDS quaternions (q1, q2, q3, qc).
 
-    ``C = (qc^2 - |e|^2) I + 2 e e^T - 2 qc [e x]`` (Shuster 1993, eq. 159), written out.
+    C = (qc^2 - |e|^2) I + 2 e e^T - 2 qc [e x], written out.
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Quaternions (-), scalar last, shape (4,) or (N, 4) (normalised here).
+
+    Returns
+    -------
+    np.ndarray
+        C (-), shape (N, 3, 3).
+
+    References
+    ----------
+    Shuster 1993, J. Astronaut. Sci. 41, 439-517, eq. 159.
     """
     q = np.atleast_2d(np.asarray(q, dtype=float))
     q = q / np.linalg.norm(q, axis=1, keepdims=True)
@@ -124,7 +155,43 @@ def format_aem(
     creation_date: str | None = None,
     interpolation_degree: int = 7,
 ) -> str:
-    """AEM 1.0 KVN text of ``traj``'s body-frame attitude (pure; arguments of :func:`write_aem`)."""
+    """AEM 1.0 KVN text of ``traj``'s body-frame attitude (pure; :func:`write_aem` writes it).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A full-model tether trajectory (it has the rod direction ``u`` and spin axis ``h``).
+    epoch : str | None
+        Calendar epoch of t = 0 in ``time_system``; None: the trajectory's (TDB).
+    object_name : str | None
+        AEM ``OBJECT_NAME``; None: "TETHERDYN TETHER".
+    object_id : str | None
+        AEM ``OBJECT_ID``; None: "TETHERDYN-1".
+    time_system : str
+        "TDB" (default), "UTC", "TT" or "TAI".
+    frame : str
+        "ICRF" (default) or "native", as for :func:`tetherdyn.oem.write_oem`.
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from body mean-equator axes to ICRF axes, as for
+        :func:`tetherdyn.oem.write_oem`.
+    originator : str
+        AEM ``ORIGINATOR``.
+    creation_date : str | None
+        AEM ``CREATION_DATE``; None: now (UTC).
+    interpolation_degree : int
+        Advertised Lagrange degree (capped by the number of samples).
+
+    Returns
+    -------
+    str
+        The AEM text: quaternions of :func:`body_frame_dcm` at every sample.
+
+    Raises
+    ------
+    InputError
+        A trajectory without rod state (averaged model, point mass), an empty or non-finite
+        one, a bad epoch, frame or rotation.
+    """
     from .oem import frame_comment, header_epoch
 
     if traj.u is None or traj.h is None:
@@ -205,18 +272,38 @@ def write_aem(
 
     Parameters
     ----------
-    traj : a full-model tether trajectory (it has the rod direction ``u`` and spin axis ``h``).
-    path : output file.
-    epoch : calendar epoch of t = 0 (default: the trajectory's, TDB).
-    object_name, object_id : AEM metadata (defaults "TETHERDYN TETHER", "TETHERDYN-1").
-    time_system : "TDB" (default), "UTC", "TT" or "TAI".
-    frame, rotation : as for :func:`tetherdyn.oem.write_oem` ("ICRF" default, or "native").
-    interpolation_degree : advertised Lagrange degree (capped by the number of samples).
+    traj : Trajectory
+        A full-model tether trajectory (it has the rod direction ``u`` and spin axis ``h``).
+    path : str or os.PathLike
+        Output file.
+    epoch : str | None
+        Calendar epoch of t = 0 in ``time_system``; None: the trajectory's (TDB).
+    object_name : str | None
+        AEM ``OBJECT_NAME``; None: "TETHERDYN TETHER".
+    object_id : str | None
+        AEM ``OBJECT_ID``; None: "TETHERDYN-1".
+    time_system : str
+        "TDB" (default), "UTC", "TT" or "TAI".
+    frame : str
+        "ICRF" (default) or "native", as for :func:`tetherdyn.oem.write_oem`.
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from body mean-equator axes to ICRF axes, as for
+        :func:`tetherdyn.oem.write_oem`.
+    originator : str
+        AEM ``ORIGINATOR``.
+    creation_date : str | None
+        AEM ``CREATION_DATE``; None: now (UTC).
+    interpolation_degree : int
+        Advertised Lagrange degree (capped by the number of samples).
 
     Raises
     ------
     InputError
         A trajectory without rod state (averaged model, point mass), bad epoch, frame or rotation.
+
+    References
+    ----------
+    CCSDS 504.0-B-1, Attitude Data Messages (2008): the AEM, KVN form.
     """
     text = format_aem(
         traj,
@@ -242,12 +329,33 @@ class AemSegment:
     quaternions: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
 
     def seconds_since(self, epoch: str) -> np.ndarray:
-        """Time tags as seconds since ``epoch`` (same time system) [s]."""
+        """Time tags as seconds since ``epoch`` (same time system).
+
+        Parameters
+        ----------
+        epoch : str
+            Reference epoch.
+
+        Returns
+        -------
+        np.ndarray
+            Seconds (s), one per data line.
+        """
         return np.array([seconds_between(epoch, e) for e in self.epochs])
 
 
 def read_aem(path) -> list[AemSegment]:
     """Read the quaternion segments of an AEM KVN file (``ATTITUDE_TYPE = QUATERNION``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+
+    Returns
+    -------
+    list[AemSegment]
+        The segments (metadata, epochs, quaternions).
 
     Raises
     ------
