@@ -221,7 +221,6 @@ NUMPYDOC_NOT_YET = {
     "cli/propagate_cmd.py",
     "cli/sweep_cmd.py",
     "ephemeris.py",
-    "explore.py",
     "frozen/design.py",
     "frozen/families.py",
     "frozen/fig7.py",
@@ -241,9 +240,7 @@ NUMPYDOC_NOT_YET = {
     "paper/figures.py",
     "paper/second_order_series.py",
     "perturber_elements.py",
-    "plotting/__init__.py",
     "plotting/loci.py",
-    "plotting/run.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -58,29 +58,40 @@ def explorer_data(
 
     Parameters
     ----------
-    model : secular model (default :meth:`SecularModel.moon`); its sigma is replaced per ratio
-    a_km : semi-major axis [km] (default 2 R)
-    lengths_km : tether lengths on the slider [km] (default 0, 10, ..., 200)
-    mass_ratios : end-mass ratios m2/m1 on the slider, in (0, 1] (default :data:`MASS_RATIOS`)
-    end_mass_kg, cable_mass_kg : total end mass m1 + m2 and cable mass [kg]
-    n_e : eccentricities per curve (0, then log-spaced from 1e-3 to the impact limit 1 - R/a)
-    perturber_mean_motion_rad_s : n_p [rad/s] of the second-order curves (default
-        sqrt((mu + mu_p) / rho_p^3), :attr:`tetherdyn.bodies.Perturber.mean_motion_rad_s`);
-        no second-order curves without a perturber
+    model : SecularModel | None
+        Secular model (None: :meth:`SecularModel.moon`); its sigma is replaced per ratio.
+    a_km : float | None
+        Semi-major axis (km); None: 2 R.
+    lengths_km : array_like or None
+        Tether lengths on the slider (km); None: 0, 10, ..., 200.
+    mass_ratios : array_like or None
+        End-mass ratios m2/m1 on the slider (-), in (0, 1]; None: :data:`MASS_RATIOS`.
+    end_mass_kg : float
+        Total end mass m1 + m2 (kg).
+    cable_mass_kg : float
+        Cable mass (kg).
+    n_e : int
+        Eccentricities per curve (0, then log-spaced from 1e-3 to the impact limit 1 - R/a).
+    perturber_mean_motion_rad_s : float | None
+        n_p (rad/s) of the second-order curves; None: sqrt((mu + mu_p) / rho_p^3)
+        (:attr:`tetherdyn.bodies.Perturber.mean_motion_rad_s`); no second-order curves without
+        a perturber.
 
     Returns
     -------
-    dict with ``e`` (the shared grid), ``lengths_km``, ``mass_ratios``, ``sigma`` (per ratio),
-    ``i_deg[family][k_ratio][k_length]`` (prograde inclinations [deg], None where the family has
-    no frozen orbit; the retrograde branch is 180 - i), ``e_at_90_deg[family][k_ratio][k_length]``
-    (the lowest frozen e at i = 90 deg, where a curve crossing it joins its mirror),
-    ``e2`` (every third e of the grid) and ``i2_deg[family][k_ratio][k_length]`` (second-order
-    inclinations [deg] on ``e2``, pairs [prograde, retrograde], None where none), and the
-    constants shown on the page.
+    dict
+        ``e`` (the shared grid), ``lengths_km``, ``mass_ratios``, ``sigma`` (per ratio),
+        ``i_deg[family][k_ratio][k_length]`` (prograde inclinations in deg, None where the family
+        has no frozen orbit; the retrograde branch is 180 - i),
+        ``e_at_90_deg[family][k_ratio][k_length]`` (the lowest frozen e at i = 90 deg, where a
+        curve crossing it joins its mirror), ``e2`` (every third e of the grid) and
+        ``i2_deg[family][k_ratio][k_length]`` (second-order inclinations in deg on ``e2``, pairs
+        [prograde, retrograde], None where none), and the constants shown on the page.
 
     Raises
     ------
-    InputError : a <= R, negative or non-finite lengths, ratios outside (0, 1]
+    InputError
+        a <= R, negative or non-finite lengths, ratios outside (0, 1].
     """
     model = SecularModel.moon() if model is None else model
     R = model.radius_km
@@ -277,7 +288,18 @@ draw();
 
 
 def explorer_html(data: dict) -> str:
-    """The page (HTML with the embedded Plotly basic bundle, the data and the slider script)."""
+    """The page: HTML with the embedded Plotly basic bundle, the data and the slider script.
+
+    Parameters
+    ----------
+    data : dict
+        :func:`explorer_data`.
+
+    Returns
+    -------
+    str
+        The self-contained HTML page.
+    """
     from . import __version__
 
     here = os.path.join(os.path.dirname(__file__), "data", "plotly-basic.min.js")
@@ -323,7 +345,25 @@ input[type=range] {{width: 100%}} #note {{font-style: italic; color: #444}}</sty
 
 
 def write_explorer(path: str, **kw) -> str:
-    """Write the explorer page to ``path`` atomically (:func:`explorer_data` keywords)."""
+    """Write the explorer page to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str
+        Output HTML file (its folder must exist).
+    **kw
+        Keywords of :func:`explorer_data`.
+
+    Returns
+    -------
+    str
+        ``path``.
+
+    Raises
+    ------
+    InputError
+        A missing output folder or a bad keyword value (from :func:`explorer_data`).
+    """
     from .outputs import atomic_write, require_output_dirs
 
     require_output_dirs(path)

@@ -24,12 +24,15 @@ def new_figure(figsize: tuple[float, float] = (8.0, 5.0), layout: str | None = "
 
     Parameters
     ----------
-    figsize : (width, height) [inch]
-    layout : Matplotlib layout engine ("constrained", "tight" or None)
+    figsize : tuple[float, float]
+        (width, height) (inch).
+    layout : str | None
+        Matplotlib layout engine ("constrained", "tight" or None).
 
     Returns
     -------
     matplotlib.figure.Figure
+        The empty figure.
     """
     from matplotlib.figure import Figure
 
@@ -39,9 +42,16 @@ def new_figure(figsize: tuple[float, float] = (8.0, 5.0), layout: str | None = "
 def figure_info(fig) -> dict[str, Any]:
     """What ``fig`` shows: per axes the x/y labels, title, legend texts and artist count.
 
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+
     Returns
     -------
-    dict with ``axes`` (list of dicts) and ``suptitle`` (str)
+    dict[str, Any]
+        ``axes`` (list of dicts: xlabel, ylabel, title, legend, n_artists, xscale, yscale) and
+        ``suptitle`` (str).
     """
     axes = []
     for ax in fig.axes:
@@ -71,12 +81,16 @@ def save_figure(fig, path, dpi: int = 130) -> dict[str, Any]:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-    path : output file (``.png``, ``.pdf``, ``.svg``)
-    dpi : resolution [dots per inch]
+        The figure.
+    path : str or os.PathLike
+        Output file (``.png``, ``.pdf``, ``.svg``).
+    dpi : int
+        Resolution (dots per inch).
 
     Returns
     -------
-    dict: :func:`figure_info` of the saved figure
+    dict[str, Any]
+        :func:`figure_info` of the saved figure.
     """
     from ..outputs import atomic_write
 

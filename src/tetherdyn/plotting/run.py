@@ -63,12 +63,15 @@ def draw_run(ds, name: str = "run"):
 
     Parameters
     ----------
-    ds : the run's dataset (coordinate ``time`` [s], elements, angles, tensions)
-    name : shown in the title
+    ds : xarray.Dataset
+        The run's dataset (coordinate ``time`` in s, elements, angles, tensions).
+    name : str
+        Shown in the title.
 
     Returns
     -------
-    matplotlib.figure.Figure (six panels in :data:`PANELS` order)
+    matplotlib.figure.Figure
+        Six panels in :data:`PANELS` order, time in days.
     """
     t_d = np.asarray(ds["time"].values, float) / 86400.0
     fig = new_figure((12, 7.5))
@@ -120,17 +123,22 @@ def plot_run(nc_path: str, png_path: str, dpi: int = 110) -> dict:
 
     Parameters
     ----------
-    nc_path : netCDF file from ``tetherdyn propagate``
-    png_path : image to write (PNG, PDF or SVG by extension)
-    dpi : resolution
+    nc_path : str
+        netCDF file from ``tetherdyn propagate``.
+    png_path : str
+        Image to write (PNG, PDF or SVG by extension).
+    dpi : int
+        Resolution (dots per inch).
 
     Returns
     -------
-    dict: what the figure shows (:func:`tetherdyn.plotting.figure_info`)
+    dict
+        What the figure shows (:func:`tetherdyn.plotting.figure_info`).
 
     Raises
     ------
-    InputError : the file is missing, not netCDF, or not a tetherdyn run (no ``time``)
+    InputError
+        The file is missing, not netCDF, or not a tetherdyn run (no ``time``).
     """
     import xarray as xr
 
