@@ -240,7 +240,6 @@ NUMPYDOC_NOT_YET = {
     "paper/figures.py",
     "paper/second_order_series.py",
     "perturber_elements.py",
-    "plotting/loci.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -85,23 +85,31 @@ def _draw_shift(ax, so) -> None:
 def plot_loci(
     fixed_length, fixed_a, path: str, title: str | None = None, dpi: int = 110, second_order=None
 ) -> dict:
-    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a; with
-    ``second_order``, the first- and second-order families drawn over both maps and their
-    difference in a third panel (issue 8).
+    """Fig. 5/6-style figure: left a(e, i) at fixed L, right L(e, i) at fixed a.
+
+    With ``second_order``, the first- and second-order families are drawn over both maps and
+    their difference in a third panel (issue 8).
 
     Parameters
     ----------
-    fixed_length : :func:`tetherdyn.frozen.loci.locus_fixed_length` dataset (``a_km``)
-    fixed_a : :func:`tetherdyn.frozen.loci.locus_fixed_a` dataset (``length_km``)
-    path : PNG file to write
-    second_order : optional dataset with ``i_first_deg``, ``i_second_deg`` (a_over_R, e, root)
-        and attrs ``length_km`` (:func:`tetherdyn.paper.figures.fig5_6` writes one)
-    title : figure title (default: the family in symbols)
-    dpi : resolution
+    fixed_length : xarray.Dataset
+        :func:`tetherdyn.frozen.loci.locus_fixed_length` dataset (``a_km``).
+    fixed_a : xarray.Dataset
+        :func:`tetherdyn.frozen.loci.locus_fixed_a` dataset (``length_km``).
+    path : str
+        PNG file to write.
+    title : str | None
+        Figure title; None: the family in symbols.
+    dpi : int
+        Resolution (dots per inch).
+    second_order : xarray.Dataset or None
+        Dataset with ``i_first_deg``, ``i_second_deg`` (a_over_R, e, root) and attrs
+        ``length_km`` (:func:`tetherdyn.paper.figures.fig5_6` writes one); None: first order only.
 
     Returns
     -------
-    dict: what the figure shows (:func:`tetherdyn.plotting.figure_info`)
+    dict
+        What the figure shows (:func:`tetherdyn.plotting.figure_info`).
     """
     from matplotlib.colors import LogNorm
 
@@ -178,13 +186,17 @@ def plot_ranges(ranges, path: str, dpi: int = 110) -> dict:
 
     Parameters
     ----------
-    ranges : :func:`tetherdyn.frozen.loci.inclination_ranges` dataset
-    path : PNG file to write
-    dpi : resolution
+    ranges : xarray.Dataset
+        :func:`tetherdyn.frozen.loci.inclination_ranges` dataset.
+    path : str
+        PNG file to write.
+    dpi : int
+        Resolution (dots per inch).
 
     Returns
     -------
-    dict: what the figure shows
+    dict
+        What the figure shows (:func:`tetherdyn.plotting.figure_info`).
     """
     fig = new_figure((7, 4.5))
     ax = fig.subplots()
