@@ -39,7 +39,18 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``tetherdyn`` argument parser with every subcommand of :data:`SUBCOMMANDS`."""
+    """The ``tetherdyn`` argument parser with every subcommand of :data:`SUBCOMMANDS`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser (a subcommand whose module is absent is left out).
+
+    Raises
+    ------
+    ModuleNotFoundError
+        A subcommand module whose own imports fail.
+    """
     from .. import __version__
 
     parser = _Parser(prog="tetherdyn", description="Rotating tethers around planetary satellites.")
@@ -60,7 +71,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``tetherdyn`` console script; returns the exit code (0, 1, 2 or 130)."""
+    """Entry point of the ``tetherdyn`` console script.
+
+    Parameters
+    ----------
+    argv : list[str] or None
+        Arguments; None: ``sys.argv[1:]`` (then the signal handlers stay for the process).
+
+    Returns
+    -------
+    int
+        Exit code: 0, 1 (failure of the computation), 2 (bad input) or 130 (interrupted).
+    """
     from .. import interrupts
 
     # SIGINT/SIGTERM from the first moment: stop once, then let the outputs be saved. As the

@@ -34,7 +34,20 @@ _INPUT_ERRNOS = {errno.ENOENT, errno.ENOTDIR, errno.EISDIR, errno.ENAMETOOLONG}
 
 
 def one_line(message: str, limit: int = MAX_MESSAGE_CHARS) -> str:
-    """``message`` on one line (whitespace runs collapsed), cut to ``limit`` characters."""
+    """``message`` on one line (whitespace runs collapsed), cut to ``limit`` characters.
+
+    Parameters
+    ----------
+    message : str
+        The message.
+    limit : int
+        Longest text kept (characters).
+
+    Returns
+    -------
+    str
+        The line.
+    """
     text = " ".join(str(message).split())
     if len(text) > limit:
         text = text[: limit - 30] + f"... [{len(text) - limit + 30} more characters]"
@@ -47,7 +60,20 @@ def _describe_os_error(exc: OSError) -> str:
 
 
 def classify(exc: BaseException) -> tuple[int, str]:
-    """(exit code, message) for an exception escaping a command handler."""
+    """Exit code and message for an exception escaping a command handler.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception.
+
+    Returns
+    -------
+    code : int
+        2 for bad input (InputError, too deep nesting, a missing file), 1 otherwise.
+    message : str
+        The text printed after ``tetherdyn: error:``.
+    """
     if isinstance(exc, InputError):
         return 2, str(exc)
     if isinstance(exc, RecursionError):
@@ -65,7 +91,28 @@ def classify(exc: BaseException) -> tuple[int, str]:
 
 
 def run_command(func: Callable[[], int], debug: bool = False) -> int:
-    """Run a command handler under the error policy and return its exit code."""
+    """Run a command handler under the error policy and return its exit code.
+
+    Cost warnings are printed before the run as notes, other warnings after it; an exception
+    becomes one line and its exit code (:func:`classify`), Ctrl-C exit code 130.
+
+    Parameters
+    ----------
+    func : Callable[[], int]
+        The handler, called without arguments.
+    debug : bool
+        Show tracebacks and warnings as they come.
+
+    Returns
+    -------
+    int
+        The exit code.
+
+    Raises
+    ------
+    SystemExit
+        Passed on (argparse's exits).
+    """
     from ..validation import CostWarning
 
     held: list[str] = []

@@ -6,7 +6,13 @@ import os
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn explore`` to the subparsers ``sub``."""
+    """Add ``tetherdyn explore`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "explore",
         help="write the frozen-orbit design explorer (one offline HTML page)",
@@ -39,7 +45,23 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn explore`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn explore`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn explore`` (``tetherdyn explore --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad length grid (step <= 0 or negative maximum), or bad values from the explorer.
+    """
     import numpy as np
 
     from ..bodies import system_preset

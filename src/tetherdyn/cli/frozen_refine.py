@@ -23,7 +23,15 @@ from ..outputs import require_output_dirs
 
 
 def register_refine(fs, common) -> None:
-    """Add ``refine`` to the ``frozen`` sub-parsers ``fs`` (``common`` adds the shared options)."""
+    """Add ``refine`` to the ``frozen`` sub-parsers.
+
+    Parameters
+    ----------
+    fs : argparse._SubParsersAction
+        The subparsers of ``tetherdyn frozen``.
+    common : Callable
+        Adds the options shared by the ``frozen`` subcommands to a parser.
+    """
     r = fs.add_parser(
         "refine",
         help="frozen orbit of the doubly averaged problem (periodic orbit) + flyable start",
@@ -84,7 +92,27 @@ def register_refine(fs, common) -> None:
 
 
 def refine_result(args: argparse.Namespace) -> dict:
-    """The JSON object of ``frozen refine`` (also used by tests and the paper)."""
+    """The JSON object of ``frozen refine`` (also used by tests and the paper).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen refine`` (units in the option names).
+
+    Returns
+    -------
+    dict
+        The set-up, the refined frozen orbit (``i_deg``, ``e``, ``argp_deg``, its first-order
+        ``i_deg_first_order``), the moduli of its Floquet multipliers and stability, libration
+        period (days), the doubly mean and osculating starts and, with --ephemeris, the
+        ``window`` refinement.
+
+    Raises
+    ------
+    InputError
+        A non-finite option, a <= R, e outside (0, 1), a periapsis below the surface, or bad
+        window options.
+    """
     from ..bodies import system_preset
     from ..frozen.flyable import flyable_start
     from ..frozen.periodic import make_tether, refine_frozen, truncate_zonal
@@ -195,7 +223,23 @@ def _window(args, system, tether, i_deg: float, bodies) -> dict:
 
 
 def run_refine(args) -> int:
-    """Run ``tetherdyn frozen refine refine`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen refine`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen refine``.
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        --scenario-out with --ephemeris, or a bad option (:func:`refine_result`).
+    """
     if args.scenario_out is not None and args.ephemeris:
         raise InputError("--scenario-out is not available with --ephemeris")
     if args.scenario_out is not None:

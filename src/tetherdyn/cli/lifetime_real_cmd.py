@@ -12,7 +12,13 @@ from ..errors import InputError
 
 
 def add_ephemeris_options(lt) -> None:
-    """The ``--ephemeris`` options of ``frozen lifetime``."""
+    """Add the ``--ephemeris`` options of ``frozen lifetime``.
+
+    Parameters
+    ----------
+    lt : argparse.ArgumentParser
+        The ``frozen lifetime`` parser.
+    """
     lt.add_argument(
         "--ephemeris",
         choices=["de421"],
@@ -28,7 +34,26 @@ def add_ephemeris_options(lt) -> None:
 
 
 def run_lifetime_real(args, primary) -> int:
-    """Run ``frozen lifetime`` with the real perturbers; ``primary`` is the preset's primary."""
+    """Run ``frozen lifetime`` with the real perturbers (DE421 Earth and Sun).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen lifetime`` (units in the option names).
+    primary : Primary
+        The preset's primary.
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        --ephemeris without --epoch, with --j3 or --model, a non-finite --raan-deg, or not one
+        inclination and one length (without --map).
+    """
     from ..frozen.lifetime_real import lifetime_map_real
 
     if args.epoch is None:

@@ -48,7 +48,20 @@ def _float_range(dest: str):
 
 
 def checked_type(dest: str, base: Callable) -> Callable:
-    """The argparse ``type`` for option ``dest`` (``base`` float or int) with its range check."""
+    """The argparse ``type`` for option ``dest`` with its range check (:data:`RANGES`, :data:`INT_RANGES`).
+
+    Parameters
+    ----------
+    dest : str
+        The option's destination name (its unit suffix selects the range).
+    base : Callable
+        ``float`` or ``int``.
+
+    Returns
+    -------
+    Callable
+        ``parse(text) -> float | int``, raising ``argparse.ArgumentTypeError`` outside the range.
+    """
     if base is float:
         rng = _float_range(dest)
 

@@ -8,7 +8,13 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn paper`` to the subparsers ``sub``."""
+    """Add ``tetherdyn paper`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "paper",
         help="regenerate the paper's figures (2a, 2b, 3a-c, 5, 6, 7) and report.md",
@@ -31,7 +37,23 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn paper`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn paper`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn paper`` (``tetherdyn paper --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        Workers < 1, a missing parent folder, or an output that is not a folder.
+    """
     from ..paper import reproduce
 
     if args.workers < 1:

@@ -6,7 +6,13 @@ import os
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn plot`` to the subparsers ``sub``."""
+    """Add ``tetherdyn plot`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "plot",
         help="quick-look PNG of a run file (elements, spin-axis angles, tension)",
@@ -22,7 +28,23 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn plot`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn plot`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn plot`` (``tetherdyn plot --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        An image name without .png, .pdf or .svg, a folder as output, or a file that is not a run.
+    """
     from ..errors import InputError
     from ..outputs import require_output_dirs
     from ..plotting.run import plot_run

@@ -18,7 +18,13 @@ from ..errors import InputError
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn precession`` to the subparsers ``sub``."""
+    """Add ``tetherdyn precession`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "precession",
         help="precession of the tether's rotation plane (rates, fields, periods)",
@@ -145,7 +151,23 @@ def _spin(period):
 
 
 def run_rate(args) -> int:
-    """Run ``tetherdyn precession rate`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn precession rate`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn precession rate`` (``tetherdyn precession rate --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad orbit, spin or output.
+    """
     from .. import precession as pc
 
     pr, n = _orbit(args)
@@ -193,7 +215,23 @@ def run_rate(args) -> int:
 
 
 def run_field(args) -> int:
-    """Run ``tetherdyn precession field`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn precession field`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn precession field`` (``tetherdyn precession field --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad orbit, grid or output.
+    """
     from .. import precession as pc
 
     _orbit(args)
@@ -236,7 +274,23 @@ def run_field(args) -> int:
 
 
 def run_period(args) -> int:
-    """Run ``tetherdyn precession period`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn precession period`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn precession period`` (``tetherdyn precession period --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad orbit, spin or output.
+    """
     from .. import precession as pc
 
     _, n = _orbit(args)

@@ -6,7 +6,13 @@ import json
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn presets`` to the subparsers ``sub``."""
+    """Add ``tetherdyn presets`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "presets",
         help="list the primary and perturber presets and their constants",
@@ -23,7 +29,18 @@ def _first_line(fn) -> str:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn presets`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn presets`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn presets`` (``tetherdyn presets --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+    """
     from ..bodies import DEFAULT_PERTURBER, PERTURBER_PRESETS, PRIMARY_PRESETS
 
     prim = {}

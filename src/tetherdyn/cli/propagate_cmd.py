@@ -13,7 +13,13 @@ from ..output_paths import check_distinct, check_output_path, default_output
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn propagate`` to the subparsers ``sub``."""
+    """Add ``tetherdyn propagate`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "propagate",
         help="propagate a scenario (full or averaged model)",
@@ -70,7 +76,23 @@ def _interrupted_name(path: str) -> str:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn propagate`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn propagate`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn propagate`` (``tetherdyn propagate --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad scenario or output path, or an export the run cannot make (e.g. --spk without a NAIF id).
+    """
     from .. import interrupts
     from .. import scenario as scn
     from ..outputs import write_set

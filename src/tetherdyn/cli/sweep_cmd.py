@@ -6,7 +6,13 @@ import sys
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn sweep`` to the subparsers ``sub``."""
+    """Add ``tetherdyn sweep`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "sweep",
         help="run a parameter sweep (grid of scenarios) into one netCDF",
@@ -44,7 +50,23 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    """Run ``tetherdyn sweep`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn sweep`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn sweep`` (``tetherdyn sweep --help``; units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        A bad sweep file, output, workers or scheduler.
+    """
     from ..sweep import load_sweep, parts_dir_for, run_sweep
 
     spec = load_sweep(args.sweep)
