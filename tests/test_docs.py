@@ -208,7 +208,6 @@ NUMPYDOC_NOT_YET = {
     "averaged/real_perturbers.py",
     "averaged/second_order.py",
     "cli/frozen_cmd.py",
-    "ephemeris.py",
     "frozen/design.py",
     "frozen/families.py",
     "frozen/fig7.py",

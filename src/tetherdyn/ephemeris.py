@@ -45,15 +45,38 @@ DE421_SPAN_JD = (2414992.5, 2524624.5)
 
 
 def moon_mean_equator_matrix() -> np.ndarray:
-    """Rotation matrix M with x_moon_equator = M @ x_icrf (rows: the frame's axes in ICRF);
-    the transpose of :func:`tetherdyn.frames.mean_equator_to_icrf` for the Moon."""
+    """Rotation M with x_moon_equator = M @ x_icrf (rows: the frame's axes in ICRF).
+
+    The transpose of :func:`tetherdyn.frames.mean_equator_to_icrf` for the Moon.
+
+    Returns
+    -------
+    np.ndarray
+        M (-), shape (3, 3).
+    """
     from .frames import mean_equator_to_icrf
 
     return mean_equator_to_icrf("moon").T
 
 
 def julian_date_tdb(epoch: str) -> float:
-    """Julian date of an ISO 8601 epoch ``YYYY-MM-DDTHH:MM:SS[.fff]`` read on the TDB scale."""
+    """Julian date of an ISO 8601 epoch ``YYYY-MM-DDTHH:MM:SS[.fff]`` read on the TDB scale.
+
+    Parameters
+    ----------
+    epoch : str
+        The epoch (TDB; no time zone; a trailing ``Z`` is ignored).
+
+    Returns
+    -------
+    float
+        JD (days, TDB).
+
+    Raises
+    ------
+    InputError
+        Not an ISO 8601 date-time, or one with a time zone.
+    """
     try:
         t = _dt.datetime.fromisoformat(epoch.replace("Z", ""))
     except (ValueError, AttributeError):
@@ -77,9 +100,30 @@ def _ephemeris():
 
 
 def earth_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
-    """Earth's position relative to the Moon at JD ``jd_tdb + days`` (TDB), ICRF axes [km], shape (..., 3).
+    """Earth's position relative to the Moon at JD ``jd_tdb + days`` (TDB), ICRF axes.
 
     The date is passed to jplephem in two parts so that the fraction keeps full precision.
+
+    Parameters
+    ----------
+    jd_tdb : float
+        Julian date of the epoch (days, TDB).
+    days : float or numpy.ndarray
+        Days after it.
+
+    Returns
+    -------
+    np.ndarray
+        Position (km), shape (..., 3) for ``days`` of shape (...).
+
+    Raises
+    ------
+    InputError
+        Outside DE421's span (1899-12-04 to 2200-02-01).
+
+    References
+    ----------
+    Folkner et al. 2008, "The planetary and lunar ephemeris DE 421", JPL IOM 343R-08-003.
     """
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
@@ -94,9 +138,30 @@ def earth_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
 
 
 def sun_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
-    """The Sun's position relative to the Moon (DE421), ICRF axes [km], shape (..., 3).
+    """The Sun's position relative to the Moon (DE421), ICRF axes.
 
     Moon = Earth-Moon barycentre + (Moon - Earth) EMRAT / (1 + EMRAT) (DE421's ``moon_share``).
+
+    Parameters
+    ----------
+    jd_tdb : float
+        Julian date of the epoch (days, TDB).
+    days : float or numpy.ndarray
+        Days after it.
+
+    Returns
+    -------
+    np.ndarray
+        Position (km), shape (..., 3).
+
+    Raises
+    ------
+    InputError
+        Outside DE421's span (1899-12-04 to 2200-02-01).
+
+    References
+    ----------
+    Folkner et al. 2008, JPL IOM 343R-08-003 (DE421).
     """
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
@@ -113,8 +178,33 @@ def sun_from_moon_icrf_km(jd_tdb: float, days=0.0) -> np.ndarray:
 
 
 def moon_libration_angles_rad(jd_tdb: float, days=0.0) -> np.ndarray:
-    """DE421's lunar libration angles (phi, theta, psi) [rad], shape (..., 3): the Moon's
-    principal-axis frame is ``r_PA = Rz(psi) Rx(theta) Rz(phi) r_ICRF`` (psi is not wrapped)."""
+    """DE421's lunar libration angles (phi, theta, psi).
+
+    The Moon's principal-axis frame is ``r_PA = Rz(psi) Rx(theta) Rz(phi) r_ICRF`` (psi is not
+    wrapped).
+
+    Parameters
+    ----------
+    jd_tdb : float
+        Julian date of the epoch (days, TDB).
+    days : float or numpy.ndarray
+        Days after it.
+
+    Returns
+    -------
+    np.ndarray
+        Angles (rad), shape (..., 3).
+
+    Raises
+    ------
+    InputError
+        Outside DE421's span (1899-12-04 to 2200-02-01).
+
+    References
+    ----------
+    Williams et al. 2008, "DE421 lunar orbit, physical librations, and surface coordinates",
+    JPL IOM 335-JW,DB,WF-20080314-001.
+    """
     d = np.atleast_1d(np.asarray(days, float))
     if jd_tdb + d.min() < DE421_SPAN_JD[0] or jd_tdb + d.max() > DE421_SPAN_JD[1]:
         raise InputError(
@@ -135,15 +225,24 @@ SUN_MU_KM3_S2 = 132712440040.9446
 
 @dataclass(frozen=True)
 class EphemerisPerturber:
-    """The Earth seen from the Moon, from DE421, in the Moon's mean-equator frame.
+    """The Earth (and optionally the Sun) seen from the Moon, from DE421, in the Moon's mean-equator frame.
+
+    The full model takes the positions as Chebyshev series per segment (runtime parameters).
 
     Attributes
     ----------
-    epoch : ISO 8601 date-time (TDB) of t = 0.
-    mu_km3_s2 : Earth's gravitational parameter [km^3/s^2].
-    segment_s : length of a Chebyshev segment [s].
-    degree : Chebyshev degree per segment.
-    bodies : the bodies whose tides act, from ``("earth", "sun")``; the Earth's GM is
+    epoch : str
+        ISO 8601 date-time (TDB) of t = 0.
+    mu_km3_s2 : float
+        Earth's gravitational parameter (km^3/s^2).
+    name : str
+        ``"earth"``, or the bodies joined by ``+``.
+    segment_s : float
+        Length of a Chebyshev segment (s).
+    degree : int
+        Chebyshev degree per segment.
+    bodies : tuple[str, ...]
+        The bodies whose tides act, from ``("earth", "sun")``; the Earth's GM is
         ``mu_km3_s2``, the Sun's :data:`SUN_MU_KM3_S2` (DE421).
     """
 
@@ -169,11 +268,36 @@ class EphemerisPerturber:
             object.__setattr__(self, "name", "+".join(b))
 
     def body_mu_km3_s2(self, body: str) -> float:
-        """GM of one of :attr:`bodies` [km^3/s^2]."""
+        """GM of one of :attr:`bodies`.
+
+        Parameters
+        ----------
+        body : str
+            ``"earth"`` or ``"sun"``.
+
+        Returns
+        -------
+        float
+            GM (km^3/s^2).
+        """
         return self.mu_km3_s2 if body == "earth" else SUN_MU_KM3_S2
 
     def body_position_km(self, body: str, t_s) -> np.ndarray:
-        """Exact (jplephem) position of ``body`` at ``t_s`` s after the epoch, Moon mean equator [km]."""
+        """Exact (jplephem) position of ``body`` after the epoch, Moon mean equator.
+
+        Parameters
+        ----------
+        body : str
+            ``"earth"``, ``"sun"``, or ``"librations"`` (the Moon's principal-axis Euler angles in
+            rad, fitted the same way).
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            Position (km), shape (..., 3) (angles in rad for ``"librations"``).
+        """
         t = np.asarray(t_s, float)
         if body == "librations":  # the Moon's PA Euler angles [rad] (not a position; same fitting)
             return moon_libration_angles_rad(self.epoch_jd_tdb, t / 86400.0)
@@ -181,28 +305,95 @@ class EphemerisPerturber:
         return fn(self.epoch_jd_tdb, t / 86400.0) @ moon_mean_equator_matrix().T
 
     def tide_sources(self, t_s) -> list[tuple[float, np.ndarray]]:
-        """[(mu [km^3/s^2], position (..., 3) [km])] of every body, at ``t_s``."""
+        """GM and position of every body, at ``t_s``.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        list[tuple[float, np.ndarray]]
+            (mu (km^3/s^2), position (..., 3) (km)) per body.
+        """
         return [(self.body_mu_km3_s2(b), self.body_position_km(b, t_s)) for b in self.bodies]
 
     @property
     def epoch_jd_tdb(self) -> float:
+        """Julian date of the epoch (days, TDB)."""
         return julian_date_tdb(self.epoch)
 
     def position_km(self, t_s) -> np.ndarray:
-        """Exact (jplephem) Earth position at ``t_s`` seconds after the epoch, Moon mean equator [km]."""
+        """Exact (jplephem) Earth position after the epoch, Moon mean equator.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            Position (km), shape (..., 3).
+        """
         t = np.asarray(t_s, float)
         p = earth_from_moon_icrf_km(self.epoch_jd_tdb, t / 86400.0)
         return p @ moon_mean_equator_matrix().T
 
     def segment_index(self, t_s: float) -> int:
+        """Index of the Chebyshev segment holding time ``t_s``.
+
+        Parameters
+        ----------
+        t_s : float
+            Time since the epoch (s).
+
+        Returns
+        -------
+        int
+            floor(t_s / segment_s).
+        """
         return int(math.floor(t_s / self.segment_s))
 
     def segment_coefficients(self, k: int, body: str = "earth") -> tuple[float, float, np.ndarray]:
-        """(t_mid [s], half width [s], Chebyshev coefficients (3, degree+1) [km]) of segment k."""
+        """Chebyshev fit of ``body`` on segment ``k``.
+
+        Parameters
+        ----------
+        k : int
+            Segment index.
+        body : str
+            ``"earth"``, ``"sun"`` or ``"librations"``.
+
+        Returns
+        -------
+        t_mid : float
+            Centre of the segment (s).
+        half : float
+            Half its width (s).
+        coefficients : np.ndarray
+            Chebyshev coefficients (km; rad for the librations), shape (3, degree + 1).
+        """
         return _segment_fit(self, k, body)
 
     def fit_error_km(self, k: int, n_check: int = 97, body: str = "earth") -> float:
-        """Largest distance between the Chebyshev fit and jplephem on segment k [km]."""
+        """Largest distance between the Chebyshev fit and jplephem on segment ``k``.
+
+        Parameters
+        ----------
+        k : int
+            Segment index.
+        n_check : int
+            Points compared across the segment.
+        body : str
+            ``"earth"``, ``"sun"`` or ``"librations"``.
+
+        Returns
+        -------
+        float
+            The error (km; rad for the librations).
+        """
         t_mid, half, c = self.segment_coefficients(k, body)
         t = np.linspace(t_mid - half, t_mid + half, n_check)
         fit = np.stack(
