@@ -226,7 +226,6 @@ NUMPYDOC_NOT_YET = {
     "paper/cases.py",
     "paper/figures.py",
     "paper/second_order_series.py",
-    "perturber_elements.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

@@ -60,8 +60,27 @@ _YEAR_D = 365.25
 
 
 def osculating_elements(r_km: np.ndarray, v_km_s: np.ndarray, mu: float) -> dict[str, np.ndarray]:
-    """Two-body elements of (N, 3) states: a [km], e, i, raan, varpi, lam [rad] (angles unwrapped
-    in time order), k (N, 3) the orbit normal and r [km]."""
+    """Two-body elements of N states, the longitudes unwrapped in time order.
+
+    Parameters
+    ----------
+    r_km : np.ndarray
+        Positions (km), shape (N, 3).
+    v_km_s : np.ndarray
+        Velocities (km/s), shape (N, 3).
+    mu : float
+        GM of the two-body orbit (km^3/s^2).
+
+    Returns
+    -------
+    dict[str, np.ndarray]
+        ``"a"`` (km), ``"e"`` (-), ``"i"``, ``"raan"``, ``"varpi"`` (longitude of periapsis),
+        ``"lam"`` (mean longitude) (rad), ``"k"`` the orbit normal (-, (N, 3)) and ``"r"`` (km).
+
+    References
+    ----------
+    Vallado, Fundamentals of Astrodynamics and Applications, 4th ed., Algorithm 9 (RV2COE).
+    """
     H = np.cross(r_km, v_km_s)
     k = H / np.linalg.norm(H, axis=1)[:, None]
     rn = np.linalg.norm(r_km, axis=1)
@@ -94,7 +113,40 @@ def osculating_elements(r_km: np.ndarray, v_km_s: np.ndarray, mu: float) -> dict
 class PerturberOrbit:
     """Slowly varying elements (E1) of a perturber's orbit about the Moon, mean-equator frame.
 
-    Times ``t_s`` are seconds of TDB from :attr:`epoch`. Angles [rad], rates [rad/s].
+    Times ``t_s`` are seconds of TDB from :attr:`epoch`.
+
+    Attributes
+    ----------
+    body : str
+        ``"earth"`` or ``"sun"``.
+    epoch : str
+        ISO 8601 epoch (TDB) of t = 0.
+    mu_km3_s2 : float
+        The perturber's GM, its tide (km^3/s^2).
+    mu_orbit_km3_s2 : float
+        GM of the two-body orbit, body + Moon (km^3/s^2).
+    a_km : float
+        Semi-major axis 1/<1/r> (km).
+    e : float
+        Mean eccentricity (-).
+    i_rad : float
+        Mean inclination to the Moon's mean equator (rad).
+    raan0_rad : float
+        Node at t = 0 (rad).
+    raan_rate_rad_s : float
+        Node rate (rad/s).
+    varpi0_rad : float
+        Longitude of periapsis at t = 0 (rad).
+    varpi_rate_rad_s : float
+        Its rate (rad/s).
+    lam0_rad : float
+        Mean longitude at t = 0 (rad).
+    n_rad_s : float
+        Mean motion (rad/s).
+    tide_strength_s2 : float
+        mu_p <1/r^3> over the fit span (1/s^2).
+    span_days : tuple[float, float]
+        The fit span (days from the epoch).
     """
 
     body: str
@@ -114,6 +166,18 @@ class PerturberOrbit:
     span_days: tuple[float, float]  #: the fit span, days from the epoch
 
     def raan_rad(self, t_s):
+        """Node Omega(t) = Omega0 + dOmega/dt t.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            Omega (rad).
+        """
         return self.raan0_rad + self.raan_rate_rad_s * np.asarray(t_s, float)
 
     @property
@@ -123,13 +187,35 @@ class PerturberOrbit:
         return math.inf if r == 0 else 2 * math.pi / r / DAY_S
 
     def normal(self, t_s) -> np.ndarray:
-        """Orbit normal k_p(t), shape (..., 3)."""
+        """Orbit normal k_p(t) = (sin i sin Omega, -sin i cos Omega, cos i).
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            k_p (-), shape (..., 3).
+        """
         W = self.raan_rad(t_s)
         si, ci = math.sin(self.i_rad), math.cos(self.i_rad)
         return np.stack([si * np.sin(W), -si * np.cos(W), np.full_like(W, ci)], axis=-1)
 
     def position_km(self, t_s) -> np.ndarray:
-        """Position from the elements (E1) at ``t_s`` [km], shape (..., 3)."""
+        """Position from the elements (E1) at ``t_s``.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            Position from the Moon (km), shape (..., 3).
+        """
         from .elements import solve_kepler
 
         t = np.asarray(t_s, float)
@@ -192,19 +278,29 @@ def _mu(body: str) -> tuple[float, float]:
 def fit_perturber_orbit(
     body: str, epoch: str, span_days: tuple[float, float] | None = None, step_days: float = 1.0
 ) -> PerturberOrbit:
-    """Fit (E1) to DE421 over ``span_days`` (days from ``epoch``; default +- 10 years).
+    """Fit (E1) to DE421 over ``span_days``.
 
     Parameters
     ----------
-    body : ``"earth"`` or ``"sun"``.
-    epoch : ISO 8601 TDB epoch of t = 0.
-    span_days : (start, end) of the fit [days from the epoch]; at least 60 days (two months:
-        the node and apse rates need a long span to average out the monthly terms).
-    step_days : sampling step [days].
+    body : str
+        ``"earth"`` or ``"sun"``.
+    epoch : str
+        ISO 8601 TDB epoch of t = 0.
+    span_days : tuple[float, float] | None
+        (start, end) of the fit (days from the epoch), at least 60 days (the node and apse
+        rates need a long span to average out the monthly terms); None: +- 10 years.
+    step_days : float
+        Sampling step (days).
+
+    Returns
+    -------
+    PerturberOrbit
+        The fitted elements and the measured tide strength.
 
     Raises
     ------
-    InputError : unknown body, a span outside DE421 or shorter than 60 days.
+    InputError
+        Unknown body, a bad epoch, a span outside DE421 or shorter than 60 days.
     """
     if body not in EPHEMERIS_BODIES:
         raise InputError(f"body must be one of {list(EPHEMERIS_BODIES)}, got {body!r}")
@@ -246,11 +342,22 @@ def fit_perturber_orbit(
 
 
 def fit_residuals(orbit: PerturberOrbit, days: np.ndarray | None = None) -> dict[str, float]:
-    """Elements (E1) against DE421 on ``days`` (default: the fit span, daily).
+    """Elements (E1) against DE421 on ``days``.
 
-    Returns max and RMS of the position error [km], of the direction error [deg], of the
-    relative error of 1/r^3 (the tide strength), and of the angle between the fitted normal
-    and the osculating one [deg].
+    Parameters
+    ----------
+    orbit : PerturberOrbit
+        The fitted orbit.
+    days : np.ndarray | None
+        Days from the epoch; None: the fit span, daily.
+
+    Returns
+    -------
+    dict[str, float]
+        Max and RMS (``_max``, ``_rms``) of the position error (``position_km``, km), of the
+        direction error (``direction_deg``, deg), of the relative error of 1/r^3
+        (``tide_rel``, -) and of the angle between the fitted and osculating normals
+        (``normal_deg``, deg).
     """
     if days is None:
         days = np.arange(orbit.span_days[0], orbit.span_days[1] + 0.5, 1.0)
@@ -279,7 +386,24 @@ def fit_residuals(orbit: PerturberOrbit, days: np.ndarray | None = None) -> dict
 
 
 def true_equator_inclination_deg(orbit: PerturberOrbit, days) -> np.ndarray:
-    """Angle between the fitted orbit normal and the Moon's true (IAU 2009) pole [deg]."""
+    """Angle between the fitted orbit normal and the Moon's true (IAU 2009) pole.
+
+    Parameters
+    ----------
+    orbit : PerturberOrbit
+        The fitted orbit.
+    days : float or numpy.ndarray
+        Days from the epoch.
+
+    Returns
+    -------
+    np.ndarray
+        The angle (deg).
+
+    References
+    ----------
+    Archinal et al. 2011, Celest. Mech. Dyn. Astr. 109, 101-135, Table 2 (the Moon's pole).
+    """
     from .ephemeris import moon_mean_equator_matrix
     from .moon_orientation import iau_moon_angles_deg
 
