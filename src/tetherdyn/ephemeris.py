@@ -225,7 +225,8 @@ SUN_MU_KM3_S2 = 132712440040.9446
 
 @dataclass(frozen=True)
 class EphemerisPerturber:
-    """The Earth (and optionally the Sun) seen from the Moon, from DE421, in the Moon's mean-equator frame.
+    """The Earth (and optionally the Sun) seen from the Moon, from DE421, in the Moon's mean-equator
+    frame.
 
     The full model takes the positions as Chebyshev series per segment (runtime parameters).
 

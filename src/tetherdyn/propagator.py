@@ -42,7 +42,8 @@ __all__ = ["InitialState", "initial_state", "FullPropagator", "output_grid"]
 
 @dataclass(frozen=True)
 class InitialState:
-    """State at t = 0: the CoM's position and velocity and, for a tether, the rod direction and rate.
+    """State at t = 0: the CoM's position and velocity and, for a tether, the rod direction and
+    rate.
 
     Attributes
     ----------

@@ -91,7 +91,8 @@ def with_point_mass_rod(sc: Scenario) -> Scenario:
 
 
 def make_propagator(sc: Scenario):
-    """The propagator object for ``sc.propagation.model`` (through :func:`tetherdyn.models.make_propagator`).
+    """The propagator object for ``sc.propagation.model`` (through
+    :func:`tetherdyn.models.make_propagator`).
 
     Parameters
     ----------

@@ -320,7 +320,8 @@ class Trajectory:
 
     # ------------------------------------------------------------------ thin doors to the writers
     def to_dataset(self):
-        """CF-1.10 xarray Dataset of the run (:func:`tetherdyn.trajectory_netcdf.trajectory_dataset`).
+        """CF-1.10 xarray Dataset of the run
+        (:func:`tetherdyn.trajectory_netcdf.trajectory_dataset`).
 
         Returns
         -------

@@ -157,7 +157,8 @@ def hill_radius_km(
 
 
 def check_orbit_in_hill_sphere(system, a_km: float, e: float) -> None:
-    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past half.
+    """Refuse an apoapsis beyond the Hill sphere (or a perturber inside the primary); warn past
+    half.
 
     Parameters
     ----------

@@ -112,23 +112,71 @@ __all__ = [
 
 # ----------------------------------------------------------------------------- tuple vectors
 def vec(x) -> tuple:
-    """(..., 3) array -> tuple of three (...) arrays."""
+    """Split a (..., 3) array into a tuple of three (...) arrays.
+
+    Parameters
+    ----------
+    x : array_like
+        Vectors, shape (..., 3).
+
+    Returns
+    -------
+    tuple
+        (x[..., 0], x[..., 1], x[..., 2]).
+    """
     x = np.asarray(x, float)
     return (x[..., 0], x[..., 1], x[..., 2])
 
 
 def arr(t) -> np.ndarray:
-    """Tuple of three arrays -> (..., 3) array."""
+    """Stack a tuple of three arrays into a (..., 3) array.
+
+    Parameters
+    ----------
+    t : tuple
+        Three components (broadcast against each other).
+
+    Returns
+    -------
+    np.ndarray
+        Shape (..., 3).
+    """
     return np.stack(np.broadcast_arrays(*t), axis=-1)
 
 
 def dot(a, b):
-    """Dot product of two 3-tuples (any backend: floats, arrays, heyoka expressions)."""
+    """Dot product of two 3-tuples (any backend: floats, arrays, heyoka expressions).
+
+    Parameters
+    ----------
+    a : tuple
+        First vector.
+    b : tuple
+        Second vector.
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        a . b.
+    """
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def cross(a, b):
-    """Cross product of two 3-tuples (any backend)."""
+    """Cross product of two 3-tuples (any backend).
+
+    Parameters
+    ----------
+    a : tuple
+        First vector.
+    b : tuple
+        Second vector.
+
+    Returns
+    -------
+    tuple
+        a x b, three components.
+    """
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
@@ -143,7 +191,30 @@ def _lin(*terms):
 
 # ----------------------------------------------------------------------------- spin average
 def spin_averaged_tether_potential(r, h, mu, c_t, sqrt: Callable = np.sqrt):
-    """<V_t> = mu c_t P2(h . r_hat) / (2 r^3) [km^2/s^2] (PHYSICS.md 3), extra to -mu/r."""
+    """Spin-averaged potential of the tether's quadrupole, extra to -mu/r.
+
+    Parameters
+    ----------
+    r : tuple
+        CoM position (km), three components (floats, arrays or heyoka expressions).
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    c_t : float or heyoka.expression
+        I/M = sigma L^2, the tether's inertia per unit mass (km^2).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        <V_t> = mu c_t P2(h . r_hat) / (2 r^3) (km^2/s^2).
+
+    References
+    ----------
+    PHYSICS.md 3 (spin average); docs/physics.md section 5.
+    """
     r2 = dot(r, r)
     r1 = sqrt(r2)
     hr = dot(h, r)
@@ -151,7 +222,30 @@ def spin_averaged_tether_potential(r, h, mu, c_t, sqrt: Callable = np.sqrt):
 
 
 def spin_averaged_tether_acceleration(r, h, mu, c_t, sqrt: Callable = np.sqrt):
-    """<a_t> = -(3 mu c_t/(4 r^5)) [2 (h.r) h + (1 - 5 (h.r_hat)^2) r] [km/s^2]."""
+    """Acceleration of the spin-averaged tether quadrupole, -grad <V_t>.
+
+    Parameters
+    ----------
+    r : tuple
+        CoM position (km), three components (floats, arrays or heyoka expressions).
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    c_t : float or heyoka.expression
+        I/M = sigma L^2, the tether's inertia per unit mass (km^2).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        <a_t> = -(3 mu c_t/(4 r^5)) [2 (h.r) h + (1 - 5 (h.r_hat)^2) r] (km/s^2).
+
+    References
+    ----------
+    PHYSICS.md 3; docs/physics.md section 5.
+    """
     r2 = dot(r, r)
     r5 = r2 * r2 * sqrt(r2)
     hr = dot(h, r)
@@ -160,7 +254,30 @@ def spin_averaged_tether_acceleration(r, h, mu, c_t, sqrt: Callable = np.sqrt):
 
 
 def spin_averaged_torque_per_mass(r, h, mu, c_t, sqrt: Callable = np.sqrt):
-    """<T>/M = (3 mu c_t/(2 r^5)) (h.r) (r x h) [km^2/s^2] (PHYSICS.md 3)."""
+    """Spin-averaged gravity-gradient torque on the tether, per unit mass.
+
+    Parameters
+    ----------
+    r : tuple
+        CoM position (km), three components (floats, arrays or heyoka expressions).
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    c_t : float or heyoka.expression
+        I/M = sigma L^2, the tether's inertia per unit mass (km^2).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        <T>/M = (3 mu c_t/(2 r^5)) (h.r) (r x h) (km^2/s^2).
+
+    References
+    ----------
+    PHYSICS.md 3; docs/physics.md section 5.
+    """
     r2 = dot(r, r)
     r5 = r2 * r2 * sqrt(r2)
     c = 1.5 * mu * c_t * dot(h, r) / r5
@@ -169,7 +286,30 @@ def spin_averaged_torque_per_mass(r, h, mu, c_t, sqrt: Callable = np.sqrt):
 
 
 def spin_averaged_attitude_rate(r, h, mu, omega, sqrt: Callable = np.sqrt):
-    """dh/dt = (3 mu/(2 Omega r^5)) (h.r)(r x h) [1/s] (spin-averaged torque / (I Omega))."""
+    """Spin-averaged attitude equation dh/dt = <T>/(I Omega).
+
+    Parameters
+    ----------
+    r : tuple
+        CoM position (km), three components (floats, arrays or heyoka expressions).
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        dh/dt = (3 mu/(2 Omega r^5)) (h.r)(r x h) (1/s).
+
+    References
+    ----------
+    paper eq. (4); PHYSICS.md 3.
+    """
     r2 = dot(r, r)
     r5 = r2 * r2 * sqrt(r2)
     c = 1.5 * mu * dot(h, r) / (omega * r5)
@@ -178,7 +318,28 @@ def spin_averaged_attitude_rate(r, h, mu, omega, sqrt: Callable = np.sqrt):
 
 
 def tidal_attitude_rate(d_hat, h, tid, omega):
-    """dh/dt = (3 tid/(2 Omega)) (h.d)(d x h) from a perturber in unit direction d_hat, tid = mu_p/rho_p^3."""
+    """Attitude rate from a perturber in a fixed direction (the doubly averaged tide).
+
+    Parameters
+    ----------
+    d_hat : tuple
+        Unit direction of the perturber (-).
+    h : tuple
+        Unit spin axis (-), three components.
+    tid : float or heyoka.expression
+        Perturber's tidal strength mu_p / rho_p^3 (1/s^2).
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+
+    Returns
+    -------
+    tuple
+        dh/dt = (3 tid/(2 Omega)) (h.d)(d x h) (1/s).
+
+    References
+    ----------
+    PHYSICS.md 3 (the perturber's quadrupole on the rod).
+    """
     c = 1.5 * tid * dot(h, d_hat) / omega
     dxh = cross(d_hat, h)
     return (c * dxh[0], c * dxh[1], c * dxh[2])
@@ -186,20 +347,85 @@ def tidal_attitude_rate(d_hat, h, tid, omega):
 
 # ----------------------------------------------------------------------------- orbit average
 def orbit_average_inverse_cube_tensor(k, a_km: float, e: float) -> np.ndarray:
-    """<r_hat r_hat^T / r^3> = (1 - k k^T) / (2 a^3 (1-e^2)^(3/2)) [1/km^3] (NumPy, k: (3,))."""
+    """Orbit average <r_hat r_hat^T / r^3> (NumPy).
+
+    Parameters
+    ----------
+    k : numpy.ndarray
+        Unit orbit normal (-), shape (3,).
+    a_km : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-).
+
+    Returns
+    -------
+    np.ndarray
+        (1 - k k^T) / (2 a^3 (1 - e^2)^(3/2)) (1/km^3), shape (3, 3).
+
+    References
+    ----------
+    module docstring (orbit average); docs/physics.md section 6.
+    """
     k = np.asarray(k, float)
     return (np.eye(3) - np.outer(k, k)) / (2.0 * a_km**3 * (1.0 - e * e) ** 1.5)
 
 
 def orbit_average_rr_tensor(k, evec, a_km: float) -> np.ndarray:
-    """<r r^T> = (a^2/2) [(1-e^2)(1 - k k^T) + 5 e e^T] [km^2] (NumPy)."""
+    """Orbit average <r r^T> (NumPy).
+
+    Parameters
+    ----------
+    k : numpy.ndarray
+        Unit orbit normal (-), shape (3,).
+    evec : numpy.ndarray
+        Eccentricity vector (-), shape (3,).
+    a_km : float
+        Semi-major axis (km).
+
+    Returns
+    -------
+    np.ndarray
+        (a^2/2) [(1 - e^2)(1 - k k^T) + 5 e e^T] (km^2), shape (3, 3).
+
+    References
+    ----------
+    module docstring (orbit average); docs/physics.md section 6.
+    """
     k, ev = np.asarray(k, float), np.asarray(evec, float)
     e2 = float(ev @ ev)
     return 0.5 * a_km**2 * ((1.0 - e2) * (np.eye(3) - np.outer(k, k)) + 5.0 * np.outer(ev, ev))
 
 
 def axis_quadrupole_potential(H, s, C, mu, a, sqrt: Callable = np.sqrt):
-    """Phi = -C P2(s.k)/(2 a^3 (1-e^2)^(3/2)) = -K (3 (H.s)^2 / H^5 - 1/H^3), K = C (mu a)^(3/2)/(4 a^3)."""
+    """Orbit-averaged potential of an axisymmetric quadrupole about axis s.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    s : tuple
+        Unit axis of the quadrupole (-), three components.
+    C : float or heyoka.expression
+        Coefficient of the axis term (km^5/s^2): mu J2 R^2 for the primary (s = z), mu c_t / 2 for
+        the tether (s = h).
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        Phi = -C P2(s.k)/(2 a^3 (1-e^2)^(3/2)) = -K (3 (H.s)^2 / H^5 - 1/H^3), K = C (mu a)^(3/2)/(4
+        a^3) (km^2/s^2).
+
+    References
+    ----------
+    module docstring; docs/physics.md section 6.
+    """
     K = C * (mu * a) ** 1.5 / (4.0 * a**3)
     H2 = dot(H, H)
     H3 = H2 * sqrt(H2)
@@ -208,10 +434,37 @@ def axis_quadrupole_potential(H, s, C, mu, a, sqrt: Callable = np.sqrt):
 
 
 def axis_quadrupole_rates(H, e, s, C, mu, a, sqrt: Callable = np.sqrt):
-    """(dH/dt, de/dt) of :func:`axis_quadrupole_potential` (Milankovitch equations).
+    """Milankovitch rates of :func:`axis_quadrupole_potential`.
 
-    dH/dt = 6 K (H.s) (H x s) / H^5
-    de/dt = K e x [6 (H.s) s / H^5 + (3/H^5 - 15 (H.s)^2/H^7) H]
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    s : tuple
+        Unit axis of the quadrupole (-), three components.
+    C : float or heyoka.expression
+        Coefficient of the axis term (km^5/s^2): mu J2 R^2 for the primary (s = z), mu c_t / 2 for
+        the tether (s = h).
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    dH : tuple
+        dH/dt = 6 K (H.s) (H x s) / H^5 (km^2/s^2).
+    de : tuple
+        de/dt = K e x [6 (H.s) s / H^5 + (3/H^5 - 15 (H.s)^2/H^7) H] (1/s).
+
+    References
+    ----------
+    Rosengren and Scheeres 2014, Celest. Mech. Dyn. Astr. 118 (Milankovitch equations); module
+    docstring.
     """
     K = C * (mu * a) ** 1.5 / (4.0 * a**3)
     H2 = dot(H, H)
@@ -226,14 +479,66 @@ def axis_quadrupole_rates(H, e, s, C, mu, a, sqrt: Callable = np.sqrt):
 
 
 def axis_quadrupole_mean_anomaly_rate(H, s, C, mu, a, sqrt: Callable = np.sqrt):
-    """dM/dt - n = -3 Phi_axis / (n a^2) [rad/s] (Lagrange's equation; classical J2 formula for s = z)."""
+    """Mean-anomaly drift of the axis term: dM/dt - n = -3 Phi_axis / (n a^2).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    s : tuple
+        Unit axis of the quadrupole (-), three components.
+    C : float or heyoka.expression
+        Coefficient of the axis term (km^5/s^2): mu J2 R^2 for the primary (s = z), mu c_t / 2 for
+        the tether (s = h).
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        dM/dt - n (rad/s); the classical J2 formula for s = z.
+
+    References
+    ----------
+    Lagrange's planetary equations (module docstring); Vallado, Fundamentals of Astrodynamics and
+    Applications, 4th ed., ch. 9.
+    """
     n = sqrt(mu / a**3) if not isinstance(a, float) else math.sqrt(mu / a**3)
     return -3.0 * axis_quadrupole_potential(H, s, C, mu, a, sqrt) / (n * a * a)
 
 
 def orbit_averaged_attitude_rate(H, h, mu, a, omega, sqrt: Callable = np.sqrt):
-    """dh/dt = (3 mu (mu a)^(3/2) / (4 a^3 Omega)) (h.H)(h x H)/H^5
-    = -(3 n^2/(4 Omega (1-e^2)^(3/2))) (k.h)(k x h) [1/s] (PHYSICS.md 3; paper eqs. 1-3)."""
+    """Orbit-averaged attitude equation.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        dh/dt = (3 mu (mu a)^(3/2) / (4 a^3 Omega)) (h.H)(h x H)/H^5 = -(3 n^2/(4 Omega
+        (1-e^2)^(3/2))) (k.h)(k x h) (1/s).
+
+    References
+    ----------
+    paper eqs. (1)-(3); PHYSICS.md 3.
+    """
     H2 = dot(H, H)
     H5 = H2 * H2 * sqrt(H2)
     c = 0.75 * mu * (mu * a) ** 1.5 / (a**3 * omega) * dot(h, H) / H5
@@ -242,23 +547,94 @@ def orbit_averaged_attitude_rate(H, h, mu, a, omega, sqrt: Callable = np.sqrt):
 
 
 def perturber_averaged_attitude_rate(kp, h, tid, omega):
-    """dh/dt = -(3 tid/(4 Omega)) (k_p.h)(k_p x h) [1/s] (perturber averaged over its circular orbit)."""
+    """Attitude rate of the perturber averaged over its circular orbit.
+
+    Parameters
+    ----------
+    kp : tuple
+        Unit normal of the perturber's orbit (-).
+    h : tuple
+        Unit spin axis (-), three components.
+    tid : float or heyoka.expression
+        Perturber's tidal strength mu_p / rho_p^3 (1/s^2).
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+
+    Returns
+    -------
+    tuple
+        dh/dt = -(3 tid/(4 Omega)) (k_p.h)(k_p x h) (1/s).
+
+    References
+    ----------
+    PHYSICS.md 3 (perturber average); docs/physics.md section 7.
+    """
     c = -0.75 * tid * dot(kp, h) / omega
     kxh = cross(kp, h)
     return (c * kxh[0], c * kxh[1], c * kxh[2])
 
 
 def perturber_quadrupole_potential(H, e, nvec, A, mu, a):
-    """Phi_p = A [1 - 6 e^2 - 3 (H.n)^2/(mu a) + 15 (e.n)^2] [km^2/s^2]."""
+    """Orbit-averaged quadrupole potential of the perturber.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    nvec : tuple
+        Unit direction n of the perturber (rho_hat, or k_p when averaged over its orbit) (-).
+    A : float or heyoka.expression
+        Coefficient (km^2/s^2): -mu_p a^2/(4 rho_p^3) for a fixed direction, +mu_p a^2/(8 rho_p^3)
+        averaged over the perturber's orbit.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        Phi_p = A [1 - 6 e^2 - 3 (H.n)^2/(mu a) + 15 (e.n)^2] (km^2/s^2).
+
+    References
+    ----------
+    Kozai 1962, Astron. J. 67, 591; module docstring.
+    """
     Hn, en = dot(H, nvec), dot(e, nvec)
     return A * (1.0 - 6.0 * dot(e, e) - 3.0 * Hn * Hn / (mu * a) + 15.0 * en * en)
 
 
 def perturber_quadrupole_rates(H, e, nvec, A, mu, a):
-    """(dH/dt, de/dt) of :func:`perturber_quadrupole_potential`.
+    """Milankovitch rates of :func:`perturber_quadrupole_potential`.
 
-    dH/dt = 6 A (H.n)(H x n)/(mu a) - 30 A (e.n)(e x n)
-    de/dt = (A/(mu a)) [12 H x e - 30 (e.n)(H x n) + 6 (H.n)(e x n)]
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    nvec : tuple
+        Unit direction n of the perturber (rho_hat, or k_p when averaged over its orbit) (-).
+    A : float or heyoka.expression
+        Coefficient (km^2/s^2): -mu_p a^2/(4 rho_p^3) for a fixed direction, +mu_p a^2/(8 rho_p^3)
+        averaged over the perturber's orbit.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+
+    Returns
+    -------
+    dH : tuple
+        dH/dt = 6 A (H.n)(H x n)/(mu a) - 30 A (e.n)(e x n) (km^2/s^2).
+    de : tuple
+        de/dt = (A/(mu a)) [12 H x e - 30 (e.n)(H x n) + 6 (H.n)(e x n)] (1/s).
+
+    References
+    ----------
+    Rosengren and Scheeres 2014; module docstring.
     """
     Hn, en = dot(H, nvec), dot(e, nvec)
     ma = mu * a
@@ -271,7 +647,38 @@ def perturber_quadrupole_rates(H, e, nvec, A, mu, a):
 def perturber_quadrupole_mean_anomaly_rate(
     H, e, nvec, A, mu, a, sqrt: Callable = np.sqrt, tiny: float = 1e-300
 ):
-    """dM/dt - n of :func:`perturber_quadrupole_potential` (Lagrange; the (e.n)^2/e^2 term is bounded)."""
+    """Mean-anomaly drift of :func:`perturber_quadrupole_potential` (the (e.n)^2/e^2 term is
+    bounded).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    nvec : tuple
+        Unit direction n of the perturber (rho_hat, or k_p when averaged over its orbit) (-).
+    A : float or heyoka.expression
+        Coefficient (km^2/s^2): -mu_p a^2/(4 rho_p^3) for a fixed direction, +mu_p a^2/(8 rho_p^3)
+        averaged over the perturber's orbit.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+    tiny : float
+        Guard added to e^2 in that term (-).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        dM/dt - n (rad/s).
+
+    References
+    ----------
+    Lagrange's planetary equations (module docstring).
+    """
     n = sqrt(mu / a**3) if not isinstance(a, float) else math.sqrt(mu / a**3)
     Hn, en = dot(H, nvec), dot(e, nvec)
     e2 = dot(e, e)
@@ -293,8 +700,22 @@ def perturber_quadrupole_mean_anomaly_rate(
 class QuadParams:
     """Constants of the quadrupole averaged models (numbers or heyoka expressions).
 
-    mu [km^3/s^2], a [km], J2R2 = J2 R^2 [km^2], c_t = I/M [km^2], omega [rad/s],
-    tid = mu_p/rho_p^3 [1/s^2] (0 without perturber), kp: perturber orbit normal (tuple).
+    Parameters
+    ----------
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+    J2R2 : float or heyoka.expression
+        J2 R^2 (km^2).
+    c_t : float or heyoka.expression
+        I/M = sigma L^2, the tether's inertia per unit mass (km^2).
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+    tid : float or heyoka.expression
+        mu_p / rho_p^3 (1/s^2), 0 without perturber.
+    kp : tuple
+        Unit normal of the perturber's orbit (-).
     """
 
     def __init__(self, mu, a, J2R2, c_t, omega, tid=0.0, kp=(0.0, 0.0, 1.0)):
@@ -336,7 +757,42 @@ def orbit_averaged_rates(
     attitude: bool = True,
     perturber: bool = True,
 ):
-    """Doubly averaged (dH, de, dh, dM - n): J2 + tether + perturber fixed at direction rho_hat."""
+    """Doubly averaged rates: J2 + tether + perturber fixed at direction rho_hat.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    rho_hat : tuple
+        Unit direction of the perturber (-).
+    p : QuadParams
+        The model's constants.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+    attitude : bool
+        Include dh/dt (False: the spin axis held, dh = 0).
+    perturber : bool
+        Include the perturber's terms.
+
+    Returns
+    -------
+    dH : tuple
+        dH/dt (km^2/s^2).
+    de : tuple
+        de/dt (1/s).
+    dh : tuple
+        dh/dt (1/s).
+    dM : float, numpy.ndarray or heyoka.expression
+        dM/dt - n (rad/s).
+
+    References
+    ----------
+    PHYSICS.md 3; docs/physics.md section 6.
+    """
     dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
     if perturber:
         A = -p.tid * p.a * p.a / 4.0
@@ -351,7 +807,40 @@ def orbit_averaged_rates(
 def perturber_averaged_rates(
     H, e, h, p: QuadParams, sqrt: Callable = np.sqrt, attitude: bool = True, perturber: bool = True
 ):
-    """Triply averaged (dH, de, dh, dM - n): the paper's eqs. (1)-(4), (9)-(13) for any h and k_p."""
+    """Triply averaged rates: the paper's eqs. (1)-(4), (9)-(13) for any h and k_p.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    p : QuadParams
+        The model's constants.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+    attitude : bool
+        Include dh/dt (False: the spin axis held, dh = 0).
+    perturber : bool
+        Include the perturber's terms.
+
+    Returns
+    -------
+    dH : tuple
+        dH/dt (km^2/s^2).
+    de : tuple
+        de/dt (1/s).
+    dh : tuple
+        dh/dt (1/s).
+    dM : float, numpy.ndarray or heyoka.expression
+        dM/dt - n (rad/s).
+
+    References
+    ----------
+    paper eqs. (1)-(4), (9)-(13); docs/physics.md section 7.
+    """
     dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
     if perturber:
         A = p.tid * p.a * p.a / 8.0
@@ -364,7 +853,28 @@ def perturber_averaged_rates(
 
 
 def orbit_averaged_potential(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = np.sqrt):
-    """Doubly averaged perturbing potential per unit mass [km^2/s^2] (orbit part + tether-perturber part)."""
+    """Doubly averaged perturbing potential per unit mass (orbit part + tether-perturber part).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    rho_hat : tuple
+        Unit direction of the perturber (-).
+    p : QuadParams
+        The model's constants.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        The potential (km^2/s^2).
+    """
     V = axis_quadrupole_potential(
         H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt
     ) + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
@@ -374,7 +884,26 @@ def orbit_averaged_potential(H, e, h, rho_hat, p: QuadParams, sqrt: Callable = n
 
 
 def perturber_averaged_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
-    """Triply averaged perturbing potential per unit mass [km^2/s^2]."""
+    """Triply averaged perturbing potential per unit mass.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    p : QuadParams
+        The model's constants.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    float, numpy.ndarray or heyoka.expression
+        The potential (km^2/s^2).
+    """
     V = axis_quadrupole_potential(
         H, Z_AXIS, p.mu * p.J2R2, p.mu, p.a, sqrt
     ) + axis_quadrupole_potential(H, h, 0.5 * p.mu * p.c_t, p.mu, p.a, sqrt)
@@ -387,10 +916,34 @@ def perturber_averaged_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqr
 def classical_element_rates(a, e, i, argp, mu, J2R2, c_t, tid):
     """Element rates for h = z, k_p = z: the paper's eqs. (9)-(13) as restated in PHYSICS.md 3.
 
-    Textbook secular J2 rates (Vallado, "Fundamentals of Astrodynamics", sec. 9.6) with
-    J2 R^2 -> J2 R^2 + c_t/2, plus the quadrupole third-body rates of a circular
-    perturber (Kozai 1962; paper eqs. 10-13). Returns dict of da, de, di, dargp,
-    draan, dM (dM excludes n) [per s].
+    Textbook secular J2 rates (Vallado, Fundamentals of Astrodynamics and Applications, sec. 9.6)
+    with J2 R^2 -> J2 R^2 + c_t/2, plus the quadrupole third-body rates of a circular perturber
+    (Kozai 1962; paper eqs. 10-13).
+
+    Parameters
+    ----------
+    a : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-).
+    i : float
+        Inclination (rad).
+    argp : float
+        Argument of periapsis (rad).
+    mu : float
+        GM of the primary (km^3/s^2).
+    J2R2 : float
+        J2 R^2 (km^2).
+    c_t : float
+        I/M (km^2).
+    tid : float
+        mu_p / rho_p^3 (1/s^2).
+
+    Returns
+    -------
+    dict
+        ``da``, ``de``, ``di``, ``dargp``, ``draan``, ``dM`` (dM excludes n), per second (rad/s,
+        1/s).
     """
     n = math.sqrt(mu / a**3)
     eta = math.sqrt(1 - e * e)
@@ -411,7 +964,7 @@ def classical_element_rates(a, e, i, argp, mu, J2R2, c_t, tid):
 
 # ----------------------------------------------------------------------------- J2 on the tether's quadrupole
 def j2_quadrupole_attitude_rate(r, h, mu, J2R2, omega, sqrt: Callable = np.sqrt):
-    """dh/dt [1/s] from J2 acting on the spin-averaged tether quadrupole (issue 9, item 4).
+    """Attitude rate from J2 acting on the spin-averaged tether quadrupole (issue 9, item 4).
 
     The spin-averaged potential of the rod in a field of potential energy V is
     <V_rod> = V + (c_t/4)(lap V - h^T (grad grad V) h) = V - (c_t/4) h^T M h (lap V = 0), so
@@ -420,8 +973,27 @@ def j2_quadrupole_attitude_rate(r, h, mu, J2R2, omega, sqrt: Callable = np.sqrt)
         dh/dt = (mu J2 R^2/(4 Omega)) h x [6 h_z z_hat/r^5 - 30 z ((r.h) z_hat + h_z r)/r^7
                                            + (105 z^2/r^9 - 15/r^7)(r.h) r]
 
-    (the point-mass part of M gives :func:`spin_averaged_attitude_rate`). Parameters: r [km],
-    unit h (3-tuples), mu [km^3/s^2], J2R2 = J2 R^2 [km^2], omega [rad/s].
+    (the point-mass part of M gives :func:`spin_averaged_attitude_rate`).
+
+    Parameters
+    ----------
+    r : tuple
+        CoM position (km), three components (floats, arrays or heyoka expressions).
+    h : tuple
+        Unit spin axis (-), three components.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    J2R2 : float or heyoka.expression
+        J2 R^2 (km^2).
+    omega : float or heyoka.expression
+        Spin rate Omega_perp (rad/s).
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        dh/dt (1/s), three components.
     """
     r2 = dot(r, r)
     ir = 1.0 / sqrt(r2)

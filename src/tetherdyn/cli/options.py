@@ -48,7 +48,8 @@ def _float_range(dest: str):
 
 
 def checked_type(dest: str, base: Callable) -> Callable:
-    """The argparse ``type`` for option ``dest`` with its range check (:data:`RANGES`, :data:`INT_RANGES`).
+    """The argparse ``type`` for option ``dest`` with its range check (:data:`RANGES`,
+    :data:`INT_RANGES`).
 
     Parameters
     ----------

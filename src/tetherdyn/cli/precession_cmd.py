@@ -156,7 +156,8 @@ def run_rate(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        Options of ``tetherdyn precession rate`` (``tetherdyn precession rate --help``; units in the option names).
+        Options of ``tetherdyn precession rate`` (``tetherdyn precession rate --help``; units in the
+        option names).
 
     Returns
     -------
@@ -220,7 +221,8 @@ def run_field(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        Options of ``tetherdyn precession field`` (``tetherdyn precession field --help``; units in the option names).
+        Options of ``tetherdyn precession field`` (``tetherdyn precession field --help``; units in
+        the option names).
 
     Returns
     -------
@@ -279,7 +281,8 @@ def run_period(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        Options of ``tetherdyn precession period`` (``tetherdyn precession period --help``; units in the option names).
+        Options of ``tetherdyn precession period`` (``tetherdyn precession period --help``; units in
+        the option names).
 
     Returns
     -------

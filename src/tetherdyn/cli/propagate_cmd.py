@@ -81,7 +81,8 @@ def run(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        Options of ``tetherdyn propagate`` (``tetherdyn propagate --help``; units in the option names).
+        Options of ``tetherdyn propagate`` (``tetherdyn propagate --help``; units in the option
+        names).
 
     Returns
     -------
@@ -91,7 +92,8 @@ def run(args) -> int:
     Raises
     ------
     InputError
-        A bad scenario or output path, or an export the run cannot make (e.g. --spk without a NAIF id).
+        A bad scenario or output path, or an export the run cannot make (e.g. --spk without a NAIF
+        id).
     """
     from .. import interrupts
     from .. import scenario as scn
