@@ -199,7 +199,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
     "averaged/compiled_quadrature.py",
-    "averaged/engine.py",
     "averaged/equations.py",
     "averaged/mean_osculating.py",
     "averaged/propagators.py",

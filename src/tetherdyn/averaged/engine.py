@@ -68,8 +68,20 @@ def _kepler_mu(r, mu):
 
 # ----------------------------------------------------------------------------- force models
 class RodModel:
-    """The full model's loads (PHYSICS.md 2): zonal field of the system's degree + exact tide,
-    integrated over the rod's mass nodes by :func:`tetherdyn.tether_loads.tether_acceleration_and_torque`.
+    """The full model's loads on the rod's mass nodes (PHYSICS.md 2).
+
+    The zonal field of the system's degree and the exact tide, integrated over the rod by
+    :func:`tetherdyn.tether_loads.tether_acceleration_and_torque`; called as
+    ``model(r, u, rho) -> (a_pert, T/M)`` (module docstring), the Kepler term removed.
+
+    Parameters
+    ----------
+    system : System
+        Primary (zonal field) and perturber (its GM; positions are passed per call).
+    tether : Tether
+        The tether (mass nodes).
+    n_cable : int | None
+        Gauss-Legendre nodes on a massive cable; None: the automatic count.
     """
 
     needs_rod = True
@@ -96,11 +108,21 @@ class RodModel:
 
 
 class QuadrupoleRodModel:
-    """Unaveraged quadrupole loads: J2 at the CoM, the rod's quadrupole in the point-mass field,
-    the perturber's quadrupole tide (force on the CoM and torque on the rod).
+    """Unaveraged quadrupole loads on the rod, ``model(r, u, rho) -> (a_pert, T/M)``.
 
-        V = mu J2 R^2 P2(z.r_hat)/r^3 - mu c_t (3 (u.r_hat)^2 - 1)/(2 r^3) - (tid/2) (3 (rho_hat.r)^2 - r^2)
+    J2 at the CoM, the rod's quadrupole in the point-mass field, the perturber's quadrupole tide
+    (force on the CoM and torque on the rod):
+
+        V = mu J2 R^2 P2(z.r_hat)/r^3 - mu c_t (3 (u.r_hat)^2 - 1)/(2 r^3)
+            - (tid/2) (3 (rho_hat.r)^2 - r^2)
         T/M = 3 mu c_t (u.r)(u x r)/r^5 + 3 tid c_t (u.rho_hat)(u x rho_hat)
+
+    Parameters
+    ----------
+    system : System
+        Primary (mu, R, J2) and perturber (its tidal strength).
+    tether : Tether
+        The tether (c_t = I/M in km^2).
     """
 
     needs_rod = True
@@ -139,9 +161,22 @@ class QuadrupoleRodModel:
 
 
 class SpinAveragedModel:
-    """Spin-averaged loads (no spin quadrature needed; called with h): the zonal field of any
-    degree and the exact tide on the CoM, plus the closed-form spin-averaged tether quadrupole
-    force and torque from the primary and the perturber (PHYSICS.md 3)."""
+    """Spin-averaged loads, ``model(r, h, rho) -> (a_pert, T/M)`` (called with h, no spin
+    quadrature).
+
+    The zonal field of any degree and the exact tide on the CoM, plus the closed-form
+    spin-averaged tether quadrupole force and torque from the primary and the perturber
+    (PHYSICS.md 3).
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether (c_t = I/M in km^2).
+    zonal : Sequence[float] or None
+        Zonal coefficients (J2, J3, ...) (-) replacing the primary's; None: the primary's.
+    """
 
     needs_rod = False
 
@@ -173,23 +208,76 @@ class SpinAveragedModel:
 
 # ----------------------------------------------------------------------------- nodes
 def orbit_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Uniform eccentric anomalies E_k = 2 pi k / n and base weights 1/n."""
+    """Uniform eccentric anomalies E_k = 2 pi k / n and base weights 1/n.
+
+    Parameters
+    ----------
+    n : int
+        Number of nodes.
+
+    Returns
+    -------
+    E : np.ndarray
+        Eccentric anomalies (rad).
+    w : np.ndarray
+        Weights 1/n (-); the engine multiplies them by (1 - e cos E) (dM = (1 - e cos E) dE).
+    """
     E = 2 * np.pi * np.arange(n) / n
     return E, np.full(n, 1.0 / n)
 
 
 def spin_nodes(n: int) -> np.ndarray:
-    """Nodes and weights of the quadrature over the spin angle (trapezoidal, spectrally accurate for periodic integrands)."""
+    """Nodes of the quadrature over the spin angle (periodic trapezoid, offset by half a step).
+
+    Parameters
+    ----------
+    n : int
+        Number of nodes (equal weights 1/n).
+
+    Returns
+    -------
+    np.ndarray
+        phi3 nodes (rad).
+    """
     return 2 * np.pi * (np.arange(n) + 0.5) / n
 
 
 def perturber_nodes(n: int) -> np.ndarray:
-    """Nodes and weights of the quadrature over the perturber's phase (trapezoidal, periodic)."""
+    """Nodes of the quadrature over the perturber's phase (periodic trapezoid, offset by a quarter).
+
+    Parameters
+    ----------
+    n : int
+        Number of nodes (equal weights 1/n).
+
+    Returns
+    -------
+    np.ndarray
+        Phase nodes (rad).
+    """
     return 2 * np.pi * (np.arange(n) + 0.25) / n
 
 
 def default_orbit_nodes(e_max: float, degree: int, tol: float = 1e-16) -> int:
-    """Nodes in E: the integrand's Fourier coefficients decay like q^m, q = e/(1 + sqrt(1-e^2))."""
+    """Nodes in E for the orbit average, from the decay of the integrand's Fourier coefficients.
+
+    The coefficients decay like q^m, q = e/(1 + sqrt(1 - e^2)); the count reaches ``tol`` and at
+    least 2 (degree + 2), between 16 and 512.
+
+    Parameters
+    ----------
+    e_max : float
+        Largest eccentricity of the batch (-).
+    degree : int
+        Zonal degree of the force model.
+    tol : float
+        Relative size of the last coefficient kept (-).
+
+    Returns
+    -------
+    int
+        Number of nodes.
+    """
     q = max(e_max, 1e-3) / (1 + math.sqrt(max(1 - e_max**2, 1e-12)))
     m = math.log(tol) / math.log(q)
     return int(min(512, max(16, 2 * (degree + 2) + math.ceil(m))))
@@ -200,9 +288,27 @@ def default_orbit_nodes(e_max: float, degree: int, tol: float = 1e-16) -> int:
 class AveragingEngine:
     """Quadrature averages of a force model over phi3, M and the perturber phase.
 
-    Parameters: ``model`` (see module docstring), ``mu`` [km^3/s^2], ``c_t`` = I/M [km^2],
-    ``omega`` = Omega_perp [rad/s], ``perturber`` (for its basis and distance), node counts.
-    ``n_orbit=None`` picks the count from e and the model's zonal degree.
+    Parameters
+    ----------
+    model : object
+        A force model (module docstring): :class:`RodModel`, :class:`QuadrupoleRodModel` or
+        :class:`SpinAveragedModel`.
+    mu : float
+        GM of the primary (km^3/s^2).
+    c_t : float
+        I/M (km^2).
+    omega : float
+        Spin rate Omega_perp (rad/s).
+    perturber : object | None
+        Circular perturber (its basis and distance), or None.
+    n_orbit : int | None
+        Nodes in the mean anomaly; None: :func:`default_orbit_nodes` from e and ``degree``.
+    n_spin : int
+        Nodes in phi3.
+    n_perturber : int
+        Nodes in the perturber's phase.
+    degree : int
+        Zonal degree of the model (for the automatic node count).
     """
 
     model: object
@@ -216,7 +322,24 @@ class AveragingEngine:
     degree: int = 2
 
     def spin_average(self, r, h, rho=None):
-        """<a_pert>, <T/M> over phi3 at position r (..., 3) with spin axis h (..., 3) [km/s^2, km^2/s^2]."""
+        """Spin average of the loads at position r with spin axis h.
+
+        Parameters
+        ----------
+        r : numpy.ndarray
+            Position (km), shape (..., 3).
+        h : numpy.ndarray
+            Unit spin axis (-), shape (..., 3).
+        rho : numpy.ndarray or None
+            Perturber position (km), shape (..., 3), or None.
+
+        Returns
+        -------
+        a : np.ndarray
+            <a_pert> (km/s^2), shape (..., 3).
+        T : np.ndarray
+            <T/M> (km^2/s^2), shape (..., 3).
+        """
         r, h = np.asarray(r, float), np.asarray(h, float)
         if not self.model.needs_rod:
             return self.model(r, h, rho)
@@ -257,7 +380,26 @@ class AveragingEngine:
         return dH, de
 
     def orbit_averaged_rates(self, H, e, h, rho=None, attitude: bool = True):
-        """Averaged (dH/dt, de/dt, dh/dt) over phi3 and M, perturber at rho (..., 3) or None."""
+        """Averaged Milankovitch and attitude rates over phi3 and M.
+
+        Parameters
+        ----------
+        H : numpy.ndarray
+            Specific angular momentum (km^2/s), shape (..., 3).
+        e : numpy.ndarray
+            Eccentricity vector (-), shape (..., 3).
+        h : numpy.ndarray
+            Unit spin axis (-), shape (..., 3).
+        rho : numpy.ndarray or None
+            Perturber position (km), shape (..., 3), held during the orbit; None: no perturber.
+        attitude : bool
+            Compute dh/dt (False: zeros).
+
+        Returns
+        -------
+        tuple
+            (dH/dt (km^2/s^2), de/dt (1/s), dh/dt (1/s)), each (..., 3).
+        """
         H, e, h = (np.asarray(x, float) for x in (H, e, h))
         r, v, w = self._orbit_points(H, e)
         rh = None if rho is None else np.asarray(rho, float)[..., None, :]
@@ -271,7 +413,25 @@ class AveragingEngine:
         return tuple(out)
 
     def perturber_averaged_rates(self, H, e, h, attitude: bool = True):
-        """Averaged (dH/dt, dde/dt, dh/dt) over phi3, M and the perturber's circular orbit."""
+        """Averaged rates over phi3, M and the perturber's circular orbit.
+
+        Parameters
+        ----------
+        H : numpy.ndarray
+            Specific angular momentum (km^2/s), shape (..., 3).
+        e : numpy.ndarray
+            Eccentricity vector (-), shape (..., 3).
+        h : numpy.ndarray
+            Unit spin axis (-), shape (..., 3).
+        attitude : bool
+            Compute dh/dt (False: zeros).
+
+        Returns
+        -------
+        tuple
+            (dH/dt (km^2/s^2), de/dt (1/s), dh/dt (1/s)), each (..., 3); the orbit average alone
+            without a perturber.
+        """
         H, e, h = (np.asarray(x, float) for x in (H, e, h))
         if self.perturber is None:
             return self.orbit_averaged_rates(H, e, h, None, attitude)
@@ -291,7 +451,22 @@ class AveragingEngine:
         return Tp / (self.c_t * self.omega)
 
     def spin_averaged_attitude_rate(self, r, h, rho=None):
-        """dh/dt from the spin-averaged torque at the instantaneous position r [1/s]."""
+        """dh/dt from the spin-averaged torque at the instantaneous position r.
+
+        Parameters
+        ----------
+        r : numpy.ndarray
+            Position (km), shape (..., 3).
+        h : numpy.ndarray
+            Unit spin axis (-), shape (..., 3).
+        rho : numpy.ndarray or None
+            Perturber position (km), or None.
+
+        Returns
+        -------
+        np.ndarray
+            dh/dt = (<T> - (h.<T>) h)/(c_t Omega_perp) (1/s), shape (..., 3).
+        """
         _, T = self.spin_average(r, h, rho)
         return self._attitude(T, np.asarray(h, float))
 
@@ -299,8 +474,30 @@ class AveragingEngine:
 def engine_for(
     system: System, tether: Tether, kind: str = "spin-averaged", **kw
 ) -> AveragingEngine:
-    """Engine on the :class:`SpinAveragedModel` (``kind="spin-averaged"``, fast), the
-    :class:`RodModel` (``"rod"``) or the :class:`QuadrupoleRodModel` (``"quadrupole"``)."""
+    """An :class:`AveragingEngine` on one of the force models.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    kind : str
+        ``"spin-averaged"`` (:class:`SpinAveragedModel`, fast), ``"rod"`` (:class:`RodModel`)
+        or ``"quadrupole"`` (:class:`QuadrupoleRodModel`).
+    **kw
+        Node counts of :class:`AveragingEngine` (``n_orbit``, ``n_spin``, ``n_perturber``).
+
+    Returns
+    -------
+    AveragingEngine
+        The engine (zonal degree of the system, 2 for the quadrupole model).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``.
+    """
     if kind == "spin-averaged":
         model = SpinAveragedModel(system, tether)
     elif kind == "rod":
