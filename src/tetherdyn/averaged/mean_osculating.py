@@ -55,7 +55,25 @@ __all__ = [
 
 
 def rod_for_axis(h, spin_rate_rad_s: float, u_hint=None) -> tuple[np.ndarray, np.ndarray]:
-    """(u, w) of a rod spinning at Omega about the unit axis h (u from u_hint projected, if given)."""
+    """Rod direction and rate of a rod spinning at Omega about the unit axis h.
+
+    Parameters
+    ----------
+    h : numpy.ndarray
+        Spin axis (-), shape (3,) (normalised here).
+    spin_rate_rad_s : float
+        Spin rate Omega_perp (rad/s).
+    u_hint : numpy.ndarray or None
+        A rod direction to keep as nearly as possible (projected on the plane normal to h);
+        None (or parallel to h): the :func:`tetherdyn.elements.in_plane_basis` direction.
+
+    Returns
+    -------
+    u : np.ndarray
+        Unit rod direction (-), perpendicular to h.
+    w : np.ndarray
+        du/dt = Omega h x u (1/s).
+    """
     h = np.asarray(h, float) / np.linalg.norm(h)
     if u_hint is not None:
         u = np.asarray(u_hint, float) - np.dot(u_hint, h) * h
@@ -68,13 +86,41 @@ def rod_for_axis(h, spin_rate_rad_s: float, u_hint=None) -> tuple[np.ndarray, np
 
 
 def moving_average(x: np.ndarray, K: int) -> np.ndarray:
-    """K-sample running mean along axis 0 (output length N - K + 1), via cumulative sums."""
+    """K-sample running mean along axis 0, via cumulative sums.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        Samples, shape (N, ...).
+    K : int
+        Window length (samples).
+
+    Returns
+    -------
+    np.ndarray
+        Means, shape (N - K + 1, ...).
+    """
     c = np.cumsum(np.concatenate([np.zeros((1,) + x.shape[1:]), x], axis=0), axis=0)
     return (c[K:] - c[:-K]) / K
 
 
 def window_samples(window_s: float, tether: Tether | None, k_min: int = 256) -> int:
-    """Samples per filter window: >= k_min and >= 8 per spin period."""
+    """Samples per filter window: at least ``k_min`` and at least 8 per spin period.
+
+    Parameters
+    ----------
+    window_s : float
+        Window length (s).
+    tether : Tether | None
+        The tether (its spin period); None: ``k_min``.
+    k_min : int
+        Fewest samples.
+
+    Returns
+    -------
+    int
+        Samples per window.
+    """
     k = k_min
     if tether is not None:
         k = max(k, int(math.ceil(8 * window_s / tether.spin_period_s)))
@@ -82,9 +128,29 @@ def window_samples(window_s: float, tether: Tether | None, k_min: int = 256) -> 
 
 
 def filter_trajectory(tr: Trajectory, window_s: float) -> dict[str, np.ndarray]:
-    """Running mean over ``window_s`` [s] of H, e and h of a trajectory on a uniform grid whose
-    step divides the window. Returns t (window centres) [s], H, e, h, a, e_norm ('ecc'), i,
-    raan, argp [rad], phi1, phi2 [rad]."""
+    """Running mean over ``window_s`` of H, e and h of a trajectory.
+
+    The trajectory must be on a uniform grid whose step divides the window.
+
+    Parameters
+    ----------
+    tr : Trajectory
+        The run (osculating states).
+    window_s : float
+        Filter window (s), e.g. one orbital period.
+
+    Returns
+    -------
+    dict[str, np.ndarray]
+        ``t`` (window centres, s), ``H`` (km^2/s), ``e`` (-), ``a`` (km), ``ecc`` (|e|, -),
+        ``i``, ``raan``, ``argp`` (rad) and, with a spin axis, ``h`` (-), ``phi1``, ``phi2``
+        (rad).
+
+    Raises
+    ------
+    ValueError
+        For a grid that is not uniform or whose step does not divide the window.
+    """
     t = tr.t_s
     dt = t[1] - t[0]
     K = int(round(window_s / dt))
@@ -116,13 +182,41 @@ def _elements_of(H, ev, mu):
 
 
 def osculating_spin_rate(state: InitialState) -> float:
-    """Osculating Omega_perp = |u x w|/|u|^2 [rad/s] of a rod state (w = du/dt)."""
+    """Osculating spin rate Omega_perp = |u x w| / |u|^2 of a rod state.
+
+    Parameters
+    ----------
+    state : InitialState
+        A state with u and w = du/dt.
+
+    Returns
+    -------
+    float
+        Omega_perp (rad/s).
+    """
     return float(np.linalg.norm(np.cross(state.u, state.w)) / np.dot(state.u, state.u))
 
 
 def mean_spin_rate_of(system: System, state: InitialState, t_s: float = 0.0) -> float:
-    """Mean spin rate [rad/s] of an osculating rod state at time t_s, eq. (S3) of
-    :mod:`.second_order` (gravity gradient of the primary and of the perturber at the CoM)."""
+    """Mean spin rate of an osculating rod state at time ``t_s``, eq. (S3) of :mod:`.second_order`.
+
+    The gravity gradient of the primary and of the perturber at the CoM sets the difference
+    between the osculating and the mean rate.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    state : InitialState
+        Osculating state with u and w.
+    t_s : float
+        Time of the state (s), for the perturber's position.
+
+    Returns
+    -------
+    float
+        Mean Omega_perp (rad/s).
+    """
     from .second_order import gravity_gradient_tensor, mean_spin_rate
 
     pt = system.perturber
@@ -145,9 +239,36 @@ def osculating_to_mean(
 ) -> InitialState:
     """Mean initial state of ``model`` from the osculating ``state0`` (module docstring).
 
-    ``averaging_order = 2`` integrates back with the second-order equations and gives the
-    mean state the mean spin rate of eq. (S3) of :mod:`.second_order` (order 1 keeps the
-    osculating rate: the paper's model).
+    The full model is run over one filter window (a spin period for the spin-averaged model,
+    an orbital period otherwise), its mean taken at the window's centre and integrated back to
+    t = 0 with the averaged model. ``averaging_order = 2`` integrates back with the second-order
+    equations and gives the mean state the mean spin rate of eq. (S3) of :mod:`.second_order`
+    (order 1 keeps the osculating rate: the paper's model).
+
+    Parameters
+    ----------
+    model : str
+        ``"spin-averaged"``, ``"orbit-averaged"`` or ``"perturber-averaged"``.
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    state0 : InitialState
+        Osculating state at t = 0 (with u, w).
+    rtol : float
+        Tolerance of the full-model run (-).
+    averaging_order : int
+        1 or 2.
+
+    Returns
+    -------
+    InitialState
+        The mean state (r in km, v in km/s, u and w in 1/s with the mean spin rate).
+
+    Raises
+    ------
+    InputError
+        If the full model stops (impact, slack cable, escape) within the first filter window.
     """
     mu = system.primary.mu_km3_s2
     r0, v0 = np.asarray(state0.r_km, float), np.asarray(state0.v_km_s, float)
@@ -211,7 +332,26 @@ def osculating_to_mean(
 
 
 def full_state_at(system, tether, state0, t_s, rtol):
-    """Full-model (r, v, u, w) at time t_s [s]."""
+    """Full-model state at time ``t_s``.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    state0 : InitialState
+        Osculating state at t = 0.
+    t_s : float
+        Time (s).
+    rtol : float
+        Tolerance (-).
+
+    Returns
+    -------
+    tuple
+        (r (km), v (km/s), u (-), w (1/s)) at ``t_s``.
+    """
     tr = FullPropagator(system, tether, rtol=rtol).propagate(state0, np.array([0.0, t_s]))
     return tr.r_km[-1], tr.v_km_s[-1], tr.u[-1], tr.w[-1]
 
@@ -233,9 +373,31 @@ def mean_to_osculating(
     iterations: int = 4,
     averaging_order: int = 1,
 ) -> InitialState:
-    """Osculating state whose :func:`osculating_to_mean` is ``mean_state`` (fixed-point iteration
-    on r, v and h, and at ``averaging_order = 2`` on the spin rate too; converges linearly with
-    ratio O(J2, n/Omega))."""
+    """Osculating state whose :func:`osculating_to_mean` is ``mean_state``.
+
+    Fixed-point iteration on r, v and h (and at ``averaging_order = 2`` on the spin rate too);
+    converges linearly with ratio O(J2, n/Omega).
+
+    Parameters
+    ----------
+    model : str
+        The averaged model whose mean state is given.
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    mean_state : InitialState
+        The mean state (with u, w).
+    iterations : int
+        Fixed-point iterations.
+    averaging_order : int
+        1 or 2.
+
+    Returns
+    -------
+    InitialState
+        The osculating state.
+    """
     osc = mean_state
     Om_target = float(np.linalg.norm(np.cross(mean_state.u, mean_state.w)))
     Om = Om_target
