@@ -70,6 +70,22 @@ def compiled_orbit_nodes(a_km: float, r_imp_km: float, degree: int, margin: floa
     e_imp = 1 - r_imp/a. K = ceil(margin * default_orbit_nodes(e_imp, degree)) (the engine's
     rule at 1e-16 for the largest reachable e, 25 % extra), even, at most
     :data:`MAX_ORBIT_NODES` (reached only for e_imp > ~0.63, i.e. a > ~2.7 r_imp).
+
+    Parameters
+    ----------
+    a_km : float
+        Semi-major axis of the run (km).
+    r_imp_km : float
+        Impact radius (km).
+    degree : int
+        Zonal degree of the field.
+    margin : float
+        Factor on the engine's count (-).
+
+    Returns
+    -------
+    int
+        K (even).
     """
     e_max = min(max(1.0 - r_imp_km / a_km, 0.0), 0.95)
     k = math.ceil(margin * default_orbit_nodes(e_max, degree))
@@ -77,14 +93,51 @@ def compiled_orbit_nodes(a_km: float, r_imp_km: float, degree: int, margin: floa
 
 
 def basis_parameters(H0) -> np.ndarray:
-    """(c, p, q) flattened (9,): c = k at the start, (p, q) orthonormal and perpendicular to c."""
+    """The fixed basis of the run: c = k at the start, (p, q) orthonormal and perpendicular to c.
+
+    Parameters
+    ----------
+    H0 : numpy.ndarray
+        Specific angular momentum at the start (km^2/s), shape (3,).
+
+    Returns
+    -------
+    np.ndarray
+        (c, p, q) flattened (-), shape (9,).
+    """
     c = np.asarray(H0, float) / np.linalg.norm(H0)
     p, q = in_plane_basis(c)
     return np.concatenate([c, p, q])
 
 
 def orbit_points(H, e, mu, c, p, q, n_nodes: int, sqrt=np.sqrt):
-    """[(r, v, w)] on the K nodes F_k = 2 pi k/K of the orbit (H, e); r, v 3-tuples, w weights."""
+    """Quadrature points on the K nodes F_k = 2 pi k/K of the orbit (H, e).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific angular momentum (km^2/s), three components (floats, arrays or heyoka
+        expressions).
+    e : tuple
+        Eccentricity vector (-), three components.
+    mu : float or heyoka.expression
+        GM of the primary (km^3/s^2).
+    c : tuple
+        Axis of the fixed basis (-).
+    p : tuple
+        First in-plane vector of the fixed basis (-).
+    q : tuple
+        Second in-plane vector (-).
+    n_nodes : int
+        K.
+    sqrt : Callable
+        Square root of the backend.
+
+    Returns
+    -------
+    list[tuple]
+        (r (km), v (km/s), weight (-)) per node; r, v 3-tuples.
+    """
     Hn = sqrt(_dot(H, H))
     k = tuple(x / Hn for x in H)
     e2 = _dot(e, e)
@@ -120,7 +173,28 @@ def orbit_points(H, e, mu, c, p, q, n_nodes: int, sqrt=np.sqrt):
 
 
 def gauss_rates(r, v, f, H, mu):
-    """Milankovitch rates of the acceleration f at (r, v): (r x f, (f x H + v x (r x f))/mu)."""
+    """Milankovitch (Gauss) rates of an acceleration f at (r, v).
+
+    Parameters
+    ----------
+    r : tuple
+        Position (km).
+    v : tuple
+        Velocity (km/s).
+    f : tuple
+        Perturbing acceleration (km/s^2).
+    H : tuple
+        Specific angular momentum (km^2/s).
+    mu : float or heyoka.expression
+        GM of the primary (km^3/s^2).
+
+    Returns
+    -------
+    dH : tuple
+        r x f (km^2/s^2).
+    de : tuple
+        (f x H + v x (r x f)) / mu (1/s).
+    """
     dH = _cross(r, f)
     t1, t2 = _cross(f, H), _cross(v, dH)
     return dH, tuple((t1[i] + t2[i]) / mu for i in range(3))
@@ -146,9 +220,45 @@ def _tide_residual(r, rho, mu_p, sqrt):
 def quadrature_rates(
     H, e, mu, c, p, q, n_nodes: int, R=None, J_high=(), rhos=(), mu_p=None, sqrt=np.sqrt
 ):
-    """Averaged (dH/dt, de/dt) of J3..Jn (``J_high``, radius R) and of the tide beyond the
-    quadrupole, averaged over the perturber positions ``rhos`` (a list of 3-tuples [km]:
-    one for the orbit-averaged model, the perturber nodes for the perturber-averaged one)."""
+    """Averaged (dH/dt, de/dt) of J3..Jn and of the tide beyond the quadrupole.
+
+    The tide is averaged over the perturber positions ``rhos`` (one for the orbit-averaged
+    model, the perturber nodes for the perturber-averaged one).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific angular momentum (km^2/s).
+    e : tuple
+        Eccentricity vector (-).
+    mu : float or heyoka.expression
+        GM of the primary (km^3/s^2).
+    c : tuple
+        Axis of the fixed basis (-).
+    p : tuple
+        First in-plane vector (-).
+    q : tuple
+        Second in-plane vector (-).
+    n_nodes : int
+        K.
+    R : float, heyoka.expression or None
+        Reference radius of the zonal field (km).
+    J_high : Sequence
+        J3..Jn (-).
+    rhos : Sequence
+        Perturber positions (km), 3-tuples; empty: no perturber.
+    mu_p : float, heyoka.expression or None
+        GM of the perturber (km^3/s^2).
+    sqrt : Callable
+        Square root of the backend.
+
+    Returns
+    -------
+    dH : tuple
+        <dH/dt> (km^2/s^2).
+    de : tuple
+        <de/dt> (1/s).
+    """
     dH, de = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
     wr = 1.0 / len(rhos) if rhos else 0.0
     for r, v, w in orbit_points(H, e, mu, c, p, q, n_nodes, sqrt=sqrt):
@@ -165,7 +275,24 @@ def quadrature_rates(
 
 
 def perturber_phase_positions(e1, e2, rp, n_phases: int):
-    """Perturber positions at the engine's phase nodes (:func:`.engine.perturber_nodes`)."""
+    """Perturber positions at the engine's phase nodes (:func:`.engine.perturber_nodes`).
+
+    Parameters
+    ----------
+    e1 : tuple
+        Direction of phase 0 (-).
+    e2 : tuple
+        In-plane direction 90 deg ahead (-).
+    rp : float or heyoka.expression
+        Orbit radius (km).
+    n_phases : int
+        Number of nodes.
+
+    Returns
+    -------
+    list[tuple]
+        Positions (km), 3-tuples.
+    """
     out = []
     for th in perturber_nodes(n_phases):
         c, s = math.cos(float(th)), math.sin(float(th))
@@ -175,7 +302,19 @@ def perturber_phase_positions(e1, e2, rp, n_phases: int):
 
 # ----------------------------------------------------------------------------- heyoka side
 def extra_parameter_names(n_high: int) -> list[str]:
-    """Parameters appended to the closed-form ones (:data:`.equations.MEAN_NAMES`) by the compiled path."""
+    """Parameters appended to the closed-form ones (:data:`.equations.MEAN_NAMES`) by the compiled
+    path.
+
+    Parameters
+    ----------
+    n_high : int
+        Number of zonal terms beyond J2.
+
+    Returns
+    -------
+    list[str]
+        ``R``, ``mu_p``, ``rp``, the basis ``c0..q2`` and ``J3..``.
+    """
     return [
         "R",
         "mu_p",
@@ -194,7 +333,20 @@ def extra_parameter_names(n_high: int) -> list[str]:
 
 
 def extra_parameters(system, H0) -> np.ndarray:
-    """Values of :func:`extra_parameter_names` for ``system`` and the initial angular momentum H0."""
+    """Values of :func:`extra_parameter_names` for ``system`` and the initial angular momentum H0.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    H0 : numpy.ndarray
+        Specific angular momentum at the start (km^2/s).
+
+    Returns
+    -------
+    np.ndarray
+        R (km), mu_p (km^3/s^2), rp (km), the basis (-), J3.. (-).
+    """
     pr, pt = system.primary, system.perturber
     mu_p, rp = (pt.mu_km3_s2, pt.distance_km) if pt is not None else (0.0, 1.0)
     return np.concatenate([[pr.radius_km, mu_p, rp], basis_parameters(H0), pr.zonal[1:]])
@@ -203,9 +355,36 @@ def extra_parameters(system, H0) -> np.ndarray:
 def heyoka_terms(
     kind: str, H, e, P: dict, n_high: int, n_nodes: int, n_phases: int, perturber: bool
 ):
-    """(dH, de) heyoka expressions of :func:`quadrature_rates`; ``P`` maps every parameter name of
-    the layout (:func:`tetherdyn.averaged.equations.mean_layout`, the closed-form ones and
-    :func:`extra_parameter_names`) to its ``heyoka.par`` entry."""
+    """heyoka expressions of :func:`quadrature_rates`.
+
+    Parameters
+    ----------
+    kind : str
+        ``"orbit-averaged"`` (perturber at its position at time t) or ``"perturber-averaged"``
+        (its phase nodes).
+    H : tuple
+        Specific angular momentum, heyoka variables (km^2/s).
+    e : tuple
+        Eccentricity vector, heyoka variables (-).
+    P : dict
+        Every parameter name of the layout (:func:`tetherdyn.averaged.equations.mean_layout`,
+        the closed-form ones and :func:`extra_parameter_names`) -> its ``heyoka.par`` entry.
+    n_high : int
+        Number of zonal terms beyond J2.
+    n_nodes : int
+        K.
+    n_phases : int
+        Perturber phase nodes.
+    perturber : bool
+        Include the tide beyond the quadrupole.
+
+    Returns
+    -------
+    dH : tuple
+        <dH/dt> expressions (km^2/s^2).
+    de : tuple
+        <de/dt> expressions (1/s).
+    """
     import heyoka as hy
 
     X = P
