@@ -63,19 +63,42 @@ class ParameterLayout:
 
     @functools.cached_property
     def index(self) -> dict[str, int]:
-        """name -> position in the parameter vector."""
+        """Position of every name in the parameter vector.
+
+        Returns
+        -------
+        dict[str, int]
+            name -> k (cached).
+        """
         return {k: i for i, k in enumerate(self.names)}
 
     @property
     def size(self) -> int:
+        """Number of parameters."""
         return len(self.names)
 
     def pars(self) -> dict[str, hy.expression]:
-        """name -> ``heyoka.par[k]`` expression."""
+        """The heyoka parameter of every name.
+
+        Returns
+        -------
+        dict[str, hy.expression]
+            name -> ``heyoka.par[k]``.
+        """
         return {k: hy.par[i] for i, k in enumerate(self.names)}
 
     def vector(self, values: dict[str, float]) -> np.ndarray:
         """Parameter vector from a name -> value mapping; missing names are 0.
+
+        Parameters
+        ----------
+        values : dict[str, float]
+            Values in the units of the model's constants (km, s, rad, km^3/s^2, ...).
+
+        Returns
+        -------
+        np.ndarray
+            The vector, in layout order.
 
         Raises
         ------
@@ -92,16 +115,44 @@ SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_O3")
 
 
 def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:
-    """Layout of the orbit-/perturber-averaged models: the closed-form constants, plus (``n_high``
-    not None: ``method="compiled"``) :func:`.compiled_quadrature.extra_parameter_names`, plus at
-    ``order = 2`` the constants of :func:`.second_order.second_order_constants`."""
+    """Layout of the orbit- and perturber-averaged models.
+
+    The closed-form constants, plus (``n_high`` not None: ``method="compiled"``)
+    :func:`.compiled_quadrature.extra_parameter_names`, plus at ``order = 2`` the constants of
+    :func:`.second_order.second_order_constants`.
+
+    Parameters
+    ----------
+    n_high : int | None
+        Zonal terms beyond J2 of the compiled quadrature; None: closed forms only.
+    order : int
+        Averaging order of the attitude, 1 or 2.
+
+    Returns
+    -------
+    ParameterLayout
+        The layout.
+    """
     extra = () if n_high is None else tuple(cq.extra_parameter_names(n_high))
     return ParameterLayout(MEAN_NAMES + extra + (SECOND_ORDER_NAMES if order == 2 else ()))
 
 
 def spin_layout(n_zonal: int) -> ParameterLayout:
-    """Layout of the spin-averaged model: mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber
-    (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit)."""
+    """Layout of the spin-averaged model.
+
+    mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber (mu_p, rho_p, n_p, phase, e1, e2 of
+    its circular orbit).
+
+    Parameters
+    ----------
+    n_zonal : int
+        Number of zonal coefficients J2..Jn.
+
+    Returns
+    -------
+    ParameterLayout
+        The layout.
+    """
     return ParameterLayout(
         (
             "mu",
@@ -125,18 +176,28 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
 
     Parameters
     ----------
-    kind : {"orbit-averaged", "perturber-averaged"}
-    free, frozen, perturber : bool
-        Attitude integrated; elements frozen; a perturber present.
+    kind : str
+        ``"orbit-averaged"`` or ``"perturber-averaged"``.
+    free : bool
+        Attitude integrated (False: h held).
+    frozen : bool
+        Elements frozen (the attitude alone evolves).
+    perturber : bool
+        A perturber present.
     quad : tuple or None
-        (number of J3..Jn, orbit nodes, perturber phases) of ``method="compiled"``.
-    order : {1, 2}
-        Order in n/Omega_perp of the attitude equation (:mod:`.second_order`).
+        (number of J3..Jn, orbit nodes, perturber phases) of ``method="compiled"``; None: the
+        closed forms alone.
+    order : int
+        Order in n/Omega_perp of the attitude equation, 1 or 2 (:mod:`.second_order`).
 
     Returns
     -------
-    V, rhs, event : list of heyoka variables, list of expressions, expression
-        y = (H [km^2/s], e, h, M [rad]); the event a (1 - |e|) - r_imp.
+    V : list
+        heyoka variables y = (H (km^2/s), e (-), h (-), M (rad)).
+    rhs : list
+        Their right-hand sides (per s).
+    event : heyoka.expression
+        a (1 - |e|) - r_imp (km), the impact of the periapsis.
     """
     V = hy.make_vars("Hx", "Hy", "Hz", "ex", "ey", "ez", "hx", "hy", "hz", "M")
     H, e, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
@@ -180,8 +241,27 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
 def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, order: int = 1):
     """Variables, right-hand sides and impact event of the spin-averaged model (heyoka).
 
-    y = (r [km], v [km/s], h); the event |r|^2 - r_imp^2. ``order = 2`` adds the
-    second-order spin-average attitude terms of :mod:`.second_order`.
+    Parameters
+    ----------
+    n_zonal : int
+        Number of zonal coefficients J2..Jn.
+    free : bool
+        Attitude integrated (False: h held).
+    frozen : bool
+        Orbit frozen (the attitude alone evolves).
+    perturber : bool
+        A perturber present.
+    order : int
+        1, or 2 for the second-order spin-average attitude terms of :mod:`.second_order`.
+
+    Returns
+    -------
+    V : list
+        heyoka variables y = (r (km), v (km/s), h (-)).
+    rhs : list
+        Their right-hand sides (per s).
+    event : heyoka.expression
+        |r|^2 - r_imp^2 (km^2).
     """
     V = hy.make_vars("x", "y", "z", "vx", "vy", "vz", "hx", "hy", "hz")
     r, v, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
@@ -266,20 +346,25 @@ def compiled_averaged_integrator(
     ----------
     kind : str
         Model name (:data:`tetherdyn.averaged.propagators.MODEL_CLASSES`).
-    free, frozen, perturber : bool
-        Attitude integrated; elements frozen; a perturber present.
+    free : bool
+        Attitude integrated.
+    frozen : bool
+        Elements frozen.
+    perturber : bool
+        A perturber present.
     n_zonal : int
         Number of zonal coefficients J2..Jn (spin-averaged model only; 0 otherwise).
     tol : float
-        heyoka tolerance.
+        heyoka tolerance (-).
     quad : tuple or None
         Compiled-quadrature structure (:func:`mean_equations`).
-    order : {1, 2}
-        Averaging order of the attitude.
+    order : int
+        Averaging order of the attitude, 1 or 2.
 
     Returns
     -------
     heyoka.taylor_adaptive
+        The integrator, state and parameters to be set by the caller.
     """
     quad = None if quad is None else tuple(int(x) for x in quad)
     return copy.deepcopy(
