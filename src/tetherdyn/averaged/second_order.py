@@ -83,7 +83,24 @@ def _add(*vs):
 
 
 def gravity_gradient_tensor(r_km, mu: float, d_hat=None, tid: float = 0.0) -> np.ndarray:
-    """N of eq. (S0) [1/s^2]: 3 mu r r^T / r^5 + 3 tid d d^T (NumPy, r (3,), d unit (3,))."""
+    """N of eq. (S0) [1/s^2]: 3 mu r r^T / r^5 + 3 tid d d^T (NumPy, r (3,), d unit (3,)).
+
+    Parameters
+    ----------
+    r_km : numpy.ndarray
+        CoM position (km), shape (3,).
+    mu : float
+        GM of the primary (km^3/s^2).
+    d_hat : numpy.ndarray or None
+        Unit direction of the perturber (-), shape (3,); None: no perturber.
+    tid : float
+        Perturber's tidal strength mu_p/rho_p^3 (1/s^2).
+
+    Returns
+    -------
+    np.ndarray
+        N (1/s^2), shape (3, 3).
+    """
     r = np.asarray(r_km, float)
     r2 = float(r @ r)
     N = 3.0 * mu * np.outer(r, r) / (r2 * r2 * np.sqrt(r2))
@@ -243,8 +260,12 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
 
     Parameters
     ----------
-    H, e, h : 3-tuples
-        Mean orbital angular momentum [km^2/s], eccentricity vector, unit spin axis.
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
     p : QuadParams
         Uses ``mu``, ``a`` [km] and ``omega`` (mean spin rate) [rad/s].
     sqrt : callable
@@ -277,7 +298,26 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
 
 def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """What ``averaging_order = 2`` adds to dh/dt of the orbit- and perturber-averaged models
-    [1/s]: eq. (O2) + eq. (O3)."""
+    [1/s]: eq. (O2) + eq. (O3).
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        The model's constants.
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The added dh/dt [1/s].
+    """
     return _add(
         orbit_second_order_attitude_rate(H, e, h, p, sqrt),
         orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt),
@@ -293,6 +333,24 @@ def second_order_potential(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     attitude equation -h x dPhi2/dh /(c_t Omega) is eq. (O2) (tested), and the Milankovitch
     equations of Phi2 (:func:`second_order_orbit_rates`) are the reaction of the spin axis's
     short-period motion on the orbit. Odd in g: it depends on the sense of the spin.
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        Uses ``mu``, ``a`` [km], ``c_t`` [km^2] and ``omega`` [rad/s].
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    float or expression
+        Phi2 [km^2/s^2].
     """
     e2, eta2, _, _, _, g, _, A, B, _, _, cb = _orbit_frame(H, e, h, sqrt)
     n2 = p.mu / (p.a * p.a * p.a)
@@ -306,6 +364,26 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
 
     dH/dt = -(H x dPhi2/dH + e x dPhi2/de),  de/dt = -(H x dPhi2/de)/(mu a) - e x dPhi2/dH,
     with the gradients of the extension written in :func:`second_order_potential` (a fixed).
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        Uses ``mu``, ``a`` [km], ``c_t`` [km^2] and ``omega`` [rad/s].
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    dH : 3-tuple
+        dH/dt [km^2/s^2].
+    de : 3-tuple
+        de/dt [1/s].
     """
     e2, eta2, _eta, Hn, k, g, _q, A, B, F, op, cb = _orbit_frame(H, e, h, sqrt)
     n2 = p.mu / (p.a * p.a * p.a)
@@ -332,7 +410,18 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
 
 def second_order_constants(p: QuadParams) -> tuple:
     """(3 n^3/(64 Omega^2), 3 c_t n^3/(64 Omega), 9 mu^2/(16 Omega^3 a^6)) of eqs. (O2), (P2), (O3)
-    (numbers, or heyoka parameters precomputed per run: the templates then skip these products)."""
+    (numbers, or heyoka parameters precomputed per run: the templates then skip these products).
+
+    Parameters
+    ----------
+    p : QuadParams
+        Uses ``mu``, ``a`` [km], ``c_t`` [km^2] and ``omega`` [rad/s].
+
+    Returns
+    -------
+    tuple
+        (k_O2 [1/s], k_P2 [km^2/s^2], k_O3 [1/s]), the three products above.
+    """
     n2 = p.mu / (p.a * p.a * p.a)
     n3 = n2 * np.sqrt(n2)
     a3 = p.a * p.a * p.a
@@ -360,6 +449,32 @@ def mean_second_order_rates(
     and :func:`orbit_averaged_spin_second_order_rate`, with (O2) written as
     -h x dPhi2/dh/(c_t Omega) so that the three share their subexpressions (half the operations
     in the compiled templates).
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        The model's constants.
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+    orbit : bool
+        Include the Milankovitch rates of eq. (P2) (False: zero dH, de).
+    consts : tuple or None
+        :func:`second_order_constants` precomputed (heyoka parameters); None: computed here.
+
+    Returns
+    -------
+    dH : 3-tuple
+        dH/dt [km^2/s^2].
+    de : 3-tuple
+        de/dt [1/s].
+    dh : 3-tuple
+        dh/dt [1/s].
     """
     e2, eta2, eta, Hn, k, g, q, A, B, F, op, cb = _orbit_frame(H, e, h, sqrt)
     kO2, kP2, kO3 = second_order_constants(p) if consts is None else consts
