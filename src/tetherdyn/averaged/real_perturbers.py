@@ -56,10 +56,15 @@ class RealPerturbers:
 
     Parameters
     ----------
-    epoch : ISO 8601 TDB epoch of t = 0.
-    bodies : subset of ``("earth", "sun")``.
-    source : ``"elements"`` (the fitted orbits) or ``"de421"`` (DE421 positions, doubly
-        averaged model only; the triply averaged model always uses the fitted orbits).
+    epoch : str
+        ISO 8601 TDB epoch of t = 0.
+    bodies : tuple[str, ...]
+        Subset of ``("earth", "sun")``.
+    source : str
+        ``"elements"`` (the fitted orbits) or ``"de421"`` (DE421 positions, doubly averaged
+        model only; the triply averaged model always uses the fitted orbits).
+    orbits : dict[str, PerturberOrbit]
+        Fitted orbits by body (missing ones are fitted, :func:`fit_perturber_orbit`).
     """
 
     epoch: str
@@ -77,7 +82,13 @@ class RealPerturbers:
                 self.orbits[b] = fit_perturber_orbit(b, self.epoch)
 
     def prepare(self, t_end_s: float) -> None:
-        """Build the DE421 splines over [0, t_end_s] (+ 1 day margin)."""
+        """Build the DE421 splines over [0, t_end_s] (+ 1 day margin).
+
+        Parameters
+        ----------
+        t_end_s : float
+            End of the run (s from the epoch).
+        """
         if self.source != "de421" or not self.bodies:
             return
         from ..ephemeris import EphemerisPerturber
@@ -90,24 +101,51 @@ class RealPerturbers:
                 self._splines[b] = CubicSpline(t, pert.body_position_km(b, t))
 
     def position_km(self, body: str, t_s: float) -> np.ndarray:
+        """Position of ``body`` at ``t_s``: the DE421 spline or the fitted orbit (per ``source``).
+
+        Parameters
+        ----------
+        body : str
+            ``"earth"`` or ``"sun"``.
+        t_s : float
+            Time since the epoch (s).
+
+        Returns
+        -------
+        np.ndarray
+            Position from the Moon, mean-equator frame (km), shape (3,).
+        """
         if self.source == "de421":
             return self._splines[body](t_s)
         return self.orbits[body].position_km(t_s)
 
 
 class RealAveragedModel:
-    """Mean (H, e) rates and propagation under the zonal field, the held tether and the
-    real perturbers (module docstring).
+    """Mean (H, e) rates and propagation under the zonal field, the held tether and the real
+    perturbers.
+
+    See the module docstring.
 
     Parameters
     ----------
-    primary : the primary (its ``zonal`` J2..Jn, radius, GM).
-    c_t_km2 : the tether's I/M = sigma L^2 [km^2] (0 for a point mass).
-    perturbers : :class:`RealPerturbers`.
-    kind : ``"orbit-averaged"`` (doubly) or ``"perturber-averaged"`` (triply averaged).
-    a_km : mean semi-major axis (sets the quadrature's node count) [km].
-    e_max : largest eccentricity the quadrature must serve (default: the impact eccentricity
-        1 - R/a); the node count is the engine's rule at 1e-16 for it, +25 %.
+    primary : Primary
+        The primary (its ``zonal`` J2..Jn, radius, GM).
+    c_t_km2 : float
+        The tether's I/M = sigma L^2 (km^2), 0 for a point mass.
+    perturbers : RealPerturbers
+        The Earth and/or the Sun.
+    kind : str
+        ``"orbit-averaged"`` (doubly) or ``"perturber-averaged"`` (triply averaged).
+    a_km : float
+        Mean semi-major axis (km), for the quadrature's node count.
+    e_max : float | None
+        Largest eccentricity the quadrature must serve (-); None: the impact eccentricity
+        1 - R/a. The node count is the engine's rule at 1e-16 for it, +25 %.
+
+    Raises
+    ------
+    InputError
+        For an unknown ``kind``.
     """
 
     def __init__(
@@ -162,7 +200,24 @@ class RealAveragedModel:
         return np.sum(w * dH, axis=0), np.sum(w * de, axis=0)
 
     def rates(self, t_s: float, H: np.ndarray, e: np.ndarray):
-        """(dH/dt, de/dt) of the mean state at t_s."""
+        """Rates of the mean state at ``t_s``.
+
+        Parameters
+        ----------
+        t_s : float
+            Time since the epoch (s).
+        H : np.ndarray
+            Mean specific angular momentum (km^2/s), shape (3,).
+        e : np.ndarray
+            Mean eccentricity vector (-), shape (3,).
+
+        Returns
+        -------
+        dH : np.ndarray
+            dH/dt (km^2/s^2).
+        de : np.ndarray
+            de/dt (1/s).
+        """
         mu = self.mu
         Hn = np.linalg.norm(H)
         a = Hn**2 / (mu * (1 - float(e @ e)))
@@ -197,9 +252,34 @@ class RealAveragedModel:
     ) -> dict[str, np.ndarray]:
         """Mean elements on ``t_grid_s`` from mean elements at t = 0.
 
-        Returns t_s, e, i, raan, argp [rad] (argp unwrapped), ``impact`` (True if the
-        periapsis reached the surface: the arrays then stop there) and ``t_impact_s`` (inf
-        without impact).
+        Parameters
+        ----------
+        a_km : float
+            Mean semi-major axis (km), constant.
+        e : float
+            Mean eccentricity (-).
+        i_rad : float
+            Mean inclination (rad).
+        raan_rad : float
+            Mean node (rad).
+        argp_rad : float
+            Mean argument of periapsis (rad).
+        t_grid_s : array_like
+            Output times (s), increasing from 0.
+        rtol : float
+            Tolerance of SciPy's DOP853 (-).
+
+        Returns
+        -------
+        dict[str, np.ndarray]
+            ``t_s`` (s), ``e`` (-), ``i``, ``raan``, ``argp`` (rad, argp unwrapped), ``impact``
+            (True if the periapsis reached the surface: the arrays then stop there) and
+            ``t_impact_s`` (s, inf without impact).
+
+        Raises
+        ------
+        InputError
+            For a grid that is not increasing from 0.
         """
         from ..elements import kepler_to_cartesian
 
