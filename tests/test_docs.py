@@ -198,7 +198,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: by the rule above until they leave this list (only a docstring is required there). Shrink it,
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
-    "averaged/propagators.py",
     "cli/frozen_cmd.py",
     "frozen/design.py",
     "frozen/families.py",

@@ -78,14 +78,41 @@ mean_to_cartesian = cartesian_from_milankovitch
 
 # ----------------------------------------------------------------------------- helpers
 def impact_radius_km(system: System, tether: Tether | None) -> float:
-    """R + the largest end offset from the CoM (L/2 for equal end masses) [km]."""
+    """Impact radius of the averaged models: R + the largest end offset from the CoM.
+
+    Parameters
+    ----------
+    system : System
+        The primary (its radius).
+    tether : Tether | None
+        The tether (L/2 for equal end masses); None: a point mass.
+
+    Returns
+    -------
+    float
+        Radius (km).
+    """
     s = 0.0 if tether is None else max(abs(x) for x in tether.end_offsets_km)
     return system.primary.radius_km + s
 
 
 def mean_state_from_initial(state0: InitialState, mu: float) -> np.ndarray:
-    """y = (H, e, h, M) of a (mean) Cartesian initial state
-    (:func:`tetherdyn.elements.milankovitch_mean_anomaly`; h = k when the state has no rod)."""
+    """State vector y = (H, e, h, M) of a (mean) Cartesian initial state.
+
+    Through :func:`tetherdyn.elements.milankovitch_mean_anomaly`; h = k when the state has no rod.
+
+    Parameters
+    ----------
+    state0 : InitialState
+        Mean state (r in km, v in km/s, optional rod).
+    mu : float
+        GM of the primary (km^3/s^2).
+
+    Returns
+    -------
+    np.ndarray
+        (H (km^2/s), e (-), h (-), M (rad)), shape (10,).
+    """
     H, ev, M = milankovitch_mean_anomaly(state0.r_km, state0.v_km_s, mu)
     h = state0.h if state0.h is not None else H / np.linalg.norm(H)
     return np.concatenate([H, ev, h, [M]])
@@ -476,7 +503,17 @@ class SpinAveragedPropagator(_AveragedBase):
         return len(self.system.primary.zonal)
 
     def initial_vector(self, state0: InitialState) -> np.ndarray:
-        """y0 = (r, v, h) (no side effect).
+        """Initial vector y0 = (r, v, h) of ``state0`` (no side effect).
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Mean state (r in km, v in km/s, u and w).
+
+        Returns
+        -------
+        np.ndarray
+            y0 (km, km/s, -), shape (9,).
 
         Raises
         ------
@@ -489,13 +526,37 @@ class SpinAveragedPropagator(_AveragedBase):
         return np.concatenate([r, state0.v_km_s, state0.h])
 
     def plan_vector(self, y0, omega_rad_s: float | None = None) -> RunPlan:
-        """:class:`RunPlan` of the initial vector y0 = (r, v, h)."""
+        """:class:`RunPlan` of the initial vector y0 = (r, v, h).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            Initial vector (km, km/s, -).
+        omega_rad_s : float | None
+            Spin rate of the attitude equation (rad/s); None: the tether's.
+
+        Returns
+        -------
+        RunPlan
+            The immutable plan of the run.
+        """
         om = self.tether.spin_rate_rad_s if omega_rad_s is None else float(omega_rad_s)
         y0 = np.asarray(y0, float)
         return RunPlan(y0, self.parameters(om), None, None, om)
 
     def parameters(self, omega_rad_s: float) -> np.ndarray:
-        """Runtime parameter vector (layout :func:`.equations.spin_layout`)."""
+        """Runtime parameter vector (layout :func:`.equations.spin_layout`).
+
+        Parameters
+        ----------
+        omega_rad_s : float
+            Spin rate of the attitude equation (rad/s).
+
+        Returns
+        -------
+        np.ndarray
+            The values (km, km^3/s^2, rad/s, ...; unit vectors for a missing perturber).
+        """
         pr, pt, tt = self.system.primary, self.system.perturber, self.tether
         lay = spin_layout(len(pr.zonal))
         vals = {
@@ -523,10 +584,39 @@ class SpinAveragedPropagator(_AveragedBase):
         return lay.vector(vals)
 
     def impact_function(self, y, run: RunPlan) -> float:
+        """Impact event function |r|^2 - r_imp^2 of the NumPy path.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            State (r, v, h).
+        run : RunPlan
+            The run's plan (unused here: the event needs r_imp only).
+
+        Returns
+        -------
+        float
+            The event function (km^2), negative below the impact radius.
+        """
         return float(np.dot(y[0:3], y[0:3]) - self.r_imp**2)
 
     def rhs(self, t, y, run: RunPlan):
-        """dy/dt of y = (r, v, h) in NumPy (the engine's :class:`SpinAveragedModel`)."""
+        """dy/dt of y = (r, v, h) in NumPy (the engine's :class:`SpinAveragedModel`).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        y : numpy.ndarray
+            State (r (km), v (km/s), h (-)).
+        run : RunPlan
+            The run's plan (spin rate, parameters).
+
+        Returns
+        -------
+        np.ndarray
+            (v (km/s), a (km/s^2), dh/dt (1/s)), shape (9,).
+        """
         r, v, h = y[0:3], y[3:6], y[6:9]
         pt = self.system.perturber
         rho = None if pt is None else pt.position_km(t)
@@ -589,9 +679,33 @@ def make_averaged_propagator(
 ):
     """Propagator object for ``model`` (one of :data:`MODEL_CLASSES`).
 
-    Extra keywords: ``frozen_elements``, ``method``, ``engine``, ``averaging_order`` (1: the
-    paper's first-order model; 2: the attitude to second order in n/Omega_perp,
-    :mod:`.second_order`).
+    The one definition of the public door ``tetherdyn.make_averaged_propagator`` (also reached as
+    ``tetherdyn.averaged.make_averaged_propagator``); :func:`tetherdyn.models.make_propagator`
+    builds the same classes from the registry.
+
+    Parameters
+    ----------
+    model : str
+        ``"spin-averaged"``, ``"orbit-averaged"`` or ``"perturber-averaged"``.
+    system : System
+        Primary (zonal field) and circular perturber (or None).
+    tether : Tether
+        The tether (a point mass needs the vanishing rod of
+        :func:`tetherdyn.runner.with_point_mass_rod`).
+    rtol : float
+        Integrator tolerance (-), in :data:`tetherdyn.options.RTOL_RANGE`.
+    attitude : str
+        ``"free"`` (spin axis integrated) or ``"fixed"`` (held).
+    **kw
+        ``frozen_elements`` (bool), ``method`` (``"auto"``, ``"closed"``, ``"compiled"``,
+        ``"engine"``), ``engine`` (an :class:`AveragingEngine`), ``averaging_order`` (1: the
+        paper's first-order model; 2: the attitude to second order in n/Omega_perp,
+        :mod:`.second_order`).
+
+    Returns
+    -------
+    SpinAveragedPropagator, OrbitAveragedPropagator or PerturberAveragedPropagator
+        The propagator (``propagate(state0, t_grid)`` with a mean ``state0``).
 
     Raises
     ------
