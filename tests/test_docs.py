@@ -209,7 +209,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/loci.py",
     "frozen/nominal_real.py",
     "frozen/orbit_plane.py",
-    "frozen/periodic.py",
     "frozen/second_order.py",
     "frozen/secular.py",
     "frozen/stability.py",

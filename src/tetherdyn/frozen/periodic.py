@@ -89,7 +89,25 @@ def _wrap(x):
 
 
 def truncate_zonal(system: System, zonal_degree: int | None) -> System:
-    """``system`` with its zonal field cut at ``zonal_degree`` (None: unchanged; 2: J2 alone)."""
+    """``system`` with its zonal field cut at ``zonal_degree``.
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    zonal_degree : int | None
+        Highest zonal degree kept (2: J2 alone); None: unchanged.
+
+    Returns
+    -------
+    System
+        The truncated system.
+
+    Raises
+    ------
+    InputError
+        For a degree that is not an integer >= 2.
+    """
     if zonal_degree is None:
         return system
     if int(zonal_degree) != zonal_degree or zonal_degree < 2:
@@ -105,8 +123,34 @@ def make_tether(
     cable_mass_kg: float = 0.0,
     spin_period_s: float = 600.0,
 ) -> Tether:
-    """The tether of a frozen design; L = 0 (a point mass) gives a rod of
-    :data:`POINT_MASS_LENGTH_KM`, whose loads (sigma L^2 ~ 1e-19 km^2) vanish to round-off."""
+    """The tether of a frozen design.
+
+    L = 0 (a point mass) gives a rod of :data:`POINT_MASS_LENGTH_KM`, whose loads
+    (sigma L^2 ~ 1e-19 km^2) vanish to round-off.
+
+    Parameters
+    ----------
+    length_km : float
+        Cable length L (km), >= 0.
+    mass1_kg : float
+        End mass m1 (kg).
+    mass2_kg : float
+        End mass m2 (kg).
+    cable_mass_kg : float
+        Cable mass (kg).
+    spin_period_s : float
+        Spin period (s).
+
+    Returns
+    -------
+    Tether
+        The tether.
+
+    Raises
+    ------
+    InputError
+        For a negative length (and the tether's own checks).
+    """
     if not (math.isfinite(length_km) and length_km >= 0):
         raise InputError(f"the tether length must be >= 0 km, got {length_km!r}")
     return Tether.from_period(
@@ -168,6 +212,13 @@ class PeriodicFrozenOrbit:
         return self.period_s * _TWO_PI / math.acos(self.stability_index) / 86400.0
 
     def to_dict(self) -> dict:
+        """Plain-data form (JSON-ready): the fields, complex numbers as [re, im] pairs.
+
+        Returns
+        -------
+        dict
+            Every field plus ``floquet_moduli``, ``libration_period_days`` (days) and ``stable``.
+        """
         d = dataclasses.asdict(self)
         d["floquet_multipliers"] = [
             [float(complex(z).real), float(complex(z).imag)] for z in self.floquet_multipliers
@@ -186,19 +237,26 @@ class DoublyAveragedFlow:
 
     Parameters
     ----------
-    system : primary + a circular perturber whose orbit normal is the primary's z axis.
-    tether : the tether (its length sets sigma L^2); see :func:`make_tether` for L = 0.
-    a_km : mean semi-major axis [km].
-    attitude : ``"held"`` (h = z held: the reduced flow is autonomous) or ``"orbit-plane"``
-        (h free, started along the orbit normal k; h then follows k adiabatically and (P1) is
-        autonomous up to h's small lag behind k, which ``i_closure_deg`` measures).
-    rtol : integrator tolerance of the averaged propagator.
-    method : the averaged propagator's method (``"auto"``: closed forms for J2, compiled
-        quadrature for higher zonal degrees).
+    system : System
+        Primary + a circular perturber whose orbit normal is the primary's z axis.
+    tether : Tether
+        The tether (its length sets sigma L^2); see :func:`make_tether` for L = 0.
+    a_km : float
+        Mean semi-major axis (km).
+    attitude : str
+        ``"held"`` (h = z held: the reduced flow is autonomous) or ``"orbit-plane"`` (h free,
+        started along the orbit normal k; h then follows k adiabatically and (P1) is autonomous up
+        to h's small lag behind k, which ``i_closure_deg`` measures).
+    rtol : float
+        Integrator tolerance of the averaged propagator (-).
+    method : str
+        The averaged propagator's method (``"auto"``: closed forms for J2, compiled quadrature
+        for higher zonal degrees).
 
     Raises
     ------
-    InputError : no perturber, an inclined perturber, or an unknown attitude.
+    InputError
+        No perturber, an inclined perturber, an unknown attitude, or a <= R.
     """
 
     def __init__(
@@ -242,11 +300,38 @@ class DoublyAveragedFlow:
         )
 
     def perturber_longitude(self, t_s):
-        """lambda_p(t) [rad] in the primary's equator."""
+        """Longitude lambda_p(t) of the perturber in the primary's equator.
+
+        Parameters
+        ----------
+        t_s : float or numpy.ndarray
+            Time (s).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            lambda_p (rad).
+        """
         return self.lambda0 + self.sense * self.n_p * np.asarray(t_s, float)
 
     def state(self, x):
-        """Mean :class:`~tetherdyn.propagator.InitialState` of x = (e, i, omega, theta) at t = 0."""
+        """Mean :class:`~tetherdyn.propagator.InitialState` of x = (e, i, omega, theta) at t = 0.
+
+        Parameters
+        ----------
+        x : Sequence[float]
+            Reduced state: e (-), i (rad), omega (rad), theta = node - perturber longitude (rad).
+
+        Returns
+        -------
+        InitialState
+            The mean state (with the tether's rod).
+
+        Raises
+        ------
+        InputError
+            For a reduced state outside the physical range (e, i).
+        """
         e, i, w, th = (float(v) for v in x)
         raan = th + self.lambda0
         if not (0.0 <= e < 1.0) or not (0.0 < i < math.pi):
@@ -276,8 +361,28 @@ class DoublyAveragedFlow:
         )
 
     def run(self, x0, T_s: float, n: int = 64) -> dict[str, np.ndarray]:
-        """Propagate from x0 over [0, T_s] on n + 1 uniform samples; returns t, e, i, argp, raan,
-        theta (unwrapped) and the trajectory. Raises InputError on impact."""
+        """Propagate from x0 over [0, T_s] on n + 1 uniform samples.
+
+        Parameters
+        ----------
+        x0 : Sequence[float]
+            Reduced state (e, i (rad), omega (rad), theta (rad)).
+        T_s : float
+            Span (s).
+        n : int
+            Samples (intervals).
+
+        Returns
+        -------
+        dict[str, np.ndarray]
+            ``t`` (s), ``e`` (-), ``i``, ``argp``, ``raan``, ``theta`` (rad, unwrapped) and the
+            trajectory.
+
+        Raises
+        ------
+        InputError
+            On impact within the span.
+        """
         grid = np.linspace(0.0, float(T_s), int(n) + 1)
         tr = self.prop.propagate(self.state(x0), grid)
         if tr.termination != "end" or len(tr.t_s) != len(grid):
@@ -296,14 +401,42 @@ class DoublyAveragedFlow:
         }
 
     def end_state(self, x0, T_s: float) -> np.ndarray:
-        """x(T) in the reduced variables (theta unwrapped continuously from x0)."""
+        """Reduced state x(T), theta unwrapped continuously from x0.
+
+        Parameters
+        ----------
+        x0 : Sequence[float]
+            Reduced state at t = 0.
+        T_s : float
+            Span (s).
+
+        Returns
+        -------
+        np.ndarray
+            (e, i, omega, theta) at T (-, rad).
+        """
         r = self.run(x0, T_s, n=8)
         return np.array(
             [r["e"][-1], r["i"][-1], r["argp"][-1] + (x0[2] - r["argp"][0]), r["theta"][-1]]
         )
 
     def monodromy(self, x0, T_s: float, step: float = 1e-6) -> np.ndarray:
-        """dx(T)/dx(0) of (P1) by central differences (4 x 4)."""
+        """dx(T)/dx(0) of (P1) by central differences.
+
+        Parameters
+        ----------
+        x0 : Sequence[float]
+            Reduced state at t = 0.
+        T_s : float
+            Period (s).
+        step : float
+            Difference step (-, rad).
+
+        Returns
+        -------
+        np.ndarray
+            Monodromy matrix (-), shape (4, 4).
+        """
         M = np.zeros((4, 4))
         for j in range(4):
             d = np.zeros(4)
@@ -315,12 +448,28 @@ class DoublyAveragedFlow:
 
 
 def floquet_from_trace(M: np.ndarray) -> tuple[tuple, float]:
-    """Floquet multipliers (1, 1, lambda, 1/lambda) and stability index s = (tr M - 2)/2 of a
-    4 x 4 monodromy matrix of a periodic orbit of an autonomous 2-degree-of-freedom Hamiltonian
-    system: two multipliers are 1 (flow direction, integral), the others satisfy
-    lambda + 1/lambda = tr M - 2, so lambda = s +- sqrt(s^2 - 1): on the unit circle for |s| < 1
-    (elliptic, stable), real for |s| > 1. The trace is far less sensitive to the finite-difference
-    error of M than its eigenvalues, which split a near-degenerate cluster at 1 by ~sqrt(error)."""
+    """Floquet multipliers and stability index of a periodic orbit from its monodromy matrix's
+    trace.
+
+    For a 4 x 4 monodromy matrix of a periodic orbit of an autonomous 2-degree-of-freedom
+    Hamiltonian system two multipliers are 1 (flow direction, integral) and the others satisfy
+    lambda + 1/lambda = tr M - 2, so lambda = s +- sqrt(s^2 - 1) with s = (tr M - 2)/2: on the
+    unit circle for |s| < 1 (elliptic, stable), real for |s| > 1. The trace is far less sensitive
+    to the finite-difference error of M than its eigenvalues, which split a near-degenerate
+    cluster at 1 by ~sqrt(error).
+
+    Parameters
+    ----------
+    M : np.ndarray
+        Monodromy matrix (-), shape (4, 4).
+
+    Returns
+    -------
+    multipliers : tuple
+        (1, 1, lambda, 1/lambda), complex.
+    stability_index : float
+        s (-).
+    """
     s = 0.5 * (float(np.trace(M)) - 2.0)
     r = complex(s * s - 1.0) ** 0.5
     return (1.0 + 0j, 1.0 + 0j, s + r, s - r), s
@@ -336,9 +485,40 @@ def first_order_guess(
     root: int = 0,
     attitude: str = "held",
 ) -> float:
-    """Inclination [rad] of the triply averaged (first-order) solution with J2: (F0)/(F90) of
-    :mod:`.families` for the held spin axis, (K0)/(K90) of :mod:`.orbit_plane` for h = k;
-    raises InputError when there is none."""
+    """Inclination of the triply averaged (first-order) solution with J2.
+
+    (F0)/(F90) of :mod:`.families` for the held spin axis, (K0)/(K90) of :mod:`.orbit_plane` for
+    h = k.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    system : System
+        Primary (its J2) and perturber.
+    tether : Tether
+        The tether.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    length_km : float
+        Cable length L (km).
+    root : int
+        0: the prograde root, 1: the retrograde one.
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+
+    Returns
+    -------
+    float
+        Inclination (rad).
+
+    Raises
+    ------
+    InputError
+        When there is no first-order solution.
+    """
     model = SecularModel.from_system(system, tether=tether)
     if attitude == "orbit-plane":
         from .orbit_plane import inclinations_orbit_plane
@@ -436,26 +616,52 @@ def refine_frozen(
 
     Parameters
     ----------
-    system, tether : the primary (any zonal degree), its circular equatorial perturber, the tether.
-    a_km : mean semi-major axis [km]; e : design mean eccentricity (0 < e < 1).
-    argp_deg : 0, 90, 180 or 270 [deg] (family and branch).
-    attitude : ``"held"`` (h = z) or ``"orbit-plane"`` (h along the orbit normal at the start,
-        free attitude; see :mod:`.orbit_plane` and the module docstring).
-    length_km : L [km] (default: the tether's length; 0 for a point mass).
-    root : 0 the prograde first-order root, 1 the retrograde one.
-    guess : (e0, i0 [rad], w0 [rad], T [s]) to start Newton from (continuation); default: the
+    system : System
+        The primary (any zonal degree) and its circular equatorial perturber.
+    tether : Tether
+        The tether.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Design mean eccentricity (-), 0 < e < 1.
+    argp_deg : float
+        0, 90, 180 or 270 (deg): family and branch.
+    attitude : str
+        ``"held"`` (h = z) or ``"orbit-plane"`` (h along the orbit normal at the start, free
+        attitude; see :mod:`.orbit_plane` and the module docstring).
+    length_km : float | None
+        L (km); None: the tether's length (0 for a point mass).
+    root : int
+        0 the prograde first-order root, 1 the retrograde one.
+    guess : tuple | None
+        (e0, i0 (rad), w0 (rad), T (s)) to start Newton from (continuation); None: the
         first-order solution.
-    n_samples : samples per period for the means (spectrally accurate).
-    homotopy_steps : when Newton fails from the first-order guess, continue the orbit from a
-        perturber weakened to 1/(steps+1), 2/(steps+1), ... of its mass (0: no fallback).
+    n_samples : int
+        Samples per period for the means (spectrally accurate).
+    rtol : float
+        Tolerance of the averaged propagator (-).
+    tol : float
+        Newton tolerance on the periodicity conditions (-).
+    max_iter : int
+        Newton iterations.
+    monodromy : bool
+        Compute the monodromy matrix and the Floquet multipliers.
+    method : str
+        The averaged propagator's method (``"auto"``, ``"closed"``, ``"compiled"``).
+    homotopy_steps : int
+        When Newton fails from the first-order guess, continue the orbit from a perturber
+        weakened to 1/(steps+1), 2/(steps+1), ... of its mass (0: no fallback).
 
     Returns
     -------
     PeriodicFrozenOrbit
+        The periodic orbit: mean e, i (deg), omega (deg), period (s), Floquet data.
 
     Raises
     ------
-    InputError : no first-order solution, or the correction does not converge (no frozen orbit).
+    InputError
+        No first-order solution, an eccentricity outside (0, 1), or a correction that does not
+        converge (no frozen orbit).
     """
     fam = family_for_argp(argp_deg)
     if not (math.isfinite(e) and 0.0 < e < 1.0):
@@ -573,14 +779,48 @@ def refine_frozen_at_inclination(
     max_iter: int = 12,
     monodromy: bool = True,
 ) -> PeriodicFrozenOrbit:
-    """The periodic frozen orbit (held attitude) whose mean i over one period is ``i_deg``: the
-    same correction as :func:`refine_frozen` with <i>_T = i_design as the last condition and e
-    the unknown (the family continued in i). First guess: the first-order e root ``root``
+    """The periodic frozen orbit (held attitude) whose mean i over one period is ``i_deg``.
+
+    The same correction as :func:`refine_frozen` with <i>_T = i_design as the last condition and
+    e the unknown (the family continued in i). First guess: the first-order e root ``root``
     (0: the lower one) of :func:`tetherdyn.frozen.families.solve` at (a, i, L).
+
+    Parameters
+    ----------
+    system : System
+        The primary and its circular equatorial perturber.
+    tether : Tether
+        The tether.
+    a_km : float
+        Mean semi-major axis (km).
+    i_deg : float
+        Design mean inclination (deg).
+    argp_deg : float
+        0, 90, 180 or 270 (deg).
+    root : int
+        Which first-order e root starts the correction (0: the lower one).
+    guess : tuple | None
+        (e0, i0 (rad), w0 (rad), T (s)) to start Newton from; None: the first-order root.
+    n_samples : int
+        Samples per period for the means.
+    rtol : float
+        Tolerance of the averaged propagator (-).
+    tol : float
+        Newton tolerance (-).
+    max_iter : int
+        Newton iterations.
+    monodromy : bool
+        Compute the Floquet multipliers.
+
+    Returns
+    -------
+    PeriodicFrozenOrbit
+        The periodic orbit.
 
     Raises
     ------
-    InputError : no first-order root, or the correction fails.
+    InputError
+        No first-order root, or the correction fails.
     """
     fam = family_for_argp(argp_deg)
     L = tether.length_km if tether.length_km > POINT_MASS_LENGTH_KM else 0.0
@@ -621,11 +861,47 @@ def continue_family(
     """Natural-parameter continuation of a periodic frozen orbit.
 
     ``parameter = "e"``: along ``e_values`` at fixed a, L. ``parameter = "i_deg"``: along
-    ``values`` (mean inclinations [deg]) at fixed a, L, e the unknown
+    ``values`` (mean inclinations in deg) at fixed a, L, e the unknown
     (:func:`refine_frozen_at_inclination`; held attitude). ``parameter = "a_km"`` or
     ``"length_km"``: along ``values`` at fixed mean e = ``e_values`` (a number). Each point
-    starts Newton from the previous periodic orbit; the branch stops where the correction
-    fails (the list then ends early).
+    starts Newton from the previous periodic orbit; the branch stops where the correction fails
+    (the list then ends early).
+
+    Parameters
+    ----------
+    system : System
+        The primary and its circular equatorial perturber.
+    tether : Tether
+        The tether.
+    a_km : float
+        Mean semi-major axis (km).
+    e_values : array_like or float
+        Mean eccentricities (-) of the ``"e"`` continuation, or the fixed e of the ``"a_km"`` /
+        ``"length_km"`` ones.
+    argp_deg : float
+        0, 90, 180 or 270 (deg).
+    parameter : str
+        ``"e"``, ``"i_deg"``, ``"a_km"`` or ``"length_km"``.
+    values : array_like or None
+        The continued values (deg, km) for the other parameters.
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+    root : int
+        First-order root of the first point.
+    monodromy : bool
+        Compute the Floquet multipliers at each point.
+    **kw
+        Further keywords of :func:`refine_frozen`.
+
+    Returns
+    -------
+    list[PeriodicFrozenOrbit]
+        The branch, in the order of the values.
+
+    Raises
+    ------
+    InputError
+        An unknown parameter, or ``"a_km"`` / ``"length_km"`` without values.
     """
     out: list[PeriodicFrozenOrbit] = []
     guess = None
