@@ -200,7 +200,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 NUMPYDOC_NOT_YET = {
     "cli/frozen_cmd.py",
     "frozen/design.py",
-    "frozen/families.py",
     "frozen/fig7.py",
     "frozen/finder.py",
     "frozen/flyable.py",

@@ -85,7 +85,23 @@ UNKNOWNS = {"a_km": 1, "e": 2, "i_rad": 2, "length_km": 1}
 
 
 def family_for_argp(argp_deg: float) -> str:
-    """Family name for an argument of periapsis of 0, 90, 180 or 270 deg."""
+    """Family name for an argument of periapsis of 0, 90, 180 or 270 deg.
+
+    Parameters
+    ----------
+    argp_deg : float
+        omega (deg).
+
+    Returns
+    -------
+    str
+        ``"omega0"`` (0, 180) or ``"omega90"`` (90, 270).
+
+    Raises
+    ------
+    InputError
+        For any other angle.
+    """
     try:
         k = float(argp_deg)
     except (TypeError, ValueError):
@@ -101,7 +117,23 @@ def family_for_argp(argp_deg: float) -> str:
 
 
 def family_argp_rad(family: str) -> float:
-    """Argument of periapsis [rad] of a family name (``omega0``: 0, ``omega90``: pi/2)."""
+    """Argument of periapsis of a family name (``omega0``: 0, ``omega90``: pi/2).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+
+    Returns
+    -------
+    float
+        omega (rad).
+
+    Raises
+    ------
+    InputError
+        For an unknown family.
+    """
     if family not in FAMILIES:
         raise InputError(f"unknown family {family!r}; choose one of {sorted(FAMILIES)}")
     return FAMILIES[family]
@@ -113,12 +145,21 @@ class SecularModel:
 
     Attributes
     ----------
-    mu_km3_s2, radius_km, j2 : primary's mu [km^3/s^2], radius R [km], J2.
-    sigma : tether inertia ratio I/(M L^2) (1/4: equal end masses, massless cable).
-    perturber_mu_km3_s2, perturber_distance_km : mu_p [km^3/s^2] and rho_p [km]
-        (mu_p = 0: no perturber).
-    j3 : J3, used only by the non-singular secular rates (:mod:`.secular`),
-        never by the families (F0)/(F90), which are the paper's J2 model.
+    mu_km3_s2 : float
+        Primary's mu (km^3/s^2).
+    radius_km : float
+        Primary's radius R (km).
+    j2 : float
+        J2 (-).
+    sigma : float
+        Tether inertia ratio I/(M L^2) (-) (1/4: equal end masses, massless cable).
+    perturber_mu_km3_s2 : float
+        mu_p (km^3/s^2); 0: no perturber.
+    perturber_distance_km : float
+        rho_p (km).
+    j3 : float
+        J3 (-), used only by the non-singular secular rates (:mod:`.secular`), never by the
+        families (F0)/(F90), which are the paper's J2 model.
     """
 
     mu_km3_s2: float
@@ -148,9 +189,24 @@ class SecularModel:
         sigma: float | None = None,
         include_j3: bool = False,
     ) -> SecularModel:
-        """Model from a :class:`~tetherdyn.bodies.System`; sigma from ``tether`` (its
-        mass distribution; the length is a separate argument everywhere) or given,
-        default 1/4."""
+        """Model from a :class:`~tetherdyn.bodies.System`.
+
+        Parameters
+        ----------
+        system : System
+            Primary (mu, R, J2, J3) and perturber (mu_p, rho_p; none: mu_p = 0).
+        tether : Tether | None
+            Source of sigma (its mass distribution; the length is a separate argument everywhere).
+        sigma : float | None
+            sigma given directly (-); None with no tether: 1/4.
+        include_j3 : bool
+            Keep J3 for :mod:`.secular`.
+
+        Returns
+        -------
+        SecularModel
+            The model.
+        """
         p = system.primary
         if sigma is None:
             sigma = tether.sigma if tether is not None else 0.25
@@ -169,13 +225,40 @@ class SecularModel:
     def moon(
         cls, sigma: float = 0.25, perturber: bool = True, include_j3: bool = False
     ) -> SecularModel:
-        """Default Moon preset (LP165P J2, Earth at 384400 km)."""
+        """Default Moon preset (LP165P J2, Earth at 384400 km).
+
+        Parameters
+        ----------
+        sigma : float
+            Tether inertia ratio (-).
+        perturber : bool
+            Include the Earth.
+        include_j3 : bool
+            Keep J3 for :mod:`.secular`.
+
+        Returns
+        -------
+        SecularModel
+            The model.
+        """
         from ..bodies import system_preset
 
         s = system_preset("moon", "default" if perturber else "none")
         return cls.from_system(s, sigma=sigma, include_j3=include_j3)
 
     def replace(self, **kw) -> SecularModel:
+        """A copy with some fields changed (:func:`dataclasses.replace`).
+
+        Parameters
+        ----------
+        **kw
+            Field values.
+
+        Returns
+        -------
+        SecularModel
+            The copy, validated.
+        """
         return replace(self, **kw)
 
     @property
@@ -184,13 +267,49 @@ class SecularModel:
         return self.perturber_mu_km3_s2 / self.mu_km3_s2 / self.perturber_distance_km**3
 
     def oblateness_km2(self, length_km):
-        """P = sigma L^2 + 2 J2 R^2 [km^2]."""
+        """P = sigma L^2 + 2 J2 R^2, the tether's extra oblateness added to the primary's.
+
+        Parameters
+        ----------
+        length_km : float or numpy.ndarray
+            Cable length L (km).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            P (km^2).
+        """
         L = np.asarray(length_km, dtype=float)
         return self.sigma * L * L + 2.0 * self.j2 * self.radius_km**2
 
 
 def disturbing_function(model: SecularModel, a_km, e, i_rad, argp_rad, length_km):
-    """Triply averaged disturbing function <R> [km^2/s^2], eqs. (R1)+(R2)."""
+    """Triply averaged disturbing function <R>, eqs. (R1)+(R2).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    argp_rad : float or numpy.ndarray
+        Argument of periapsis (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        <R> (km^2/s^2).
+
+    References
+    ----------
+    Paper section V; PHYSICS.md 3-4; docs/physics.md section 10.
+    """
     a, e, i, w, L = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km))
     )
@@ -205,7 +324,32 @@ def disturbing_function(model: SecularModel, a_km, e, i_rad, argp_rad, length_km
 
 
 def secular_rates(model: SecularModel, a_km, e, i_rad, argp_rad, length_km):
-    """(de/dt [1/s], di/dt, domega/dt, dOmega/dt [rad/s]) from eqs. (L1)-(L4)."""
+    """Secular rates of the triply averaged problem, eqs. (L1)-(L4).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    argp_rad : float or numpy.ndarray
+        Argument of periapsis (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    tuple
+        (de/dt (1/s), di/dt, domega/dt, dOmega/dt (rad/s)).
+
+    References
+    ----------
+    Lagrange's planetary equations of <R> (module docstring); paper eqs. (10)-(13).
+    """
     a, e, i, w, L = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, argp_rad, length_km))
     )
@@ -234,7 +378,32 @@ def _q(model: SecularModel, a):
 
 
 def residual(family: str, model: SecularModel, a_km, e, i_rad, length_km):
-    """Left-hand side of (F0) or (F90) [km^2]; zero on the family."""
+    """Left-hand side of (F0) or (F90); zero on the family.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The residual (km^2).
+
+    References
+    ----------
+    Paper section V (the frozen conditions); docs/physics.md section 10.
+    """
     family_argp_rad(family)
     a, e, i, L = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (a_km, e, i_rad, length_km))
@@ -284,9 +453,38 @@ def solve(
     """Every solution of (F0)/(F90) for the one of (a_km, e, i_rad, length_km) left as None.
 
     The three given arguments broadcast to a common shape S; the result has shape
-    S + (k,) with k = :data:`UNKNOWNS` [unknown] (2 for e and i, 1 for a and L),
-    sorted ascending and padded with NaN. Units: km, rad. Solutions are kept only
-    in the physical range (module docstring); invalid given inputs give all-NaN.
+    S + (k,) with k = :data:`UNKNOWNS` [unknown] (2 for e and i, 1 for a and L), sorted
+    ascending and padded with NaN. Solutions are kept only in the physical range (module
+    docstring); invalid given inputs give all-NaN.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float, numpy.ndarray or None
+        Semi-major axis (km).
+    e : float, numpy.ndarray or None
+        Eccentricity (-).
+    i_rad : float, numpy.ndarray or None
+        Inclination (rad).
+    length_km : float, numpy.ndarray or None
+        Cable length L (km).
+
+    Returns
+    -------
+    np.ndarray
+        The solutions (km, -, rad or km as the unknown), shape S + (k,).
+
+    Raises
+    ------
+    InputError
+        Unless exactly three of the four are given.
+
+    References
+    ----------
+    Paper section V; docs/physics.md section 10.
     """
     family_argp_rad(family)
     given = {"a_km": a_km, "e": e, "i_rad": i_rad, "length_km": length_km}
