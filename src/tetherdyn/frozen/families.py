@@ -251,7 +251,7 @@ class SecularModel:
 
         Parameters
         ----------
-        **kw
+        **kw : Any
             Field values.
 
         Returns
