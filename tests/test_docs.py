@@ -205,7 +205,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/flyable.py",
     "frozen/lifetime.py",
     "frozen/lifetime_real.py",
-    "frozen/loci.py",
     "frozen/nominal_real.py",
     "frozen/orbit_plane.py",
     "frozen/second_order.py",

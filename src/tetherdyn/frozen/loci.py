@@ -56,7 +56,27 @@ def _grids(e, i_deg, n_e=101, n_i=181):
 def locus_fixed_length(
     family: str, model: SecularModel, length_km: float, e=None, i_deg=None
 ) -> xr.Dataset:
-    """a_km(e, i_deg) on the family for a fixed L [km] (NaN: no frozen orbit)."""
+    """a(e, i) on the family for a fixed L (NaN: no frozen orbit).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    length_km : float
+        Cable length L (km).
+    e : array_like or None
+        Eccentricity grid (-); None: 0 .. 0.95, 101 points.
+    i_deg : array_like or None
+        Inclination grid (deg); None: 0 .. 180, 181 points.
+
+    Returns
+    -------
+    xr.Dataset
+        ``a_km`` (km) and ``periapsis_alt_km`` (km) on (e, i_deg), the model's constants as
+        attributes.
+    """
     e, i_deg = _grids(e, i_deg)
     a = solve(family, model, e=e[:, None], i_rad=np.radians(i_deg)[None, :], length_km=length_km)[
         ..., 0
@@ -107,7 +127,26 @@ def _impact_only(
 
 
 def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=None) -> xr.Dataset:
-    """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit)."""
+    """L(e, i) on the family for a fixed a (NaN: no frozen orbit).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    e : array_like or None
+        Eccentricity grid (-); None: 0 .. 0.95, 101 points.
+    i_deg : array_like or None
+        Inclination grid (deg); None: 0 .. 180, 181 points.
+
+    Returns
+    -------
+    xr.Dataset
+        ``length_km`` (km) on (e, i_deg).
+    """
     e, i_deg = _grids(e, i_deg)
     L = solve(family, model, a_km=a_km, e=e[:, None], i_rad=np.radians(i_deg)[None, :])[..., 0]
     ds = xr.Dataset(
@@ -124,7 +163,26 @@ def locus_fixed_a(family: str, model: SecularModel, a_km: float, e=None, i_deg=N
 def eccentricity_curves(
     family: str, model: SecularModel, a_km: float, lengths_km, i_deg=None
 ) -> xr.Dataset:
-    """e(length_km, i_deg, root) on the family at fixed a (up to two roots per point)."""
+    """e(L, i, root) on the family at fixed a (up to two roots per point).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    lengths_km : array_like
+        Cable lengths (km).
+    i_deg : array_like or None
+        Inclinations (deg); None: 0 .. 180, 721 points.
+
+    Returns
+    -------
+    xr.Dataset
+        ``e`` (-) on (length_km, i_deg, root).
+    """
     i_deg = np.linspace(0.0, 180.0, 721) if i_deg is None else np.asarray(i_deg, float)
     L = np.asarray(lengths_km, float)
     e = solve(family, model, a_km=a_km, i_rad=np.radians(i_deg)[None, :], length_km=L[:, None])
@@ -138,9 +196,29 @@ def eccentricity_curves(
 
 
 def inclination_curves(family: str, model: SecularModel, a_km: float, lengths_km, e) -> xr.Dataset:
-    """i(length_km, e, root) on the family at fixed a: the frozen inclinations [deg] for each
-    eccentricity (up to two roots, prograde first; NaN where there is none). With e as the
-    parameter the curves reach e = 0 however steep e(i) is there (the explorer's curves)."""
+    """i(L, e, root) on the family at fixed a: the frozen inclinations for each eccentricity.
+
+    Up to two roots, prograde first; NaN where there is none. With e as the parameter the
+    curves reach e = 0 however steep e(i) is there (the explorer's curves).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    lengths_km : array_like
+        Cable lengths (km).
+    e : array_like
+        Eccentricities (-).
+
+    Returns
+    -------
+    xr.Dataset
+        ``i_deg`` (deg) on (length_km, e, root).
+    """
     L = np.asarray(lengths_km, float)
     e = np.asarray(e, float)
     i = solve(family, model, a_km=a_km, e=e[None, :], length_km=L[:, None])
@@ -221,14 +299,35 @@ def inclination_ranges(
     n_a: int = 400,
     n_e: int = 400,
 ) -> xr.Dataset:
-    """Inclination range [i_min, i_max] (deg) where each family has frozen orbits
-    with R < a <= a_max (default 4 R), 0 <= e <= e_max and periapsis above the surface,
-    as a function of L.
+    """Inclination range [i_min, i_max] where each family has frozen orbits, as a function of L.
 
-    The families are symmetric under i -> 180 deg - i. The omega = 0 band straddles 90 deg:
-    its range is [i_min, 180 - i_min]. The omega = pi/2 family has two bands: the prograde one
-    [i_min, i_max] is given, the retrograde one is its mirror [180 - i_max, 180 - i_min].
-    The edges are the extremes over a grid of n_a x n_e points (a, periapsis radius)."""
+    Frozen orbits with R < a <= a_max, 0 <= e <= e_max and periapsis above the surface. The
+    families are symmetric under i -> 180 deg - i. The omega = 0 band straddles 90 deg: its
+    range is [i_min, 180 - i_min]. The omega = pi/2 family has two bands: the prograde one
+    [i_min, i_max] is given, the retrograde one is its mirror [180 - i_max, 180 - i_min]. The
+    edges are the extremes over a grid of n_a x n_e points (a, periapsis radius).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    lengths_km : array_like
+        Cable lengths (km).
+    a_max_km : float | None
+        Largest semi-major axis (km); None: 4 R.
+    e_max : float
+        Largest eccentricity (-).
+    n_a : int
+        Grid points in a.
+    n_e : int
+        Grid points in the periapsis radius.
+
+    Returns
+    -------
+    xr.Dataset
+        ``omega0_i_min_deg``, ``omega0_i_max_deg``, ... (deg) of each family versus
+        ``length_km``.
+    """
     R = model.radius_km
     a_max_km = 4 * R if a_max_km is None else a_max_km
     L = np.asarray(lengths_km, float)
@@ -281,8 +380,26 @@ def section_v_checks(
     III a of the frozen orbit rises with L at fixed (e, i) (both families);
     IV  (omega90) the inclination rises slightly with L at fixed (a, e);
     plus the ranges themselves (about 63-117 deg for omega0, about 40-63 deg for omega90).
-    ``ranges``: an :func:`inclination_ranges` dataset to use (its lengths replace
-    ``lengths_km``), so that one computation feeds every number quoted from it.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    lengths_km : Sequence[float]
+        Cable lengths (km) of the checks.
+    ranges : xr.Dataset | None
+        An :func:`inclination_ranges` dataset to use (its lengths replace ``lengths_km``), so
+        that one computation feeds every number quoted from it; None: computed here.
+
+    Returns
+    -------
+    dict
+        ``I_omega0_range_broadens``, ``II_e_drops``, ``III_a_rises``, ``IV_omega90_i_rises``
+        (bool), the ranges (deg) and the values behind each check.
+
+    References
+    ----------
+    Paper section V.
     """
     R = model.radius_km
     if ranges is None:
@@ -334,8 +451,22 @@ def section_v_checks(
 
 
 def save_dataset(ds: xr.Dataset, prefix: str) -> list[str]:
-    """Write ``prefix.nc`` and ``prefix.csv`` as one set (:func:`tetherdyn.outputs.write_set`,
-    missing folders created); returns the paths."""
+    """Write ``prefix.nc`` and ``prefix.csv`` as one set (:func:`tetherdyn.outputs.write_set`).
+
+    Missing folders are created.
+
+    Parameters
+    ----------
+    ds : xr.Dataset
+        A locus dataset.
+    prefix : str
+        Output path without extension.
+
+    Returns
+    -------
+    list[str]
+        The paths written.
+    """
     from ..ncio import netcdf_engine
     from ..outputs import write_set
 
