@@ -201,7 +201,6 @@ NUMPYDOC_NOT_YET = {
     "cli/frozen_cmd.py",
     "frozen/design.py",
     "frozen/fig7.py",
-    "frozen/finder.py",
     "frozen/flyable.py",
     "frozen/lifetime.py",
     "frozen/lifetime_real.py",

@@ -41,6 +41,24 @@ __all__ = [
 
 @dataclass(frozen=True)
 class FrozenOrbit:
+    """A frozen orbit found by :func:`find_frozen`.
+
+    Attributes
+    ----------
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Eccentricity (-).
+    i_deg : float
+        Inclination (deg).
+    argp_deg : float
+        Argument of periapsis (deg).
+    length_km : float
+        Cable length L (km).
+    residual : float
+        |(dxi/dt, dzeta/dt)| / rate scale at the solution (-).
+    """
+
     a_km: float
     e: float
     i_deg: float
@@ -50,7 +68,30 @@ class FrozenOrbit:
 
 
 def vectors_from_ns(mu: float, a_km, xi, zeta, i_rad, raan_rad=0.0):
-    """Milankovitch vectors H [km^2/s], e from (a, xi, zeta, i, Omega)."""
+    """Milankovitch vectors from the non-singular elements (a, xi, zeta, i, Omega).
+
+    Parameters
+    ----------
+    mu : float
+        GM of the primary (km^3/s^2).
+    a_km : float
+        Semi-major axis (km).
+    xi : float
+        e cos omega (-).
+    zeta : float
+        e sin omega (-).
+    i_rad : float
+        Inclination (rad).
+    raan_rad : float
+        Node (rad).
+
+    Returns
+    -------
+    H : np.ndarray
+        Specific angular momentum (km^2/s), shape (3,).
+    ev : np.ndarray
+        Eccentricity vector (-), shape (3,).
+    """
     a, xi, zeta, i, O = np.broadcast_arrays(
         *(np.asarray(v, float) for v in (a_km, xi, zeta, i_rad, raan_rad))
     )
@@ -63,7 +104,21 @@ def vectors_from_ns(mu: float, a_km, xi, zeta, i_rad, raan_rad=0.0):
 
 
 def ns_from_vectors(H, ev):
-    """(xi, zeta, i, Omega) from Milankovitch vectors (w measured from the ascending node)."""
+    """Non-singular elements (xi, zeta, i, Omega) of Milankovitch vectors (omega from the ascending
+    node).
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Specific angular momentum (km^2/s).
+    ev : numpy.ndarray
+        Eccentricity vector (-).
+
+    Returns
+    -------
+    tuple
+        (xi (-), zeta (-), i (rad), Omega (rad)).
+    """
     H, ev = np.asarray(H, float), np.asarray(ev, float)
     k = H / np.linalg.norm(H, axis=-1, keepdims=True)
     i = np.arccos(np.clip(k[..., 2], -1, 1))
@@ -75,8 +130,21 @@ def ns_from_vectors(H, ev):
 
 
 class EngineRates:
-    """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) from the averaging engine (spin-averaged loads,
-    h fixed, attitude not evolved)."""
+    """Rates (dxi/dt, dzeta/dt, di/dt, dOmega/dt) from the averaging engine.
+
+    Spin-averaged loads, h fixed, attitude not evolved.
+
+    Parameters
+    ----------
+    system : System
+        Primary (any zonal degree) and perturber.
+    tether : Tether
+        The tether.
+    h : tuple
+        The held spin axis (-).
+    **engine_kw : Any
+        Node counts of :class:`tetherdyn.averaged.engine.AveragingEngine`.
+    """
 
     def __init__(self, system: System, tether: Tether, h=(0.0, 0.0, 1.0), **engine_kw):
         from ..averaged.engine import engine_for
@@ -115,9 +183,39 @@ def find_frozen(
 ) -> list[FrozenOrbit]:
     """Every frozen orbit found at (a, i, L) from a spread of starts (xi, zeta).
 
-    ``backend``: ``"engine"`` (numerical averaging, full zonal degree of ``system``,
-    spin axis ``h``) or ``"closed"`` (J2 + J3 closed forms, h = z). Returns the distinct
-    converged solutions with periapsis above the surface, sorted by e.
+    Parameters
+    ----------
+    a_km : float
+        Mean semi-major axis (km).
+    i_rad : float
+        Inclination (rad), 0 < i < pi.
+    length_km : float
+        Cable length L (km).
+    system : System
+        Primary and perturber.
+    tether : Tether | None
+        The tether (its mass distribution); None: equal end masses, massless cable.
+    backend : str
+        ``"engine"`` (numerical averaging, full zonal degree of ``system``, spin axis ``h``) or
+        ``"closed"`` (J2 + J3 closed forms, h = z).
+    h : tuple
+        The held spin axis (-).
+    e_max : float | None
+        Largest eccentricity searched (-); None: just inside the impact limit 1 - R/a.
+    starts : Sequence or None
+        Starts (xi, zeta) (-); None: a spread over the disc.
+    tol : float
+        Root-finding tolerance (-).
+
+    Returns
+    -------
+    list[FrozenOrbit]
+        The distinct converged solutions with periapsis above the surface, sorted by e.
+
+    Raises
+    ------
+    InputError
+        a <= R, i at 0 or 180 deg, an unknown backend, or the closed backend with h != z.
     """
     R = system.primary.radius_km
     if not a_km > R:
@@ -191,10 +289,37 @@ def continue_in_length(
     backend: str = "engine",
     h=(0.0, 0.0, 1.0),
 ) -> list[dict]:
-    """Natural-parameter continuation of one frozen orbit in L: at each length the root
-    search starts from the previous solution (xi, zeta); each point gets its linear
-    stability (:mod:`.stability`, Jacobian of the same rates). Stops when the branch is lost
-    (no convergence, or e leaves the physical range)."""
+    """Natural-parameter continuation of one frozen orbit in L.
+
+    At each length the root search starts from the previous solution (xi, zeta); each point
+    gets its linear stability (:mod:`.stability`, Jacobian of the same rates). Stops when the
+    branch is lost (no convergence, or e leaves the physical range).
+
+    Parameters
+    ----------
+    a_km : float
+        Mean semi-major axis (km).
+    i_rad : float
+        Inclination (rad).
+    lengths_km : array_like
+        Cable lengths (km), in continuation order.
+    start : tuple[float, float]
+        (xi, zeta) (-) of the orbit at the first length.
+    system : System
+        Primary and perturber.
+    tether : Tether | None
+        The tether (its mass distribution).
+    backend : str
+        ``"engine"`` or ``"closed"``.
+    h : tuple
+        The held spin axis (-).
+
+    Returns
+    -------
+    list[dict]
+        One entry per length reached: ``length_km`` (km), ``e`` (-), ``argp_deg`` (deg),
+        ``stability``, ``libration_period_days`` (days), ``growth_rate_s`` (1/s).
+    """
     from .stability import jacobian_ns, stability
 
     out: list[dict] = []
