@@ -209,7 +209,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/second_order.py",
     "frozen/secular.py",
     "frozen/stability.py",
-    "frozen/window.py",
     "paper/cases.py",
     "paper/figures.py",
     "paper/second_order_series.py",

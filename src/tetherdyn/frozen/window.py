@@ -47,7 +47,24 @@ _TWO_PI = 2.0 * math.pi
 
 
 def deviations(e, argp_rad, e_design: float, argp_design_rad: float) -> dict[str, float]:
-    """max and RMS of |e - e_d| and |omega - omega_d| [deg] over a series."""
+    """Max and RMS of |e - e_d| and |omega - omega_d| over a series.
+
+    Parameters
+    ----------
+    e : array_like
+        Eccentricity series (-).
+    argp_rad : array_like
+        Argument of periapsis series (rad).
+    e_design : float
+        Design eccentricity (-).
+    argp_design_rad : float
+        Design omega (rad).
+
+    Returns
+    -------
+    dict[str, float]
+        ``e_max_dev``, ``e_rms_dev`` (-), ``argp_max_dev_deg``, ``argp_rms_dev_deg`` (deg).
+    """
     de = np.asarray(e) - e_design
     dw = np.degrees((np.asarray(argp_rad) - argp_design_rad + math.pi) % _TWO_PI - math.pi)
     return {
@@ -77,6 +94,14 @@ class WindowFrozenOrbit:
     series: dict = field(repr=False, default_factory=dict)  #: t_s, e, i, argp (refined start)
 
     def to_json(self) -> dict:
+        """Plain-data form of the refinement (JSON-ready; the series left out).
+
+        Returns
+        -------
+        dict
+            Epoch, window (days), a (km), node, i and omega (deg), e, the deviations from the
+            design.
+        """
         return {
             "epoch": self.epoch,
             "duration_days": self.duration_days,
@@ -130,22 +155,44 @@ def refine_window(
     n_samples: int = 121,
     rtol: float = 1e-9,
 ) -> WindowFrozenOrbit:
-    """Solve (W1) (module docstring).
+    """Solve (W1) (module docstring): the start that stays frozen best over a mission window.
 
     Parameters
     ----------
-    primary : the primary with its zonal field (the model's J2..Jn).
-    tether : the tether (spin axis held along z), or None / L = 0 for a point mass.
-    a_km, e_design, argp_design_deg : the design (mean a [km], e, omega [deg]).
-    epoch : ISO 8601 TDB epoch of the window start; duration_days : window length [days].
-    i_guess_deg : the idealised design's inclination (start of the iteration) [deg].
-    raan_deg : the mean node at the epoch, in the Moon's mean-equator frame [deg].
-    bodies : the DE421 bodies ("earth", "sun").
-    n_samples : samples of the window in (W1).
+    primary : Primary
+        The primary with its zonal field (the model's J2..Jn).
+    tether : Tether | None
+        The tether (spin axis held along z), or None / L = 0 for a point mass.
+    a_km : float
+        Design mean semi-major axis (km).
+    e_design : float
+        Design mean eccentricity (-).
+    argp_design_deg : float
+        Design omega (deg).
+    epoch : str
+        ISO 8601 TDB epoch of the window start.
+    duration_days : float
+        Window length (days).
+    i_guess_deg : float
+        The idealised design's inclination, start of the iteration (deg).
+    raan_deg : float
+        The mean node at the epoch, in the Moon's mean-equator frame (deg).
+    bodies : Sequence[str]
+        The DE421 bodies (``"earth"``, ``"sun"``).
+    n_samples : int
+        Samples of the window in (W1).
+    rtol : float
+        Tolerance of the averaged model (-).
+
+    Returns
+    -------
+    WindowFrozenOrbit
+        The refined start and its deviations from the design over the window.
 
     Raises
     ------
-    InputError : bad window, or the orbit impacts within the window.
+    InputError
+        A bad window, or the orbit impacts within the window.
     """
     from scipy.optimize import least_squares
 
@@ -196,7 +243,22 @@ def refine_window(
 
 
 def ephemeris_system(primary: Primary, epoch: str, bodies=("earth", "sun")) -> System:
-    """The primary with the DE421 perturbers of ``epoch`` (the full model's real environment)."""
+    """The primary with the DE421 perturbers of ``epoch`` (the full model's real environment).
+
+    Parameters
+    ----------
+    primary : Primary
+        The primary.
+    epoch : str
+        ISO 8601 TDB epoch of t = 0.
+    bodies : Sequence[str]
+        The DE421 bodies (``"earth"``, ``"sun"``).
+
+    Returns
+    -------
+    System
+        The system with an :class:`tetherdyn.ephemeris.EphemerisPerturber`.
+    """
     from ..ephemeris import EphemerisPerturber
 
     return System(primary, EphemerisPerturber(epoch=epoch, bodies=tuple(bodies)))  # type: ignore[arg-type]
@@ -218,11 +280,38 @@ def flyable_window_start(
     max_iterations: int = 8,
     tol: float = 1e-10,
 ):
-    """Osculating full-model start (held attitude) whose one-orbit mean, at the window centre
-    t_c of the first orbit, equals the doubly averaged orbit of ``orbit`` at t_c: the fixed
-    point (I1) of :mod:`.flyable` on (a, e, i, Omega, omega) with the DE421 system (M = 0).
+    """Osculating full-model start (held attitude) whose one-orbit mean matches the refined orbit.
 
-    Returns (InitialState, osculating elements dict [km, deg], iterations, mismatch).
+    The one-orbit mean at the window centre t_c of the first orbit equals the doubly averaged
+    orbit of ``orbit`` at t_c: the fixed point (I1) of :mod:`.flyable` on (a, e, i, Omega,
+    omega) with the DE421 system (M = 0).
+
+    Parameters
+    ----------
+    orbit : WindowFrozenOrbit
+        The window-refined orbit.
+    primary : Primary
+        The primary.
+    tether : Tether | None
+        The tether (held attitude), or None for a point mass.
+    bodies : Sequence[str]
+        The DE421 bodies.
+    samples_per_orbit : int
+        Samples of the one-orbit mean.
+    max_iterations : int
+        Fixed-point iterations.
+    tol : float
+        Tolerance of the fixed point (-).
+
+    Returns
+    -------
+    tuple
+        (InitialState, osculating elements dict (km, deg), iterations, mismatch).
+
+    Raises
+    ------
+    InputError
+        If the full model stops within the first orbit.
     """
     from ..propagator import FullPropagator, initial_state
 
@@ -296,8 +385,39 @@ def full_model_window_means(
     samples_per_orbit: int = 32,
     rtol: float = 1e-12,
 ) -> dict:
-    """The full model (DE421 Earth and Sun, held attitude) over the window: one-orbit means
-    (running mean over the start's osculating period) of e, i, omega; t_s the window centres."""
+    """One-orbit means of the full model (DE421 Earth and Sun, held attitude) over the window.
+
+    Running mean over the start's osculating period of e, i, omega.
+
+    Parameters
+    ----------
+    primary : Primary
+        The primary.
+    tether : Tether | None
+        The tether, or None for a point mass.
+    state : InitialState
+        The osculating start.
+    epoch : str
+        ISO 8601 TDB epoch of t = 0.
+    duration_days : float
+        Window length (days).
+    bodies : Sequence[str]
+        The DE421 bodies.
+    samples_per_orbit : int
+        Output samples per orbital period.
+    rtol : float
+        Tolerance of the full model (-).
+
+    Returns
+    -------
+    dict
+        ``t_s`` (window centres, s), ``e`` (-), ``i``, ``argp`` (unwrapped), ``raan`` (rad).
+
+    Raises
+    ------
+    InputError
+        If the full model stops before the end of the window.
+    """
     from ..averaged.mean_osculating import filter_trajectory
     from ..propagator import FullPropagator
 
