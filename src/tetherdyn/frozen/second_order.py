@@ -71,7 +71,26 @@ __all__ = [
 
 
 def brown_coefficient(model: SecularModel, perturber_mean_motion_rad_s: float, a_km):
-    """B2 = (9/64) (mu_p/rho_p^3)^2 a^2 / (n n_p) [km^2/s^2] of (S4)."""
+    """B2 = (9/64) (mu_p/rho_p^3)^2 a^2 / (n n_p) of (S4).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    perturber_mean_motion_rad_s : float
+        Mean motion of the perturber n_p (rad/s).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        B2 (km^2/s^2).
+
+    References
+    ----------
+    Brown's term of the second-order triply averaged problem (module docstring, eq. (S4)).
+    """
     a = np.asarray(a_km, float)
     tid = model.perturber_mu_km3_s2 / model.perturber_distance_km**3
     n = np.sqrt(model.mu_km3_s2 / a**3)
@@ -79,7 +98,32 @@ def brown_coefficient(model: SecularModel, perturber_mean_motion_rad_s: float, a
 
 
 def second_order_potential(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad):
-    """K2 of (S4) [km^2/s^2]; accepts complex e, i (complex-step derivatives)."""
+    """K2 of (S4); accepts complex e, i (complex-step derivatives).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float, complex or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float, complex or numpy.ndarray
+        Inclination (rad).
+    argp_rad : float or numpy.ndarray
+        Argument of periapsis (rad).
+
+    Returns
+    -------
+    float, complex or numpy.ndarray
+        K2 (km^2/s^2).
+
+    References
+    ----------
+    Module docstring, eq. (S4).
+    """
     B2 = brown_coefficient(model, n_p, a_km)
     eta = np.sqrt(1 - e * e)
     jz = eta * np.cos(i_rad)
@@ -88,13 +132,40 @@ def second_order_potential(model: SecularModel, n_p: float, a_km, e, i_rad, argp
 
 
 def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad):
-    """(d omega/dt, dOmega/dt) [rad/s] added by K2, eqs. (S5), with the analytic partials of
-    R2 = B2 j_z Q, Q = 1 - j_z^2 + 24 e^2 - 15 e_z^2 (j_z = eta c, e_z = e s sin w)::
+    """Rates (d omega/dt, dOmega/dt) added by K2, eqs. (S5).
+
+    With the analytic partials of R2 = B2 j_z Q, Q = 1 - j_z^2 + 24 e^2 - 15 e_z^2
+    (j_z = eta c, e_z = e s sin w)::
 
         dR2/de = B2 [-(e c/eta) Q + j_z (2 j_z e c/eta + 48 e - 30 e_z s sin w)]
         dR2/di = B2 [-eta s Q + j_z (2 j_z eta s - 30 e_z e c sin w)]
 
-    (checked against complex-step derivatives of :func:`second_order_potential` in the tests)."""
+    (checked against complex-step derivatives of :func:`second_order_potential` in the tests).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float, complex or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float, complex or numpy.ndarray
+        Inclination (rad).
+    argp_rad : float or numpy.ndarray
+        Argument of periapsis (rad).
+
+    Returns
+    -------
+    tuple
+        (d omega/dt, dOmega/dt) (rad/s).
+
+    References
+    ----------
+    Lagrange's planetary equations of K2 (module docstring, eqs. (S5)).
+    """
     a, e, i, w = (np.asarray(v, float) for v in (a_km, e, i_rad, argp_rad))
     B2 = brown_coefficient(model, n_p, a)
     eta = np.sqrt(1 - e * e)
@@ -140,12 +211,37 @@ def solve_i_second_order(
     attitude: str = "held",
     iterations: int = 5,
 ) -> np.ndarray:
-    """Frozen inclination [rad] of the second-order triply averaged model; vectorised.
+    """Frozen inclination of the second-order triply averaged model; vectorised.
 
     Secant iterations on d omega/dt = 0 ((L3) + (S5); de/dt = di/dt = 0 on the family by
-    symmetry) from the
-    first-order root (``root`` 0 prograde, 1 retrograde); broadcasts a_km, e, length_km; NaN where
-    there is no first-order root or Newton leaves (0, pi).
+    symmetry) from the first-order root; broadcasts a_km, e, length_km.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+    root : int
+        First-order root: 0 prograde, 1 retrograde.
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+    iterations : int
+        Secant iterations.
+
+    Returns
+    -------
+    np.ndarray
+        Inclination (rad); NaN where there is no first-order root or the iteration leaves
+        (0, pi).
     """
     w = family_argp_rad(family)
     a, ee, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, length_km)))
@@ -167,8 +263,34 @@ def solve_i_second_order(
 
 
 def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda_rad):
-    """Doubly-mean Milankovitch vectors (H [km^2/s], e) of triply-mean ones at the perturber
-    longitude ``lambda_rad``, eq. (S6); (..., 3) arrays."""
+    """Doubly-mean Milankovitch vectors of triply-mean ones at the perturber longitude, eq. (S6).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float
+        Semi-major axis (km).
+    H : numpy.ndarray
+        Triply-mean specific angular momentum (km^2/s), shape (..., 3).
+    ev : numpy.ndarray
+        Triply-mean eccentricity vector (-), shape (..., 3).
+    lambda_rad : float or numpy.ndarray
+        Perturber longitude (rad).
+
+    Returns
+    -------
+    H : np.ndarray
+        Doubly-mean specific angular momentum (km^2/s), shape (..., 3).
+    ev : np.ndarray
+        Doubly-mean eccentricity vector (-), shape (..., 3).
+
+    References
+    ----------
+    Module docstring, eq. (S6) (the generating function's short-period terms).
+    """
     H, ev = np.asarray(H, float), np.asarray(ev, float)
     mu = model.mu_km3_s2
     Lc = math.sqrt(mu * a_km)
@@ -189,11 +311,32 @@ def triply_to_doubly(model: SecularModel, n_p: float, a_km: float, H, ev, lambda
 def inclination_locus(
     family: str, model: SecularModel, n_p: float, a_km, length_km, e=None, attitude: str = "held"
 ) -> dict:
-    """Frozen i(e) at fixed a and L at first and second order, both roots, for plotting beside
-    each other (Figs. 5 and 6, issue 8 item 6).
+    """Frozen i(e) at fixed a and L at first and second order, both roots (Figs. 5 and 6).
 
-    Returns a dict of arrays: ``e`` (default 0.01..0.9), ``i_first_deg`` and ``i_second_deg`` of
-    shape (len(e), 2) (prograde, retrograde; NaN where no orbit or periapsis below the surface).
+    For plotting beside each other (issue 8 item 6).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float
+        Semi-major axis (km).
+    length_km : float
+        Cable length L (km).
+    e : array_like or None
+        Eccentricities (-); None: 0.01 .. 0.9, 90 points.
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+
+    Returns
+    -------
+    dict
+        ``e`` (-), ``i_first_deg`` and ``i_second_deg`` (deg) of shape (len(e), 2) (prograde,
+        retrograde; NaN where no orbit or periapsis below the surface).
     """
     e = np.linspace(0.01, 0.9, 90) if e is None else np.asarray(e, float)
     if attitude == "orbit-plane":
