@@ -206,8 +206,6 @@ NUMPYDOC_NOT_YET = {
     "frozen/lifetime_real.py",
     "frozen/nominal_real.py",
     "frozen/orbit_plane.py",
-    "frozen/secular.py",
-    "frozen/stability.py",
     "paper/cases.py",
     "paper/figures.py",
     "paper/second_order_series.py",

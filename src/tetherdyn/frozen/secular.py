@@ -56,7 +56,34 @@ def _coeffs(model: SecularModel, a, L):
 
 
 def disturbing_function_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
-    """<R> [km^2/s^2] of (S1)-(S3); accepts complex arguments (complex-step tests)."""
+    """Triply averaged disturbing function <R> of (S1)-(S3) in non-singular elements.
+
+    Accepts complex arguments (complex-step tests).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (J3 used when the model has it).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    xi : float, complex or numpy.ndarray
+        e cos omega (-).
+    zeta : float, complex or numpy.ndarray
+        e sin omega (-).
+    i_rad : float, complex or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    float, complex or numpy.ndarray
+        <R> (km^2/s^2).
+
+    References
+    ----------
+    Module docstring, (S1)-(S3); paper section V.
+    """
     a, L = np.asarray(a_km), np.asarray(length_km, dtype=float)
     A, B, D = _coeffs(model, a, L)
     e2 = xi * xi + zeta * zeta
@@ -70,7 +97,32 @@ def disturbing_function_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km
 
 
 def partials_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
-    """(R_xi, R_zeta, R_i) [km^2/s^2] of (S1)-(S3), analytic."""
+    """Analytic partials (R_xi, R_zeta, R_i) of (S1)-(S3).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (J3 used when the model has it).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    xi : float, complex or numpy.ndarray
+        e cos omega (-).
+    zeta : float, complex or numpy.ndarray
+        e sin omega (-).
+    i_rad : float, complex or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    tuple
+        (dR/dxi, dR/dzeta, dR/di) (km^2/s^2).
+
+    References
+    ----------
+    Module docstring, (S1)-(S3).
+    """
     a, L = np.asarray(a_km, dtype=float), np.asarray(length_km, dtype=float)
     A, B, D = _coeffs(model, a, L)
     e2 = xi * xi + zeta * zeta
@@ -92,7 +144,32 @@ def partials_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
 
 
 def rates_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
-    """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s], eqs. (N1)-(N4)."""
+    """Secular rates in non-singular elements, eqs. (N1)-(N4).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (J3 used when the model has it).
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    xi : float, complex or numpy.ndarray
+        e cos omega (-).
+    zeta : float, complex or numpy.ndarray
+        e sin omega (-).
+    i_rad : float, complex or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    tuple
+        (dxi/dt (1/s), dzeta/dt (1/s), di/dt (rad/s), dOmega/dt (rad/s)).
+
+    References
+    ----------
+    Lagrange's planetary equations in (xi, zeta) (module docstring, (N1)-(N4)).
+    """
     a = np.asarray(a_km, dtype=float)
     n = np.sqrt(model.mu_km3_s2 / a**3)
     Rx, Rz, Ri = partials_ns(model, a, xi, zeta, i_rad, length_km)
@@ -108,10 +185,36 @@ def rates_ns(model: SecularModel, a_km, xi, zeta, i_rad, length_km):
 
 
 def state_from_classical(e, argp_rad):
-    """(xi, zeta) = (e cos w, e sin w)."""
+    """Non-singular elements (xi, zeta) = (e cos w, e sin w).
+
+    Parameters
+    ----------
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    argp_rad : float or numpy.ndarray
+        Argument of periapsis w (rad).
+
+    Returns
+    -------
+    tuple
+        (xi, zeta) (-).
+    """
     return e * np.cos(argp_rad), e * np.sin(argp_rad)
 
 
 def classical_from_state(xi, zeta):
-    """(e, w [rad in [0, 2 pi)]) from (xi, zeta)."""
+    """Eccentricity and argument of periapsis from (xi, zeta).
+
+    Parameters
+    ----------
+    xi : float or numpy.ndarray
+        e cos w (-).
+    zeta : float or numpy.ndarray
+        e sin w (-).
+
+    Returns
+    -------
+    tuple
+        (e (-), w (rad, in [0, 2 pi))).
+    """
     return np.hypot(xi, zeta), np.mod(np.arctan2(zeta, xi), 2 * np.pi)

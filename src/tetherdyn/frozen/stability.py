@@ -23,6 +23,20 @@ __all__ = ["Stability", "jacobian_ns", "stability", "family_stability"]
 
 @dataclass(frozen=True)
 class Stability:
+    """Linear stability of a frozen orbit (:func:`stability`).
+
+    Attributes
+    ----------
+    eigenvalues : np.ndarray
+        Eigenvalues of the 3x3 Jacobian (1/s).
+    kind : str
+        ``"centre"`` (linearly stable) or ``"saddle"`` (unstable).
+    growth_rate_s : float
+        Largest real part (1/s), 0 for a centre.
+    libration_period_days : float
+        2 pi / largest imaginary part (days), inf for a saddle.
+    """
+
     eigenvalues: np.ndarray  # of the 3x3 Jacobian [1/s]
     kind: str  # "centre" (linearly stable) or "saddle" (unstable)
     growth_rate_s: float  # max real part [1/s]
@@ -30,6 +44,7 @@ class Stability:
 
     @property
     def stable(self) -> bool:
+        """True for a centre (linearly stable)."""
         return self.kind == "centre"
 
 
@@ -43,8 +58,32 @@ def jacobian_ns(
     rates=None,
     h: float = 1e-6,
 ) -> np.ndarray:
-    """d(dxi/dt, dzeta/dt, di/dt)/d(xi, zeta, i) [1/s] by central differences; ``rates``
-    defaults to :func:`.secular.rates_ns` (any callable (x3,) -> (3,) may be given)."""
+    """Jacobian d(dxi/dt, dzeta/dt, di/dt)/d(xi, zeta, i) by central differences.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    xi : float
+        e cos omega (-).
+    zeta : float
+        e sin omega (-).
+    i_rad : float
+        Inclination (rad).
+    length_km : float
+        Cable length L (km).
+    rates : Callable or None
+        Any callable (xi, zeta, i) -> (3,) rates; None: :func:`.secular.rates_ns`.
+    h : float
+        Difference step (-, rad).
+
+    Returns
+    -------
+    np.ndarray
+        J (1/s), shape (3, 3).
+    """
     if rates is None:
 
         def rates(y):
@@ -60,7 +99,20 @@ def jacobian_ns(
 
 
 def stability(J: np.ndarray, rel_tol: float = 1e-4) -> Stability:
-    """Classify a frozen orbit from its Jacobian ``J``."""
+    """Classify a frozen orbit from its Jacobian ``J``.
+
+    Parameters
+    ----------
+    J : np.ndarray
+        Jacobian of (dxi/dt, dzeta/dt, di/dt) (1/s), shape (3, 3).
+    rel_tol : float
+        Real parts below ``rel_tol`` times the largest eigenvalue count as zero (-).
+
+    Returns
+    -------
+    Stability
+        A saddle for a positive real part, else a centre with its libration period.
+    """
     ev = np.linalg.eigvals(J)
     scale = max(np.max(np.abs(ev)), 1e-300)
     re = float(np.max(np.abs(ev.real)))
@@ -73,7 +125,28 @@ def stability(J: np.ndarray, rel_tol: float = 1e-4) -> Stability:
 def family_stability(
     family: str, model: SecularModel, a_km, e, i_rad, length_km
 ) -> list[Stability]:
-    """Stability of orbits on a family (w = 0 or pi/2), arrays broadcast; flat list."""
+    """Stability of orbits on a family (w = 0 or pi/2), arrays broadcast; flat list.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    list[Stability]
+        One per broadcast point, in C order.
+    """
     w = 0.0 if family == "omega0" else math.pi / 2
     out = []
     for a, ee, i, L in zip(*(np.ravel(x) for x in np.broadcast_arrays(a_km, e, i_rad, length_km))):
