@@ -200,7 +200,32 @@ def second_order_rates(model: SecularModel, n_p: float, a_km, e, i_rad, argp_rad
 
 def second_order_partials_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad):
     """(dR2/dxi, dR2/dzeta, dR2/di) [km^2/s^2] of R2 = -K2, eq. (S7) (analytic; checked against
-    complex-step derivatives of :func:`second_order_potential` in the tests)."""
+    complex-step derivatives of :func:`second_order_potential` in the tests).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (mu [km^3/s^2], R [km], J2, tether sigma, perturber).
+    n_p : float
+        Mean motion of the perturber [rad/s].
+    a_km : float or array_like
+        Semi-major axis [km].
+    xi : float or array_like
+        e cos(omega) [-].
+    zeta : float or array_like
+        e sin(omega) [-].
+    i_rad : float or array_like
+        Inclination [rad].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (dR2/dxi, dR2/dzeta, dR2/di) [km^2/s^2], broadcast over the inputs.
+
+    References
+    ----------
+    Eqs. (S4) and (S7) of this module (Brown's Hamiltonian; Luo, Katz & Dong 2016).
+    """
     a, x, z, i = (np.asarray(v, float) for v in (a_km, xi, zeta, i_rad))
     B2 = brown_coefficient(model, n_p, a)
     e2 = x * x + z * z
@@ -219,7 +244,32 @@ def second_order_rates_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad
     """(dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s] added by K2: Lagrange's
     equations (N1)-(N4) of :mod:`.secular` with the partials (S7), valid off the families (the
     d/d omega part included) and at e = 0. Add them to :func:`tetherdyn.frozen.secular.rates_ns`
-    for the second-order triply averaged model."""
+    for the second-order triply averaged model.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (mu [km^3/s^2], R [km], J2, tether sigma, perturber).
+    n_p : float
+        Mean motion of the perturber [rad/s].
+    a_km : float or array_like
+        Semi-major axis [km].
+    xi : float or array_like
+        e cos(omega) [-].
+    zeta : float or array_like
+        e sin(omega) [-].
+    i_rad : float or array_like
+        Inclination [rad].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (dxi/dt [1/s], dzeta/dt [1/s], di/dt [rad/s], dOmega/dt [rad/s]).
+
+    References
+    ----------
+    Eqs. (S7) here and (N1)-(N4) of :mod:`tetherdyn.frozen.secular`.
+    """
     from .secular import lagrange_ns
 
     Rx, Rz, Ri = second_order_partials_ns(model, n_p, a_km, xi, zeta, i_rad)
@@ -317,7 +367,32 @@ def condition_second_order(
     family: str, model: SecularModel, n_p: float, a_km, e, i_rad, length_km, attitude="held"
 ):
     """d omega/dt [rad/s] of the second-order model on the family ((L3) + (S5)); zero on its
-    frozen orbits; vectorised (e below :data:`E_MIN` is evaluated at E_MIN, the e -> 0 limit)."""
+    frozen orbits; vectorised (e below :data:`E_MIN` is evaluated at E_MIN, the e -> 0 limit).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants (mu [km^3/s^2], R [km], J2, tether sigma, perturber).
+    n_p : float
+        Mean motion of the perturber [rad/s].
+    a_km : float or array_like
+        Semi-major axis [km].
+    e : float or array_like
+        Eccentricity [-].
+    i_rad : float or array_like
+        Inclination [rad].
+    length_km : float or array_like
+        Tether length L [km].
+    attitude : str
+        ``"held"`` (h = z) or ``"orbit-plane"`` (h = k).
+
+    Returns
+    -------
+    numpy.ndarray
+        d omega/dt [rad/s] of (L3) + (S5).
+    """
     e = np.maximum(np.asarray(e, float), E_MIN)
     a, i, L = (np.asarray(v, float) for v in (a_km, i_rad, length_km))
     return _domega_dt(model, n_p, a, e, i, family_argp_rad(family), L, attitude)
@@ -330,7 +405,30 @@ def solve_length_second_order(
 
     The condition d omega/dt = 0 holds L only through the axis term, F0 + k L^2 = 0 (held and
     orbit plane alike), so L^2 = -F0 / k from two evaluations. NaN where L^2 < 0, the periapsis
-    is below the surface or the inputs are out of range (as :func:`.families.solve`)."""
+    is below the surface or the inputs are out of range (as :func:`.families.solve`).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants (mu [km^3/s^2], R [km], J2, tether sigma, perturber).
+    n_p : float
+        Mean motion of the perturber [rad/s].
+    a_km : float or array_like
+        Semi-major axis [km].
+    e : float or array_like
+        Eccentricity [-].
+    i_rad : float or array_like
+        Inclination [rad].
+    attitude : str
+        ``"held"`` (h = z) or ``"orbit-plane"`` (h = k).
+
+    Returns
+    -------
+    numpy.ndarray
+        L [km], broadcast over a_km, e, i_rad; NaN where there is no frozen orbit.
+    """
     a, ee, i = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, i_rad)))
     with np.errstate(all="ignore"):
         f0 = condition_second_order(family, model, n_p, a, ee, i, 0.0, attitude)
@@ -380,7 +478,30 @@ def solve_a_second_order(
     root, the one that tends to the first-order root (c2 = 0) as the perturber weakens; the other
     root (beyond u*, where the Brown term is as large as the tide) is not a frozen orbit of this
     expansion. Found by vectorised bisection on (R/(1 - e), u*) where the first-order root
-    exists (:func:`.families.solve`); NaN elsewhere or where the periapsis is below the surface."""
+    exists (:func:`.families.solve`); NaN elsewhere or where the periapsis is below the surface.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants (mu [km^3/s^2], R [km], J2, tether sigma, perturber).
+    n_p : float
+        Mean motion of the perturber [rad/s].
+    e : float or array_like
+        Eccentricity [-].
+    i_rad : float or array_like
+        Inclination [rad].
+    length_km : float or array_like
+        Tether length L [km].
+    attitude : str
+        ``"held"`` (h = z) or ``"orbit-plane"`` (h = k).
+
+    Returns
+    -------
+    numpy.ndarray
+        a [km], broadcast over e, i_rad, length_km; NaN where there is no frozen orbit.
+    """
     from .families import _bisect
 
     ee, i, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (e, i_rad, length_km)))

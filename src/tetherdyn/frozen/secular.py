@@ -180,9 +180,33 @@ def lagrange_ns(mu_km3_s2: float, a_km, xi, zeta, i_rad, Rx, Rz, Ri):
     """Lagrange's equations (N1)-(N4) for any disturbing function R(xi, zeta, i) independent of
     Omega and M, from its partials (R_xi, R_zeta, R_i) [km^2/s^2].
 
+    Parameters
+    ----------
+    mu_km3_s2 : float
+        Gravitational parameter of the primary [km^3/s^2].
+    a_km : float or array_like
+        Semi-major axis [km].
+    xi : float or array_like
+        e cos(omega) [-].
+    zeta : float or array_like
+        e sin(omega) [-].
+    i_rad : float or array_like
+        Inclination [rad].
+    Rx : float or array_like
+        dR/dxi [km^2/s^2].
+    Rz : float or array_like
+        dR/dzeta [km^2/s^2].
+    Ri : float or array_like
+        dR/di [km^2/s^2].
+
     Returns
     -------
-    (dxi/dt, dzeta/dt, di/dt, dOmega/dt) [1/s, 1/s, rad/s, rad/s]
+    tuple
+        (dxi/dt [1/s], dzeta/dt [1/s], di/dt [rad/s], dOmega/dt [rad/s]).
+
+    References
+    ----------
+    Lagrange's planetary equations in the non-singular variables, eqs. (N1)-(N4) of this module.
     """
     a = np.asarray(a_km, dtype=float)
     n = np.sqrt(mu_km3_s2 / a**3)
