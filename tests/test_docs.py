@@ -199,10 +199,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
     "cli/frozen_cmd.py",
-    "frozen/design.py",
-    "frozen/fig7.py",
-    "frozen/flyable.py",
-    "frozen/lifetime.py",
     "frozen/lifetime_real.py",
     "frozen/nominal_real.py",
     "frozen/orbit_plane.py",

@@ -35,9 +35,30 @@ def _condition_2(model, n_p, family, a_km, e, i_rad, length_km):
 
 
 def length_for_e_second_order(family, model, n_p, a_km, e, i_rad) -> float:
-    """L [km] with d omega/dt = 0 at second order for (a, e, i); NaN if none (L^2 < 0).
+    """Tether length with d omega/dt = 0 at second order for (a, e, i).
 
-    The condition is F0 + k L^2 (only the axis term holds L), so L^2 = -F0 / k exactly."""
+    The condition is F0 + k L^2 (only the axis term holds L), so L^2 = -F0 / k exactly.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    n_p : float
+        Mean motion of the perturber (rad/s).
+    a_km : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-).
+    i_rad : float
+        Inclination (rad).
+
+    Returns
+    -------
+    float
+        L (km); NaN if none (L^2 < 0).
+    """
     f0 = float(_condition_2(model, n_p, family, a_km, e, i_rad, 0.0))
     k = float(_condition_2(model, n_p, family, a_km, e, i_rad, 1.0)) - f0
     L2 = -f0 / k if k != 0 else math.nan
@@ -54,10 +75,33 @@ def eccentricity_vs_length(
     order: int = 1,
     perturber_mean_motion_rad_s: float | None = None,
 ) -> np.ndarray:
-    """Frozen e (low-e root) for each L [km]; NaN where the family has no orbit.
+    """Frozen e (low-e root) for each L; NaN where the family has no orbit.
 
     ``order=2``: the root of the second-order condition bracketed around the first-order root
-    (NaN where there is no first-order root or no sign change within +-0.2 of it)."""
+    (NaN where there is no first-order root or no sign change within +-0.2 of it).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    i_rad : float
+        Inclination (rad).
+    lengths_km : array_like
+        Cable lengths (km).
+    order : int
+        1 or 2.
+    perturber_mean_motion_rad_s : float | None
+        n_p (rad/s), needed at order 2.
+
+    Returns
+    -------
+    np.ndarray
+        e (-) per length.
+    """
     L = np.asarray(lengths_km, float)
     e1 = solve(family, model, a_km=a_km, i_rad=i_rad, length_km=L)[..., 0]
     if order == 1:
@@ -102,14 +146,43 @@ def design_length(
     order: int = 1,
     perturber_mean_motion_rad_s: float | None = None,
 ) -> dict:
-    """Answer "for this a and i, what tether length gives the lowest (or a required) e,
-    or keeps periapsis above h km".
+    """Answer "for this a and i, what tether length gives the lowest (or a required) e, or keeps
+    periapsis above h km".
 
-    Returns a dict: ``lowest`` (min e over 0 <= L <= length_max and the L achieving it),
-    ``for_e_target`` (every L with exactly e = e_target, closed form),
-    ``periapsis_ok_km`` (intervals of L in which the frozen orbit exists with periapsis
-    altitude >= h), and the sampled curve. ``order=2`` (needs the perturber's mean motion
-    [rad/s]): the same answers from the second-order model (module docstring).
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    i_rad : float
+        Inclination (rad).
+    e_target : float | None
+        Required eccentricity (-).
+    min_periapsis_alt_km : float | None
+        Lowest periapsis altitude h (km).
+    length_max_km : float
+        Longest length considered (km).
+    n : int
+        Samples of the e(L) curve.
+    order : int
+        1, or 2 for the second-order model (module docstring).
+    perturber_mean_motion_rad_s : float | None
+        n_p (rad/s), needed at order 2.
+
+    Returns
+    -------
+    dict
+        ``lowest`` (min e over 0 <= L <= length_max and the L achieving it), ``for_e_target``
+        (every L with exactly e = e_target, closed form), ``periapsis_ok_km`` (intervals of L in
+        which the frozen orbit exists with periapsis altitude >= h), and the sampled curve.
+
+    Raises
+    ------
+    InputError
+        a <= R, order 2 without a perturber, or e_target outside [0, 1).
     """
     R = model.radius_km
     if not a_km > R:

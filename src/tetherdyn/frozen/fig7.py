@@ -34,8 +34,32 @@ def fig7_nominal(
 ) -> dict:
     """Nominal Fig. 7 frozen orbit: solves (F90) for i (prograde root).
 
-    Returns a dict with a_km, e, i_deg, argp_deg (= 90), length_km, sigma and the
-    difference to the paper's 51.601812 deg.
+    Parameters
+    ----------
+    preset : str
+        Primary preset.
+    length_km : float
+        Cable length L (km).
+    e : float
+        Eccentricity (-).
+    a_over_r : float
+        a / R (-).
+    mass1_kg : float
+        End mass m1 (kg).
+    mass2_kg : float
+        End mass m2 (kg).
+    cable_mass_kg : float
+        Cable mass (kg).
+
+    Returns
+    -------
+    dict
+        ``a_km`` (km), ``e``, ``i_deg``, ``argp_deg`` (= 90), ``length_km``, ``sigma`` and the
+        difference to the paper's 51.601812 deg.
+
+    References
+    ----------
+    Paper Fig. 7 and section V.
     """
     system = system_preset(preset)
     tether = Tether(length_km, mass1_kg, mass2_kg, cable_mass_kg)
@@ -59,7 +83,22 @@ def fig7_nominal(
 
 
 def cable_mass_sensitivity(cable_mass_kg=None, end_mass_kg: float = 500.0, **kw) -> list[dict]:
-    """Fig. 7 nominal inclination for a range of cable masses (default 0 .. 2 x end mass)."""
+    """Fig. 7 nominal inclination for a range of cable masses.
+
+    Parameters
+    ----------
+    cable_mass_kg : array_like or None
+        Cable masses (kg); None: 0 .. 2 x the end mass.
+    end_mass_kg : float
+        Each end mass (kg).
+    **kw : Any
+        Further arguments of :func:`fig7_nominal`.
+
+    Returns
+    -------
+    list[dict]
+        :func:`fig7_nominal` per cable mass.
+    """
     if cable_mass_kg is None:
         cable_mass_kg = np.array([0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0]) * end_mass_kg
     return [
@@ -77,15 +116,37 @@ def fig7_refined(
     spin_period_s: float = 600.0,
     attitude: str = "held",
 ) -> dict:
-    """The Fig. 7 case refined (issue 8): the frozen orbit of the doubly averaged problem and its
-    flyable full-model start, beside the first-order value.
+    """The Fig. 7 case refined (issue 8): the doubly averaged frozen orbit and its flyable start.
 
-    Returns a dict with the first-order ``i_deg_first_order``, the refined doubly-mean ``i_deg``
-    (mean over one perturber period), ``floquet_moduli``, ``validity_ratio``, the osculating start
-    ``osculating`` (a_km, e, i_deg, raan_deg, argp_deg, mean_anomaly_deg, phi1_deg, phi2_deg), and
-    ``scenario(duration_days, output_step_s)``, a callable giving the full-model
-    :class:`tetherdyn.scenario.Scenario` of that start (attitude held: ``attitude = "fixed"``), for
-    the paper's Fig. 7 and report (the first-order start: :func:`fig7_nominal`).
+    Beside the first-order value; for the paper's Fig. 7 and report (the first-order start:
+    :func:`fig7_nominal`).
+
+    Parameters
+    ----------
+    preset : str
+        Primary preset.
+    zonal_degree : int | None
+        Zonal degree kept (None: the preset's).
+    length_km : float
+        Cable length L (km).
+    e : float
+        Eccentricity (-).
+    a_over_r : float
+        a / R (-).
+    spin_period_s : float
+        Spin period (s).
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+
+    Returns
+    -------
+    dict
+        The first-order ``i_deg_first_order``, the refined doubly-mean ``i_deg`` (mean over one
+        perturber period), ``floquet_moduli``, ``validity_ratio``, the osculating start
+        ``osculating`` (a_km, e, i_deg, raan_deg, argp_deg, mean_anomaly_deg, phi1_deg,
+        phi2_deg), and ``scenario(duration_days, output_step_s)``, a callable giving the
+        full-model :class:`tetherdyn.scenario.Scenario` of that start (attitude held:
+        ``attitude = "fixed"``).
     """
     from .flyable import flyable_start, scenario_for
     from .periodic import make_tether, refine_frozen, truncate_zonal

@@ -98,17 +98,28 @@ def flyable_start(
 
     Parameters
     ----------
-    orbit : the periodic frozen orbit (:func:`tetherdyn.frozen.periodic.refine_frozen`).
-    system, tether : the same system and tether it was computed for.
-    rtol : full-model tolerance.
+    orbit : PeriodicFrozenOrbit
+        The periodic frozen orbit (:func:`tetherdyn.frozen.periodic.refine_frozen`).
+    system : System
+        The system it was computed for.
+    tether : Tether
+        The tether it was computed for.
+    rtol : float
+        Full-model tolerance (-).
+    max_iterations : int
+        Fixed-point iterations of (I1).
+    tol : float
+        Tolerance of the fixed point (-).
 
     Returns
     -------
     FlyableStart
+        The osculating start and how well it converged.
 
     Raises
     ------
-    InputError : the full model stops (impact, slack) within the first orbit.
+    InputError
+        If the full model stops (impact, slack) within the first orbit.
     """
     mu = system.primary.mu_km3_s2
     flow = DoublyAveragedFlow(system, tether, orbit.a_km, attitude=orbit.attitude)
@@ -203,9 +214,37 @@ def scenario_for(
     primary_preset: str = "moon",
     perturber_preset: str = "default",
 ):
-    """A full-model :class:`tetherdyn.scenario.Scenario` from ``start`` (``attitude`` fixed for the
-    held strategy, free for the orbit plane), ``duration_days`` long, output every
-    ``output_step_s``."""
+    """A full-model :class:`tetherdyn.scenario.Scenario` from ``start``.
+
+    ``attitude`` is fixed for the held strategy, free for the orbit plane.
+
+    Parameters
+    ----------
+    start : FlyableStart
+        The osculating start.
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    duration_days : float
+        Length of the run (days), > 0.
+    output_step_s : float
+        Output step (s), > 0.
+    primary_preset : str
+        Preset name written in the scenario.
+    perturber_preset : str
+        Perturber preset name written in the scenario.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    InputError
+        For a non-positive duration or step.
+    """
     from ..scenario import OrbitSpec, PropagationSpec, Scenario, TetherSpec
 
     for name, v in (("duration_days", duration_days), ("output_step_s", output_step_s)):
@@ -264,15 +303,39 @@ def full_model_means(
     """Full-model means of e, i, omega over one orbit and then over one perturber period.
 
     The full model runs ``duration_days`` from ``state`` on a uniform grid of
-    ``samples_per_orbit`` per osculating period W of the start; the orbit mean is the
-    running mean over W (:func:`tetherdyn.averaged.mean_osculating.filter_trajectory`), then
-    the running mean over the perturber period 2 pi / n_p (nearest whole number of samples).
+    ``samples_per_orbit`` per osculating period W of the start; the orbit mean is the running
+    mean over W (:func:`tetherdyn.averaged.mean_osculating.filter_trajectory`), then the running
+    mean over the perturber period 2 pi / n_p (nearest whole number of samples).
+
+    Parameters
+    ----------
+    system : System
+        Primary and perturber.
+    tether : Tether
+        The tether.
+    state : InitialState
+        The osculating start.
+    duration_days : float
+        Length of the run (days).
+    attitude : str
+        ``"fixed"`` (held) or ``"free"``.
+    samples_per_orbit : int
+        Samples per osculating period.
+    rtol : float
+        Full-model tolerance (-).
 
     Returns
     -------
-    dict with t_s (window centres), e, i_deg, argp_deg (doubly-and-period means), the orbit
-    means (``orbit_e``, ``orbit_i_deg``, ``orbit_argp_deg``, ``orbit_t_s``), the spin-axis angle
-    to the orbit normal ``h_to_k_deg`` (max over the run, free attitude) and the termination.
+    dict
+        ``t_s`` (window centres, s), ``e``, ``i_deg``, ``argp_deg`` (doubly-and-period means),
+        the orbit means (``orbit_e``, ``orbit_i_deg``, ``orbit_argp_deg``, ``orbit_t_s``), the
+        spin-axis angle to the orbit normal ``h_to_k_deg`` (max over the run, free attitude)
+        and the termination.
+
+    Raises
+    ------
+    InputError
+        If the full model stops before the end of the run.
     """
     from ..averaged.mean_osculating import filter_trajectory, moving_average
 

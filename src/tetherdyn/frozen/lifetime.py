@@ -49,7 +49,32 @@ def lifetime_days(
     max_days: float = 3650.0,
     rtol: float = 1e-10,
 ) -> float:
-    """Days until the periapsis reaches the surface (inf if not within ``max_days``)."""
+    """Days until the periapsis reaches the surface, with the triply averaged closed forms.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    i_rad : float
+        Mean inclination (rad).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    length_km : float
+        Cable length L (km).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance of SciPy's DOP853 (-).
+
+    Returns
+    -------
+    float
+        Lifetime (days), inf if no impact within ``max_days``.
+    """
     _check(model, a_km, e, i_rad, length_km)
     R = model.radius_km
 
@@ -78,7 +103,32 @@ def lifetime_map(
     max_days: float = 3650.0,
     rtol: float = 1e-9,
 ) -> xr.Dataset:
-    """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``."""
+    """Lifetime on an (i, L) grid, integrated in one vectorised DOP853 run.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    i_deg : array_like
+        Inclinations (deg).
+    lengths_km : array_like
+        Cable lengths (km).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance (-).
+
+    Returns
+    -------
+    xr.Dataset
+        ``lifetime_days`` (days) on (i_deg, length_km); inf where no impact within ``max_days``.
+    """
     R = model.radius_km
     i = np.radians(np.asarray(i_deg, float))
     L = np.asarray(lengths_km, float)
@@ -141,9 +191,41 @@ def lifetime_days_averaged(
 
     Unlike :func:`lifetime_days` this takes the primary's whole zonal field (e.g. LP165P J2..J7,
     through the compiled quadrature path), any perturber orbit, and the spin axis h from the
-    tether's state (``attitude="fixed"``: h = z held; ``"free"``: h precesses from z). Impact: the
-    mean periapsis minus the farthest tether end below the radius. ``tether`` None means a tether
-    so short (1 m) that it changes nothing. inf if no impact within ``max_days``.
+    tether's state (``attitude="fixed"``: h = z held; ``"free"``: h precesses from z). Impact:
+    the mean periapsis minus the farthest tether end below the radius.
+
+    Parameters
+    ----------
+    system : System
+        Primary (any zonal degree) and perturber.
+    tether : Tether or None
+        The tether; None: a tether so short (1 m) that it changes nothing.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    i_rad : float
+        Mean inclination (rad).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    raan_rad : float
+        Mean node (rad).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance of the averaged propagator (-).
+    attitude : str
+        ``"fixed"`` or ``"free"``.
+
+    Returns
+    -------
+    float
+        Lifetime (days), inf if no impact within ``max_days``.
+
+    Raises
+    ------
+    InputError
+        For a start with e outside [0, 1), the periapsis below the surface or i at 0 or 180 deg.
     """
     from ..averaged import make_averaged_propagator
     from ..propagator import initial_state, output_grid
