@@ -199,12 +199,7 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
     "cli/frozen_cmd.py",
-    "frozen/lifetime_real.py",
-    "frozen/nominal_real.py",
-    "frozen/orbit_plane.py",
-    "paper/cases.py",
     "paper/figures.py",
-    "paper/second_order_series.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

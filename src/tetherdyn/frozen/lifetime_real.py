@@ -39,20 +39,48 @@ def lifetime_map_real(
     masses_kg: tuple[float, float, float] = (500.0, 500.0, 0.0),
     rtol: float = 1e-9,
 ) -> xr.Dataset:
-    """lifetime_days(i_deg, length_km); inf where no impact within ``max_days``.
+    """Lifetime on an (i, L) grid with the real Earth and Sun; inf where no impact within
+    ``max_days``.
 
     Parameters
     ----------
-    primary : the primary with its zonal field.
-    a_km, e, argp_deg : mean a [km], e and omega [deg] at the epoch.
-    i_deg, lengths_km : the grid (L = 0: point mass).
-    masses_kg : the tether's (end 1, end 2, cable) masses [kg] (they set sigma).
-    epoch : ISO 8601 TDB epoch; raan_deg : node at the epoch, mean-equator frame [deg].
-    kind : ``"perturber-averaged"`` or ``"orbit-averaged"``.
+    primary : Primary
+        The primary with its zonal field.
+    a_km : float
+        Mean semi-major axis at the epoch (km).
+    e : float
+        Mean eccentricity (-).
+    argp_deg : float
+        Mean omega (deg).
+    i_deg : array_like
+        Inclinations (deg), in (0, 180).
+    lengths_km : array_like
+        Cable lengths (km), >= 0 (0: a point mass).
+    epoch : str
+        ISO 8601 TDB epoch.
+    raan_deg : float
+        Node at the epoch, mean-equator frame (deg).
+    max_days : float
+        Longest time integrated (days).
+    kind : str
+        ``"perturber-averaged"`` or ``"orbit-averaged"``.
+    bodies : Sequence[str]
+        The DE421 bodies.
+    masses_kg : tuple[float, float, float]
+        The tether's (end 1, end 2, cable) masses (kg); they set sigma.
+    rtol : float
+        Tolerance (-).
+
+    Returns
+    -------
+    xr.Dataset
+        ``lifetime_days`` (days) on (i_deg, length_km).
 
     Raises
     ------
-    InputError : periapsis below the surface, i outside (0, 180), bad kind or epoch.
+    InputError
+        Periapsis below the surface, i outside (0, 180), bad lengths or max_days, bad kind or
+        epoch.
     """
     from ..averaged.real_perturbers import RealAveragedModel, RealPerturbers
     from ..tether import Tether

@@ -42,7 +42,18 @@ MONTH_DAYS = 30.4375
 
 
 def earth_longitude_deg(epoch: str) -> float:
-    """The Earth's longitude in the Moon's mean-equator frame at the epoch (DE421) [deg]."""
+    """The Earth's longitude in the Moon's mean-equator frame at the epoch (DE421).
+
+    Parameters
+    ----------
+    epoch : str
+        ISO 8601 TDB epoch.
+
+    Returns
+    -------
+    float
+        Longitude (deg).
+    """
     from ..ephemeris import EphemerisPerturber
 
     p = EphemerisPerturber(epoch=epoch).body_position_km("earth", 0.0)
@@ -58,14 +69,37 @@ def nominal_real_environment(
     a_over_r: float = 2.0,
     spin_period_s: float = 600.0,
 ) -> dict:
-    """Series of the one-orbit mean e, i, omega of each design in the full model.
+    """Series of the one-orbit mean e, i, omega of each design in the full model (real environment).
+
+    Parameters
+    ----------
+    epoch : str
+        ISO 8601 TDB epoch of the start.
+    months : float
+        Length of the runs (months of 30.4375 days).
+    designs : Sequence[str]
+        Designs among :data:`DESIGNS`.
+    length_km : float
+        Cable length L (km).
+    e : float
+        Design eccentricity (-).
+    a_over_r : float
+        a / R (-).
+    spin_period_s : float
+        Spin period (s).
 
     Returns
     -------
-    dict: ``design -> {"start": mean start (i_deg, e0, argp0_deg, raan_deg), "t_days", "e",
-    "i_deg", "argp_deg", "deviations" (:func:`tetherdyn.frozen.window.deviations`)}``, plus
-    ``"window_model"`` (the doubly averaged deviations of the window solution), ``"epoch"``,
-    ``"duration_days"``, ``"field"``.
+    dict
+        ``design -> {"start": mean start (i_deg, e0, argp0_deg, raan_deg), "t_days", "e",
+        "i_deg", "argp_deg", "deviations" (:func:`tetherdyn.frozen.window.deviations`)}``, plus
+        ``"window_model"`` (the doubly averaged deviations of the window solution), ``"epoch"``,
+        ``"duration_days"``, ``"field"``.
+
+    Raises
+    ------
+    InputError
+        For an unknown design.
     """
     from ..bodies import system_preset
     from .periodic import make_tether, refine_frozen

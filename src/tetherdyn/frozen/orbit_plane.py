@@ -34,7 +34,30 @@ __all__ = ["inclinations_orbit_plane", "node_rate_orbit_plane"]
 
 
 def inclinations_orbit_plane(family: str, model: SecularModel, a_km, e, length_km) -> np.ndarray:
-    """Frozen inclinations [rad] of (K0)/(K90), shape S + (2,) (prograde, retrograde; NaN: none)."""
+    """Frozen inclinations of (K0)/(K90), the spin axis along the orbit normal.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-).
+    length_km : float or numpy.ndarray
+        Cable length L (km).
+
+    Returns
+    -------
+    np.ndarray
+        Inclinations (rad), shape S + (2,) (prograde, retrograde; NaN: none).
+
+    References
+    ----------
+    Module docstring, (K0)/(K90); paper section V with h = k.
+    """
     family_argp_rad(family)
     a, ee, L = np.broadcast_arrays(*(np.asarray(v, float) for v in (a_km, e, length_km)))
     J = model.j2 * model.radius_km**2
@@ -61,7 +84,26 @@ def inclinations_orbit_plane(family: str, model: SecularModel, a_km, e, length_k
 def node_rate_orbit_plane(
     model: SecularModel, a_km: float, e: float, i_rad: float, argp_rad: float
 ) -> float:
-    """dOmega/dt [rad/s] with h = k: (L4) of :mod:`.families` without the tether term."""
+    """Node rate with h = k: (L4) of :mod:`.families` without the tether term.
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    e : float
+        Eccentricity (-).
+    i_rad : float
+        Inclination (rad).
+    argp_rad : float
+        Argument of periapsis (rad).
+
+    Returns
+    -------
+    float
+        dOmega/dt (rad/s).
+    """
     from .families import secular_rates
 
     return float(secular_rates(model, a_km, e, i_rad, argp_rad, 0.0)[3])

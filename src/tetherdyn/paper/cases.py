@@ -26,13 +26,37 @@ SPIN_PERIOD_S = 600.0
 
 
 def paper_system(perturber: bool = True) -> System:
-    """Moon with J2 only (LP165P value) and, optionally, the Earth on its circular orbit."""
+    """Moon with J2 only (LP165P value) and, optionally, the Earth on its circular orbit.
+
+    Parameters
+    ----------
+    perturber : bool
+        Include the Earth.
+
+    Returns
+    -------
+    System
+        The paper's idealised system.
+    """
     s = system_preset("moon", "default" if perturber else "none")
     return System(replace(s.primary, zonal=s.primary.zonal[:1]), s.perturber)
 
 
 def fig7_tether(spin_period_s: float = SPIN_PERIOD_S, length_km: float = 40.0) -> Tether:
-    """L = 40 km, equal 500 kg end masses, massless cable (sigma = 1/4)."""
+    """L = 40 km, equal 500 kg end masses, massless cable (sigma = 1/4).
+
+    Parameters
+    ----------
+    spin_period_s : float
+        Spin period (s).
+    length_km : float
+        Cable length (km).
+
+    Returns
+    -------
+    Tether
+        The tether.
+    """
     return Tether.from_period(length_km, spin_period_s)
 
 
@@ -44,7 +68,28 @@ def fig7_state(
     phi2_deg: float = 0.0,
     e: float = FIG7["e"],
 ) -> InitialState:
-    """State on the Fig. 7 orbit (a = 2R, argp = 90 deg, raan = M = 0) with the given attitude."""
+    """State on the Fig. 7 orbit (a = 2R, argp = 90 deg, raan = M = 0) with the given attitude.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    tether : Tether
+        The tether.
+    i_deg : float
+        Inclination (deg).
+    phi1_deg : float
+        First Tait-Bryan angle (deg).
+    phi2_deg : float
+        Second Tait-Bryan angle (deg).
+    e : float
+        Eccentricity (-).
+
+    Returns
+    -------
+    InitialState
+        The osculating state.
+    """
     R = system.primary.radius_km
     return initial_state(
         system,
@@ -63,9 +108,18 @@ def fig7_state(
 def full_run(job: dict):
     """One full-model run from a plain dict (picklable, for process pools).
 
-    Keys: spin_period_s, i_deg, phi1_deg, phi2_deg, days, step_s, attitude, rtol, ``osculating``
-    (a dict of osculating elements replacing i_deg/phi: the refined design), and ``mean_start``: the elements are mean (orbit-averaged) ones, converted to an osculating
-    start with :func:`tetherdyn.averaged.mean_osculating.mean_to_osculating`.
+    Parameters
+    ----------
+    job : dict
+        Keys: spin_period_s, i_deg, phi1_deg, phi2_deg, days, step_s, attitude, rtol,
+        ``osculating`` (a dict of osculating elements replacing i_deg/phi: the refined design),
+        and ``mean_start``: the elements are mean (orbit-averaged) ones, converted to an
+        osculating start with :func:`tetherdyn.averaged.mean_osculating.mean_to_osculating`.
+
+    Returns
+    -------
+    Trajectory
+        The run.
     """
     system = paper_system()
     tt = fig7_tether(job.get("spin_period_s", SPIN_PERIOD_S))

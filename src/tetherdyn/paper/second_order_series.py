@@ -97,8 +97,25 @@ def attitude_series(
 
 
 def attitude_period_s(t_s, h, H) -> float:
-    """Period [s] of the azimuth of h about the orbit normal H/|H| (measured from the ascending
-    node, unwrapped), from a least-squares line over the whole series."""
+    """Period of the azimuth of h about the orbit normal H/|H|, from a least-squares line.
+
+    The azimuth is measured from the ascending node and unwrapped; the line is fitted over the
+    whole series.
+
+    Parameters
+    ----------
+    t_s : numpy.ndarray
+        Times (s).
+    h : numpy.ndarray
+        Spin axis (-), shape (N, 3).
+    H : numpy.ndarray
+        Orbital angular momentum (km^2/s), shape (N, 3).
+
+    Returns
+    -------
+    float
+        Period (s).
+    """
     k = H / np.linalg.norm(H, axis=1, keepdims=True)
     N = np.stack([-k[:, 1], k[:, 0], np.zeros(len(k))], axis=1)
     N /= np.linalg.norm(N, axis=1, keepdims=True)
@@ -110,9 +127,26 @@ def attitude_period_s(t_s, h, H) -> float:
 def period_residuals(
     full: Trajectory, s0: InitialState, rtol: float = 1e-12, window_s: float | None = None
 ) -> dict[str, float]:
-    """Attitude periods [s] of the filtered full run and of both averaged models at orders 1 and 2,
-    and their relative residuals ``res_{m}_o{o}`` = averaged / full - 1 (Fig. 2b at one ratio);
-    ``window_s`` as in :func:`attitude_series`."""
+    """Attitude periods of the filtered full run and of both averaged models at orders 1 and 2.
+
+    With their relative residuals ``res_{m}_o{o}`` = averaged / full - 1 (Fig. 2b at one ratio).
+
+    Parameters
+    ----------
+    full : Trajectory
+        Full-model run from ``s0`` (as for :func:`attitude_series`).
+    s0 : InitialState
+        Its osculating start.
+    rtol : float
+        Tolerance of the averaged runs (-).
+    window_s : float | None
+        Filter window (s), as in :func:`attitude_series`.
+
+    Returns
+    -------
+    dict[str, float]
+        ``period_full_s``, ``period_{m}_o{o}_s`` (s) and ``res_{m}_o{o}`` (-).
+    """
     mu = full.system.primary.mu_km3_s2
     T0 = _orbit_period_s(s0, mu) if window_s is None else window_s
     filt = filter_trajectory(full, T0)
