@@ -199,7 +199,6 @@ NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 #: never grow it: a new module is written to the rule from the start.
 NUMPYDOC_NOT_YET = {
     "cli/frozen_cmd.py",
-    "paper/figures.py",
 }  # fmt: skip
 
 #: physics modules: each public function also names the equation or source it implements in a

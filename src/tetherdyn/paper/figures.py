@@ -90,7 +90,13 @@ def _nominal(tether=None) -> float:
 
 
 def nominal_inclination_deg() -> float:
-    """Our omega = pi/2 frozen inclination, Fig. 7 orbit (J2, sigma = 1/4, L = 40 km) [deg]."""
+    """Our omega = pi/2 frozen inclination on the Fig. 7 orbit (J2, sigma = 1/4, L = 40 km).
+
+    Returns
+    -------
+    float
+        Inclination (deg).
+    """
     return _nominal()
 
 
@@ -102,7 +108,18 @@ SECTION_V_LENGTHS_KM = (0.0, 20.0, 40.0, 80.0, 160.0)
 
 
 def full_jobs(quick: bool) -> dict[str, dict]:
-    """Full-model runs of the reproduction (plain dicts for :func:`.cases.full_run`)."""
+    """Full-model runs of the reproduction (plain dicts for :func:`.cases.full_run`).
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict[str, dict]
+        Job name -> its keys (spin period in s, angles in deg, days, step in s, ...).
+    """
     system = paper_system()
     T = _orbit_period_s(system)
     i_nom = nominal_inclination_deg()
@@ -148,8 +165,16 @@ def full_jobs(quick: bool) -> dict[str, dict]:
 
 @functools.lru_cache(maxsize=1)
 def fig7_refined_design() -> dict:
-    """The refined Fig. 7 design (:func:`tetherdyn.frozen.fig7.fig7_refined`, J2 only, h held,
-    600 s spin), computed once per process (~2 s): refined and first-order i, flyable start."""
+    """The refined Fig. 7 design, computed once per process (~2 s).
+
+    :func:`tetherdyn.frozen.fig7.fig7_refined`, J2 only, h held, 600 s spin: refined and
+    first-order i, flyable start.
+
+    Returns
+    -------
+    dict
+        As :func:`tetherdyn.frozen.fig7.fig7_refined`.
+    """
     from ..frozen.fig7 import fig7_refined
 
     r = fig7_refined(zonal_degree=2, spin_period_s=SPIN_PERIOD_S)
@@ -242,8 +267,28 @@ FIG2A_SERIES = {
 
 
 def fig2a(out: str, runs: dict, quick: bool) -> dict:
-    """phi1(t): averaged attitude with constant elements, averaged roto-translational problem
-    with varying elements, and the unaveraged (full) model, raw and orbit-filtered."""
+    """Fig. 2a: phi1(t) of the averaged attitude with constant elements, the averaged
+    roto-translational problem with varying elements, and the full model, raw and orbit-filtered.
+
+    Parameters
+    ----------
+    out : str
+        Output folder (its figures, data files and report inputs are written there).
+    runs : dict
+        Full-model runs by job name (:func:`full_jobs`, :func:`.cases.full_run`).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written) and ``figure_info`` (what each PNG shows,
+        :func:`tetherdyn.plotting.figure_info`).
+
+    References
+    ----------
+    Paper Fig. 2a.
+    """
     from ..plotting import new_figure, save_figure
 
     system = paper_system()
@@ -386,7 +431,28 @@ def _period_orders(full_runs: dict, system) -> dict:
 
 
 def fig2b(out: str, runs: dict, quick: bool) -> dict:
-    """Attitude period vs Omega_perp / n on log-log axes: closed form, averaged and full model."""
+    """Fig. 2b: attitude period vs Omega_perp / n on log-log axes: closed form, averaged and full
+    model.
+
+    Parameters
+    ----------
+    out : str
+        Output folder (its figures, data files and report inputs are written there).
+    runs : dict
+        Full-model runs by job name (:func:`full_jobs`, :func:`.cases.full_run`).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written) and ``figure_info`` (what each PNG shows,
+        :func:`tetherdyn.plotting.figure_info`).
+
+    References
+    ----------
+    Paper Fig. 2b.
+    """
     from ..plotting import new_figure, save_figure
 
     system = paper_system()
@@ -531,8 +597,28 @@ def fig2b(out: str, runs: dict, quick: bool) -> dict:
 
 # ----------------------------------------------------------------------------- Fig. 3
 def fig3(out: str, quick: bool) -> dict:
-    """Direction fields dphi2/dphi1 for i = 0, 0 < i < pi/2 (45 deg), pi/2, with first integrals
-    (i = 0, 90 deg) and the circle of equilibria cos Phi = 0 (h in the orbit plane)."""
+    """Figs. 3a-c: direction fields dphi2/dphi1 for i = 0, 45 deg and 90 deg.
+
+    With first integrals (i = 0, 90 deg) and the circle of equilibria cos Phi = 0 (h in the orbit
+    plane).
+
+    Parameters
+    ----------
+    out : str
+        Output folder (its figures, data files and report inputs are written there).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written) and ``figure_info`` (what each PNG shows,
+        :func:`tetherdyn.plotting.figure_info`).
+
+    References
+    ----------
+    Paper Figs. 3a-c.
+    """
     from ..plotting import new_figure, save_figure
 
     n = 25 if quick else 37
@@ -649,9 +735,28 @@ def fig3(out: str, quick: bool) -> dict:
 
 # ----------------------------------------------------------------------------- Figs. 5, 6
 def fig5_6(out: str, quick: bool) -> dict:
-    """Frozen-orbit loci for omega = 0 (Fig. 5) and omega = pi/2 (Fig. 6), fixed L and fixed a;
-    the inclination ranges and the section V checks (one computation, ``inclination_ranges.nc``
-    and ``section_v.nc``)."""
+    """Figs. 5 and 6: frozen-orbit loci for omega = 0 and omega = pi/2, fixed L and fixed a.
+
+    With the inclination ranges and the section V checks (one computation,
+    ``inclination_ranges.nc`` and ``section_v.nc``).
+
+    Parameters
+    ----------
+    out : str
+        Output folder (its figures, data files and report inputs are written there).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written) and ``figure_info`` (what each PNG shows,
+        :func:`tetherdyn.plotting.figure_info`).
+
+    References
+    ----------
+    Paper Figs. 5 and 6, section V.
+    """
     from ..plotting.loci import FAMILY_SYMBOL, plot_loci
 
     system = paper_system()
@@ -788,9 +893,31 @@ def _monthly_mean(t_s: np.ndarray, y: np.ndarray, window_s: float) -> np.ndarray
 
 
 def fig7(out: str, runs: dict, quick: bool) -> dict:
-    """38 months of e(t), i(t) from the nominal frozen orbit: h forced to z vs free precession;
-    triply averaged, doubly averaged and full model (orbit-filtered); with h held, also the full
-    model from the paper's printed inclination and from the refined design (issue 8)."""
+    """Fig. 7: 38 months of e(t), i(t) from the nominal frozen orbit, h forced to z vs free
+    precession.
+
+    Triply averaged, doubly averaged and full model (orbit-filtered); with h held, also the
+    full model from the paper's printed inclination and from the refined design (issue 8).
+
+    Parameters
+    ----------
+    out : str
+        Output folder (its figures, data files and report inputs are written there).
+    runs : dict
+        Full-model runs by job name (:func:`full_jobs`, :func:`.cases.full_run`).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+
+    Returns
+    -------
+    dict
+        ``files`` (the paths written) and ``figure_info`` (what each PNG shows,
+        :func:`tetherdyn.plotting.figure_info`).
+
+    References
+    ----------
+    Paper Fig. 7.
+    """
     from ..plotting import new_figure, save_figure
     from ..tether import Tether
 
