@@ -194,12 +194,10 @@ def test_every_public_object_has_a_docstring():
 #: annotated) and annotations on every argument (106, 107).
 NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 
-#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet: NOT checked
-#: by the rule above until they leave this list (only a docstring is required there). Shrink it,
-#: never grow it: a new module is written to the rule from the start.
-NUMPYDOC_NOT_YET = {
-    "cli/frozen_cmd.py",
-}  # fmt: skip
+#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet (e.g. merged
+#: from a branch older than the rule): NOT checked by the rule above while listed (only a
+#: docstring is required there). A new module is written to the rule from the start.
+NUMPYDOC_NOT_YET: set[str] = set()  # empty: every module is written to the rule
 
 #: physics modules: each public function also names the equation or source it implements in a
 #: ``References`` section (a paper equation, a textbook page, a section of docs/physics.md)

@@ -34,7 +34,13 @@ def _common(p: argparse.ArgumentParser, argp: bool = True) -> None:
 
 
 def register(sub) -> None:
-    """Add ``tetherdyn frozen`` to the subparsers ``sub``."""
+    """Add ``tetherdyn frozen`` to the subparsers ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``tetherdyn`` parser (:func:`tetherdyn.cli.build_parser`).
+    """
     p = sub.add_parser(
         "frozen",
         help="frozen orbits (families, loci, finder, design, lifetime)",
@@ -194,7 +200,24 @@ def _check_finite(name, v):
 
 
 def run_solve(args) -> int:
-    """Run ``tetherdyn frozen solve`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen solve`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen solve`` (units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        Not exactly three of a, e, i, L given, --order 2 for another unknown than i, a <= R,
+        e outside [0, 1) or a periapsis below the surface.
+    """
     from ..frozen import family_for_argp, solve
 
     fam = family_for_argp(args.argp_deg)
@@ -317,7 +340,23 @@ def _validity_ratios(args, model, fam, vals, unknown, roots) -> list:
 
 
 def run_locus(args) -> int:
-    """Run ``tetherdyn frozen locus`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen locus`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen locus`` (units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        a <= R or a negative length, or --order 2 without a perturber.
+    """
     from ..frozen import family_for_argp
     from ..frozen.loci import locus_fixed_a, locus_fixed_length, save_dataset
     from ..plotting.loci import plot_loci
@@ -352,7 +391,23 @@ def run_locus(args) -> int:
 
 
 def run_find(args) -> int:
-    """Run ``tetherdyn frozen find`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen find`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen find`` (units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        i outside (0, 180) deg, a negative length, a zonal degree < 2 or above the preset's.
+    """
     import dataclasses
 
     from ..frozen.finder import find_frozen
@@ -410,7 +465,23 @@ def run_find(args) -> int:
 
 
 def run_design(args) -> int:
-    """Run ``tetherdyn frozen design`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen design`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen design`` (units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        i outside (0, 180) deg, or --order 2 without a perturber.
+    """
     from ..frozen import family_for_argp
     from ..frozen.design import design_length
 
@@ -471,7 +542,23 @@ def run_design(args) -> int:
 
 
 def run_lifetime(args) -> int:
-    """Run ``tetherdyn frozen lifetime`` on the parsed ``args``; returns the exit code."""
+    """Run ``tetherdyn frozen lifetime`` on the parsed ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options of ``tetherdyn frozen lifetime`` (units in the option names).
+
+    Returns
+    -------
+    int
+        Exit code (0 on success).
+
+    Raises
+    ------
+    InputError
+        --map with --model, or not one inclination and one length without --map.
+    """
     from ..frozen.lifetime import lifetime_days, lifetime_map
 
     if args.ephemeris:
