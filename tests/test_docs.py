@@ -275,6 +275,14 @@ def test_numpydoc_sections(rel):
         for ln, n in defs.items()
         if not ast.get_docstring(n) and n.name != "__init__"
     ]
+    # "name : text" on one line reads to pydoclint as a name and a type: every parameter also
+    # needs its description on the indented lines below (numpydoc's layout)
+    from docstring_parser.numpydoc import parse as parse_numpydoc
+
+    for line, node in defs.items():
+        for p in parse_numpydoc(ast.get_docstring(node) or "").params:
+            if p.args[0] == "param" and not (p.description or "").strip():
+                bad.append(f"{rel}:{line}: {node.name}: parameter {p.arg_name} has no description")
     if rel in PHYSICS_MODULES:
         for line, node in defs.items():
             doc = ast.get_docstring(node) or ""

@@ -57,18 +57,28 @@ def write_spk(
 
     Parameters
     ----------
-    traj : any trajectory (full, averaged or point-mass model).
-    path : output ``.bsp`` file.
-    naif_id : NAIF id of the object (default -10001).
-    rotation : 3x3 matrix from the body mean-equator axes to ICRF axes (default: the preset body's
-        IAU mean pole, :func:`tetherdyn.frames.mean_equator_to_icrf`).
-    degree : Hermite degree, odd, 1..15 (window of ``(degree + 1) / 2`` samples).
-    segment_id : SPK segment name (<= 40 characters; default ``"TETHERDYN <model>"``).
+    traj : Trajectory
+        Any trajectory (full, averaged or point-mass model).
+    path : str or os.PathLike
+        Output ``.bsp`` file.
+    naif_id : int
+        NAIF id of the object.
+    rotation : numpy.ndarray or None
+        Rotation (-), 3x3, from the body mean-equator axes to ICRF axes; None: the preset body's
+        IAU mean pole (:func:`tetherdyn.frames.mean_equator_to_icrf`).
+    degree : int
+        Hermite degree, odd, 1..15 (window of ``(degree + 1) / 2`` samples).
+    segment_id : str | None
+        SPK segment name (<= 40 characters); None: ``"TETHERDYN <model>"``.
 
     Raises
     ------
     InputError
         Unknown primary, fewer than 2 samples, non-finite states, bad degree or id.
+
+    References
+    ----------
+    NAIF, SPK Required Reading (type 13: Hermite interpolation, unequal time steps).
     """
     import spiceypy as sp
 

@@ -241,23 +241,31 @@ def second_order_families(
     a_over_r,
     e=None,
 ) -> xr.Dataset:
-    """Frozen i(a, e, root) [deg] at first and second order in the validity ratio, fixed L
+    """Frozen i(a, e, root) at first and second order in the validity ratio, fixed L.
+
     (:func:`tetherdyn.frozen.second_order.inclination_locus`; issue 8): the lines drawn over the
     Fig. 5/6 maps and their shift. NaN where there is no orbit or the periapsis is below the
     surface (e >= 1 - R/a).
 
     Parameters
     ----------
-    family : "omega0" or "omega90"
-    model : the secular model (with a perturber)
-    perturber_mean_motion_rad_s : n_p [rad/s]
-    length_km : tether length [km]
-    a_over_r : semi-major axes over R
-    e : eccentricities (default 0.01 .. 0.9)
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The secular model (with a perturber).
+    perturber_mean_motion_rad_s : float
+        n_p (rad/s).
+    length_km : float
+        Cable length L (km).
+    a_over_r : array_like
+        Semi-major axes over R (-).
+    e : array_like or None
+        Eccentricities (-); None: 0.01 .. 0.9.
 
     Returns
     -------
-    xr.Dataset with ``i_first_deg`` and ``i_second_deg`` over (a_over_R, e, root)
+    xr.Dataset
+        ``i_first_deg`` and ``i_second_deg`` (deg) over (a_over_R, e, root).
     """
     from .second_order import inclination_locus
 

@@ -37,15 +37,20 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2, progress: boo
 
     Parameters
     ----------
-    out_dir : output folder (created)
-    quick : coarse grids and short runs (seconds instead of a minute)
-    workers : processes for the full-model runs (1: run them here)
-    progress : report progress on stderr (:mod:`tetherdyn.progress`)
+    out_dir : str
+        Output folder (created).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+    workers : int
+        Processes for the full-model runs (1: run them here).
+    progress : bool
+        Report progress on stderr (:mod:`tetherdyn.progress`).
 
     Returns
     -------
-    dict: ``report`` (the report's numbers), ``figure_info`` (what each PNG shows),
-    ``files``, ``wall_s`` [s], ``quick``, ``full_runs``; also written to ``results.json``.
+    dict
+        ``report`` (the report's numbers), ``figure_info`` (what each PNG shows), ``files``,
+        ``wall_s`` (s), ``quick``, ``full_runs``; also written to ``results.json``.
     """
     from ..outputs import atomic_write
     from ..progress import progress_bar

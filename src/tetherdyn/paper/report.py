@@ -45,11 +45,13 @@ def summarize(out: str) -> dict:
 
     Parameters
     ----------
-    out : the folder :func:`tetherdyn.paper.reproduce` wrote
+    out : str
+        The folder :func:`tetherdyn.paper.reproduce` wrote.
 
     Returns
     -------
-    dict of plain floats, lists and strings (JSON-ready)
+    dict
+        Plain floats, lists and strings (JSON-ready), in the units of their names.
     """
     s: dict = {}
     rng = _open(out, "inclination_ranges")
@@ -572,16 +574,19 @@ def _header(meta: dict) -> str:
 
 
 def write_report(out: str, meta: dict) -> dict:
-    """Write ``out/report.md`` from the data files in ``out``; returns :func:`summarize`'s numbers.
+    """Write ``out/report.md`` from the data files in ``out``.
 
     Parameters
     ----------
-    out : output folder of :func:`tetherdyn.paper.reproduce`
-    meta : ``wall_s`` [s], ``quick`` (bool), ``full_runs`` (name -> days, steps, wall_s)
+    out : str
+        Output folder of :func:`tetherdyn.paper.reproduce`.
+    meta : dict
+        ``wall_s`` (s), ``quick`` (bool), ``full_runs`` (name -> days, steps, wall_s).
 
     Returns
     -------
-    dict: the numbers the report quotes
+    dict
+        :func:`summarize`'s numbers, the ones the report quotes.
     """
     from ..outputs import atomic_write
 
