@@ -240,22 +240,10 @@ def test_guide_sample_outputs_are_what_the_commands_print(capsys):
 #: annotated) and annotations on every argument (106, 107).
 NUMPYDOC_CODES = {101, 102, 103, 104, 109, 110, 201, 202, 402, 403, 501, 503}
 
-#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet: NOT checked
-#: by the rule above until they leave this list (only a docstring is required there). Shrink it,
-#: never grow it: a new module is written to the rule from the start.
-NUMPYDOC_NOT_YET = {
-    "cli/frozen_cmd.py",
-    "frozen/design.py",
-    "frozen/fig7.py",
-    "frozen/flyable.py",
-    "frozen/lifetime.py",
-    "frozen/lifetime_real.py",
-    "frozen/nominal_real.py",
-    "frozen/orbit_plane.py",
-    "paper/cases.py",
-    "paper/figures.py",
-    "paper/second_order_series.py",
-}  # fmt: skip
+#: modules (relative to src/tetherdyn) whose numpydoc sections are not written yet (e.g. merged
+#: from a branch older than the rule): NOT checked by the rule above while listed (only a
+#: docstring is required there). A new module is written to the rule from the start.
+NUMPYDOC_NOT_YET: set[str] = set()  # empty: every module is written to the rule
 
 #: physics modules: each public function also names the equation or source it implements in a
 #: ``References`` section (a paper equation, a textbook page, a section of docs/physics.md)
@@ -333,6 +321,14 @@ def test_numpydoc_sections(rel):
         for ln, n in defs.items()
         if not ast.get_docstring(n) and n.name != "__init__"
     ]
+    # "name : text" on one line reads to pydoclint as a name and a type: every parameter also
+    # needs its description on the indented lines below (numpydoc's layout)
+    from docstring_parser.numpydoc import parse as parse_numpydoc
+
+    for line, node in defs.items():
+        for p in parse_numpydoc(ast.get_docstring(node) or "").params:
+            if p.args[0] == "param" and not (p.description or "").strip():
+                bad.append(f"{rel}:{line}: {node.name}: parameter {p.arg_name} has no description")
     if rel in PHYSICS_MODULES:
         for line, node in defs.items():
             doc = ast.get_docstring(node) or ""

@@ -77,20 +77,40 @@ def lifetime_days(
     order: int = 1,
     perturber_mean_motion_rad_s: float | None = None,
 ) -> float:
-    """Days until the periapsis reaches the surface (inf if not within ``max_days``).
+    """Days until the periapsis reaches the surface, with the triply averaged closed forms.
 
     Parameters
     ----------
-    model : the triply averaged model's constants.
-    a_km, e, i_rad, argp_rad, length_km : initial mean a [km], e, i [rad], omega [rad], L [km].
-    max_days : longest time followed [days].
-    rtol : DOP853 relative tolerance.
-    order : 1 (first-order triply averaged, the paper's) or 2 (with the Brown term (S4)).
-    perturber_mean_motion_rad_s : n_p [rad/s], needed for ``order=2``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    i_rad : float
+        Mean inclination (rad).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    length_km : float
+        Cable length L (km).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance of SciPy's DOP853 (-).
+    order : int
+        1 (first-order triply averaged, the paper's) or 2 (with the Brown term (S4)).
+    perturber_mean_motion_rad_s : float or None
+        Mean motion of the perturber n_p (rad/s), needed for ``order=2``.
+
+    Returns
+    -------
+    float
+        Lifetime (days), inf if no impact within ``max_days``.
 
     Raises
     ------
-    InputError : orbit outside the physical range, or order 2 without a perturber.
+    InputError
+        Orbit outside the physical range, or order 2 without a perturber.
     """
     _check(model, a_km, e, i_rad, length_km)
     _check_order(model, order, perturber_mean_motion_rad_s)
@@ -126,10 +146,41 @@ def lifetime_map(
     order: int = 1,
     perturber_mean_motion_rad_s: float | None = None,
 ) -> xr.Dataset:
-    """lifetime_days(i_deg, length_km) on a grid; inf where no impact within ``max_days``.
+    """Lifetime on an (i, L) grid, integrated in one vectorised DOP853 run.
 
-    ``order`` and ``perturber_mean_motion_rad_s`` as in :func:`lifetime_days` (the dataset's
-    ``order`` attribute records it)."""
+    Parameters
+    ----------
+    model : SecularModel
+        The constants.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    i_deg : array_like
+        Inclinations (deg).
+    lengths_km : array_like
+        Cable lengths (km).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance (-).
+    order : int
+        1 (first-order triply averaged, the paper's) or 2 (with the Brown term (S4)).
+    perturber_mean_motion_rad_s : float or None
+        Mean motion of the perturber n_p (rad/s), needed for ``order=2``.
+
+    Returns
+    -------
+    xr.Dataset
+        ``lifetime_days`` (days) on (i_deg, length_km); inf where no impact within ``max_days``; its ``order`` attribute records the order.
+
+    Raises
+    ------
+    InputError
+        Orbit outside the physical range, or order 2 without a perturber.
+    """
     _check_order(model, order, perturber_mean_motion_rad_s)
     n_p = perturber_mean_motion_rad_s
     R = model.radius_km
@@ -197,9 +248,41 @@ def lifetime_days_averaged(
 
     Unlike :func:`lifetime_days` this takes the primary's whole zonal field (e.g. LP165P J2..J7,
     through the compiled quadrature path), any perturber orbit, and the spin axis h from the
-    tether's state (``attitude="fixed"``: h = z held; ``"free"``: h precesses from z). Impact: the
-    mean periapsis minus the farthest tether end below the radius. ``tether`` None means a tether
-    so short (1 m) that it changes nothing. inf if no impact within ``max_days``.
+    tether's state (``attitude="fixed"``: h = z held; ``"free"``: h precesses from z). Impact:
+    the mean periapsis minus the farthest tether end below the radius.
+
+    Parameters
+    ----------
+    system : System
+        Primary (any zonal degree) and perturber.
+    tether : Tether or None
+        The tether; None: a tether so short (1 m) that it changes nothing.
+    a_km : float
+        Mean semi-major axis (km).
+    e : float
+        Mean eccentricity (-).
+    i_rad : float
+        Mean inclination (rad).
+    argp_rad : float
+        Mean argument of periapsis (rad).
+    raan_rad : float
+        Mean node (rad).
+    max_days : float
+        Longest time integrated (days).
+    rtol : float
+        Tolerance of the averaged propagator (-).
+    attitude : str
+        ``"fixed"`` or ``"free"``.
+
+    Returns
+    -------
+    float
+        Lifetime (days), inf if no impact within ``max_days``.
+
+    Raises
+    ------
+    InputError
+        For a start with e outside [0, 1), the periapsis below the surface or i at 0 or 180 deg.
     """
     from ..averaged import make_averaged_propagator
     from ..propagator import initial_state, output_grid

@@ -43,17 +43,23 @@ def reproduce(
 
     Parameters
     ----------
-    out_dir : output folder (created)
-    quick : coarse grids and short runs (seconds instead of a minute)
-    workers : processes for the full-model runs (1: run them here)
-    progress : report progress on stderr (:mod:`tetherdyn.progress`)
-    real_moon_months : also make Fig. 8, the nominal orbit in the real environment for this many
-        months (:mod:`.real_moon`; ``tetherdyn paper --real-moon``: 38); None: leave it out
+    out_dir : str
+        Output folder (created).
+    quick : bool
+        Coarse grids and short runs (seconds instead of a minute).
+    workers : int
+        Processes for the full-model runs (1: run them here).
+    progress : bool
+        Report progress on stderr (:mod:`tetherdyn.progress`).
+    real_moon_months : float or None
+        Also make Fig. 8, the nominal orbit in the real environment for this many months
+        (:mod:`.real_moon`; ``tetherdyn paper --real-moon``: 38); None: leave it out.
 
     Returns
     -------
-    dict: ``report`` (the report's numbers), ``figure_info`` (what each PNG shows),
-    ``files``, ``wall_s`` [s], ``quick``, ``full_runs``; also written to ``results.json``.
+    dict
+        ``report`` (the report's numbers), ``figure_info`` (what each PNG shows), ``files``,
+        ``wall_s`` (s), ``quick``, ``full_runs``; also written to ``results.json``.
     """
     from ..outputs import atomic_write
     from ..progress import progress_bar
