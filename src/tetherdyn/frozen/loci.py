@@ -86,7 +86,36 @@ def locus_fixed_length(
 
     ``order=2`` (needs the perturber's mean motion n_p [rad/s]): the second-order model's a
     (:func:`tetherdyn.frozen.second_order.solve_a_second_order`, where the first order has a
-    root), and its impact mask from the second-order condition."""
+    root), and its impact mask from the second-order condition.
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    length_km : float
+        Tether length L (km).
+    e : array_like or None
+        Eccentricity grid (-); None: 0 .. 0.95, 101 points.
+    i_deg : array_like or None
+        Inclination grid (deg); None: 0 .. 180, 181 points.
+    order : int
+        1 (the paper's first-order model) or 2 (with the Brown term).
+    perturber_mean_motion_rad_s : float or None
+        Mean motion of the perturber n_p (rad/s), needed for ``order=2``.
+
+    Returns
+    -------
+    xr.Dataset
+        ``a_km`` (km), ``periapsis_alt_km`` (km) and the ``impact`` mask on (e, i_deg), the
+        model's constants and the order as attributes.
+
+    Raises
+    ------
+    InputError
+        ``order`` not 1 or 2, or order 2 without a perturber.
+    """
     _check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
     if order == 2:
@@ -168,7 +197,35 @@ def locus_fixed_a(
     """length_km(e, i_deg) on the family for a fixed a [km] (NaN: no frozen orbit).
 
     ``order=2`` (needs n_p [rad/s]): the second-order model's L, exact (the condition is linear
-    in L^2, :func:`tetherdyn.frozen.second_order.solve_length_second_order`)."""
+    in L^2, :func:`tetherdyn.frozen.second_order.solve_length_second_order`).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float
+        Semi-major axis (km).
+    e : array_like or None
+        Eccentricity grid (-); None: 0 .. 0.95, 101 points.
+    i_deg : array_like or None
+        Inclination grid (deg); None: 0 .. 180, 181 points.
+    order : int
+        1 (the paper's first-order model) or 2 (with the Brown term).
+    perturber_mean_motion_rad_s : float or None
+        Mean motion of the perturber n_p (rad/s), needed for ``order=2``.
+
+    Returns
+    -------
+    xr.Dataset
+        ``length_km`` (km) on (e, i_deg), the model's constants and the order as attributes.
+
+    Raises
+    ------
+    InputError
+        ``order`` not 1 or 2, or order 2 without a perturber.
+    """
     _check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
     if order == 2:
