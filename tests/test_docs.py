@@ -306,7 +306,7 @@ def test_numpydoc_sections(rel):
     pydoclint_main = pytest.importorskip("pydoclint.main")
     tree = ast.parse((SRC / rel).read_text(encoding="utf-8"))
     defs = _public_defs(tree)
-    # pydoclint's file check (it honours ``# noqa: DOCnnn`` on a docstring's closing line, for
+    # pydoclint's file check (it honours a noqa comment naming a DOC code on a docstring's closing line, for
     # an exception raised and caught inside the body)
     violations = pydoclint_main._checkFile(
         SRC / rel, style="numpy", skipCheckingShortDocstrings=False, checkClassAttributes=False
