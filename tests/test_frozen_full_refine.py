@@ -87,3 +87,42 @@ def test_europa_full_model_correction_stays_frozen(tmp_path, capsys):
     )
     m0 = full_model_means(sc.system, sc.make_tether(), st0, 40.0)
     assert np.max(np.abs(m0["e"] - 0.1)) > 3e-3
+
+
+@pytest.mark.slow
+def test_orbit_plane_full_model_correction_stays_frozen_with_free_attitude(tmp_path, capsys):
+    """Item 7 with `--full-model`: the Moon's nominal orbit-plane case (J2, omega = 90 deg,
+    a = 2R, e = 0.1, L = 40 km, h = k at the start, attitude free in the full model). The start
+    of `frozen refine --attitude orbit-plane --full-model --scenario-out` keeps the full model's
+    means over one perturber period within 5e-4 of e = 0.1 and 0.3 deg of omega = 90 deg, and
+    the spin axis within 1 deg of the orbit normal, over 200 days (measured: 8e-6, 0.005 deg,
+    0.31 deg; the doubly averaged design's start: 3.4e-5, 0.030 deg, 0.31 deg). CPU ~30 s."""
+    from tetherdyn.runner import scenario_initial_state
+    from tetherdyn.scenario import load
+
+    out = tmp_path / "orbit_plane.toml"
+    args = ["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"]
+    args += ["--length-km", "40", "--zonal-degree", "2", "--attitude", "orbit-plane"]
+    args += ["--full-model", "--json", "--scenario-out", str(out)]
+    args += ["--duration-days", "200", "--output-step-s", "3600"]
+    assert main(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    fm = d["full_model"]
+    assert d["full_model_attitude"] == "free" and fm["residual"] < 1e-8
+    sc = load(out)
+    assert sc.propagation.attitude == "free"
+    m = full_model_means(
+        sc.system,
+        sc.make_tether(),
+        scenario_initial_state(sc),
+        200.0,
+        attitude="free",
+        samples_per_orbit=32,
+    )
+    assert m["h_to_k_deg"] < 1.0
+    assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
+    assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
+    # tighter than the doubly averaged design's flyable start achieves (measured over the same
+    # 200 days: 3.4e-5 and 0.030 deg), so the correction is what is tested
+    assert np.max(np.abs(m["e"] - 0.1)) < 2e-5
+    assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.015
