@@ -121,6 +121,12 @@ def register(sub) -> None:
         help="1: the paper's first-order model (default); 2: with the perturber's second-order "
         "(Brown) term (tetherdyn.frozen.second_order)",
     )
+    dg.add_argument(
+        "--attitude",
+        choices=["held", "orbit-plane"],
+        default="held",
+        help="held: spin axis held along z; orbit-plane: spin axis along the orbit normal, free",
+    )
     dg.set_defaults(func=run_design)
 
     lt = fs.add_parser(
@@ -446,6 +452,7 @@ def run_design(args) -> int:
         length_max_km=args.length_max_km,
         order=args.order,
         perturber_mean_motion_rad_s=None if pt is None else pt.mean_motion_rad_s,
+        attitude=args.attitude,
     )
     if args.json:
         print(json.dumps(res))
@@ -477,7 +484,9 @@ def run_design(args) -> int:
             )
         print(
             f"{fam}, a = {args.a_km:g} km, i = {args.i_deg:g} deg, L from 0 to {args.length_max_km:g} km"
-            f" (order {args.order}):"
+            f" (order {args.order}"
+            + ("" if args.attitude == "held" else f", attitude {args.attitude}")
+            + "):"
         )
         width = max(len(k) for k, _ in rows)
         for k, v in rows:

@@ -76,6 +76,7 @@ from .families import SecularModel, family_argp_rad, solve
 __all__ = [
     "E_MIN",
     "brown_coefficient",
+    "condition_first_order",
     "condition_second_order",
     "inclination_locus",
     "second_order_potential",
@@ -228,6 +229,14 @@ def second_order_rates_ns(model: SecularModel, n_p: float, a_km, xi, zeta, i_rad
 
 def _domega_dt(model, n_p, a, e, i, w, L, attitude):
     """(L3) of :mod:`.families` (+ the orbit-plane tether term) + (S5) [rad/s]."""
+    return (
+        _domega_dt_first_order(model, a, e, i, w, L, attitude)
+        + second_order_rates(model, n_p, a, e, i, w)[0]
+    )
+
+
+def _domega_dt_first_order(model, a, e, i, w, L, attitude):
+    """(L3) of :mod:`.families` with the held or orbit-plane tether term [rad/s] (first order)."""
     mu = model.mu_km3_s2
     n = np.sqrt(mu / a**3)
     eta2 = 1.0 - e * e
@@ -243,7 +252,7 @@ def _domega_dt(model, n_p, a, e, i, w, L, attitude):
     else:
         axis = 3 * mu * (J + model.sigma * L * L) * (5 * c2 - 1) / (8 * n * a**5 * eta2 * eta2)
     tide = 3 * tp / (4 * n * np.sqrt(eta2)) * (2 * eta2 + 5 * sw2 * (e * e - s2))
-    return axis + tide + second_order_rates(model, n_p, a, e, i, w)[0]
+    return axis + tide
 
 
 def solve_i_second_order(
@@ -321,6 +330,40 @@ def condition_second_order(
     e = np.maximum(np.asarray(e, float), E_MIN)
     a, i, L = (np.asarray(v, float) for v in (a_km, i_rad, length_km))
     return _domega_dt(model, n_p, a, e, i, family_argp_rad(family), L, attitude)
+
+
+def condition_first_order(
+    family: str, model: SecularModel, a_km, e, i_rad, length_km, attitude: str = "held"
+):
+    """d omega/dt of the first-order triply averaged model on the family, (L3) of
+    :mod:`.families` with the tether's axis term for the held (h = z) or orbit-plane (h = k,
+    :mod:`.orbit_plane`) attitude: :func:`condition_second_order` without the Brown term (S5).
+
+    Parameters
+    ----------
+    family : str
+        ``"omega0"`` or ``"omega90"``.
+    model : SecularModel
+        The constants.
+    a_km : float or numpy.ndarray
+        Semi-major axis (km).
+    e : float or numpy.ndarray
+        Eccentricity (-); below :data:`E_MIN` it is evaluated at E_MIN (the e -> 0 limit).
+    i_rad : float or numpy.ndarray
+        Inclination (rad).
+    length_km : float or numpy.ndarray
+        Tether length L (km).
+    attitude : str
+        ``"held"`` or ``"orbit-plane"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        d omega/dt (rad/s); zero on the family's first-order frozen orbits.
+    """
+    e = np.maximum(np.asarray(e, float), E_MIN)
+    a, i, L = (np.asarray(v, float) for v in (a_km, i_rad, length_km))
+    return _domega_dt_first_order(model, a, e, i, family_argp_rad(family), L, attitude)
 
 
 def solve_length_second_order(
