@@ -126,3 +126,53 @@ def test_orbit_plane_full_model_correction_stays_frozen_with_free_attitude(tmp_p
     # 200 days: 3.4e-5 and 0.030 deg), so the correction is what is tested
     assert np.max(np.abs(m["e"] - 0.1)) < 2e-5
     assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.015
+
+
+@pytest.mark.parametrize(
+    "extra, msg",
+    [
+        (["--full-model-periods", "4"], "needs --full-model"),
+        (["--full-model", "--full-model-periods", "1"], "integer >= 2"),
+    ],
+)
+def test_full_model_periods_errors_are_one_line(extra, msg, capsys):
+    argv = ["frozen", "refine", "--argp-deg", "90", "--a-km", "3476", "--e", "0.1"]
+    assert main([*argv, "--length-km", "40", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("tetherdyn: error:") and msg in err and err.count("\n") == 1
+
+
+@pytest.mark.slow
+def test_europa_2r_closing_over_more_periods_holds_the_libration(tmp_path, capsys):
+    """Europa, a = 2R, e = 0.1, L = 40 km, J2, held (validity ratio 0.038): the two-period
+    closure (the default) holds the drift of the period means at zero at a turning point of a
+    145-day libration, 3e-4 in e from its centre. `--full-model-periods 16` closes over 16
+    periods (55 days) and lands on the centre: over 80 days its means over the synodic period T
+    stay within 1e-4 of e (measured 5.3e-5, as over 38 months) and within 5e-4 over
+    2 pi / n_p (the issue's check; measured over 38 months: 3.5e-4 and 0.18 deg), while the
+    default start's synodic means leave by > 4e-4 (measured 6.3e-4). CPU ~30 s."""
+    from tetherdyn.averaged.mean_osculating import moving_average
+    from tetherdyn.runner import scenario_initial_state
+    from tetherdyn.scenario import load
+
+    def run(extra):
+        out = tmp_path / "europa.toml"
+        args = ["frozen", "refine", "--preset", "europa", "--argp-deg", "90", "--a-km", "3125.2"]
+        args += ["--e", "0.1", "--length-km", "40", "--zonal-degree", "2", "--full-model"]
+        args += ["--json", "--scenario-out", str(out), "--duration-days", "80"]
+        args += ["--output-step-s", "3600", *extra]
+        assert main(args) == 0
+        d = json.loads(capsys.readouterr().out)
+        sc = load(out)
+        m = full_model_means(sc.system, sc.make_tether(), scenario_initial_state(sc), 80.0)
+        dt = m["orbit_t_s"][1] - m["orbit_t_s"][0]
+        e_syn = moving_average(m["orbit_e"], round(d["full_model"]["period_s"] / dt))
+        return d, m, np.max(np.abs(e_syn - 0.1))
+
+    d, m, de_syn = run(["--full-model-periods", "16"])
+    assert d["full_model"]["periods"] == 16 and d["full_model"]["residual"] < 1e-8
+    assert de_syn < 1e-4
+    assert np.max(np.abs(m["e"] - 0.1)) < 5e-4
+    assert np.max(np.abs(m["argp_deg"] - 90.0)) < 0.3
+    d2, _, de_syn2 = run([])
+    assert d2["full_model"]["periods"] == 2 and de_syn2 > 4e-4

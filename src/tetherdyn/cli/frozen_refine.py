@@ -2,7 +2,7 @@
 
     tetherdyn frozen refine --argp-deg {0,90,180,270} --a-km A --e E --length-km L [--preset P]
         [--zonal-degree N] [--mass1-kg M1 --mass2-kg M2 --cable-mass-kg MC] [--spin-period-s S]
-        [--attitude held|orbit-plane] [--json] [--full-model]
+        [--attitude held|orbit-plane] [--json] [--full-model [--full-model-periods N]]
         [--scenario-out FILE --duration-days D --output-step-s DT]
         [--ephemeris de421 --epoch T --duration-days D [--raan-deg O] [--bodies earth,sun]]
 
@@ -76,6 +76,13 @@ def register_refine(fs, common) -> None:
         "over two perturber periods, tetherdyn.frozen.full_refine): needed where the doubly "
         "averaged model's missing (n_p/n)^2 terms matter (Europa, Ganymede); costs ~12 "
         "full-model runs of two perturber periods (seconds at Europa, ~30 s at the Moon)",
+    )
+    r.add_argument(
+        "--full-model-periods",
+        type=int,
+        help="with --full-model: perturber periods the shooting closes over (integer >= 2, "
+        "default 2); more periods hold a slow libration better (Europa a = 2R: 11, "
+        "docs/frozen.md) at a cost growing with the number",
     )
     r.add_argument("--duration-days", type=float, help="scenario duration [days]")
     r.add_argument("--output-step-s", type=float, help="scenario output step [s]")
@@ -164,7 +171,8 @@ def refine_result(args: argparse.Namespace) -> dict:
     if getattr(args, "full_model", False):
         from ..frozen.full_refine import refine_in_full_model
 
-        full = refine_in_full_model(orbit, start, system, tether)
+        periods = getattr(args, "full_model_periods", None) or 2
+        full = refine_in_full_model(orbit, start, system, tether, periods=periods)
         start = full.start
     out = {
         "family": orbit.family,
@@ -196,6 +204,7 @@ def refine_result(args: argparse.Namespace) -> dict:
             "correction": full.correction,
             "residual": full.residual,
             "iterations": full.iterations,
+            "periods": periods,
         }
     if getattr(args, "ephemeris", None):
         out["window"] = _window(args, system, tether, orbit.i_deg, bodies)
@@ -268,6 +277,11 @@ def run_refine(args) -> int:
         raise InputError("--scenario-out is not available with --ephemeris")
     if args.full_model and args.ephemeris:
         raise InputError("--full-model corrects the idealised orbit: drop --ephemeris")
+    if args.full_model_periods is not None:
+        if not args.full_model:
+            raise InputError("--full-model-periods needs --full-model")
+        if args.full_model_periods < 2:
+            raise InputError("--full-model-periods must be an integer >= 2")
     if args.scenario_out is not None:
         if args.duration_days is None or args.output_step_s is None:
             raise InputError("--scenario-out needs --duration-days and --output-step-s")

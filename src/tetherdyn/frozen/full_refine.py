@@ -145,45 +145,9 @@ class _Shooting:
         return out
 
 
-def refine_in_full_model(
-    orbit: PeriodicFrozenOrbit,
-    flyable: FlyableStart,
-    system: System,
-    tether: Tether,
-    *,
-    rtol: float = 1e-12,
-    tol: float = 1e-9,
-    max_iter: int = 8,
-    periods: int = 2,
-) -> FullModelFrozenStart:
-    """Correct the flyable start of a doubly averaged frozen orbit so that the full model's
-    period means of the one-orbit means do not drift and hold the design's a and e (G1).
-
-    Parameters
-    ----------
-    orbit : the periodic orbit of :func:`tetherdyn.frozen.periodic.refine_frozen` (a, mean e,
-        period: the design and the first guess).
-    flyable : its start from :func:`tetherdyn.frozen.flyable.flyable_start`.
-    system, tether : as for the orbit.
-    rtol : full-model tolerance; tol : Newton tolerance on max abs (G1).
-
-    Returns
-    -------
-    FullModelFrozenStart
-
-    Raises
-    ------
-    InputError : the full model stops, or Newton does not converge (no frozen orbit of the full
-        model near the doubly averaged one).
-    """
-    sh = _Shooting(system, tether, flyable, orbit.a_km, orbit.attitude, rtol)
-    o = flyable.osculating
-    x0 = np.array([o["a_km"], o["e"], math.radians(o["i_deg"]), math.radians(o["argp_deg"])], float)
-    a_d, e_d = orbit.a_km, orbit.e
-
-    if int(periods) != periods or periods < 2:
-        raise InputError(f"periods must be an integer >= 2, got {periods!r}")
-    N = int(periods)
+def _newton(sh, z, N, a_d, e_d, steps, tol, max_iter):
+    """Newton's method on (G1) closed over N periods from z = (a, e, i, omega, T); returns
+    (z, residual vector, iterations); InputError if it does not converge."""
 
     def F(z):
         m = sh.run(z[:4], z[4], N)
@@ -197,8 +161,6 @@ def refine_in_full_model(
             ]
         )
 
-    z = np.r_[x0, orbit.period_s]
-    steps = np.array([1e-7 * a_d, 1e-7, 1e-7, 1e-7, 1e-7 * orbit.period_s])
     f = F(z)
     it = 0
     while np.max(np.abs(f)) > tol and it < max_iter:
@@ -225,6 +187,73 @@ def refine_in_full_model(
         raise InputError(
             f"no frozen orbit of the full model: the correction stalled at {np.max(np.abs(f)):.1e}"
         )
+    return z, f, it
+
+
+def refine_in_full_model(
+    orbit: PeriodicFrozenOrbit,
+    flyable: FlyableStart,
+    system: System,
+    tether: Tether,
+    *,
+    rtol: float = 1e-12,
+    tol: float = 1e-9,
+    max_iter: int = 8,
+    periods: int = 2,
+) -> FullModelFrozenStart:
+    """Correct the flyable start of a doubly averaged frozen orbit so that the full model's
+    period means of the one-orbit means do not drift and hold the design's a and e (G1).
+
+    With ``periods`` > 2 the two-period solution is found first and then closed over
+    ``periods`` periods from there (the flyable start is too far off for Newton over many).
+
+    Parameters
+    ----------
+    orbit : PeriodicFrozenOrbit
+        The periodic orbit of :func:`tetherdyn.frozen.periodic.refine_frozen` (a, mean e,
+        period: the design and the first guess).
+    flyable : FlyableStart
+        Its start from :func:`tetherdyn.frozen.flyable.flyable_start`.
+    system : System
+        The bodies, as for the orbit.
+    tether : Tether
+        The tether, as for the orbit.
+    rtol : float
+        Full-model relative tolerance (-).
+    tol : float
+        Newton tolerance on max abs (G1) (a relative, e, angles in rad).
+    max_iter : int
+        Newton steps allowed (for each number of periods).
+    periods : int
+        Perturber periods (G1) closes over (>= 2): the drift is measured from the first to the
+        last; more periods hold a slow libration better (docs/frozen.md, Europa a = 2R).
+
+    Returns
+    -------
+    FullModelFrozenStart
+        The corrected start, its period, residual, Newton steps, correction and means.
+
+    Raises
+    ------
+    InputError
+        ``periods`` not an integer >= 2, the full model stops, or Newton does not converge
+        (no frozen orbit of the full model near the doubly averaged one).
+    """
+    sh = _Shooting(system, tether, flyable, orbit.a_km, orbit.attitude, rtol)
+    o = flyable.osculating
+    x0 = np.array([o["a_km"], o["e"], math.radians(o["i_deg"]), math.radians(o["argp_deg"])], float)
+    a_d, e_d = orbit.a_km, orbit.e
+
+    if int(periods) != periods or periods < 2:
+        raise InputError(f"periods must be an integer >= 2, got {periods!r}")
+    steps = np.array([1e-7 * a_d, 1e-7, 1e-7, 1e-7, 1e-7 * orbit.period_s])
+    z = np.r_[x0, orbit.period_s]
+    # more than two periods: from the two-period solution (the flyable start is too far off
+    # for Newton over many periods; decisions.md)
+    z, f, it = _newton(sh, z, 2, a_d, e_d, steps, tol, max_iter)
+    if int(periods) > 2:
+        z, f, it2 = _newton(sh, z, int(periods), a_d, e_d, steps, tol, max_iter)
+        it += it2
     pm = sh.run(z[:4], z[4], 2)
     st, phi = sh.state(z[:4])
     oe = {
