@@ -3,7 +3,6 @@ figures and report (``--real-moon``: also Fig. 8, the nominal orbit in the real 
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 
@@ -34,10 +33,16 @@ def register(sub) -> None:
         "--real-moon",
         action="store_true",
         help="also Fig. 8 and its report rows: the nominal orbit for 38 months in the full model "
-        "with the DE421 Earth and Sun, from three designs (about 20 minutes more)",
+        "with the DE421 Earth and Sun, from three designs (~10 min of CPU more)",
     )
-    # the duration of --real-moon's runs [months]: for the tests (a short variant), not for users
-    p.add_argument("--real-moon-months", type=float, default=None, help=argparse.SUPPRESS)
+    p.add_argument(
+        "--real-moon-months",
+        type=float,
+        default=None,
+        metavar="M",
+        help="with or instead of --real-moon: the runs' duration in months of 30.4375 days "
+        "(default 38; shorter runs are for tests and trials)",
+    )
     p.set_defaults(func=run)
 
 

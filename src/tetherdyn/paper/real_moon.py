@@ -7,7 +7,7 @@ first-order design, the idealised refined design (issue 8) and the window-refine
 (:func:`tetherdyn.frozen.window.refine_window`). :func:`fig8` draws the one-orbit mean e and
 omega (and their running means over one Earth period) and writes their data; :func:`summarize`
 reads the numbers back from those files and :func:`rows` gives the report its rows, with
-verdicts decided on those numbers. It costs ~20 minutes (three 38-month tether runs), which is
+verdicts decided on those numbers. It costs ~10 minutes of CPU (the serial window refinement and three 38-month tether runs), which is
 why the default ``tetherdyn paper`` leaves it out (docs/decisions.md).
 """
 
@@ -27,7 +27,8 @@ EPOCH = "2030-01-01T00:00:00"
 HOW_TO = (
     "The real-environment section (Fig. 8: the nominal orbit for 38 months with the DE421 Earth "
     "and Sun, from the first-order, idealised refined and window-refined designs) is left out "
-    "of this run because it costs about 20 minutes: `tetherdyn paper --real-moon` adds it."
+    "of this run because it costs about 10 more minutes of CPU: `tetherdyn paper --real-moon` "
+    "adds it."
 )
 _LABELS = {
     "first-order": ("first-order design", "tab:red"),
