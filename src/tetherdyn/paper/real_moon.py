@@ -7,8 +7,9 @@ first-order design, the idealised refined design (issue 8) and the window-refine
 (:func:`tetherdyn.frozen.window.refine_window`). :func:`fig8` draws the one-orbit mean e and
 omega (and their running means over one Earth period) and writes their data; :func:`summarize`
 reads the numbers back from those files and :func:`rows` gives the report its rows, with
-verdicts decided on those numbers. It costs ~10 minutes of CPU (the serial window refinement and three 38-month tether runs), which is
-why the default ``tetherdyn paper`` leaves it out (docs/decisions.md).
+verdicts decided on those numbers. It costs ~10 minutes of CPU (the serial window refinement
+and three 38-month tether runs), which is why the default ``tetherdyn paper`` leaves it out
+(docs/decisions.md).
 """
 
 from __future__ import annotations
