@@ -67,7 +67,8 @@ def true_equator_to_model(epoch: str) -> np.ndarray:
 
     Parameters
     ----------
-    epoch : ISO 8601 TDB epoch.
+    epoch : str
+        ISO 8601 TDB epoch.
 
     Returns
     -------
@@ -84,7 +85,8 @@ def zonal_moon(degree: int) -> Primary:
 
     Parameters
     ----------
-    degree : highest zonal degree (2..165).
+    degree : int
+        Highest zonal degree (2..165).
 
     Returns
     -------
@@ -147,14 +149,21 @@ def frozen_llo(
 
     Parameters
     ----------
-    i_deg : inclination to the Moon's true equator of ``epoch`` [deg].
-    alt_km : altitude of the mean semi-major axis above R = 1738 km [km].
-    degree : zonal degree of LP165P (2..165).
-    epoch : ISO 8601 TDB epoch (the perturbers' orbits and the pole).
-    bodies : perturbers, subset of ``("earth", "sun")`` (may be empty).
-    raan_deg : node in the true-equator frame [deg] (the tilted Earth makes the rates
-        depend on it weakly).
-    n_scan : grid points on the e_s line used to bracket the roots.
+    i_deg : float
+        Inclination to the Moon's true equator of ``epoch`` [deg].
+    alt_km : float
+        Altitude of the mean semi-major axis above R = 1738 km [km].
+    degree : int
+        Zonal degree of LP165P (2..165).
+    epoch : str
+        ISO 8601 TDB epoch (the perturbers' orbits and the pole).
+    bodies : tuple of str
+        Perturbers, subset of ``("earth", "sun")`` (may be empty).
+    raan_deg : float
+        Node in the true-equator frame [deg] (the tilted Earth makes the rates depend on it
+        weakly).
+    n_scan : int
+        Grid points on the e_s line used to bracket the roots.
 
     Returns
     -------
@@ -218,16 +227,30 @@ def llo_full_model(
 
     Parameters
     ----------
-    i_deg, e, argp_deg, raan_deg : osculating start in the true equator of ``epoch``
-        (mean anomaly 0) [deg].
-    days : duration [d] (the run stops earlier at impact).
-    degree : degree and order of LP165P.
-    alt_km : altitude of the start's semi-major axis [km].
-    epoch : ISO 8601 TDB epoch of t = 0.
-    bodies : DE421 perturbers.
-    rtol : integrator tolerance.
-    samples_per_orbit : samples per osculating period of the start (one-orbit means).
-    period_s : averaging window instead of the start's Keplerian period [s].
+    i_deg : float
+        Osculating inclination of the start to the true equator of ``epoch`` [deg].
+    e : float
+        Osculating eccentricity of the start [-].
+    argp_deg : float
+        Osculating argument of periapsis of the start (mean anomaly 0) [deg].
+    days : float
+        Duration [d] (the run stops earlier at impact).
+    degree : int
+        Degree and order of LP165P.
+    alt_km : float
+        Altitude of the start's semi-major axis [km].
+    epoch : str
+        ISO 8601 TDB epoch of t = 0.
+    raan_deg : float
+        Osculating node of the start in the true equator of ``epoch`` [deg].
+    bodies : tuple of str
+        DE421 perturbers.
+    rtol : float
+        Integrator tolerance.
+    samples_per_orbit : int
+        Samples per osculating period of the start (one-orbit means).
+    period_s : float or None
+        Averaging window instead of the start's Keplerian period [s].
 
     Returns
     -------
@@ -329,6 +352,25 @@ def node_month_s(i_deg: float, a_km: float, primary: Primary | None = None) -> f
     2 pi / (W_dot - Omega_dot_J2): the Moon's rotation rate (IAU, 13.17635815 deg/d) less the
     J2 node rate -3/2 n J2 (R/a)^2 cos i; the tesseral and the Earth's forcing of a low orbit's
     mean elements repeat with it.
+
+    Parameters
+    ----------
+    i_deg : float
+        Inclination to the Moon's equator [deg].
+    a_km : float
+        Semi-major axis [km].
+    primary : Primary or None
+        The body (its mu, radius and J2); None: the Moon preset.
+
+    Returns
+    -------
+    float
+        The node month [s].
+
+    References
+    ----------
+    Archinal et al. (2011), the IAU/WGCCRE 2009 lunar rotation rate; the J2 node rate of
+    docs/physics.md.
     """
     from ..moon_orientation import W_DOT_DEG_D
 
@@ -360,13 +402,20 @@ def frozen_llo_full(
 
     Parameters
     ----------
-    i_deg : inclination to the true equator of ``epoch`` (node 0) [deg].
-    degree : degree and order of LP165P in the full model.
-    alt_km : altitude of the start's semi-major axis [km].
-    epoch : ISO 8601 TDB epoch.
-    bodies : DE421 perturbers.
-    delta_e : eccentricity step of the fit.
-    rtol : integrator tolerance.
+    i_deg : float
+        Inclination to the true equator of ``epoch`` (node 0) [deg].
+    degree : int
+        Degree and order of LP165P in the full model.
+    alt_km : float
+        Altitude of the start's semi-major axis [km].
+    epoch : str
+        ISO 8601 TDB epoch.
+    bodies : tuple of str
+        DE421 perturbers.
+    delta_e : float
+        Eccentricity step of the fit.
+    rtol : float
+        Integrator tolerance.
 
     Returns
     -------

@@ -66,13 +66,17 @@ def fig8(out: str, months: float = DEFAULT_MONTHS, workers: int = 2) -> dict:
 
     Parameters
     ----------
-    out : output folder.
-    months : duration [months of 30.4375 days] (38 in the paper's Fig. 7).
-    workers : processes (one design each).
+    out : str
+        Output folder.
+    months : float
+        Duration [months of 30.4375 days] (38 in the paper's Fig. 7).
+    workers : int
+        Processes (one design each).
 
     Returns
     -------
-    dict: ``files`` (PNG, netCDF and CSV written), ``figure_info`` (what the PNG shows).
+    dict
+        ``files`` (PNG, netCDF and CSV written), ``figure_info`` (what the PNG shows).
     """
     import xarray as xr
 
@@ -163,9 +167,15 @@ def fig8(out: str, months: float = DEFAULT_MONTHS, workers: int = 2) -> dict:
 def summarize(out: str) -> dict | None:
     """The real-environment numbers read back from ``out/fig8_*.nc`` (None when absent).
 
+    Parameters
+    ----------
+    out : str
+        The folder of :func:`fig8`'s files.
+
     Returns
     -------
-    dict: ``days``, ``epoch``, ``field`` and per design ``e_dev_max``, ``argp_dev_max_deg``
+    dict or None
+        ``days``, ``epoch``, ``field`` and per design ``e_dev_max``, ``argp_dev_max_deg``
     (of the running means over one Earth period from e = 0.1, omega = 90 deg), ``e_osc_dev_max``
     (of the one-orbit means), ``i_deg`` (start), plus the window solution's doubly averaged
     ``window_model_e_max_dev`` and ``window_model_argp_max_dev_deg``.
@@ -204,8 +214,17 @@ def rows(s: dict, e_tol: float, argp_tol_deg: float) -> list[tuple[str, str, str
 
     Parameters
     ----------
-    s : :func:`summarize`'s dict.
-    e_tol, argp_tol_deg : the report's "frozen" tolerances on the running means [1, deg].
+    s : dict
+        :func:`summarize`'s dict.
+    e_tol : float
+        The report's "frozen" tolerance on the running mean e [-].
+    argp_tol_deg : float
+        The report's "frozen" tolerance on the running mean omega [deg].
+
+    Returns
+    -------
+    list of tuple of str
+        (where, claim, finding, verdict) per row, verdicts read from the numbers.
     """
     where = "Fig. 8 (issue 10)"
     tol = f"(|<e> - 0.1| < {e_tol:g} and |<omega> - 90| < {argp_tol_deg:g} deg)"
