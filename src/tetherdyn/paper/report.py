@@ -573,6 +573,23 @@ def _header(meta: dict) -> str:
     )
 
 
+def _table_row(cells) -> str:
+    """One Markdown table row; the cells' own "|" (as in |<e> - 0.1|) escaped so that the table
+    keeps its four columns.
+
+    Parameters
+    ----------
+    cells : sequence of str
+        The cells, left to right.
+
+    Returns
+    -------
+    str
+        ``| a | b | ... |``.
+    """
+    return "| " + " | ".join(str(c).replace("|", r"\|") for c in cells) + " |"
+
+
 def write_report(out: str, meta: dict) -> dict:
     """Write ``out/report.md`` from the data files in ``out``.
 
@@ -604,15 +621,14 @@ def write_report(out: str, meta: dict) -> dict:
         "| where | the paper says | tetherdyn finds | verdict |",
         "| --- | --- | --- | --- |",
     ]
-    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in _rows(s)]
+    lines += [_table_row(row) for row in _rows(s)]
     from . import real_moon
 
     real = real_moon.summarize(out) if meta.get("real_moon_months") is not None else None
     if real is not None:
         s["real_moon"] = real
         rr = real_moon.rows(real, FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG)
-        # the cells' own "|" escaped, so that Markdown keeps the four columns
-        lines += ["| " + " | ".join(c.replace("|", r"\|") for c in row) + " |" for row in rr]
+        lines += [_table_row(row) for row in rr]
     else:
         lines += ["", real_moon.HOW_TO]
     lines += ["", "## Figures", ""]
