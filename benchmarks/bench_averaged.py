@@ -36,7 +36,8 @@ def best_of(f, n=5):
 
 
 def order_costs(system, moon, tether, s0, grid) -> None:
-    """averaging_order 2 vs 1 (issue 9): same case, same rtol, best of 7 interleaved after warm-up."""
+    """averaging_order 2 vs 1 (issue 9): same case, same rtol, best of 25 interleaved (5 for the
+    compiled quadrature, ~1 s a call) after warm-up."""
     from tetherdyn.averaged import make_averaged_propagator
 
     cases = [
@@ -53,7 +54,11 @@ def order_costs(system, moon, tether, s0, grid) -> None:
         wall = {1: math.inf, 2: math.inf}
         for p in props.values():
             p.propagate(s0, g)  # warm-up: compiles (or fetches) the template
-        for _ in range(7):  # interleaved, best of 7 each: the machine's load hits both alike
+        # interleaved, best of n each: the machine's load hits both alike, and on a shared
+        # machine the larger template needs more draws to find an undisturbed window (best of 7
+        # read 1.8 at load 1 and 2.6 at load 5 for the same code); n = 25 for the short runs
+        n = 25 if kw.get("method") != "compiled" else 5
+        for _ in range(n):
             for o, p in props.items():
                 wall[o] = min(wall[o], best_of(lambda: p.propagate(s0, g), 1))
         field = "Moon J2..J7 compiled" if kw else "J2 + Earth"

@@ -327,3 +327,23 @@ def test_orbit_averaged_j2_quadrupole_against_the_engine_on_the_full_rod():
         got = np.array(so.orbit_averaged_j2_quadrupole_rate(tuple(H), tuple(ev), tuple(h), p))
         assert np.linalg.norm(ref) > 1e-4 * np.linalg.norm(d["none"])
         assert np.linalg.norm(got - ref) < 1e-3 * np.linalg.norm(ref)
+
+
+@pytest.mark.parametrize("perturber", [False, True])
+def test_spin_model_second_order_rate_equals_the_separate_formulas(perturber):
+    """spin_model_second_order_rate (what the spin-averaged template compiles) = (S2) + J2 on the
+    tether's quadrupole, each by its own function."""
+    rng = np.random.default_rng(11)
+    omega, J2R2, tid = 30.0 * N_MEAN, 2.032e-4 * 1738.0**2, 7.0e-12 * 3
+    for _ in range(4):
+        r = rng.normal(size=3)
+        r *= 2500.0 / np.linalg.norm(r)
+        h, d = rng.normal(size=3), rng.normal(size=3)
+        h, d = h / np.linalg.norm(h), d / np.linalg.norm(d)
+        dv = tuple(d) if perturber else None
+        t = tid if perturber else 0.0
+        consts = so.spin_second_order_constants(omega, MU, J2R2, t)
+        got = np.array(so.spin_model_second_order_rate(tuple(r), tuple(h), MU, consts, dv))
+        ref = np.array(so.spin_second_order_attitude_rate(tuple(r), tuple(h), MU, omega, dv, t))
+        ref = ref + np.array(cf.j2_quadrupole_attitude_rate(tuple(r), tuple(h), MU, J2R2, omega))
+        assert np.max(np.abs(got - ref)) < 1e-13 * np.max(np.abs(ref))

@@ -132,18 +132,32 @@ def _slope(res) -> float:
     return float(np.polyfit(np.log(1.0 / np.array(RATIOS)), np.log(np.abs(res)), 1)[0])
 
 
+def _power_and_floor(res) -> tuple[float, float]:
+    """(p, c0) of r = c eps^p + c0 through the three residuals at eps = n/Omega = 1/15, 1/30,
+    1/60 (halving eps: the differences of successive residuals fall by 2^p)."""
+    r = np.asarray(res, float)
+    p = float(np.log2((r[0] - r[1]) / (r[1] - r[2])))
+    c = (r[0] - r[1]) / ((1 / RATIOS[0]) ** p - (1 / RATIOS[1]) ** p)
+    return p, float(r[2] - c * (1 / RATIOS[2]) ** p)
+
+
 @pytest.mark.slow
 def test_period_residual_falls_at_the_predicted_order(period_residuals):
-    """Residual ~ (n/Omega)^p: the orbit average leaves relative O(eps) at order 1 and O(eps^2)
-    at order 2 (eps = n/Omega); the spin average O(eps^2) at order 1 and O(eps^4) at order 2,
-    down to the floor set by the rod's finite size."""
+    """Residual ~ (n/Omega)^p: the orbit average leaves relative O(eps) at order 1 (eps =
+    n/Omega); at order 2 the model carries the terms through O(eps^2) relative (O2, and O3 + O4,
+    the spin's second order and the orbit's third, both eps^3 n), so it leaves O(eps^3) plus a
+    floor from other physics; the spin average O(eps^2) at order 1, and at order 2 falls by more
+    than 10x from 15 to 30 onto its floor (docs/averaged.md: the rod's finite size; for the
+    orbit-averaged model also the tether's second order in its own orbit coupling, both ~L^2)."""
     s = {k: _slope(v) for k, v in period_residuals.items()}
+    p2, c0 = _power_and_floor(period_residuals["orbit-averaged", 2])
     print(
         "fitted log-log slopes of |period residual| vs n/Omega: "
         + ", ".join(f"{m} order {o}: {v:.2f}" for (m, o), v in s.items())
+        + f"; orbit-averaged order 2 as c eps^p + c0: p = {p2:.2f}, c0 = {c0:+.1e}"
     )
     assert 0.8 < s["orbit-averaged", 1] < 1.4
-    assert s["orbit-averaged", 2] > 1.8
+    assert 2.5 < p2 < 3.7 and abs(c0) < 1.5e-4
     assert 1.7 < s["spin-averaged", 1] < 2.4
     # spin-averaged order 2 falls (eps^4: 16x per halving) onto a floor of ~+3e-5 by Omega/n = 30:
     # the rod's size beyond the quadrupole model (docs/averaged.md; /8 when L is halved, the same

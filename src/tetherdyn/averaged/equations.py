@@ -88,7 +88,7 @@ class ParameterLayout:
         return p
 
 
-SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_O3", "k_J2q")
+SECOND_ORDER_NAMES = ("k_O2", "k_P2", "k_J2q", "k_G3", "ct_omega", "inv_mu_a")
 
 
 def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:
@@ -99,9 +99,13 @@ def mean_layout(n_high: int | None, order: int = 1) -> ParameterLayout:
     return ParameterLayout(MEAN_NAMES + extra + (SECOND_ORDER_NAMES if order == 2 else ()))
 
 
-def spin_layout(n_zonal: int) -> ParameterLayout:
+SPIN_SECOND_ORDER_NAMES = ("k_S2", "nup", "k_J2qs")
+
+
+def spin_layout(n_zonal: int, order: int = 1) -> ParameterLayout:
     """Layout of the spin-averaged model: mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber
-    (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit)."""
+    (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit), then at ``order = 2`` the constants
+    of :func:`.second_order.spin_second_order_constants`."""
     return ParameterLayout(
         (
             "mu",
@@ -117,6 +121,7 @@ def spin_layout(n_zonal: int) -> ParameterLayout:
             *(f"e1{q}" for q in _VEC),
             *(f"e2{q}" for q in _VEC),
         )
+        + (SPIN_SECOND_ORDER_NAMES if order == 2 else ())
     )
 
 
@@ -185,7 +190,7 @@ def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, orde
     """
     V = hy.make_vars("x", "y", "z", "vx", "vy", "vz", "hx", "hy", "hz")
     r, v, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
-    P = spin_layout(n_zonal).pars()
+    P = spin_layout(n_zonal, order).pars()
     mu, R = P["mu"], P["R"]
     J = [P[f"J{n}"] for n in range(2, 2 + n_zonal)]
     c_t, omega, r_imp = P["c_t"], P["omega"], P["r_imp"]
@@ -212,15 +217,12 @@ def spin_equations(n_zonal: int, free: bool, frozen: bool, perturber: bool, orde
         d = tuple(c * e1[q] + s * e2[q] for q in range(3))
         dt = cf.tidal_attitude_rate(d, h, mp / (rp * rp * rp), omega)
         dh = tuple(dh[q] + dt[q] for q in range(3))
-    if free and order == 2:
+    if free and order == 2:  # eq. (S2) + J2 on the tether's quadrupole (.second_order)
         from . import second_order as so
 
-        tid = mp / (rp * rp * rp) if perturber else 0.0
-        d2 = so.spin_second_order_attitude_rate(r, h, mu, omega, d, tid, sqrt=hy.sqrt)
+        consts = tuple(P[k] for k in SPIN_SECOND_ORDER_NAMES)
+        d2 = so.spin_model_second_order_rate(r, h, mu, consts, d, bool(n_zonal), sqrt=hy.sqrt)
         dh = tuple(dh[q] + d2[q] for q in range(3))
-        if n_zonal:  # J2 on the tether's quadrupole (closed_forms.j2_quadrupole_attitude_rate)
-            dj = cf.j2_quadrupole_attitude_rate(r, h, mu, J[0] * R * R, omega, sqrt=hy.sqrt)
-            dh = tuple(dh[q] + dj[q] for q in range(3))
     zero = hy.expression(0.0)
     rhs = [*v, *a, *(dh if free else (zero,) * 3)]
     return V, rhs, r2 - r_imp * r_imp

@@ -49,6 +49,7 @@ __all__ = [
     "mean_to_osculating",
     "filter_trajectory",
     "moving_average",
+    "model_consistent_mean",
     "rod_for_axis",
     "window_samples",
 ]
@@ -160,6 +161,8 @@ def osculating_to_mean(
         a_osc = 1.0 / (2.0 / np.linalg.norm(r0) - np.dot(v0, v0) / mu)
         W = 2 * math.pi * math.sqrt(a_osc**3 / mu)
         K = window_samples(W, tether)
+    if model != "spin-averaged" and averaging_order == 2:
+        return _second_order_mean(model, system, tether, state0, W, K, rtol, Om_model)
     grid = W * np.arange(K) / K
     full = FullPropagator(system, tether, rtol=rtol).propagate(state0, grid)
     if full.termination != "end":
@@ -208,6 +211,113 @@ def osculating_to_mean(
     r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
     u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
     return InitialState(r[0], v[0], u, w)
+
+
+def _milankovitch_samples(r, v, h, mu):
+    """(N, 9) samples of H, e and h of a trajectory (r, v in km, km/s; h unit)."""
+    H = np.cross(r, v)
+    ev = np.cross(v, H) / mu - r / np.linalg.norm(r, axis=1, keepdims=True)
+    return np.hstack([H, ev, h])
+
+
+def _double_mean(X: np.ndarray, K: int) -> np.ndarray:
+    """Mean of the 2K - 1 samples X with triangular weights (the K-sample mean of K-sample means;
+    the spin axis renormalised): the value at the centre sample."""
+    y = moving_average(moving_average(X, K), K)[0].copy()
+    y[6:9] /= np.linalg.norm(y[6:9])
+    return y
+
+
+def _second_order_mean(model, system, tether, state0, W, K, rtol, omega_mean):
+    """Mean initial state of a mean-element model at averaging order 2: the full model over two
+    orbits, :func:`model_consistent_mean` at the centre, carried back to t = 0."""
+    mu = system.primary.mu_km3_s2
+    dt = W / K
+    full = FullPropagator(system, tether, rtol=rtol).propagate(state0, dt * np.arange(2 * K - 1))
+    if full.termination != "end":
+        raise InputError(
+            f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
+            f'within the first two filter windows ({2 * W:.4g} s); give kind = "mean" elements '
+            "or another start"
+        )
+    prop = make_averaged_propagator(
+        model, system, tether, rtol=1e-10, attitude="free", averaging_order=2
+    )
+    X = _milankovitch_samples(full.r_km, full.v_km_s, full.h, mu)
+    tc = (K - 1) * dt
+    y = model_consistent_mean(prop, X, full.r_km[K - 1], tc, dt, omega_mean)
+    run = prop.plan_vector(y, omega_mean)
+    sol = solve_ivp(
+        prop.rhs,
+        (tc, 0.0),
+        y,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14 * np.abs(y).max(),
+        args=(run,),
+    )
+    y0 = sol.y[:, -1]
+    r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
+    u, w = rod_for_axis(y0[6:9], omega_mean, state0.u)
+    return InitialState(r[0], v[0], u, w)
+
+
+def model_consistent_mean(prop, X, r_centre_km, t_centre_s: float, dt_s: float, omega_mean: float):
+    """Mean state (H, e, h, M) at ``t_centre_s`` of a mean-element model at averaging order 2 from
+    2K - 1 uniform samples X (rows H, e, h) of a trajectory centred there (docs/averaged.md).
+
+    The one-orbit mean of a trajectory is its mean state only to first order in n/Omega: over
+    one orbit the spin axis precesses by 2 pi p/n (~0.1 rad on the Fig. 7 orbit), so (i) its
+    short-period motion (O(n/Omega)) times that drift does not average out, and (ii) the
+    window's chord of the precession cone lies inside the cone. Both are O((n/Omega)^2) in h and
+    move the precession rate by 1e-4..5e-4. Here (i) the filter is the K-sample mean of K-sample
+    means over two orbits (the drift term cancels over the first mean's phases), and (ii) the
+    model's own path from the mean state, filtered alike, must give the filtered trajectory (two
+    fixed-point corrections of H, e, h).
+
+    Parameters
+    ----------
+    prop : mean-element propagator
+        The model (its ``rhs`` and ``plan_vector``).
+    X : ndarray (2K - 1, 9)
+        H [km^2/s], e, unit h of the trajectory at t_centre_s + dt_s (j - K + 1), j = 0..2K-2.
+    r_centre_km : array (3,)
+        Position at the centre (its direction gives the mean anomaly in the mean orbit).
+    t_centre_s, dt_s : float
+        Centre time and sample step [s] (K dt_s = one orbital period).
+    omega_mean : float
+        Mean spin rate [rad/s].
+
+    Returns
+    -------
+    ndarray (10,)
+        y = (H, e, h, M) at t_centre_s.
+    """
+    K = (len(X) + 1) // 2
+    target = _double_mean(X, K)
+    y = np.concatenate([target, [0.0]])
+    y[9] = _mean_anomaly_in_mean_orbit(np.asarray(r_centre_km, float), y[0:3], y[3:6])
+    offsets = dt_s * np.arange(K)  # the model's path sampled like X, about the centre
+    for _ in range(2):
+        run = prop.plan_vector(y, omega_mean)
+        legs = []
+        for sign in (-1.0, 1.0):
+            sol = solve_ivp(
+                prop.rhs,
+                (t_centre_s, t_centre_s + sign * offsets[-1]),
+                y,
+                method="DOP853",
+                t_eval=t_centre_s + sign * offsets,
+                rtol=1e-12,
+                atol=1e-14 * np.abs(y).max(),
+                args=(run,),
+            )
+            legs.append(sol.y.T[:, :9])
+        path = np.vstack([legs[0][::-1], legs[1][1:]])
+        path[:, 6:9] /= np.linalg.norm(path[:, 6:9], axis=1, keepdims=True)
+        y[:9] += target - _double_mean(path, K)
+        y[6:9] /= np.linalg.norm(y[6:9])
+    return y
 
 
 def full_state_at(system, tether, state0, t_s, rtol):

@@ -58,7 +58,13 @@ from ..trajectory import Trajectory
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
 from .engine import AveragingEngine, SpinAveragedModel
-from .equations import SECOND_ORDER_NAMES, compiled_averaged_integrator, mean_layout, spin_layout
+from .equations import (
+    SECOND_ORDER_NAMES,
+    SPIN_SECOND_ORDER_NAMES,
+    compiled_averaged_integrator,
+    mean_layout,
+    spin_layout,
+)
 
 __all__ = [
     "SpinAveragedPropagator",
@@ -497,7 +503,7 @@ class SpinAveragedPropagator(_AveragedBase):
     def parameters(self, omega_rad_s: float) -> np.ndarray:
         """Runtime parameter vector (layout :func:`.equations.spin_layout`)."""
         pr, pt, tt = self.system.primary, self.system.perturber, self.tether
-        lay = spin_layout(len(pr.zonal))
+        lay = spin_layout(len(pr.zonal), self.order)
         vals = {
             "mu": pr.mu_km3_s2,
             "R": pr.radius_km,
@@ -520,6 +526,13 @@ class SpinAveragedPropagator(_AveragedBase):
             vals.update({f"e2{i}": e2[i] for i in range(3)})
         else:
             vals.update({"rp": 1.0, "e10": 1.0, "e21": 1.0})
+        if self.order == 2:
+            from . import second_order as so
+
+            tid = 0.0 if pt is None else pt.tidal_strength_s2
+            J2R2 = pr.J2 * pr.radius_km**2
+            c = so.spin_second_order_constants(omega_rad_s, pr.mu_km3_s2, J2R2, tid)
+            vals.update(dict(zip(SPIN_SECOND_ORDER_NAMES, c)))
         return lay.vector(vals)
 
     def impact_function(self, y, run: RunPlan) -> float:
@@ -545,16 +558,12 @@ class SpinAveragedPropagator(_AveragedBase):
 
                 d = None if rho is None else cf.vec(_unit(rho))
                 tid = 0.0 if pt is None else pt.tidal_strength_s2
-                dh = dh + cf.arr(
-                    so.spin_second_order_attitude_rate(
-                        cf.vec(r), cf.vec(h), self.mu, run.omega_rad_s, d, tid
-                    )
-                )
                 pr = self.system.primary
+                c = so.spin_second_order_constants(
+                    run.omega_rad_s, self.mu, pr.J2 * pr.radius_km**2, tid
+                )
                 dh = dh + cf.arr(
-                    cf.j2_quadrupole_attitude_rate(
-                        cf.vec(r), cf.vec(h), self.mu, pr.J2 * pr.radius_km**2, run.omega_rad_s
-                    )
+                    so.spin_model_second_order_rate(cf.vec(r), cf.vec(h), self.mu, c, d)
                 )
         else:
             dh = np.zeros(3)

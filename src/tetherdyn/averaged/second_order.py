@@ -63,6 +63,11 @@ from collections.abc import Callable
 import numpy as np
 
 from .closed_forms import QuadParams, cross, dot
+from .third_order import (
+    THIRD_ORDER_COEFFICIENTS,
+    _poly,
+    third_order_constant,
+)
 
 __all__ = [
     "gravity_gradient_tensor",
@@ -165,6 +170,65 @@ def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0, sqrt: 
     c = 5.0 * hNh + trN
     x = _add(_scale(4.0, N2h), _scale(-c, Nh))
     return _scale(1.0 / (16.0 * omega * omega * omega), cross(h, x))
+
+
+def spin_second_order_constants(omega, mu: float, J2R2: float, tid: float) -> tuple:
+    """(1/(16 Omega^3), 3 tid, mu J2 R^2/(4 Omega)) of :func:`spin_model_second_order_rate`
+    (numbers, or heyoka parameters precomputed per run)."""
+    return 1.0 / (16.0 * omega * omega * omega), 3.0 * tid, mu * J2R2 / (4.0 * omega)
+
+
+def spin_model_second_order_rate(r, h, mu, consts, d_hat=None, J2: bool = True, sqrt=np.sqrt):
+    """What ``averaging_order = 2`` adds to dh/dt of the spin-averaged model [1/s]: eq. (S2)
+    (primary and perturber) + J2 on the tether's quadrupole
+    (:func:`.closed_forms.j2_quadrupole_attitude_rate`), the same sums (tested equal) written
+    for the compiled template: N h, N^2 h lie in span{r, d}, so (S2) is
+    -(alpha r x h + beta d x h)/(16 Omega^3) on the vectors r x h, d x h of the first-order
+    rates (``closed_forms.spin_averaged_attitude_rate``, ``tidal_attitude_rate``), and the J2
+    term is -c_r (r x h) + c_z (h x z).
+
+    Parameters
+    ----------
+    r, h : 3-tuples
+        CoM position [km], unit spin axis.
+    mu : float or expression
+        Primary's gravitational parameter [km^3/s^2].
+    consts : tuple
+        :func:`spin_second_order_constants` (1/(16 Omega^3), 3 tid, mu J2 R^2/(4 Omega)).
+    d_hat : 3-tuple or None
+        Unit perturber direction (None: no perturber).
+    J2 : bool
+        Include the J2 term.
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+    """
+    kS2, nup, kJ = consts
+    r2 = dot(r, r)
+    r5 = r2 * r2 * sqrt(r2)
+    ir5 = 1.0 / r5
+    nu = 3.0 * mu * ir5
+    rh = dot(h, r)
+    rxh = cross(r, h)
+    nurh = nu * rh
+    c = 5.0 * nurh * rh + nu * r2
+    alpha = nu * (4.0 * nurh * r2 - c * rh)
+    dh = _scale(-kS2 * alpha, rxh) if d_hat is None else None
+    if d_hat is not None:
+        dhh = dot(h, d_hat)
+        rd = dot(r, d_hat)
+        c = c + nup * (5.0 * dhh * dhh + 1.0)
+        alpha = nu * (4.0 * nurh * r2 + 4.0 * nup * dhh * rd - c * rh)
+        beta = nup * (4.0 * nurh * rd + 4.0 * nup * dhh - c * dhh)
+        dh = _add(_scale(-kS2 * alpha, rxh), _scale(-kS2 * beta, cross(d_hat, h)))
+    if J2:
+        ir2 = 1.0 / r2
+        ir7 = ir5 * ir2
+        z, hz = r[2], h[2]
+        zir7 = z * ir7
+        cr = -30.0 * zir7 * hz + (105.0 * zir7 * z * ir2 - 15.0 * ir7) * rh
+        cz = 6.0 * hz * ir5 - 30.0 * zir7 * rh
+        dh = _add(dh, _scale(-kJ * cr, rxh), _scale(kJ * cz, (h[1], -h[0], 0.0)))
+    return dh
 
 
 def _orbit_frame(H, e, h, sqrt: Callable = np.sqrt):
@@ -277,10 +341,14 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
 
 def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """What ``averaging_order = 2`` adds to dh/dt of the orbit- and perturber-averaged models
-    [1/s]: eq. (O2) + eq. (O3)."""
+    [1/s]: eq. (O2) + eq. (O3) + eq. (J2Q) + eq. (O4), each by its own function."""
+    from .third_order import orbit_third_order_attitude_rate
+
     return _add(
         orbit_second_order_attitude_rate(H, e, h, p, sqrt),
         orbit_averaged_spin_second_order_rate(H, e, h, p, sqrt),
+        orbit_averaged_j2_quadrupole_rate(H, e, h, p, sqrt),
+        orbit_third_order_attitude_rate(H, e, h, p, sqrt),
     )
 
 
@@ -331,9 +399,10 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
 
 
 def second_order_constants(p: QuadParams) -> tuple:
-    """(3 n^3/(64 Omega^2), 3 c_t n^3/(64 Omega), 9 mu^2/(16 Omega^3 a^6), mu J2 R^2/(4 Omega a^5))
-    of eqs. (O2), (P2), (O3), (J2Q) (numbers, or heyoka parameters precomputed per run: the
-    templates then skip these products)."""
+    """Constants of :func:`mean_second_order_rates` (numbers, or heyoka parameters precomputed
+    per run, so that the templates skip these products): 3 n^3/(64 Omega^2) (eq. O2),
+    3 c_t n^3/(64 Omega) (P2), mu J2 R^2/(4 Omega a^5) (J2Q), n^4/Omega^3 (O4; eq. O3 has
+    9/16 of it), c_t Omega and 1/(mu a)."""
     n2 = p.mu / (p.a * p.a * p.a)
     n3 = n2 * np.sqrt(n2)
     a3 = p.a * p.a * p.a
@@ -341,8 +410,10 @@ def second_order_constants(p: QuadParams) -> tuple:
     return (
         3.0 * n3 / (64.0 * om * om),
         3.0 * p.c_t * n3 / (64.0 * om),
-        9.0 * p.mu * p.mu / (16.0 * om * om * om * a3 * a3),
         p.mu * p.J2R2 / (4.0 * om * a3 * p.a * p.a),
+        third_order_constant(p),
+        p.c_t * om,
+        1.0 / (p.mu * p.a),
     )
 
 
@@ -414,6 +485,37 @@ def orbit_averaged_j2_quadrupole_rate(H, e, h, p: QuadParams, sqrt: Callable = n
     return _scale(c / (eta2 * eta2 * eta2 * eta), _j2q_direction(e, h, frame))
 
 
+def _merged_tables() -> dict:
+    """Polynomial coefficients in e^2 of the merged (O3) + (O4) coefficient functions (numbers
+    folded once; (O3) has k_O3 = (9/16) n^4/Omega^3, the constant of (O4))."""
+    P = THIRD_ORDER_COEFFICIENTS
+    deg = max(P.shape[1], 3)
+
+    def pad(c):
+        return np.pad(np.asarray(c, float), (0, deg - len(c)))
+
+    r = 9.0 / 16.0
+    out = {
+        # W_k / (j9 g) = Q0 + Q1 s^2 + QF F
+        "Q0": pad(P[0]) + r * pad([-1.5, -4.5, -0.5625]),
+        "Q1": pad(P[1]) - pad(P[0]) + r * pad([1.875, 5.625, 85.0 / 128.0]),
+        "QF": -pad(P[4]) + r * pad([1.875, 40.0 / 128.0]),
+        # (9/16) C_D = D0 + D1 s^2 + (9/16)(10/128) F
+        "D0": r * pad([-2.25, -0.375]),
+        "D1": r * pad([1.875, 40.0 / 128.0]),
+        "R3": pad(P[2]),
+        "R34": pad(P[3]) - pad(P[2]),
+        "P5": pad(P[4]),
+        "P6": pad(P[5]),
+        "Z0": 2.0 * (pad(P[4]) + pad(P[6])),
+        "Z1": 2.0 * (pad(P[7]) - pad(P[4]) - pad(P[6])),
+    }
+    return {key: np.trim_zeros(c, "b") for key, c in out.items()}
+
+
+_TABLES = _merged_tables()
+
+
 def mean_second_order_rates(
     H,
     e,
@@ -425,49 +527,107 @@ def mean_second_order_rates(
 ):
     """(dH/dt, de/dt, dh/dt) that ``averaging_order = 2`` adds to the orbit- and perturber-averaged
     models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) + eq. (J2Q)
-    in dh/dt.
+    + eq. (O4) of :mod:`.third_order` in dh/dt.
 
-    The same sums as :func:`second_order_orbit_rates`, :func:`orbit_second_order_attitude_rate`
-    and :func:`orbit_averaged_spin_second_order_rate`, with (O2) written as
-    -h x dPhi2/dh/(c_t Omega) so that the three share their subexpressions (half the operations
-    in the compiled templates).
+    The same sums as :func:`second_order_orbit_rates` and :func:`mean_model_second_order_rate`
+    (tested equal), written for the compiled templates: every attitude term as
+    h x (W_k k + W_e e + W_q q + W_z z) + U_e e + U_q q + U_k k + U_h h with scalar coefficients
+    (k = H/|H| and q = (H x e)/|H| folded into them), (O3) merged into (O4) (same constant, one
+    set of polynomials in e^2), dH/dt of (P2) from the conservation of the total angular
+    momentum (Phi2 is rotation invariant, so dH/dt = h x dPhi2/dh = -c_t Omega (O2)), and the
+    subexpressions of the first-order closed forms (H.H, h.H, e.e, H x e, h x H) written as
+    there, so that heyoka's decomposition shares them.
     """
-    frame = _orbit_frame(H, e, h, sqrt)
-    e2, eta2, eta, Hn, k, g, q, A, B, F, op, cb = frame
-    kO2, kP2, kO3, kJ = second_order_constants(p) if consts is None else consts
-    ie6 = 1.0 / (eta2 * eta2 * eta2)
+    kO2, kP2, kJ, kG3, _, ima = second_order_constants(p) if consts is None else consts
+    T = _TABLES
+    H2 = dot(H, H)
+    Hn = sqrt(H2)
+    iH = 1.0 / Hn
+    e2 = dot(e, e)
+    eta2 = 1.0 - e2
+    eta = sqrt(eta2)
+    op = 1.0 + eta
+    hH = dot(h, H)
+    g = iH * hH
+    Hxe = cross(H, e)
+    A = dot(h, e)
+    B = iH * dot(h, Hxe)
+    A2, B2, AB = A * A, B * B, A * B
+    F = A2 - B2
+    g2 = g * g
+    s2 = 1.0 - g2
+    ie = 1.0 / eta
+    ie2 = ie * ie
+    ie6 = ie2 * ie2 * ie2
+    ie7 = ie6 * ie
+    ie9 = ie7 * ie2
+    # eq. (O2): (k_O2/eta^6) h x [X1 k + 2 g c(eta) D], D = A e - B q
     w = 3.0 + 2.0 * e2
-    S = w * (1.0 - g * g) + cb * F
-    # attitude, eq. (O2): dh = -(Cp/Omega) h x [S k + g dS/dh], dS/dh = -2 g w k + 2 cb (A e - B q)
-    D = _add(_scale(A, e), _scale(-B, q))
-    gradh = _add(_scale(S - 2.0 * g * g * w, k), _scale(2.0 * g * cb, D))
-    dh = _scale(kO2 * ie6, cross(h, gradh))
-    # attitude, eq. (O3)
-    hp = _add(h, _scale(-g, k))
-    s2 = 1.0 - g * g
-    c_hp = (
-        -1.5
-        + 1.875 * s2
-        + e2 * (-4.5 + 5.625 * s2)
-        + 1.875 * F
-        + e2 * e2 * (-0.5625 + 85.0 / 128.0 * s2)
-        + e2 * F * (40.0 / 128.0)
+    cb = (3.0 * eta2 + 10.0 * eta + 5.0) / (op * op)
+    S = w * s2 + cb * F
+    X1 = S - 2.0 * g2 * w
+    t2 = kO2 * ie6
+    gcb = g * cb
+    d2 = 2.0 * t2 * gcb
+    W_k = t2 * X1
+    # eqs. (O3) + (O4): (n^4/Omega^3)/eta^9 [...] (third_order_basis; O3 folded in); the terms
+    # outside h x (...) enter as h x (X x h), X = U_e e + U_q q + U_k k (their tangent part)
+    j9 = kG3 * ie9
+    W_k = W_k + j9 * g * (_poly(T["Q0"], e2) + s2 * _poly(T["Q1"], e2) + F * _poly(T["QF"], e2))
+    d3 = j9 * (_poly(T["D0"], e2) + s2 * _poly(T["D1"], e2) + (9.0 / 16.0 * 10.0 / 128.0) * F)
+    gT34 = g * (_poly(T["R3"], e2) + s2 * _poly(T["R34"], e2))
+    P6 = _poly(T["P6"], e2)
+    gP6 = g * P6
+    U_e = j9 * B * (gT34 + gP6 * (3.0 * A2 - B2))
+    U_q = j9 * A * (gT34 + gP6 * (A2 - 3.0 * B2))
+    U_k = j9 * AB * (_poly(T["Z0"], e2) + s2 * _poly(T["Z1"], e2) - 4.0 * F * P6)
+    # eq. (J2Q): (k_J2q/eta^7) h x <Y>, pole s = z
+    j7 = kJ * ie7
+    sk, ez, qz = iH * H[2], e[2], iH * Hxe[2]
+    sig2 = 1.0 - sk * sk
+    gsk = g * sk
+    beta = h[2] - gsk
+    wj = 1.0 + 1.5 * e2
+    c_hpJ = wj * (13.125 * sig2 - 7.5) + 8.4375 * (ez * ez - qz * qz)
+    c_sp = wj * (2.25 * beta - 9.0 * gsk)
+    c_kJ = sk * (wj * (6.0 * gsk - 9.0 * beta) - 11.25 * (ez * A - qz * B))
+    c_E = -11.25 * j7 * gsk
+    dd = d2 - d3 + j7 * (8.4375 * sig2 - 5.625)
+    W_k = W_k + j7 * (c_kJ - g * c_hpJ - sk * c_sp) - U_q * A
+    W_e = dd * A + c_E * ez + U_q * g
+    W_q = -(dd * B) - c_E * qz
+    W = _add(
+        _scale(W_k * iH, H),
+        _scale(W_e, e),
+        _scale(W_q * iH, Hxe),
+        _scale(U_e, cross(e, h)),
+        _scale(-(U_k * iH), cross(h, H)),
     )
-    c_D = -2.25 + 1.875 * s2 - 0.375 * e2 + e2 * s2 * (40.0 / 128.0) + F * (10.0 / 128.0)
-    c3 = kO3 * ie6 / (eta2 * eta)
-    dh = _add(dh, _scale(c3, cross(_add(_scale(c_hp, hp), _scale(c_D, D)), h)))
-    # attitude, eq. (J2Q): J2 on the tether's quadrupole
-    dh = _add(dh, _scale(kJ * ie6 / eta, _j2q_direction(e, h, frame)))
+    dh = cross(h, (W[0], W[1], W[2] + j7 * c_sp))
     if not orbit:
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dh
-    # orbit, eq. (P2): Milankovitch equations of Phi2 = c_t Cp g S
-    C = -kP2 * ie6  # Phi2 = C g S
-    dg_dH = _scale(1.0 / Hn, hp)
-    dB_dH = _scale(1.0 / Hn, _add(cross(e, h), _scale(-B, k)))
-    dP_dH = _scale(C, _add(_scale(S - 2.0 * g * g * w, dg_dH), _scale(-2.0 * g * cb * B, dB_dH)))
-    dF_de = _add(_scale(2.0 * A, h), _scale(-2.0 * B, cross(h, k)))
-    dS_de = _add(_scale(4.0 * s2 + 4.0 * F / (op * op * op), e), _scale(cb, dF_de))
-    dP_de = _scale(C * g, _add(_scale(6.0 * S / eta2, e), dS_de))
-    dH = _scale(-1.0, _add(cross(H, dP_dH), cross(e, dP_de)))
-    de = _add(_scale(-1.0 / (p.mu * p.a), cross(H, dP_de)), _scale(-1.0, cross(e, dP_dH)))
+    # eq. (P2): Milankovitch equations of Phi2 = C g S, C = -k_P2/eta^6, with
+    # dPhi2/dH = a1 h + a2 k + a3 (e x h) and dPhi2/de = b1 e + b2 h + b3 (h x k); on the
+    # constraint H.e = 0 (dH/dt is then h x dPhi2/dh = -c_t Omega (O2))
+    C = -(kP2 * ie6)
+    CH = C * iH
+    gcb2 = 2.0 * gcb
+    a1 = CH * X1
+    a2 = CH * (gcb2 * B2 - X1 * g)
+    a3 = -(CH * gcb2 * B)
+    Ccb2 = C * gcb2
+    b1 = C * g * (6.0 * S * ie2 + 4.0 * s2 + 4.0 * F / (op * op * op))
+    b2 = Ccb2 * A
+    b3 = -(Ccb2 * B)
+    hxH = cross(h, H)
+    exh = cross(e, h)
+    dH = _add(_scale(a1, hxH), _scale(-(a3 * hH), e), _scale(-b2, exh), _scale(b3 * A * iH, H))
+    de = _add(
+        _scale(a2 * iH - b1 * ima, Hxe),
+        _scale(b2 * ima, hxH),
+        _scale(a3 * e2 - b3 * Hn * ima, h),
+        _scale(b3 * hH * ima * iH, H),
+        _scale(-(a3 * A), e),
+        _scale(-a1, exh),
+    )
     return dH, de, dh
