@@ -21,6 +21,11 @@ periapsis in the mean plane (its short-period part, O(J2 (R/a)^2) rad, is not
 filtered). The same filter, :func:`filter_trajectory`, turns a full-model run into
 mean elements for comparisons. :func:`mean_to_osculating` inverts the map by
 fixed-point iteration.
+
+At ``averaging_order = 2`` the one-orbit mean is not accurate enough for the spin axis of the
+mean-element models (it is biased by O((n/Omega)^2): the precession during the window);
+:func:`model_consistent_mean` takes a two-orbit double mean and the state whose own filtered
+path reproduces it (docs/averaged.md, "The mean start at order 2").
 """
 
 from __future__ import annotations

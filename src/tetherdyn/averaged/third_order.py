@@ -11,8 +11,8 @@ field dy/dM = g1 + g2 + g3 + ... with
 
 (brackets: mean over M; INT: the zero-mean antiderivative in M). g3 is O((n/Omega)^3 n), the
 size of the orbit average of the spin's second order (eq. O3), and is left out of a model that
-stops at eq. (O2): on the Fig. 7 orbit it is 1e-4 of the precession rate, 30 deg of precession
-phase in 38 months.
+stops at eq. (O2): on the Fig. 7 orbit it is 0.9e-4 of the precession rate, 2.5 deg of
+precession phase in 38 months (83 turns).
 
 :func:`numerical_orbit_attitude_terms` computes g1, g2, g3 by exact spectral quadrature (FFT in
 M). In the frame of the orbit g3 is spanned by eight vector fields (an exact decomposition,
