@@ -48,9 +48,13 @@ removed by near-identity (Lie-Deprit) transformations, each to second order:
   orbit effect (:func:`second_order_orbit_rates`), and
 * the orbit average of (S2), eq. (O3) (:func:`orbit_averaged_spin_second_order_rate`).
 
-``averaging_order = 2`` means: the spin-averaged model carries S1 + S2 with the mean spin
-rate S3; the orbit- and perturber-averaged models carry the first-order closed forms plus
-O2 + O3 in dh/dt and the rates of P2 in dH/dt, de/dt, with the mean spin rate S3.
+``averaging_order = 2`` means: the spin-averaged model carries S1 + S2 and J2 on the tether's
+quadrupole (:func:`spin_model_second_order_rate`) with the mean spin rate S3; the orbit- and
+perturber-averaged models carry the first-order closed forms plus O2 + O3, the orbit average
+of J2 on the quadrupole (eq. J2Q, :func:`orbit_averaged_j2_quadrupole_rate`) and the third
+order of the orbit average (eq. O4, :mod:`.third_order`) in dh/dt, and the rates of P2 in
+dH/dt, de/dt, with the mean spin rate S3 (:func:`mean_second_order_rates`, one pass for the
+compiled templates; the separate functions are its tested reference).
 
 Every function works on 3-tuples (NumPy arrays or heyoka expressions) like
 :mod:`.closed_forms`.
