@@ -118,3 +118,35 @@ def test_order_two_precession_rate_against_the_exact_orbit_average():
     print(f"precession rate error: plain one-orbit mean {old:.2e}, model-consistent {new:.2e}")
     assert new < 1e-4
     assert old > 3 * new
+
+
+@pytest.mark.parametrize("model", ["orbit-averaged", "perturber-averaged", "spin-averaged"])
+def test_compiled_order_two_equations_equal_the_numpy_right_hand_side(model):
+    """The heyoka equations at order 2 (one-pass forms, runtime parameters) evaluate to the
+    propagator's NumPy right-hand side (the separate formulas) at tilted states and two times."""
+    import heyoka as hy
+
+    from tetherdyn import Tether, initial_state, system_preset
+    from tetherdyn.averaged import make_averaged_propagator
+    from tetherdyn.averaged.equations import mean_equations, spin_equations
+
+    moon = system_preset("moon")
+    system = replace(moon, primary=moon.primary.with_zonal((moon.primary.J2,)))
+    tether = Tether.from_period(40.0, 600.0)
+    rng = np.random.default_rng(3)
+    prop = make_averaged_propagator(model, system, tether, rtol=1e-10, averaging_order=2)
+    if model == "spin-averaged":
+        V, rhs, _ = spin_equations(1, True, False, True, 2)
+    else:
+        V, rhs, _ = mean_equations(model, True, False, True, None, 2)
+    f = hy.cfunc(rhs, vars=V)
+    for _ in range(2):
+        i, raan, phi1, phi2 = rng.uniform(0.2, 1.2, 4)
+        s0 = initial_state(
+            system, 2 * 1738.0, 0.2, i, raan, 1.0, 0.5, tether, phi1_rad=phi1, phi2_rad=phi2
+        )
+        run = prop.plan(s0)
+        for t in (0.0, 2.0e5):
+            got, ref = f(run.y0, pars=run.pars, time=t), prop.rhs(t, run.y0, run)
+            for sl in (slice(0, 3), slice(3, 6), slice(6, 9)):
+                assert np.max(np.abs(got[sl] - ref[sl])) < 1e-12 * np.max(np.abs(ref[sl]))
