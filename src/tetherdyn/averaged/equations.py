@@ -105,7 +105,20 @@ SPIN_SECOND_ORDER_NAMES = ("k_S2", "nup", "k_J2qs")
 def spin_layout(n_zonal: int, order: int = 1) -> ParameterLayout:
     """Layout of the spin-averaged model: mu, R, J2..Jn, c_t, Omega, r_imp, then the perturber
     (mu_p, rho_p, n_p, phase, e1, e2 of its circular orbit), then at ``order = 2`` the constants
-    of :func:`.second_order.spin_second_order_constants`."""
+    of :func:`.second_order.spin_second_order_constants`.
+
+    Parameters
+    ----------
+    n_zonal : int
+        Number of zonal coefficients J2..Jn.
+    order : {1, 2}
+        Averaging order.
+
+    Returns
+    -------
+    ParameterLayout
+        The names of ``heyoka.par[k]``.
+    """
     return ParameterLayout(
         (
             "mu",

@@ -288,8 +288,10 @@ def model_consistent_mean(prop, X, r_centre_km, t_centre_s: float, dt_s: float, 
         H [km^2/s], e, unit h of the trajectory at t_centre_s + dt_s (j - K + 1), j = 0..2K-2.
     r_centre_km : array (3,)
         Position at the centre (its direction gives the mean anomaly in the mean orbit).
-    t_centre_s, dt_s : float
-        Centre time and sample step [s] (K dt_s = one orbital period).
+    t_centre_s : float
+        Centre time [s].
+    dt_s : float
+        Sample step [s] (K dt_s = one orbital period).
     omega_mean : float
         Mean spin rate [rad/s].
 

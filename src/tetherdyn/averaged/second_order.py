@@ -177,8 +177,24 @@ def spin_second_order_attitude_rate(r, h, mu, omega, d_hat=None, tid=0.0, sqrt: 
 
 
 def spin_second_order_constants(omega, mu: float, J2R2: float, tid: float) -> tuple:
-    """(1/(16 Omega^3), 3 tid, mu J2 R^2/(4 Omega)) of :func:`spin_model_second_order_rate`
-    (numbers, or heyoka parameters precomputed per run)."""
+    """(1/(16 Omega^3), 3 tid, mu J2 R^2/(4 Omega)) of :func:`spin_model_second_order_rate`.
+
+    Parameters
+    ----------
+    omega : float
+        Mean spin rate [rad/s].
+    mu : float
+        Primary's gravitational parameter [km^3/s^2].
+    J2R2 : float
+        J2 R^2 [km^2].
+    tid : float
+        Perturber's tidal strength mu_p/rho_p^3 [1/s^2] (0 without perturber).
+
+    Returns
+    -------
+    tuple
+        (k_S2 [s^3], nu_p [1/s^2], k_J2q [km^5/s]), runtime parameters of the template.
+    """
     return 1.0 / (16.0 * omega * omega * omega), 3.0 * tid, mu * J2R2 / (4.0 * omega)
 
 
@@ -193,8 +209,10 @@ def spin_model_second_order_rate(r, h, mu, consts, d_hat=None, J2: bool = True, 
 
     Parameters
     ----------
-    r, h : 3-tuples
-        CoM position [km], unit spin axis.
+    r : 3-tuple
+        CoM position [km].
+    h : 3-tuple
+        Unit spin axis.
     mu : float or expression
         Primary's gravitational parameter [km^3/s^2].
     consts : tuple
@@ -205,6 +223,11 @@ def spin_model_second_order_rate(r, h, mu, consts, d_hat=None, J2: bool = True, 
         Include the J2 term.
     sqrt : callable
         ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The added dh/dt [1/s].
     """
     kS2, nup, kJ = consts
     r2 = dot(r, r)
@@ -345,7 +368,26 @@ def orbit_averaged_spin_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable
 
 def mean_model_second_order_rate(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
     """What ``averaging_order = 2`` adds to dh/dt of the orbit- and perturber-averaged models
-    [1/s]: eq. (O2) + eq. (O3) + eq. (J2Q) + eq. (O4), each by its own function."""
+    [1/s]: eq. (O2) + eq. (O3) + eq. (J2Q) + eq. (O4), each by its own function.
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        The model's constants.
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+
+    Returns
+    -------
+    3-tuple
+        The added dh/dt [1/s].
+    """
     from .third_order import orbit_third_order_attitude_rate
 
     return _add(
@@ -404,9 +446,21 @@ def second_order_orbit_rates(H, e, h, p: QuadParams, sqrt: Callable = np.sqrt):
 
 def second_order_constants(p: QuadParams) -> tuple:
     """Constants of :func:`mean_second_order_rates` (numbers, or heyoka parameters precomputed
-    per run, so that the templates skip these products): 3 n^3/(64 Omega^2) (eq. O2),
-    3 c_t n^3/(64 Omega) (P2), mu J2 R^2/(4 Omega a^5) (J2Q), n^4/Omega^3 (O4; eq. O3 has
-    9/16 of it), c_t Omega and 1/(mu a)."""
+    per run, so that the templates skip these products).
+
+    Parameters
+    ----------
+    p : QuadParams
+        Uses ``mu`` [km^3/s^2], ``a`` [km], ``c_t`` [km^2], ``J2R2`` [km^2] and ``omega``
+        [rad/s].
+
+    Returns
+    -------
+    tuple
+        (3 n^3/(64 Omega^2) [1/s] of eq. O2, 3 c_t n^3/(64 Omega) [km^2/s^2] of P2,
+        mu J2 R^2/(4 Omega a^5) [1/s] of J2Q, n^4/Omega^3 [1/s] of O4 (eq. O3 has 9/16 of it),
+        c_t Omega [km^2/s], 1/(mu a) [s^2/km^4]).
+    """
     n2 = p.mu / (p.a * p.a * p.a)
     n3 = n2 * np.sqrt(n2)
     a3 = p.a * p.a * p.a
@@ -470,8 +524,12 @@ def orbit_averaged_j2_quadrupole_rate(H, e, h, p: QuadParams, sqrt: Callable = n
 
     Parameters
     ----------
-    H, e, h : 3-tuples
-        Mean orbital angular momentum [km^2/s], eccentricity vector, unit spin axis.
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
     p : QuadParams
         Uses ``mu``, ``a`` [km], ``J2R2`` [km^2] and ``omega`` (mean spin rate) [rad/s].
     sqrt : callable
@@ -541,6 +599,32 @@ def mean_second_order_rates(
     momentum (Phi2 is rotation invariant, so dH/dt = h x dPhi2/dh = -c_t Omega (O2)), and the
     subexpressions of the first-order closed forms (H.H, h.H, e.e, H x e, h x H) written as
     there, so that heyoka's decomposition shares them.
+
+    Parameters
+    ----------
+    H : 3-tuple
+        Mean orbital angular momentum [km^2/s].
+    e : 3-tuple
+        Mean eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    p : QuadParams
+        The model's constants (``mu``, ``a``, ``J2R2``, ``c_t``, ``omega``).
+    sqrt : callable
+        ``numpy.sqrt`` or ``heyoka.sqrt``.
+    orbit : bool
+        Include the orbit rates of eq. (P2) (False: zeros).
+    consts : tuple or None
+        :func:`second_order_constants` as runtime parameters (None: computed from ``p``).
+
+    Returns
+    -------
+    dH : 3-tuple
+        Added dH/dt [km^2/s^2].
+    de : 3-tuple
+        Added de/dt [1/s].
+    dh : 3-tuple
+        Added dh/dt [1/s].
     """
     kO2, kP2, kJ, kG3, _, ima = second_order_constants(p) if consts is None else consts
     T = _TABLES

@@ -151,14 +151,47 @@ def _poly(c, x):
 
 
 def third_order_constant(p: QuadParams) -> float:
-    """n^4/Omega^3 [1/s] of eq. (O4) (a number, or a heyoka parameter precomputed per run)."""
+    """n^4/Omega^3 [1/s] of eq. (O4) (a number, or a heyoka parameter precomputed per run).
+
+    Parameters
+    ----------
+    p : QuadParams
+        Uses ``mu`` [km^3/s^2], ``a`` [km] and ``omega`` [rad/s].
+
+    Returns
+    -------
+    float or expression
+        n^4/Omega^3 [1/s].
+    """
     n2 = p.mu / (p.a * p.a * p.a)
     return n2 * n2 / (p.omega * p.omega * p.omega)
 
 
 def third_order_direction(k, e, h, e2, eta, table=None, frame=None):
-    """eta^-9 SUM_j c_j(e^2) V_j of eq. (O4) (any backend; e2 = |e|^2, eta = sqrt(1 - e2);
-    ``frame`` as in :func:`third_order_basis`)."""
+    """eta^-9 [SUM_j c_j(e^2) V_j]_t of eq. (O4) (any backend).
+
+    Parameters
+    ----------
+    k : 3-tuple
+        Unit orbit normal.
+    e : 3-tuple
+        Eccentricity vector.
+    h : 3-tuple
+        Unit spin axis.
+    e2 : float or expression
+        |e|^2.
+    eta : float or expression
+        sqrt(1 - e2).
+    table : array or None
+        Coefficients (default :data:`THIRD_ORDER_COEFFICIENTS`).
+    frame : tuple or None
+        (g, q, A, B, F) as in :func:`third_order_basis`.
+
+    Returns
+    -------
+    3-tuple
+        The direction of eq. (O4), tangent to the unit sphere (multiply by n^4/Omega^3).
+    """
     table = THIRD_ORDER_COEFFICIENTS if table is None else table
     V = third_order_basis(k, e, h, frame)
     v = _add(*[_scale(_poly(table[j], e2), V[j]) for j in range(len(V))])
@@ -233,8 +266,10 @@ def numerical_orbit_attitude_terms(H, e, h, mu: float, omega: float, n_nodes: in
 
     Parameters
     ----------
-    H, e : array (3,)
-        Orbital angular momentum [km^2/s] and eccentricity vector of the Kepler orbit.
+    H : array (3,)
+        Orbital angular momentum of the Kepler orbit [km^2/s].
+    e : array (3,)
+        Its eccentricity vector.
     h : array (3,)
         Unit spin axis.
     mu : float

@@ -31,13 +31,51 @@ def _orbit_period_s(state: InitialState, mu: float) -> float:
 
 
 def uniform_grid(system: System, s0: InitialState, days: float, per_orbit: int = 32):
-    """(grid [s], window [s]): ``per_orbit`` samples per osculating orbital period of s0."""
+    """Uniform output grid with ``per_orbit`` samples per osculating orbital period of s0.
+
+    Parameters
+    ----------
+    system : System
+        Primary (and perturber).
+    s0 : InitialState
+        Osculating start.
+    days : float
+        Duration [days].
+    per_orbit : int
+        Samples per orbital period.
+
+    Returns
+    -------
+    grid : ndarray
+        Times [s] from 0.
+    window : float
+        The orbital period [s] (the filter window).
+    """
     T0 = _orbit_period_s(s0, system.primary.mu_km3_s2)
     return T0 / per_orbit * np.arange(int(days * 86400.0 / T0 * per_orbit)), T0
 
 
 def full_run(system: System, tether: Tether | None, s0: InitialState, days: float, rtol=1e-11):
-    """The full model from s0 on :func:`uniform_grid` (``tether`` None: a point mass)."""
+    """The full model from s0 on :func:`uniform_grid` (``tether`` None: a point mass).
+
+    Parameters
+    ----------
+    system : System
+        Primary (and perturber).
+    tether : Tether or None
+        The tether, or None for a point mass.
+    s0 : InitialState
+        Osculating start (its rod state is ignored for a point mass).
+    days : float
+        Duration [days].
+    rtol : float
+        Tolerance of the full model.
+
+    Returns
+    -------
+    Trajectory
+        The full-model run.
+    """
     grid, _ = uniform_grid(system, s0, days)
     start = s0 if tether is not None else InitialState(s0.r_km, s0.v_km_s)
     return FullPropagator(system, tether, rtol=rtol).propagate(start, grid)
@@ -103,7 +141,26 @@ def point_mass_floor(
     methods=("closed", "compiled"),
 ) -> dict[str, float]:
     """:func:`eccentricity_residuals` of a point mass from the orbit of s0: the full model without
-    a rod, the averaged models with a vanishing one (their attitude then does nothing)."""
+    a rod, the averaged models with a vanishing one (their attitude then does nothing).
+
+    Parameters
+    ----------
+    system : System
+        Primary (and perturber).
+    s0 : InitialState
+        Osculating start (its orbit; the rod state gives the vanishing rod its spin).
+    days : float
+        Duration [days].
+    rtol : float
+        Tolerance of the full model.
+    methods : sequence of str
+        As in :func:`eccentricity_residuals`.
+
+    Returns
+    -------
+    dict
+        ``max_{method}_o1`` and ``rms_{method}_o1``.
+    """
     full = full_run(system, None, s0, days, rtol)
     rod = Tether.from_period(POINT_MASS_ROD_LENGTH_KM, 600.0)
     return eccentricity_residuals(full, s0, 1e-12, methods, (1,), tether=rod)
