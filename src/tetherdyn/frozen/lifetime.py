@@ -23,6 +23,7 @@ from scipy.optimize import brentq
 
 from ..errors import InputError
 from .families import SecularModel
+from .second_order import check_order
 from .secular import rates_ns
 
 __all__ = ["lifetime_days", "lifetime_map", "lifetime_days_averaged"]
@@ -39,15 +40,6 @@ def _rates(order: int, n_p: float | None, model: SecularModel, a_km, xi, zeta, i
 
     d2 = second_order_rates_ns(model, float(n_p), a_km, xi, zeta, i)  # type: ignore[arg-type]
     return tuple(x + y for x, y in zip(d, d2))
-
-
-def _check_order(model: SecularModel, order: int, n_p: float | None) -> None:
-    if order not in (1, 2):
-        raise InputError(f"order must be 1 or 2, got {order!r}")
-    if order == 2 and (
-        n_p is None or not (math.isfinite(n_p) and n_p > 0) or model.perturber_mu_km3_s2 == 0
-    ):
-        raise InputError("order 2 needs a perturber and its mean motion (rad/s)")
 
 
 def _check(model, a_km, e, i_rad, length_km: float = 0.0):
@@ -113,7 +105,7 @@ def lifetime_days(
         Orbit outside the physical range, or order 2 without a perturber.
     """
     _check(model, a_km, e, i_rad, length_km)
-    _check_order(model, order, perturber_mean_motion_rad_s)
+    check_order(model, order, perturber_mean_motion_rad_s)
     R = model.radius_km
     n_p = perturber_mean_motion_rad_s
 
@@ -181,7 +173,7 @@ def lifetime_map(
     InputError
         Orbit outside the physical range, or order 2 without a perturber.
     """
-    _check_order(model, order, perturber_mean_motion_rad_s)
+    check_order(model, order, perturber_mean_motion_rad_s)
     n_p = perturber_mean_motion_rad_s
     R = model.radius_km
     i = np.radians(np.asarray(i_deg, float))

@@ -19,6 +19,7 @@ import numpy as np
 import xarray as xr
 
 from .families import SecularModel, residual, solve
+from .second_order import check_order
 
 __all__ = [
     "locus_fixed_length",
@@ -51,15 +52,6 @@ def _grids(e, i_deg, n_e=101, n_i=181):
     e = np.linspace(0.0, 0.95, n_e) if e is None else np.asarray(e, float)
     i_deg = np.linspace(0.0, 180.0, n_i) if i_deg is None else np.asarray(i_deg, float)
     return e, i_deg
-
-
-def _check_order(model: SecularModel, order: int, n_p) -> None:
-    from ..errors import InputError
-
-    if order not in (1, 2):
-        raise InputError(f"order must be 1 or 2, got {order!r}")
-    if order == 2 and (n_p is None or model.perturber_mu_km3_s2 == 0):
-        raise InputError("order 2 needs a perturber and its mean motion (rad/s)")
 
 
 def _order_attrs(order: int, n_p) -> dict:
@@ -116,7 +108,7 @@ def locus_fixed_length(
     InputError
         ``order`` not 1 or 2, or order 2 without a perturber.
     """
-    _check_order(model, order, perturber_mean_motion_rad_s)
+    check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
     if order == 2:
         from .second_order import solve_a_second_order
@@ -226,7 +218,7 @@ def locus_fixed_a(
     InputError
         ``order`` not 1 or 2, or order 2 without a perturber.
     """
-    _check_order(model, order, perturber_mean_motion_rad_s)
+    check_order(model, order, perturber_mean_motion_rad_s)
     e, i_deg = _grids(e, i_deg)
     if order == 2:
         from .second_order import solve_length_second_order

@@ -71,6 +71,7 @@ import math
 
 import numpy as np
 
+from ..errors import InputError
 from .families import SecularModel, family_argp_rad, solve
 
 __all__ = [
@@ -88,6 +89,31 @@ __all__ = [
     "solve_length_second_order",
     "triply_to_doubly",
 ]
+
+
+def check_order(model: SecularModel, order: int, n_p: float | None) -> None:
+    """The one rule for an ``order`` argument of the frozen-orbit tools (loci, lifetime maps).
+
+    Parameters
+    ----------
+    model : SecularModel
+        The constants (its perturber's mu [km^3/s^2] is checked).
+    order : int
+        1 (the paper's first-order model) or 2 (with the Brown term (S4)).
+    n_p : float or None
+        Mean motion of the perturber [rad/s], needed at order 2.
+
+    Raises
+    ------
+    InputError
+        ``order`` not 1 or 2, or order 2 without a perturber or a finite, positive n_p.
+    """
+    if order not in (1, 2):
+        raise InputError(f"order must be 1 or 2, got {order!r}")
+    if order == 2 and (
+        n_p is None or not (math.isfinite(n_p) and n_p > 0) or model.perturber_mu_km3_s2 == 0
+    ):
+        raise InputError("order 2 needs a perturber and its mean motion (rad/s)")
 
 
 def brown_coefficient(model: SecularModel, perturber_mean_motion_rad_s: float, a_km):
