@@ -191,6 +191,33 @@ def _system(args):
     return system_preset(args.preset, args.perturber)
 
 
+def _perturber_for_order(args, order: int):
+    """The perturber of the parsed options, required at ``order`` 2 (the one place of that rule
+    for every ``frozen`` command with ``--order``).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Options with ``preset`` and ``perturber``.
+    order : int
+        The ``--order`` asked (1 or 2).
+
+    Returns
+    -------
+    Perturber or None
+        The preset's perturber (None: no perturber, allowed at order 1).
+
+    Raises
+    ------
+    InputError
+        Order 2 without a perturber.
+    """
+    pt = _system(args).perturber
+    if order == 2 and pt is None:
+        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    return pt
+
+
 def _check_orbit(args, a_km, e=0.0) -> None:
     """The orbit inside the primary's Hill sphere (tetherdyn.validation), before any work."""
     from ..validation import check_orbit_in_hill_sphere
@@ -314,9 +341,7 @@ def _solve_second_order(args, model, fam, unknown, kw) -> list:
         raise InputError(
             "--order 2 solves for the inclination only: give --a-km, --e and --length-km"
         )
-    pt = _system(args).perturber
-    if pt is None:
-        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    pt = _perturber_for_order(args, 2)
     return [
         float(
             solve_i_second_order(
@@ -383,9 +408,7 @@ def run_locus(args) -> int:
     a = args.a_km if args.a_km is not None else 2 * model.radius_km
     if not a > model.radius_km or args.length_km < 0:
         raise InputError("need --a-km > R and --length-km >= 0")
-    pt = _system(args).perturber
-    if args.order == 2 and pt is None:
-        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    pt = _perturber_for_order(args, args.order)
     _check_orbit(args, a)
     check_output_prefix(args.out, "--out")
     okw = {
@@ -509,9 +532,7 @@ def run_design(args) -> int:
     fam = family_for_argp(args.argp_deg)
     if not 0 < args.i_deg < 180:
         raise InputError("--i-deg must be strictly between 0 and 180")
-    pt = _system(args).perturber
-    if args.order == 2 and pt is None:
-        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    pt = _perturber_for_order(args, args.order)
     _check_orbit(args, args.a_km)
     res = design_length(
         fam,
@@ -596,13 +617,11 @@ def run_lifetime(args) -> int:
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":
         raise InputError("--map runs the vectorised secular model: drop --model or --map")
-    pt = _system(args).perturber
     if args.order == 2 and args.model != "secular":
         raise InputError(
             "--order 2 is for the secular model (the averaged propagator has all orders)"
         )
-    if args.order == 2 and pt is None:
-        raise InputError("--order 2 needs a perturber (without one the first order is exact)")
+    pt = _perturber_for_order(args, args.order)
     okw = {
         "order": args.order,
         "perturber_mean_motion_rad_s": None if pt is None else pt.mean_motion_rad_s,
