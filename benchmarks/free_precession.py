@@ -5,8 +5,10 @@ The Fig. 7 free case as `tetherdyn paper` runs it: the first-order nominal froze
 a mean (orbit-averaged, order 1) start, h = z, LP165P J2 + the Earth, L = 40 km, 600 s spin,
 1156 days, full model rtol 1e-11 filtered over one orbit; each averaged run from its own mean of
 the full run's osculating start. Prints max and RMS |e_averaged - e_full| for the closed forms
-(the paper's quadrupole tide) and the compiled quadrature (the exact tide), the ratios order 1 /
-order 2, and the same for a point mass on the same orbit. ~1 minute of CPU (the full run).
+(the paper's quadrupole tide at order 1, to the octupole at order 2) and the compiled
+quadrature (the exact tide), the ratios order 1 /
+order 2, and the same for a point mass on the same orbit (at order 2 the closed forms carry the
+octupole tide, so each order has its own floor). ~1 minute of CPU (the full run).
 Run: python benchmarks/free_precession.py [--days D] [--osculating-start]
 """
 
@@ -38,8 +40,9 @@ def main() -> None:
         print(
             f"orbit-averaged ({method}): max |de| order 1 {m1:.2e}, order 2 {m2:.2e} "
             f"(RATIO {m1 / m2:.1f}); RMS order 1 {r1:.2e}, order 2 {r2:.2e} (RATIO {r1 / r2:.1f}); "
-            f"point-mass floor max {floor[f'max_{method}_o1']:.2e}, "
-            f"RMS {floor[f'rms_{method}_o1']:.2e}"
+            f"point-mass floor order 1 / 2: max {floor[f'max_{method}_o1']:.2e} / "
+            f"{floor[f'max_{method}_o2']:.2e}, RMS {floor[f'rms_{method}_o1']:.2e} / "
+            f"{floor[f'rms_{method}_o2']:.2e}"
         )
 
 

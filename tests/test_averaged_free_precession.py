@@ -1,5 +1,5 @@
 """Issue 9 acceptance: Fig. 7's 38 months of free precession, the doubly averaged model's e at
-order 2 against order 1 (full model as the truth, filtered over one orbit; ~35 s of CPU)."""
+order 2 against order 1 (full model as the truth, filtered over one orbit; ~50 s of CPU)."""
 
 from __future__ import annotations
 
@@ -12,11 +12,13 @@ from tetherdyn.paper.free_precession import eccentricity_residuals, full_run, po
 
 
 @pytest.mark.slow
-def test_free_precession_38_months_order_two_leaves_the_orbit_floor():
-    """With the exact tide (compiled quadrature) order 2 leaves <= 1/10 of order 1's e error (max
-    and RMS; measured 12.3x both). With the paper's quadrupole tide (closed forms) it leaves what
-    a point mass leaves on the same orbit (no attitude at all: the orbit average of the Earth,
-    docs/averaged.md) to 10 %, 9.4x (max) and 8.7x (RMS) below order 1."""
+def test_free_precession_38_months_order_two_leaves_a_tenth_and_the_orbit_floor():
+    """Both back ends (closed forms: quadrupole tide at order 1, octupole at order 2; compiled
+    quadrature: the exact tide) at order 2 leave <= 1/10 of order 1's e error, max and RMS
+    (measured 16.0x / 16.0x closed, 12.2x / 12.1x compiled), and what a point mass leaves on the
+    same orbit at the same order to 1/50 of order 1's error (measured 1/270 closed, 1/320
+    compiled): the attitude's share is gone, the rest is the orbit average of the Earth's tide
+    (docs/averaged.md)."""
     system, tether = paper_system(), fig7_tether()
     s0 = mean_to_osculating(
         "orbit-averaged", system, tether, fig7_state(system, tether, nominal_inclination_deg())
@@ -27,8 +29,9 @@ def test_free_precession_38_months_order_two_leaves_the_orbit_floor():
     print(
         {k: f"{v:.2e}" for k, v in {**res, **{f"floor_{k}": v for k, v in floor.items()}}.items()}
     )
-    for stat in ("max", "rms"):
-        assert res[f"{stat}_compiled_o2"] <= res[f"{stat}_compiled_o1"] / 10
-        assert res[f"{stat}_closed_o2"] <= 1.1 * floor[f"{stat}_closed_o1"]
-        assert res[f"{stat}_closed_o2"] <= res[f"{stat}_closed_o1"] / 8
-        assert res[f"{stat}_closed_o1"] >= 5 * floor[f"{stat}_closed_o1"]
+    for method in ("closed", "compiled"):
+        for stat in ("max", "rms"):
+            o1, o2 = res[f"{stat}_{method}_o1"], res[f"{stat}_{method}_o2"]
+            assert o2 <= o1 / 10
+            assert abs(o2 - floor[f"{stat}_{method}_o2"]) <= o1 / 50
+            assert o1 >= 5 * floor[f"{stat}_{method}_o1"]

@@ -97,9 +97,12 @@ __all__ = [
     "axis_quadrupole_rates",
     "axis_quadrupole_mean_anomaly_rate",
     "orbit_averaged_attitude_rate",
+    "first_order_attitude_axis",
     "perturber_averaged_attitude_rate",
     "perturber_quadrupole_potential",
     "perturber_quadrupole_rates",
+    "perturber_quadrupole_coefficients",
+    "tide_rates",
     "perturber_quadrupole_mean_anomaly_rate",
     "QuadParams",
     "orbit_averaged_rates",
@@ -539,11 +542,59 @@ def orbit_averaged_attitude_rate(H, h, mu, a, omega, sqrt: Callable = np.sqrt):
     ----------
     paper eqs. (1)-(3); PHYSICS.md 3.
     """
-    H2 = dot(H, H)
-    H5 = H2 * H2 * sqrt(H2)
-    c = 0.75 * mu * (mu * a) ** 1.5 / (a**3 * omega) * dot(h, H) / H5
+    c = _orbit_attitude_coefficient(H, h, mu, a, omega, sqrt)
     hxH = cross(h, H)
     return (c * hxH[0], c * hxH[1], c * hxH[2])
+
+
+def _orbit_attitude_coefficient(H, h, mu, a, omega, sqrt):
+    """c of :func:`orbit_averaged_attitude_rate`, dh/dt = c h x H."""
+    H2 = dot(H, H)
+    H5 = H2 * H2 * sqrt(H2)
+    return 0.75 * mu * (mu * a) ** 1.5 / (a**3 * omega) * dot(h, H) / H5
+
+
+def first_order_attitude_axis(
+    H, h, nvec, p: QuadParams, kind: str, perturber: bool, sqrt: Callable = np.sqrt
+):
+    """X with dh/dt = h x X for the first-order attitude rates of the orbit- or perturber-averaged
+    model (:func:`orbit_averaged_attitude_rate` + :func:`tidal_attitude_rate` or
+    :func:`perturber_averaged_attitude_rate`), so that a template adding h x W at order 2 takes one
+    cross product, h x (X + W).
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    h : tuple
+        Unit spin axis (-), three components.
+    nvec : tuple or None
+        Unit direction of the perturber (orbit-averaged model; unused for the other).
+    p : QuadParams
+        The model's constants.
+    kind : str
+        ``"orbit-averaged"`` or ``"perturber-averaged"``.
+    perturber : bool
+        Include the perturber's torque.
+    sqrt : Callable
+        Square root of the backend (``numpy.sqrt`` or ``heyoka.sqrt``).
+
+    Returns
+    -------
+    tuple
+        X (1/s): c H - (3 tid/(2 Omega)) (h.n) n, or c H + (3 tid/(4 Omega)) (k_p.h) k_p.
+
+    References
+    ----------
+    paper eqs. (1)-(4); PHYSICS.md 3.
+    """
+    c = _orbit_attitude_coefficient(H, h, p.mu, p.a, p.omega, sqrt)
+    terms = [(c, H)]
+    if perturber and kind == "orbit-averaged":
+        terms.append((-(1.5 * p.tid * dot(h, nvec) / p.omega), nvec))
+    elif perturber:
+        terms.append((0.75 * p.tid * dot(p.kp, h) / p.omega, p.kp))
+    return _lin(*terms)
 
 
 def perturber_averaged_attitude_rate(kp, h, tid, omega):
@@ -636,12 +687,81 @@ def perturber_quadrupole_rates(H, e, nvec, A, mu, a):
     ----------
     Rosengren and Scheeres 2014; module docstring.
     """
+    return tide_rates(H, e, nvec, *perturber_quadrupole_coefficients(H, e, nvec, A, mu, a))
+
+
+def perturber_quadrupole_coefficients(H, e, nvec, A, mu, a):
+    """Scalar coefficients of :func:`perturber_quadrupole_rates` on the vectors of
+    :func:`tide_rates`.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    nvec : tuple
+        Unit direction n of the perturber (rho_hat, or k_p when averaged over its orbit) (-).
+    A : float or heyoka.expression
+        Coefficient (km^2/s^2), as in :func:`perturber_quadrupole_potential`.
+    mu : float or heyoka.expression
+        Gravitational parameter of the primary (km^3/s^2).
+    a : float or heyoka.expression
+        Semi-major axis (km), constant in the averaged models.
+
+    Returns
+    -------
+    cH : tuple
+        (6 A (H.n)/(mu a) [1/s], -30 A (e.n) [km^2/s^2]) on (H x n, e x n) in dH/dt.
+    ce : tuple
+        (12 A/(mu a), -30 A (e.n)/(mu a), 6 A (H.n)/(mu a)) [1/s] on (H x e, H x n, e x n) in
+        de/dt (the first two per km^2/s).
+
+    References
+    ----------
+    Rosengren and Scheeres 2014; module docstring.
+    """
     Hn, en = dot(H, nvec), dot(e, nvec)
     ma = mu * a
+    return (6.0 * A * Hn / ma, -30.0 * A * en), (
+        12.0 * A / ma,
+        -30.0 * A * en / ma,
+        6.0 * A * Hn / ma,
+    )
+
+
+def tide_rates(H, e, nvec, cH, ce):
+    """dH/dt and de/dt of a tide (any degree) from its scalar coefficients: every orbit-averaged
+    tide in a direction n moves H along H x n, e x n and e along H x e, H x n, e x n (the
+    gradients of a potential in (H.n, e.n, e.e) through the Milankovitch equations), so degrees
+    add by their coefficients.
+
+    Parameters
+    ----------
+    H : tuple
+        Specific orbital angular momentum (km^2/s), three components.
+    e : tuple
+        Eccentricity vector (-), three components.
+    nvec : tuple
+        Unit direction n of the perturber (-).
+    cH : tuple
+        Coefficients on (H x n, e x n) of dH/dt.
+    ce : tuple
+        Coefficients on (H x e, H x n, e x n) of de/dt.
+
+    Returns
+    -------
+    dH : tuple
+        dH/dt (km^2/s^2).
+    de : tuple
+        de/dt (1/s).
+
+    References
+    ----------
+    Module docstring (Milankovitch equations).
+    """
     Hxn, exn, Hxe = cross(H, nvec), cross(e, nvec), cross(H, e)
-    dH = _lin((6.0 * A * Hn / ma, Hxn), (-30.0 * A * en, exn))
-    de = _lin((12.0 * A / ma, Hxe), (-30.0 * A * en / ma, Hxn), (6.0 * A * Hn / ma, exn))
-    return dH, de
+    return _lin((cH[0], Hxn), (cH[1], exn)), _lin((ce[0], Hxe), (ce[1], Hxn), (ce[2], exn))
 
 
 def perturber_quadrupole_mean_anomaly_rate(
@@ -716,9 +836,12 @@ class QuadParams:
         mu_p / rho_p^3 (1/s^2), 0 without perturber.
     kp : tuple
         Unit normal of the perturber's orbit (-).
+    B_oct : float or heyoka.expression
+        -(15/16) mu_p a^3/rho_p^4 (km^2/s^2) of the octupole tide
+        (:func:`.octupole_tide.octupole_coefficient`), used where a model asks for it.
     """
 
-    def __init__(self, mu, a, J2R2, c_t, omega, tid=0.0, kp=(0.0, 0.0, 1.0)):
+    def __init__(self, mu, a, J2R2, c_t, omega, tid=0.0, kp=(0.0, 0.0, 1.0), B_oct=0.0):
         self.mu, self.a, self.J2R2, self.c_t, self.omega, self.tid, self.kp = (
             mu,
             a,
@@ -728,6 +851,7 @@ class QuadParams:
             tid,
             kp,
         )
+        self.B_oct = B_oct
 
 
 Z_AXIS = (0.0, 0.0, 1.0)
@@ -756,6 +880,7 @@ def orbit_averaged_rates(
     sqrt: Callable = np.sqrt,
     attitude: bool = True,
     perturber: bool = True,
+    octupole: bool = False,
 ):
     """Doubly averaged rates: J2 + tether + perturber fixed at direction rho_hat.
 
@@ -777,6 +902,9 @@ def orbit_averaged_rates(
         Include dh/dt (False: the spin axis held, dh = 0).
     perturber : bool
         Include the perturber's terms.
+    octupole : bool
+        Carry the perturber's tide to the octupole (:mod:`.octupole_tide`, coefficient
+        ``p.B_oct``; ``averaging_order = 2``).
 
     Returns
     -------
@@ -791,14 +919,22 @@ def orbit_averaged_rates(
 
     References
     ----------
-    PHYSICS.md 3; docs/physics.md section 6.
+    PHYSICS.md 3; docs/physics.md section 6; :mod:`.octupole_tide` eq. (T3).
     """
     dH, de, dh, dM = _common(H, e, h, p, sqrt, attitude)
     if perturber:
         A = -p.tid * p.a * p.a / 4.0
-        dHp, dep = perturber_quadrupole_rates(H, e, rho_hat, A, p.mu, p.a)
-        dH, de = _lin((1.0, dH), (1.0, dHp)), _lin((1.0, de), (1.0, dep))
+        cH, ce = perturber_quadrupole_coefficients(H, e, rho_hat, A, p.mu, p.a)
         dM = dM + perturber_quadrupole_mean_anomaly_rate(H, e, rho_hat, A, p.mu, p.a, sqrt)
+        if octupole:  # the degrees share the tide's vectors: add coefficients, not vectors
+            from . import octupole_tide as ot
+
+            oH, oe = ot.octupole_coefficients(H, e, rho_hat, p.B_oct, p.mu, p.a)
+            cH = tuple(cH[q] + oH[q] for q in range(2))
+            ce = tuple(ce[q] + oe[q] for q in range(3))
+            dM = dM + ot.octupole_mean_anomaly_rate(H, e, rho_hat, p.B_oct, p.mu, p.a, sqrt)
+        dHp, dep = tide_rates(H, e, rho_hat, cH, ce)
+        dH, de = _lin((1.0, dH), (1.0, dHp)), _lin((1.0, de), (1.0, dep))
         if attitude:
             dh = _lin((1.0, dh), (1.0, tidal_attitude_rate(rho_hat, h, p.tid, p.omega)))
     return dH, de, dh, dM

@@ -20,6 +20,7 @@ import numpy as np
 from ..gravity import tidal_acceleration, zonal_acceleration
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
+from . import octupole_tide as ot
 
 __all__ = [
     "ParameterLayout",
@@ -46,6 +47,7 @@ MEAN_NAMES = (
     "n_p",
     "phase",
     "r_imp",
+    "B_oct",
 )
 
 
@@ -208,25 +210,28 @@ def mean_equations(kind: str, free: bool, frozen: bool, perturber: bool, quad=No
     H, e, h = tuple(V[0:3]), tuple(V[3:6]), tuple(V[6:9])
     P = mean_layout(None if quad is None else quad[0], order).pars()
     kp = (P["kp0"], P["kp1"], P["kp2"])
-    p = cf.QuadParams(P["mu"], P["a"], P["J2R2"], P["c_t"], P["omega"], P["tid"], kp)
+    p = cf.QuadParams(P["mu"], P["a"], P["J2R2"], P["c_t"], P["omega"], P["tid"], kp, P["B_oct"])
+    # at order 2 the first-order attitude rate joins the second-order one in one h x (X + W)
+    first_h = free and order != 2
     if kind == "orbit-averaged":
         th = P["n_p"] * hy.time + P["phase"]
         c, s = hy.cos(th), hy.sin(th)
         rho = tuple(c * P[f"e1{q}"] + s * P[f"e2{q}"] for q in range(3))
+        oct3 = quad is None and order >= ot.OCTUPOLE_ORDER  # compiled: the exact tide already
         dH, de, dh, dM = cf.orbit_averaged_rates(
-            H, e, h, rho, p, sqrt=hy.sqrt, attitude=free, perturber=perturber
+            H, e, h, rho, p, sqrt=hy.sqrt, attitude=first_h, perturber=perturber, octupole=oct3
         )
     else:
         rho = None
         dH, de, dh, dM = cf.perturber_averaged_rates(
-            H, e, h, p, sqrt=hy.sqrt, attitude=free, perturber=perturber
+            H, e, h, p, sqrt=hy.sqrt, attitude=first_h, perturber=perturber
         )
     if free and order == 2:
         from . import second_order as so
 
         consts = tuple(P[k] for k in SECOND_ORDER_NAMES)
-        dH2, de2, d2 = so.mean_second_order_rates(H, e, h, p, sqrt=hy.sqrt, consts=consts)
-        dh = tuple(dh[q] + d2[q] for q in range(3))
+        X = cf.first_order_attitude_axis(H, h, rho, p, kind, perturber, sqrt=hy.sqrt)
+        dH2, de2, dh = so.mean_second_order_rates(H, e, h, p, sqrt=hy.sqrt, consts=consts, axis=X)
         dH = tuple(dH[q] + dH2[q] for q in range(3))
         de = tuple(de[q] + de2[q] for q in range(3))
     if quad is not None:  # (number of J3..Jn, orbit nodes, perturber phases): method="compiled"

@@ -57,6 +57,7 @@ from ..tether import Tether
 from ..trajectory import Trajectory
 from . import closed_forms as cf
 from . import compiled_quadrature as cq
+from . import octupole_tide as ot
 from .engine import AveragingEngine, SpinAveragedModel
 from .equations import (
     SECOND_ORDER_NAMES,
@@ -371,8 +372,9 @@ class _MeanElementBase(_AveragedBase):
         tid = pt.tidal_strength_s2 if pt is not None else 0.0
         kp = tuple(pt.normal) if pt is not None else (0.0, 0.0, 1.0)
         om = self.tether.spin_rate_rad_s if omega_rad_s is None else omega_rad_s
+        B = 0.0 if pt is None else ot.octupole_coefficient(pt.mu_km3_s2, pt.distance_km, a_km)
         return cf.QuadParams(
-            self.mu, a_km, pr.J2 * pr.radius_km**2, self.tether.inertia_per_mass_km2, om, tid, kp
+            self.mu, a_km, pr.J2 * pr.radius_km**2, self.tether.inertia_per_mass_km2, om, tid, kp, B
         )
 
     def parameters(self, y0, a_km: float, quad, omega_rad_s: float) -> np.ndarray:
@@ -389,6 +391,7 @@ class _MeanElementBase(_AveragedBase):
             "kp1": q.kp[1],
             "kp2": q.kp[2],
             "r_imp": self.r_imp,
+            "B_oct": q.B_oct,
         }
         pt = self.system.perturber
         if pt is not None:
@@ -474,7 +477,10 @@ class OrbitAveragedPropagator(_MeanElementBase):
         pert = rh is not None
         rhv = cf.vec(rh) if pert else (1.0, 0.0, 0.0)
         if self.method == "closed":
-            out = cf.orbit_averaged_rates(cf.vec(H), cf.vec(e), cf.vec(h), rhv, q, perturber=pert)
+            oct3 = self.order >= ot.OCTUPOLE_ORDER
+            out = cf.orbit_averaged_rates(
+                cf.vec(H), cf.vec(e), cf.vec(h), rhv, q, perturber=pert, octupole=oct3
+            )
             return cf.arr(out[0]), cf.arr(out[1]), cf.arr(out[2]), float(out[3])
         rho = None if not pert else self.system.perturber.position_km(t)
         dH, de, dh = self.engine.orbit_averaged_rates(H, e, h, rho)

@@ -69,7 +69,7 @@ import numpy as np
 from .closed_forms import QuadParams, cross, dot
 from .third_order import (
     THIRD_ORDER_COEFFICIENTS,
-    _poly,
+    _poly_powers,
     third_order_constant,
 )
 
@@ -645,6 +645,7 @@ def mean_second_order_rates(
     sqrt: Callable = np.sqrt,
     orbit: bool = True,
     consts: tuple | None = None,
+    axis: tuple | None = None,
 ):
     """(dH/dt, de/dt, dh/dt) that ``averaging_order = 2`` adds to the orbit- and perturber-averaged
     models: the Milankovitch rates of eq. (P2) (``orbit=True``), and eq. (O2) + eq. (O3) + eq. (J2Q)
@@ -675,6 +676,9 @@ def mean_second_order_rates(
         Include the orbit rates of eq. (P2) (False: zeros).
     consts : tuple or None
         :func:`second_order_constants` as runtime parameters (None: computed from ``p``).
+    axis : tuple or None
+        The first-order X of :func:`.closed_forms.first_order_attitude_axis`: dh then is the
+        whole h x (X + W), first order included, for one cross product in the templates.
 
     Returns
     -------
@@ -683,7 +687,7 @@ def mean_second_order_rates(
     de : 3-tuple
         Added de/dt [1/s].
     dh : 3-tuple
-        Added dh/dt [1/s].
+        Added dh/dt [1/s] (with ``axis``: the whole dh/dt).
     """
     kO2, kP2, kJ, kG3, _, ima = second_order_constants(p) if consts is None else consts
     T = _TABLES
@@ -720,14 +724,19 @@ def mean_second_order_rates(
     # eqs. (O3) + (O4): (n^4/Omega^3)/eta^9 [...] (third_order_basis; O3 folded in); the terms
     # outside h x (...) enter as h x (X x h), X = U_e e + U_q q + U_k k (their tangent part)
     j9 = kG3 * ie9
-    W_k = W_k + j9 * g * (_poly(T["Q0"], e2) + s2 * _poly(T["Q1"], e2) + F * _poly(T["QF"], e2))
-    d3 = j9 * (_poly(T["D0"], e2) + s2 * _poly(T["D1"], e2) + (9.0 / 16.0 * 10.0 / 128.0) * F)
-    gT34 = g * (_poly(T["R3"], e2) + s2 * _poly(T["R34"], e2))
-    P6 = _poly(T["P6"], e2)
+    pw = (1.0, e2, e2 * e2)
+
+    def _pw(c):
+        return _poly_powers(c, pw)
+
+    W_k = W_k + j9 * g * (_pw(T["Q0"]) + s2 * _pw(T["Q1"]) + F * _pw(T["QF"]))
+    d3 = j9 * (_pw(T["D0"]) + s2 * _pw(T["D1"]) + (9.0 / 16.0 * 10.0 / 128.0) * F)
+    gT34 = g * (_pw(T["R3"]) + s2 * _pw(T["R34"]))
+    P6 = _pw(T["P6"])
     gP6 = g * P6
     U_e = j9 * B * (gT34 + gP6 * (3.0 * A2 - B2))
     U_q = j9 * A * (gT34 + gP6 * (A2 - 3.0 * B2))
-    U_k = j9 * AB * (_poly(T["Z0"], e2) + s2 * _poly(T["Z1"], e2) - 4.0 * F * P6)
+    U_k = j9 * AB * (_pw(T["Z0"]) + s2 * _pw(T["Z1"]) - 4.0 * F * P6)
     # eq. (J2Q): (k_J2q/eta^7) h x <Y>, pole s = z
     j7 = kJ * ie7
     sk, ez, qz = iH * H[2], e[2], iH * Hxe[2]
@@ -748,8 +757,10 @@ def mean_second_order_rates(
         _scale(W_e, e),
         _scale(W_q * iH, Hxe),
         _scale(U_e, cross(e, h)),
-        _scale(-(U_k * iH), cross(h, H)),
+        _scale(U_k * iH, cross(H, h)),  # H x h as in the first-order forms (shared)
     )
+    if axis is not None:
+        W = _add(W, axis)
     dh = cross(h, (W[0], W[1], W[2] + j7 * c_sp))
     if not orbit:
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dh
@@ -766,12 +777,12 @@ def mean_second_order_rates(
     b1 = C * g * (6.0 * S * ie2 + 4.0 * s2 + 4.0 * F / (op * op * op))
     b2 = Ccb2 * A
     b3 = -(Ccb2 * B)
-    hxH = cross(h, H)
+    Hxh = cross(H, h)  # the first-order forms' product order, so that heyoka shares it
     exh = cross(e, h)
-    dH = _add(_scale(a1, hxH), _scale(-(a3 * hH), e), _scale(-b2, exh), _scale(b3 * A * iH, H))
+    dH = _add(_scale(-a1, Hxh), _scale(-(a3 * hH), e), _scale(-b2, exh), _scale(b3 * A * iH, H))
     de = _add(
         _scale(a2 * iH - b1 * ima, Hxe),
-        _scale(b2 * ima, hxH),
+        _scale(-(b2 * ima), Hxh),
         _scale(a3 * e2 - b3 * Hn * ima, h),
         _scale(b3 * hH * ima * iH, H),
         _scale(-(a3 * A), e),

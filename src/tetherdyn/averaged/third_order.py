@@ -150,6 +150,15 @@ def _poly(c, x):
     return out
 
 
+def _poly_powers(c, powers):
+    """sum c[m] powers[m] with the powers x^m given (shared by many polynomials, a template then
+    multiplies by constants only, not by x once per degree as Horner does)."""
+    out = float(c[0])
+    for m in range(1, len(c)):
+        out = out + float(c[m]) * powers[m]
+    return out
+
+
 def third_order_constant(p: QuadParams) -> float:
     """n^4/Omega^3 [1/s] of eq. (O4) (a number, or a heyoka parameter precomputed per run).
 

@@ -139,9 +139,12 @@ def point_mass_floor(
     days: float,
     rtol: float = 1e-11,
     methods=("closed", "compiled"),
+    orders=(1, 2),
 ) -> dict[str, float]:
     """:func:`eccentricity_residuals` of a point mass from the orbit of s0: the full model without
-    a rod, the averaged models with a vanishing one (their attitude then does nothing).
+    a rod, the averaged models with a vanishing one (their attitude then does nothing). At order
+    2 the closed forms also carry the octupole tide (:mod:`tetherdyn.averaged.octupole_tide`), so
+    each order has its own floor.
 
     Parameters
     ----------
@@ -155,12 +158,14 @@ def point_mass_floor(
         Tolerance of the full model.
     methods : sequence of str
         As in :func:`eccentricity_residuals`.
+    orders : sequence of int
+        Averaging orders.
 
     Returns
     -------
     dict
-        ``max_{method}_o1`` and ``rms_{method}_o1``.
+        ``max_{method}_o{order}`` and ``rms_{method}_o{order}``.
     """
     full = full_run(system, None, s0, days, rtol)
     rod = Tether.from_period(POINT_MASS_ROD_LENGTH_KM, 600.0)
-    return eccentricity_residuals(full, s0, 1e-12, methods, (1,), tether=rod)
+    return eccentricity_residuals(full, s0, 1e-12, methods, orders, tether=rod)
