@@ -150,6 +150,19 @@ def _pools(out) -> dict[str, list[float]]:
             v += [e.min(), e.max(), e[-1], i.min(), i.max()]
         return v
 
+    def free_orders():
+        """max and RMS of the order-1 and order-2 doubly averaged e minus the filtered full e
+        (issue 9), the ratios and the days, from the three data files."""
+        full = f7["full_free"]
+        tf, ef = full["time"].values, full["e"].values
+        v = [full.attrs["days"], 1, 2]
+        for k in ("orbit_free", "orbit_free_o2"):
+            ds = f7[k] if k in f7 else _open(out, f"fig7_{k}")
+            de = np.interp(tf, ds["time"].values, ds["e"].values) - ef
+            v += [np.max(np.abs(de)), np.sqrt(np.mean(de**2))]
+        v += [v[3] / v[5], v[4] / v[6]]
+        return v
+
     att = f7["full_fixed"].attrs
     sa = _open(out, "fig7_spin_axis")
     t_d, tilt = sa["time"].values / 86400, sa["tilt_deg"].values
@@ -223,6 +236,7 @@ def _pools(out) -> dict[str, list[float]]:
         ],
         "stays frozen": ei(["perturber_fixed", "orbit_fixed", "full_fixed"]),
         "rotation plane precess": ei(["perturber_free", "full_free"]),
+        "with free precession against the full": free_orders(),
         "drift by 90": [600, 28, 0, 90, np.max(tilt[t_d <= 28]), t_d[np.argmax(tilt >= 90)], swing],
         "short-period wiggles": [
             np.sqrt(np.mean(d**2)),

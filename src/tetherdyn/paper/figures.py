@@ -875,6 +875,9 @@ FIG7_SERIES = {
     ),
     "perturber_free": dict(color="tab:blue", lw=1.6, label="triply averaged"),
     "orbit_free": dict(color="tab:green", lw=1.6, ls="--", label="doubly averaged (Earth moving)"),
+    "orbit_free_o2": dict(
+        color="black", lw=1.0, ls="-", raw=False, label="doubly averaged, averaging order 2"
+    ),
     "full_free": dict(color="tab:red", lw=1.6, ls=":", label="full 6-DOF model (orbit-filtered)"),
 }
 #: the full-model run behind each full-model series of Fig. 7 (:func:`full_jobs`)
@@ -948,6 +951,27 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
                 np.degrees(np.asarray(el["i"])),
                 np.degrees(np.unwrap(np.asarray(el["argp"]))),
             )
+    # issue 9: the doubly averaged free case at order 2, from its own order-2 mean of the full
+    # run's osculating start (the order-1 curve starts on the mean that start was made from)
+    from ..averaged.mean_osculating import mean_to_osculating
+
+    m2 = osculating_to_mean(
+        "orbit-averaged",
+        system,
+        tt,
+        mean_to_osculating("orbit-averaged", system, tt, s0),
+        averaging_order=2,
+    )
+    tr = make_averaged_propagator(
+        "orbit-averaged", system, tt, rtol=1e-11, attitude="free", averaging_order=2
+    ).propagate(m2, grid)
+    el = tr.mean_elements
+    curves["orbit_free_o2"] = (
+        tr.t_s,
+        np.asarray(el["e"]),
+        np.degrees(np.asarray(el["i"])),
+        np.degrees(np.unwrap(np.asarray(el["argp"]))),
+    )
     for key, run in FIG7_FULL_RUNS.items():
         f = filter_trajectory(runs[run], T)
         curves[key] = (
@@ -1025,6 +1049,8 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
         "full_paper_fixed": f"the paper's i = {FIG7['i_deg']} deg as a mean start, h held",
         "full_refined_fixed": "the refined design's flyable osculating start "
         "(tetherdyn.frozen.fig7.fig7_refined), h held",
+        "orbit_free_o2": "averaging order 2 (issue 9): its own order-2 mean of the full run's "
+        "osculating start, free precession",
     }
     for key, (t, e, i, w) in curves.items():
         data = {

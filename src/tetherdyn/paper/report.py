@@ -89,6 +89,14 @@ def summarize(out: str) -> dict:
         }
         attrs = ds.attrs
     s["fig7"] = f7
+    full = _open(out, "fig7_full_free")
+    t_full, e_full = full["time"].values, full["e"].values
+    s["fig7_free_orders"] = {}
+    for order, key in ((1, "orbit_free"), (2, "orbit_free_o2")):
+        ds = _open(out, f"fig7_{key}")
+        de = np.interp(t_full, ds["time"].values, ds["e"].values) - e_full
+        s["fig7_free_orders"][f"max_o{order}"] = float(np.max(np.abs(de)))
+        s["fig7_free_orders"][f"rms_o{order}"] = float(np.sqrt(np.mean(de**2)))
     s["fig7_designs"] = {}
     for key in ("full_paper_fixed", "full_fixed", "full_refined_fixed"):
         ds = _open(out, f"fig7_{key}")
@@ -338,6 +346,7 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
             )
             else "differs: free precession does not change e and i clearly in both models",
         ),
+        _free_orders_row(s),
         (
             "IV",
             "the rotation plane can drift by 90 deg or more in a few weeks",
@@ -521,6 +530,29 @@ def _design_rows(s: dict) -> list[tuple[str, str, str, str]]:
             ),
         ),
     ]
+
+
+def _free_orders_row(s: dict) -> tuple[str, str, str, str]:
+    """Fig. 7 free case: the doubly averaged e at averaging order 1 and 2 against the full
+    model (issue 9)."""
+    r = s["fig7_free_orders"]
+    ratio_max, ratio_rms = r["max_o1"] / r["max_o2"], r["rms_o1"] / r["rms_o2"]
+    return (
+        "Fig. 7 (issue 9)",
+        "(not in the paper) the doubly averaged model's e with free precession against the full "
+        "model's, at averaging order 1 (the paper's) and 2",
+        f"|e averaged - e full (orbit-filtered)| over {s['fig7_days']:g} days: max "
+        f"{r['max_o1']:.2e} (order 1) / {r['max_o2']:.2e} (order 2), RMS {r['rms_o1']:.2e} / "
+        f"{r['rms_o2']:.2e}",
+        (
+            f"reproduced at order 2: it leaves 1/{ratio_max:.0f} (max) and 1/{ratio_rms:.0f} (RMS) "
+            "of order 1's error; what remains is the orbit average of the Earth's own tide, which a point mass "
+            "on the same orbit shows alike (docs/averaged.md)"
+            if min(ratio_max, ratio_rms) >= 10
+            else f"differs: order 2 leaves 1/{min(ratio_max, ratio_rms):.1f} of order 1's error, "
+            "not the tenth issue 9 asks for"
+        ),
+    )
 
 
 def _second_order_row(s: dict) -> tuple[str, str, str, str]:
