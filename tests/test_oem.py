@@ -250,3 +250,58 @@ def test_default_frame_is_icrf_and_rotates_back(tmp_path):
     scale = np.max(np.abs(tr.r_km))
     assert np.max(np.abs(seg.r_km @ R - tr.r_km)) < 4e-16 * scale
     assert format_oem(tr, creation_date="x") == format_oem(tr, frame="ICRF", creation_date="x")
+
+
+def _rod_traj(n: int = 6) -> Trajectory:
+    """A synthetic tether trajectory (rod direction u orthogonal to the spin axis h)."""
+    tr = _random_traj(n)
+    ang = np.linspace(0.0, 3.0, n)
+    u = np.stack([np.cos(ang), np.sin(ang), np.zeros(n)], axis=1)
+    h = np.tile([0.0, 0.0, 1.0], (n, 1))
+    return Trajectory(
+        t_s=tr.t_s,
+        r_km=tr.r_km,
+        v_km_s=tr.v_km_s,
+        model="full",
+        system=tr.system,
+        tether=Tether.from_period(20.0, 600.0),
+        u=u,
+        w=np.cross(h, u) * 0.01,
+        h=h,
+    )
+
+
+@pytest.mark.parametrize("writer", ["oem", "aem"])
+@pytest.mark.parametrize(
+    "option, bad",
+    [
+        ("object_name", "A = B"),
+        ("object_name", "TWO\nLINES"),
+        ("object_id", ""),
+        ("originator", "X\rY"),
+        ("creation_date", "2030-01-01 = now"),
+    ],
+)
+def test_both_writers_refuse_a_free_text_value_that_breaks_the_notation(writer, option, bad):
+    """One KVN rule (tetherdyn.ccsds_kvn) for OEM and AEM: a newline or '=' in a value would let
+    a reader see other keywords, so both refuse it by name."""
+    from tetherdyn.aem import format_aem
+
+    fmt = format_oem if writer == "oem" else format_aem
+    with pytest.raises(InputError, match=option):
+        fmt(_rod_traj(), **{option: bad})
+
+
+def test_both_writers_share_the_header_lines():
+    from tetherdyn.aem import format_aem
+
+    for text, vers in (
+        (format_oem(_rod_traj(), creation_date="2030-01-01T00:00:00.000"), "CCSDS_OEM_VERS"),
+        (format_aem(_rod_traj(), creation_date="2030-01-01T00:00:00.000"), "CCSDS_AEM_VERS"),
+    ):
+        lines = text.splitlines()
+        assert lines[0].startswith(vers)
+        head = lines[: lines.index("META_START")]
+        assert "CREATION_DATE        = 2030-01-01T00:00:00.000" in head
+        assert "ORIGINATOR           = TETHERDYN" in head
+        assert head[-1] == ""

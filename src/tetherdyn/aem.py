@@ -26,12 +26,12 @@ period (the message carries quaternions, no rates). The conversion DCM -> quater
 
 from __future__ import annotations
 
-import datetime as _dt
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .ccsds_kvn import check_values, comment_lines, header_lines, kv
 from .epochs import epoch_plus, parse_epoch, seconds_between
 from .errors import InputError
 from .frames import export_rotation
@@ -138,10 +138,6 @@ def quaternion_to_dcm(q) -> np.ndarray:
     return C - 2 * c[:, None, None] * cross
 
 
-def _kv(key: str, value) -> str:
-    return f"{key:<20} = {value}"
-
-
 def format_aem(
     traj: Trajectory,
     epoch: str | None = None,
@@ -190,7 +186,8 @@ def format_aem(
     ------
     InputError
         A trajectory without rod state (averaged model, point mass), an empty or non-finite
-        one, a bad epoch, frame or rotation.
+        one, a bad epoch, frame or rotation, or a name, originator or creation date that is not
+        one line without '=' (:func:`tetherdyn.ccsds_kvn.check_values`).
     """
     from .oem import frame_comment, header_epoch
 
@@ -206,8 +203,9 @@ def format_aem(
         raise InputError("cannot write an AEM of an empty or non-finite trajectory")
     R, ref_frame = export_rotation(traj.system.primary.name, frame, rotation)
     q = dcm_to_quaternion(body_frame_dcm(u @ R.T, h @ R.T))
-    if creation_date is None:
-        creation_date = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
+    object_name = "TETHERDYN TETHER" if object_name is None else object_name
+    object_id = "TETHERDYN-1" if object_id is None else object_id
+    check_values(object_name=object_name, object_id=object_id)
     body = traj.system.primary.name.upper()
     tags = [epoch_plus(epoch, x) for x in t]
     note = (
@@ -220,33 +218,30 @@ def format_aem(
         f"{traj.tether.length_km} km tether."
     )
     lines = [
-        _kv("CCSDS_AEM_VERS", "1.0"),
-        _kv("CREATION_DATE", creation_date),
-        _kv("ORIGINATOR", originator),
-        "",
+        *header_lines("CCSDS_AEM_VERS", "1.0", originator, creation_date),
         "META_START",
-        _kv("OBJECT_NAME", object_name or "TETHERDYN TETHER"),
-        _kv("OBJECT_ID", object_id or "TETHERDYN-1"),
-        _kv("CENTER_NAME", body),
-        _kv("REF_FRAME_A", ref_frame),
-        _kv("REF_FRAME_B", "SC_BODY_1"),
-        _kv("ATTITUDE_DIR", "A2B"),
-        _kv("TIME_SYSTEM", time_system),
-        _kv("START_TIME", tags[0]),
-        _kv("STOP_TIME", tags[-1]),
-        _kv("ATTITUDE_TYPE", "QUATERNION"),
-        _kv("QUATERNION_TYPE", "LAST"),
+        kv("OBJECT_NAME", object_name),
+        kv("OBJECT_ID", object_id),
+        kv("CENTER_NAME", body),
+        kv("REF_FRAME_A", ref_frame),
+        kv("REF_FRAME_B", "SC_BODY_1"),
+        kv("ATTITUDE_DIR", "A2B"),
+        kv("TIME_SYSTEM", time_system),
+        kv("START_TIME", tags[0]),
+        kv("STOP_TIME", tags[-1]),
+        kv("ATTITUDE_TYPE", "QUATERNION"),
+        kv("QUATERNION_TYPE", "LAST"),
     ]
     if len(t) >= 2:
         lines += [
-            _kv("INTERPOLATION_METHOD", "LAGRANGE"),
-            _kv("INTERPOLATION_DEGREE", int(min(interpolation_degree, len(t) - 1))),
+            kv("INTERPOLATION_METHOD", "LAGRANGE"),
+            kv("INTERPOLATION_DEGREE", int(min(interpolation_degree, len(t) - 1))),
         ]
     lines += [
         "META_STOP",
         "",
         "DATA_START",
-        *[f"COMMENT {ln}".rstrip() for ln in note.splitlines()],
+        *comment_lines(note),
     ]
     for tag, qq in zip(tags, q):
         lines.append(" ".join([tag, *(repr(float(c)) for c in qq)]))

@@ -27,13 +27,13 @@ Choices (see also docs/decisions.md, "OEM export" and "Interchange (issue 12)"):
 
 from __future__ import annotations
 
-import datetime as _dt
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .ccsds_kvn import check_values, comment_lines, header_lines, kv
 from .epochs import DEFAULT_EPOCH as _EPOCH0
 from .epochs import epoch_plus, seconds_between
 from .epochs import parse_epoch as _parse_epoch
@@ -64,14 +64,6 @@ _TIME_SYSTEMS = ("TDB", "UTC", "TT", "TAI")
 
 
 # ----------------------------------------------------------------------------- writing
-
-
-def _kv(key: str, value) -> str:
-    return f"{key:<20} = {value}"
-
-
-def _comment(text: str) -> list[str]:
-    return [f"COMMENT {line}".rstrip() for line in text.splitlines()]
 
 
 def header_epoch(
@@ -230,47 +222,35 @@ def format_oem(
     if frame.upper() != "NATIVE":
         r, v = r @ R.T, v @ R.T
     frame_note = frame_comment(traj, frame, R)
-    if creation_date is None:
-        creation_date = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3]
     tether = traj.tether
     if object_name is None:
         object_name = "TETHERDYN TETHER" if tether is not None else "TETHERDYN POINT MASS"
     if object_id is None:
         object_id = "TETHERDYN-1"
-    for name, val in (
-        ("object_name", object_name),
-        ("object_id", object_id),
-        ("originator", originator),
-    ):
-        if not val or "\n" in val or "=" in val:
-            raise InputError(f"{name} must be a non-empty one-line string without '=', got {val!r}")
+    check_values(object_name=object_name, object_id=object_id)
     tags = [epoch_plus(epoch, x) for x in t]
     desc = f"tetherdyn {traj.model} propagation, termination: {traj.termination}"
     if tether is not None:
         desc += f"; centre of mass of a {tether.length_km} km tether"
     lines = [
-        _kv("CCSDS_OEM_VERS", "2.0"),
-        *_comment(desc),
-        _kv("CREATION_DATE", creation_date),
-        _kv("ORIGINATOR", originator),
-        "",
+        *header_lines("CCSDS_OEM_VERS", "2.0", originator, creation_date, desc),
         "META_START",
-        _kv("OBJECT_NAME", object_name),
-        _kv("OBJECT_ID", object_id),
-        _kv("CENTER_NAME", body),
-        _kv("REF_FRAME", ref_frame),
-        _kv("TIME_SYSTEM", time_system),
-        _kv("START_TIME", tags[0]),
-        _kv("STOP_TIME", tags[-1]),
+        kv("OBJECT_NAME", object_name),
+        kv("OBJECT_ID", object_id),
+        kv("CENTER_NAME", body),
+        kv("REF_FRAME", ref_frame),
+        kv("TIME_SYSTEM", time_system),
+        kv("START_TIME", tags[0]),
+        kv("STOP_TIME", tags[-1]),
     ]
     if len(t) >= 2:
         deg = int(min(interpolation_degree, 2 * len(t) - 1))
-        lines += [_kv("INTERPOLATION", "HERMITE"), _kv("INTERPOLATION_DEGREE", deg)]
+        lines += [kv("INTERPOLATION", "HERMITE"), kv("INTERPOLATION_DEGREE", deg)]
     lines += [
         "META_STOP",
         "",
-        *_comment(frame_note),
-        *_comment(f"t = 0 of the propagation is {epoch} {time_system}; units km and km/s."),
+        *comment_lines(frame_note),
+        *comment_lines(f"t = 0 of the propagation is {epoch} {time_system}; units km and km/s."),
     ]
     for tag, rr, vv in zip(tags, r, v):
         lines.append(" ".join([tag, *(repr(float(c)) for c in rr), *(repr(float(c)) for c in vv)]))
