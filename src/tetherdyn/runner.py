@@ -187,6 +187,7 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
             sc.make_tether(),
             s0,
             averaging_order=sc.propagation.averaging_order,
+            attitude=sc.propagation.attitude,
         )
     if sc.propagation.model != "full" and sc.orbit.kind != "mean":  # osculating elements or a state
         from .averaged import osculating_to_mean
@@ -197,6 +198,7 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
             sc.make_tether(),
             s0,
             averaging_order=sc.propagation.averaging_order,
+            attitude=sc.propagation.attitude,
         )
     grid = output_grid(sc.propagation.duration_days * 86400.0, sc.propagation.output_step_s)
     traj = prop.propagate(s0, grid, progress=progress)

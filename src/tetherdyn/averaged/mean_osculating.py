@@ -44,6 +44,7 @@ from ..elements import (
     mean_from_true,
 )
 from ..errors import InputError
+from ..options import check_attitude
 from ..propagator import FullPropagator, InitialState
 from ..tether import Tether
 from ..trajectory import Trajectory
@@ -242,6 +243,7 @@ def osculating_to_mean(
     state0: InitialState,
     rtol: float = 1e-12,
     averaging_order: int = 1,
+    attitude: str = "free",
 ) -> InitialState:
     """Mean initial state of ``model`` from the osculating ``state0`` (module docstring).
 
@@ -265,6 +267,10 @@ def osculating_to_mean(
         Tolerance of the full-model run (-).
     averaging_order : int
         1 or 2.
+    attitude : str
+        ``"free"`` (the spin axis moves, with its short-period terms) or ``"fixed"`` (the plane
+        held, as the run that follows holds it: the axis has no short-period motion, so the
+        mean axis is the osculating one).
 
     Returns
     -------
@@ -276,6 +282,7 @@ def osculating_to_mean(
     InputError
         If the full model stops (impact, slack cable, escape) within the first filter window.
     """
+    check_attitude(attitude)
     mu = system.primary.mu_km3_s2
     r0, v0 = np.asarray(state0.r_km, float), np.asarray(state0.v_km_s, float)
     Om = osculating_spin_rate(state0)
@@ -288,9 +295,9 @@ def osculating_to_mean(
         W = 2 * math.pi * math.sqrt(a_osc**3 / mu)
         K = window_samples(W, tether)
     if model != "spin-averaged" and averaging_order == 2:
-        return _second_order_mean(model, system, tether, state0, W, K, rtol, Om_model)
+        return _second_order_mean(model, system, tether, state0, W, K, rtol, Om_model, attitude)
     grid = W * np.arange(K) / K
-    full = FullPropagator(system, tether, rtol=rtol).propagate(state0, grid)
+    full = FullPropagator(system, tether, rtol=rtol, attitude=attitude).propagate(state0, grid)
     if full.termination != "end":
         raise InputError(
             f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
@@ -301,7 +308,7 @@ def osculating_to_mean(
     hm = full.h.mean(axis=0)
     hm /= np.linalg.norm(hm)
     prop = make_averaged_propagator(
-        model, system, tether, rtol=1e-10, attitude="free", averaging_order=averaging_order
+        model, system, tether, rtol=1e-10, attitude=attitude, averaging_order=averaging_order
     )
     Om_out = Om if Om_model is None else Om_model
     if model == "spin-averaged":
@@ -354,12 +361,14 @@ def _double_mean(X: np.ndarray, K: int) -> np.ndarray:
     return y
 
 
-def _second_order_mean(model, system, tether, state0, W, K, rtol, omega_mean):
+def _second_order_mean(model, system, tether, state0, W, K, rtol, omega_mean, attitude="free"):
     """Mean initial state of a mean-element model at averaging order 2: the full model over two
     orbits, :func:`model_consistent_mean` at the centre, carried back to t = 0."""
     mu = system.primary.mu_km3_s2
     dt = W / K
-    full = FullPropagator(system, tether, rtol=rtol).propagate(state0, dt * np.arange(2 * K - 1))
+    full = FullPropagator(system, tether, rtol=rtol, attitude=attitude).propagate(
+        state0, dt * np.arange(2 * K - 1)
+    )
     if full.termination != "end":
         raise InputError(
             f"the osculating start cannot be averaged: the full model stops ({full.termination}) "
@@ -367,7 +376,7 @@ def _second_order_mean(model, system, tether, state0, W, K, rtol, omega_mean):
             "or another start"
         )
     prop = make_averaged_propagator(
-        model, system, tether, rtol=1e-10, attitude="free", averaging_order=2
+        model, system, tether, rtol=1e-10, attitude=attitude, averaging_order=2
     )
     X = _milankovitch_samples(full.r_km, full.v_km_s, full.h, mu)
     tc = (K - 1) * dt
@@ -489,6 +498,7 @@ def mean_to_osculating(
     mean_state: InitialState,
     iterations: int = 4,
     averaging_order: int = 1,
+    attitude: str = "free",
 ) -> InitialState:
     """Osculating state whose :func:`osculating_to_mean` is ``mean_state``.
 
@@ -509,6 +519,9 @@ def mean_to_osculating(
         Fixed-point iterations.
     averaging_order : int
         1 or 2.
+    attitude : str
+        ``"free"`` or ``"fixed"``, as the run that starts from the result (with the plane held
+        the osculating axis is the mean one: :func:`osculating_to_mean`).
 
     Returns
     -------
@@ -519,7 +532,9 @@ def mean_to_osculating(
     Om_target = float(np.linalg.norm(np.cross(mean_state.u, mean_state.w)))
     Om = Om_target
     for _ in range(iterations):
-        m = osculating_to_mean(model, system, tether, osc, averaging_order=averaging_order)
+        m = osculating_to_mean(
+            model, system, tether, osc, averaging_order=averaging_order, attitude=attitude
+        )
         dh = mean_state.h - m.h
         h = osc.h + dh
         if averaging_order == 2:

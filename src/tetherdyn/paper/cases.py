@@ -144,7 +144,9 @@ def full_run(job: dict):
     if job.get("mean_start"):
         from ..averaged.mean_osculating import mean_to_osculating
 
-        s0 = mean_to_osculating("orbit-averaged", system, tt, s0)
+        s0 = mean_to_osculating(
+            "orbit-averaged", system, tt, s0, attitude=job.get("attitude", "free")
+        )
     grid = np.arange(0.0, job["days"] * 86400.0 + 0.5 * job["step_s"], job["step_s"])
     prop = FullPropagator(
         system, tt, rtol=job.get("rtol", 1e-11), attitude=job.get("attitude", "free")
