@@ -1,7 +1,8 @@
 """Sweep strategy ``"processes"``: a local pool of spawned worker processes.
 
 :class:`multiprocessing.pool.Pool` (public API only: ``imap_unordered``, ``terminate``,
-``join``). Workers ignore SIGINT (the parent handles Ctrl-C and terminates the pool) and die
+``join``). SIGINT and SIGTERM are held back while the pool starts (then handled as usual),
+so that no worker is left half-started. Workers ignore SIGINT (the parent handles Ctrl-C and terminates the pool) and die
 with their parent: on Linux the kernel sends them SIGKILL when the parent dies
 (``prctl(PR_SET_PDEATHSIG)`` through ctypes), and on every platform a daemon thread in each
 worker polls the parent's pid and exits when it changes, so ``kill -9`` of a sweep leaves no
@@ -60,14 +61,26 @@ def run(tasks: Sequence[tuple], func: Callable, workers: int) -> Iterator[tuple[
     """Yield ``(k, func(*args))`` for every task ``(k, *args)`` as the workers finish them."""
     import multiprocessing
 
+    from .interrupts import deferred, take_pending
+
     ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(processes=workers, initializer=worker_init, initargs=(os.getpid(),))
+    # A signal that interrupts Pool() half-way leaves no pool to terminate, and the workers
+    # already spawned, still unpickling their start data, print multiprocessing's tracebacks
+    # when the parent's pipe and semaphore vanish: hold SIGINT/SIGTERM while the pool starts
+    # (Python-level handlers, not a signal mask, which spawned workers would inherit) and act
+    # on a held one inside the try, where it terminates every worker.
+    pool = None
     try:
+        with deferred():
+            pool = ctx.Pool(processes=workers, initializer=worker_init, initargs=(os.getpid(),))
+        if take_pending():
+            raise KeyboardInterrupt
         for k, res in pool.imap_unordered(_call, [(func, k, args) for k, *args in tasks]):  # noqa: UP028 (one tuple at a time: a signal lands between points)
             yield k, res
     except BaseException:
-        pool.terminate()  # stop the workers now rather than after their current point
-        pool.join()
+        if pool is not None:
+            pool.terminate()  # stop the workers now rather than after their current point
+            pool.join()
         raise
     pool.close()
     pool.join()
