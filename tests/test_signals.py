@@ -213,3 +213,51 @@ def test_signals_during_sweep(tmp_path):
                 timeout=300,
             )
             assert r.returncode == 0 and f"{len(names)} reused" in r.stdout, r.stderr
+
+
+POOL_START_INTERRUPTED = """
+import os, signal, sys, time
+from multiprocessing import util
+from tetherdyn import _sweep_pool, interrupts
+
+real = util.spawnv_passfds
+
+
+def spawnv(path, args, passfds):
+    pid = real(path, args, passfds)
+    if "spawn_main" in " ".join(map(str, args)) and not getattr(spawnv, "done", False):
+        spawnv.done = True  # the first worker runs; its start data is not written to it yet
+        os.kill(os.getpid(), signal.SIGINT)
+    return pid
+
+
+util.spawnv_passfds = spawnv
+interrupts.install()
+try:
+    list(_sweep_pool.run([(0, 1.0)], abs, 2))
+except KeyboardInterrupt:
+    print("interrupted")
+    time.sleep(1.0)  # as the CLI writes its parts: time for a half-started worker to fail
+    sys.exit(130)
+"""
+
+
+def test_ctrl_c_while_the_pool_spawns_leaves_no_half_started_worker(tmp_path):
+    """The fresh-clone CI failure of test_signals_during_sweep, made deterministic: SIGINT lands
+    between a worker's spawn and the write of its start data. Without the held start of
+    _sweep_pool.run the worker, never terminated, printed multiprocessing's EOFError
+    traceback (measured: 1 of 1 runs before, 0 after)."""
+    script = tmp_path / "pool_start.py"
+    script.write_text(POOL_START_INTERRUPTED)
+    proc = subprocess.Popen(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    out, err = proc.communicate(timeout=120)
+    _no_survivors(proc)  # every process of the session is gone, so all stderr is in err
+    assert proc.returncode == 130 and out.strip() == "interrupted", (proc.returncode, out, err)
+    assert "Traceback" not in err, err
