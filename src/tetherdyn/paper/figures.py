@@ -44,7 +44,7 @@ from ..precession import (
     linear_stability,
     precession_period,
 )
-from ..propagator import output_grid
+from ..propagator import InitialState, output_grid
 from .cases import FIG7, SPIN_PERIOD_S, fig7_state, fig7_tether, paper_system
 
 DAY = 86400.0
@@ -953,15 +953,9 @@ def fig7(out: str, runs: dict, quick: bool) -> dict:
             )
     # issue 9: the doubly averaged free case at order 2, from its own order-2 mean of the full
     # run's osculating start (the order-1 curve starts on the mean that start was made from)
-    from ..averaged.mean_osculating import mean_to_osculating
-
-    m2 = osculating_to_mean(
-        "orbit-averaged",
-        system,
-        tt,
-        mean_to_osculating("orbit-averaged", system, tt, s0),
-        averaging_order=2,
-    )
+    free = runs["fig7_free"]
+    s_osc = InitialState(free.r_km[0], free.v_km_s[0], free.u[0], free.w[0])
+    m2 = osculating_to_mean("orbit-averaged", system, tt, s_osc, averaging_order=2)
     tr = make_averaged_propagator(
         "orbit-averaged", system, tt, rtol=1e-11, attitude="free", averaging_order=2
     ).propagate(m2, grid)
