@@ -54,6 +54,7 @@ def register(sub) -> None:
     r.add_argument(
         "--phi2-deg", type=float, default=0.0, help="Tait-Bryan angle phi2 of the spin axis [deg]"
     )
+    _order_option(r)
     r.set_defaults(func=run_rate)
     f = ps.add_parser("field", help="direction field dphi2/dphi1 (Fig. 3)")
     common(f)
@@ -72,8 +73,46 @@ def register(sub) -> None:
         "--spin-period-max-s", type=float, default=1200.0, help="longest spin period [s]"
     )
     q.add_argument("--n", type=int, default=20, help="number of spin periods")
+    _order_option(q)
     q.set_defaults(func=run_period)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _order_option(q) -> None:
+    q.add_argument(
+        "--averaging-order",
+        type=int,
+        choices=(1, 2),
+        default=1,
+        help="1 (default): the paper's closed form, eqs. 7-8; 2: the second-order attitude "
+        "equation integrated on the fixed orbit (tetherdyn.averaged.attitude_period)",
+    )
+    q.add_argument(
+        "--argp-deg",
+        type=float,
+        default=90.0,
+        help="argument of periapsis [deg] (order 2 with e > 0 only; default 90)",
+    )
+
+
+def _period_o2(args, pr, spin_period_s: float) -> float:
+    """The order-2 attitude period [s] (:func:`tetherdyn.averaged.attitude_period.attitude_period_s`)."""
+    from ..averaged.attitude_period import attitude_period_s
+
+    if not math.isfinite(args.argp_deg):
+        raise InputError("--argp-deg must be finite")
+    return attitude_period_s(
+        pr,
+        args.a_km,
+        args.e,
+        math.radians(args.i_deg),
+        math.radians(args.raan_deg),
+        math.radians(args.phi1_deg),
+        math.radians(args.phi2_deg),
+        spin_period_s,
+        2,
+        math.radians(args.argp_deg),
+    )
 
 
 def _orbit(args):
@@ -177,6 +216,26 @@ def run_rate(args) -> int:
     i, O = math.radians(args.i_deg), math.radians(args.raan_deg)
     p1, p2 = math.radians(args.phi1_deg), math.radians(args.phi2_deg)
     cphi = float(pc.cos_precession_angle(p1, p2, i, O))
+    if args.averaging_order == 2:
+        if args.plot:
+            raise InputError("--plot draws the paper's first-order angles: use --averaging-order 1")
+        per = _period_o2(args, pr, args.spin_period_s)
+        cols2 = {
+            "n_over_omega": n / om,
+            "cos_Phi": cphi,
+            # the sense of the first-order rate (eq. 7): the second-order terms do not turn it
+            "rate_rad_s": math.copysign(2 * math.pi / per, pc.precession_rate(n, om, cphi, args.e)),
+            "period_s": per,
+            "period_days": per / 86400,
+            "averaging_order": 2,
+        }
+        print(", ".join(f"{k} = {v:.6g}" for k, v in cols2.items()))
+        _write(
+            args,
+            {k: np.array([v]) for k, v in cols2.items()},
+            {"title": "tetherdyn precession rate (averaging order 2: mean rate 2 pi / period)"},
+        )
+        return 0
     rate = float(pc.precession_rate(n, om, cphi, args.e))
     per = float(pc.precession_period(n, om, cphi, args.e))
     d1, d2, _ = pc.tait_bryan_rates(p1, p2, i, O, args.e, n / om)
@@ -310,14 +369,26 @@ def run_period(args) -> int:
     )
     P = np.linspace(lo, hi, args.n)
     om = 2 * np.pi / P
-    per = pc.precession_period(n, om, cphi, args.e)
+    if args.averaging_order == 2:
+        pr = _orbit(args)[0]
+        per = np.array([_period_o2(args, pr, float(x)) for x in P])
+    else:
+        per = pc.precession_period(n, om, cphi, args.e)
     cols = {
         "spin_period_s": P,
         "omega_over_n": om / n,
         "attitude_period_days": per / 86400,
         "attitude_period_orbits": per * n / (2 * np.pi),
     }
-    _write(args, cols, {"title": "tetherdyn attitude period vs spin rate", "cos_Phi": cphi})
+    _write(
+        args,
+        cols,
+        {
+            "title": "tetherdyn attitude period vs spin rate",
+            "cos_Phi": cphi,
+            "averaging_order": args.averaging_order,
+        },
+    )
     if args.plot:
         fig, ax = _axes()
         ax.plot(om / n, per / 86400)
