@@ -79,3 +79,10 @@ def test_cli_order_two_errors_are_one_line(extra, msg, tmp_path, monkeypatch, ca
     code = main(["precession", "rate", "--averaging-order", "2", *extra])
     err = capsys.readouterr().err
     assert code == 2 and msg in err and "Traceback" not in err
+
+
+def test_cli_order_two_period_count_is_capped(capsys):
+    """One integration per spin period: --n 100000 would run ~17 min without a word."""
+    code = main(["precession", "period", "--averaging-order", "2", "--n", "100000"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--n" in err and "Traceback" not in err

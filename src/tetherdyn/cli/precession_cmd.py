@@ -78,6 +78,10 @@ def register(sub) -> None:
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
+#: most spin periods of ``precession period --averaging-order 2`` (one integration each)
+ORDER2_MAX_PERIODS = 2000
+
+
 def _order_option(q) -> None:
     q.add_argument(
         "--averaging-order",
@@ -370,6 +374,10 @@ def run_period(args) -> int:
     P = np.linspace(lo, hi, args.n)
     om = 2 * np.pi / P
     if args.averaging_order == 2:
+        from ..validation import check_count
+
+        # one integration per spin period (~10 ms each): keep a run within ~20 s
+        check_count(args.n, ORDER2_MAX_PERIODS, "spin periods at --averaging-order 2", "lower --n")
         pr = _orbit(args)[0]
         per = np.array([_period_o2(args, pr, float(x)) for x in P])
     else:
