@@ -7,6 +7,7 @@ kind = "mean"): 3.7 % of the tether's apsidal rate, 4.9e-3 in e after 38 months.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -65,3 +66,24 @@ def test_held_doubly_averaged_apsidal_drift_follows_the_full_model(case):
     print(slopes)
     assert abs(slopes["fixed"]) <= 1.5e-4
     assert abs(slopes["free"]) >= 5e-4
+
+
+def test_scenario_mean_start_with_the_plane_held_keeps_the_axis(tmp_path):
+    """`[orbit] kind = "mean"` with `attitude = "fixed"`: the runner passes the attitude, so the
+    full model holds h exactly where the mean elements put it (the free map tilted it 0.58 deg)."""
+    import xarray as xr
+
+    from tetherdyn.cli import main
+
+    text = Path(__file__).resolve().parents[1] / "docs/scenarios/fig7_j2_orbit_averaged.toml"
+    toml = text.read_text()
+    toml = toml.replace('model = "orbit-averaged"', 'model = "full"')
+    toml = toml.replace("duration_days = 365.0", "duration_days = 1.0")
+    toml = toml.replace('attitude = "free"', 'attitude = "fixed"')
+    assert 'attitude = "fixed"' in toml and 'kind = "mean"' in toml
+    (tmp_path / "s.toml").write_text(toml)
+    out = tmp_path / "s.nc"
+    assert main(["propagate", str(tmp_path / "s.toml"), "--out", str(out), "--no-progress"]) == 0
+    with xr.open_dataset(out) as ds:
+        h = ds["h"].values
+    assert np.max(np.abs(h - [0.0, 0.0, 1.0])) <= 1e-14
