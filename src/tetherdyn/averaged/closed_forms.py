@@ -343,9 +343,14 @@ def tidal_attitude_rate(d_hat, h, tid, omega):
     ----------
     PHYSICS.md 3 (the perturber's quadrupole on the rod).
     """
-    c = 1.5 * tid * dot(h, d_hat) / omega
+    c = _tidal_attitude_coefficient(d_hat, h, tid, omega)
     dxh = cross(d_hat, h)
     return (c * dxh[0], c * dxh[1], c * dxh[2])
+
+
+def _tidal_attitude_coefficient(d_hat, h, tid, omega):
+    """c of :func:`tidal_attitude_rate`, dh/dt = c d x h."""
+    return 1.5 * tid * dot(h, d_hat) / omega
 
 
 # ----------------------------------------------------------------------------- orbit average
@@ -589,11 +594,11 @@ def first_order_attitude_axis(
     paper eqs. (1)-(4); PHYSICS.md 3.
     """
     c = _orbit_attitude_coefficient(H, h, p.mu, p.a, p.omega, sqrt)
-    terms = [(c, H)]
+    terms = [(c, H)]  # c h x H = h x (c H); c' n x h = h x (-c' n)
     if perturber and kind == "orbit-averaged":
-        terms.append((-(1.5 * p.tid * dot(h, nvec) / p.omega), nvec))
+        terms.append((-_tidal_attitude_coefficient(nvec, h, p.tid, p.omega), nvec))
     elif perturber:
-        terms.append((0.75 * p.tid * dot(p.kp, h) / p.omega, p.kp))
+        terms.append((-_perturber_attitude_coefficient(p.kp, h, p.tid, p.omega), p.kp))
     return _lin(*terms)
 
 
@@ -620,9 +625,14 @@ def perturber_averaged_attitude_rate(kp, h, tid, omega):
     ----------
     PHYSICS.md 3 (perturber average); docs/physics.md section 7.
     """
-    c = -0.75 * tid * dot(kp, h) / omega
+    c = _perturber_attitude_coefficient(kp, h, tid, omega)
     kxh = cross(kp, h)
     return (c * kxh[0], c * kxh[1], c * kxh[2])
+
+
+def _perturber_attitude_coefficient(kp, h, tid, omega):
+    """c of :func:`perturber_averaged_attitude_rate`, dh/dt = c k_p x h."""
+    return -0.75 * tid * dot(kp, h) / omega
 
 
 def perturber_quadrupole_potential(H, e, nvec, A, mu, a):
