@@ -72,6 +72,9 @@ def test_cli_period_and_rate_at_order_two(tmp_path, capsys):
     [
         (["--argp-deg", "nan"], "--argp-deg"),
         (["--plot", "x.png"], "--plot"),
+        (["--i-deg", "0"], "along the orbit normal"),  # h = k: rounding decided the azimuth
+        (["--i-deg", "180"], "along the orbit normal"),
+        (["--i-deg", "90"], "cos Phi = 0"),
     ],
 )
 def test_cli_order_two_errors_are_one_line(extra, msg, tmp_path, monkeypatch, capsys):

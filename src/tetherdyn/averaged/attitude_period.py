@@ -85,8 +85,9 @@ def attitude_period_s(
     Raises
     ------
     InputError
-        If the axis does not precess about the orbit normal (cos Phi = 0: no precession, or it
-        does not turn by 2 pi within 1.5 first-order periods).
+        If the axis does not precess about the orbit normal (cos Phi = 0: no precession; or it
+        does not turn by 2 pi within 1.5 first-order periods), or lies along it (cos Phi = +-1:
+        it does not move).
 
     References
     ----------
@@ -99,6 +100,12 @@ def attitude_period_s(
     p1 = abs(float(precession_period(n, om, cphi, e)))
     if not (math.isfinite(p1) and abs(cphi) > 1e-9):
         raise InputError("the spin axis does not precess about the orbit normal (cos Phi = 0)")
+    if abs(cphi) > 1.0 - 1e-9:  # its azimuth about k is undefined: rounding would decide
+        raise InputError(
+            f"the spin axis lies along the orbit normal (cos Phi = {cphi:+.0f}): it does not move, "
+            "so it has no period to measure; tilt it a little (e.g. --phi1-deg 0.1) for the "
+            "period of a small cone"
+        )
     bare = dataclasses.replace(primary, zonal=(0.0,))
     system = System(primary=bare, perturber=None)
     tether = Tether.from_period(1.0, spin_period_s)  # the attitude equation does not depend on L
