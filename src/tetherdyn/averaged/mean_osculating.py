@@ -322,18 +322,20 @@ def osculating_to_mean(
         y0 = sol.y[:, -1]
         u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
         return InitialState(y0[0:3], y0[3:6], u, w)
-    H = np.cross(full.r_km, full.v_km_s)
-    ev = np.cross(full.v_km_s, H) / mu - full.r_km / np.linalg.norm(
-        full.r_km, axis=1, keepdims=True
-    )
-    Hm, em = H.mean(axis=0), ev.mean(axis=0)
-    rc, vc = full_state_at(system, tether, state0, tc, rtol)[:2]
-    Mc = _mean_anomaly_in_mean_orbit(rc, Hm, em)
-    y = np.concatenate([Hm, em, hm, [Mc]])
-    run = prop.plan_vector(y, Om_model)
+    X = _milankovitch_samples(full.r_km, full.v_km_s, full.h, mu)
+    Hm, em = X[:, 0:3].mean(axis=0), X[:, 3:6].mean(axis=0)
+    rc = full_state_at(system, tether, state0, tc, rtol)[0]
+    y = np.concatenate([Hm, em, hm, [_mean_anomaly_in_mean_orbit(rc, Hm, em)]])
+    return _carried_back(prop, y, tc, Om_model, Om_out, state0.u, mu)
+
+
+def _carried_back(prop, y, t_s, omega_model, omega_out, u_ref, mu) -> InitialState:
+    """The mean-element model's state y = (H, e, h, M) at ``t_s`` [s] integrated back to t = 0,
+    as an InitialState with the spin rate ``omega_out`` [rad/s] (rod phase from ``u_ref``)."""
+    run = prop.plan_vector(y, omega_model)
     sol = solve_ivp(
         prop.rhs,
-        (tc, 0.0),
+        (t_s, 0.0),
         y,
         method="DOP853",
         rtol=1e-12,
@@ -342,7 +344,7 @@ def osculating_to_mean(
     )
     y0 = sol.y[:, -1]
     r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
-    u, w = rod_for_axis(y0[6:9], Om_out, state0.u)
+    u, w = rod_for_axis(y0[6:9], omega_out, u_ref)
     return InitialState(r[0], v[0], u, w)
 
 
@@ -381,20 +383,7 @@ def _second_order_mean(model, system, tether, state0, W, K, rtol, omega_mean, at
     X = _milankovitch_samples(full.r_km, full.v_km_s, full.h, mu)
     tc = (K - 1) * dt
     y = model_consistent_mean(prop, X, full.r_km[K - 1], tc, dt, omega_mean)
-    run = prop.plan_vector(y, omega_mean)
-    sol = solve_ivp(
-        prop.rhs,
-        (tc, 0.0),
-        y,
-        method="DOP853",
-        rtol=1e-12,
-        atol=1e-14 * np.abs(y).max(),
-        args=(run,),
-    )
-    y0 = sol.y[:, -1]
-    r, v = cartesian_from_milankovitch(y0[0:3], y0[3:6], y0[9], mu, run.a_km)
-    u, w = rod_for_axis(y0[6:9], omega_mean, state0.u)
-    return InitialState(r[0], v[0], u, w)
+    return _carried_back(prop, y, tc, omega_mean, omega_mean, state0.u, mu)
 
 
 def model_consistent_mean(prop, X, r_centre_km, t_centre_s: float, dt_s: float, omega_mean: float):

@@ -45,6 +45,7 @@ from ..errors import InputError
 from ..propagator import FullPropagator
 from ..tether import Tether
 from .flyable import FlyableStart, _orbit_window, _state_of
+from .newton import damped_newton
 from .periodic import PeriodicFrozenOrbit
 
 __all__ = ["FullModelFrozenStart", "refine_in_full_model"]
@@ -161,33 +162,16 @@ def _newton(sh, z, N, a_d, e_d, steps, tol, max_iter):
             ]
         )
 
-    f = F(z)
-    it = 0
-    while np.max(np.abs(f)) > tol and it < max_iter:
-        J = np.empty((5, 5))
-        for j in range(5):
-            dz = np.zeros(5)
-            dz[j] = steps[j]
-            J[:, j] = (F(z + dz) - f) / steps[j]
-        dz = np.linalg.solve(J, -f)
-        lam = 1.0
-        for _ in range(6):
-            try:
-                ft = F(z + lam * dz)
-            except InputError:
-                ft = None
-            if ft is not None and np.max(np.abs(ft)) < np.max(np.abs(f)):
-                break
-            lam *= 0.5
-        else:
-            raise InputError("no frozen orbit of the full model: the correction does not converge")
-        z, f = z + lam * dz, ft
-        it += 1
-    if np.max(np.abs(f)) > tol:
-        raise InputError(
-            f"no frozen orbit of the full model: the correction stalled at {np.max(np.abs(f)):.1e}"
-        )
-    return z, f, it
+    return damped_newton(
+        F,
+        z,
+        steps,
+        tol,
+        max_iter,
+        6,
+        "no frozen orbit of the full model: the correction does not converge",
+        "no frozen orbit of the full model: the correction stalled at {residual}",
+    )
 
 
 def refine_in_full_model(

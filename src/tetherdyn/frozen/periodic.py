@@ -58,6 +58,7 @@ from ..errors import InputError
 from ..propagator import initial_state
 from ..tether import POINT_MASS_ROD_LENGTH_KM, Tether
 from .families import SecularModel, family_for_argp, secular_rates, solve
+from .newton import damped_newton
 
 __all__ = [
     "ATTITUDES",
@@ -562,34 +563,16 @@ def _solve_periodic(
             ]
         )
 
-    z = np.asarray(z0, float)
-    f = F(z)
-    it = 0
-    while np.max(np.abs(f)) > tol and it < max_iter:
-        J = np.empty((4, 4))
-        for j in range(4):
-            dz = np.zeros(4)
-            dz[j] = steps[j]
-            J[:, j] = (F(z + dz) - f) / steps[j]
-        dz = np.linalg.solve(J, -f)
-        lam = 1.0
-        for _ in range(8):  # damping: accept the first step that lowers the residual
-            zt = z + lam * dz
-            try:
-                ft = F(zt)
-            except InputError:
-                ft = None
-            if ft is not None and np.max(np.abs(ft)) < np.max(np.abs(f)):
-                break
-            lam *= 0.5
-        else:
-            raise InputError("no frozen orbit: the differential correction does not converge")
-        z, f = zt, ft
-        it += 1
-    if np.max(np.abs(f)) > tol:
-        raise InputError(
-            f"no frozen orbit: differential correction stalled at residual {np.max(np.abs(f)):.1e}"
-        )
+    z, f, it = damped_newton(
+        F,
+        z0,
+        steps,
+        tol,
+        max_iter,
+        8,
+        "no frozen orbit: the differential correction does not converge",
+        "no frozen orbit: differential correction stalled at residual {residual}",
+    )
     return z, float(np.max(np.abs(f))), it
 
 
