@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from tetherdyn.attitude import (
     angles_from_vectors,
@@ -95,3 +96,19 @@ def test_phi3_zero_rod():
         u, [math.cos(0.2), math.sin(0.3) * math.sin(0.2), -math.cos(0.3) * math.sin(0.2)]
     )
     assert np.allclose(spin_axis_angles(spin_axis(0.3, 0.2)), (0.3, 0.2))
+
+
+@pytest.mark.parametrize("k", [(0.0, 0.0, 1.0), (0.3, -0.4, 0.866)])
+def test_azimuth_about_normal_follows_an_axis_turning_about_k(k):
+    """h on a cone about k, turned by a known angle: the unwrapped azimuth grows by that angle
+    (k along z, the equatorial case, measures from x)."""
+    from tetherdyn.attitude import azimuth_about_normal
+
+    k = np.asarray(k) / np.linalg.norm(k)
+    a = np.cross(k, [1.0, 0.0, 0.0] if abs(k[0]) < 0.9 else [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(k, a)
+    t = np.linspace(0.0, 3 * np.pi, 200)
+    h = 0.6 * k + 0.8 * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b)
+    az = azimuth_about_normal(h, k)
+    assert np.max(np.abs((az - az[0]) - t)) < 1e-12

@@ -22,6 +22,7 @@ __all__ = [
     "rod_state",
     "angles_from_vectors",
     "spin_axis_angles",
+    "azimuth_about_normal",
 ]
 
 
@@ -170,6 +171,36 @@ def spin_axis_angles(h) -> tuple[np.ndarray, np.ndarray]:
     phi2 = np.arcsin(np.clip(h[..., 0], -1.0, 1.0))
     phi1 = np.arctan2(-h[..., 1], h[..., 2])
     return phi1, phi2
+
+
+def azimuth_about_normal(h, k) -> np.ndarray:
+    """Unwrapped azimuth of the spin axis about the orbit normal, from the ascending node.
+
+    Parameters
+    ----------
+    h : numpy.ndarray
+        Spin axis (-), shape (N, 3).
+    k : numpy.ndarray
+        Unit orbit normal (-), shape (3,) or (N, 3); for an equatorial orbit (k along z) the
+        azimuth is measured from the x axis.
+
+    Returns
+    -------
+    numpy.ndarray
+        Azimuth (rad), shape (N,), unwrapped along the rows.
+
+    References
+    ----------
+    docs/averaged.md (attitude period of Fig. 2b and of ``tetherdyn precession --averaging-order
+    2``).
+    """
+    h, k = np.asarray(h, float), np.asarray(k, float)
+    k = np.broadcast_to(k, h.shape)
+    N = np.stack([-k[:, 1], k[:, 0], np.zeros(len(k))], axis=1)
+    nn = np.linalg.norm(N, axis=1, keepdims=True)
+    N = np.where(nn > 1e-12, N / np.where(nn > 1e-12, nn, 1.0), [1.0, 0.0, 0.0])
+    Q = np.cross(k, N)
+    return np.unwrap(np.arctan2(np.sum(h * Q, axis=1), np.sum(h * N, axis=1)))
 
 
 def angles_from_vectors(u, w) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

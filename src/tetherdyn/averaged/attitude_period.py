@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..attitude import azimuth_about_normal
 from ..bodies import Primary, System
 from ..errors import InputError
 from ..precession import cos_precession_angle, precession_period
@@ -27,14 +28,6 @@ __all__ = ["attitude_period_s"]
 
 #: samples per estimated period (the crossing of 2 pi is interpolated between two of them)
 SAMPLES_PER_PERIOD = 4000
-
-
-def _azimuth(h: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """Unwrapped azimuth of h about the unit orbit normal k (from the ascending node) [rad]."""
-    N = np.array([-k[1], k[0], 0.0])
-    N = N / np.linalg.norm(N) if np.linalg.norm(N) > 1e-12 else np.array([1.0, 0.0, 0.0])
-    Q = np.cross(k, N)
-    return np.unwrap(np.arctan2(h @ Q, h @ N))
 
 
 def attitude_period_s(
@@ -127,7 +120,7 @@ def attitude_period_s(
     t = np.linspace(0.0, 1.5 * p1, int(1.5 * SAMPLES_PER_PERIOD) + 1)
     tr = prop.propagate(s0, t)
     H = np.array([tr.mean_elements[c][0] for c in ("Hx", "Hy", "Hz")])
-    az = _azimuth(tr.h, H / np.linalg.norm(H))
+    az = azimuth_about_normal(tr.h, H / np.linalg.norm(H))
     turn = np.abs(az - az[0])
     if turn[-1] < 2 * math.pi:
         raise InputError("the spin axis does not turn about the orbit normal within 1.5 periods")

@@ -226,6 +226,6 @@ def octupole_mean_anomaly_rate(
     e2 = dot(e, e)
     w2 = Hn * Hn / (mu * a)
     one_e2 = 1.0 - e2
-    phi = B * en * (8.0 * e2 - 1.0 - 35.0 / 3.0 * en * en + 5.0 * w2)
+    phi = octupole_potential(H, e, nvec, B, mu, a)
     shape = -one_e2 + 24.0 * e2 * one_e2 - 35.0 * en * en * one_e2 + (5.0 - 15.0 * e2) * w2
     return (6.0 * phi + B * en * shape / (e2 + tiny)) / (n * a * a)

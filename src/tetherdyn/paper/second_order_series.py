@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..attitude import spin_axis_angles
+from ..attitude import azimuth_about_normal, spin_axis_angles
 from ..averaged import make_averaged_propagator, osculating_to_mean
 from ..averaged.mean_osculating import filter_trajectory
 from ..propagator import InitialState
@@ -116,11 +116,7 @@ def attitude_period_s(t_s, h, H) -> float:
     float
         Period (s).
     """
-    k = H / np.linalg.norm(H, axis=1, keepdims=True)
-    N = np.stack([-k[:, 1], k[:, 0], np.zeros(len(k))], axis=1)
-    N /= np.linalg.norm(N, axis=1, keepdims=True)
-    Q = np.cross(k, N)
-    az = np.unwrap(np.arctan2(np.sum(h * Q, axis=1), np.sum(h * N, axis=1)))
+    az = azimuth_about_normal(h, H / np.linalg.norm(H, axis=1, keepdims=True))
     return 2 * math.pi / abs(float(np.polyfit(t_s, az, 1)[0]))
 
 
