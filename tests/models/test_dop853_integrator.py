@@ -143,3 +143,43 @@ def test_the_scenario_chooses_the_integrator():
             )
             + 'model = "orbit-averaged"\nintegrator = "dop853"\n'
         )
+
+
+def test_the_field_by_order_is_eq_3_33_in_the_compiled_model():
+    """DOP853's field summed by order (environment.sh_order_sums) against Taylor's eq. 3.33
+    term by term: the same compiled right-hand side to rounding, at random states."""
+    import heyoka as hy
+
+    from tetherdyn.models.full_model import (
+        build_equations,
+        ephemeris_segment_parameters,
+        parameter_values,
+    )
+
+    sysm = _real(20, 17, orientation="de430")
+    tt = Tether(40.0, 500.0, 500.0, 0.0, spin_rate_rad_s=2 * math.pi / 600.0)
+    fast = FullPropagator(sysm, tt, integrator="dop853")
+    ref = FullPropagator(sysm, tt, integrator="taylor")
+    assert fast.structure.sh_by_order and not ref.structure.sh_by_order
+    assert FullPropagator(_real(8), tt).structure.sh_by_order is False  # the Taylor path
+    grid = np.array([0.0, 600.0])
+    rng = np.random.default_rng(3)
+    states = []
+    for _ in range(5):
+        r = rng.normal(size=3)
+        r *= 1838.0 / np.linalg.norm(r)
+        u = rng.normal(size=3)
+        u /= np.linalg.norm(u)
+        w = 1e-2 * np.cross(u, rng.normal(size=3))
+        states.append((np.concatenate([r, rng.normal(size=3), u, w]), rng.uniform(0, 600)))
+    out = []
+    for prop in (fast, ref):
+        V, sys_, _ = build_equations(prop.structure)
+        cf = hy.cfunc([rhs for _, rhs in sys_], vars=V, compact_mode=True)
+        pars = parameter_values(prop.structure, sysm, tt)
+        ephemeris_segment_parameters(prop.structure, sysm, pars, prop._pieces(grid)[0][2])
+        out.append(np.array([cf(y, pars=pars[: cf.nparams], time=t) for y, t in states]))
+    # the harmonics are ~1e-3 of the acceleration: a difference ~1e-16 of it is rounding
+    acc = np.linalg.norm(out[1][:, 3:6], axis=1)
+    assert np.max(np.linalg.norm(out[0][:, 3:6] - out[1][:, 3:6], axis=1) / acc) < 1e-14
+    np.testing.assert_allclose(out[0], out[1], rtol=1e-12, atol=1e-18)

@@ -23,7 +23,7 @@ with x0, y0, z0 = R (x, y, z)/r^2, rho = R^2/r^2, Vbar_00 = R/r, and
 Every step is a product of bounded factors (no factorials, no division by cos phi), so the
 recursion is stable to high degree and regular at the poles. The acceleration g = -grad V is
 eq. 3.33 of Montenbruck & Gill with the normalisation ratios folded into its factors
-(:func:`_acc_factors`); it needs Vbar, Wbar to degree N+1 and order M+1.
+(:func:`acceleration_factors`); it needs Vbar, Wbar to degree N+1 and order M+1.
 
 Like :mod:`tetherdyn.environment.gravity`, the functions are plain arithmetic on whatever they are given:
 NumPy arrays (``sqrt=np.sqrt``) or heyoka expressions (``sqrt=heyoka.sqrt``, coefficients as
@@ -51,11 +51,13 @@ __all__ = [
     "LP165P_MAX_DEGREE",
     "FieldCoefficients",
     "SphericalHarmonicField",
+    "acceleration_factors",
     "coefficient_pairs",
     "field_coefficients",
     "grgm1200a",
     "lp165p",
     "named_field",
+    "recursion_factors",
     "sha_file_field",
     "with_field_zonals",
     "sh_acceleration",
@@ -534,19 +536,16 @@ def solid_harmonics(x, y, z, radius, nmax: int, mmax: int, sqrt: Callable = np.s
     W = {(0, 0): 0.0}  # W_n0 = 0: a plain zero, so no expression is built for it
     for m in range(min(nmax, mmax) + 1):
         if m > 0:
-            c = math.sqrt(3.0) if m == 1 else math.sqrt((2 * m + 1) / (2 * m))
+            c = recursion_factors(m, m)[0]
             vp, wp = V[(m - 1, m - 1)], W[(m - 1, m - 1)]
             V[(m, m)] = c * (x0 * vp - y0 * wp)
             W[(m, m)] = c * (x0 * wp + y0 * vp) if m > 1 else c * (y0 * vp)
         for n in range(m + 1, nmax + 1):
-            a = math.sqrt((2 * n + 1) * (2 * n - 1) / ((n - m) * (n + m)))
+            _, a, b = recursion_factors(n, m)
             if n == m + 1:
                 V[(n, m)] = a * z0 * V[(n - 1, m)]
                 W[(n, m)] = a * z0 * W[(n - 1, m)] if m > 0 else W[(0, 0)]
             else:
-                b = math.sqrt(
-                    (2 * n + 1) * (n + m - 1) * (n - m - 1) / ((2 * n - 3) * (n + m) * (n - m))
-                )
                 V[(n, m)] = a * z0 * V[(n - 1, m)] - b * rho * V[(n - 2, m)]
                 W[(n, m)] = (
                     (a * z0 * W[(n - 1, m)] - b * rho * W[(n - 2, m)]) if m > 0 else W[(0, 0)]
@@ -623,11 +622,57 @@ def sh_potential(
 
 
 @functools.cache
-def _acc_factors(n: int, m: int) -> tuple[float, float, float]:
+def recursion_factors(n: int, m: int) -> tuple[float, float, float]:
+    """(c_m, a_nm, b_nm) of the normalised Cunningham recursion (module docstring).
+
+    Parameters
+    ----------
+    n : int
+        Degree n >= m.
+    m : int
+        Order m >= 0.
+
+    Returns
+    -------
+    tuple[float, float, float]
+        c_m (sectoral step; 0 for m = 0), a_nm and b_nm (steps in degree; 0 for n = m, b_nm = 0
+        for n = m + 1) (-).
+
+    References
+    ----------
+    Montenbruck and Gill, Satellite Orbits (2000), eqs. 3.30-3.31, normalised as in the module
+    docstring.
+    """
+    c = 0.0 if m == 0 else (math.sqrt(3.0) if m == 1 else math.sqrt((2 * m + 1) / (2 * m)))
+    if n == m:
+        return c, 0.0, 0.0
+    a = math.sqrt((2 * n + 1) * (2 * n - 1) / ((n - m) * (n + m)))
+    b = math.sqrt((2 * n + 1) * (n + m - 1) * (n - m - 1) / ((2 * n - 3) * (n + m) * (n - m)))
+    return c, a, b
+
+
+@functools.cache
+def acceleration_factors(n: int, m: int) -> tuple[float, float, float]:
     """(f_plus, f_minus, f_z): eq. 3.33 of Montenbruck & Gill for normalised C, S, V, W.
 
-    f_plus = N_nm/N_{n+1,m+1} (x 1/2 for m = 0 folded in below), f_minus = (n-m+2)(n-m+1)
+    f_plus = N_nm/N_{n+1,m+1} (x 1/2 for m = 0 folded in), f_minus = (n-m+2)(n-m+1)
     N_nm/N_{n+1,m-1}, f_z = (n-m+1) N_nm/N_{n+1,m}, N_nm the 4-pi normalisation factor.
+
+    Parameters
+    ----------
+    n : int
+        Degree n >= 2.
+    m : int
+        Order 0 <= m <= n.
+
+    Returns
+    -------
+    tuple[float, float, float]
+        f_plus, f_minus (0 for m = 0), f_z (-).
+
+    References
+    ----------
+    Montenbruck and Gill, Satellite Orbits (2000), eq. 3.33.
     """
     q = (2 * n + 1) / (2 * n + 3)
     if m == 0:
@@ -691,7 +736,7 @@ def sh_acceleration(
     References
     ----------
     Montenbruck and Gill, Satellite Orbits (2000), eq. 3.33, with the normalisation ratios of
-    ``_acc_factors``.
+    ``acceleration_factors``.
     """
     r2 = x * x + y * y + z * z
     r = sqrt(r2)
@@ -704,7 +749,7 @@ def sh_acceleration(
     V, W = solid_harmonics(x, y, z, radius, degree + 1, order + 1, sqrt=sqrt)
     tx, ty, tz = [], [], []
     for n, m in pairs:
-        fp, fm, fz = _acc_factors(n, m)
+        fp, fm, fz = acceleration_factors(n, m)
         c, s = C[n][m], S[n][m]
         if m == 0:
             tx.append(-fp * c * V[(n + 1, 1)])
@@ -730,54 +775,35 @@ def sh_acceleration(
 
 
 def body_field_in_model_frame(
-    mu,
-    radius,
-    C,
-    S,
-    degree: int,
-    order: int,
+    body_acceleration: Callable,
     t_s=None,
     phases=None,
-    sqrt: Callable = np.sqrt,
     sin: Callable = np.sin,
     cos: Callable = np.cos,
-    sum_: Callable | None = None,
     matrix=None,
 ):
     """Gravity field ``field(x, y, z) -> (gx, gy, gz)`` in the model's inertial frame.
 
     With ``phases`` the position is turned into the IAU body axes at time ``t_s``, the field
-    evaluated there by :func:`sh_acceleration` and turned back (g_model = A^T g_body, A the
+    evaluated there by ``body_acceleration`` and turned back (g_model = A^T g_body, A the
     model -> body matrix of :func:`tetherdyn.environment.moon_orientation.model_to_body`, model axes = the
     Moon's mean equator of :func:`tetherdyn.core.frames.mean_equator_to_icrf`). Without ``phases``
     or ``matrix`` the body axes are the model's axes.
 
     Parameters
     ----------
-    mu : float
-        Gravitational parameter (km^3/s^2).
-    radius : float
-        Reference radius R (km).
-    C : numpy.ndarray
-        Normalised Cbar_nm (-).
-    S : numpy.ndarray
-        Normalised Sbar_nm (-).
-    degree : int
-        Highest degree N.
-    order : int
-        Highest order M.
+    body_acceleration : Callable
+        ``(x, y, z) -> (gx, gy, gz)`` in the body axes (km, km/s^2): :func:`sh_acceleration` or
+        :func:`tetherdyn.environment.sh_order_sums.sh_acceleration_by_order` with their
+        coefficients bound.
     t_s : float, numpy.ndarray, heyoka.expression or None
         Time since the orientation epoch (s), with ``phases``.
     phases : Sequence or None
         :func:`tetherdyn.environment.moon_orientation.epoch_phases` (numbers or heyoka parameters).
-    sqrt : Callable
-        Square root of the backend.
     sin : Callable
         Sine of the backend.
     cos : Callable
         Cosine of the backend.
-    sum_ : Callable | None
-        Sum of a list of terms; None: left-to-right additions.
     matrix : list or None
         Rows of the model -> body matrix (-), replacing ``phases`` (the DE421 principal-axis
         orientation).
@@ -792,9 +818,7 @@ def body_field_in_model_frame(
     docs/physics.md section 12 (the whole field and its orientation).
     """
     if phases is None and matrix is None:
-        return lambda x, y, z: sh_acceleration(
-            x, y, z, mu, radius, C, S, degree, order, sqrt=sqrt, sum_=sum_
-        )
+        return body_acceleration
     from ..core.frames import mean_equator_to_icrf
     from .moon_orientation import model_to_body
 
@@ -806,7 +830,7 @@ def body_field_in_model_frame(
 
     def field(x, y, z):
         xb = [A[i][0] * x + A[i][1] * y + A[i][2] * z for i in range(3)]
-        gb = sh_acceleration(*xb, mu, radius, C, S, degree, order, sqrt=sqrt, sum_=sum_)
+        gb = body_acceleration(*xb)
         return tuple(A[0][j] * gb[0] + A[1][j] * gb[1] + A[2][j] * gb[2] for j in range(3))
 
     return field

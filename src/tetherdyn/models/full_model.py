@@ -65,6 +65,7 @@ class ModelStructure:
         False  # ... by DE421's libration angles (Chebyshev per ephemeris segment)
     )
     de430_frame: bool = False  # ... then turned to DE430's principal axes (GRGM1200A's frame)
+    sh_by_order: bool = False  # the whole field as sums over degree per order (the DOP853 path)
 
     @property
     def n_state(self) -> int:
@@ -77,7 +78,7 @@ class ParameterLayout:
 
     Attributes hold the index (or list of indices) of each constant: ``mu``, ``radius``,
     ``zonal``, ``inertia``, ``kin``, ``s``, ``f``, ``perturber``, the whole field's
-    ``sh_radius``/``sh_C``/``sh_S``, ``orientation``, ``librations``, ``escape``; ``size`` is the
+    ``sh_radius``/``sh_C``/``sh_S`` (or ``sh_G`` by order), ``orientation``, ``librations``, ``escape``; ``size`` is the
     length of the parameter vector (:func:`parameter_values` fills it).
 
     Parameters
@@ -111,11 +112,16 @@ class ParameterLayout:
         if st.sh_degree > 0:
             from ..environment.gravity_field import coefficient_pairs
 
-            pairs = coefficient_pairs(st.sh_degree, st.sh_order)
             self.sh_radius = take(1)[0]
-            self.sh_C = dict(zip(pairs, take(len(pairs))))
-            sp = [q for q in pairs if q[1] > 0]
-            self.sh_S = dict(zip(sp, take(len(sp))))
+            if st.sh_by_order:
+                from ..environment.sh_order_sums import order_sum_terms
+
+                self.sh_G = take(len(order_sum_terms(st.sh_degree, st.sh_order)))
+            else:
+                pairs = coefficient_pairs(st.sh_degree, st.sh_order)
+                self.sh_C = dict(zip(pairs, take(len(pairs))))
+                sp = [q for q in pairs if q[1] > 0]
+                self.sh_S = dict(zip(sp, take(len(sp))))
         if st.iau_orientation:
             from ..environment.moon_orientation import N_PHASES
 
@@ -321,10 +327,15 @@ def parameter_values(
     if st.sh_degree > 0:
         sh = pr.harmonics
         p[lay.sh_radius] = sh.radius_km
-        for (n, m), k in lay.sh_C.items():
-            p[k] = sh.C[n, m]
-        for (n, m), k in lay.sh_S.items():
-            p[k] = sh.S[n, m]
+        if st.sh_by_order:
+            from ..environment.sh_order_sums import order_sum_coefficients
+
+            p[lay.sh_G] = order_sum_coefficients(sh.C, sh.S, st.sh_degree, st.sh_order)
+        else:
+            for (n, m), k in lay.sh_C.items():
+                p[k] = sh.C[n, m]
+            for (n, m), k in lay.sh_S.items():
+                p[k] = sh.S[n, m]
     if st.iau_orientation:
         from ..environment.ephemeris import julian_date_tdb
         from ..environment.moon_orientation import epoch_phases
@@ -480,29 +491,33 @@ def body_rotation(st: ModelStructure, lay: ParameterLayout):
 
 
 def _primary_field(st: ModelStructure, lay: ParameterLayout):
-    """The whole field (:mod:`tetherdyn.environment.gravity_field`) as heyoka expressions, turned with the Moon."""
-    from ..environment.gravity_field import body_field_in_model_frame
+    """The whole field as heyoka expressions, turned with the Moon: eq. 3.33 term by term
+    (:func:`tetherdyn.environment.gravity_field.sh_acceleration`) or, with ``st.sh_by_order``,
+    the same sums grouped by order (:mod:`tetherdyn.environment.sh_order_sums`)."""
+    from ..environment.gravity_field import body_field_in_model_frame, sh_acceleration
 
     par = hy.par
-    n1 = st.sh_degree + 1
-    C = [[0.0] * n1 for _ in range(n1)]
-    S = [[0.0] * n1 for _ in range(n1)]
-    for (n, m), k in lay.sh_C.items():
-        C[n][m] = par[k]
-    for (n, m), k in lay.sh_S.items():
-        S[n][m] = par[k]
-    A = body_rotation(st, lay)
-    return body_field_in_model_frame(
-        par[lay.mu],
-        par[lay.sh_radius],
-        C,
-        S,
-        st.sh_degree,
-        st.sh_order,
-        sqrt=hy.sqrt,
-        sum_=hy.sum,
-        matrix=A,
-    )
+    mu, R, N, M = par[lay.mu], par[lay.sh_radius], st.sh_degree, st.sh_order
+    if st.sh_by_order:
+        from ..environment.sh_order_sums import sh_acceleration_by_order
+
+        G = [par[k] for k in lay.sh_G]
+
+        def body(x, y, z):
+            return sh_acceleration_by_order(x, y, z, mu, R, G, N, M, sqrt=hy.sqrt, sum_=hy.sum)
+
+    else:
+        C = [[0.0] * (N + 1) for _ in range(N + 1)]
+        S = [[0.0] * (N + 1) for _ in range(N + 1)]
+        for (n, m), k in lay.sh_C.items():
+            C[n][m] = par[k]
+        for (n, m), k in lay.sh_S.items():
+            S[n][m] = par[k]
+
+        def body(x, y, z):
+            return sh_acceleration(x, y, z, mu, R, C, S, N, M, sqrt=hy.sqrt, sum_=hy.sum)
+
+    return body_field_in_model_frame(body, matrix=body_rotation(st, lay))
 
 
 def build_equations(st: ModelStructure):

@@ -10,6 +10,7 @@ point of the rod, slack cable, end time. Ctrl-C returns what was computed
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -100,10 +101,14 @@ class FullPropagator:
         self.structure = structure_of(
             system, tether, n_cable, kinematic=tether is not None and attitude == "held"
         )
-        self.pars = parameter_values(self.structure, system, tether, n_cable)
         if integrator == "auto":
             integrator = "dop853" if self.structure.sh_degree >= DOP853_FROM_DEGREE else "taylor"
         self.integrator_name = integrator
+        if integrator == "dop853" and self.structure.sh_degree > 0:
+            # the field grouped by order: half the operations (environment.sh_order_sums);
+            # Taylor keeps eq. 3.33 term by term (its results unchanged)
+            self.structure = dataclasses.replace(self.structure, sh_by_order=True)
+        self.pars = parameter_values(self.structure, system, tether, n_cable)
 
     def initial_vector(self, state0: InitialState) -> np.ndarray:
         """The state vector of ``state0`` (the prescribed rod written into the parameters).
