@@ -17,9 +17,10 @@ is
 with six coefficient sets G_jk (x, y, z against Vbar_kk and Wbar_kk), each a linear combination
 of Cbar_nm, Sbar_nm with the normalisation factors of eq. 3.33, computed once in NumPy
 (:func:`order_sum_coefficients`). Per (j, k): five operations of recursion and six
-multiply-adds, against about 38 for the two recursions and eq. 3.33 term by term: the compiled
-full model evaluates the field about twice as fast and compiles it about twice as fast
-(docs/decisions.md, "GRAIL's Moon and a fast real field"). Any backend, like
+multiply-adds, against about 38 for the two recursions and eq. 3.33 term by term: measured at
+50x50 in the compiled full model with the tether, the field's evaluation about twice as fast, a
+simulated day 1.5x cheaper and the cold compile 2.7x faster (the DOP853 path uses it; Taylor
+keeps eq. 3.33; docs/decisions.md, "GRAIL's Moon and a fast real field"). Any backend, like
 :mod:`tetherdyn.environment.gravity_field` (NumPy or heyoka expressions, the coefficients
 numbers or ``heyoka.par``). Units: km, s.
 """

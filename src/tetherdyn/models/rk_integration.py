@@ -8,7 +8,9 @@ equations* (:func:`tetherdyn.models.full_model.build_equations`: the exact node 
 orientation, ephemeris segments and events) are compiled once by heyoka as a plain function
 (``heyoka.cfunc``: the right-hand side and the event functions, one call) and integrated by the
 Dormand-Prince 8(5,3) method (Hairer's DOP853 through :class:`scipy.integrate.ode`), 12
-evaluations a step.
+evaluations a step. The whole field enters summed over degree at each order
+(:mod:`tetherdyn.environment.sh_order_sums`, ``ModelStructure.sh_by_order``: the same field to
+rounding in half the operations).
 
 * Tolerances: DOP853 integrates the state divided by the scale of each block at t = 0 (|r|,
   |v|, 1 for u, |w|), with relative and absolute tolerance the propagator's ``rtol``.
