@@ -9,8 +9,11 @@
 
 Never a traceback unless ``--debug`` is given. Warnings raised during a command are held
 back and printed after its result, never before an error line (with ``--debug`` they are
-printed as they come); a :class:`~tetherdyn.core.validation.CostWarning` (a long run ahead, given
-after every input check passed) is printed at once as ``tetherdyn: note: ...``.
+printed as they come). A :class:`~tetherdyn.core.errors.NoteWarning` (an assumption made, a
+conversion done, a fallback taken) is printed as ``tetherdyn: note: ...`` before the work starts
+when there is a :class:`~tetherdyn.core.validation.CostWarning` (a long run ahead, given after
+every input check passed, right before the work: it and the notes held so far are printed at
+once), else with the result; a failed command prints its error line alone.
 Long messages (a huge echoed value) are cut to
 :data:`MAX_MESSAGE_CHARS` characters and kept on one line.
 """
@@ -55,7 +58,11 @@ def one_line(message: str, limit: int = MAX_MESSAGE_CHARS) -> str:
 
 
 def _describe_os_error(exc: OSError) -> str:
+    from ..io.atomic import WRITE_FAILURES  # the one table of causes of a failed write
+
     where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+    if exc.errno in WRITE_FAILURES:
+        return f"{WRITE_FAILURES[exc.errno]} ({exc.strerror or exc}){where}"
     return f"{exc.strerror or exc}{where}"
 
 
@@ -80,11 +87,11 @@ def classify(exc: BaseException) -> tuple[int, str]:
         return 2, "input nested too deeply"
     if isinstance(exc, MemoryError):
         return 1, "out of memory (reduce the grid, the number of samples or the duration)"
+    if isinstance(exc, TetherdynError):  # first: an OutputWriteError is an OSError too
+        return 1, str(exc)
     if isinstance(exc, OSError):
         code = 2 if exc.errno in _INPUT_ERRNOS else 1
         return code, _describe_os_error(exc)
-    if isinstance(exc, TetherdynError):
-        return 1, str(exc)
     if isinstance(exc, (OverflowError, ZeroDivisionError, FloatingPointError)):
         return 1, f"numerical failure ({type(exc).__name__}: {exc})"
     return 1, f"internal error ({type(exc).__name__}: {exc}); run with --debug for a traceback"
@@ -113,17 +120,27 @@ def run_command(func: Callable[[], int], debug: bool = False) -> int:
     SystemExit
         Passed on (argparse's exits).
     """
+    from ..core.errors import NoteWarning
     from ..core.validation import CostWarning
 
     held: list[str] = []
+    notes: list[str] = []  # said before the work starts (the cost note), else with the result
     noted: set[str] = set()
+
+    def say_notes() -> None:
+        for text in notes:
+            print(f"tetherdyn: note: {text}", file=sys.stderr, flush=True)
+        notes.clear()
 
     def show(message, category, filename, lineno, file=None, line=None):
         text = one_line(f"{category.__name__}: {message}")
-        if issubclass(category, CostWarning):  # a long run ahead: say so before it starts
-            if text not in noted:
-                noted.add(text)
-                print(f"tetherdyn: note: {one_line(str(message))}", file=sys.stderr, flush=True)
+        if issubclass(category, NoteWarning):  # an assumption, a fallback, a long run ahead
+            note = one_line(str(message))
+            if note not in noted:
+                noted.add(note)
+                notes.append(note)
+            if issubclass(category, CostWarning):  # given right before the work: say all now
+                say_notes()
         elif text not in held:
             held.append(text)
 
@@ -151,6 +168,7 @@ def run_command(func: Callable[[], int], debug: bool = False) -> int:
             traceback.print_exc()
         print(f"tetherdyn: error: {one_line(msg)}", file=sys.stderr)
         return code
+    say_notes()
     for text in held:
         print(f"tetherdyn: warning: {text}", file=sys.stderr)
     return code

@@ -127,10 +127,15 @@ class ElasticPropagator(FullPropagator):
         InputError
             Above the step limit (:func:`tetherdyn.core.validation.check_step_budget`).
         """
-        from ..core.validation import check_step_budget, estimate_elastic_steps
+        from ..core.validation import (
+            SECONDS_PER_NODE_STEP,
+            check_step_budget,
+            estimate_elastic_steps,
+        )
 
         steps = estimate_elastic_steps(duration_s, self.chain.highest_axial_mode_rad_s)
-        check_step_budget(steps, "the elastic model", self.beads + 2)
+        wall_s = steps * SECONDS_PER_NODE_STEP * (self.beads + 2)
+        check_step_budget(steps, "the elastic model", wall_s=wall_s)
 
     # ------------------------------------------------------------------ the start
     def node_state(self, state0: InitialState) -> np.ndarray:

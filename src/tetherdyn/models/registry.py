@@ -38,7 +38,7 @@ from ..core.options import (
     check_averaging_order,
     check_rtol,
 )
-from ..core.validation import estimate_full_model_steps
+from .cost import full_model_steps
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -97,8 +97,9 @@ class Propagator(Protocol):
 
 #: a start converter: (model name, system, tether, state0, averaging order, attitude) -> state
 StartConverter = Callable[..., "InitialState"]
-#: a step estimate: (mu [km^3/s^2], a [km], e, duration [s], spin rate [rad/s] or None) -> steps
-StepEstimate = Callable[[float, float, float, float, "float | None"], float]
+#: a step estimate: (system, tether or None, a [km], e, duration [s], rtol) -> Taylor steps
+#: (:func:`tetherdyn.models.cost.full_model_steps`, the cost model's count)
+StepEstimate = Callable[..., float]
 
 
 @dataclass(frozen=True)
@@ -133,9 +134,10 @@ class ModelInfo:
         :data:`tetherdyn.tether.properties.POINT_MASS_ROD_LENGTH_KM`.
     step_estimate : Callable or None
         Its Taylor-step estimate for the budget check
-        (:func:`tetherdyn.core.validation.check_step_budget`); None: no budget, unless the
-        propagator checks its own (``check_step_budget(duration_s)``: the elastic model, whose
-        step the fastest segment mode of its line sets).
+        (:func:`tetherdyn.core.validation.check_step_budget`), from the one cost model
+        (:mod:`tetherdyn.models.cost`, whose table holds every model's wall-time numbers);
+        None: no budget, unless the propagator checks its own (``check_step_budget(duration_s)``:
+        the elastic model, whose step the fastest segment mode of its line sets).
     start_from : Callable or None
         Turns the other kind of start (mean for an osculating model, osculating for a mean
         one) into the one it takes: ``(name, system, tether, state0, averaging_order,
@@ -238,7 +240,7 @@ REGISTRY: dict[str, ModelInfo] = {
         1e-12,
         averaging_orders=(),
         spin_axis=False,
-        step_estimate=estimate_full_model_steps,
+        step_estimate=full_model_steps,
         start_from=_osculating_from_mean,
     ),
     "spin-averaged": ModelInfo(

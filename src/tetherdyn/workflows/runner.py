@@ -16,6 +16,7 @@ from .scenario import Scenario
 
 __all__ = [
     "run_scenario",
+    "scenario_cost",
     "scenario_propagator",
     "scenario_initial_state",
     "with_point_mass_rod",
@@ -181,6 +182,43 @@ def scenario_propagator(sc: Scenario):
     )
 
 
+def scenario_cost(sc: Scenario):
+    """The cost model's estimate of running ``sc`` (:func:`tetherdyn.models.cost.estimate_run`).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario (model, bodies, tether, orbit, duration, tolerance, averaging order).
+
+    Returns
+    -------
+    tetherdyn.models.cost.Cost
+        The estimate.
+    """
+    from ..models.cost import estimate_run
+
+    p = sc.propagation
+    model = model_of(sc)
+    tether = sc.make_tether()
+    n_nodes = fastest_s = None
+    if model == "elastic" and tether is not None:  # the beads, and the step their modes set
+        chain = tether.elastic.beads(sc.tether.beads)
+        n_nodes = sc.tether.beads + 2
+        fastest_s = 2 * math.pi / chain.highest_axial_mode_rad_s
+    return estimate_run(
+        model,
+        sc.system,
+        tether,
+        sc.orbit.a_km,
+        sc.orbit.e,
+        p.duration_days * 86400.0,
+        rtol=p.rtol,
+        averaging_order=p.averaging_order,
+        n_nodes=n_nodes,
+        fastest_period_s=fastest_s,
+    )
+
+
 def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     """Propagate ``sc`` on its output grid and return the trajectory.
 
@@ -212,24 +250,24 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
     """
     model = model_of(sc)
     info = model_info(model)
+    given = sc
     sc = with_point_mass_rod(sc)
     p = sc.propagation
     prop = scenario_propagator(sc)
     s0 = scenario_initial_state(sc)
     tether = sc.make_tether()
-    if hasattr(prop, "check_step_budget"):  # a model that knows its own cost (the elastic line)
+    cost = scenario_cost(given)  # of the scenario as given (a point mass, not the vanishing rod)
+    if hasattr(prop, "check_step_budget"):  # a model that knows its own steps (the elastic line)
         prop.check_step_budget(p.duration_days * 86400.0)
-    elif info.step_estimate is not None:
-        o = sc.orbit
-        check_step_budget(
-            info.step_estimate(
-                sc.primary.mu_km3_s2,
-                o.a_km,
-                o.e,
-                p.duration_days * 86400.0,
-                tether.spin_rate_rad_s if tether else None,
-            )
+    elif info.step_estimate is not None:  # the registry's hook: held to the step budget
+        o = given.orbit
+        steps = info.step_estimate(
+            given.system, given.make_tether(), o.a_km, o.e, p.duration_days * 86400.0, p.rtol
         )
+        check_step_budget(steps, wall_s=cost.wall_s)
+    from ..models.cost import say
+
+    say(cost)  # a long run is said before it starts
     s0 = model_start(
         model,
         sc.system,

@@ -19,7 +19,7 @@ Example::
     preset = "earth"           # or "none"; optional: mu_km3_s2, distance_km, phase_deg, normal
     # ephemeris = "de421"      # the Earth from JPL DE421 instead of a circular orbit (full model)
     # bodies = ["earth", "sun"]       # with the ephemeris: the bodies whose tides act
-    # epoch = "2030-01-01T00:00:00"   # TDB epoch of t = 0
+    # epoch = "2030-01-01T00:00:00"   # epoch of t = 0: TDB, or "...Z" / "... UTC" (converted)
     [orbit]
     a_km = 3476.0
     e = 0.1
@@ -87,6 +87,7 @@ __all__ = [
     "loads",
     "save",
     "dumps",
+    "assumed_sections",
     "MODELS",
 ]
 
@@ -541,6 +542,19 @@ def _num(sec: str, key: str, v) -> float:
     return v
 
 
+def _angle(sec: str, key: str, v) -> float:
+    from ..core.validation import check_limit
+
+    return check_limit("angle_deg", _num(sec, key, v), f"[{sec}] {key}")
+
+
+def _epoch(sec: str, v) -> str:
+    """``[sec] epoch`` on TDB: a ``Z`` or a `` UTC``/`` TT``/`` TAI`` epoch is converted (ERFA)."""
+    from ..core.epochs import epoch_to_tdb
+
+    return epoch_to_tdb(_str(sec, "epoch", v), f"[{sec}] epoch")
+
+
 def _str(sec: str, key: str, v, choices=None) -> str:
     if not isinstance(v, str):
         raise InputError(f"[{sec}] {key} must be a string, got {v!r}")
@@ -625,7 +639,8 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         if "distance_km" in qs:
             over["distance_km"] = _num("perturber", "distance_km", qs["distance_km"])
         if "phase_deg" in qs:
-            over["phase_rad"] = math.radians(_num("perturber", "phase_deg", qs["phase_deg"]))
+            phase = _angle("perturber", "phase_deg", qs["phase_deg"])
+            over["phase_rad"] = math.radians(phase)
         if "normal" in qs:
             n = qs["normal"]
             if not (isinstance(n, list) and len(n) == 3):
@@ -650,6 +665,16 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         teth = _tether_spec(ts)
         # validates masses, length, spin, the cable (length_km = 0: a point mass)
         (teth if teth.length_km != 0 else replace(teth, length_km=1.0)).tether()
+        if teth.length_km != 0:  # the one spin rule of every command (core.validation)
+            from ..core.validation import check_spin_rate
+
+            check_spin_rate(
+                prim.mu_km3_s2,
+                orbit.a_km,
+                orbit.e,
+                2 * math.pi / teth.spin_period_s,
+                "[tether] spin_period_s",
+            )
     # propagation
     gs = _section(d, "propagation", False)
     gk = {}
@@ -670,12 +695,11 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
             f'[propagation] integrator = "{prop.integrator}" chooses the full model\'s integrator: '
             f"not for {prop.model!r}"
         )
-    if prop.duration_days <= 0:
-        raise InputError(f"[propagation] duration_days must be positive, got {prop.duration_days}")
-    if prop.output_step_s <= 0:
-        raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
+    from ..core.validation import check_count, check_limit, max_output_samples
+
+    check_limit("duration_days", prop.duration_days, "[propagation] duration_days")
+    check_limit("output_step_s", prop.output_step_s, "[propagation] output_step_s")
     check_rtol(prop.rtol, "[propagation] rtol")
-    from ..core.validation import check_count, max_output_samples
 
     check_count(
         prop.duration_days * 86400 / prop.output_step_s + 1,
@@ -698,6 +722,8 @@ def _tether_spec(ts: dict) -> TetherSpec:
             kw[k] = _str("tether", k, v, TETHER_MODELS)
         elif k == "beads":
             kw[k] = check_beads(v, "[tether] beads")
+        elif k.endswith("_deg"):
+            kw[k] = _angle("tether", k, v)
         else:
             kw[k] = _num("tether", k, v)
     try:  # the one rule of what gives a line (tetherdyn.tether.elastic.cable_from)
@@ -730,7 +756,13 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
             f'[orbit] {", ".join(sorted(extra))}: only with kind = "cartesian", "opm" or "oem"'
         )
     ok = {
-        k: (_str("orbit", k, v, ORBIT_KINDS) if k == "kind" else _num("orbit", k, v))
+        k: (
+            _str("orbit", k, v, ORBIT_KINDS)
+            if k == "kind"
+            else _angle("orbit", k, v)
+            if k.endswith("_deg") and k != "i_deg"
+            else _num("orbit", k, v)
+        )
         for k, v in os_.items()
     }
     orbit = OrbitSpec(**ok)
@@ -738,6 +770,9 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
         raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
     if orbit.a_km <= 0:
         raise InputError(f"[orbit] a_km must be positive, got {orbit.a_km}")
+    from ..core.validation import check_limit
+
+    check_limit("semi_major_axis_km", orbit.a_km, "[orbit] a_km")
     if not (0 <= orbit.i_deg <= 180):
         raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
     if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
@@ -763,7 +798,7 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
                 raise InputError(f'[orbit] kind = "cartesian" needs {k} = [x, y, z]')
             vecs.append(tuple(_num("orbit", k, c) for c in x))
         frame = _str("orbit", "frame", os_.get("frame", "icrf"), FRAMES)
-        epoch = normal_epoch(_str("orbit", "epoch", os_["epoch"])) if "epoch" in os_ else None
+        epoch = normal_epoch(_epoch("orbit", os_["epoch"])) if "epoch" in os_ else None
         state, file = StateSpec(vecs[0], vecs[1], frame, epoch), None
     else:
         extra = set(os_) - {"kind", "file"}
@@ -779,6 +814,9 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
     if 0.5 * v @ v - prim.mu_km3_s2 / math.sqrt(r @ r) >= 0:
         raise InputError("[orbit] the Cartesian state is not on an elliptic orbit (energy >= 0)")
     a, e, i, O, w, M = (float(x) for x in cartesian_to_kepler(r, v, prim.mu_km3_s2))
+    from ..core.validation import check_limit
+
+    check_limit("semi_major_axis_km", a, "[orbit] the state's semi-major axis")
     if a * (1 - e) <= prim.radius_km:
         raise InputError(
             f"[orbit] periapsis radius a(1-e) = {a * (1 - e):.3f} km is below "
@@ -817,7 +855,7 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     mu = (
         _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
     )
-    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
+    epoch = _epoch("perturber", qs.get("epoch", DEFAULT_EPOCH))
     bodies = qs.get("bodies", ["earth"])
     if not (isinstance(bodies, list) and all(isinstance(b, str) for b in bodies)):
         raise InputError(
@@ -867,7 +905,7 @@ def _primary_field(
         raise InputError(
             '[primary] a field with order > 0 turns with the Moon: it needs orientation = "iau"'
         )
-    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
+    epoch = _epoch("perturber", qs.get("epoch", DEFAULT_EPOCH))
     from ..environment.ephemeris import julian_date_tdb
 
     julian_date_tdb(epoch)
@@ -887,6 +925,56 @@ def _primary_field(
         orientation_epoch=epoch,
         **mu,
     )
+
+
+def assumed_sections(d: dict) -> str | None:
+    """What a scenario without some of its sections runs with, in one sentence (None: nothing).
+
+    A file cut in half ran as a point mass for the default day without a word; :func:`load`
+    and sweep files say this as one note. An intended point mass says ``[tether] length_km =
+    0``; the defaults are written in :class:`PropagationSpec`.
+
+    Parameters
+    ----------
+    d : dict
+        The TOML-layout dict.
+
+    Returns
+    -------
+    str or None
+        ``"no [tether], no [propagation]: ..."``.
+    """
+    if not isinstance(d, dict):
+        return None
+    p = PropagationSpec()
+    what = {
+        "primary": 'the Moon (preset = "moon")',
+        "perturber": "the primary's default perturber",
+        "tether": "a point mass",
+        "propagation": (
+            f"the {p.model} model for {p.duration_days:g} day, output every {p.output_step_s:g} s, "
+            f"rtol {p.rtol:g}"
+        ),
+    }
+    missing = [k for k in what if k not in d]
+    if not missing:
+        return None
+    return (
+        ", ".join(f"no [{k}]" for k in missing)
+        + ": running "
+        + ", ".join(what[k] for k in missing)
+        + " (write the sections to say so)"
+    )
+
+
+def _say_assumed(d: dict, where: str) -> None:
+    import warnings
+
+    from ..core.errors import NoteWarning
+
+    text = assumed_sections(d)
+    if text:
+        warnings.warn(f"{where}: {text}", NoteWarning, stacklevel=3)
 
 
 def _toml(text: str) -> dict:
@@ -929,22 +1017,25 @@ def load(path) -> Scenario:
     Raises
     ------
     InputError
-        Unreadable file, not UTF-8, malformed TOML or a bad key or value (prefixed with the
-        path).
+        Unreadable file (not a regular file, over 10 MB, not UTF-8), malformed TOML or a bad
+        key or value (prefixed with the path).
+
+    Warns
+    -----
+    NoteWarning
+        The file lacks a section: what runs instead (:func:`assumed_sections`).
     """
+    from ..core.input_files import read_input_text
+    from ..core.validation import MAX_TOML_CHARS
+
+    text = read_input_text(path, f"scenario {path}", MAX_TOML_CHARS)
     try:
-        with open(path, "rb") as fh:
-            raw = fh.read()
-    except OSError as exc:
-        raise InputError(f"cannot read scenario {path}: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError(f"scenario {path} is not UTF-8 text") from None
-    try:
-        return from_dict(_toml(text), base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
+        d = _toml(text)
+        sc = from_dict(d, base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
+    _say_assumed(d, os.fspath(path))
+    return sc
 
 
 def dumps(sc: Scenario) -> str:
