@@ -9,7 +9,18 @@ import pytest
 from ..support import BASE, cli, files_in, one_line_error
 
 #: values for the required options, so that the empty one is what the parser meets
-REQUIRED = {"argp_deg": "90", "a_km": "3476", "e": "0.1", "i_deg": "50", "length_km": "10"}
+REQUIRED = {
+    "argp_deg": "90",
+    "a_km": "3476",
+    "e": "0.1",
+    "i_deg": "50",
+    "length_km": "10",
+    "mass1_kg": "500",
+    "mass2_kg": "500",
+    "spin_period_s": "600",
+    "diameter_mm": "1.5",
+    "material": "dyneema-sk78",
+}
 
 
 def _required(words) -> list[str]:
@@ -23,6 +34,10 @@ def _required(words) -> list[str]:
     out = []
     for a in p._actions:
         if a.required and a.option_strings:
+            out += [a.option_strings[0], REQUIRED[a.dest]]
+    for g in p._mutually_exclusive_groups:  # one of a required group (tether modes' material)
+        if g.required:
+            a = g._group_actions[0]
             out += [a.option_strings[0], REQUIRED[a.dest]]
     return out
 
