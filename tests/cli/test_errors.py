@@ -167,3 +167,7 @@ def test_frozen_solve_json_names_the_perturber(capsys):
 def test_presets_show_sources(capsys):
     code, out, _ = cli(capsys, "presets")
     assert code == 0 and out.count("source:") >= 4
+    sources = [ln for ln in out.splitlines() if "source:" in ln]
+    # the sources, not the docstrings' numpydoc sections
+    assert not any("Returns" in ln or "---" in ln for ln in sources), sources
+    assert any("Konopliv et al. 2001" in ln for ln in sources)

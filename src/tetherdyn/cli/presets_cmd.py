@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 
 def register(sub) -> None:
@@ -24,8 +25,14 @@ def register(sub) -> None:
 
 
 def _first_line(fn) -> str:
-    doc = (fn.__doc__ or "").strip()
-    return " ".join(doc.split())
+    """The preset's source: its docstring's summary and its References section, one line."""
+    import inspect
+
+    doc = inspect.cleandoc(fn.__doc__ or "")
+    summary = doc.split("\n\n", 1)[0]
+    refs = re.search(r"^References\n-+\n(.*?)(?:\n\n[A-Z][a-z]+\n-+\n|\Z)", doc, re.S | re.M)
+    parts = [summary] + ([refs.group(1)] if refs else [])
+    return " ".join(" ".join(parts).split())
 
 
 def run(args) -> int:
