@@ -14,18 +14,24 @@ import argparse
 import math
 from collections.abc import Callable
 
-__all__ = ["INT_RANGES", "RANGES", "HelpFormatter", "checked_type"]
+from ..core.validation import PHYSICAL_LIMITS as _LIMITS
+
+__all__ = ["INT_RANGES", "RANGES", "HelpFormatter", "checked_type", "epoch_type"]
 
 #: float ranges by option name (exact names first, then unit suffixes; the first match applies):
-#: (name or suffix, low, high, low included, high included)
+#: (name or suffix, low, high, low included, high included); masses, durations and angles take
+#: the bounds of the one table of physical limits (tetherdyn.core.validation.PHYSICAL_LIMITS)
 RANGES: list[tuple[str, float, float, bool, bool]] = [
     ("e", 0.0, 1.0, True, False),
     ("e_target", 0.0, 1.0, True, False),
     ("_km", 0.0, 1e9, True, True),  # lengths, radii, semi-major axes, altitudes
-    ("_kg", 0.0, 1e15, True, True),  # masses
-    ("_days", 0.0, 1e6, False, True),  # durations (1e6 days ~ 2700 years)
+    ("_mm", 0.0, 1e3, False, True),  # cable diameters
+    ("_gpa", 0.0, 1e4, False, True),  # Young's moduli
+    ("_kg_m3", 0.0, 1e5, False, True),  # densities
+    ("_kg", 0.0, _LIMITS["end_mass_kg"].high, True, True),  # masses
+    ("_days", 0.0, _LIMITS["duration_days"].high, False, True),  # ~ 2700 years
     ("_s", 0.0, 1e12, False, True),  # periods, steps
-    ("_deg", -720.0, 720.0, True, True),  # angles
+    ("_deg", _LIMITS["angle_deg"].low, _LIMITS["angle_deg"].high, True, True),  # angles
 ]
 
 #: int ranges by option name
@@ -33,6 +39,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "workers": (1, 1024),
     "n": (1, 100000),
     "zonal_degree": (2, 100),
+    "beads": (1, 256),  # tetherdyn.tether.elastic.MAX_BEADS
 }
 
 
@@ -97,6 +104,33 @@ def checked_type(dest: str, base: Callable) -> Callable:
 
         return parse_int
     return base
+
+
+def epoch_type(option: str) -> Callable[[str], str]:
+    """The argparse ``type`` of an epoch option: TDB as written, or ``Z``/``UTC``/``TT``/``TAI``
+    converted to TDB (:func:`tetherdyn.core.epochs.epoch_to_tdb`).
+
+    Parameters
+    ----------
+    option : str
+        The option (``--epoch``), for the message.
+
+    Returns
+    -------
+    Callable
+        ``parse(text) -> str``, raising ``argparse.ArgumentTypeError`` for a bad epoch.
+    """
+
+    def parse_epoch_option(text: str) -> str:
+        from ..core.epochs import epoch_to_tdb
+        from ..core.errors import InputError
+
+        try:
+            return epoch_to_tdb(text, option)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    return parse_epoch_option
 
 
 class HelpFormatter(argparse.HelpFormatter):

@@ -8,8 +8,9 @@ Scenario ``[orbit]`` kinds (docs/interchange.md, "Inputs"):
 * ``kind = "opm"`` / ``kind = "oem"`` with ``file = "state.opm"`` (relative to the scenario's
   folder): the OPM's state vector, or the first state of the OEM's first segment, with its
   ``EPOCH``. The file must be centred on the primary (``CENTER_NAME``), in ``ICRF`` or our
-  ``<BODY>_MEAN_EQUATOR_INERTIAL`` frame, on the ``TDB`` time scale (the model's; no leap-second
-  or TDB-TT conversion is attempted, so other time systems are refused).
+  ``<BODY>_MEAN_EQUATOR_INERTIAL`` frame; an epoch on ``TIME_SYSTEM`` ``UTC``, ``TAI`` or ``TT`` is
+  converted to ``TDB``, the model's scale (:func:`tetherdyn.core.epochs.to_tdb`, ERFA's leap
+  seconds), other time systems are refused.
 
 States in ICRF are rotated into the integration frame with the transpose of the export rotation
 (:func:`tetherdyn.core.frames.to_integration_frame`); the file's epoch becomes the epoch of t = 0.
@@ -17,7 +18,6 @@ States in ICRF are rotated into the integration frame with the transpose of the 
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass
 
@@ -98,29 +98,39 @@ def _frame_key(ref_frame: str, body: str, where: str) -> str:
     )
 
 
-def _check_meta(meta: dict, body: str, where: str) -> str:
+def _check_meta(meta: dict, body: str, where: str) -> tuple[str, str]:
+    """(frame key, time system) of a state file's metadata: our primary, a known frame and a
+    time system :func:`tetherdyn.core.epochs.to_tdb` converts."""
+    from ..core.epochs import TIME_SCALES
+
     center = meta.get("CENTER_NAME", "").strip().upper()
     if center != body.upper():
         raise InputError(
             f"{where}: CENTER_NAME {center or '(none)'} is not the primary {body.upper()}"
         )
     ts = meta.get("TIME_SYSTEM", "").strip().upper()
-    if ts != "TDB":
+    if ts not in TIME_SCALES:
         raise InputError(
-            f"{where}: TIME_SYSTEM {ts or '(none)'} is not TDB, the model's time scale "
-            "(convert the epoch to TDB first)"
+            f"{where}: TIME_SYSTEM {ts or '(none)'} cannot be converted to TDB, the model's "
+            f"time scale (give one of {', '.join(TIME_SCALES)})"
         )
-    return _frame_key(meta.get("REF_FRAME", ""), body, where)
+    return _frame_key(meta.get("REF_FRAME", ""), body, where), ts
+
+
+def _tdb(epoch: str, scale: str, where: str) -> str:
+    from ..core.epochs import to_tdb
+
+    try:  # a CCSDS epoch may end in the time-code terminator Z: the scale is TIME_SYSTEM's
+        return normal_epoch(to_tdb(epoch.strip().removesuffix("Z"), scale))
+    except InputError as exc:
+        raise InputError(f"{where}: EPOCH {epoch!r}: {exc}") from None
 
 
 def _number(text: str, key: str, where: str) -> float:
+    from .ccsds_kvn import kvn_number
+
     value = text.split("[")[0].strip()  # "1234.5 [km]": units in brackets are optional in KVN
-    try:
-        x = float(value)
-    except ValueError:
-        raise InputError(f"{where}: {key} must be a number, got {text!r}") from None
-    if not math.isfinite(x):
-        raise InputError(f"{where}: {key} must be finite, got {text!r}")
+    x = kvn_number(value, f"{where}: {key}")
     unit = text.partition("[")[2].rstrip("]").strip().lower()
     want = "km" if key in ("X", "Y", "Z") else "km/s"
     if unit and unit != want:
@@ -144,36 +154,38 @@ def read_opm_state(path, body: str) -> StateSpec:
     Returns
     -------
     StateSpec
-        r (km), v (km/s), frame key and epoch (TDB).
+        r (km), v (km/s), frame key and epoch (converted to TDB).
 
     Raises
     ------
     InputError
-        Unreadable file, not an OPM, a missing key, another centre, frame or time system, a
-        number that is not finite or in other units than km and km/s.
+        Unreadable file (not a regular file, over 100 MiB, not UTF-8), not an OPM, a missing or
+        repeated key, another centre, frame or time system, a number outside the KVN grammar
+        (underscores, ``inf``, ``nan``) or in other units than km and km/s.
     """
+    from .ccsds_kvn import put_keyword, read_kvn_lines
+
     where = f"OPM {path}"
-    try:
-        with open(path, encoding="utf-8") as fh:
-            lines = fh.read().splitlines()
-    except OSError as exc:
-        raise InputError(f"cannot read {where}: {exc.strerror}") from None
+    lines = read_kvn_lines(path, where)  # a regular file, bounded, strict UTF-8
     kv: dict[str, str] = {}
-    for raw in lines:
+    for n, raw in enumerate(lines, 1):
         line = raw.strip()
         if not line or line.startswith("COMMENT") or "=" not in line:
             continue
         key, _, val = line.partition("=")
-        kv.setdefault(key.strip().upper(), val.strip())  # the first occurrence: the state block
+        key = key.strip().upper()
+        if key.startswith("MAN_"):  # manoeuvre blocks repeat their keywords; not read here
+            continue
+        put_keyword(kv, key, val.strip(), f"{where} line {n}")
     if "CCSDS_OPM_VERS" not in kv:
         raise InputError(f"{where} is not an OPM: no CCSDS_OPM_VERS")
     missing = [k for k in ("EPOCH", "X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT") if k not in kv]
     if missing:
         raise InputError(f"{where} lacks {', '.join(missing)}")
-    frame = _check_meta(kv, body, where)
+    frame, scale = _check_meta(kv, body, where)
     r = tuple(_number(kv[k], k, where) for k in ("X", "Y", "Z"))
     v = tuple(_number(kv[k], k, where) for k in ("X_DOT", "Y_DOT", "Z_DOT"))
-    return StateSpec(r, v, frame, normal_epoch(kv["EPOCH"]))
+    return StateSpec(r, v, frame, _tdb(kv["EPOCH"], scale, where))
 
 
 def read_oem_first_state(path, body: str) -> StateSpec:
@@ -198,17 +210,17 @@ def read_oem_first_state(path, body: str) -> StateSpec:
     """
     from .oem import read_oem
 
-    f = read_oem(path)
+    f = read_oem(path, first_state=True)  # stops at the first state: a long file costs nothing
     if not f.segments or len(f.segments[0].epochs) == 0:
         raise InputError(f"OEM {path} has no state")
     seg = f.segments[0]
-    frame = _check_meta(seg.metadata, body, f"OEM {path}")
+    frame, scale = _check_meta(seg.metadata, body, f"OEM {path}")
     x = seg.states[0]
     return StateSpec(
         tuple(float(c) for c in x[:3]),
         tuple(float(c) for c in x[3:6]),
         frame,
-        normal_epoch(seg.epochs[0]),
+        _tdb(seg.epochs[0], scale, f"OEM {path}"),
     )
 
 

@@ -220,6 +220,21 @@ class FrozenDesign:
             "osculating": self.osculating,
             "full_model_attitude": self.flown_attitude,
         }
+        line = getattr(self.tether, "elastic", None)
+        if line is not None:  # a line: its stretch at the spin rate and the length to cut
+            c = line.cable
+            out.update(
+                stretched_length_km=self.tether.length_km,
+                length_to_cut_km=line.cut_length_km,
+                cable_mass_kg=line.cable_mass_kg,
+                max_tension_n=self.tether.max_tension_n,
+                line={
+                    "material": c.material.name,
+                    "young_modulus_gpa": c.material.young_modulus_gpa,
+                    "density_kg_m3": c.material.density_kg_m3,
+                    "diameter_mm": c.diameter_mm,
+                },
+            )
         if self.full_model is not None:
             f = self.full_model
             out["full_model"] = {
@@ -257,6 +272,14 @@ class FrozenDesign:
             f"  i = {o.i_deg:.6f} deg (doubly mean, over one perturber period); first order "
             f"{o.i_deg_first_order:.6f} deg",
         ]
+        line = getattr(self.tether, "elastic", None)
+        if line is not None:
+            lines.append(
+                f"  line: {line.cable.diameter_mm:g} mm of {line.cable.material.name}, "
+                f"{line.cable_mass_kg:.4g} kg, stretched at the spin rate to "
+                f"{self.tether.length_km:.6f} km (max tension {self.tether.max_tension_n:.4g} N); "
+                f"length to cut {line.cut_length_km:.6f} km"
+            )
         lib = o.libration_period_days
         lines.append(
             f"  mean e = {o.e:.8g}, mean argp = {o.argp_deg:.6f} deg; Floquet moduli "
@@ -444,6 +467,10 @@ def frozen_design(
     raan_deg: float = 0.0,
     bodies: str | Sequence[str] = ("earth", "sun"),
     field: str | None = None,
+    material: str | None = None,
+    young_modulus_gpa: float | None = None,
+    density_kg_m3: float | None = None,
+    diameter_mm: float | None = None,
 ) -> FrozenDesign:
     """A frozen design refined to a periodic orbit of the doubly averaged problem, and its
     flyable start: ``tetherdyn frozen refine`` as a function (same options, same units).
@@ -493,6 +520,16 @@ def frozen_design(
     field : str | None
         ``"lp165p"`` or ``"grgm1200a"``: the Moon's zonals J2..JN (N: ``zonal_degree``,
         default 7) and GM from that field; None: the preset's.
+    material : str | None
+        An elastic line (:data:`tetherdyn.tether.materials.MATERIALS`): ``length_km`` is then
+        its cut length, the design flies the line stretched at the spin rate and reports the
+        stretched length and the length to cut (docs/physics.md section 13).
+    young_modulus_gpa : float | None
+        Or the line's modulus (GPa), with ``density_kg_m3``.
+    density_kg_m3 : float | None
+        The line's density (kg/m^3).
+    diameter_mm : float | None
+        The line's diameter (mm), with a material.
 
     Returns
     -------
@@ -554,8 +591,21 @@ def frozen_design(
         raise InputError(f"e must lie in (0, 1), got {e:g}")
     if not a_km * (1 - e) > R:
         raise InputError(f"periapsis a (1 - e) = {a_km * (1 - e):g} km is below the surface")
-    tether = make_tether(length_km, masses[0], masses[1], cable_mass_kg, spin_period_s)
-    orbit = refine_frozen(system, tether, a_km, e, argp_deg, attitude=attitude, length_km=length_km)
+    from ..tether.elastic import ElasticTether, cable_from
+
+    cable = cable_from(material, young_modulus_gpa, density_kg_m3, diameter_mm)
+    tether = make_tether(
+        length_km, masses[0], masses[1], 0.0 if cable else cable_mass_kg, spin_period_s
+    )
+    flown_length = length_km
+    if cable is not None:  # the line stretched at the spin rate: length_km is its cut length
+        if not length_km > 0:
+            raise InputError("a line needs length_km > 0 (its cut length)")
+        tether = ElasticTether.from_tether(tether, cable, cable_mass_kg).stretched_tether()
+        flown_length = tether.length_km
+    orbit = refine_frozen(
+        system, tether, a_km, e, argp_deg, attitude=attitude, length_km=flown_length
+    )
     start = flyable_start(orbit, system, tether)
     full, periods = None, None
     if full_model:
@@ -663,15 +713,8 @@ def scenario_for(
         mean_anomaly_deg=o["mean_anomaly_deg"],
         kind="osculating",
     )
-    ts: TetherSpec | None = TetherSpec(
-        length_km=tether.length_km,
-        mass1_kg=tether.mass1_kg,
-        mass2_kg=tether.mass2_kg,
-        cable_mass_kg=tether.cable_mass_kg,
-        spin_period_s=tether.spin_period_s,
-        phi1_deg=o["phi1_deg"],
-        phi2_deg=o["phi2_deg"],
-        phi3_deg=0.0,
+    ts: TetherSpec | None = TetherSpec.of_tether(
+        tether, phi1_deg=o["phi1_deg"], phi2_deg=o["phi2_deg"], phi3_deg=0.0
     )
     if tether.length_km <= POINT_MASS_ROD_LENGTH_KM:  # L = 0: the scenario of a point mass
         ts = None

@@ -19,7 +19,7 @@ Example::
     preset = "earth"           # or "none"; optional: mu_km3_s2, distance_km, phase_deg, normal
     # ephemeris = "de421"      # the Earth from JPL DE421 instead of a circular orbit (full model)
     # bodies = ["earth", "sun"]       # with the ephemeris: the bodies whose tides act
-    # epoch = "2030-01-01T00:00:00"   # TDB epoch of t = 0
+    # epoch = "2030-01-01T00:00:00"   # epoch of t = 0: TDB, or "...Z" / "... UTC" (converted)
     [orbit]
     a_km = 3476.0
     e = 0.1
@@ -39,6 +39,11 @@ Example::
     phi1_deg = 0.0
     phi2_deg = 0.0
     phi3_deg = 0.0
+    # material = "dyneema-sk78"  # an elastic line (length_km: the cut length; cable mass derived;
+    # diameter_mm = 1.5          #   or young_modulus_gpa = E, density_kg_m3 = rho): the rigid
+    # model = "elastic"          #   models fly it stretched; "elastic": the bead model
+    # beads = 8                  #   (docs/physics.md section 13)
+    # damping_ratio = 0.0
     [propagation]
     model = "full"             # "spin-averaged" | "orbit-averaged" | "perturber-averaged"
                                # | "orbit-averaged-de421" | "perturber-averaged-de421" (the
@@ -76,11 +81,13 @@ __all__ = [
     "Scenario",
     "OrbitSpec",
     "TetherSpec",
+    "TETHER_MODELS",
     "PropagationSpec",
     "load",
     "loads",
     "save",
     "dumps",
+    "assumed_sections",
     "MODELS",
 ]
 
@@ -135,9 +142,24 @@ class OrbitSpec:
         return {k: getattr(self, k) for k in (*_ELEMENT_KEYS, "kind")}
 
 
+#: ``[tether] model`` values: the rigid rod (default) or the elastic bead line
+TETHER_MODELS = ("rigid", "elastic")
+#: the keys of the cable (the elastic line), written only when given
+_CABLE_KEYS = ("material", "young_modulus_gpa", "density_kg_m3", "diameter_mm")
+#: the keys of the elastic model (read by it alone), written when the line is given
+_ELASTIC_KEYS = ("beads", "damping_ratio")
+
+
 @dataclass(frozen=True)
 class TetherSpec:
-    """Tether data as written in a scenario [km, kg, s, deg]."""
+    """Tether data as written in a scenario [km, kg, s, deg; GPa, kg/m^3, mm].
+
+    With ``material`` (or ``young_modulus_gpa`` and ``density_kg_m3``) and ``diameter_mm`` the
+    line is elastic: ``length_km`` is its cut (unstretched) length, the cable mass is derived,
+    and the rigid models fly the line stretched at the spin rate
+    (:class:`tetherdyn.tether.elastic.StretchedTether`); ``model = "elastic"`` flies the bead
+    model with ``beads`` beads and ``damping_ratio`` (docs/physics.md section 13).
+    """
 
     length_km: float
     mass1_kg: float = 500.0
@@ -147,9 +169,51 @@ class TetherSpec:
     phi1_deg: float = 0.0
     phi2_deg: float = 0.0
     phi3_deg: float = 0.0
+    material: str | None = None
+    young_modulus_gpa: float | None = None
+    density_kg_m3: float | None = None
+    diameter_mm: float | None = None
+    model: str = "rigid"
+    beads: int = 8
+    damping_ratio: float = 0.0
 
-    def tether(self) -> Tether:
-        """The :class:`~tetherdyn.tether.properties.Tether` of these data (spin rate from the period).
+    @classmethod
+    def of_tether(cls, tether: Tether, **angles) -> TetherSpec:
+        """The ``[tether]`` of a tether the models fly: a stretched line keeps its cut length,
+        material and diameter (so the scenario flies the same line).
+
+        Parameters
+        ----------
+        tether : Tether
+            A rigid rod or a :class:`tetherdyn.tether.elastic.StretchedTether`.
+        **angles
+            ``phi1_deg``, ``phi2_deg``, ``phi3_deg``.
+
+        Returns
+        -------
+        TetherSpec
+            The table.
+        """
+        kw = dict(
+            length_km=tether.length_km,
+            mass1_kg=tether.mass1_kg,
+            mass2_kg=tether.mass2_kg,
+            cable_mass_kg=tether.cable_mass_kg,
+            spin_period_s=tether.spin_period_s,
+            **angles,
+        )
+        line = getattr(tether, "elastic", None)
+        if line is not None:
+            mat = line.cable.material
+            kw.update(length_km=line.cut_length_km, diameter_mm=line.cable.diameter_mm)
+            if mat.name == "custom":
+                kw.update(young_modulus_gpa=mat.young_modulus_gpa, density_kg_m3=mat.density_kg_m3)
+            else:
+                kw.update(material=mat.name)
+        return cls(**kw)
+
+    def rigid_tether(self) -> Tether:
+        """The inextensible rod of the given length and cable mass (no stretch).
 
         Returns
         -------
@@ -163,6 +227,69 @@ class TetherSpec:
             mass2_kg=self.mass2_kg,
             cable_mass_kg=self.cable_mass_kg,
         )
+
+    def elastic(self):
+        """The elastic line (:class:`tetherdyn.tether.elastic.ElasticTether`), or None without a cable.
+
+        Returns
+        -------
+        ElasticTether | None
+            The line of cut length ``length_km``.
+
+        Raises
+        ------
+        InputError
+            An unknown material, a bad diameter, or a ``cable_mass_kg`` that disagrees with the
+            derived mass by more than 1 %.
+        """
+        from ..tether.elastic import ElasticTether, cable_from
+
+        cable = cable_from(
+            self.material, self.young_modulus_gpa, self.density_kg_m3, self.diameter_mm
+        )
+        if cable is None:
+            return None
+        rod = Tether.from_period(
+            self.length_km, self.spin_period_s, mass1_kg=self.mass1_kg, mass2_kg=self.mass2_kg
+        )
+        return ElasticTether.from_tether(rod, cable, self.cable_mass_kg)
+
+    def tether(self) -> Tether:
+        """The :class:`~tetherdyn.tether.properties.Tether` the models fly.
+
+        Without a cable, the rigid rod of the given length; with one, the line stretched at the
+        spin rate (:class:`tetherdyn.tether.elastic.StretchedTether`: its length, mass
+        distribution and inertia).
+
+        Returns
+        -------
+        Tether
+            The validated tether.
+
+        Raises
+        ------
+        InputError
+            Bad tether data, or a line that breaks at the spin rate.
+        """
+        line = self.elastic()
+        return self.rigid_tether() if line is None else line.stretched_tether()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[tether]`` table as written in TOML (the cable and elastic keys only when used).
+
+        Returns
+        -------
+        dict[str, Any]
+            Keys in km, kg, s, deg (and GPa, kg/m^3, mm).
+        """
+        d = asdict(self)
+        for k in _CABLE_KEYS:
+            if d[k] is None:
+                del d[k]
+        if self.diameter_mm is None:  # no line: the inextensible rod, as before
+            for k in ("model", *_ELASTIC_KEYS):
+                del d[k]
+        return d
 
 
 @dataclass(frozen=True)
@@ -304,7 +431,7 @@ class Scenario:
             }
         d["orbit"] = self.orbit.to_dict()
         if self.tether is not None:
-            d["tether"] = asdict(self.tether)
+            d["tether"] = self.tether.to_dict()
         d["propagation"] = asdict(self.propagation)
         return d
 
@@ -415,6 +542,19 @@ def _num(sec: str, key: str, v) -> float:
     return v
 
 
+def _angle(sec: str, key: str, v) -> float:
+    from ..core.validation import check_limit
+
+    return check_limit("angle_deg", _num(sec, key, v), f"[{sec}] {key}")
+
+
+def _epoch(sec: str, v) -> str:
+    """``[sec] epoch`` on TDB: a ``Z`` or a `` UTC``/`` TT``/`` TAI`` epoch is converted (ERFA)."""
+    from ..core.epochs import epoch_to_tdb
+
+    return epoch_to_tdb(_str(sec, "epoch", v), f"[{sec}] epoch")
+
+
 def _str(sec: str, key: str, v, choices=None) -> str:
     if not isinstance(v, str):
         raise InputError(f"[{sec}] {key} must be a string, got {v!r}")
@@ -499,7 +639,8 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         if "distance_km" in qs:
             over["distance_km"] = _num("perturber", "distance_km", qs["distance_km"])
         if "phase_deg" in qs:
-            over["phase_rad"] = math.radians(_num("perturber", "phase_deg", qs["phase_deg"]))
+            phase = _angle("perturber", "phase_deg", qs["phase_deg"])
+            over["phase_rad"] = math.radians(phase)
         if "normal" in qs:
             n = qs["normal"]
             if not (isinstance(n, list) and len(n) == 3):
@@ -521,9 +662,19 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         ts = _section(d, "tether", True)
         if "length_km" not in ts:
             raise InputError("[tether] needs length_km")
-        teth = TetherSpec(**{k: _num("tether", k, v) for k, v in ts.items()})
-        # validates masses, length, spin (length_km = 0: a point mass)
+        teth = _tether_spec(ts)
+        # validates masses, length, spin, the cable (length_km = 0: a point mass)
         (teth if teth.length_km != 0 else replace(teth, length_km=1.0)).tether()
+        if teth.length_km != 0:  # the one spin rule of every command (core.validation)
+            from ..core.validation import check_spin_rate
+
+            check_spin_rate(
+                prim.mu_km3_s2,
+                orbit.a_km,
+                orbit.e,
+                2 * math.pi / teth.spin_period_s,
+                "[tether] spin_period_s",
+            )
     # propagation
     gs = _section(d, "propagation", False)
     gk = {}
@@ -544,12 +695,11 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
             f'[propagation] integrator = "{prop.integrator}" chooses the full model\'s integrator: '
             f"not for {prop.model!r}"
         )
-    if prop.duration_days <= 0:
-        raise InputError(f"[propagation] duration_days must be positive, got {prop.duration_days}")
-    if prop.output_step_s <= 0:
-        raise InputError(f"[propagation] output_step_s must be positive, got {prop.output_step_s}")
+    from ..core.validation import check_count, check_limit, max_output_samples
+
+    check_limit("duration_days", prop.duration_days, "[propagation] duration_days")
+    check_limit("output_step_s", prop.output_step_s, "[propagation] output_step_s")
     check_rtol(prop.rtol, "[propagation] rtol")
-    from ..core.validation import check_count, max_output_samples
 
     check_count(
         prop.duration_days * 86400 / prop.output_step_s + 1,
@@ -558,6 +708,41 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
         "raise output_step_s or shorten duration_days",
     )
     return Scenario(prim, pert, orbit, teth, prop, pname, qname)
+
+
+def _tether_spec(ts: dict) -> TetherSpec:
+    """``[tether]``: numbers, the material's name, the model and the bead count, cross-checked."""
+    from ..tether.elastic import cable_from, check_beads
+
+    kw: dict[str, Any] = {}
+    for k, v in ts.items():
+        if k == "material":
+            kw[k] = _str("tether", k, v)
+        elif k == "model":
+            kw[k] = _str("tether", k, v, TETHER_MODELS)
+        elif k == "beads":
+            kw[k] = check_beads(v, "[tether] beads")
+        elif k.endswith("_deg"):
+            kw[k] = _angle("tether", k, v)
+        else:
+            kw[k] = _num("tether", k, v)
+    try:  # the one rule of what gives a line (tetherdyn.tether.elastic.cable_from)
+        cable = cable_from(*(kw.get(k) for k in _CABLE_KEYS)) is not None
+    except InputError as exc:
+        raise InputError(f"[tether] {exc}") from None
+    if kw.get("model") == "elastic" and not cable:
+        raise InputError(
+            '[tether] model = "elastic" needs material (or young_modulus_gpa + '
+            "density_kg_m3) and diameter_mm"
+        )
+    if not cable:
+        extra = sorted(set(_ELASTIC_KEYS) & set(kw))
+        if extra:
+            raise InputError(
+                f"[tether] {', '.join(extra)} need the line: material (or young_modulus_gpa + "
+                "density_kg_m3) and diameter_mm"
+            )
+    return TetherSpec(**kw)
 
 
 def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
@@ -571,7 +756,13 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
             f'[orbit] {", ".join(sorted(extra))}: only with kind = "cartesian", "opm" or "oem"'
         )
     ok = {
-        k: (_str("orbit", k, v, ORBIT_KINDS) if k == "kind" else _num("orbit", k, v))
+        k: (
+            _str("orbit", k, v, ORBIT_KINDS)
+            if k == "kind"
+            else _angle("orbit", k, v)
+            if k.endswith("_deg") and k != "i_deg"
+            else _num("orbit", k, v)
+        )
         for k, v in os_.items()
     }
     orbit = OrbitSpec(**ok)
@@ -579,6 +770,9 @@ def _element_orbit(os_: dict, prim: Primary) -> OrbitSpec:
         raise InputError(f"[orbit] e must satisfy 0 <= e < 1, got {orbit.e}")
     if orbit.a_km <= 0:
         raise InputError(f"[orbit] a_km must be positive, got {orbit.a_km}")
+    from ..core.validation import check_limit
+
+    check_limit("semi_major_axis_km", orbit.a_km, "[orbit] a_km")
     if not (0 <= orbit.i_deg <= 180):
         raise InputError(f"[orbit] i_deg must lie in [0, 180], got {orbit.i_deg}")
     if orbit.a_km * (1 - orbit.e) <= prim.radius_km:
@@ -604,7 +798,7 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
                 raise InputError(f'[orbit] kind = "cartesian" needs {k} = [x, y, z]')
             vecs.append(tuple(_num("orbit", k, c) for c in x))
         frame = _str("orbit", "frame", os_.get("frame", "icrf"), FRAMES)
-        epoch = normal_epoch(_str("orbit", "epoch", os_["epoch"])) if "epoch" in os_ else None
+        epoch = normal_epoch(_epoch("orbit", os_["epoch"])) if "epoch" in os_ else None
         state, file = StateSpec(vecs[0], vecs[1], frame, epoch), None
     else:
         extra = set(os_) - {"kind", "file"}
@@ -620,6 +814,9 @@ def _state_orbit(os_: dict, prim: Primary, base_dir) -> OrbitSpec:
     if 0.5 * v @ v - prim.mu_km3_s2 / math.sqrt(r @ r) >= 0:
         raise InputError("[orbit] the Cartesian state is not on an elliptic orbit (energy >= 0)")
     a, e, i, O, w, M = (float(x) for x in cartesian_to_kepler(r, v, prim.mu_km3_s2))
+    from ..core.validation import check_limit
+
+    check_limit("semi_major_axis_km", a, "[orbit] the state's semi-major axis")
     if a * (1 - e) <= prim.radius_km:
         raise InputError(
             f"[orbit] periapsis radius a(1-e) = {a * (1 - e):.3f} km is below "
@@ -658,7 +855,7 @@ def _ephemeris_perturber(qs: dict, prim: Primary, circular: Perturber | None):
     mu = (
         _num("perturber", "mu_km3_s2", qs["mu_km3_s2"]) if "mu_km3_s2" in qs else circular.mu_km3_s2
     )
-    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
+    epoch = _epoch("perturber", qs.get("epoch", DEFAULT_EPOCH))
     bodies = qs.get("bodies", ["earth"])
     if not (isinstance(bodies, list) and all(isinstance(b, str) for b in bodies)):
         raise InputError(
@@ -708,7 +905,7 @@ def _primary_field(
         raise InputError(
             '[primary] a field with order > 0 turns with the Moon: it needs orientation = "iau"'
         )
-    epoch = _str("perturber", "epoch", qs.get("epoch", DEFAULT_EPOCH))
+    epoch = _epoch("perturber", qs.get("epoch", DEFAULT_EPOCH))
     from ..environment.ephemeris import julian_date_tdb
 
     julian_date_tdb(epoch)
@@ -728,6 +925,56 @@ def _primary_field(
         orientation_epoch=epoch,
         **mu,
     )
+
+
+def assumed_sections(d: dict) -> str | None:
+    """What a scenario without some of its sections runs with, in one sentence (None: nothing).
+
+    A file cut in half ran as a point mass for the default day without a word; :func:`load`
+    and sweep files say this as one note. An intended point mass says ``[tether] length_km =
+    0``; the defaults are written in :class:`PropagationSpec`.
+
+    Parameters
+    ----------
+    d : dict
+        The TOML-layout dict.
+
+    Returns
+    -------
+    str or None
+        ``"no [tether], no [propagation]: ..."``.
+    """
+    if not isinstance(d, dict):
+        return None
+    p = PropagationSpec()
+    what = {
+        "primary": 'the Moon (preset = "moon")',
+        "perturber": "the primary's default perturber",
+        "tether": "a point mass",
+        "propagation": (
+            f"the {p.model} model for {p.duration_days:g} day, output every {p.output_step_s:g} s, "
+            f"rtol {p.rtol:g}"
+        ),
+    }
+    missing = [k for k in what if k not in d]
+    if not missing:
+        return None
+    return (
+        ", ".join(f"no [{k}]" for k in missing)
+        + ": running "
+        + ", ".join(what[k] for k in missing)
+        + " (write the sections to say so)"
+    )
+
+
+def _say_assumed(d: dict, where: str) -> None:
+    import warnings
+
+    from ..core.errors import NoteWarning
+
+    text = assumed_sections(d)
+    if text:
+        warnings.warn(f"{where}: {text}", NoteWarning, stacklevel=3)
 
 
 def _toml(text: str) -> dict:
@@ -770,22 +1017,25 @@ def load(path) -> Scenario:
     Raises
     ------
     InputError
-        Unreadable file, not UTF-8, malformed TOML or a bad key or value (prefixed with the
-        path).
+        Unreadable file (not a regular file, over 10 MB, not UTF-8), malformed TOML or a bad
+        key or value (prefixed with the path).
+
+    Warns
+    -----
+    NoteWarning
+        The file lacks a section: what runs instead (:func:`assumed_sections`).
     """
+    from ..core.input_files import read_input_text
+    from ..core.validation import MAX_TOML_CHARS
+
+    text = read_input_text(path, f"scenario {path}", MAX_TOML_CHARS)
     try:
-        with open(path, "rb") as fh:
-            raw = fh.read()
-    except OSError as exc:
-        raise InputError(f"cannot read scenario {path}: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError(f"scenario {path} is not UTF-8 text") from None
-    try:
-        return from_dict(_toml(text), base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
+        d = _toml(text)
+        sc = from_dict(d, base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
+    _say_assumed(d, os.fspath(path))
+    return sc
 
 
 def dumps(sc: Scenario) -> str:
