@@ -114,7 +114,7 @@ def sweep_case(points: int, workers: int) -> tuple[float, float]:
 def cold_compile_s(text: str) -> float:
     import heyoka as hy
 
-    from tetherdyn.models import full_model
+    from tetherdyn.models import full_model, rk_integration
     from tetherdyn.workflows.runner import scenario_propagator
 
     prop = scenario_propagator(scn.loads(text))
@@ -122,9 +122,13 @@ def cold_compile_s(text: str) -> float:
     hy.llvm_state.set_diskcache_enabled(False)
     try:
         full_model._template.cache_clear()  # the in-process caches too: a real compilation
+        rk_integration.compiled_rhs.cache_clear()
         hy.llvm_state.clear_memcache()
         t0 = time.perf_counter()
-        full_model.compiled_integrator(prop.structure, prop.rtol)
+        if prop.integrator_name == "dop853":  # what the run compiles ("auto" from degree 10)
+            rk_integration.compiled_rhs(prop.structure)
+        else:
+            full_model.compiled_integrator(prop.structure, prop.rtol)
         return time.perf_counter() - t0
     finally:
         hy.llvm_state.set_diskcache_enabled(enabled)

@@ -84,15 +84,28 @@ def test_step_estimate_of_the_degree_50_field():
     assert 0.5 <= est.steps / tr.stats["nsteps"] <= 2.0, (est.steps, tr.stats["nsteps"])
 
 
+def _taylor(text: str) -> str:
+    return text.replace('model = "full"', 'model = "full"\nintegrator = "taylor"')
+
+
 def test_the_field_raises_steps_and_step_cost_with_its_degree():
-    costs = [scenario_cost(scn.loads(FIELD.format(deg=d, days=1.0))) for d in (7, 50, 120, 165)]
-    assert [c.details["coefficients"] for c in costs] == [33, 1323, 7378, 13858]
-    steps = [c.steps for c in costs]
-    per = [c.seconds_per_step for c in costs]
-    assert steps == sorted(steps) and per == sorted(per) and per[-1] / per[0] > 100
-    # 1000 days at degree 165: the "about 74 hours" (0.05 days took 13.3 s of integration)
-    long = scenario_cost(scn.loads(FIELD.format(deg=165, days=1000.0)))
+    for make in (_taylor, str):  # Taylor, and "auto" (DOP853 from degree 10)
+        costs = [
+            scenario_cost(scn.loads(make(FIELD.format(deg=d, days=1.0)))) for d in (7, 50, 120, 165)
+        ]
+        assert [c.details["coefficients"] for c in costs] == [33, 1323, 7378, 13858]
+        steps = [c.steps for c in costs]
+        per = [c.seconds_per_step for c in costs]
+        assert steps == sorted(steps) and per == sorted(per) and per[-1] / per[0] > 30
+    assert [c.details["integrator"] for c in costs] == ["taylor", "dop853", "dop853", "dop853"]
+    # 1000 days at degree 165 on Taylor: the "about 74 hours" (0.05 days took 13.3 s)
+    long = scenario_cost(scn.loads(_taylor(FIELD.format(deg=165, days=1000.0))))
     assert 37 * 3600 <= long.wall_s <= 148 * 3600
+    # on DOP853 with the field summed by order: measured 9.0 s of CPU per simulated day on the
+    # benchmark machine (0.05 days, 2026-12-22), x 1.22 for the reference machine: ~3 hours
+    fast = scenario_cost(scn.loads(FIELD.format(deg=165, days=1000.0)))
+    assert 1.5 * 3600 <= fast.wall_s <= 6.1 * 3600
+    assert fast.wall_s < long.wall_s / 5
 
 
 def test_taylor_order_is_heyokas():
@@ -120,7 +133,7 @@ def test_note_has_the_form_and_remedies_only_above_an_hour():
     text = "tetherdyn: note: " + long.note()
     assert NOTE.match(text) and "cheaper: a lower [primary] degree" in text
     assert "averaged model" not in text  # the averaged models take neither the field nor DE421
-    short = scenario_cost(scn.loads(FIELD.format(deg=50, days=30.0)))
+    short = scenario_cost(scn.loads(FIELD.format(deg=50, days=100.0)))
     assert 30 < short.wall_s < REMEDY_ABOVE_S and "cheaper" not in short.note()
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")

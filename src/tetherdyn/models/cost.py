@@ -22,6 +22,17 @@ pass").
   mode (massive cables, the whole field) is 1.8 times slower; the Taylor order p (heyoka's
   ``ceil(-ln(rtol) / 2) + 1``, 15 at 1e-12) scales it as (p / 15)^2 while the step count barely
   changes (2637, 2442, 2314 steps at rtol 1e-9, 1e-12, 1e-14).
+* **Full model on DOP853** (``integrator = "dop853"``, or ``"auto"`` from degree 10 of the whole
+  field, :func:`tetherdyn.models.full_propagator.integrator_for`): DOP853 steps x 13 evaluations
+  x seconds per evaluation. Steps: 18 per shortest period at rtol 1e-9 (the same periods and
+  field factor as Taylor's; measured 20.3 per 600 s spin of the rod, 16.5 per orbit of a point
+  mass at degree 50), x (1e-9 / rtol)^0.09 (measured 2917, 5286, 6707 steps a day of the 600 s
+  spin at 1e-9, 1e-12, 1e-13). Per evaluation: a fixed part (heyoka's call, the model
+  around the field, SciPy's step) and the field summed by order, ``c N^1.15`` per node for N
+  coefficient pairs (measured 0.50, 0.57, 1.37, 4.76 s of CPU per simulated day of the rod at
+  degree 10, 20, 50, 100, rtol 1e-9; benchmarks/bench_real_field.py). Compiling it: 2 s + 3.5e-3 s
+  per node and coefficient pair (measured cold, CPU: 9.8 and 30.7 s for the rod at degree 50
+  and 100, 23.7 and 35.5 s for a point mass at 120 and 165).
 * **Averaged models**: seconds per simulated day and a fixed set-up (the osculating-to-mean
   start), by averaging order.
 * **Batches** (:func:`batch`): sweeps and Monte Carlo, ``items x per-item cost / workers`` plus
@@ -157,6 +168,17 @@ FULL_MODEL_TERMS: dict[str, float] = {
     "field_step_exponent": 0.6,
     "field_term_floor": 1e-3,  # n_eff: the highest degree with (R / r_p)^n above this
     "compile_per_coefficient_s": 1e-2,  # compiling the whole field, per coefficient pair
+    # DOP853 on the compiled right-hand side (module docstring); fitted on CPU times of
+    # benchmarks/bench_real_field.py, x 1.22 = the reference machine / that CPU time of the
+    # degree-7 whole field on Taylor (F) measured in the same run
+    "dop853_steps_per_period": 18.0,  # per shortest period at rtol 1e-9 (20.3 spin, 16.5 orbit)
+    "dop853_rtol_exponent": 0.09,  # steps ~ (1e-9 / rtol)^0.09
+    "dop853_evals_per_step": 13.0,  # 12 a step, the output restarts
+    "dop853_eval_s": 1.5e-5,  # per evaluation: the call, the model around the field
+    "dop853_field_s": 3.7e-9,  # the field summed by order, per node and evaluation: c N^1.15
+    "dop853_field_exponent": 1.15,
+    "dop853_compile_s": 2.0,  # compiling the DOP853 function: fixed part ...
+    "dop853_compile_per_coefficient_s": 3.5e-3,  # ... per node and coefficient pair
     "taylor_order_exponent": 2.0,  # per-step cost ~ (p / 15)^2
 }
 
@@ -180,7 +202,7 @@ class Cost:
     wall_s : float
         Estimated wall time (s), once the model is compiled.
     steps : float or None
-        Taylor steps of a full-model run (the budget check), None otherwise.
+        Steps of a full-model run (Taylor's or DOP853's; the budget check), None otherwise.
     seconds_per_step : float or None
         Wall time per step (s).
     compile_s : float
@@ -334,6 +356,7 @@ def _full_model(
     rtol: float,
     n_nodes: int | None,
     fastest_period_s: float | None,
+    integrator: str = "taylor",
 ) -> tuple[float, float, float, dict[str, Any]]:
     """(steps, seconds per step, compile s, details) of a full-model run."""
     T = FULL_MODEL_TERMS
@@ -357,19 +380,31 @@ def _full_model(
         periods.append(fastest_period_s)
         rate = max(rate, row.steps_per_fastest_period / fastest_period_s)
     steps = rate * duration_s
-    compact = nodes > 2 or deg > 0 or len(pr.zonal) > 12
-    per_node = row.seconds_per_node_step * (T["compact_factor"] if compact else 1.0)
-    per_node += T["ephemeris_body_s"] * len(_bodies(system))
-    if deg:
-        per_node += (
-            T["field_fixed_s"] + T["field_per_coefficient_s"] * n_coef ** T["field_exponent"]
+    if integrator == "dop853":
+        steps *= (
+            T["dop853_steps_per_period"]
+            / row.steps_per_period
+            * (1e-9 / rtol) ** T["dop853_rtol_exponent"]
         )
-    per_step = nodes * per_node
-    if deg and getattr(pr, "orientation", "mean-equator") != "mean-equator":
-        per_step += T["orientation_s"]
-    per_step *= (taylor_order(rtol) / 15.0) ** T["taylor_order_exponent"]
+        field_s = T["dop853_field_s"] * n_coef ** T["dop853_field_exponent"] if deg else 0.0
+        per_step = T["dop853_evals_per_step"] * (T["dop853_eval_s"] + nodes * field_s)
+    else:
+        compact = nodes > 2 or deg > 0 or len(pr.zonal) > 12
+        per_node = row.seconds_per_node_step * (T["compact_factor"] if compact else 1.0)
+        per_node += T["ephemeris_body_s"] * len(_bodies(system))
+        if deg:
+            per_node += (
+                T["field_fixed_s"] + T["field_per_coefficient_s"] * n_coef ** T["field_exponent"]
+            )
+        per_step = nodes * per_node
+        if deg and getattr(pr, "orientation", "mean-equator") != "mean-equator":
+            per_step += T["orientation_s"]
+        per_step *= (taylor_order(rtol) / 15.0) ** T["taylor_order_exponent"]
     compile_s = row.compile_s + T["compile_per_coefficient_s"] * n_coef
+    if integrator == "dop853":
+        compile_s = T["dop853_compile_s"] + T["dop853_compile_per_coefficient_s"] * nodes * n_coef
     details = {
+        "integrator": integrator,
         "nodes": nodes,
         "field_degree": deg,
         "coefficients": n_coef,
@@ -437,6 +472,7 @@ def estimate_run(
     averaging_order: int = 1,
     n_nodes: int | None = None,
     fastest_period_s: float | None = None,
+    integrator: str = "auto",
 ) -> Cost:
     """The cost of one propagation (module docstring for the model).
 
@@ -464,6 +500,9 @@ def estimate_run(
     fastest_period_s : float or None
         A faster motion than spin and orbit the steps must follow (an elastic line's highest
         axial mode) (s).
+    integrator : str
+        The full model's ``[propagation] integrator`` (``"auto"``, ``"taylor"``, ``"dop853"``;
+        :func:`tetherdyn.models.full_propagator.integrator_for`); other models: Taylor.
 
     Returns
     -------
@@ -482,8 +521,14 @@ def estimate_run(
                 duration_s,
                 rtol,
             )
+        which = "taylor"
+        if model == "full":
+            from .full_propagator import integrator_for
+
+            sh = system.primary.harmonics
+            which = integrator_for(integrator, sh.degree if sh is not None else 0)
         steps, per_step, comp, details = _full_model(
-            row, system, tether, a_km, e, duration_s, rtol, n_nodes, fastest_period_s
+            row, system, tether, a_km, e, duration_s, rtol, n_nodes, fastest_period_s, which
         )
         return Cost(
             what,
@@ -509,7 +554,7 @@ def _cheaper_full(row: ModelCost, details: dict[str, Any]) -> tuple[str, ...]:
         out.append("a slower spin")
     if details["nodes"] > 2:
         out.append("a massless cable (cable_mass_kg = 0: 2 nodes)")
-    if details["taylor_order"] > 15:
+    if details["taylor_order"] > 15 and details["integrator"] == "taylor":
         out.append("rtol = 1e-12")
     if details["averaged_ok"]:
         out.append('an averaged model (model = "orbit-averaged")')

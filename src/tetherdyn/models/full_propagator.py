@@ -37,12 +37,36 @@ from .full_model import (
 from .terminations import termination_of
 from .trajectory import Trajectory
 
-__all__ = ["DOP853_FROM_DEGREE", "FullPropagator"]
+__all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "integrator_for"]
 
 #: ``integrator = "auto"`` takes DOP853 on the compiled right-hand side for the whole field from
 #: this degree on (below it heyoka's Taylor method is as fast or faster; measured in
 #: benchmarks/bench_real_field.py, docs/decisions.md "GRAIL's Moon and a fast real field")
 DOP853_FROM_DEGREE = 10
+
+
+def integrator_for(integrator: str, sh_degree: int) -> str:
+    """The integrator ``integrator`` names for a whole field of degree ``sh_degree``.
+
+    Parameters
+    ----------
+    integrator : str
+        ``"auto"``, ``"taylor"`` or ``"dop853"`` (checked by the caller).
+    sh_degree : int
+        Degree of the whole field, 0 for the zonal list.
+
+    Returns
+    -------
+    str
+        ``"taylor"`` or ``"dop853"``: ``"auto"`` is DOP853 from :data:`DOP853_FROM_DEGREE` on.
+
+    References
+    ----------
+    docs/decisions.md, "GRAIL's Moon and a fast real field".
+    """
+    if integrator == "auto":
+        return "dop853" if sh_degree >= DOP853_FROM_DEGREE else "taylor"
+    return integrator
 
 
 class FullPropagator:
@@ -101,8 +125,7 @@ class FullPropagator:
         self.structure = structure_of(
             system, tether, n_cable, kinematic=tether is not None and attitude == "held"
         )
-        if integrator == "auto":
-            integrator = "dop853" if self.structure.sh_degree >= DOP853_FROM_DEGREE else "taylor"
+        integrator = integrator_for(integrator, self.structure.sh_degree)
         self.integrator_name = integrator
         if integrator == "dop853" and self.structure.sh_degree > 0:
             # the field grouped by order: half the operations (environment.sh_order_sums);

@@ -216,6 +216,7 @@ def scenario_cost(sc: Scenario):
         averaging_order=p.averaging_order,
         n_nodes=n_nodes,
         fastest_period_s=fastest_s,
+        integrator=p.integrator,
     )
 
 
