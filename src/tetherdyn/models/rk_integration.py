@@ -147,7 +147,7 @@ def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = 
 
     def f(t, q):
         counter["nfev"] += 1
-        cf(q * scale, pars=pars, time=t, outputs=buf)
+        cf(q * scale, buf, pars, t)  # positional: 1 us less a call than keywords
         at["t"], at["q"] = t, q.copy()
         return buf[:n] / scale
 
@@ -155,7 +155,7 @@ def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = 
         # DOP853's last evaluation of an accepted step is at its end (first same as last):
         # the event values at the point solout sees are usually in buf already
         if at["t"] != t or not np.array_equal(at["q"], q):
-            cf(q * scale, pars=pars, time=t, outputs=buf)
+            cf(q * scale, buf, pars, t)  # positional: 1 us less a call than keywords
             at["t"], at["q"] = t, np.array(q)
         return buf[n:].copy()
 
