@@ -67,6 +67,16 @@ output_step_s = 600.0
 """
 
 
+#: the nominal line (docs/physics.md section 13) flown with the bead model
+ELASTIC = (
+    ROD.replace(
+        "cable_mass_kg = {cable}", 'material = "dyneema-sk78"\ndiameter_mm = 1.5\nmodel = "elastic"'
+    )
+    .replace("[propagation]", '[propagation]\nattitude = "free"')
+    .format(spin=600.0, model="full", days="{days}", rtol=1e-12, step=600.0)
+)
+
+
 def rod(days=1.0, spin=600.0, cable=0.0, model="full", rtol=1e-12, step=600.0) -> str:
     return ROD.format(spin=spin, cable=cable, model=model, days=days, rtol=rtol, step=step)
 
@@ -143,6 +153,7 @@ def main() -> int:
         ("massive cable (7 nodes), 1 day", rod(cable=100.0), ()),
         ("field degree 7, 1 day", FIELD.format(deg=7, days=1.0), ()),
         ("field degree 50, 0.2 day", FIELD.format(deg=50, days=0.2), ()),
+        ("elastic line, 8 beads, 1 day", ELASTIC.replace("{days}", "1.0"), ()),
     ]
     if not args.quick:
         cases += [

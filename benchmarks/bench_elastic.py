@@ -12,7 +12,8 @@ circular Earth) with 1.5 mm Dyneema SK78 cut to 40 km between 500 kg end masses,
 * memory: the process's peak resident size after each model (ru_maxrss), and the bytes of one
   output sample (the nodes' positions and velocities).
 
-The machine is shared: the ratios (elastic / rigid in the same run) are the figures to compare.
+The machine is shared: the ratios (elastic / rigid in the same run) are the figures to compare,
+and the process's CPU time is printed beside the wall time (what the cost model's one core is).
 """
 
 from __future__ import annotations
@@ -65,31 +66,34 @@ def main() -> None:
     rigid = FullPropagator(system, rod, rtol=1e-12)
     rigid.propagate(s0, grid[:2])  # compile
     t_compile = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     tr = rigid.propagate(s0, grid)
-    wall = time.perf_counter() - t0
-    base = wall / args.days
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    base, base_cpu = wall / args.days, cpu / args.days
     print(
-        f"rigid full model: compile {t_compile:.1f} s, {base:.2f} s per simulated day, "
-        f"{tr.stats['nsteps'] / args.days:.0f} steps per day; peak RSS {_rss_mb():.0f} MB"
+        f"rigid full model: compile {t_compile:.1f} s, {base:.2f} s per simulated day "
+        f"(CPU {base_cpu:.2f} s), {tr.stats['nsteps'] / args.days:.0f} steps per day, "
+        f"{1e6 * cpu / tr.stats['nsteps']:.1f} CPU us per step; peak RSS {_rss_mb():.0f} MB"
     )
     for n, zeta in [(n, z) for n in args.beads for z in args.damping_ratio]:
         t0 = time.perf_counter()
         prop = ElasticPropagator(system, line, beads=n, damping_ratio=zeta, rtol=1e-12)
         prop.propagate(s0, grid[:2])  # compile
         t_compile = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         tr = prop.propagate(s0, grid)
-        wall = time.perf_counter() - t0
-        per_day = wall / args.days
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        per_day, cpu_day = wall / args.days, cpu / args.days
         w_max = prop.chain.highest_axial_mode_rad_s
         steps_day = tr.stats["nsteps"] / args.days
         per_period = steps_day / (DAY * w_max / (2 * math.pi))
         sample = tr.line.position_km[0].nbytes + tr.line.velocity_km_s[0].nbytes
         print(
-            f"elastic, {n} beads, damping ratio {zeta:g}: compile {t_compile:.1f} s, {per_day:.2f} s per simulated day "
-            f"({per_day / base:.1f}x the rigid model), {steps_day:.0f} steps per day, "
-            f"{1e6 * wall / tr.stats['nsteps']:.0f} us per step; highest segment mode "
+            f"elastic, {n} beads, damping ratio {zeta:g}: compile {t_compile:.1f} s, "
+            f"{per_day:.2f} s per simulated day ({per_day / base:.1f}x the rigid model; CPU "
+            f"{cpu_day:.2f} s, {cpu_day / base_cpu:.1f}x), {steps_day:.0f} steps per day, "
+            f"{1e6 * wall / tr.stats['nsteps']:.0f} us per step (CPU "
+            f"{1e6 * cpu / tr.stats['nsteps']:.0f}); highest segment mode "
             f"{w_max:.3f} rad/s (period {2 * math.pi / w_max:.2f} s): {per_period:.2f} steps "
             f"per period; peak RSS {_rss_mb():.0f} MB, {sample} bytes of nodes per sample"
         )

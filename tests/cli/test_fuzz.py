@@ -21,6 +21,7 @@ import collections
 import contextlib
 import io
 import json
+import math
 import os
 import signal
 import sys
@@ -167,6 +168,9 @@ KEYS = [(s, k) for s, d in BASE.items() for k in d] + [
     ("tether", "damping_ratio"),
     ("tether", "young_modulus_gpa"),
     ("tether", "density_kg_m3"),
+    ("tether", "disturbance_out_of_plane_m"),
+    ("tether", "disturbance_in_plane_m"),
+    ("tether", "disturbance_axial_m"),
     ("orbit", "bogus"),
     ("bogus", "x"),
 ]
@@ -245,6 +249,11 @@ LIMIT_OF = {
     ("primary", "radius_km"): "radius_km",
     ("propagation", "duration_days"): "duration_days",
     ("propagation", "output_step_s"): "output_step_s",
+    ("tether", "diameter_mm"): "diameter_mm",
+    ("tether", "young_modulus_gpa"): "young_modulus_gpa",
+    ("tether", "density_kg_m3"): "density_kg_m3",
+    ("tether", "damping_ratio"): "damping_ratio",
+    ("tether", "beads"): "beads",
 }
 
 
@@ -678,8 +687,17 @@ def test_fuzz_part_files(small_sweep, content, real_key):
 
 # ----------------------------------------------------------------------------- known nonsense
 
+#: the elastic line a row on one of its keys is set on (1.5 mm of Dyneema SK78 cut to BASE's
+#: 10 km: 17.23 kg; the bead model);
+#: a row on the modulus or the density gives them in place of the material
+LINE = {"material": "dyneema-sk78", "diameter_mm": 1.5, "model": "elastic", "beads": 2}
+LINE_KEYS = {"material", "diameter_mm", "model", "beads", "damping_ratio", "cable_mass_kg"} | {
+    f"disturbance_{k}_m" for k in ("out_of_plane", "in_plane", "axial")
+}
+CUSTOM_LINE_KEYS = {"young_modulus_gpa", "density_kg_m3"}
+
 #: (what, section, key, value): each must be refused, exit 2, one line. One row per nonsense;
-#: other open issues add theirs here (elastic tether keys, Monte Carlo dispersions, field files).
+#: other open issues add theirs here (Monte Carlo dispersions, field files).
 NONSENSE = [
     ("end mass 1e300 kg", "tether", "mass1_kg", 1e300),
     ("end mass 9.2e18 kg", "tether", "mass2_kg", 9.2e18),
@@ -696,6 +714,31 @@ NONSENSE = [
     ("a = 1e20 km", "orbit", "a_km", 1e20),
     ("epoch with an unknown scale", "perturber", "epoch", "2030-01-01T00:00:00 UT1"),
     ("epoch not a date", "perturber", "epoch", "2030-13-45T00:00:00Z"),
+    # the elastic line (docs/physics.md section 13), set on LINE
+    ("negative diameter", "tether", "diameter_mm", -1.5),
+    ("zero diameter", "tether", "diameter_mm", 0.0),
+    ("diameter 1e-300 mm", "tether", "diameter_mm", 1e-300),
+    ("diameter 1e300 mm", "tether", "diameter_mm", 1e300),
+    ("strain past breaking (0.2 mm at 600 s)", "tether", "diameter_mm", 0.2),
+    ("zero beads", "tether", "beads", 0),
+    ("a million beads", "tether", "beads", 10**6),
+    ("2.5 beads", "tether", "beads", 2.5),
+    ("beads = true", "tether", "beads", True),
+    ("negative damping ratio", "tether", "damping_ratio", -0.1),
+    ("damping ratio 1e300", "tether", "damping_ratio", 1e300),
+    ("an unknown material", "tether", "material", "unobtainium"),
+    ("an unknown tether model", "tether", "model", "flexible"),
+    ("cable mass 2 % off the line's 17.23 kg", "tether", "cable_mass_kg", 17.6),
+    ("cable mass 0 beside a line of 17.23 kg", "tether", "cable_mass_kg", 0.0),
+    ("negative modulus", "tether", "young_modulus_gpa", -120.0),
+    ("modulus 1e-300 GPa", "tether", "young_modulus_gpa", 1e-300),
+    ("modulus 1e300 GPa", "tether", "young_modulus_gpa", 1e300),
+    ("zero density", "tether", "density_kg_m3", 0.0),
+    ("density 1e-300 kg/m^3", "tether", "density_kg_m3", 1e-300),
+    ("density 1e300 kg/m^3", "tether", "density_kg_m3", 1e300),
+    ("axial disturbance 1e300 m", "tether", "disturbance_axial_m", 1e300),
+    ("lateral disturbance past a tenth of the line", "tether", "disturbance_in_plane_m", 1001.0),
+    ("out-of-plane disturbance -inf", "tether", "disturbance_out_of_plane_m", -math.inf),
 ] + [
     (f"{key} = {v:g}", sec, key, v)
     for sec, key in (
@@ -716,6 +759,12 @@ def test_fuzz_known_nonsense_is_refused(what, sec, key, value):
     d = json.loads(json.dumps(BASE))
     if key == "epoch":
         d["perturber"] = {"preset": "earth", "ephemeris": "de421"}
+    if sec == "tether" and key in LINE_KEYS | CUSTOM_LINE_KEYS:
+        d["tether"].pop("cable_mass_kg")
+        d["tether"].update(LINE)
+        if key in CUSTOM_LINE_KEYS:
+            del d["tether"]["material"]
+            d["tether"].update(young_modulus_gpa=120.0, density_kg_m3=975.0)
     d[sec][key] = value
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)

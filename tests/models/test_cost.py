@@ -63,6 +63,13 @@ STEP_CASES = {
     + "[propagation]\nmodel = 'full'\nduration_days = 5.0\noutput_step_s = 3600.0\n",
     "rtol 1e-9": BASE.replace("duration_days = 0.2", "duration_days = 1.0\nrtol = 1e-9"),
     "degree-7 field, low orbit": FIELD.format(deg=7, days=0.5),
+    # the bead line: its step set by its highest axial mode (its count varies with the run's
+    # length: 0.9 per period here, 2 over 10 days of the nominal line, measured)
+    "elastic line, 8 beads": BASE.replace(
+        "[tether]\n",
+        '[tether]\nmaterial = "dyneema-sk78"\ndiameter_mm = 1.5\nmodel = "elastic"\n',
+        1,
+    ).replace("duration_days = 0.2", "duration_days = 0.1"),
 }
 
 

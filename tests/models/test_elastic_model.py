@@ -4,16 +4,19 @@ Truths: energy and H_z conserved with damping off in a zonal field (a tilted, un
 LP165P J2..J7); with damping on, energy lost = work dissipated (integrated separately); the
 stiff limit (E -> infinity: the CoM orbit of the rigid rod with the same lumped masses, flown by
 the rigid model); the linear axial mode of the chain (:func:`tetherdyn.tether.modes.bead_modes`)
-seen in the nonlinear run; slack segments reported.
+seen in the nonlinear run, also from a scenario's initial disturbance (whose start keeps the
+CoM and has the shapes asked for); slack segments reported.
 """
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from tetherdyn import FullPropagator, Primary, System, Tether, initial_state, moon, output_grid
+from tetherdyn.core.errors import InputError
 from tetherdyn.models.elastic_propagator import ElasticPropagator
 from tetherdyn.tether.elastic import Cable, ElasticTether
 from tetherdyn.tether.materials import custom_material, material
@@ -165,3 +168,57 @@ def test_slack_is_reported_not_hidden():
     # energy is still conserved through the switches (the events stop the steps on them)
     E = tr.energy_per_mass()
     assert np.max(np.abs(E / E[0] - 1)) < 1e-10
+
+
+def test_initial_disturbance_keeps_the_com_and_has_the_mode_shapes():
+    """The disturbed start: the CoM state is the start's, the shapes are the ones asked for."""
+    sysm = System(Primary("j2", 4902.801056, 1738.0, (2.032366e-4,)))
+    line = _line(300.0, 700.0)
+    steady = ElasticPropagator(sysm, line, beads=6)
+    s0 = initial_state(sysm, 3476.0, 0.1, 0.9, 0.0, 1.5, 0.0, steady.tether, phi1_rad=0.3)
+    A = (7.0, -5.0, 3.0)  # m: out of plane, in plane, axial
+    prop = ElasticPropagator(sysm, line, beads=6, disturbance_m=A)
+    X, X0 = prop.node_state(s0), steady.node_state(s0)
+    m = prop.chain.mass_kg
+    com = m @ X[:, :3] / m.sum() - s0.r_km, m @ X[:, 3:] / m.sum() - s0.v_km_s
+    assert np.max(np.abs(com[0])) < 1e-9 and np.max(np.abs(com[1])) < 1e-12  # um, um/s
+    u, w = np.asarray(s0.u), np.asarray(s0.w)
+    h = np.cross(u, w) / np.linalg.norm(np.cross(u, w))
+    d = 1e3 * (X[:, :3] - X0[:, :3])  # m
+    q = np.pi * np.arange(8) / 7
+    rel = d - d[0]  # the CoM shift is common to every node
+    assert np.allclose(rel @ h, A[0] * np.sin(q), atol=1e-9)
+    assert np.allclose(rel @ np.cross(h, u), A[1] * np.sin(q), atol=1e-9)
+    assert np.allclose(rel @ u, -A[2] * (np.cos(q) - 1), atol=1e-9)
+    # at rest in the spin frame: the extra velocity is Omega h x d
+    dv = 1e3 * (X[:, 3:] - X0[:, 3:])
+    assert np.allclose(dv, np.cross(np.cross(u, w), d), rtol=0, atol=1e-9)
+
+
+def test_axial_disturbance_from_the_scenario_rings_at_the_chain_mode(tmp_path):
+    """``disturbance_axial_m``: the ends 10 m outwards, the length rings at the linear mode."""
+    from tetherdyn.workflows import scenario as scn
+    from tetherdyn.workflows.runner import run_scenario
+
+    text = (Path(__file__).resolve().parents[2] / "examples/elastic_tether.toml").read_text()
+    text = text.replace("duration_days = 10.0", "duration_days = 0.006")
+    text = text.replace("output_step_s = 600.0", "output_step_s = 0.5")
+    text = text.replace("beads = 8", "beads = 4\ndisturbance_axial_m = 10.0")
+    sc = scn.loads(text)
+    assert sc.tether.disturbance_m == (0.0, 0.0, 10.0) and scn.loads(scn.dumps(sc)) == sc
+    tr = run_scenario(sc)
+    chain = sc.tether.elastic().beads(4)
+    assert tr.length_km()[0] == pytest.approx(chain.stretched_length_m * 1e-3 + 0.020, abs=1e-9)
+    L = tr.length_km() - np.mean(tr.length_km())
+    up = np.nonzero((L[:-1] < 0) & (L[1:] >= 0))[0]
+    tc = tr.t_s[up] - L[up] * (tr.t_s[up + 1] - tr.t_s[up]) / (L[up + 1] - L[up])
+    measured = 2 * math.pi / np.mean(np.diff(tc))
+    assert measured == pytest.approx(bead_modes(sc.tether.elastic(), 4).axial_rad_s[0], rel=2e-3)
+
+
+def test_a_disturbance_beyond_a_tenth_of_the_line_is_refused():
+    sysm = System(Primary("j2", 4902.801056, 1738.0, (2.032366e-4,)))
+    with pytest.raises(InputError, match=r"disturbance_in_plane_m must lie within \+-4000 m"):
+        ElasticPropagator(sysm, _line(), beads=4, disturbance_m=(0.0, 4001.0, 0.0))
+    with pytest.raises(InputError, match="disturbance_axial_m"):
+        ElasticPropagator(sysm, _line(), beads=4, disturbance_m=(0.0, 0.0, math.nan))

@@ -104,6 +104,8 @@ def test_rigid_run_writes_its_constant_length(tmp_path):
         ('model = "elastic"\nbeads = 0\n', "beads must lie in 1..256"),
         ('model = "elastic"\nbeads = 1000000\n', "beads must lie in 1..256"),
         ("cable_mass_kg = 20.0\n", r"disagrees .* by \+16"),
+        ("cable_mass_kg = 0.0\n", r"cable_mass_kg = 0 kg disagrees with the 17.23 kg"),
+        ('model = "elastic"\ndamping_ratio = -0.1\n', r"damping_ratio must lie in \[0, 10\]"),
     ],
 )
 def test_bad_line_is_one_line_and_writes_nothing(extra, match, tmp_path, capsys, monkeypatch):

@@ -25,9 +25,9 @@ RANGES: list[tuple[str, float, float, bool, bool]] = [
     ("e", 0.0, 1.0, True, False),
     ("e_target", 0.0, 1.0, True, False),
     ("_km", 0.0, 1e9, True, True),  # lengths, radii, semi-major axes, altitudes
-    ("_mm", 0.0, 1e3, False, True),  # cable diameters
-    ("_gpa", 0.0, 1e4, False, True),  # Young's moduli
-    ("_kg_m3", 0.0, 1e5, False, True),  # densities
+    ("_mm", _LIMITS["diameter_mm"].low, _LIMITS["diameter_mm"].high, True, True),  # cables
+    ("_gpa", _LIMITS["young_modulus_gpa"].low, _LIMITS["young_modulus_gpa"].high, True, True),
+    ("_kg_m3", _LIMITS["density_kg_m3"].low, _LIMITS["density_kg_m3"].high, True, True),
     ("_kg", 0.0, _LIMITS["end_mass_kg"].high, True, True),  # masses
     ("_days", 0.0, _LIMITS["duration_days"].high, False, True),  # ~ 2700 years
     ("_s", 0.0, 1e12, False, True),  # periods, steps
@@ -39,7 +39,7 @@ INT_RANGES: dict[str, tuple[int, int]] = {
     "workers": (1, 1024),
     "n": (1, 100000),
     "zonal_degree": (2, 100),
-    "beads": (1, 256),  # tetherdyn.tether.elastic.MAX_BEADS
+    "beads": (int(_LIMITS["beads"].low), int(_LIMITS["beads"].high)),
 }
 
 

@@ -159,7 +159,14 @@ def run_modes(args) -> int:
         f"max tension {out['max_tension_n']:.4g} N (strain {100 * out['max_strain']:.3g} %), "
         f"Omega = {W:.6g} rad/s"
     )
-    print("modes in the spin frame, gravity-free (rad/s, and / Omega):")
+    tide = "O((n/Omega)^2)"
+    if args.a_km is not None:
+        from ..environment.bodies import primary_preset
+
+        pr = primary_preset(args.preset)
+        tide += f" = {pr.mu_km3_s2 / args.a_km**3 / W**2:.2g} at a = {args.a_km:g} km"
+    print(f"modes in the spin frame, gravity-free (the tide's terms, {tide}, left out):")
+    print("  rad/s (and / Omega)")
     rows = [
         ("out of plane", out["out_of_plane_rad_s"], "element 0: the rigid tilt"),
         ("in plane", out["in_plane_rad_s"], "lateral"),
@@ -179,7 +186,7 @@ def run_modes(args) -> int:
         for h in hits:
             print(
                 f"  warning: the {h['family'].replace('_', '-')} mode {h['index']} at "
-                f"{h['mode_rad_s']:.5g} rad/s is within {100 * abs(h['ratio'] - 1):.1f} % of the "
+                f"{h['mode_rad_s']:.5g} rad/s is within {100 * abs(h['ratio'] - 1):.2g} % of the "
                 f"tidal forcing {h['forcing']} = {h['forcing_rad_s']:.5g} rad/s: the tide will "
                 "pump it (change the spin, the end masses or the line)"
             )

@@ -119,6 +119,31 @@ PHYSICAL_LIMITS: dict[str, Limit] = {
         "strongest fibre in use: a tapered tether that fast weighs ~4e4 times its end mass "
         "(Moravec 1977)",
     ),
+    # the elastic line (docs/physics.md section 13; tetherdyn.tether.materials for real fibres)
+    "diameter_mm": Limit(
+        1e-3, 1e3, "mm", "a micrometre (a tenth of one fibre) to a metre (a hawser)"
+    ),
+    "young_modulus_gpa": Limit(
+        1e-3,
+        1e5,
+        "GPa",
+        "softer than rubber (~0.01 GPa) to 100 times graphene (1 TPa), room for the stiff limit",
+    ),
+    "density_kg_m3": Limit(
+        1.0, 1e5, "kg/m^3", "an aerogel (~1 kg/m^3) to four times osmium (22 590 kg/m^3)"
+    ),
+    "damping_ratio": Limit(
+        0.0,
+        10.0,
+        "-",
+        "of the line's highest axial mode: 1 is critical, beyond 10 the segments are dashpots",
+    ),
+    "beads": Limit(
+        1,
+        256,
+        "beads",
+        "the state grows as 6 (N + 2) and the cost per day as N^2 (256 beads: ~800 times 8)",
+    ),
 }
 
 #: gravitational parameters from small moons (Deimos 9.6e-5) to the Sun (1.33e11) [km^3/s^2]

@@ -241,6 +241,7 @@ def trajectory_dataset(traj: Trajectory):
             attrs.update(
                 tether_beads=traj.line.beads,
                 tether_damping_ratio=traj.line.damping_ratio,
+                tether_disturbance_m=np.asarray(traj.line.disturbance_m, float),
                 tether_damping_n_s=traj.line.damping_n_s,
             )
     if traj.t_event_s is not None:

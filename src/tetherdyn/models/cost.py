@@ -105,10 +105,14 @@ MODEL_COSTS: dict[str, ModelCost] = {
         cheaper=(_SHORTER,),
     ),
     # the bead line: its nodes in compact mode, its step set by the highest axial mode
-    # (docs/decisions.md, "The elastic tether"; 8 beads: ~65 000 steps per simulated day)
+    # (docs/decisions.md, "The elastic tether"): 0.9 steps per period of it in a short run, more
+    # as the tide pumps the undamped line (the nominal line, 8 beads: 1.29 over 1 day, 2.03 over
+    # 10 days); 1.4 is within a factor 1.5 of both. Per step, measured against the reference
+    # rod in the same run (benchmarks/bench_cost_model.py): 8.2e-5 and 9.1e-5 s for 10 nodes
     "elastic": ModelCost(
         steps_per_period=16.0,
-        seconds_per_node_step=8e-6,
+        steps_per_fastest_period=1.4,
+        seconds_per_node_step=4.8e-6,
         setup_s=(0.02, 0.02),
         compile_s=12.0,
         cheaper=(_SHORTER, "fewer beads", "some damping_ratio (the tide pumps the line)"),

@@ -43,6 +43,28 @@ def _node_segments(X: np.ndarray, chain, damping_n_s: float):
     )
 
 
+def _check_disturbance(disturbance_m, cut_length_km: float) -> tuple[float, float, float]:
+    """The three amplitudes (m) as floats, each finite and within a tenth of the cut length."""
+    try:
+        d = tuple(float(a) for a in disturbance_m)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"the initial disturbance must be three numbers (m), got {disturbance_m!r}"
+        ) from None
+    limit_m = 100.0 * cut_length_km  # a tenth of the cut length
+    for name, a in zip(("out_of_plane", "in_plane", "axial"), d, strict=False):
+        if not (np.isfinite(a) and abs(a) <= limit_m):
+            raise InputError(
+                f"[tether] disturbance_{name}_m must lie within +-{limit_m:g} m (a tenth of the "
+                f"cut length: more is not a disturbance of the steady line), got {a!r}"
+            )
+    if len(d) != 3:
+        raise InputError(
+            f"the initial disturbance must be three numbers (m), got {disturbance_m!r}"
+        )
+    return d  # type: ignore[return-value]
+
+
 class ElasticPropagator(FullPropagator):
     """Full dynamics of an elastic tether: two end masses and N beads (docs/physics.md 13).
 
@@ -63,12 +85,17 @@ class ElasticPropagator(FullPropagator):
         heyoka's tolerance (-).
     attitude : str
         ``"free"`` only (a held attitude has no meaning for a flexible line).
+    disturbance_m : tuple[float, float, float]
+        An initial disturbance of the steady line (m): the amplitudes (out of the spin plane, in
+        it, along the line) of the shapes of the first flexible modes, sin(pi p / L0) across
+        the line and -cos(pi p / L0) along it (the ends outwards), at rest in the spin frame
+        with the CoM kept (:meth:`disturbance_km`); each at most a tenth of the cut length.
 
     Raises
     ------
     InputError
-        Bad bead count, damping ratio, tolerance or attitude; a line that breaks or has no
-        steady state at its spin rate.
+        Bad bead count, damping ratio, tolerance, attitude or disturbance; a line that breaks or
+        has no steady state at its spin rate.
     """
 
     model_name = "elastic"
@@ -81,6 +108,7 @@ class ElasticPropagator(FullPropagator):
         damping_ratio: float = 0.0,
         rtol: float = 1e-12,
         attitude: str = "free",
+        disturbance_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ):
         from ..core.options import check_rtol
 
@@ -106,6 +134,7 @@ class ElasticPropagator(FullPropagator):
         line.check_strain(float(self.chain.tension_n.max()) / self.chain.ea_n)
         line.steady()  # the continuum too: refuses a line that breaks
         self.tether = line.stretched_tether()
+        self.disturbance_m = _check_disturbance(disturbance_m, line.cut_length_km)
         self.n_cable = None
         self.integrator_name = "taylor"  # the run loop of FullPropagator: heyoka's Taylor method
         self.structure = elastic_structure(system, self.beads, self.damping_n_s > 0)
@@ -142,7 +171,8 @@ class ElasticPropagator(FullPropagator):
         """Node positions and velocities on the steady line along ``state0``'s rod.
 
         Node i sits at r + x_i u with velocity v + x_i w (x_i: the chain's steady positions from
-        the CoM), so the CoM, its velocity and the spin are those of ``state0``.
+        the CoM), so the CoM, its velocity and the spin are those of ``state0``; a disturbance
+        adds d_i at rest in the spin frame (:meth:`disturbance_km`).
 
         Parameters
         ----------
@@ -163,9 +193,45 @@ class ElasticPropagator(FullPropagator):
             raise InputError("an elastic tether propagation needs the rod state (u, w)")
         x = 1e-3 * self.chain.position_m
         u, w = np.asarray(state0.u, float), np.asarray(state0.w, float)
-        pos = np.asarray(state0.r_km, float) + x[:, None] * u
-        vel = np.asarray(state0.v_km_s, float) + x[:, None] * w
+        d = self.disturbance_km(u, w)  # at rest in the spin frame: Omega h x d more
+        spin = np.cross(u, w)  # Omega h, as w = Omega h x u with h perpendicular to u
+        pos = np.asarray(state0.r_km, float) + x[:, None] * u + d
+        vel = np.asarray(state0.v_km_s, float) + x[:, None] * w + np.cross(spin, d)
         return np.hstack([pos, vel])
+
+    def disturbance_km(self, u: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """The nodes' initial displacements from the steady line (km), the CoM kept.
+
+        With p_i = i l0 the node's place on the cut line and h = u x w / |u x w|:
+        d_i = A_z sin(pi p_i / L0) h + A_y sin(pi p_i / L0) (h x u) - A_x cos(pi p_i / L0) u,
+        less its mass-weighted mean (so the CoM is the start's).
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Unit rod direction (from m1 to m2).
+        w : numpy.ndarray
+            Its rate, Omega h x u (1/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            (N + 2, 3) displacements (zeros without a disturbance).
+        """
+        n = self.beads + 2
+        a_z, a_y, a_x = (1e-3 * a for a in self.disturbance_m)
+        if not (a_z or a_y or a_x):
+            return np.zeros((n, 3))
+        h = np.cross(u, w)
+        h = h / np.linalg.norm(h)
+        q = np.pi * np.arange(n) / (n - 1)  # pi p_i / L0
+        d = (
+            np.outer(a_z * np.sin(q), h)
+            + np.outer(a_y * np.sin(q), np.cross(h, u))
+            - np.outer(a_x * np.cos(q), u)
+        )
+        m = self.chain.mass_kg
+        return d - (m @ d) / m.sum()
 
     def integrator(self, state0: InitialState, nodes: np.ndarray | None = None):
         """A fresh compiled integrator at t = 0 on the steady line (or on ``nodes``).
@@ -328,6 +394,7 @@ class ElasticPropagator(FullPropagator):
             material=cab.material.name,
             diameter_mm=cab.diameter_mm,
             damping_ratio=self.damping_ratio,
+            disturbance_m=self.disturbance_m,
             dissipated_km2_s2=X[:, -1].copy() if self.structure.damped else None,
             slack_time_s=per_segment,
             slack_switches=int(stats.get("slack_switches", 0)),

@@ -399,8 +399,9 @@ def make_propagator(
         Averaged models: 1 = the paper's, 2 = the spin axis to second order (ignored by a
         model without averaging orders).
     **options
-        Model-specific options (``n_cable`` for the full model; ``beads``, ``damping_ratio``
-        for the elastic one, whose tether is a :class:`tetherdyn.tether.elastic.StretchedTether`;
+        Model-specific options (``n_cable`` for the full model; ``beads``, ``damping_ratio``,
+        ``disturbance_m`` for the elastic one, whose tether is a
+        :class:`tetherdyn.tether.elastic.StretchedTether`;
         ``method``, ``frozen_elements``, ``engine`` for the averaged ones; ``source``,
         ``e_max`` for the DE421 ones).
 

@@ -49,6 +49,7 @@ class LineSamples:
     rest_length_km : unstretched segment length l0.
     ea_n, damping_n_s : EA [N] and the Kelvin-Voigt coefficient eta [N s].
     cut_length_km, material, diameter_mm, damping_ratio : the line as given.
+    disturbance_m : the initial disturbance (out of plane, in plane, axial) (m).
     dissipated_km2_s2 : (N_t,) work dissipated by the damping per unit total mass, or None.
     slack_time_s : (N + 1,) time each segment spent slack (strain < 0).
     slack_switches : number of times a segment went slack.
@@ -64,6 +65,7 @@ class LineSamples:
     material: str
     diameter_mm: float
     damping_ratio: float = 0.0
+    disturbance_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     dissipated_km2_s2: np.ndarray | None = None
     slack_time_s: np.ndarray | None = None
     slack_switches: int = 0

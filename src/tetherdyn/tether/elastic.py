@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.validation import PHYSICAL_LIMITS, check_limit
 from .materials import Material
 from .properties import Tether
 
@@ -40,8 +41,9 @@ __all__ = [
     "segment_tension",
 ]
 
-#: most beads a line may have (state 6 (N + 2) in the full model; modes of 4 (N + 1) states)
-MAX_BEADS = 256
+#: most beads a line may have (state 6 (N + 2) in the full model; modes of 4 (N + 1) states;
+#: the row ``beads`` of tetherdyn.core.validation.PHYSICAL_LIMITS)
+MAX_BEADS = int(PHYSICAL_LIMITS["beads"].high)
 #: a given ``cable_mass_kg`` may differ from rho A L0 by at most this fraction
 CABLE_MASS_RTOL = 0.01
 
@@ -69,7 +71,9 @@ def check_beads(beads, where: str = "beads") -> int:
     if isinstance(beads, bool) or not isinstance(beads, (int, float)) or beads != int(beads):
         raise InputError(f"{where} must be a whole number, got {beads!r}")
     if not 1 <= beads <= MAX_BEADS:
-        raise InputError(f"{where} must lie in 1..{MAX_BEADS}, got {int(beads)}")
+        raise InputError(
+            f"{where} must lie in 1..{MAX_BEADS}, got {int(beads)}: {PHYSICAL_LIMITS['beads'].reason}"
+        )
     return int(beads)
 
 
@@ -82,7 +86,7 @@ class Cable:
     material : Material
         Its material.
     diameter_mm : float
-        Diameter d (mm), > 0.
+        Diameter d (mm), in the row ``diameter_mm`` of :data:`tetherdyn.core.validation.PHYSICAL_LIMITS`.
     """
 
     material: Material
@@ -90,12 +94,9 @@ class Cable:
 
     def __post_init__(self) -> None:
         d = self.diameter_mm
-        if (
-            isinstance(d, bool)
-            or not isinstance(d, (int, float))
-            or not (math.isfinite(d) and 0 < d <= 1000)
-        ):
-            raise InputError(f"tether diameter_mm must be a positive number (<= 1000), got {d!r}")
+        if isinstance(d, bool) or not isinstance(d, (int, float)):
+            raise InputError(f"tether diameter_mm must be a number, got {d!r}")
+        check_limit("diameter_mm", d, "tether diameter_mm")
 
     @property
     def area_m2(self) -> float:
@@ -564,13 +565,9 @@ class ElasticTether:
         InputError
             A negative or non-finite damping ratio.
         """
-        z = damping_ratio
-        if (
-            isinstance(z, bool)
-            or not isinstance(z, (int, float))
-            or not (math.isfinite(z) and 0 <= z <= 10)
-        ):
-            raise InputError(f"[tether] damping_ratio must lie in [0, 10], got {z!r}")
+        if isinstance(damping_ratio, bool):
+            raise InputError(f"[tether] damping_ratio must be a number, got {damping_ratio!r}")
+        z = check_limit("damping_ratio", damping_ratio, "[tether] damping_ratio")
         if z == 0:
             return 0.0
         w = self.beads(n_beads).highest_axial_mode_rad_s

@@ -169,7 +169,11 @@ def scenario_propagator(sc: Scenario):
                 f'[propagation] integrator = "{p.integrator}": the elastic model integrates '
                 'with heyoka\'s Taylor method only (integrator = "taylor" or "auto")'
             )
-        options = dict(beads=sc.tether.beads, damping_ratio=sc.tether.damping_ratio)
+        options = dict(
+            beads=sc.tether.beads,
+            damping_ratio=sc.tether.damping_ratio,
+            disturbance_m=sc.tether.disturbance_m,
+        )
     return make_propagator(
         model,
         sc.system,

@@ -44,6 +44,8 @@ Example::
     # model = "elastic"          #   models fly it stretched; "elastic": the bead model
     # beads = 8                  #   (docs/physics.md section 13)
     # damping_ratio = 0.0
+    # disturbance_axial_m = 0.0  # the elastic start off the steady line (m): also
+    #                            #   disturbance_out_of_plane_m, disturbance_in_plane_m
     [propagation]
     model = "full"             # "spin-averaged" | "orbit-averaged" | "perturber-averaged"
                                # | "orbit-averaged-de421" | "perturber-averaged-de421" (the
@@ -147,7 +149,11 @@ TETHER_MODELS = ("rigid", "elastic")
 #: the keys of the cable (the elastic line), written only when given
 _CABLE_KEYS = ("material", "young_modulus_gpa", "density_kg_m3", "diameter_mm")
 #: the keys of the elastic model (read by it alone), written when the line is given
-_ELASTIC_KEYS = ("beads", "damping_ratio")
+#: the initial disturbance of the line (m): out of the spin plane, in it, along the line
+_DISTURBANCE_KEYS = ("disturbance_out_of_plane_m", "disturbance_in_plane_m", "disturbance_axial_m")
+_ELASTIC_KEYS = ("beads", "damping_ratio", *_DISTURBANCE_KEYS)
+#: the line's keys held to the rows of the same name in tetherdyn.core.validation.PHYSICAL_LIMITS
+_LINE_LIMITS = ("young_modulus_gpa", "density_kg_m3", "diameter_mm", "damping_ratio")
 
 
 @dataclass(frozen=True)
@@ -158,7 +164,8 @@ class TetherSpec:
     line is elastic: ``length_km`` is its cut (unstretched) length, the cable mass is derived,
     and the rigid models fly the line stretched at the spin rate
     (:class:`tetherdyn.tether.elastic.StretchedTether`); ``model = "elastic"`` flies the bead
-    model with ``beads`` beads and ``damping_ratio`` (docs/physics.md section 13).
+    model with ``beads`` beads and ``damping_ratio``, from the steady line or, with the
+    ``disturbance_*_m`` keys, off it (docs/physics.md section 13).
     """
 
     length_km: float
@@ -176,6 +183,14 @@ class TetherSpec:
     model: str = "rigid"
     beads: int = 8
     damping_ratio: float = 0.0
+    disturbance_out_of_plane_m: float = 0.0
+    disturbance_in_plane_m: float = 0.0
+    disturbance_axial_m: float = 0.0
+
+    @property
+    def disturbance_m(self) -> tuple[float, float, float]:
+        """The initial disturbance (out of plane, in plane, axial) (m)."""
+        return tuple(getattr(self, k) for k in _DISTURBANCE_KEYS)  # type: ignore[return-value]
 
     @classmethod
     def of_tether(cls, tether: Tether, **angles) -> TetherSpec:
@@ -289,6 +304,12 @@ class TetherSpec:
         if self.diameter_mm is None:  # no line: the inextensible rod, as before
             for k in ("model", *_ELASTIC_KEYS):
                 del d[k]
+        else:
+            if self.cable_mass_kg == 0:  # not given: the line's mass is derived
+                del d["cable_mass_kg"]
+            for k in _DISTURBANCE_KEYS:  # the steady start unless a disturbance is asked for
+                if d[k] == 0:
+                    del d[k]
         return d
 
 
@@ -712,6 +733,7 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
 
 def _tether_spec(ts: dict) -> TetherSpec:
     """``[tether]``: numbers, the material's name, the model and the bead count, cross-checked."""
+    from ..core.validation import check_limit
     from ..tether.elastic import cable_from, check_beads
 
     kw: dict[str, Any] = {}
@@ -724,12 +746,22 @@ def _tether_spec(ts: dict) -> TetherSpec:
             kw[k] = check_beads(v, "[tether] beads")
         elif k.endswith("_deg"):
             kw[k] = _angle("tether", k, v)
+        elif k in _LINE_LIMITS:  # the line's numbers: the table of physical limits
+            kw[k] = check_limit(k, _num("tether", k, v), f"[tether] {k}")
         else:
             kw[k] = _num("tether", k, v)
     try:  # the one rule of what gives a line (tetherdyn.tether.elastic.cable_from)
-        cable = cable_from(*(kw.get(k) for k in _CABLE_KEYS)) is not None
+        line = cable_from(*(kw.get(k) for k in _CABLE_KEYS))
     except InputError as exc:
         raise InputError(f"[tether] {exc}") from None
+    cable = line is not None
+    if cable and kw.get("cable_mass_kg") == 0 and kw.get("length_km", 0) > 0:
+        # 0 is the default "not given" of TetherSpec; written, it contradicts the line
+        raise InputError(
+            f"[tether] cable_mass_kg = 0 kg disagrees with the {line.mass_kg(kw['length_km']):.4g}"
+            f" kg of {line.diameter_mm:g} mm of {line.material.name} over {kw['length_km']:g} km:"
+            " drop it (the line's mass is derived) or give that mass"
+        )
     if kw.get("model") == "elastic" and not cable:
         raise InputError(
             '[tether] model = "elastic" needs material (or young_modulus_gpa + '
