@@ -142,7 +142,8 @@ PHYSICAL_LIMITS: dict[str, Limit] = {
         1,
         256,
         "beads",
-        "the state grows as 6 (N + 2) and the cost per day as N^2 (256 beads: ~800 times 8)",
+        'one at least (none: model = "rigid"); the state grows as 6 (N + 2) and the cost per '
+        "day as N^2 (256 beads: ~800 times 8)",
     ),
 }
 
