@@ -4,13 +4,13 @@ Run:  python benchmarks/bench_cost_model.py [--quick]
 
 Each case is run once after a warm-up that compiles it (heyoka's disk cache then holds it);
 "measured" is the propagation's own wall time (``Trajectory.stats["wall_s"]``) for the full
-model, the whole ``run_scenario`` call (its start conversion included) for the averaged
-models, and the whole ``run_sweep`` for sweeps. The reference case (the Fig. 7 rod, 1 day) is
-(10 days) measured just before and just after every case: its measured / estimated ratio is this
-machine's speed under its current load ("factor"), and "ratio/ref" (estimate x factor /
-measured) divides it out (the model's constants are for the reference
-machine). The check: every ratio / ref within [0.5, 2]. Cold compile times are printed beside
-(measured once per structure with the disk cache off; ``--quick`` skips degrees 120 and 165).
+model and the elastic line, the whole ``run_scenario`` call (its start conversion included) for
+the averaged models, and the whole ``run_sweep`` for sweeps. The reference case (the Fig. 7 rod,
+10 days) is measured just before and just after every case: its measured / estimated ratio is
+this machine's speed under its current load ("factor"), and "ratio/ref" (estimate x factor /
+measured) divides it out (the model's constants are for the reference machine). The check:
+every ratio / ref within [0.5, 2]. Cold compile times are printed beside (measured once per
+structure with the disk cache off; ``--quick`` skips degrees 120 and 165).
 """
 
 from __future__ import annotations
@@ -65,6 +65,28 @@ model = "full"
 duration_days = {days}
 output_step_s = 600.0
 """
+ELASTIC = """
+[primary]
+preset = "moon"
+[perturber]
+preset = "earth"
+[orbit]
+a_km = 3476.0
+e = 0.1
+i_deg = 51.6
+argp_deg = 90.0
+[tether]
+length_km = 40.0
+spin_period_s = 600.0
+material = "dyneema-sk78"
+diameter_mm = 1.5
+model = "elastic"
+beads = {beads}
+[propagation]
+model = "full"
+duration_days = {days}
+output_step_s = 600.0
+"""
 
 
 def rod(days=1.0, spin=600.0, cable=0.0, model="full", rtol=1e-12, step=600.0) -> str:
@@ -81,7 +103,7 @@ def measure(text: str) -> tuple[float, float]:
     t0 = time.perf_counter()
     tr = run_scenario(sc)
     total = time.perf_counter() - t0
-    measured = tr.stats["wall_s"] if sc.propagation.model == "full" else total
+    measured = tr.stats["wall_s"] if sc.propagation.model == "full" else total  # elastic too
     return est.wall_s, measured
 
 
@@ -141,6 +163,8 @@ def main() -> int:
         ("rod, rtol 1e-9, 1 day", rod(rtol=1e-9), ()),
         ("rod, rtol 1e-14, 1 day", rod(rtol=1e-14), ()),
         ("massive cable (7 nodes), 1 day", rod(cable=100.0), ()),
+        ("elastic line, 8 beads, 0.2 day", ELASTIC.format(beads=8, days=0.2), ()),
+        ("elastic line, 32 beads, 0.02 day", ELASTIC.format(beads=32, days=0.02), ()),
         ("field degree 7, 1 day", FIELD.format(deg=7, days=1.0), ()),
         ("field degree 50, 0.2 day", FIELD.format(deg=50, days=0.2), ()),
     ]

@@ -175,3 +175,47 @@ def test_cli_flags_take_their_ranges_from_the_table():
     lim = PHYSICAL_LIMITS
     assert by["_deg"] == (lim["angle_deg"].low, lim["angle_deg"].high)
     assert by["_kg"][1] == lim["end_mass_kg"].high and by["_days"][1] == lim["duration_days"].high
+
+
+#: the elastic line's numbers (material, cable, damping): each was accepted or failed late
+#: (a 1e300 GPa line "stretched without bound", a 1e-300 mm cable "numerical failure
+#: (ZeroDivisionError)", exit 1)
+LINE = 'model = "elastic"\ndiameter_mm = 1.5\n'
+ELASTIC_NONSENSE = {
+    "young_modulus_gpa = 1e300": ("young_modulus_gpa = 1e300\ndensity_kg_m3 = 970.0\n", "young_modulus_gpa"),
+    "young_modulus_gpa = 1e-300": ("young_modulus_gpa = 1e-300\ndensity_kg_m3 = 970.0\n", "young_modulus_gpa"),
+    "density_kg_m3 = 1e300": ("young_modulus_gpa = 116.0\ndensity_kg_m3 = 1e300\n", "density_kg_m3"),
+    "density_kg_m3 = 1e-300": ("young_modulus_gpa = 116.0\ndensity_kg_m3 = 1e-300\n", "density_kg_m3"),
+    "diameter_mm = 1e-300": ('material = "dyneema-sk78"\n', "diameter_mm"),
+    "damping_ratio = 1e300": ('material = "dyneema-sk78"\ndamping_ratio = 1e300\n', "damping_ratio"),
+    "damping_ratio = -1": ('material = "dyneema-sk78"\ndamping_ratio = -1.0\n', "damping_ratio"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(ELASTIC_NONSENSE))
+def test_the_elastic_lines_numbers_against_the_table(tmp_path, capsys, case):
+    extra, row = ELASTIC_NONSENSE[case]
+    line = LINE.replace("1.5", "1e-300") if row == "diameter_mm" else LINE
+    text = BASE.replace("[tether]\n", "[tether]\n" + line + extra, 1)
+    lim = PHYSICAL_LIMITS[row]
+    err = _bad(tmp_path, capsys, text, f"[tether] {row} must lie in [{lim.low:g}, {lim.high:g}]")
+    assert lim.reason in err
+
+
+def test_the_materials_lie_inside_the_table():
+    """The named materials' data-sheet numbers are inside the rows a user's numbers must meet."""
+    from tetherdyn.tether.materials import MATERIALS
+
+    for m in MATERIALS.values():
+        for row in ("young_modulus_gpa", "density_kg_m3"):
+            lim = PHYSICAL_LIMITS[row]
+            assert lim.low <= getattr(m, row) <= lim.high, (m.name, row)
+
+
+def test_tether_modes_takes_the_table_too(capsys):
+    args = ["--length-km", "40", "--mass1-kg", "500", "--mass2-kg", "500"]
+    args += ["--spin-period-s", "600", "--density-kg-m3", "970", "--diameter-mm", "1.5"]
+    code, out, err = cli(capsys, "tether", "modes", *args, "--young-modulus-gpa", "1e300")
+    assert code == 2 and out == "", err
+    one_line_error(err)
+    assert "young_modulus_gpa must lie in [0.001, 1200] GPa" in err

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 
 
@@ -94,9 +95,16 @@ def run(args) -> int:
             log=lambda m: print(m, flush=True),
         )
     except KeyboardInterrupt:
+        parts = parts_dir_for(out)
+        try:
+            n_kept = sum(1 for f in os.listdir(parts) if f.endswith(".json"))
+        except OSError:
+            n_kept = 0
         print(
-            f"tetherdyn: sweep interrupted; finished points are kept in {parts_dir_for(out)} "
-            "(run the same command again to resume)",
+            f"tetherdyn: sweep interrupted; {n_kept} finished point(s) kept in {parts} "
+            "(run the same command again to resume)"
+            if n_kept
+            else "tetherdyn: sweep interrupted before any point finished (nothing to resume)",
             file=sys.stderr,
         )
         return 130

@@ -84,19 +84,18 @@ def modes_result(args) -> dict:
         message says by how much), or an orbit below the surface.
     """
     from ..environment.bodies import primary_preset
-    from ..tether.elastic import Cable, ElasticTether
-    from ..tether.materials import custom_material, material
+    from ..tether.elastic import ElasticTether, cable_from
     from ..tether.modes import bead_modes, continuum_modes, resonances
 
     if args.material is not None:
         if args.density_kg_m3 is not None:
             raise InputError("--density-kg-m3 goes with --young-modulus-gpa, not --material")
-        mat = material(args.material)
-    else:
-        if args.density_kg_m3 is None:
-            raise InputError("--young-modulus-gpa needs --density-kg-m3")
-        mat = custom_material(args.young_modulus_gpa, args.density_kg_m3)
-    for name in ("length_km", "mass1_kg", "mass2_kg", "diameter_mm"):
+    elif args.density_kg_m3 is None:
+        raise InputError("--young-modulus-gpa needs --density-kg-m3")
+    # the one rule of what gives a line, the table of physical limits with it
+    cable = cable_from(args.material, args.young_modulus_gpa, args.density_kg_m3, args.diameter_mm)
+    assert cable is not None  # --diameter-mm is required
+    for name in ("length_km", "mass1_kg", "mass2_kg"):
         if not getattr(args, name) > 0:
             raise InputError(
                 f"--{name.replace('_', '-')} must be positive, got {getattr(args, name):g}"
@@ -106,7 +105,7 @@ def modes_result(args) -> dict:
         args.mass1_kg,
         args.mass2_kg,
         2 * math.pi / args.spin_period_s,
-        Cable(mat, args.diameter_mm),
+        cable,
     )
     st = line.steady()  # refuses a strain past breaking, saying by how much
     if args.beads is not None:

@@ -71,7 +71,7 @@ class Limit:
     low, high : float
         The range (inclusive, in ``unit``).
     unit : str
-        Its unit, as the messages print it.
+        Its unit, as the messages print it ("" for a pure number).
     reason : str
         Why these bounds (printed with a refusal).
     """
@@ -110,6 +110,17 @@ PHYSICAL_LIMITS: dict[str, Limit] = {
         "s",
         "a tether faster than a turn a second has tips beyond 3 km/s for any length over 1 km, "
         "above the characteristic velocity of the strongest fibre",
+    ),
+    # an elastic line (tether.materials, tether.elastic): its material, cable and damping
+    "young_modulus_gpa": Limit(
+        1e-3, 1.2e3, "GPa", "from rubber (~1e-3 GPa) to carbon nanotubes and graphene (~1 TPa)"
+    ),
+    "density_kg_m3": Limit(
+        10.0, 2.3e4, "kg/m^3", "from polymer foams to osmium (22 590 kg/m^3), the densest element"
+    ),
+    "diameter_mm": Limit(1e-3, 1e3, "mm", "a micrometre fibre to a metre-thick cable"),
+    "damping_ratio": Limit(
+        0.0, 10.0, "", "none to ten times critical at the line's highest axial mode"
     ),
     "tip_speed_km_s": Limit(
         0.0,
@@ -186,7 +197,8 @@ def check_limit(kind: str, value, what: str) -> float:
         raise InputError(f"{what} must be a number, got {value!r}") from None
     if not (math.isfinite(v) and lim.low <= v <= lim.high):
         raise InputError(
-            f"{what} must lie in [{lim.low:g}, {lim.high:g}] {lim.unit}, got {value!r}: "
+            f"{what} must lie in [{lim.low:g}, {lim.high:g}]{' ' * bool(lim.unit)}{lim.unit}, "
+            f"got {value!r}: "
             f"{lim.reason}"
         )
     return v

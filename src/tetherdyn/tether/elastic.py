@@ -34,6 +34,7 @@ __all__ = [
     "BeadLine",
     "StretchedTether",
     "MAX_BEADS",
+    "check_damping_ratio",
     "CABLE_MASS_RTOL",
     "check_beads",
     "cable_from",
@@ -71,6 +72,33 @@ def check_beads(beads, where: str = "beads") -> int:
     if not 1 <= beads <= MAX_BEADS:
         raise InputError(f"{where} must lie in 1..{MAX_BEADS}, got {int(beads)}")
     return int(beads)
+
+
+def check_damping_ratio(damping_ratio, where: str = "[tether] damping_ratio") -> float:
+    """``damping_ratio`` as a float in its row of the table of physical limits.
+
+    Parameters
+    ----------
+    damping_ratio : float
+        zeta of the line's highest axial mode (-).
+    where : str
+        Name of the setting in the error message.
+
+    Returns
+    -------
+    float
+        ``float(damping_ratio)``.
+
+    Raises
+    ------
+    InputError
+        Not a number, or outside ``PHYSICAL_LIMITS["damping_ratio"]`` (0 to 10).
+    """
+    from ..core.validation import check_limit
+
+    if isinstance(damping_ratio, bool) or not isinstance(damping_ratio, (int, float)):
+        raise InputError(f"{where} must be a number, got {damping_ratio!r}")
+    return check_limit("damping_ratio", damping_ratio, where)
 
 
 @dataclass(frozen=True)
@@ -159,7 +187,8 @@ def cable_from(
     ------
     InputError
         A material and a modulus both, a modulus without a density (or the reverse), a
-        material without a diameter (or the reverse), an unknown material, bad numbers.
+        material without a diameter (or the reverse), an unknown material, numbers outside
+        their rows of ``tetherdyn.core.validation.PHYSICAL_LIMITS``.
     """
     from .materials import custom_material
     from .materials import material as named
@@ -177,6 +206,19 @@ def cable_from(
         )
     if diameter_mm is None:
         raise InputError("a material needs diameter_mm (the cable's diameter)")
+    from ..core.validation import check_limit
+
+    # what a user gives lies in the table of physical limits (the classes take any positive
+    # number: the tests' stiff and massless limits)
+    for key, v in (
+        ("young_modulus_gpa", young_modulus_gpa),
+        ("density_kg_m3", density_kg_m3),
+        ("diameter_mm", diameter_mm),
+    ):
+        if v is not None:
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise InputError(f"{key} must be a number, got {v!r}")
+            check_limit(key, v, key)
     mat = (
         named(material)
         if material is not None
@@ -564,13 +606,7 @@ class ElasticTether:
         InputError
             A negative or non-finite damping ratio.
         """
-        z = damping_ratio
-        if (
-            isinstance(z, bool)
-            or not isinstance(z, (int, float))
-            or not (math.isfinite(z) and 0 <= z <= 10)
-        ):
-            raise InputError(f"[tether] damping_ratio must lie in [0, 10], got {z!r}")
+        z = check_damping_ratio(damping_ratio)
         if z == 0:
             return 0.0
         w = self.beads(n_beads).highest_axial_mode_rad_s

@@ -712,7 +712,7 @@ def from_dict(d: dict, base_dir=None) -> Scenario:
 
 def _tether_spec(ts: dict) -> TetherSpec:
     """``[tether]``: numbers, the material's name, the model and the bead count, cross-checked."""
-    from ..tether.elastic import cable_from, check_beads
+    from ..tether.elastic import cable_from, check_beads, check_damping_ratio
 
     kw: dict[str, Any] = {}
     for k, v in ts.items():
@@ -722,6 +722,8 @@ def _tether_spec(ts: dict) -> TetherSpec:
             kw[k] = _str("tether", k, v, TETHER_MODELS)
         elif k == "beads":
             kw[k] = check_beads(v, "[tether] beads")
+        elif k == "damping_ratio":
+            kw[k] = check_damping_ratio(v, "[tether] damping_ratio")
         elif k.endswith("_deg"):
             kw[k] = _angle("tether", k, v)
         else:
