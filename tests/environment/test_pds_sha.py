@@ -206,8 +206,25 @@ def test_bad_truncations_and_files_are_one_line_errors(tmp_path, monkeypatch):
     with pytest.raises(InputError, match="empty"):
         sha_file_field(tmp_path / "empty_sha.tab", 4)
     monkeypatch.setattr(pds_sha, "MAX_FILE_BYTES", 1000)
-    with pytest.raises(InputError, match="MiB"):
+    with pytest.raises(InputError, match="larger than the 1000 bytes"):
         pds_sha.read_sha(p, 4)
+
+
+def test_a_field_file_is_a_regular_ascii_file(tmp_path):
+    """The one door of every input (no FIFO: it blocked; no device), ASCII with the offset."""
+    import os
+
+    p, _, _ = _grail_like(tmp_path / "ok_sha.tab", 6)
+    os.mkfifo(tmp_path / "fifo_sha.tab")
+    with pytest.raises(InputError, match="is a FIFO"):
+        sha_file_field(tmp_path / "fifo_sha.tab", 4)
+    with pytest.raises(InputError, match="is a character device"):
+        pds_sha.read_sha("/dev/zero", 4)
+    raw = p.read_bytes()
+    at = raw.index(b"\n") + 10  # in the first record
+    (tmp_path / "latin_sha.tab").write_bytes(raw[:at] + b"\xe9" + raw[at:])
+    with pytest.raises(InputError, match=rf"not ASCII text: byte 0xE9 at offset {at} \(line 2,"):
+        sha_file_field(tmp_path / "latin_sha.tab", 4)
 
 
 def test_the_cli_refuses_a_malformed_field_file_in_one_line(tmp_path):

@@ -11,7 +11,8 @@ then one record per (n, m), degree-major (n = 1.. or 2..N, m = 0..min(n, M)):
 
 with fully normalised (geodesy 4-pi) coefficients when the normalisation state is 1.
 
-The reader is strict and bounded: a regular file of at most :data:`MAX_FILE_BYTES`, a header of
+The reader is strict and bounded: a regular file of at most :data:`MAX_FILE_BYTES` (opened through
+:func:`tetherdyn.core.input_files.open_input_file`, the door of every input), ASCII text, a header of
 eight numbers with 0 <= M <= N and normalisation 1, records in order, finite, complete up to the
 degree asked for, and a last record (N, M) (a truncated file fails before any coefficient is
 used). Every failure is one :class:`tetherdyn.core.errors.InputError` line. Only the records up
@@ -92,26 +93,11 @@ def _open_checked(path, what: str):
         except OSError:
             fh.close()
             raise InputError(f"{what} is not a seekable file") from None
-    else:
-        p = os.fspath(path)
-        try:
-            st = os.stat(p)
-        except OSError as exc:
-            raise InputError(f"cannot read {what}: {exc.strerror}") from None
-        import stat as _stat
+    else:  # the one door of every input file: a regular file (no FIFO, no device), capped
+        from ..core.input_files import open_input_file
 
-        if not _stat.S_ISREG(st.st_mode):
-            raise InputError(f"{what} is not a regular file")
-        size = st.st_size
-        if size > MAX_FILE_BYTES:
-            raise InputError(
-                f"{what} is {size / 2**20:.0f} MiB: larger than the {MAX_FILE_BYTES // 2**20} MiB "
-                "a gravity table may have"
-            )
-        try:
-            fh = open(p, "rb")  # noqa: SIM115 - closed by the caller
-        except OSError as exc:
-            raise InputError(f"cannot read {what}: {exc.strerror}") from None
+        fh = open_input_file(path, what, MAX_FILE_BYTES)
+        size = os.fstat(fh.fileno()).st_size
     if size > MAX_FILE_BYTES:
         fh.close()
         raise InputError(f"{what} is larger than {MAX_FILE_BYTES // 2**20} MiB")
@@ -249,9 +235,18 @@ def read_sha(path, degree: int, order: int | None = None, what: str = "gravity t
         _check_last_record(fh, size, head, what)
         fh.seek(start)
         lines = []
+        offset, line_no = start, 1
         for raw in fh:
+            line_no += 1
             if len(raw) > _MAX_LINE:
                 raise InputError(f"{what}: a record is longer than {_MAX_LINE} bytes")
+            if not raw.isascii() or b"\0" in raw:  # a SHADR table is ASCII text
+                at = next(i for i, b in enumerate(raw) if b > 127 or b == 0)
+                raise InputError(
+                    f"{what} is not ASCII text: byte 0x{raw[at]:02X} at offset {offset + at} "
+                    f"(line {line_no}, column {at + 1})"
+                )
+            offset += len(raw)
             if not raw.strip():
                 continue
             try:
