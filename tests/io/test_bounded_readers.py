@@ -223,3 +223,51 @@ def test_dots_in_strings_and_values_are_not_names():
     dots = ".".join(["a"] * 100)
     d = parse_toml(f'x = "{dots}"\ny = """\n{dots}\n"""\n# {dots}\nz = [1.5, 2.5]\n')
     assert d["x"] == dots and d["z"] == [1.5, 2.5]
+
+
+AEM = """CCSDS_AEM_VERS = 1.0
+CREATION_DATE = 2030-01-01T00:00:00
+ORIGINATOR = TEST
+
+META_START
+OBJECT_NAME = T
+OBJECT_ID = T-1
+CENTER_NAME = MOON
+REF_FRAME_A = ICRF
+REF_FRAME_B = SC_BODY_1
+ATTITUDE_DIR = A2B
+TIME_SYSTEM = TDB
+START_TIME = 2030-01-01T00:00:00
+STOP_TIME = 2030-01-01T00:01:00
+ATTITUDE_TYPE = QUATERNION
+META_STOP
+
+DATA_START
+2030-01-01T00:00:00 0 0 0 1
+2030-01-01T00:01:00 0 0 0 1
+DATA_STOP
+"""
+
+
+@pytest.mark.parametrize(
+    "edit, words",
+    [
+        (("META_START\n", ""), "META_STOP out of place"),  # was IndexError (the fuzz suite)
+        (("META_STOP\n", ""), "DATA_START out of place"),
+        (("DATA_START\n", ""), "outside a metadata or data block"),
+        (("DATA_STOP\n", ""), "ends inside a block"),
+        (("2030-01-01T00:00:00 0 0 0 1\n2030-01-01T00:01:00 0 0 0 1\n", ""), "without data"),
+        (("ORIGINATOR = TEST\n", "ORIGINATOR\n"), "expected KEY = VALUE"),
+        (("ORIGINATOR = TEST\n", "ORIGINATOR = A\nORIGINATOR = B\n"), "given twice"),
+    ],
+)
+def test_an_aem_out_of_order_is_one_line(tmp_path, edit, words):
+    from tetherdyn.io.aem import read_aem
+
+    p = tmp_path / "x.aem"
+    p.write_text(AEM.replace(*edit, 1))
+    with pytest.raises(InputError, match=words):
+        read_aem(p)
+    p.write_text(AEM)
+    (seg,) = read_aem(p)
+    assert seg.quaternions.shape == (2, 4) and len(seg.epochs) == 2

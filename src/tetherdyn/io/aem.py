@@ -355,8 +355,9 @@ def read_aem(path) -> list[AemSegment]:
     Raises
     ------
     InputError
-        Unreadable file (not a regular file, over 100 MiB, not UTF-8), not an AEM, a keyword
-        given twice in a block, or data lines that are not an epoch and 4 KVN numbers.
+        Unreadable file (not a regular file, over 100 MiB, not UTF-8), not an AEM, blocks out of
+        order or unclosed, a keyword given twice in a block, or data lines that are not an
+        epoch and 4 KVN numbers.
     """
     from .ccsds_kvn import kvn_number, put_keyword, read_kvn_lines
 
@@ -364,24 +365,40 @@ def read_aem(path) -> list[AemSegment]:
     if not lines or not lines[0].startswith("CCSDS_AEM_VERS"):
         raise InputError(f"{path} is not an AEM: no CCSDS_AEM_VERS on the first line")
     segs: list[AemSegment] = []
+    header: dict[str, str] = {}
     mode, rows = "header", []
+    #: which block markers may follow which state (the AEM's block structure, CCSDS 504.0-B)
+    allowed = {
+        "META_START": ("header", "between"),
+        "META_STOP": ("meta",),
+        "DATA_START": ("after meta",),
+        "DATA_STOP": ("data",),
+    }
     for n, raw in enumerate(lines, 1):
         line = raw.strip()
         if not line or line.startswith("COMMENT"):
             continue
-        if line == "META_START":
-            segs.append(AemSegment({}))
-            mode = "meta"
-        elif line == "META_STOP":
-            mode = "between"
-        elif line == "DATA_START":
-            mode, rows = "data", []
-        elif line == "DATA_STOP":
-            segs[-1].quaternions = np.array(rows, dtype=float).reshape(-1, 4)
-            mode = "between"
-        elif mode == "meta":
-            key, _, val = line.partition("=")
-            put_keyword(segs[-1].metadata, key.strip(), val.strip(), f"AEM line {n}")
+        if line in allowed:
+            if mode not in allowed[line]:
+                raise InputError(f"AEM line {n}: {line} out of place (after the {mode} part)")
+            if line == "META_START":
+                segs.append(AemSegment({}))
+                mode = "meta"
+            elif line == "META_STOP":
+                mode = "after meta"
+            elif line == "DATA_START":
+                mode, rows = "data", []
+            else:
+                if not rows:
+                    raise InputError(f"AEM line {n}: a data block without data lines")
+                segs[-1].quaternions = np.array(rows, dtype=float).reshape(-1, 4)
+                mode = "between"
+        elif mode in ("header", "meta"):
+            key, eq, val = line.partition("=")
+            if not eq:
+                raise InputError(f"AEM line {n}: expected KEY = VALUE, got {line[:80]!r}")
+            block = header if mode == "header" else segs[-1].metadata
+            put_keyword(block, key.strip(), val.strip(), f"AEM line {n}")
         elif mode == "data":
             parts = line.split()
             if len(parts) != 5:
@@ -389,4 +406,8 @@ def read_aem(path) -> list[AemSegment]:
             parse_epoch(parts[0])
             segs[-1].epochs.append(parts[0])
             rows.append([kvn_number(x, f"AEM line {n}") for x in parts[1:]])
+        else:
+            raise InputError(f"AEM line {n}: {line[:80]!r} outside a metadata or data block")
+    if mode != "between":
+        raise InputError(f"AEM {path} ends inside a block (after its {mode} part)")
     return segs
