@@ -402,3 +402,27 @@ def test_a_part_keeps_a_termination_of_the_one_table(termination, kept):
         "result": {"termination": termination},
     }
     assert (_part_problem(rec, p, ["termination"]) is None) == kept
+
+
+def test_an_interrupted_sweep_says_what_it_kept(tmp_path, capsys, monkeypatch):
+    """The count of finished points kept, or that none had finished (it said they were kept)."""
+    from tetherdyn.cli import main
+    from tetherdyn.workflows import sweep
+
+    f = _write(tmp_path, SLOW)
+    out = tmp_path / "w.nc"
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep, "run_sweep", interrupted)
+    assert main(["sweep", str(f), "--out", str(out), "--no-progress"]) == 130
+    err = capsys.readouterr().err.splitlines()[0]
+    assert err == "tetherdyn: sweep interrupted before any point finished (nothing to resume)"
+    parts = Path(parts_dir_for(out))
+    parts.mkdir()
+    for k in range(2):
+        (parts / f"p{k}_x.json").write_text("{}")
+    assert main(["sweep", str(f), "--out", str(out), "--no-progress"]) == 130
+    err = capsys.readouterr().err
+    assert err.startswith("tetherdyn: sweep interrupted; 2 finished point(s) kept in "), err
