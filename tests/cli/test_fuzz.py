@@ -116,10 +116,11 @@ TOTALS = ("cases", "clean errors", "ok", "tracebacks", "hangs", "accepted nonsen
 
 
 def fuzz_totals(counts) -> dict[str, int]:
-    """The sum over the kinds of each of :data:`TOTALS` (and of any other count seen)."""
+    """The sum over the kinds of each of :data:`TOTALS` (and of any other count seen, but the
+    exit codes, which split the clean errors)."""
     total: collections.Counter = collections.Counter({k: 0 for k in TOTALS})
     for c in counts.values():
-        total.update(c)
+        total.update({k: v for k, v in c.items() if not k.startswith("exit ")})
     return dict(total)
 
 

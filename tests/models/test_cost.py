@@ -76,23 +76,47 @@ def test_step_estimate_within_a_factor_of_two_of_heyoka(case):
     assert 0.5 <= ratio <= 2.0, (case, est.steps, tr.stats["nsteps"])
 
 
+def _taylor(text: str) -> str:
+    return text.replace('model = "full"', 'model = "full"\nintegrator = "taylor"')
+
+
 @pytest.mark.slow
 def test_step_estimate_of_the_degree_50_field():
-    sc = scn.loads(FIELD.format(deg=50, days=0.2))
+    sc = scn.loads(_taylor(FIELD.format(deg=50, days=0.2)))
     est = scenario_cost(sc)
     tr = run_scenario(sc)
     assert 0.5 <= est.steps / tr.stats["nsteps"] <= 2.0, (est.steps, tr.stats["nsteps"])
 
 
+def test_dop853_evaluations_within_a_factor_of_two_of_scipys():
+    """The whole field from degree 10 runs DOP853 by default: its right-hand-side evaluations
+    (SciPy's count) against the estimate (the wall time it was 13-18 times below at degrees 120
+    and 165 while the estimate was the Taylor method's: benchmarks/bench_cost_model.py)."""
+    sc = scn.loads(FIELD.format(deg=10, days=0.2))
+    est = scenario_cost(sc)
+    assert est.details["integrator"] == "dop853" and "DOP853 evaluations" in est.note()
+    tr = run_scenario(sc)
+    assert tr.stats["integrator"] == "dop853"
+    ratio = est.details["evaluations"] / tr.stats["nfev"]
+    assert 0.5 <= ratio <= 2.0, (est.details["evaluations"], tr.stats["nfev"])
+
+
 def test_the_field_raises_steps_and_step_cost_with_its_degree():
-    costs = [scenario_cost(scn.loads(FIELD.format(deg=d, days=1.0))) for d in (7, 50, 120, 165)]
+    costs = [
+        scenario_cost(scn.loads(_taylor(FIELD.format(deg=d, days=1.0)))) for d in (7, 50, 120, 165)
+    ]
     assert [c.details["coefficients"] for c in costs] == [33, 1323, 7378, 13858]
     steps = [c.steps for c in costs]
     per = [c.seconds_per_step for c in costs]
     assert steps == sorted(steps) and per == sorted(per) and per[-1] / per[0] > 100
-    # 1000 days at degree 165: the issue's "about 74 hours" (0.05 days took 13.3 s of integration)
-    long = scenario_cost(scn.loads(FIELD.format(deg=165, days=1000.0)))
+    # 1000 days at degree 165 with the Taylor method: the issue's "about 74 hours" (0.05 days
+    # took 13.3 s of integration)
+    long = scenario_cost(scn.loads(_taylor(FIELD.format(deg=165, days=1000.0))))
     assert 37 * 3600 <= long.wall_s <= 148 * 3600
+    # the default there is DOP853: ~4 h (0.05 days measured 0.71 s on the reference machine)
+    auto = scenario_cost(scn.loads(FIELD.format(deg=165, days=1000.0)))
+    assert auto.details["integrator"] == "dop853"
+    assert 2 * 3600 <= auto.wall_s <= 8 * 3600 and auto.steps == long.steps
 
 
 def test_taylor_order_is_heyokas():

@@ -21,7 +21,9 @@ pass").
   degree 7, 50, 120, 165); each DE421 body and the Moon's orientation add a fixed part; compact
   mode (massive cables, the whole field) is 1.8 times slower; the Taylor order p (heyoka's
   ``ceil(-ln(rtol) / 2) + 1``, 15 at 1e-12) scales it as (p / 15)^2 while the step count barely
-  changes (2637, 2442, 2314 steps at rtol 1e-9, 1e-12, 1e-14).
+  changes (2637, 2442, 2314 steps at rtol 1e-9, 1e-12, 1e-14). On the DOP853 path (the whole
+  field from degree 10 by default) the same steps cost ~22 evaluations of the compiled
+  right-hand side each, an evaluation ``c0 + c1 N`` per node (linear in N: no Taylor jet).
 * **Averaged models**: seconds per simulated day and a fixed set-up (the osculating-to-mean
   start), by averaging order.
 * **Batches** (:func:`batch`): sweeps and Monte Carlo, ``items x per-item cost / workers`` plus
@@ -158,6 +160,12 @@ FULL_MODEL_TERMS: dict[str, float] = {
     "field_term_floor": 1e-3,  # n_eff: the highest degree with (R / r_p)^n above this
     "compile_per_coefficient_s": 1e-2,  # compiling the whole field, per coefficient pair
     "taylor_order_exponent": 2.0,  # per-step cost ~ (p / 15)^2
+    # the DOP853 path (integrator "dop853", "auto" for the whole field from degree 10): the
+    # compiled right-hand side evaluated 12 times a step; per Taylor step of the same run it
+    # takes ~22 evaluations (measured 30, 23, 19, 17 at degree 10, 50, 120, 165, 100 km orbit)
+    "dop853_evaluations_per_step": 22.0,
+    "dop853_eval_fixed_s": 1e-5,  # per node and evaluation (two DE421 bodies included) ...
+    "dop853_eval_per_coefficient_s": 1.9e-8,  # ... and per coefficient pair: linear in N
 }
 
 #: what one sweep point or Monte Carlo sample costs besides its run: validation and its part
@@ -209,7 +217,10 @@ class Cost:
             ``"... (~N unit of wall time)"``.
         """
         parts = [self.what]
-        if self.steps is not None and self.seconds_per_step is not None:
+        if self.details.get("evaluations"):  # the DOP853 path
+            n, t = self.details["evaluations"], self.details["seconds_per_evaluation"]
+            parts.append(f"needs ~{_figure(n)} DOP853 evaluations of ~{_figure(t)} s")
+        elif self.steps is not None and self.seconds_per_step is not None:
             parts.append(
                 f"needs ~{_figure(self.steps)} Taylor steps of ~{_figure(self.seconds_per_step)} s"
             )
@@ -334,8 +345,10 @@ def _full_model(
     rtol: float,
     n_nodes: int | None,
     fastest_period_s: float | None,
+    integrator: str = "taylor",
 ) -> tuple[float, float, float, dict[str, Any]]:
-    """(steps, seconds per step, compile s, details) of a full-model run."""
+    """(steps, seconds per step, compile s, details) of a full-model run (Taylor steps; on the
+    DOP853 path the seconds per Taylor step of its evaluations)."""
     T = FULL_MODEL_TERMS
     pr = system.primary
     nodes = mass_nodes(tether, pr.radius_km) if n_nodes is None else int(n_nodes)
@@ -368,6 +381,11 @@ def _full_model(
     if deg and getattr(pr, "orientation", "mean-equator") != "mean-equator":
         per_step += T["orientation_s"]
     per_step *= (taylor_order(rtol) / 15.0) ** T["taylor_order_exponent"]
+    evaluations = per_eval = None
+    if integrator == "dop853":  # the compiled right-hand side, evaluated by SciPy's DOP853
+        per_eval = nodes * (T["dop853_eval_fixed_s"] + T["dop853_eval_per_coefficient_s"] * n_coef)
+        evaluations = steps * T["dop853_evaluations_per_step"]
+        per_step = per_eval * T["dop853_evaluations_per_step"]
     compile_s = row.compile_s + T["compile_per_coefficient_s"] * n_coef
     details = {
         "nodes": nodes,
@@ -380,6 +398,9 @@ def _full_model(
         "shortest_period_s": min(periods),
         "spin_limited": tether is not None and min(periods) == periods[1],
         "averaged_ok": not deg and not _bodies(system),
+        "integrator": integrator,
+        "evaluations": evaluations,
+        "seconds_per_evaluation": per_eval,
     }
     return steps, per_step, compile_s, details
 
@@ -437,6 +458,7 @@ def estimate_run(
     averaging_order: int = 1,
     n_nodes: int | None = None,
     fastest_period_s: float | None = None,
+    integrator: str = "taylor",
 ) -> Cost:
     """The cost of one propagation (module docstring for the model).
 
@@ -464,6 +486,9 @@ def estimate_run(
     fastest_period_s : float or None
         A faster motion than spin and orbit the steps must follow (an elastic line's highest
         axial mode) (s).
+    integrator : str
+        Full model: ``"taylor"`` (heyoka) or ``"dop853"`` (the compiled right-hand side), as
+        resolved from ``"auto"`` by the propagator.
 
     Returns
     -------
@@ -483,7 +508,7 @@ def estimate_run(
                 rtol,
             )
         steps, per_step, comp, details = _full_model(
-            row, system, tether, a_km, e, duration_s, rtol, n_nodes, fastest_period_s
+            row, system, tether, a_km, e, duration_s, rtol, n_nodes, fastest_period_s, integrator
         )
         return Cost(
             what,

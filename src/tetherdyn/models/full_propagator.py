@@ -36,12 +36,32 @@ from .full_model import (
 from .terminations import termination_of
 from .trajectory import Trajectory
 
-__all__ = ["DOP853_FROM_DEGREE", "FullPropagator"]
+__all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "resolve_integrator"]
 
 #: ``integrator = "auto"`` takes DOP853 on the compiled right-hand side for the whole field from
 #: this degree on (below it heyoka's Taylor method is as fast or faster; measured in
 #: benchmarks/bench_real_field.py, docs/decisions.md "GRAIL's Moon and a fast real field")
 DOP853_FROM_DEGREE = 10
+
+
+def resolve_integrator(integrator: str, sh_degree: int) -> str:
+    """The integrator a full-model run takes: ``"auto"`` resolved by the field's degree.
+
+    Parameters
+    ----------
+    integrator : str
+        ``"auto"``, ``"taylor"`` or ``"dop853"``.
+    sh_degree : int
+        Degree of the whole field (0 without one).
+
+    Returns
+    -------
+    str
+        ``"taylor"`` or ``"dop853"``: DOP853 for ``"auto"`` from :data:`DOP853_FROM_DEGREE`.
+    """
+    if integrator == "auto":
+        return "dop853" if sh_degree >= DOP853_FROM_DEGREE else "taylor"
+    return integrator
 
 
 class FullPropagator:
@@ -101,9 +121,7 @@ class FullPropagator:
             system, tether, n_cable, kinematic=tether is not None and attitude == "held"
         )
         self.pars = parameter_values(self.structure, system, tether, n_cable)
-        if integrator == "auto":
-            integrator = "dop853" if self.structure.sh_degree >= DOP853_FROM_DEGREE else "taylor"
-        self.integrator_name = integrator
+        self.integrator_name = resolve_integrator(integrator, self.structure.sh_degree)
 
     def initial_vector(self, state0: InitialState) -> np.ndarray:
         """The state vector of ``state0`` (the prescribed rod written into the parameters).

@@ -200,6 +200,12 @@ def scenario_cost(sc: Scenario):
     p = sc.propagation
     model = model_of(sc)
     tether = sc.make_tether()
+    integrator = "taylor"
+    if model == "full":  # "auto" resolved as the propagator resolves it
+        from ..models.full_propagator import resolve_integrator
+
+        sh = getattr(sc.system.primary, "harmonics", None)
+        integrator = resolve_integrator(p.integrator, sh.degree if sh is not None else 0)
     n_nodes = fastest_s = None
     if model == "elastic" and tether is not None:  # the beads, and the step their modes set
         chain = tether.elastic.beads(sc.tether.beads)
@@ -216,6 +222,7 @@ def scenario_cost(sc: Scenario):
         averaging_order=p.averaging_order,
         n_nodes=n_nodes,
         fastest_period_s=fastest_s,
+        integrator=integrator,
     )
 
 
