@@ -89,6 +89,9 @@ output_step_s = 600.0
 """
 
 
+TAYLOR = '[propagation]\nintegrator = "taylor"\n'
+
+
 def rod(days=1.0, spin=600.0, cable=0.0, model="full", rtol=1e-12, step=600.0) -> str:
     return ROD.format(spin=spin, cable=cable, model=model, days=days, rtol=rtol, step=step)
 
@@ -155,6 +158,7 @@ def cold_compile_s(text: str) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="skip degrees 120 and 165")
+    ap.add_argument("--only", help="only the cases whose name holds this text (no cold compiles)")
     args = ap.parse_args()
     print(environment_line())
     cases: list[tuple[str, str | None, tuple]] = [
@@ -173,6 +177,10 @@ def main() -> int:
             ("field degree 120, 0.05 day", FIELD.format(deg=120, days=0.05), ()),
             ("field degree 165, 0.05 day", FIELD.format(deg=165, days=0.05), ()),
         ]
+    # the whole field runs DOP853 from degree 10 by default; the Taylor method on request
+    for deg, days in ((50, 0.2),) if args.quick else ((50, 0.2), (120, 0.05), (165, 0.05)):
+        text = FIELD.format(deg=deg, days=days).replace("[propagation]\n", TAYLOR)
+        cases.append((f"field degree {deg}, {days:g} day, Taylor", text, ()))
     for model in ("spin-averaged", "orbit-averaged", "perturber-averaged"):
         step = 3600.0 if model == "spin-averaged" else 86400.0
         cases.append((f"{model}, 365 days", rod(days=365.0, model=model, step=step), ()))
@@ -193,6 +201,8 @@ def main() -> int:
     rows = []
     ref_text = cases[0][1]
     for name, text, sw in cases[1:-1]:
+        if args.only and args.only not in name:
+            continue
         # the machine's speed beside each case: the reference just before and just after
         e0, m0 = measure(ref_text)
         est, meas = measure(text) if text is not None else sweep_case(*sw)
@@ -207,7 +217,7 @@ def main() -> int:
         bad += not 0.5 <= rr <= 2.0
         print(f"{name:<36} {est:11.3g} {meas:11.3g} {factor:7.2f} {rr:9.2f}")
     print()
-    for deg in (7, 50) if args.quick else (7, 50, 120, 165):
+    for deg in () if args.only else (7, 50) if args.quick else (7, 50, 120, 165):
         text = FIELD.format(deg=deg, days=1.0)
         est = scenario_cost(scn.loads(text)).compile_s
         print(

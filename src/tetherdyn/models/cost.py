@@ -530,6 +530,8 @@ def _cheaper_full(row: ModelCost, details: dict[str, Any]) -> tuple[str, ...]:
     if deg > 20:
         low = max(10, deg // 3)
         out.insert(0, f"a lower [primary] degree (e.g. {low})")
+    if deg >= 10 and details["integrator"] == "taylor" and row is MODEL_COSTS["full"]:
+        out.append('integrator = "dop853" (or "auto")')
     if details["spin_limited"]:
         out.append("a slower spin")
     if details["nodes"] > 2:
