@@ -65,31 +65,19 @@ model = "full"
 duration_days = {days}
 output_step_s = 600.0
 """
-ELASTIC = """
-[primary]
-preset = "moon"
-[perturber]
-preset = "earth"
-[orbit]
-a_km = 3476.0
-e = 0.1
-i_deg = 51.6
-argp_deg = 90.0
-[tether]
-length_km = 40.0
-spin_period_s = 600.0
-material = "dyneema-sk78"
-diameter_mm = 1.5
-model = "elastic"
-beads = {beads}
-[propagation]
-model = "full"
-duration_days = {days}
-output_step_s = 600.0
-"""
 
 
 TAYLOR = '[propagation]\nintegrator = "taylor"\n'
+
+
+#: the nominal line (docs/physics.md section 13) flown with the bead model
+ELASTIC = (
+    ROD.replace(
+        "cable_mass_kg = {cable}", 'material = "dyneema-sk78"\ndiameter_mm = 1.5\nmodel = "elastic"'
+    )
+    .replace("[propagation]", '[propagation]\nattitude = "free"')
+    .format(spin=600.0, model="full", days="{days}", rtol=1e-12, step=600.0)
+)
 
 
 def rod(days=1.0, spin=600.0, cable=0.0, model="full", rtol=1e-12, step=600.0) -> str:
@@ -167,10 +155,14 @@ def main() -> int:
         ("rod, rtol 1e-9, 1 day", rod(rtol=1e-9), ()),
         ("rod, rtol 1e-14, 1 day", rod(rtol=1e-14), ()),
         ("massive cable (7 nodes), 1 day", rod(cable=100.0), ()),
-        ("elastic line, 8 beads, 0.2 day", ELASTIC.format(beads=8, days=0.2), ()),
-        ("elastic line, 32 beads, 0.02 day", ELASTIC.format(beads=32, days=0.02), ()),
         ("field degree 7, 1 day", FIELD.format(deg=7, days=1.0), ()),
         ("field degree 50, 0.2 day", FIELD.format(deg=50, days=0.2), ()),
+        ("elastic line, 8 beads, 1 day", ELASTIC.replace("{days}", "1.0"), ()),
+        (
+            "elastic line, 32 beads, 0.02 day",
+            ELASTIC.replace("{days}", "0.02").replace('"elastic"', '"elastic"\nbeads = 32'),
+            (),
+        ),
     ]
     if not args.quick:
         cases += [

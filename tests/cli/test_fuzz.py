@@ -22,6 +22,7 @@ import collections
 import contextlib
 import io
 import json
+import math
 import os
 import signal
 import sys
@@ -186,6 +187,9 @@ KEYS = [(s, k) for s, d in BASE.items() for k in d] + [
     ("tether", "damping_ratio"),
     ("tether", "young_modulus_gpa"),
     ("tether", "density_kg_m3"),
+    ("tether", "disturbance_out_of_plane_m"),
+    ("tether", "disturbance_in_plane_m"),
+    ("tether", "disturbance_axial_m"),
     ("primary", "field_file"),
     ("primary", "field"),
     ("primary", "degree"),
@@ -267,10 +271,11 @@ LIMIT_OF = {
     ("primary", "radius_km"): "radius_km",
     ("propagation", "duration_days"): "duration_days",
     ("propagation", "output_step_s"): "output_step_s",
+    ("tether", "diameter_mm"): "diameter_mm",
     ("tether", "young_modulus_gpa"): "young_modulus_gpa",
     ("tether", "density_kg_m3"): "density_kg_m3",
-    ("tether", "diameter_mm"): "diameter_mm",
     ("tether", "damping_ratio"): "damping_ratio",
+    ("tether", "beads"): "beads",
 }
 
 
@@ -704,15 +709,21 @@ def test_fuzz_part_files(small_sweep, content, real_key):
 
 # ----------------------------------------------------------------------------- known nonsense
 
-#: what an elastic line needs beside the key a row breaks
-LINE = {"model": "elastic", "material": "dyneema-sk78", "diameter_mm": 1.5}
-CUSTOM_LINE = {"model": "elastic", "young_modulus_gpa": 116.0, "density_kg_m3": 975.0}
-CUSTOM_LINE = {**CUSTOM_LINE, "diameter_mm": 1.5}
+#: the elastic line a row on one of its keys is set on (1.5 mm of Dyneema SK78 cut to BASE's
+#: 10 km: 17.23 kg; the bead model);
+#: a row on the modulus or the density gives them in place of the material
+LINE = {"material": "dyneema-sk78", "diameter_mm": 1.5, "model": "elastic", "beads": 2}
+LINE_KEYS = {"material", "diameter_mm", "model", "beads", "damping_ratio", "cable_mass_kg"} | {
+    f"disturbance_{k}_m" for k in ("out_of_plane", "in_plane", "axial")
+}
+CUSTOM_LINE_KEYS = {"young_modulus_gpa", "density_kg_m3"}
+
 #: a degree-4 table of the GRAIL format (written by the test from GRGM1200A's first records)
 FIELD_FILE = {"field_file": "f_sha.tab", "degree": 4}
 
-#: (what, section, key, value[, keys of that section set first]): each must be refused, exit 2,
-#: one line. One row per nonsense; a new surface adds its rows (Monte Carlo dispersions next).
+#: (what, section, key, value[, keys of that section set first, in place of LINE]): each must be
+#: refused, exit 2, one line. One row per nonsense; a new surface adds its rows (Monte Carlo
+#: dispersions next).
 NONSENSE = [
     ("end mass 1e300 kg", "tether", "mass1_kg", 1e300),
     ("end mass 9.2e18 kg", "tether", "mass2_kg", 9.2e18),
@@ -729,22 +740,36 @@ NONSENSE = [
     ("a = 1e20 km", "orbit", "a_km", 1e20),
     ("epoch with an unknown scale", "perturber", "epoch", "2030-01-01T00:00:00 UT1"),
     ("epoch not a date", "perturber", "epoch", "2030-13-45T00:00:00Z"),
-    ("a 1e-300 mm cable", "tether", "diameter_mm", 1e-300, LINE),
-    ("a 1e6 mm cable", "tether", "diameter_mm", 1e6, LINE),
-    ("E = 1e300 GPa", "tether", "young_modulus_gpa", 1e300, CUSTOM_LINE),
-    ("E = 1e-300 GPa", "tether", "young_modulus_gpa", 1e-300, CUSTOM_LINE),
-    ("rho = 1e300 kg/m^3", "tether", "density_kg_m3", 1e300, CUSTOM_LINE),
-    ("rho = 1e-300 kg/m^3", "tether", "density_kg_m3", 1e-300, CUSTOM_LINE),
+    # the elastic line (docs/physics.md section 13), set on LINE
+    ("negative diameter", "tether", "diameter_mm", -1.5),
+    ("zero diameter", "tether", "diameter_mm", 0.0),
+    ("diameter 1e-300 mm", "tether", "diameter_mm", 1e-300),
+    ("diameter 1e300 mm", "tether", "diameter_mm", 1e300),
+    ("strain past breaking (0.2 mm at 600 s)", "tether", "diameter_mm", 0.2),
+    ("zero beads", "tether", "beads", 0),
+    ("a million beads", "tether", "beads", 10**6),
+    ("2.5 beads", "tether", "beads", 2.5),
+    ("beads = true", "tether", "beads", True),
+    ("negative damping ratio", "tether", "damping_ratio", -0.1),
+    ("damping ratio 1e300", "tether", "damping_ratio", 1e300),
+    ("an unknown material", "tether", "material", "unobtainium"),
+    ("an unknown tether model", "tether", "model", "flexible"),
+    ("cable mass 2 % off the line's 17.23 kg", "tether", "cable_mass_kg", 17.6),
+    ("cable mass 0 beside a line of 17.23 kg", "tether", "cable_mass_kg", 0.0),
+    ("negative modulus", "tether", "young_modulus_gpa", -120.0),
+    ("modulus 1e-300 GPa", "tether", "young_modulus_gpa", 1e-300),
+    ("modulus 1e300 GPa", "tether", "young_modulus_gpa", 1e300),
+    ("zero density", "tether", "density_kg_m3", 0.0),
+    ("density 1e-300 kg/m^3", "tether", "density_kg_m3", 1e-300),
+    ("density 1e300 kg/m^3", "tether", "density_kg_m3", 1e300),
+    ("axial disturbance 1e300 m", "tether", "disturbance_axial_m", 1e300),
+    ("lateral disturbance past a tenth of the line", "tether", "disturbance_in_plane_m", 1001.0),
+    ("out-of-plane disturbance -inf", "tether", "disturbance_out_of_plane_m", -math.inf),
     ("a material and a modulus", "tether", "young_modulus_gpa", 116.0, LINE),
-    ("an unknown material", "tether", "material", "unobtainium", LINE),
-    ("1e9 beads", "tether", "beads", 1e9, LINE),
-    ("0 beads", "tether", "beads", 0, LINE),
-    ("2.5 beads", "tether", "beads", 2.5, LINE),
-    ("damping ratio 1e300", "tether", "damping_ratio", 1e300, LINE),
-    ("damping ratio -1", "tether", "damping_ratio", -1.0, LINE),
     ("beads without a line", "tether", "beads", 8, {}),
     ("an elastic model without a line", "tether", "model", "elastic", {}),
     ("an elastic line averaged", "propagation", "model", "orbit-averaged", {}),
+    # GRAIL-format field files (docs/physics.md section 12)
     ("a field file of degree 4 read to 5", "primary", "degree", 5, FIELD_FILE),
     ("a field file's order above its degree", "primary", "order", 5, FIELD_FILE),
     ("a field file and a named field", "primary", "field", "lp165p", FIELD_FILE),
@@ -790,10 +815,18 @@ def test_fuzz_known_nonsense_is_refused(row):
     if key == "epoch":
         d["perturber"] = {"preset": "earth", "ephemeris": "de421"}
     if what == "an elastic line averaged":
+        d["tether"].pop("cable_mass_kg")
         d["tether"].update(LINE)
-    d[sec].update(*first)
-    if d["tether"].get("model") == "elastic":
-        del d["tether"]["cable_mass_kg"]  # the line's own (a given one must agree with rho A L)
+    elif first:  # the row's own keys
+        if sec == "tether":
+            d["tether"].pop("cable_mass_kg")
+        d[sec].update(*first)
+    elif sec == "tether" and key in LINE_KEYS | CUSTOM_LINE_KEYS:
+        d["tether"].pop("cable_mass_kg")
+        d["tether"].update(LINE)
+        if key in CUSTOM_LINE_KEYS:
+            del d["tether"]["material"]
+            d["tether"].update(young_modulus_gpa=120.0, density_kg_m3=975.0)
     d[sec][key] = value
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)

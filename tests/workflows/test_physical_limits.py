@@ -218,4 +218,5 @@ def test_tether_modes_takes_the_table_too(capsys):
     code, out, err = cli(capsys, "tether", "modes", *args, "--young-modulus-gpa", "1e300")
     assert code == 2 and out == "", err
     one_line_error(err)
-    assert "young_modulus_gpa must lie in [0.001, 1200] GPa" in err
+    lim = PHYSICAL_LIMITS["young_modulus_gpa"]
+    assert f"young_modulus_gpa must lie in [{lim.low:g}, {lim.high:g}] GPa" in err  # not "slack"

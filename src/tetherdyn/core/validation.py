@@ -71,7 +71,7 @@ class Limit:
     low, high : float
         The range (inclusive, in ``unit``).
     unit : str
-        Its unit, as the messages print it ("" for a pure number).
+        Its unit, as the messages print it.
     reason : str
         Why these bounds (printed with a refusal).
     """
@@ -111,17 +111,6 @@ PHYSICAL_LIMITS: dict[str, Limit] = {
         "a tether faster than a turn a second has tips beyond 3 km/s for any length over 1 km, "
         "above the characteristic velocity of the strongest fibre",
     ),
-    # an elastic line (tether.materials, tether.elastic): its material, cable and damping
-    "young_modulus_gpa": Limit(
-        1e-3, 1.2e3, "GPa", "from rubber (~1e-3 GPa) to carbon nanotubes and graphene (~1 TPa)"
-    ),
-    "density_kg_m3": Limit(
-        10.0, 2.3e4, "kg/m^3", "from polymer foams to osmium (22 590 kg/m^3), the densest element"
-    ),
-    "diameter_mm": Limit(1e-3, 1e3, "mm", "a micrometre fibre to a metre-thick cable"),
-    "damping_ratio": Limit(
-        0.0, 10.0, "", "none to ten times critical at the line's highest axial mode"
-    ),
     "tip_speed_km_s": Limit(
         0.0,
         8.0,
@@ -129,6 +118,32 @@ PHYSICAL_LIMITS: dict[str, Limit] = {
         "three times the characteristic velocity sqrt(2 sigma / rho) = 2.7 km/s of Zylon, the "
         "strongest fibre in use: a tapered tether that fast weighs ~4e4 times its end mass "
         "(Moravec 1977)",
+    ),
+    # the elastic line (docs/physics.md section 13; tetherdyn.tether.materials for real fibres)
+    "diameter_mm": Limit(
+        1e-3, 1e3, "mm", "a micrometre (a tenth of one fibre) to a metre (a hawser)"
+    ),
+    "young_modulus_gpa": Limit(
+        1e-3,
+        1e5,
+        "GPa",
+        "softer than rubber (~0.01 GPa) to 100 times graphene (1 TPa), room for the stiff limit",
+    ),
+    "density_kg_m3": Limit(
+        1.0, 1e5, "kg/m^3", "an aerogel (~1 kg/m^3) to four times osmium (22 590 kg/m^3)"
+    ),
+    "damping_ratio": Limit(
+        0.0,
+        10.0,
+        "-",
+        "of the line's highest axial mode: 1 is critical, beyond 10 the segments are dashpots",
+    ),
+    "beads": Limit(
+        1,
+        256,
+        "beads",
+        'one at least (none: model = "rigid"); the state grows as 6 (N + 2) and the cost per '
+        "day as N^2 (256 beads: ~800 times 8)",
     ),
 }
 
@@ -197,8 +212,7 @@ def check_limit(kind: str, value, what: str) -> float:
         raise InputError(f"{what} must be a number, got {value!r}") from None
     if not (math.isfinite(v) and lim.low <= v <= lim.high):
         raise InputError(
-            f"{what} must lie in [{lim.low:g}, {lim.high:g}]{' ' * bool(lim.unit)}{lim.unit}, "
-            f"got {value!r}: "
+            f"{what} must lie in [{lim.low:g}, {lim.high:g}] {lim.unit}, got {value!r}: "
             f"{lim.reason}"
         )
     return v

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.validation import PHYSICAL_LIMITS, check_limit
 from .materials import Material
 from .properties import Tether
 
@@ -34,15 +35,15 @@ __all__ = [
     "BeadLine",
     "StretchedTether",
     "MAX_BEADS",
-    "check_damping_ratio",
     "CABLE_MASS_RTOL",
     "check_beads",
     "cable_from",
     "segment_tension",
 ]
 
-#: most beads a line may have (state 6 (N + 2) in the full model; modes of 4 (N + 1) states)
-MAX_BEADS = 256
+#: most beads a line may have (state 6 (N + 2) in the full model; modes of 4 (N + 1) states;
+#: the row ``beads`` of tetherdyn.core.validation.PHYSICAL_LIMITS)
+MAX_BEADS = int(PHYSICAL_LIMITS["beads"].high)
 #: a given ``cable_mass_kg`` may differ from rho A L0 by at most this fraction
 CABLE_MASS_RTOL = 0.01
 
@@ -70,35 +71,10 @@ def check_beads(beads, where: str = "beads") -> int:
     if isinstance(beads, bool) or not isinstance(beads, (int, float)) or beads != int(beads):
         raise InputError(f"{where} must be a whole number, got {beads!r}")
     if not 1 <= beads <= MAX_BEADS:
-        raise InputError(f"{where} must lie in 1..{MAX_BEADS}, got {int(beads)}")
+        raise InputError(
+            f"{where} must lie in 1..{MAX_BEADS}, got {int(beads)}: {PHYSICAL_LIMITS['beads'].reason}"
+        )
     return int(beads)
-
-
-def check_damping_ratio(damping_ratio, where: str = "[tether] damping_ratio") -> float:
-    """``damping_ratio`` as a float in its row of the table of physical limits.
-
-    Parameters
-    ----------
-    damping_ratio : float
-        zeta of the line's highest axial mode (-).
-    where : str
-        Name of the setting in the error message.
-
-    Returns
-    -------
-    float
-        ``float(damping_ratio)``.
-
-    Raises
-    ------
-    InputError
-        Not a number, or outside ``PHYSICAL_LIMITS["damping_ratio"]`` (0 to 10).
-    """
-    from ..core.validation import check_limit
-
-    if isinstance(damping_ratio, bool) or not isinstance(damping_ratio, (int, float)):
-        raise InputError(f"{where} must be a number, got {damping_ratio!r}")
-    return check_limit("damping_ratio", damping_ratio, where)
 
 
 @dataclass(frozen=True)
@@ -110,7 +86,7 @@ class Cable:
     material : Material
         Its material.
     diameter_mm : float
-        Diameter d (mm), > 0.
+        Diameter d (mm), in the row ``diameter_mm`` of :data:`tetherdyn.core.validation.PHYSICAL_LIMITS`.
     """
 
     material: Material
@@ -118,12 +94,9 @@ class Cable:
 
     def __post_init__(self) -> None:
         d = self.diameter_mm
-        if (
-            isinstance(d, bool)
-            or not isinstance(d, (int, float))
-            or not (math.isfinite(d) and 0 < d <= 1000)
-        ):
-            raise InputError(f"tether diameter_mm must be a positive number (<= 1000), got {d!r}")
+        if isinstance(d, bool) or not isinstance(d, (int, float)):
+            raise InputError(f"tether diameter_mm must be a number, got {d!r}")
+        check_limit("diameter_mm", d, "tether diameter_mm")
 
     @property
     def area_m2(self) -> float:
@@ -188,7 +161,7 @@ def cable_from(
     InputError
         A material and a modulus both, a modulus without a density (or the reverse), a
         material without a diameter (or the reverse), an unknown material, numbers outside
-        their rows of ``tetherdyn.core.validation.PHYSICAL_LIMITS``.
+        their rows of :data:`tetherdyn.core.validation.PHYSICAL_LIMITS`.
     """
     from .materials import custom_material
     from .materials import material as named
@@ -206,17 +179,9 @@ def cable_from(
         )
     if diameter_mm is None:
         raise InputError("a material needs diameter_mm (the cable's diameter)")
-    from ..core.validation import check_limit
-
-    # what a user gives lies in the table of physical limits (the classes take any positive
-    # number: the tests' stiff and massless limits)
-    for key, v in (
-        ("young_modulus_gpa", young_modulus_gpa),
-        ("density_kg_m3", density_kg_m3),
-        ("diameter_mm", diameter_mm),
-    ):
-        if v is not None:
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
+    for key, v in (("young_modulus_gpa", young_modulus_gpa), ("density_kg_m3", density_kg_m3)):
+        if v is not None:  # a user's numbers (the classes take the tests' limits too)
+            if isinstance(v, bool):
                 raise InputError(f"{key} must be a number, got {v!r}")
             check_limit(key, v, key)
     mat = (
@@ -606,7 +571,9 @@ class ElasticTether:
         InputError
             A negative or non-finite damping ratio.
         """
-        z = check_damping_ratio(damping_ratio)
+        if isinstance(damping_ratio, bool):
+            raise InputError(f"[tether] damping_ratio must be a number, got {damping_ratio!r}")
+        z = check_limit("damping_ratio", damping_ratio, "[tether] damping_ratio")
         if z == 0:
             return 0.0
         w = self.beads(n_beads).highest_axial_mode_rad_s
