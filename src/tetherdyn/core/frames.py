@@ -21,6 +21,7 @@ __all__ = [
     "mean_equator_to_icrf",
     "export_rotation",
     "native_frame_name",
+    "rtn_basis",
     "to_integration_frame",
 ]
 
@@ -204,3 +205,49 @@ def to_integration_frame(body: str, ref_frame: str, r_km, v_km_s) -> tuple[np.nd
         f"frame {ref_frame!r} is not supported for {body}: give ICRF (centred on the body) "
         f"or {native_frame_name(body)}"
     )
+
+
+def rtn_basis(r_km, v_km_s) -> np.ndarray:
+    """The local radial, transverse (along-track), normal axes of a state, as matrix columns.
+
+    R = r / |r|, N = r x v / |r x v|, T = N x R: the axes of the CCSDS ``RTN`` (``RSW``) local
+    orbital frame at the instant, taken as inertial (a vector's components are projected; no
+    omega x r term, Orekit's ``LOFType.QSW_INERTIAL``).
+
+    Parameters
+    ----------
+    r_km : numpy.ndarray
+        Position (km), shape (3,) or (N, 3).
+    v_km_s : numpy.ndarray
+        Velocity (km/s), same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        C with columns R, T, N, shape (3, 3) or (N, 3, 3): ``C @ x_rtn`` is the inertial vector
+        of RTN components ``x_rtn``, ``C.T @ x`` the RTN components of an inertial ``x``.
+
+    Raises
+    ------
+    InputError
+        A state with r parallel to v (no orbital plane).
+
+    References
+    ----------
+    Vallado, Fundamentals of Astrodynamics and Applications (4th ed., 2013), sec. 3.3 (the RSW
+    frame); CCSDS 502.0-B-3, Annex A (local orbital frames of the OPM covariance).
+    """
+    r, v = np.asarray(r_km, dtype=float), np.asarray(v_km_s, dtype=float)
+    h = np.cross(r, v)
+    hn = np.linalg.norm(h, axis=-1, keepdims=True)
+    if np.any(
+        hn
+        <= 1e-14
+        * np.linalg.norm(r, axis=-1, keepdims=True)
+        * np.linalg.norm(v, axis=-1, keepdims=True)
+    ):
+        raise InputError("the RTN frame needs a position and a velocity that are not parallel")
+    R = r / np.linalg.norm(r, axis=-1, keepdims=True)
+    N = h / hn
+    T = np.cross(N, R)
+    return np.stack([R, T, N], axis=-1)

@@ -39,6 +39,7 @@ __all__ = [
     "ParameterLayout",
     "build_equations",
     "parameter_values",
+    "compact_mode",
     "compiled_integrator",
 ]
 
@@ -645,7 +646,25 @@ def compiled_integrator(st: ModelStructure, tol: float):
     Biscani and Izzo 2021, MNRAS 504, 2614-2628 (heyoka's Taylor method); docs/decisions.md
     (compact mode).
     """
-    # compact mode compiles ~30x faster for many nodes and runs ~1.5x slower (measured,
-    # docs/decisions.md): used for massive cables and high degrees only
-    compact = st.n_nodes > 2 or st.n_zonal > 12 or st.sh_degree > 0  # whole field: always compact
-    return copy.deepcopy(_template(st, float(tol), compact))
+    return copy.deepcopy(_template(st, float(tol), compact_mode(st)))
+
+
+def compact_mode(st: ModelStructure) -> bool:
+    """Whether the structure is compiled in heyoka's compact mode.
+
+    Parameters
+    ----------
+    st : ModelStructure
+        The structure.
+
+    Returns
+    -------
+    bool
+        True for massive cables (more than two mass nodes), more than 12 zonal terms and the
+        whole field.
+
+    References
+    ----------
+    docs/decisions.md (compact mode: ~30x faster to compile for many nodes, ~1.5x slower to run).
+    """
+    return st.n_nodes > 2 or st.n_zonal > 12 or st.sh_degree > 0

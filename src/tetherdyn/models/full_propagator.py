@@ -109,18 +109,44 @@ class FullPropagator:
             A tether propagation without the rod state.
         """
         ta = compiled_integrator(self.structure, self.rtol)
+        x0, pars = self.start_vector(state0)
+        ta.state[:] = x0
+        ta.pars[:] = pars[: len(ta.pars)]
+        ta.time = 0.0
+        return ta
+
+    def start_vector(self, state0: InitialState) -> tuple[np.ndarray, np.ndarray]:
+        """The integrator's initial vector and parameter vector for a run from ``state0``.
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating initial state (with u, w for a tether).
+
+        Returns
+        -------
+        x0 : numpy.ndarray
+            r (km), v (km/s) and, with a free rod, u and w (1/s).
+        pars : numpy.ndarray
+            The runtime parameters (:func:`tetherdyn.models.full_model.parameter_values`), with
+            the held attitude's plane and rate for ``attitude = "held"`` (a new array: the
+            propagator keeps no per-run state).
+
+        Raises
+        ------
+        InputError
+            A tether propagation without the rod state.
+        """
         x0 = [*state0.r_km, *state0.v_km_s]
+        pars = np.array(self.pars, dtype=float)
         if self.tether is not None:
             if state0.u is None:
                 raise InputError("a tether propagation needs the rod state (u, w)")
             if self.structure.kinematic:
-                kinematic_parameters(self.structure, self.pars, state0.u, state0.w)
+                kinematic_parameters(self.structure, pars, state0.u, state0.w)
             else:
                 x0 += [*state0.u, *state0.w]
-        ta.state[:] = x0
-        ta.pars[:] = self.pars[: len(ta.pars)]
-        ta.time = 0.0
-        return ta
+        return np.asarray(x0, dtype=float), pars
 
     def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
         """Integrate from t = 0 and sample on ``t_grid``.
@@ -151,6 +177,7 @@ class FullPropagator:
         """
         t_grid = check_grid(t_grid)
         ta = self.integrator(state0)
+        pars = np.array(ta.pars)
         self._check_initial(state0)
         names = event_names(self.structure)
         ns = self.structure.n_state
@@ -210,6 +237,7 @@ class FullPropagator:
             termination,
             t_event,
             {"nsteps": nsteps, "wall_s": wall, "rtol": self.rtol, "order": ta.order},
+            pars,
         )
 
     def _pieces(self, t_grid: np.ndarray) -> list[tuple[float, float, int | None]]:
@@ -262,12 +290,14 @@ class FullPropagator:
                 "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)"
             )
 
-    def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
+    def _trajectory(self, t, X, termination, t_event, stats, pars=None) -> Trajectory:
+        """The run's :class:`Trajectory` from its states ``X`` (the held attitude's rod from the
+        run's parameters ``pars``)."""
         kw = {}
         if self.tether is not None and self.structure.kinematic and X.shape[1] == 6:
             u, w = (
                 np.stack(c, axis=-1)
-                for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure))
+                for c in kinematic_rod(t, pars, ParameterLayout(self.structure))
             )
             X = np.hstack([X, u, w])
         if self.tether is not None:

@@ -138,6 +138,10 @@ class ModelInfo:
         Turns the other kind of start (mean for an osculating model, osculating for a mean
         one) into the one it takes: ``(name, system, tether, state0, averaging_order,
         attitude) -> InitialState``.
+    batch : str or None
+        Its batch form, ``"module:function"`` under :mod:`tetherdyn.models`: ``lane(prop,
+        state0) -> Lane`` for heyoka's batch mode (:mod:`tetherdyn.models.batch`, used by the
+        Monte Carlo); None: many runs go through ``propagate`` one by one.
     """
 
     name: str
@@ -153,6 +157,15 @@ class ModelInfo:
     spin_axis: bool = True
     step_estimate: StepEstimate | None = None
     start_from: StartConverter | None = None
+    batch: str | None = None
+
+    @property
+    def batch_lane(self) -> Callable | None:
+        """The batch form's ``lane(prop, state0)`` (imported here), or None."""
+        if self.batch is None:
+            return None
+        module, fn = self.batch.split(":")
+        return getattr(importlib.import_module(f"{__package__}.{module}"), fn)
 
     @property
     def real_environment(self) -> bool:
@@ -238,6 +251,7 @@ REGISTRY: dict[str, ModelInfo] = {
         spin_axis=False,
         step_estimate=estimate_full_model_steps,
         start_from=_osculating_from_mean,
+        batch="batch:full_lane",
     ),
     "spin-averaged": ModelInfo(
         "spin-averaged",
@@ -249,6 +263,7 @@ REGISTRY: dict[str, ModelInfo] = {
         _ZONAL_AND_CIRCULAR,
         1e-10,
         start_from=_mean_from_osculating,
+        batch="batch:averaged_lane",
     ),
     "orbit-averaged": ModelInfo(
         "orbit-averaged",
@@ -260,6 +275,7 @@ REGISTRY: dict[str, ModelInfo] = {
         _ZONAL_AND_CIRCULAR,
         1e-10,
         start_from=_mean_from_osculating,
+        batch="batch:averaged_lane",
     ),
     "perturber-averaged": ModelInfo(
         "perturber-averaged",
@@ -271,6 +287,7 @@ REGISTRY: dict[str, ModelInfo] = {
         _ZONAL_AND_CIRCULAR,
         1e-10,
         start_from=_mean_from_osculating,
+        batch="batch:averaged_lane",
     ),
     "orbit-averaged-de421": _held_axis_de421(
         "orbit-averaged-de421", ("spin", "mean anomaly"), "OrbitAveragedDE421Propagator"

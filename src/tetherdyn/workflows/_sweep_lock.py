@@ -21,8 +21,9 @@ LOCK_NAME = ".lock"
 
 
 @contextmanager
-def sweep_lock(parts: str, out_path) -> Iterator[None]:
-    """Hold the lock of the sweep writing ``out_path`` (parts folder ``parts``) for the block."""
+def sweep_lock(parts: str, out_path, what: str = "sweep") -> Iterator[None]:
+    """Hold the lock of the sweep (or other run, ``what``) writing ``out_path`` (parts folder
+    ``parts``) for the block."""
     import fcntl
 
     created = not os.path.isdir(parts)
@@ -38,8 +39,8 @@ def sweep_lock(parts: str, out_path) -> Iterator[None]:
             finally:
                 os.close(fd)
             raise TetherdynError(
-                f"another sweep (pid {owner}) is writing {os.fspath(out_path)}: wait for it to "
-                "finish (its points are then reused) or choose another --out"
+                f"another {what} (pid {owner}) is writing {os.fspath(out_path)}: wait for it to "
+                "finish (its results are then reused) or choose another --out"
             ) from None
         try:  # the file may have been removed by its previous owner between open and flock
             if os.fstat(fd).st_ino == os.stat(path).st_ino:

@@ -1,0 +1,383 @@
+"""Many runs of one model at once: heyoka's batch mode, one SIMD lane per run.
+
+A Monte Carlo flies one compiled structure many times with other starts and parameters. heyoka's
+batch integrator (``taylor_adaptive_batch``) integrates ``B`` such runs in the lanes of one SIMD
+register (``B = heyoka.recommended_simd_size()``: 4 doubles with AVX2), each lane with its own
+step sizes and terminal events, at about the cost of one scalar run (benchmarks/
+bench_montecarlo.py). A lane's numbers depend on its own inputs only, not on the other lanes
+(tests/models/test_batch.py), so a sample computes the same in any batch.
+
+:func:`propagate_many` takes propagators built by the registry (one per run: each run may fly
+another tether or field) and their starts, groups the runs by compiled structure and returns one
+:class:`~tetherdyn.models.trajectory.Trajectory` per run, as ``propagate`` would. What a model
+needs for this is one function in the registry entry (``ModelInfo.batch``): ``lane(prop,
+state0) -> Lane`` (its structure key, initial vector, parameters, equations and how its states
+become a Trajectory); a model without one (the DE421 ones, whose parameters change per ephemeris
+segment) is run by its scalar ``propagate``.
+
+Events: terminal events without a callback stop their lane as in scalar mode. A terminal event
+with a callback (the full model's rod-interior impact, which stops only when the rod's closest
+point lies on the rod) cannot continue a lane in batch mode: it becomes a non-terminal event
+whose callback evaluates the scalar rule at the trigger time (heyoka's dense output) and, where
+the rule stops, records the lane's termination; the lane's states after it are dropped.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from ..core.errors import TetherdynError
+from ..core.validation import check_grid
+from .terminations import Event, termination_of
+from .trajectory import Trajectory
+
+__all__ = [
+    "BATCH_SIZE",
+    "Lane",
+    "averaged_lane",
+    "full_lane",
+    "propagate_lanes",
+    "propagate_many",
+]
+
+
+def _simd_size() -> int:
+    import heyoka as hy
+
+    return int(hy.recommended_simd_size())
+
+
+#: lanes of one batch integrator (the SIMD width of doubles on this CPU)
+BATCH_SIZE = _simd_size()
+
+
+@dataclass(frozen=True)
+class Lane:
+    """One run, ready for a batch integrator.
+
+    Attributes
+    ----------
+    key : tuple
+        The compiled structure (runs of equal keys share one batch integrator).
+    build : Callable
+        ``build() -> (variables, equations, events, compact)``: the heyoka system, the
+        :class:`~tetherdyn.models.terminations.Event` list, compact mode.
+    x0 : numpy.ndarray
+        Initial vector of the run.
+    pars : numpy.ndarray
+        Its runtime parameters.
+    tol : float
+        heyoka's tolerance.
+    finish : Callable
+        ``finish(t, X, termination, t_event, stats) -> Trajectory``: the propagator's own.
+    """
+
+    key: tuple
+    build: Callable[[], tuple]
+    x0: np.ndarray
+    pars: np.ndarray
+    tol: float
+    finish: Callable[..., Trajectory]
+
+
+# ----------------------------------------------------------------------------- lanes of models
+def _full_system(st):
+    from .full_model import build_equations, compact_mode
+
+    V, sys_, events = build_equations(st)
+    return V, sys_, events, compact_mode(st)
+
+
+def full_lane(prop, state0) -> Lane | None:
+    """The :class:`Lane` of a :class:`~tetherdyn.models.full_propagator.FullPropagator` run.
+
+    Parameters
+    ----------
+    prop : FullPropagator
+        The propagator (its structure, tolerance, tether).
+    state0 : InitialState
+        The osculating start.
+
+    Returns
+    -------
+    Lane or None
+        None for a structure with the DE421 ephemeris (its parameters change per segment).
+
+    Raises
+    ------
+    InputError
+        A start the propagator refuses (slack cable, rod below the surface, no rod state).
+    """
+    st = prop.structure
+    if st.ephemeris_degree > 0:
+        return None
+    prop._check_initial(state0)
+    x0, pars = prop.start_vector(state0)
+
+    def finish(t, X, termination, t_event, stats):
+        return prop._trajectory(t, X, termination, t_event, stats, pars)
+
+    return Lane(("full", st), functools.partial(_full_system, st), x0, pars, prop.rtol, finish)
+
+
+def _averaged_system(kind, free, frozen, perturber, n_zonal, quad, order):
+    from .averaged.equations import mean_equations, spin_equations
+
+    if kind == "spin-averaged":
+        V, rhs, ev = spin_equations(n_zonal, free, frozen, perturber, order)
+    else:
+        V, rhs, ev = mean_equations(kind, free, frozen, perturber, quad, order)
+    events = [] if frozen else [Event("impact", ev)]
+    return V, list(zip(V, rhs)), events, quad is not None
+
+
+def averaged_lane(prop, state0) -> Lane | None:
+    """The :class:`Lane` of a spin-, orbit- or perturber-averaged run (heyoka's path).
+
+    Parameters
+    ----------
+    prop : _AveragedBase
+        The propagator (:mod:`tetherdyn.models.averaged.propagators`).
+    state0 : InitialState
+        The mean start.
+
+    Returns
+    -------
+    Lane or None
+        None for the SciPy engine path (``method = "engine"``).
+
+    Raises
+    ------
+    InputError
+        A start the propagator refuses.
+    """
+    if prop.method not in ("closed", "compiled"):
+        return None
+    if state0.u is None:
+        from ..core.errors import InputError
+
+        raise InputError("an averaged propagation needs the rod state (u, w) for the spin axis")
+    run = prop.plan(state0)
+    n_zonal = prop._n_zonal()
+    quad = None if run.quad is None else tuple(int(x) for x in run.quad)
+    args = (
+        prop.model_name,
+        prop.attitude == "free",
+        bool(prop.frozen),
+        prop.system.perturber is not None,
+        int(n_zonal),
+        quad,
+        int(prop.order),
+    )
+
+    def finish(t, X, termination, t_event, stats):
+        stats = {**stats, "method": prop.method, "averaging_order": prop.order}
+        return prop._trajectory(run, t, X, termination, t_event, stats)
+
+    return Lane(
+        ("averaged", *args),
+        functools.partial(_averaged_system, *args),
+        np.asarray(run.y0, float),
+        np.asarray(run.pars, float),
+        prop.rtol,
+        finish,
+    )
+
+
+# ----------------------------------------------------------------------------- the integrator
+class _StopRule:
+    """A batch non-terminal event that applies a scalar terminal event's callback at the trigger
+    time and records where it stops (module docstring)."""
+
+    def __init__(self, index: int, rule: Callable):
+        self.index, self.rule = index, rule
+        self.stops: dict[int, tuple[float, np.ndarray]] = {}
+
+    def __call__(self, ta, t, d_sgn, idx) -> None:
+        if idx in self.stops:
+            return
+        times = np.array(ta.time, dtype=float)
+        times[idx] = t
+        ta.update_d_output(times, rel_time=False)
+        state = np.array(ta.d_output[:, idx])
+        view = SimpleNamespace(state=state, time=float(t), pars=np.array(ta.pars[:, idx]))
+        if not self.rule(view, d_sgn):
+            self.stops[idx] = (float(t), state)
+
+
+#: compiled batch templates: (structure key, tolerance, batch size) -> (integrator, names, ...)
+_TEMPLATES: dict[tuple, tuple] = {}
+_MAX_TEMPLATES = 16
+
+
+def _template_for(lane: Lane, batch_size: int) -> tuple:
+    """The compiled batch integrator of the lane's structure (once per process), its terminal
+    events' names and the names of its stop rules."""
+    import heyoka as hy
+
+    cache_key = (lane.key, float(lane.tol), int(batch_size))
+    if cache_key in _TEMPLATES:
+        return _TEMPLATES[cache_key]
+    V, sys_, events, compact = lane.build()
+    t_events, nt_events, names, stop_names = [], [], [], []
+    for i, ev in enumerate(events):
+        direction = getattr(hy.event_direction, ev.direction)
+        if ev.callback is None:
+            t_events.append(hy.t_event_batch(ev.expression, direction=direction))
+            names.append(ev.name)
+        else:
+            nt_events.append(
+                hy.nt_event_batch(ev.expression, _StopRule(i, ev.callback), direction=direction)
+            )
+            stop_names.append(ev.name)
+    ta = hy.taylor_adaptive_batch(
+        sys_,
+        np.zeros((len(V), batch_size)),
+        tol=float(lane.tol),
+        compact_mode=compact,
+        t_events=t_events,
+        nt_events=nt_events,
+    )
+    if len(_TEMPLATES) >= _MAX_TEMPLATES:
+        _TEMPLATES.pop(next(iter(_TEMPLATES)))
+    _TEMPLATES[cache_key] = (ta, tuple(names), tuple(stop_names))
+    return _TEMPLATES[cache_key]
+
+
+def propagate_lanes(
+    lanes: Sequence[Lane], t_grid, batch_size: int = BATCH_SIZE
+) -> list[dict[str, Any]]:
+    """Integrate runs of one structure in batches of ``batch_size`` lanes.
+
+    Parameters
+    ----------
+    lanes : Sequence[Lane]
+        The runs (equal ``key`` and ``tol``).
+    t_grid : numpy.ndarray
+        Output times (s), starting at 0.
+    batch_size : int
+        Lanes per batch integrator (a short last batch is padded with copies of its first run).
+
+    Returns
+    -------
+    list[dict]
+        Per run: ``t`` (s), ``X`` (states), ``termination``, ``t_event`` (s or None),
+        ``nsteps`` and ``error`` (a message, or None).
+    """
+    t_grid = check_grid(t_grid)
+    if not lanes:
+        return []
+    base, names, stop_names = _template_for(lanes[0], batch_size)
+    out: list[dict[str, Any]] = []
+    for first in range(0, len(lanes), batch_size):
+        group = list(lanes[first : first + batch_size])
+        n_real = len(group)
+        group += [group[0]] * (batch_size - n_real)
+        ta = copy.deepcopy(base)
+        npar = ta.pars.shape[0]
+        ta.state[:] = np.stack([g.x0 for g in group], axis=1)
+        ta.pars[:] = np.stack([g.pars[:npar] for g in group], axis=1)
+        ta.set_time(np.zeros(batch_size))
+        grid = np.repeat(t_grid[:, None], batch_size, axis=1)
+        states = ta.propagate_grid(grid)[1]
+        rules = [ev.callback for ev in ta.nt_events]
+        for j in range(n_real):
+            out.append(_lane_result(ta, states, j, t_grid, names, rules, stop_names))
+    return out
+
+
+def _lane_result(ta, states, j, t_grid, names, rules, stop_names) -> dict[str, Any]:
+    outcome, _, _, nsteps = ta.propagate_res[j]
+    X = np.asarray(states[:, :, j])
+    res: dict[str, Any] = {"nsteps": int(nsteps), "error": None, "t_event": None}
+    try:
+        stop = termination_of(outcome, names, float(ta.time[j]))
+    except TetherdynError as exc:
+        stop, res["error"] = "error", str(exc)
+    t_stop, x_stop = (float(ta.time[j]), np.array(ta.state[:, j])) if stop else (None, None)
+    for rule, name in zip(rules, stop_names):  # rod-interior impacts recorded by the rules
+        hit = rule.stops.get(j)
+        if hit is not None and (t_stop is None or hit[0] < t_stop):
+            stop, t_stop, x_stop, res["error"] = name, hit[0], hit[1], None
+    if stop is None:
+        res.update(t=t_grid, X=X, termination="end")
+        return res
+    if stop == "error":
+        n_ok = int(np.sum(np.all(np.isfinite(X), axis=1)))
+        res.update(t=t_grid[:n_ok], X=X[:n_ok], termination="error")
+        return res
+    n_ok = int(np.searchsorted(t_grid, t_stop, side="left"))  # the rows before the stop
+    res.update(
+        t=np.append(t_grid[:n_ok], t_stop),
+        X=np.vstack([X[:n_ok], x_stop]),
+        termination=stop,
+        t_event=t_stop,
+    )
+    return res
+
+
+def propagate_many(
+    model: str, props: Sequence, states: Sequence, t_grid
+) -> list[Trajectory | Exception]:
+    """Propagate run ``k`` = (``props[k]``, ``states[k]``) for every k, in batches where the model
+    has a batch form (module docstring), else one by one.
+
+    Parameters
+    ----------
+    model : str
+        The registry name of the propagators' model.
+    props : Sequence
+        One propagator per run (built by :func:`tetherdyn.models.registry.make_propagator`).
+    states : Sequence
+        The start each propagator takes.
+    t_grid : numpy.ndarray
+        Output times (s).
+
+    Returns
+    -------
+    list
+        Per run its Trajectory (``stats`` with ``nsteps``, ``wall_s`` (the batch's per lane),
+        ``rtol``, ``batch_size``), or the :class:`~tetherdyn.core.errors.TetherdynError` that
+        ended it (``InputError`` for a start the model refuses).
+    """
+    from .registry import model_info
+
+    t_grid = check_grid(t_grid)
+    lane_of = model_info(model).batch_lane
+    results: list[Trajectory | Exception | None] = [None] * len(props)
+    groups: dict[tuple, list[tuple[int, Lane]]] = {}
+    for k, (prop, s0) in enumerate(zip(props, states)):
+        try:
+            lane = None if lane_of is None else lane_of(prop, s0)
+            if lane is None:
+                results[k] = prop.propagate(s0, t_grid)
+                continue
+        except TetherdynError as exc:
+            results[k] = exc
+            continue
+        groups.setdefault((lane.key, lane.tol), []).append((k, lane))
+    for members in groups.values():
+        lanes = [lane for _, lane in members]
+        t0 = time.perf_counter()
+        runs = propagate_lanes(lanes, t_grid)
+        wall = (time.perf_counter() - t0) / len(lanes)
+        for (k, lane), run in zip(members, runs):
+            if run["error"] is not None:
+                results[k] = TetherdynError(f"integration failed: {run['error']}")
+                continue
+            stats = {
+                "nsteps": run["nsteps"],
+                "wall_s": wall,
+                "rtol": lane.tol,
+                "batch_size": BATCH_SIZE,
+            }
+            results[k] = lane.finish(run["t"], run["X"], run["termination"], run["t_event"], stats)
+    return results  # type: ignore[return-value]
