@@ -24,6 +24,8 @@ SUBCOMMANDS = [
     "frozen",
     "paper",
     "sweep",
+    "montecarlo",
+    "covariance",
     "explore",
     "presets",
     "plot",

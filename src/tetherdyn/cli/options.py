@@ -14,6 +14,8 @@ import argparse
 import math
 from collections.abc import Callable
 
+from ..core.validation import MAX_SAMPLES
+
 __all__ = ["INT_RANGES", "RANGES", "HelpFormatter", "checked_type"]
 
 #: float ranges by option name (exact names first, then unit suffixes; the first match applies):
@@ -31,6 +33,8 @@ RANGES: list[tuple[str, float, float, bool, bool]] = [
 #: int ranges by option name
 INT_RANGES: dict[str, tuple[int, int]] = {
     "workers": (1, 1024),
+    "samples": (1, MAX_SAMPLES),
+    "seed": (0, 2**63 - 1),
     "n": (1, 100000),
     "zonal_degree": (2, 100),
 }

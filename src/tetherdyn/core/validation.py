@@ -41,6 +41,7 @@ __all__ = [
     "STEPS_PER_PERIOD",
     "WARN_STEPS",
     "CostWarning",
+    "MAX_SAMPLES",
     "check_count",
     "check_orbit_in_hill_sphere",
     "check_perturber",
@@ -70,6 +71,8 @@ STEPS_PER_PERIOD = 16.0
 SECONDS_PER_STEP = 2e-5
 WARN_STEPS = 2e6
 MAX_STEPS = 5e8
+#: most samples of one Monte Carlo (``tetherdyn montecarlo --samples``)
+MAX_SAMPLES = 100_000
 #: memory per output sample in a run (states, elements, derived series, netCDF buffers) [bytes]
 BYTES_PER_SAMPLE = 600
 

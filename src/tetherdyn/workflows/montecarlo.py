@@ -42,6 +42,7 @@ import numpy as np
 
 from ..core.errors import InputError, TetherdynError
 from ..core.state import InitialState, output_grid
+from ..core.validation import MAX_SAMPLES
 from ..models.terminations import POINT_TERMINATIONS
 from .dispersions import DispersionSpec, ResolvedDispersions, dispersion_dict, resolve
 from .samples import (
@@ -60,6 +61,7 @@ __all__ = [
     "MonteCarloPlan",
     "MonteCarloStats",
     "estimate_wall_s",
+    "say_cost",
     "parts_dir_for",
     "plan_montecarlo",
     "read_chunk",
@@ -68,8 +70,6 @@ __all__ = [
 ]
 
 PART_FORMAT = 1
-#: most samples of one Monte Carlo (checked before any work)
-MAX_SAMPLES = 100_000
 #: batches of heyoka's batch mode per chunk of samples (by the model's kind); a chunk's
 #: composition depends on this alone
 BATCHES_PER_CHUNK = {"full": 2, "averaged": 8}
@@ -629,9 +629,10 @@ class MonteCarloStats:
 def estimate_wall_s(plan: MonteCarloPlan, workers: int) -> float:
     """Wall time of a Monte Carlo, estimated before any work (the cost note).
 
-    Full model: the registry's step estimate times :data:`FULL_STEP_S` per step, shared by the
-    lanes of a batch; averaged models: :data:`AVERAGED_SAMPLE_S` per sample and year; plus
-    compiling once per worker.
+    Full model: the registry's step estimate times
+    :data:`tetherdyn.core.validation.SECONDS_PER_STEP`, shared by the lanes of a batch;
+    averaged models: :data:`AVERAGED_SAMPLE_S` per sample and simulated year; plus compiling
+    once per worker and the start map of a mean-start model.
 
     Parameters
     ----------
@@ -645,6 +646,7 @@ def estimate_wall_s(plan: MonteCarloPlan, workers: int) -> float:
     float
         Seconds.
     """
+    from ..core.validation import SECONDS_PER_STEP
     from ..models.batch import BATCH_SIZE
     from ..models.registry import model_info
 
@@ -656,16 +658,52 @@ def estimate_wall_s(plan: MonteCarloPlan, workers: int) -> float:
         steps = info.step_estimate(
             sc.primary.mu_km3_s2, o.a_km, o.e, duration, t.spin_rate_rad_s if t else None
         )
-        per_sample = steps * FULL_STEP_S / BATCH_SIZE
+        per_sample = steps * SECONDS_PER_STEP / BATCH_SIZE
     else:
         per_sample = AVERAGED_SAMPLE_S * max(duration / 3.15e7, 0.1)
     start_map = 2 * (plan.n_normals if plan.takes_mean else 0) * START_MAP_S
     return COMPILE_S + start_map + (plan.n_samples + 1) * per_sample / max(1, workers)
 
 
-#: measured: the full model's Taylor step with a rod, one core (s); an averaged sample a year
-#: (s); compiling the batch integrator (s); one osculating -> mean conversion (s)
-FULL_STEP_S = 2.5e-5
+def say_cost(plan: MonteCarloPlan, workers: int | None = None) -> float:
+    """Say the estimated wall time of a Monte Carlo before it starts (above 30 s).
+
+    Parameters
+    ----------
+    plan : MonteCarloPlan
+        The plan.
+    workers : int | None
+        Workers (None: the CPU count).
+
+    Returns
+    -------
+    float
+        The estimate (s), :func:`estimate_wall_s`.
+
+    Warns
+    -----
+    CostWarning
+        The note, when the estimate exceeds 30 s.
+    """
+    import warnings
+
+    from ..core.progress import format_duration
+    from ..core.validation import CostWarning
+
+    w = int(workers or os.cpu_count() or 1)
+    wall = estimate_wall_s(plan, w)
+    if wall > 30.0:
+        warnings.warn(
+            f"montecarlo of {plan.n_samples} samples of the {plan.model} model on {w} "
+            f"worker{'s' if w > 1 else ''} (~{format_duration(wall)} of wall time, estimated)",
+            CostWarning,
+            stacklevel=2,
+        )
+    return wall
+
+
+#: measured: an averaged sample a simulated year (s); compiling the batch integrator (s); one
+#: osculating -> mean conversion (s)
 AVERAGED_SAMPLE_S = 0.01
 COMPILE_S = 10.0
 START_MAP_S = 0.5
