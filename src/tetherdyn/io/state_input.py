@@ -41,14 +41,56 @@ __all__ = [
 FRAMES = ("icrf", "native")
 
 
+#: the 21 keywords of an OPM's covariance block, row by row of the lower triangle (CCSDS
+#: 502.0-B-2 table 3-3: km**2, km**2/s, km**2/s**2)
+OPM_COVARIANCE_KEYS = tuple(
+    f"C{a}_{b}"
+    for i, a in enumerate(("X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT"))
+    for b in ("X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT")[: i + 1]
+)
+
+
 @dataclass(frozen=True)
 class StateSpec:
-    """A Cartesian state as given: position [km], velocity [km/s], its frame and epoch (TDB)."""
+    """A Cartesian state as given: position [km], velocity [km/s], its frame and epoch (TDB),
+    and the covariance of an OPM start (6x6 rows, km and km/s, in ``covariance_frame``:
+    ``"icrf"``, ``"native"`` or ``"rtn"``), if it has one."""
 
     r_km: tuple[float, float, float]
     v_km_s: tuple[float, float, float]
     frame: str = "icrf"
     epoch: str | None = None
+    covariance: tuple[tuple[float, ...], ...] | None = None
+    covariance_frame: str | None = None
+
+    def covariance_in_integration_frame(self, body: str) -> tuple[np.ndarray, str] | None:
+        """The start's covariance with ICRF axes turned into the integration frame's.
+
+        Parameters
+        ----------
+        body : str
+            Primary name.
+
+        Returns
+        -------
+        tuple[numpy.ndarray, str] or None
+            (P, ``"inertial"`` or ``"rtn"``): P = B P_icrf B^T with B = diag(R^T, R^T), R
+            the mean-equator -> ICRF rotation; an RTN or native covariance as given. None
+            without a covariance.
+        """
+        if self.covariance is None:
+            return None
+        P = np.array(self.covariance, dtype=float)
+        if self.covariance_frame == "rtn":
+            return P, "rtn"
+        if self.covariance_frame == "icrf":
+            from ..core.frames import mean_equator_to_icrf
+
+            R = mean_equator_to_icrf(body)
+            B = np.zeros((6, 6))
+            B[:3, :3] = B[3:, 3:] = R.T
+            P = B @ P @ B.T
+        return P, "inertial"
 
     def in_integration_frame(self, body: str) -> tuple[np.ndarray, np.ndarray]:
         """The state in the primary's mean-equator inertial frame.
@@ -173,7 +215,48 @@ def read_opm_state(path, body: str) -> StateSpec:
     frame = _check_meta(kv, body, where)
     r = tuple(_number(kv[k], k, where) for k in ("X", "Y", "Z"))
     v = tuple(_number(kv[k], k, where) for k in ("X_DOT", "Y_DOT", "Z_DOT"))
-    return StateSpec(r, v, frame, normal_epoch(kv["EPOCH"]))
+    cov, cov_frame = _opm_covariance(kv, frame, body, where)
+    return StateSpec(r, v, frame, normal_epoch(kv["EPOCH"]), cov, cov_frame)
+
+
+def _opm_covariance(kv: dict, frame: str, body: str, where: str):
+    """(6x6 rows, frame key) of an OPM's covariance block, or (None, None) without one."""
+    given = [k for k in OPM_COVARIANCE_KEYS if k in kv]
+    if not given:
+        if "COV_REF_FRAME" in kv:
+            raise InputError(f"{where}: COV_REF_FRAME without a covariance (CX_X ... CZ_DOT_Z_DOT)")
+        return None, None
+    missing = [k for k in OPM_COVARIANCE_KEYS if k not in kv]
+    if missing:
+        raise InputError(
+            f"{where}: the covariance block needs all 21 of CX_X .. CZ_DOT_Z_DOT, "
+            f"missing {', '.join(missing[:3])}{' ...' if len(missing) > 3 else ''}"
+        )
+    cov_frame = frame
+    if "COV_REF_FRAME" in kv:
+        f = kv["COV_REF_FRAME"].strip().upper()
+        cov_frame = "rtn" if f in ("RTN", "RSW") else _frame_key(f, body, f"{where}: COV_REF_FRAME")
+    P = np.zeros((6, 6))
+    k = 0
+    for i in range(6):
+        for j in range(i + 1):
+            key = OPM_COVARIANCE_KEYS[k]
+            text = kv[key]
+            unit = text.partition("[")[2].rstrip("]").strip().lower().replace(" ", "")
+            want = ("km**2", "km**2/s", "km**2/s**2")[(i >= 3) + (j >= 3)]
+            if unit and unit != want:
+                raise InputError(f"{where}: {key} must be in [{want}], got [{unit}]")
+            value = text.split("[")[0].strip()
+            try:
+                x = float(value)
+            except ValueError:
+                raise InputError(f"{where}: {key} must be a number, got {text!r}") from None
+            P[i, j] = P[j, i] = x
+            k += 1
+    from ..core.covariance import check_covariance
+
+    P = check_covariance(P, f"{where}: the covariance")
+    return tuple(tuple(float(x) for x in row) for row in P), cov_frame
 
 
 def read_oem_first_state(path, body: str) -> StateSpec:

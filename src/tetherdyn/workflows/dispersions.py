@@ -31,13 +31,13 @@ gravity table a field with sigmas, sigmas far beyond an injection error are refu
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core.covariance import check_covariance, finite_number, symmetric_factor
 from ..core.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -64,9 +64,6 @@ _KEYS = {
     "tether": {"length_sigma_km", "spin_period_sigma_s", "spin_axis_sigma_deg"},
     "gravity": {"sigma_scale"},
 }
-#: relative asymmetry |P - P^T| / max|P| and negative eigenvalue / largest one tolerated
-SYMMETRY_RTOL = 1e-9
-PSD_RTOL = 1e-12
 #: the largest dispersion read as an error of a start, as a fraction of its nominal value
 #: (position, velocity, length, spin period) and in degrees (spin axis); the scale of the
 #: published sigmas
@@ -129,17 +126,8 @@ class DispersionSpec:
     text: str = ""
 
 
-def _number(where: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise InputError(f"{where} must be a number, got {str(v)[:40]}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise InputError(f"{where} must be finite, got {v!r}")
-    return x
-
-
 def _sigma(where: str, v: Any) -> float:
-    x = _number(where, v)
+    x = finite_number(where, v)
     if x < 0:
         raise InputError(f"{where} must be a non-negative sigma, got {x:g}")
     return x
@@ -149,56 +137,6 @@ def _triple(where: str, v: Any) -> np.ndarray:
     if not (isinstance(v, list) and len(v) == 3):
         raise InputError(f"{where} must be a list of 3 sigmas, got {str(v)[:60]}")
     return np.array([_sigma(f"{where}[{k}]", x) for k, x in enumerate(v)])
-
-
-def check_covariance(P: Any, where: str) -> np.ndarray:
-    """A 6x6 covariance: finite, symmetric and positive semi-definite.
-
-    Parameters
-    ----------
-    P : Any
-        The matrix (nested lists or an array).
-    where : str
-        What it is, for the message.
-
-    Returns
-    -------
-    numpy.ndarray
-        The matrix, symmetrised ((P + P^T) / 2), shape (6, 6).
-
-    Raises
-    ------
-    InputError
-        Not 6x6 numbers, not finite, asymmetric beyond :data:`SYMMETRY_RTOL`, or with an
-        eigenvalue below -:data:`PSD_RTOL` times the largest.
-    """
-    if isinstance(P, list):
-        if len(P) != 6 or not all(isinstance(row, list) and len(row) == 6 for row in P):
-            raise InputError(f"{where} must be a 6x6 list of lists (km, km/s), got {str(P)[:60]}")
-        P = [
-            [_number(f"{where}[{i}][{j}]", x) for j, x in enumerate(row)] for i, row in enumerate(P)
-        ]
-    M = np.asarray(P, dtype=float)
-    if M.shape != (6, 6) or not np.all(np.isfinite(M)):
-        raise InputError(f"{where} must be a finite 6x6 matrix")
-    scale = float(np.max(np.abs(M)))
-    if scale == 0.0:
-        return M
-    asym = float(np.max(np.abs(M - M.T)))
-    if asym > SYMMETRY_RTOL * scale:
-        i, j = np.unravel_index(int(np.argmax(np.abs(M - M.T))), M.shape)
-        raise InputError(
-            f"{where} is not symmetric: element [{i}][{j}] = {M[i, j]:.6g} but [{j}][{i}] = "
-            f"{M[j, i]:.6g}"
-        )
-    M = 0.5 * (M + M.T)
-    lam = np.linalg.eigvalsh(M)
-    if lam[0] < -PSD_RTOL * max(lam[-1], 0.0) or lam[-1] <= 0.0:
-        raise InputError(
-            f"{where} is not positive semi-definite (smallest eigenvalue {lam[0]:.4g}, largest "
-            f"{lam[-1]:.4g})"
-        )
-    return M
 
 
 def _table(d: dict, name: str) -> dict | None:
@@ -412,17 +350,6 @@ class ResolvedDispersions:
         return 0 if self.gravity is None else self.gravity.size
 
 
-def _symmetric_factor(P: np.ndarray) -> np.ndarray:
-    """L = V sqrt(max(lambda, 0)) of P = V diag(lambda) V^T: L L^T = P for a PSD P (a singular one
-    too), columns along the principal axes; the largest component of each column positive (a
-    deterministic sign)."""
-    lam, V = np.linalg.eigh(0.5 * (P + P.T))
-    L = V * np.sqrt(np.clip(lam, 0.0, None))
-    k = np.argmax(np.abs(V), axis=0)
-    L = L * np.sign(V[k, np.arange(6)])
-    return L
-
-
 def injection_in_frame(inj: InjectionSpec, r_km, v_km_s) -> np.ndarray:
     """The injection covariance in the integration frame, inertial axes.
 
@@ -479,11 +406,10 @@ def resolve(spec: DispersionSpec, sc: Scenario, r_km, v_km_s) -> ResolvedDispers
     """
     r, v = np.asarray(r_km, dtype=float), np.asarray(v_km_s, dtype=float)
     inj = spec.injection
-    if inj is None:
-        state = sc.orbit.state
-        cov = getattr(state, "covariance", None)
-        if cov is not None:
-            inj = InjectionSpec(state.covariance_frame, np.asarray(cov, float), "OPM")
+    if inj is None and sc.orbit.state is not None:
+        given = sc.orbit.state.covariance_in_integration_frame(sc.primary.name)
+        if given is not None:
+            inj = InjectionSpec(given[1], given[0], "OPM")
     P = np.zeros((6, 6)) if inj is None else injection_in_frame(inj, r, v)
     sig = np.sqrt(np.clip(np.diag(P), 0.0, None))
     for what, s, ref, unit in (
@@ -529,4 +455,4 @@ def resolve(spec: DispersionSpec, sc: Scenario, r_km, v_km_s) -> ResolvedDispers
             "nothing to disperse: give [injection], [tether] or [gravity] (or an OPM start with "
             "a covariance)"
         )
-    return ResolvedDispersions(_symmetric_factor(P), P, inj, ts, gravity, spec)
+    return ResolvedDispersions(symmetric_factor(P), P, inj, ts, gravity, spec)
