@@ -31,6 +31,7 @@ gravity table a field with sigmas, sigmas far beyond an injection error are refu
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -411,15 +412,16 @@ def resolve(spec: DispersionSpec, sc: Scenario, r_km, v_km_s) -> ResolvedDispers
         if given is not None:
             inj = InjectionSpec(given[1], given[0], "OPM")
     P = np.zeros((6, 6)) if inj is None else injection_in_frame(inj, r, v)
-    sig = np.sqrt(np.clip(np.diag(P), 0.0, None))
-    for what, s, ref, unit in (
-        ("position", sig[:3], np.linalg.norm(r), "km"),
-        ("velocity", sig[3:], np.linalg.norm(v), "km/s"),
+    for what, block, ref, unit in (
+        ("position", P[:3, :3], np.linalg.norm(r), "km"),
+        ("velocity", P[3:, 3:], np.linalg.norm(v), "km/s"),
     ):
-        if np.max(s) > MAX_STATE_FRACTION * ref:
+        s = math.sqrt(max(float(np.trace(block)), 0.0))  # the same in every frame
+        if s > MAX_STATE_FRACTION * ref:
             raise InputError(
-                f"[injection] a {what} sigma of {np.max(s):.4g} {unit} is more than "
-                f"{MAX_STATE_FRACTION:g} of the {what} ({ref:.4g} {unit}): not an injection error"
+                f"[injection] a {what} sigma of {s:.4g} {unit} (the root of the trace) is more "
+                f"than {MAX_STATE_FRACTION:g} of the {what} ({ref:.4g} {unit}): not an "
+                "injection error"
             )
     ts = spec.tether or TetherSigmas()
     if spec.tether is not None:
@@ -450,7 +452,15 @@ def resolve(spec: DispersionSpec, sc: Scenario, r_km, v_km_s) -> ResolvedDispers
 
         g = gravity_dispersion(sc.primary)
         gravity = replace(g, sigmas=spec.sigma_scale * g.sigmas)
-    if inj is None and spec.tether is None and gravity is None:
+    moves = (
+        np.any(P != 0)
+        or (
+            spec.tether is not None
+            and max(ts.length_sigma_km, ts.spin_period_sigma_s, ts.spin_axis_sigma_deg) > 0
+        )
+        or (gravity is not None and np.any(gravity.sigmas > 0))
+    )
+    if not moves:
         raise InputError(
             "nothing to disperse: give [injection], [tether] or [gravity] (or an OPM start with "
             "a covariance)"

@@ -420,6 +420,9 @@ def _reduce(tr, plan: MonteCarloPlan) -> dict[str, Any]:
         if k in mean:
             out[f"mean_{k}"][:n] = mean[k][:n]
     hp = osc["periapsis_altitude_km"]
+    out["final_state"] = np.full(6, np.nan)
+    if n == T:
+        out["final_state"] = np.concatenate([tr.r_km[T - 1], tr.v_km_s[T - 1]])
     out["termination"] = tr.termination
     out["lifetime_days"] = (tr.t_event_s / 86400.0) if tr.termination == "impact" else math.nan
     out["t_end_days"] = float(tr.t_s[-1]) / 86400.0 if len(tr) else 0.0
@@ -432,6 +435,7 @@ def _failed(plan: MonteCarloPlan) -> dict[str, Any]:
     T = len(plan.grid)
     out: dict[str, Any] = {k: np.full(T, np.nan) for k in SERIES}
     out.update(
+        final_state=np.full(6, np.nan),
         termination="error",
         lifetime_days=math.nan,
         t_end_days=math.nan,
@@ -509,6 +513,7 @@ def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndar
     out["initial_state"] = np.stack(
         [np.concatenate([s.state.r_km, s.state.v_km_s]) for s in samples]
     )
+    out["final_state"] = np.stack([r["final_state"] for r in results])
     nan = math.nan
     out["tether_length_km"] = np.array(
         [nan if s.length_km is None else s.length_km for s in samples]
@@ -556,6 +561,7 @@ def _expected_shapes(plan: MonteCarloPlan, count: int) -> dict[str, tuple[int, .
     shapes.update({k: (count,) for k in SCALARS})
     shapes.update(
         initial_state=(count, 6),
+        final_state=(count, 6),
         spin_axis=(count, 3),
         gravity_delta=(count, plan.dispersions.n_gravity),
     )
@@ -993,6 +999,13 @@ def _assemble(plan: MonteCarloPlan, done: dict, out_path, attrs: dict, st: Monte
         ("sample", "component"),
         "f8",
         {"long_name": "drawn osculating CoM state at t = 0, integration frame (km, km/s)"},
+    )
+    v["final_state"] = Variable(
+        ("sample", "component"),
+        "f8",
+        {
+            "long_name": "CoM state at the last output time, integration frame (km, km/s); NaN for a run that stopped"
+        },
     )
     v["spin_axis"] = Variable(
         ("sample", "xyz"), "f8", {"units": "1", "long_name": "drawn unit spin axis at t = 0"}
