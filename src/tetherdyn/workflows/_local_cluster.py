@@ -4,15 +4,20 @@
 mode already fills a core's SIMD lanes), no dashboard, Dask's own logs silenced; its scheduler
 address is handed to the same code path as ``--scheduler ADDRESS``
 (:func:`tetherdyn.workflows._sweep_dask.run`). The cluster is closed when the block ends, also
-by Ctrl-C or an error.
+by Ctrl-C or an error. The workers start with SIGINT blocked, so a Ctrl-C at the terminal
+(sent to the whole process group) stops this process, which closes the cluster, and no worker
+prints a traceback; they die with this process too (Dask's nanny watches its parent), so a
+``kill -9`` leaves none behind.
 """
 
 from __future__ import annotations
 
 import logging
+import signal
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+from ..core import interrupts
 from ..core.errors import InputError, TetherdynError
 
 __all__ = ["local_cluster"]
@@ -43,18 +48,30 @@ def local_cluster(workers: int) -> Iterator[str]:
         from dask.distributed import LocalCluster
     except ImportError:
         raise InputError("--workers needs dask.distributed (pip install distributed)") from None
+    cluster = None
     try:
-        cluster = LocalCluster(
-            n_workers=int(workers),
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-    except Exception as exc:  # noqa: BLE001 - Dask raises several kinds here
-        raise TetherdynError(f"cannot start a local Dask cluster: {exc}") from None
-    try:
+        with interrupts.deferred():  # SIGTERM (and a Python-level SIGINT) held while it starts
+            # SIGINT blocked too: the workers (forked from the cluster's thread, which inherits
+            # this mask) keep it blocked, so a Ctrl-C at the terminal reaches this process alone
+            # and the workers leave quietly when the cluster closes; a Ctrl-C meanwhile is
+            # delivered at the unblock, into the deferral
+            old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+            try:
+                cluster = LocalCluster(
+                    n_workers=int(workers),
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
+            except Exception as exc:  # noqa: BLE001 - Dask raises several kinds here
+                raise TetherdynError(f"cannot start a local Dask cluster: {exc}") from None
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        if interrupts.take_pending():
+            raise KeyboardInterrupt
         yield cluster.scheduler_address
     finally:
-        cluster.close()
+        if cluster is not None:
+            cluster.close()
