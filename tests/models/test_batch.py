@@ -152,3 +152,44 @@ def test_failed_start_and_scalar_fallback():
     out = propagate_many("full", [prop, prop], [starts[0], bad], grid)
     assert out[0].termination == "end" and "below the surface" in str(out[1])
     assert REGISTRY["orbit-averaged-de421"].batch is None
+
+
+IMPACT = SC.replace("e = 0.1", "e = 0.3").replace("i_deg = 51.8", "i_deg = 75.0")
+
+
+def test_impacts_at_their_own_times():
+    """Orbits that impact at different times (the Earth's tide at i = 75 deg raises e): heyoka
+    stops a whole batch at the first lane's event; the others resume and impact when the
+    scalar runs do; a lane's grid states do not depend on which neighbours stopped it (its event
+    is located to the event solver's precision: measured 4e-8 km)."""
+    sc = loads(
+        IMPACT.format(model="orbit-averaged", attitude="held", days=400, step=86400.0, rtol=1e-10)
+    )
+    p = sc.propagation
+    s0 = model_start(
+        "orbit-averaged",
+        sc.system,
+        sc.make_tether(),
+        scenario_initial_state(sc),
+        "osculating",
+        averaging_order=p.averaging_order,
+        attitude="held",
+    )
+    along = s0.v_km_s / np.linalg.norm(s0.v_km_s)
+    dv = [0.004 * k * along for k in (0, 1, -1, 2, -2, 3)]
+    starts = [InitialState(s0.r_km, s0.v_km_s + d, s0.u, s0.w) for d in dv]
+    prop, grid = scenario_propagator(sc), output_grid(400 * 86400.0, 86400.0)
+    batch = propagate_many("orbit-averaged", [prop] * len(starts), starts, grid)
+    times = []
+    for s, tb in zip(starts, batch):
+        ts = prop.propagate(s, grid)
+        assert tb.termination == ts.termination == "impact"
+        assert tb.t_event_s == pytest.approx(ts.t_event_s, rel=1e-9)
+        assert len(tb) == len(ts)
+        times.append(tb.t_event_s)
+    assert max(times) - min(times) > 86400.0  # different impact days
+    for k in (3, 4):  # flown alone: the same grid states, the event located to its precision
+        alone = propagate_many("orbit-averaged", [prop], [starts[k]], grid)[0]
+        assert np.array_equal(alone.r_km[:-1], batch[k].r_km[:-1])
+        assert alone.t_event_s == pytest.approx(batch[k].t_event_s, rel=1e-12, abs=1e-3)
+        assert np.max(np.abs(alone.r_km[-1] - batch[k].r_km[-1])) < 1e-6

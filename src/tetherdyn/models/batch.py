@@ -4,8 +4,10 @@ A Monte Carlo flies one compiled structure many times with other starts and para
 batch integrator (``taylor_adaptive_batch``) integrates ``B`` such runs in the lanes of one SIMD
 register (``B = heyoka.recommended_simd_size()``: 4 doubles with AVX2), each lane with its own
 step sizes and terminal events, at about the cost of one scalar run (benchmarks/
-bench_montecarlo.py). A lane's numbers depend on its own inputs only, not on the other lanes
-(tests/models/test_batch.py), so a sample computes the same in any batch.
+bench_montecarlo.py). A lane's states on the grid depend on its own inputs only, not on the
+other lanes (tests/models/test_batch.py; a terminal event's located time and state to the event
+solver's precision, measured 4e-8 km), and the Monte Carlo fixes which samples share a batch,
+so a sample computes the same bits on any number of workers.
 
 :func:`propagate_many` takes propagators built by the registry (one per run: each run may fly
 another tether or field) and their starts, groups the runs by compiled structure and returns one
@@ -213,6 +215,13 @@ class _StopRule:
             self.stops[idx] = (float(t), state)
 
 
+def _outcomes():
+    import heyoka as hy
+
+    return hy.taylor_outcome.time_limit, hy.taylor_outcome.success
+
+
+_TIME_LIMIT, _SUCCESS = _outcomes()
 #: compiled batch templates: (structure key, tolerance, batch size) -> (integrator, names, ...)
 _TEMPLATES: dict[tuple, tuple] = {}
 _MAX_TEMPLATES = 16
@@ -257,6 +266,13 @@ def propagate_lanes(
 ) -> list[dict[str, Any]]:
     """Integrate runs of one structure in batches of ``batch_size`` lanes.
 
+    heyoka's batch ``propagate_grid`` stops every lane when a terminal event fires in one of
+    them (the others at the end of their current step, outcome ``success``): the batch is then
+    restarted for the lanes still running, each from its own time on its remaining grid
+    points, a finished lane's place taken by a copy of a running one. A Taylor step's size
+    depends on the state alone, so a lane resumed at the end of its step goes on with the steps
+    it would have taken.
+
     Parameters
     ----------
     lanes : Sequence[Lane]
@@ -264,7 +280,7 @@ def propagate_lanes(
     t_grid : numpy.ndarray
         Output times (s), starting at 0.
     batch_size : int
-        Lanes per batch integrator (a short last batch is padded with copies of its first run).
+        Lanes per batch integrator (a short last batch is padded with copies of its runs).
 
     Returns
     -------
@@ -278,50 +294,129 @@ def propagate_lanes(
     base, names, stop_names = _template_for(lanes[0], batch_size)
     out: list[dict[str, Any]] = []
     for first in range(0, len(lanes), batch_size):
-        group = list(lanes[first : first + batch_size])
-        n_real = len(group)
-        group += [group[0]] * (batch_size - n_real)
-        ta = copy.deepcopy(base)
-        npar = ta.pars.shape[0]
-        ta.state[:] = np.stack([g.x0 for g in group], axis=1)
-        ta.pars[:] = np.stack([g.pars[:npar] for g in group], axis=1)
-        ta.set_time(np.zeros(batch_size))
-        grid = np.repeat(t_grid[:, None], batch_size, axis=1)
-        states = ta.propagate_grid(grid)[1]
-        rules = [ev.callback for ev in ta.nt_events]
-        for j in range(n_real):
-            out.append(_lane_result(ta, states, j, t_grid, names, rules, stop_names))
+        out += _one_batch(base, list(lanes[first : first + batch_size]), t_grid, names, stop_names)
     return out
 
 
-def _lane_result(ta, states, j, t_grid, names, rules, stop_names) -> dict[str, Any]:
-    outcome, _, _, nsteps = ta.propagate_res[j]
-    X = np.asarray(states[:, :, j])
-    res: dict[str, Any] = {"nsteps": int(nsteps), "error": None, "t_event": None}
-    try:
-        stop = termination_of(outcome, names, float(ta.time[j]))
-    except TetherdynError as exc:
-        stop, res["error"] = "error", str(exc)
-    t_stop, x_stop = (float(ta.time[j]), np.array(ta.state[:, j])) if stop else (None, None)
-    for rule, name in zip(rules, stop_names):  # rod-interior impacts recorded by the rules
-        hit = rule.stops.get(j)
-        if hit is not None and (t_stop is None or hit[0] < t_stop):
-            stop, t_stop, x_stop, res["error"] = name, hit[0], hit[1], None
-    if stop is None:
-        res.update(t=t_grid, X=X, termination="end")
-        return res
-    if stop == "error":
-        n_ok = int(np.sum(np.all(np.isfinite(X), axis=1)))
-        res.update(t=t_grid[:n_ok], X=X[:n_ok], termination="error")
-        return res
-    n_ok = int(np.searchsorted(t_grid, t_stop, side="left"))  # the rows before the stop
-    res.update(
-        t=np.append(t_grid[:n_ok], t_stop),
-        X=np.vstack([X[:n_ok], x_stop]),
-        termination=stop,
-        t_event=t_stop,
-    )
-    return res
+class _Run:
+    """The state of one lane's run across the restarts of its batch."""
+
+    def __init__(self, n_grid: int, lane: Lane):
+        self.X = np.full((n_grid, len(lane.x0)), np.nan)
+        self.X[0] = lane.x0
+        self.t, self.i = 0.0, 1  # its time, and the index of its next grid point
+        self.nsteps = 0
+        self.result: dict[str, Any] | None = None
+
+    def finish(self, t_grid, termination, t_stop=None, x_stop=None, error=None) -> None:
+        if termination == "end":
+            t, X = t_grid, self.X
+        else:
+            n = int(np.searchsorted(t_grid, t_stop, side="left")) if t_stop is not None else 0
+            if termination == "error":
+                n = int(np.sum(np.all(np.isfinite(self.X), axis=1)))
+            t, X = t_grid[:n], self.X[:n]
+            if termination != "error":
+                t, X = np.append(t, t_stop), np.vstack([X, x_stop])
+        self.result = {
+            "t": t,
+            "X": X,
+            "termination": termination,
+            "t_event": t_stop if termination not in ("end", "error") else None,
+            "nsteps": self.nsteps,
+            "error": error,
+        }
+
+
+def _columns(runs: list[_Run], slots: list[int], t_grid) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The batch grid (points x lanes): each slot's run from its time over its remaining grid
+    points, shorter columns filled with points between its time and its next grid point (or,
+    when that gap is too small to hold them, just after the end); and each column's grid
+    index per point (-1: not a grid point)."""
+    rem = [t_grid[runs[r].i :] for r in slots]
+    m = max(len(x) for x in rem) + 1
+    cols, where = [], []
+    for r, x in zip(slots, rem):
+        k = m - 1 - len(x)
+        t0 = runs[r].t
+        nxt = x[0] if len(x) else t_grid[-1]
+        fill = t0 + (nxt - t0) * np.arange(1, k + 1) / (k + 1)
+        idx = np.concatenate([[-1], np.full(k, -1), np.arange(runs[r].i, len(t_grid))])
+        col = np.concatenate([[t0], fill, x])
+        if k and not np.all(np.diff(col) > 0):  # the gap cannot hold them: after the end
+            end = t_grid[-1]
+            after = end + np.abs(end) * 1e-12 * np.arange(1, k + 1) + 1e-9 * np.arange(1, k + 1)
+            col = np.concatenate([[t0], x, after])
+            idx = np.concatenate([[-1], np.arange(runs[r].i, len(t_grid)), np.full(k, -1)])
+        cols.append(col)
+        where.append(idx.astype(int))
+    return np.stack(cols, axis=1), where
+
+
+def _one_batch(base, group: list[Lane], t_grid, names, stop_names) -> list[dict[str, Any]]:
+    B = base.state.shape[1]
+    runs = [_Run(len(t_grid), lane) for lane in group]
+    ta = copy.deepcopy(base)
+    npar = ta.pars.shape[0]
+    slots = [j % len(group) for j in range(B)]  # slot -> run (copies pad a short batch)
+    ta.state[:] = np.stack([group[r].x0 for r in slots], axis=1)
+    ta.pars[:] = np.stack([group[r].pars[:npar] for r in slots], axis=1)
+    ta.set_time(np.zeros(B))
+    rules = [ev.callback for ev in ta.nt_events]
+    while True:
+        grid, where = _columns(runs, slots, t_grid)
+        for rule in rules:
+            rule.stops.clear()
+        states = ta.propagate_grid(grid)[1]
+        owner = {}  # run -> the slot that computed it this round (the first one)
+        for j, r in enumerate(slots):
+            owner.setdefault(r, j)
+        for r, j in owner.items():
+            run = runs[r]
+            if run.result is not None:
+                continue
+            outcome, _, _, nst = ta.propagate_res[j]
+            run.nsteps += int(nst)
+            rows = where[j] >= 0
+            run.X[where[j][rows]] = states[rows, :, j]
+            t_now = float(ta.time[j])
+            hits = [
+                (rule.stops[j], name) for rule, name in zip(rules, stop_names) if j in rule.stops
+            ]
+            try:
+                stop = termination_of(outcome, names, t_now)
+            except TetherdynError as exc:
+                if int(outcome) != int(_SUCCESS):
+                    run.finish(t_grid, "error", error=str(exc))
+                    continue
+                stop = None  # stopped by another lane's terminal event: resume
+            if hits:  # a rod-interior impact a stop rule recorded (before t_now) comes first
+                (t_hit, x_hit), name = min(hits, key=lambda h: h[0][0])
+                run.finish(t_grid, name, t_hit, x_hit)
+                continue
+            if outcome == _TIME_LIMIT:
+                run.finish(t_grid, "end")
+            elif stop is not None:
+                run.finish(t_grid, stop, t_now, np.array(ta.state[:, j]))
+            else:
+                run.t = t_now
+                run.i = int(np.searchsorted(t_grid, t_now, side="right"))
+                if run.i >= len(t_grid):  # at the end already
+                    run.finish(t_grid, "end")
+        live = [r for r in range(len(group)) if runs[r].result is None]
+        if not live:
+            break
+        new = [r if runs[r].result is None else live[j % len(live)] for j, r in enumerate(slots)]
+        src = {r: owner[r] for r in live}
+        state = np.array(ta.state)
+        times = np.array(ta.time)
+        for j, r in enumerate(new):
+            ta.state[:, j] = state[:, src[r]]
+            times[j] = times[src[r]]
+            ta.pars[:, j] = group[r].pars[:npar]
+        ta.set_time(times)
+        slots = new
+    return [run.result for run in runs]  # type: ignore[misc]
 
 
 def propagate_many(
