@@ -190,6 +190,8 @@ def test_impacts_at_their_own_times():
     assert max(times) - min(times) > 86400.0  # different impact days
     for k in (3, 4):  # flown alone: the same grid states, the event located to its precision
         alone = propagate_many("orbit-averaged", [prop], [starts[k]], grid)[0]
-        assert np.array_equal(alone.r_km[:-1], batch[k].r_km[:-1])
+        # bit for bit up to the step the event cuts short (its rows come from that step's
+        # dense output, scaled by the located event time)
+        assert np.array_equal(alone.r_km[:-2], batch[k].r_km[:-2])
         assert alone.t_event_s == pytest.approx(batch[k].t_event_s, rel=1e-12, abs=1e-3)
-        assert np.max(np.abs(alone.r_km[-1] - batch[k].r_km[-1])) < 1e-6
+        assert np.max(np.abs(alone.r_km[-2:] - batch[k].r_km[-2:])) < 1e-6
