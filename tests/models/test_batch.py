@@ -160,8 +160,8 @@ IMPACT = SC.replace("e = 0.1", "e = 0.3").replace("i_deg = 51.8", "i_deg = 75.0"
 def test_impacts_at_their_own_times():
     """Orbits that impact at different times (the Earth's tide at i = 75 deg raises e): heyoka
     stops a whole batch at the first lane's event; the others resume and impact when the
-    scalar runs do; a lane's grid states do not depend on which neighbours stopped it (its event
-    is located to the event solver's precision: measured 4e-8 km)."""
+    scalar runs do; a lane is bit for bit its own run until the batch's first event, and within
+    1e-6 km of it after (resumed from a step heyoka cut short: measured 4e-8 km)."""
     sc = loads(
         IMPACT.format(model="orbit-averaged", attitude="held", days=400, step=86400.0, rtol=1e-10)
     )
@@ -188,10 +188,11 @@ def test_impacts_at_their_own_times():
         assert len(tb) == len(ts)
         times.append(tb.t_event_s)
     assert max(times) - min(times) > 86400.0  # different impact days
-    for k in (3, 4):  # flown alone: the same grid states, the event located to its precision
+    first = min(times)  # the batch's first impact: until then every lane is bit for bit its own
+    for k in (3, 4):
         alone = propagate_many("orbit-averaged", [prop], [starts[k]], grid)[0]
-        # bit for bit up to the step the event cuts short (its rows come from that step's
-        # dense output, scaled by the located event time)
-        assert np.array_equal(alone.r_km[:-2], batch[k].r_km[:-2])
-        assert alone.t_event_s == pytest.approx(batch[k].t_event_s, rel=1e-12, abs=1e-3)
-        assert np.max(np.abs(alone.r_km[-2:] - batch[k].r_km[-2:])) < 1e-6
+        n = int(np.searchsorted(grid, first)) - 1  # rows before the step the first event cut
+        assert np.array_equal(alone.r_km[:n], batch[k].r_km[:n])
+        # resumed from a step heyoka cut short, a lane differs at the integration tolerance
+        assert alone.t_event_s == pytest.approx(batch[k].t_event_s, rel=1e-10)
+        assert np.max(np.abs(alone.r_km - batch[k].r_km)) < 1e-6

@@ -4,10 +4,11 @@ A Monte Carlo flies one compiled structure many times with other starts and para
 batch integrator (``taylor_adaptive_batch``) integrates ``B`` such runs in the lanes of one SIMD
 register (``B = heyoka.recommended_simd_size()``: 4 doubles with AVX2), each lane with its own
 step sizes and terminal events, at about the cost of one scalar run (benchmarks/
-bench_montecarlo.py). A lane's states on the grid depend on its own inputs only, not on the
-other lanes (tests/models/test_batch.py; a terminal event's located time and state to the event
-solver's precision, measured 4e-8 km), and the Monte Carlo fixes which samples share a batch,
-so a sample computes the same bits on any number of workers.
+bench_montecarlo.py). A lane's states depend on its own inputs only, bit for bit, until a
+terminal event in another lane stops the batch; it then resumes from a step heyoka cut short and
+differs from its run alone at the integration tolerance (tests/models/test_batch.py: 4e-8 km).
+The Monte Carlo fixes which samples share a batch, so a sample computes the same bits on any
+number of workers.
 
 :func:`propagate_many` takes propagators built by the registry (one per run: each run may fly
 another tether or field) and their starts, groups the runs by compiled structure and returns one
@@ -267,11 +268,9 @@ def propagate_lanes(
     """Integrate runs of one structure in batches of ``batch_size`` lanes.
 
     heyoka's batch ``propagate_grid`` stops every lane when a terminal event fires in one of
-    them (the others at the end of their current step, outcome ``success``): the batch is then
+    them (the others where their current step was cut, outcome ``success``): the batch is then
     restarted for the lanes still running, each from its own time on its remaining grid
-    points, a finished lane's place taken by a copy of a running one. A Taylor step's size
-    depends on the state alone, so a lane resumed at the end of its step goes on with the steps
-    it would have taken.
+    points, a finished lane's place taken by a copy of a running one.
 
     Parameters
     ----------
