@@ -107,6 +107,9 @@ def register_refine(fs, common) -> None:
         default="earth,sun",
         help="DE421 bodies, comma separated (with --ephemeris; default earth,sun)",
     )
+    from .lifetime_real_cmd import add_field_option
+
+    add_field_option(r)
     r.set_defaults(func=run_refine)
 
 
@@ -148,6 +151,7 @@ def design_of(args: argparse.Namespace):
         full_model_periods=args.full_model_periods,
         epoch=args.epoch,
         raan_deg=args.raan_deg,
+        field=args.field,
         **window,
     )
 

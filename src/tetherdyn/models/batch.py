@@ -112,7 +112,8 @@ def full_lane(prop, state0) -> Lane | None:
     Returns
     -------
     Lane or None
-        None for a structure with the DE421 ephemeris (its parameters change per segment).
+        None for a structure with the DE421 ephemeris (its parameters change per segment) or a
+        propagator on the DOP853 path (a whole field of high degree, no Taylor integrator).
 
     Raises
     ------
@@ -120,7 +121,7 @@ def full_lane(prop, state0) -> Lane | None:
         A start the propagator refuses (slack cable, rod below the surface, no rod state).
     """
     st = prop.structure
-    if st.ephemeris_degree > 0:
+    if st.ephemeris_degree > 0 or getattr(prop, "integrator_name", "taylor") != "taylor":
         return None
     prop._check_initial(state0)
     x0, pars = prop.start_vector(state0)
