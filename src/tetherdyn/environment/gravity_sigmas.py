@@ -36,8 +36,16 @@ __all__ = [
     "zonal_source",
 ]
 
+def _grgm1200a_sigmas(degree: int, order: int) -> tuple:
+    """GRGM1200A's coefficients and calibrated sigmas (the PDS SHADR table's columns 5, 6)."""
+    from .gravity_field import _sha_table
+
+    t = _sha_table("grgm1200a", degree, order)
+    return t.C, t.S, t.sigma_C, t.sigma_S
+
+
 #: field name -> ``(degree, order) -> (C, S, sigma_C, sigma_S)``; fields with published sigmas
-SIGMA_SOURCES: dict[str, Callable[[int, int], tuple]] = {}
+SIGMA_SOURCES: dict[str, Callable[[int, int], tuple]] = {"grgm1200a": _grgm1200a_sigmas}
 
 
 def _lp165p_coefficients(degree: int, order: int) -> tuple:
