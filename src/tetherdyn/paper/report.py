@@ -17,6 +17,7 @@ import os
 
 import numpy as np
 
+from ..frozen.refine.flyable import FROZEN_ARGP_TOL_DEG, FROZEN_E_TOL
 from .cases import FIG7, SPIN_PERIOD_S, fig7_tether, paper_system
 
 __all__ = ["PAPER", "summarize", "write_report"]
@@ -468,8 +469,6 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
     return rows
 
 
-#: frozen in the full model: monthly means within these of e = 0.1 and omega = 90 deg
-FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG = 5e-4, 0.3
 
 
 def _drift(d: dict, days: float) -> str:

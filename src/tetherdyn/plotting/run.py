@@ -17,7 +17,7 @@ import numpy as np
 from ..core.errors import InputError
 from . import new_figure, save_figure
 
-__all__ = ["PANELS", "draw_run", "plot_run", "trajectory_figure"]
+__all__ = ["PANELS", "draw_run", "open_netcdf", "plot_run", "trajectory_figure"]
 
 #: the panels: title, y label, [(variable, legend label, line style)]
 PANELS = [
@@ -134,6 +134,34 @@ def trajectory_figure(traj):
     return draw_run(traj.to_dataset(), f"{traj.model} model")
 
 
+def open_netcdf(nc_path: str):
+    """Open a netCDF file for a figure (times not decoded).
+
+    Parameters
+    ----------
+    nc_path : str
+        The file.
+
+    Returns
+    -------
+    xarray.Dataset
+        The dataset (lazily loaded; use it as a context manager).
+
+    Raises
+    ------
+    InputError
+        The file is missing or not netCDF.
+    """
+    import xarray as xr
+
+    if not os.path.isfile(nc_path):
+        raise InputError(f"{nc_path}: no such file")
+    try:
+        return xr.open_dataset(nc_path, decode_times=False)
+    except Exception as exc:  # xarray raises many kinds for a file that is not netCDF
+        raise InputError(f"{nc_path}: not a netCDF file ({type(exc).__name__})") from None
+
+
 def plot_run(nc_path: str, png_path: str, dpi: int = 110) -> dict:
     """Draw the quick-look of the run in ``nc_path`` into ``png_path``.
 
@@ -156,15 +184,7 @@ def plot_run(nc_path: str, png_path: str, dpi: int = 110) -> dict:
     InputError
         The file is missing, not netCDF, or not a tetherdyn run (no ``time``).
     """
-    import xarray as xr
-
-    if not os.path.isfile(nc_path):
-        raise InputError(f"{nc_path}: no such file")
-    try:
-        ds = xr.open_dataset(nc_path, decode_times=False)
-    except Exception as exc:  # xarray raises many kinds for a file that is not netCDF
-        raise InputError(f"{nc_path}: not a netCDF file ({type(exc).__name__})") from None
-    with ds:
+    with open_netcdf(nc_path) as ds:
         if "time" not in ds.coords or "a" not in ds.variables:
             raise InputError(f"{nc_path}: not a tetherdyn run file (no time or elements)")
         return save_figure(draw_run(ds, os.path.basename(nc_path)), png_path, dpi=dpi)

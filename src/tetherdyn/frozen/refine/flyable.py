@@ -42,7 +42,13 @@ from ...models.orbit_mean import match_mean_elements, orbit_window, running_mean
 from ...tether.properties import Tether
 from .periodic import DoublyAveragedFlow, PeriodicFrozenOrbit
 
-__all__ = ["FlyableStart", "flyable_start", "full_model_means"]
+__all__ = [
+    "FROZEN_ARGP_TOL_DEG",
+    "FROZEN_E_TOL",
+    "FlyableStart",
+    "flyable_start",
+    "full_model_means",
+]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -62,6 +68,11 @@ class FlyableStart:
     full_attitude: str
     iterations: int
     mismatch: float
+
+
+#: frozen in the full model: the means of :func:`full_model_means` (one orbit, then one
+#: perturber period) stay within these of the design's e and omega
+FROZEN_E_TOL, FROZEN_ARGP_TOL_DEG = 5e-4, 0.3
 
 
 def flyable_start(
