@@ -23,6 +23,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from tests.statistics import covariance_p_value  # noqa: E402
+
 from tetherdyn.core.frames import rtn_basis  # noqa: E402
 from tetherdyn.workflows.covariance import linear_covariance  # noqa: E402
 from tetherdyn.workflows.dispersions import loads_dispersions  # noqa: E402

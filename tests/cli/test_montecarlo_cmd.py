@@ -91,7 +91,12 @@ BAD = [
     ),
     ("unknown key", [], "[tether]\nlength_sigma_km = 0.1\nlenght = 1\n", "unknown key"),
     ("samples 0", ["--samples", "0"], DISP, r"--samples:? must lie in \[1, 100000\], got "),
-    ("samples 1e9", ["--samples", str(10**9)], DISP, r"--samples:? must lie in \[1, 100000\], got "),
+    (
+        "samples 1e9",
+        ["--samples", str(10**9)],
+        DISP,
+        r"--samples:? must lie in \[1, 100000\], got ",
+    ),
     ("workers 0", ["--workers", "0"], DISP, "--workers:? must be at least 1"),
     ("seed", ["--seed", "-3"], DISP, r"--seed: must lie in \[0, "),
 ]
@@ -193,7 +198,7 @@ def test_killed_or_interrupted_run_keeps_its_chunks_and_resumes(tmp_path, how):
     for n, data in kept.items():
         assert Path(parts_dir_for(out), n).read_bytes() == data
     ref = tmp_path / "ref.nc"
-    proc = _start([*args[:5], ref, *args[6:]], tmp_path)
+    proc = _start([*args[:6], ref, *args[7:]], tmp_path)
     proc.communicate(timeout=600)
     assert proc.returncode == 0
     _same(_values(out), _values(ref))

@@ -16,7 +16,8 @@ FILES = sorted(
     + glob.glob(os.path.join(ROOT, "docs", "scenarios", "*.toml"))
 )
 SWEEPS = [f for f in FILES if "sweep" in os.path.basename(f)]
-SCENARIOS = [f for f in FILES if f not in SWEEPS]
+DISPERSIONS = [f for f in FILES if f.endswith("_dispersions.toml")]
+SCENARIOS = [f for f in FILES if f not in SWEEPS and f not in DISPERSIONS]
 
 
 def _mentioned_examples() -> dict[str, list[str]]:
@@ -121,3 +122,15 @@ def test_presets_command_lists_every_preset():
         d["primaries"]["moon"]["zonal"][0] == 2.032366e-4
         and "LP165P" in d["primaries"]["moon"]["source"]
     )
+
+
+@pytest.mark.parametrize("path", DISPERSIONS, ids=os.path.basename)
+def test_example_dispersions_load_and_fit_their_scenario(path):
+    """A dispersion file of examples/ parses strictly and fits the scenario it names."""
+    from tetherdyn.workflows.dispersions import load_dispersions, resolve
+    from tetherdyn.workflows.runner import scenario_initial_state
+
+    spec = load_dispersions(path)
+    sc = scn.load(path.replace("_dispersions.toml", "_full.toml"))
+    s0 = scenario_initial_state(sc)
+    assert resolve(spec, sc, s0.r_km, s0.v_km_s).n_gravity == 0

@@ -36,6 +36,7 @@ __all__ = [
     "zonal_source",
 ]
 
+
 def _grgm1200a_sigmas(degree: int, order: int) -> tuple:
     """GRGM1200A's coefficients and calibrated sigmas (the PDS SHADR table's columns 5, 6)."""
     from .gravity_field import _sha_table

@@ -92,9 +92,7 @@ def _scales(y0: np.ndarray, n_state: int) -> np.ndarray:
     return s
 
 
-def propagate_dop853(
-    prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = False, pars=None
-):
+def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = False, pars=None):
     """Integrate ``prop``'s full model from ``x0`` with DOP853 and sample it on ``t_grid``.
 
     Parameters

@@ -469,8 +469,6 @@ def _rows(s: dict) -> list[tuple[str, str, str, str]]:
     return rows
 
 
-
-
 def _drift(d: dict, days: float) -> str:
     return (
         f"full model, h held, {days:g} days: means over one Earth period keep |<e> - 0.1| <= "

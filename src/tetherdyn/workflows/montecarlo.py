@@ -67,6 +67,8 @@ __all__ = [
     "read_chunk",
     "run_chunk",
     "run_montecarlo",
+    "sample_runs",
+    "with_start_map",
 ]
 
 PART_FORMAT = 1
@@ -445,6 +447,55 @@ def _failed(plan: MonteCarloPlan) -> dict[str, Any]:
     return out
 
 
+def sample_runs(plan: MonteCarloPlan, ks: list[int]) -> tuple[list, list, list, list, dict]:
+    """The runs of samples ``ks`` (-1: the nominal): their draws, propagators and starts.
+
+    Parameters
+    ----------
+    plan : MonteCarloPlan
+        The plan (with its start map for a mean-start model).
+    ks : list[int]
+        Sample indices.
+
+    Returns
+    -------
+    samples : list[Sample]
+        The draws, one per index.
+    props : list
+        The propagators of the samples the model takes.
+    starts : list[InitialState]
+        Their starts: the dispersed osculating state, or the linearised mean start.
+    where : list[int]
+        Their positions in ``samples``.
+    refused : dict[int, TetherdynError]
+        Position -> why the model refuses that sample (a slack cable, ...).
+    """
+    from .runner import scenario_propagator
+
+    disp, sc = plan.dispersions, plan.scenario
+    samples: list[Sample] = [draw_sample(disp, plan.nominal, sc, plan.seed, k) for k in ks]
+    props, starts, where = [], [], []
+    refused: dict[int, TetherdynError] = {}
+    for j, s in enumerate(samples):
+        try:
+            prop = scenario_propagator(sample_scenario(sc, disp, s))
+            if not plan.takes_mean:
+                start = s.state
+            elif s.k < 0:
+                start = plan.model_nominal
+            else:
+                start = _state(
+                    _vector(plan.model_nominal) + s.normals @ plan.start_map, s.state.u is not None
+                )
+        except TetherdynError as exc:
+            refused[j] = exc
+            continue
+        props.append(prop)
+        starts.append(start)
+        where.append(j)
+    return samples, props, starts, where, refused
+
+
 def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndarray]:
     """Draw and run samples ``first .. first + count - 1`` (``first = -1``, ``count = 1``: the
     nominal); runs in the workers.
@@ -466,32 +517,14 @@ def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndar
         messages of failed samples).
     """
     from ..models.batch import propagate_many
-    from .runner import scenario_propagator
 
-    disp, sc = plan.dispersions, plan.scenario
     ks = [-1] if first < 0 else list(range(first, first + count))
-    samples: list[Sample] = [draw_sample(disp, plan.nominal, sc, plan.seed, k) for k in ks]
-    props, starts, where = [], [], []
+    samples, props, starts, where, refused = sample_runs(plan, ks)
     results: list[dict[str, Any] | None] = [None] * len(samples)
     errors: list[str] = []
-    for j, s in enumerate(samples):
-        try:
-            prop = scenario_propagator(sample_scenario(sc, disp, s))
-            if not plan.takes_mean:
-                start = s.state
-            elif s.k < 0:
-                start = plan.model_nominal
-            else:
-                start = _state(
-                    _vector(plan.model_nominal) + s.normals @ plan.start_map, s.state.u is not None
-                )
-        except TetherdynError as exc:
-            results[j] = _failed(plan)
-            errors.append(f"sample {s.k}: {exc}")
-            continue
-        props.append(prop)
-        starts.append(start)
-        where.append(j)
+    for j, exc in refused.items():
+        results[j] = _failed(plan)
+        errors.append(f"sample {samples[j].k}: {exc}")
     runs = propagate_many(plan.model, props, starts, plan.grid)
     for j, tr in zip(where, runs):
         if isinstance(tr, Exception):
@@ -715,13 +748,29 @@ COMPILE_S = 10.0
 START_MAP_S = 0.5
 
 
-def _start_map(plan: MonteCarloPlan, parts: str, log) -> MonteCarloPlan:
-    """The plan with its linearised start map, read from or written to the parts folder."""
+def with_start_map(plan: MonteCarloPlan, parts: str | None = None, log=None) -> MonteCarloPlan:
+    """The plan with its linearised start map (:func:`linear_start_map`), read from or written
+    to the parts folder ``parts`` (None: computed, not kept).
+
+    Parameters
+    ----------
+    plan : MonteCarloPlan
+        The plan.
+    parts : str | None
+        The parts folder of the run.
+    log : Callable[[str], None] | None
+        Where messages go.
+
+    Returns
+    -------
+    MonteCarloPlan
+        The plan with its start map (unchanged for a model that takes the osculating start).
+    """
     if not plan.takes_mean:
         return plan
-    path = os.path.join(parts, f"startmap_{plan.key}.npy")
+    path = None if parts is None else os.path.join(parts, f"startmap_{plan.key}.npy")
     G = None
-    if os.path.exists(path):
+    if path is not None and os.path.exists(path):
         try:
             G = np.load(path, allow_pickle=False)
             if G.shape != (plan.n_normals, 12) or not np.all(np.isfinite(G)):
@@ -734,6 +783,8 @@ def _start_map(plan: MonteCarloPlan, parts: str, log) -> MonteCarloPlan:
                 f"montecarlo: linearising the osculating -> mean start over {plan.n_normals} directions"
             )
         G = linear_start_map(plan)
+        if path is None:
+            return replace(plan, start_map=G)
         import io
 
         from ..io.atomic import atomic_write
@@ -856,7 +907,7 @@ def run_montecarlo(
     parts = parts_dir_for(out_path)
     st = MonteCarloStats(n_samples=plan.n_samples)
     with sweep_lock(parts, out_path, what="Monte Carlo"):
-        plan = _start_map(plan, parts, log)
+        plan = with_start_map(plan, parts, log)
         tasks = [(-1, 1)] + plan.chunks()
         done: dict[tuple[int, int], str] = {}
         for first, count in tasks:
