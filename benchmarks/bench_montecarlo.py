@@ -8,8 +8,9 @@ averaged (``orbit-averaged``) model over 38 months. Each case draws the same sam
 (:func:`tetherdyn.workflows.montecarlo.sample_runs`) and flies them twice in this process, on
 one core: with :func:`tetherdyn.models.batch.propagate_many` (lanes of heyoka's batch mode,
 :data:`tetherdyn.models.batch.BATCH_SIZE` per batch) and one by one with each propagator's own
-``propagate`` (heyoka's scalar integrator). Both integrators are compiled before the clock
-starts (the compile times are printed apart). The ratio is what to compare across machines;
+``propagate`` (heyoka's scalar integrator), alternated ``--repeats`` times, the best of each
+kept. Both integrators are compiled before the clock starts (the compile times are printed
+apart). The ratio is what to compare across machines;
 the machine may be shared (the load is printed).
 
 Run: python benchmarks/bench_montecarlo.py [--samples N] [--full-days D] [--end-to-end]
@@ -53,7 +54,7 @@ def _scenario(model: str, days: float, step_s: float):
     return replace(sc, propagation=p)
 
 
-def _case(model: str, days: float, step_s: float, n: int) -> dict:
+def _case(model: str, days: float, step_s: float, n: int, repeats: int) -> dict:
     spec = load_dispersions(os.path.join(EXAMPLES, "fig7_dispersions.toml"))
     plan = with_start_map(plan_montecarlo(_scenario(model, days, step_s), spec, n, seed=2012))
     _, props, starts, _, refused = sample_runs(plan, list(range(n)))
@@ -65,12 +66,14 @@ def _case(model: str, days: float, step_s: float, n: int) -> dict:
     t0 = time.perf_counter()
     props[0].propagate(starts[0], plan.grid[:2])
     compile_scalar = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    batch = propagate_many(plan.model, props, starts, plan.grid)
-    wall_batch = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    scalar = [p.propagate(s, plan.grid) for p, s in zip(props, starts)]
-    wall_scalar = time.perf_counter() - t0
+    wall_batch = wall_scalar = float("inf")
+    for _ in range(repeats):  # alternated, best of each: the machine may be shared
+        t0 = time.perf_counter()
+        batch = propagate_many(plan.model, props, starts, plan.grid)
+        wall_batch = min(wall_batch, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        scalar = [p.propagate(s, plan.grid) for p, s in zip(props, starts)]
+        wall_scalar = min(wall_scalar, time.perf_counter() - t0)
     dev = max(
         float(np.max(np.abs(b.r_km - s.r_km))) for b, s in zip(batch, scalar) if len(b) == len(s)
     )
@@ -107,13 +110,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=16, help="samples per case (default 16)")
     ap.add_argument("--full-days", type=float, default=2.0, help="full-model days (default 2)")
+    ap.add_argument("--repeats", type=int, default=3, help="alternated repeats, best of each")
     ap.add_argument("--end-to-end", action="store_true", help="also 1000 DA samples x 38 months")
     a = ap.parse_args()
     print(environment_line())
     print(f"batch size (SIMD lanes of heyoka's batch mode): {BATCH_SIZE}")
     rows = [
-        _case("full", a.full_days, 1800.0, a.samples),
-        _case("orbit-averaged", 1156.0, 86400.0, a.samples),
+        _case("full", a.full_days, 1800.0, a.samples, a.repeats),
+        _case("orbit-averaged", 1156.0, 86400.0, a.samples, a.repeats),
     ]
     print(
         "| model | days | samples | batch [samples/s/core] | scalar [samples/s/core] | "

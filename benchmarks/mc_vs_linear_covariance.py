@@ -86,14 +86,17 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=600)
     args = ap.parse_args()
     print(
-        "orbits  scale  sigma_r0[km]  sigma_v0[km/s]  p-value   max whitened eig  T-sigma MC/lin  T-sigma lin [km]"
+        "| orbits | scale | sigma_r0 [km] | sigma_v0 [km/s] | p-value | max whitened eig | "
+        "mean offset [sigmas] | T-sigma MC / lin | T-sigma lin [km] |"
     )
+    print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for orbits in (1, 2):
             for scale in (0.001, 0.01, 0.1, 1.0, 10.0, 100.0):
-                o, s, p, e, r, t = row(orbits, scale, args.samples, tmp)
+                o, s, p, e, b, r, t = row(orbits, scale, args.samples, tmp)
                 print(
-                    f"{o:6d} {s:6g} {0.1 * s:12.4g} {1e-4 * s:15.4g} {p:9.3g} {e:17.4g} {r:15.4f} {t:17.4g}",
+                    f"| {o} | {s:g} | {0.1 * s:.4g} | {1e-4 * s:.4g} | {p:.3g} | {e:.4g} | "
+                    f"{b:.3g} | {r:.4f} | {t:.4g} |",
                     flush=True,
                 )
 

@@ -131,6 +131,7 @@ def test_example_dispersions_load_and_fit_their_scenario(path):
     from tetherdyn.workflows.runner import scenario_initial_state
 
     spec = load_dispersions(path)
-    sc = scn.load(path.replace("_dispersions.toml", "_full.toml"))
-    s0 = scenario_initial_state(sc)
-    assert resolve(spec, sc, s0.r_km, s0.v_km_s).n_gravity == 0
+    for model in ("full", "doubly_averaged"):
+        sc = scn.load(path.replace("_dispersions.toml", f"_{model}.toml"))
+        s0 = scenario_initial_state(sc)
+        assert resolve(spec, sc, s0.r_km, s0.v_km_s).n_gravity == 0
