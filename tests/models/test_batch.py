@@ -157,6 +157,7 @@ def test_failed_start_and_scalar_fallback():
 IMPACT = SC.replace("e = 0.1", "e = 0.3").replace("i_deg = 51.8", "i_deg = 75.0")
 
 
+@pytest.mark.slow  # 24 s in the fast loop
 def test_impacts_at_their_own_times():
     """Orbits that impact at different times (the Earth's tide at i = 75 deg raises e): heyoka
     stops a whole batch at the first lane's event; the others resume and impact when the

@@ -185,6 +185,7 @@ def test_linearised_mean_start_against_the_exact_conversion(tmp_path):
     assert again == pytest.approx(check, rel=0, abs=0)
 
 
+@pytest.mark.slow  # ~4 s alone, ~30 s in the loaded fast loop (two clusters start)
 def test_the_same_bits_on_one_and_two_workers(tmp_path):
     sc = _sc(days=0.2)
     spec = loads_dispersions(DISP)
