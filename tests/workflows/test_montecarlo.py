@@ -205,3 +205,28 @@ def test_the_same_bits_on_one_and_two_workers(tmp_path):
                 continue
             same = np.array_equal(v, runs[name][k], equal_nan=v.dtype.kind == "f")
             assert same, (name, k)
+
+
+def test_the_elastic_line_is_dispersed_one_sample_at_a_time(tmp_path):
+    """The elastic model (no batch form: each sample its own scalar run): the nominal equals
+    the scenario runner's run, the drawn length and the injection reach the samples."""
+    from dataclasses import replace
+
+    from tetherdyn.workflows.scenario import load
+
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    sc = load(os.path.join(root, "examples", "elastic_tether.toml"))
+    sc = replace(sc, propagation=replace(sc.propagation, duration_days=0.02, output_step_s=600.0))
+    spec = loads_dispersions(DISP.replace("length_sigma_km = 0.1", "length_sigma_km = 0.05"))
+    plan = plan_montecarlo(sc, spec, 2, seed=3)
+    assert plan.model == "elastic"
+    out = tmp_path / "el.nc"
+    st = run_montecarlo(plan, out, scheduler="serial")
+    assert st.terminations == {"end": 2}
+    tr = run_scenario(sc)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["model"] == "elastic"
+        assert np.max(np.abs(ds["nominal_a_km"].values - tr.elements()["a"])) < 1e-9
+        L = ds["tether_length_km"].values
+        assert np.all(L != 40.0) and np.all(np.abs(L - 40.0) < 0.5)
+        assert not np.array_equal(ds["a_km"].values[0], ds["nominal_a_km"].values)

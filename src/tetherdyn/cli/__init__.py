@@ -15,13 +15,14 @@ import signal
 import sys
 
 from .errors import one_line, run_command
-from .options import HelpFormatter, checked_type
+from .options import HelpFormatter, checked_type, epoch_type
 
 #: subcommand modules, in the order of ``tetherdyn --help``
 SUBCOMMANDS = [
     "propagate",
     "precession",
     "frozen",
+    "tether",
     "paper",
     "sweep",
     "montecarlo",
@@ -39,12 +40,34 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def add_argument(self, *args, **kwargs):
-        # every numeric option: finite and in the range of its unit (tetherdyn.cli.options)
+        # every numeric option: finite and in the range of its unit (tetherdyn.cli.options);
+        # every epoch option: on TDB, a Z or UTC epoch converted (tetherdyn.core.epochs)
         if kwargs.get("type") in (float, int):
             action = super().add_argument(*args, **{k: v for k, v in kwargs.items() if k != "type"})
             action.type = checked_type(action.dest, kwargs["type"])
             return action
-        return super().add_argument(*args, **kwargs)
+        action = super().add_argument(*args, **kwargs)
+        if kwargs.get("type") is None and (
+            action.dest == "epoch" or action.dest.endswith("_epoch")
+        ):
+            action.type = epoch_type(
+                action.option_strings[0] if action.option_strings else action.dest
+            )
+        return action
+
+    def parse_known_args(self, args=None, namespace=None):
+        ns, extra = super().parse_known_args(args, namespace)
+        # an empty value is never a choice: `--out ""` was quietly the default name and
+        # `--csv ""` no CSV; every option of every command (the subcommands' parsers too)
+        for action in self._actions:
+            value = getattr(ns, action.dest, None)
+            values = value if isinstance(value, list) else [value]
+            if action.option_strings and any(isinstance(v, str) and not v.strip() for v in values):
+                self.error(
+                    f"argument {'/'.join(action.option_strings)}: an empty value: give one, or "
+                    "leave the option out for its default"
+                )
+        return ns, extra
 
     def error(self, message):  # argparse's own usage errors: exit 2 with one line
         self.exit(2, f"tetherdyn: error: {one_line(message)}\n")
@@ -116,8 +139,13 @@ def main(argv=None) -> int:
                 # after a signal, CPython may still end the process by SIGINT (a KeyboardInterrupt
                 # seen inside an extension's import marks it "unhandled"): the outputs are saved,
                 # so leave with our exit code
+                import gc
                 import os
 
+                # os._exit skips finalizers: collect first, so that a sweep pool's semaphores
+                # are released (else multiprocessing's resource tracker prints a raw warning
+                # about "leaked semaphore objects" once this process is gone)
+                gc.collect()
                 sys.stdout.flush()
                 sys.stderr.flush()
                 os._exit(code)
@@ -126,9 +154,14 @@ def main(argv=None) -> int:
 
 
 def _main(argv) -> int:
+    import warnings
+
+    early: list = []  # warnings of the options' types (an epoch converted): under the policy
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        with warnings.catch_warnings(record=True) as early:
+            warnings.simplefilter("always")
+            args = parser.parse_args(argv)
         if args.version:
             # --version stands alone: anything next to it is the usual one-line usage error
             # (argparse's own version action would print and exit before seeing the rest)
@@ -148,7 +181,13 @@ def _main(argv) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    return run_command(lambda: args.func(args), debug=args.debug)
+
+    def command() -> int:
+        for w in early:
+            warnings.warn(str(w.message), w.category, stacklevel=1)
+        return args.func(args)
+
+    return run_command(command, debug=args.debug)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -110,6 +110,9 @@ def register_refine(fs, common) -> None:
     from .lifetime_real_cmd import add_field_option
 
     add_field_option(r)
+    from .tether_cmd import add_cable_options
+
+    add_cable_options(r)
     r.set_defaults(func=run_refine)
 
 
@@ -151,6 +154,10 @@ def design_of(args: argparse.Namespace):
         full_model_periods=args.full_model_periods,
         epoch=args.epoch,
         raan_deg=args.raan_deg,
+        material=args.material,
+        young_modulus_gpa=args.young_modulus_gpa,
+        density_kg_m3=args.density_kg_m3,
+        diameter_mm=args.diameter_mm,
         field=args.field,
         **window,
     )

@@ -28,7 +28,7 @@ __all__ = [
 ]
 
 #: model names: the full model, the averaged models in the order of increasing averaging, then
-#: the averaged models of the DE421 Earth and Sun; each is one entry of the registry
+#: the averaged models of the DE421 Earth and Sun, then the elastic line's bead model; each is one entry of the registry
 #: (:data:`tetherdyn.models.registry.REGISTRY`, which checks that it names these, in this order)
 MODELS = (
     "full",
@@ -37,6 +37,7 @@ MODELS = (
     "perturber-averaged",
     "orbit-averaged-de421",
     "perturber-averaged-de421",
+    "elastic",
 )
 #: spin-axis modes of every propagator and scenario: ``"free"`` (torque-driven) or ``"held"``
 #: (held at its initial direction by control torques: the paper's "phi1 = phi2 = 0 forced")

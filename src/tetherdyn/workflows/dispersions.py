@@ -268,16 +268,15 @@ def load_dispersions(path) -> DispersionSpec:
     Raises
     ------
     InputError
-        Unreadable file, not UTF-8, malformed TOML or a bad table or key (prefixed with the path).
+        Unreadable file (missing, not a regular file, too large, not UTF-8: the one bounded
+        reader, :func:`tetherdyn.core.input_files.read_input_text`), malformed TOML or a bad
+        table or key (prefixed with the path).
     """
+    from ..core.input_files import read_input_text
+    from ..core.validation import MAX_TOML_CHARS
+
     path = os.fspath(path)
-    try:
-        with open(path, "rb") as fh:
-            text = fh.read().decode("utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read dispersion file {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(f"dispersion file {path} is not UTF-8 text") from None
+    text = read_input_text(path, f"dispersion file {path}", MAX_TOML_CHARS)
     try:
         return loads_dispersions(text, os.path.basename(path))
     except InputError as exc:

@@ -60,7 +60,8 @@ __all__ = [
     "SERIES",
     "MonteCarloPlan",
     "MonteCarloStats",
-    "estimate_wall_s",
+    "BATCH_SPEEDUP",
+    "montecarlo_cost",
     "say_cost",
     "parts_dir_for",
     "plan_montecarlo",
@@ -262,16 +263,17 @@ def plan_montecarlo(
         Bad samples or seed, dispersions the scenario cannot take, a nominal start the model
         refuses, or a run beyond the step budget.
     """
-    from ..core.validation import check_step_budget
     from ..models.registry import model_info, model_start
-    from .runner import scenario_initial_state, with_point_mass_rod
+    from .runner import model_of, scenario_initial_state, with_point_mass_rod
 
     n_samples = check_samples(n_samples)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"--seed must be a non-negative integer, got {str(seed)[:40]!r}")
+    given_sc = sc
     sc = with_point_mass_rod(sc)
     p = sc.propagation
-    info = model_info(p.model)
+    model = model_of(sc)
+    info = model_info(model)
     tether = sc.make_tether()
     given = "mean" if sc.orbit.kind == "mean" else "osculating"
     s_given = scenario_initial_state(sc)
@@ -281,19 +283,9 @@ def plan_montecarlo(
         if given == "osculating"
         else model_start("full", sc.system, tether, s_given, "mean", **kw)
     )
-    model_nominal = model_start(p.model, sc.system, tether, s_given, given, **kw)
+    model_nominal = model_start(model, sc.system, tether, s_given, given, **kw)
     disp = resolve(spec, sc, nominal.r_km, nominal.v_km_s)
-    if info.step_estimate is not None:
-        o = sc.orbit
-        check_step_budget(
-            info.step_estimate(
-                sc.primary.mu_km3_s2,
-                o.a_km,
-                o.e,
-                p.duration_days * 86400.0,
-                tether.spin_rate_rad_s if tether else None,
-            )
-        )
+    _check_budget(given_sc)
     grid = output_grid(p.duration_days * 86400.0, p.output_step_s)
     mean_window = None
     if info.kind == "full":
@@ -306,10 +298,10 @@ def plan_montecarlo(
     from ..models.batch import BATCH_SIZE
 
     chunk = BATCHES_PER_CHUNK[info.kind] * BATCH_SIZE
-    key = _fingerprint(sc, p.model, disp, seed, grid)
+    key = _fingerprint(sc, model, disp, seed, grid)
     return MonteCarloPlan(
         sc,
-        p.model,
+        model,
         grid,
         disp,
         int(seed),
@@ -357,7 +349,7 @@ def linear_start_map(plan: MonteCarloPlan) -> np.ndarray:
             s = sample_from_normals(disp, plan.nominal, sc, -1, z)
             sk = sample_scenario(sc, disp, s)
             m = model_start(
-                p.model,
+                plan.model,
                 sk.system,
                 sk.make_tether(),
                 s.state,
@@ -665,13 +657,38 @@ class MonteCarloStats:
     errors: list[str] = field(default_factory=list)
 
 
-def estimate_wall_s(plan: MonteCarloPlan, workers: int) -> float:
-    """Wall time of a Monte Carlo, estimated before any work (the cost note).
+def _check_budget(sc: Scenario) -> None:
+    """One sample's run held to the step budget, as :func:`tetherdyn.workflows.runner.run_scenario`
+    holds it (the scenario as given: a point mass, not the vanishing rod)."""
+    from ..core.validation import check_step_budget
+    from ..models.registry import model_info
+    from .runner import model_of, scenario_cost, scenario_propagator, with_point_mass_rod
 
-    Full model: the registry's step estimate times
-    :data:`tetherdyn.core.validation.SECONDS_PER_STEP`, shared by the lanes of a batch;
-    averaged models: :data:`AVERAGED_SAMPLE_S` per sample and simulated year; plus compiling
-    once per worker and the start map of a mean-start model.
+    p = sc.propagation
+    info = model_info(model_of(sc))
+    prop = scenario_propagator(with_point_mass_rod(sc))
+    if hasattr(prop, "check_step_budget"):  # a model that knows its own steps (the elastic line)
+        prop.check_step_budget(p.duration_days * 86400.0)
+    elif info.step_estimate is not None:
+        o = sc.orbit
+        steps = info.step_estimate(
+            sc.system, sc.make_tether(), o.a_km, o.e, p.duration_days * 86400.0, p.rtol
+        )
+        check_step_budget(steps, wall_s=scenario_cost(sc).wall_s)
+
+
+#: measured speed-up of heyoka's batch mode over the scalar integrator per core, by the model's
+#: kind (benchmarks/bench_montecarlo.py: 2.71 full, 2.35 doubly averaged, best of 3 under load)
+BATCH_SPEEDUP = {"full": 2.7, "averaged": 2.3}
+
+
+def montecarlo_cost(plan: MonteCarloPlan, workers: int):
+    """The cost model's estimate of a Monte Carlo (:func:`tetherdyn.models.cost.batch`).
+
+    One sample is the scenario's run (:func:`tetherdyn.workflows.runner.scenario_cost`) divided
+    by the batch mode's measured speed-up for a model that has a batch form
+    (:data:`BATCH_SPEEDUP`), without the osculating -> mean start of a mean-start model, which
+    the linearised start map replaces: 2 conversions per dispersed direction, once.
 
     Parameters
     ----------
@@ -682,30 +699,40 @@ def estimate_wall_s(plan: MonteCarloPlan, workers: int) -> float:
 
     Returns
     -------
-    float
-        Seconds.
+    tetherdyn.models.cost.Cost
+        The estimate (the nominal run counted as one more sample).
     """
-    from ..core.validation import SECONDS_PER_STEP
-    from ..models.batch import BATCH_SIZE
-    from ..models.registry import model_info
+    from dataclasses import replace as _replace
 
-    sc, info = plan.scenario, model_info(plan.model)
-    p, o = sc.propagation, sc.orbit
-    duration = p.duration_days * 86400.0
-    if info.step_estimate is not None:
-        t = sc.make_tether()
-        steps = info.step_estimate(
-            sc.primary.mu_km3_s2, o.a_km, o.e, duration, t.spin_rate_rad_s if t else None
+    from ..models.cost import MODEL_COSTS, batch
+    from ..models.registry import model_info
+    from .runner import scenario_cost
+
+    info = model_info(plan.model)
+    one = scenario_cost(plan.scenario)
+    row = MODEL_COSTS.get(plan.model)
+    setup = 0.0
+    if plan.takes_mean and row is not None:
+        setup = row.setup_s[0 if plan.scenario.propagation.averaging_order == 1 else 1]
+    speedup = BATCH_SPEEDUP[info.kind] if info.batch is not None else 1.0
+    per = _replace(one, wall_s=max(one.wall_s - setup, 0.0) / speedup)
+    cost = batch(
+        per,
+        plan.n_samples + 1,
+        workers,
+        f"montecarlo of {plan.n_samples} samples of the {plan.model} model",
+        noun="samples",
+    )
+    if plan.takes_mean:
+        n_dir = int(
+            np.count_nonzero(dispersed_directions(plan.dispersions, plan.nominal.u is not None))
         )
-        per_sample = steps * SECONDS_PER_STEP / BATCH_SIZE
-    else:
-        per_sample = AVERAGED_SAMPLE_S * max(duration / 3.15e7, 0.1)
-    start_map = 2 * (plan.n_normals if plan.takes_mean else 0) * START_MAP_S
-    return COMPILE_S + start_map + (plan.n_samples + 1) * per_sample / max(1, workers)
+        cost = _replace(cost, wall_s=cost.wall_s + 2 * n_dir * setup)
+    return cost
 
 
 def say_cost(plan: MonteCarloPlan, workers: int | None = None) -> float:
-    """Say the estimated wall time of a Monte Carlo before it starts (above 30 s).
+    """Say the estimated wall time of a Monte Carlo before it starts (the cost model's note).
 
     Parameters
     ----------
@@ -717,35 +744,18 @@ def say_cost(plan: MonteCarloPlan, workers: int | None = None) -> float:
     Returns
     -------
     float
-        The estimate (s), :func:`estimate_wall_s`.
+        The estimate (s), :func:`montecarlo_cost`.
 
     Warns
     -----
     CostWarning
-        The note, when the estimate exceeds 30 s.
+        The note, when the estimate is long (:func:`tetherdyn.models.cost.say`).
     """
-    import warnings
+    from ..models.cost import say
 
-    from ..core.progress import format_duration
-    from ..core.validation import CostWarning
-
-    w = int(workers or os.cpu_count() or 1)
-    wall = estimate_wall_s(plan, w)
-    if wall > 30.0:
-        warnings.warn(
-            f"montecarlo of {plan.n_samples} samples of the {plan.model} model on {w} "
-            f"worker{'s' if w > 1 else ''} (~{format_duration(wall)} of wall time, estimated)",
-            CostWarning,
-            stacklevel=2,
-        )
-    return wall
-
-
-#: measured: an averaged sample a simulated year (s); compiling the batch integrator (s); one
-#: osculating -> mean conversion (s)
-AVERAGED_SAMPLE_S = 0.01
-COMPILE_S = 10.0
-START_MAP_S = 0.5
+    cost = montecarlo_cost(plan, int(workers or os.cpu_count() or 1))
+    say(cost)
+    return cost.wall_s
 
 
 def with_start_map(plan: MonteCarloPlan, parts: str | None = None, log=None) -> MonteCarloPlan:
@@ -818,7 +828,7 @@ def start_map_check(plan: MonteCarloPlan) -> dict[str, float]:
     s = draw_sample(disp, plan.nominal, sc, plan.seed, 0)
     sk = sample_scenario(sc, disp, s)
     exact = model_start(
-        p.model,
+        plan.model,
         sk.system,
         sk.make_tether(),
         s.state,

@@ -14,7 +14,53 @@ from ..models.registry import make_propagator, model_info, model_start
 from ..models.trajectory import Trajectory
 from .scenario import Scenario
 
-__all__ = ["run_scenario", "scenario_propagator", "scenario_initial_state", "with_point_mass_rod"]
+__all__ = [
+    "run_scenario",
+    "scenario_cost",
+    "scenario_propagator",
+    "scenario_initial_state",
+    "with_point_mass_rod",
+    "model_of",
+]
+
+
+def model_of(sc: Scenario) -> str:
+    """The registry model a scenario runs: ``[propagation] model``, or ``"elastic"`` when
+    ``[tether] model = "elastic"`` asks the full model for the elastic line.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+
+    Returns
+    -------
+    str
+        A key of :data:`tetherdyn.models.registry.REGISTRY`.
+
+    Raises
+    ------
+    InputError
+        An elastic line with another model than the full one (the averaged models fly the
+        stretched rod: ``model = "rigid"``), or the elastic model without the line's data.
+    """
+    from ..core.errors import InputError
+
+    model = sc.propagation.model
+    elastic_line = sc.tether is not None and sc.tether.model == "elastic"
+    if elastic_line and model == "full":
+        return "elastic"
+    if elastic_line and model != "elastic":
+        raise InputError(
+            f'[tether] model = "elastic" is a full-dynamics model; the {model} model flies the '
+            'line stretched as a rigid rod: set [tether] model = "rigid"'
+        )
+    if model == "elastic" and (sc.tether is None or sc.tether.diameter_mm is None):
+        raise InputError(
+            "the elastic model needs the line: [tether] material (or young_modulus_gpa + "
+            "density_kg_m3) and diameter_mm"
+        )
+    return model
 
 
 def scenario_initial_state(sc: Scenario) -> InitialState:
@@ -82,7 +128,7 @@ def with_point_mass_rod(sc: Scenario) -> Scenario:
     Scenario
         ``sc`` itself, or the copy with the vanishing rod.
     """
-    if not model_info(sc.propagation.model).spin_axis or sc.make_tether() is not None:
+    if not model_info(model_of(sc)).spin_axis or sc.make_tether() is not None:
         return sc
     from dataclasses import replace
 
@@ -113,14 +159,63 @@ def scenario_propagator(sc: Scenario):
     """
     sc = with_point_mass_rod(sc)
     p = sc.propagation
+    model = model_of(sc)
+    options = {}
+    if model == "elastic":  # the line is the scenario's tether (a StretchedTether)
+        if p.integrator not in ("auto", "taylor"):
+            from ..core.errors import InputError
+
+            raise InputError(
+                f'[propagation] integrator = "{p.integrator}": the elastic model integrates '
+                'with heyoka\'s Taylor method only (integrator = "taylor" or "auto")'
+            )
+        options = dict(beads=sc.tether.beads, damping_ratio=sc.tether.damping_ratio)
     return make_propagator(
-        p.model,
+        model,
         sc.system,
         sc.make_tether(),
         rtol=p.rtol,
         attitude=p.attitude,
         averaging_order=p.averaging_order,
-        **({"integrator": p.integrator} if p.model == "full" else {}),
+        **({"integrator": p.integrator} if model == "full" else {}),
+        **options,
+    )
+
+
+def scenario_cost(sc: Scenario):
+    """The cost model's estimate of running ``sc`` (:func:`tetherdyn.models.cost.estimate_run`).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario (model, bodies, tether, orbit, duration, tolerance, averaging order).
+
+    Returns
+    -------
+    tetherdyn.models.cost.Cost
+        The estimate.
+    """
+    from ..models.cost import estimate_run
+
+    p = sc.propagation
+    model = model_of(sc)
+    tether = sc.make_tether()
+    n_nodes = fastest_s = None
+    if model == "elastic" and tether is not None:  # the beads, and the step their modes set
+        chain = tether.elastic.beads(sc.tether.beads)
+        n_nodes = sc.tether.beads + 2
+        fastest_s = 2 * math.pi / chain.highest_axial_mode_rad_s
+    return estimate_run(
+        model,
+        sc.system,
+        tether,
+        sc.orbit.a_km,
+        sc.orbit.e,
+        p.duration_days * 86400.0,
+        rtol=p.rtol,
+        averaging_order=p.averaging_order,
+        n_nodes=n_nodes,
+        fastest_period_s=fastest_s,
     )
 
 
@@ -153,25 +248,28 @@ def run_scenario(sc: Scenario, progress: bool = False) -> Trajectory:
         ``kind = "mean"`` with the full model and a point mass, the DE421 perturber or the
         whole field; or any refusal of the start, the budget or the propagator.
     """
-    info = model_info(sc.propagation.model)
+    model = model_of(sc)
+    info = model_info(model)
+    given = sc
     sc = with_point_mass_rod(sc)
     p = sc.propagation
     prop = scenario_propagator(sc)
     s0 = scenario_initial_state(sc)
     tether = sc.make_tether()
-    if info.step_estimate is not None:
-        o = sc.orbit
-        check_step_budget(
-            info.step_estimate(
-                sc.primary.mu_km3_s2,
-                o.a_km,
-                o.e,
-                p.duration_days * 86400.0,
-                tether.spin_rate_rad_s if tether else None,
-            )
+    cost = scenario_cost(given)  # of the scenario as given (a point mass, not the vanishing rod)
+    if hasattr(prop, "check_step_budget"):  # a model that knows its own steps (the elastic line)
+        prop.check_step_budget(p.duration_days * 86400.0)
+    elif info.step_estimate is not None:  # the registry's hook: held to the step budget
+        o = given.orbit
+        steps = info.step_estimate(
+            given.system, given.make_tether(), o.a_km, o.e, p.duration_days * 86400.0, p.rtol
         )
+        check_step_budget(steps, wall_s=cost.wall_s)
+    from ..models.cost import say
+
+    say(cost)  # a long run is said before it starts
     s0 = model_start(
-        p.model,
+        model,
         sc.system,
         tether,
         s0,

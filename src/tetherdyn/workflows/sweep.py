@@ -31,6 +31,7 @@ import json
 import math
 import os
 import time
+import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -38,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import InputError, TetherdynError
+from ..core.input_files import read_input_text
 from ..core.progress import progress_bar
 from ..io.atomic import atomic_write
 from ..models.terminations import POINT_TERMINATIONS
@@ -58,9 +60,12 @@ __all__ = [
     "run_point",
     "run_sweep",
     "summarize",
+    "sweep_cost",
 ]
 
 PART_FORMAT = 1
+#: largest part file read back (one point's summary is ~2 kB) [bytes]
+MAX_PART_BYTES = 1 << 20
 
 #: quantity -> (units, long name); angles in degrees
 QUANTITIES: dict[str, tuple[str, str]] = {
@@ -249,7 +254,7 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
     InputError
         An unknown key, a bad base, grid or output entry.
     """
-    from ..core.validation import parse_toml
+    from ..core.validation import MAX_TOML_CHARS, parse_toml
 
     d = parse_toml(text)
     unknown = set(d) - _TOP_KEYS
@@ -267,14 +272,11 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
             raise InputError(f"base must be a file name, got {d['base']!r}")
         path = os.path.join(base_dir, d["base"])
         try:
-            with open(path, "rb") as fh:
-                base = parse_toml(fh.read().decode("utf-8"))
-        except OSError as exc:
-            raise InputError(f"cannot read base scenario {path}: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise InputError(f"base scenario {path} is not UTF-8 text") from None
+            base = parse_toml(read_input_text(path, f"base scenario {path}", MAX_TOML_CHARS))
         except InputError as exc:
-            raise InputError(f"base scenario {path}: {exc}") from None
+            msg = str(exc)
+            known = f"base scenario {path}" in msg
+            raise InputError(msg if known else f"base scenario {path}: {msg}") from None
     else:
         base = d["scenario"]
         if not isinstance(base, dict):
@@ -283,6 +285,9 @@ def loads_sweep(text: str, base_dir: str = ".", source: str = "") -> SweepSpec:
         from_dict(base)
     except InputError as exc:
         raise InputError(f"base scenario: {exc}") from None
+    from .scenario import _say_assumed
+
+    _say_assumed(base, f"{source or 'the sweep'}: base scenario")
     grid_raw = d.get("grid")
     if not isinstance(grid_raw, dict) or not grid_raw:
         raise InputError(
@@ -346,14 +351,10 @@ def load_sweep(path) -> SweepSpec:
     InputError
         Unreadable file, not UTF-8, or a bad sweep (prefixed with the path).
     """
+    from ..core.validation import MAX_TOML_CHARS
+
     path = os.fspath(path)
-    try:
-        with open(path, "rb") as fh:
-            text = fh.read().decode("utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read sweep file {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(f"sweep file {path} is not UTF-8 text") from None
+    text = read_input_text(path, f"sweep file {path}", MAX_TOML_CHARS)
     try:
         return loads_sweep(
             text, os.path.dirname(os.path.abspath(path)), source=os.path.basename(path)
@@ -513,7 +514,9 @@ def run_point(
     Returns
     -------
     dict[str, Any]
-        :func:`summarize` of the run plus ``wall_s`` (s) (and ``error`` for a failure).
+        :func:`summarize` of the run plus ``wall_s`` (s) (and ``error`` for a failure, and
+        ``warnings``, the texts of the warnings the run gave, if any: a worker process has no
+        error policy, the sweep gives them to its own).
 
     Raises
     ------
@@ -522,11 +525,14 @@ def run_point(
     KeyboardInterrupt
         The run was interrupted.
     """
+    from ..core.validation import CostWarning
     from .runner import run_scenario
 
     t0 = time.perf_counter()
     try:
-        tr = run_scenario(sc)
+        with warnings.catch_warnings(record=True) as seen:  # a worker has no error policy:
+            warnings.simplefilter("always")  # its warnings go back with the result
+            tr = run_scenario(sc)
     except InputError:
         raise
     except TetherdynError as exc:
@@ -544,6 +550,15 @@ def run_point(
         raise KeyboardInterrupt
     out = summarize(tr, quantities, stats)
     out["wall_s"] = time.perf_counter() - t0
+    said = sorted(  # the sweep said its cost before it started: the points' notes are dropped
+        {
+            f"{w.category.__name__}: {w.message}"
+            for w in seen
+            if not issubclass(w.category, CostWarning)
+        }
+    )
+    if said:
+        out["warnings"] = said
     return out
 
 
@@ -622,11 +637,12 @@ def _read_parts(
         if name not in present:
             continue
         path = os.path.join(parts, name)
-        try:
-            with open(path, encoding="utf-8") as fh:
-                rec = json.load(fh)
+        try:  # bounded: a part replaced by a FIFO or a huge file is malformed, not a hang
+            rec = json.loads(read_input_text(path, f"part {name}", MAX_PART_BYTES))
             why = _part_problem(rec, p, names)
-        except (OSError, ValueError) as exc:
+        except InputError as exc:
+            why = str(exc).removeprefix(f"part {name} ")
+        except ValueError as exc:
             why = f"unreadable ({type(exc).__name__})"
         if why is None:
             found[p.key] = rec["result"]
@@ -658,6 +674,59 @@ class SweepStats:
 
 #: ``scheduler=`` values besides a Dask address (one private module per strategy)
 SCHEDULERS = ("serial", "processes")
+
+
+class SweepPointWarning(UserWarning):
+    """A warning one grid point's run gave (passed on from its worker; the text names the kind)."""
+
+
+#: grid corners whose cost is averaged for a sweep's estimate (at most)
+COST_SAMPLES = 16
+
+
+def sweep_cost(spec: SweepSpec, workers: int = 1):
+    """The cost model's estimate of a whole sweep, before its points are expanded or validated.
+
+    The per-point cost is the mean estimate over the grid's corners (each parameter at its
+    first and last value, at most :data:`COST_SAMPLES`; the base scenario if none is valid),
+    times the number of points, over the workers (:func:`tetherdyn.models.cost.batch`).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    workers : int
+        Processes that will run the points (a Dask cluster: 1, its size is not known here).
+
+    Returns
+    -------
+    tetherdyn.models.cost.Cost
+        The estimate.
+    """
+    from dataclasses import replace
+
+    from ..models.cost import Cost, batch
+    from .runner import scenario_cost
+
+    paths = list(spec.grid)
+    ends = [sorted({0, len(spec.grid[p]) - 1}) for p in paths]
+    costs = []
+    for idx in itertools.islice(itertools.product(*ends), COST_SAMPLES):
+        d = json.loads(json.dumps(spec.base))
+        try:
+            for p, k in zip(paths, idx):
+                set_value(d, p, spec.grid[p][k])
+            costs.append(scenario_cost(from_dict(d)))
+        except (InputError, ArithmeticError):
+            continue  # a bad corner is refused by the validation, with its values
+    if not costs:
+        try:
+            costs = [scenario_cost(from_dict(spec.base))]
+        except ArithmeticError:  # nonsense the validation refuses next, with its reason
+            costs = [Cost("a grid point", 0.0)]
+    one = replace(costs[0], wall_s=sum(c.wall_s for c in costs) / len(costs))
+    n = math.prod(spec.shape)
+    return batch(one, n, workers, f"the sweep of {n} points", noun="points")
 
 
 def _strategy(scheduler: str | None, workers: int | None, n_todo: int) -> tuple[str, int]:
@@ -750,7 +819,10 @@ def run_sweep(
     t0 = time.perf_counter()
     check_output_path(out_path, "netcdf")
     strategy, n_workers = _strategy(scheduler, workers, 2)  # arguments checked before any work
-    points = expand(spec)
+    from ..models.cost import say
+
+    say(sweep_cost(spec, _strategy(scheduler, workers, math.prod(spec.shape))[1] or 1))
+    points = expand(spec)  # validates every point: said above when a large grid takes long
     parts = parts_dir_for(out_path)
     with sweep_lock(parts, out_path):
         done = _read_parts(parts, points, spec.output_names(), log)
@@ -775,6 +847,8 @@ def run_sweep(
         try:
             for k, res in it:
                 p = todo[k]
+                for text in res.pop("warnings", ()):
+                    warnings.warn(text, SweepPointWarning, stacklevel=1)
                 _write_part(parts, p, res)
                 done[p.key] = res
                 st.n_computed += 1
