@@ -51,3 +51,38 @@ def write_scenario(tmp_path: Path, days: float = 0.2) -> Path:
     p = tmp_path / "s.toml"
     p.write_text(BASE.replace("duration_days = 0.2", f"duration_days = {days}"))
     return p
+
+
+def design_toml(
+    days: float,
+    step_s: float = 1800.0,
+    model: str = "full",
+    rtol: float | None = None,
+    e: float = 0.1,
+    i_deg: float = 51.8,
+    spin_period_s: float = 600.0,
+    extra: str = "",
+) -> str:
+    """The nominal design's scenario as TOML (J2 + the Earth, a = 2R, omega = 90 deg, the 40 km
+    tether with its plane held): the Monte Carlo and covariance tests' case."""
+    tol = "" if rtol is None else f"rtol = {rtol}\n"
+    return f"""
+[primary]
+preset = "moon"
+zonal = [2.032366e-4]
+[perturber]
+preset = "earth"
+[orbit]
+a_km = 3476.0
+e = {e}
+i_deg = {i_deg}
+argp_deg = 90.0
+[tether]
+length_km = 40.0
+spin_period_s = {spin_period_s}
+[propagation]
+model = "{model}"
+attitude = "held"
+duration_days = {days}
+output_step_s = {step_s}
+{tol}{extra}"""

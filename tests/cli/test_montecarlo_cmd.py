@@ -19,30 +19,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tests.support import cli
+from tests.support import cli, design_toml
 from tetherdyn.workflows.montecarlo import parts_dir_for
 
-SC = """
-[primary]
-preset = "moon"
-zonal = [2.032366e-4]
-[perturber]
-preset = "earth"
-[orbit]
-a_km = 3476.0
-e = 0.1
-i_deg = 51.8
-argp_deg = 90.0
-[tether]
-length_km = 40.0
-spin_period_s = 600.0
-[propagation]
-model = "full"
-attitude = "held"
-duration_days = {days}
-output_step_s = 1800.0
-rtol = 1e-12
-"""
 DISP = """
 [injection]
 position_sigma_km = [0.1, 0.1, 0.1]
@@ -56,7 +35,7 @@ spin_axis_sigma_deg = 0.5
 
 def _files(tmp_path: Path, days: float = 0.2, disp: str = DISP) -> tuple[Path, Path]:
     sc, d = tmp_path / "sc.toml", tmp_path / "disp.toml"
-    sc.write_text(SC.format(days=days))
+    sc.write_text(design_toml(days, rtol=1e-12))
     d.write_text(disp)
     return sc, d
 

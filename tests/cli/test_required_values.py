@@ -20,6 +20,9 @@ REQUIRED = {
     "spin_period_s": "600",
     "diameter_mm": "1.5",
     "material": "dyneema-sk78",
+    "dispersions": "d.toml",
+    "samples": "4",
+    "out": "o.nc",
 }
 
 
@@ -77,7 +80,13 @@ def test_the_walk_finds_the_output_options():
 def test_an_empty_value_is_refused(tmp_path, capsys, monkeypatch, words, option):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "s.toml").write_text(BASE)
-    positional = {"propagate": ["s.toml"], "sweep": ["s.toml"], "plot": ["r.nc"]}.get(words[0], [])
+    positional = {
+        "propagate": ["s.toml"],
+        "sweep": ["s.toml"],
+        "plot": ["r.nc"],
+        "montecarlo": ["s.toml"],
+        "covariance": ["s.toml"],
+    }.get(words[0], [])
     req = _required(words)
     pairs = [req[k : k + 2] for k in range(0, len(req), 2) if req[k] != option]
     req = [x for pair in pairs for x in pair]

@@ -11,6 +11,7 @@ import pytest
 import xarray as xr
 
 from tests.statistics import covariance_p_value, mean_p_value, variance_interval
+from tests.support import design_toml
 from tetherdyn import InputError
 from tetherdyn.core.frames import rtn_basis
 from tetherdyn.workflows.covariance import linear_covariance, write_covariance
@@ -18,26 +19,6 @@ from tetherdyn.workflows.dispersions import loads_dispersions
 from tetherdyn.workflows.montecarlo import plan_montecarlo, run_montecarlo
 from tetherdyn.workflows.scenario import loads
 
-SC = """
-[primary]
-preset = "moon"
-zonal = [2.032366e-4]
-[perturber]
-preset = "earth"
-[orbit]
-a_km = 3476.0
-e = 0.1
-i_deg = 51.8
-argp_deg = 90.0
-[tether]
-length_km = 40.0
-spin_period_s = 600.0
-[propagation]
-model = "full"
-attitude = "held"
-duration_days = {days}
-output_step_s = 1800.0
-"""
 TWO_ORBITS_DAYS = 0.4375  # 37800 s: two orbits of 18390 s and a little
 
 
@@ -50,7 +31,7 @@ def _disp(scale: float) -> str:
 
 
 def _mc_final(tmp_path, scale: float, n: int):
-    sc = loads(SC.format(days=TWO_ORBITS_DAYS))
+    sc = loads(design_toml(TWO_ORBITS_DAYS))
     plan = plan_montecarlo(sc, loads_dispersions(_disp(scale)), n, seed=5)
     out = tmp_path / f"mc{scale:g}.nc"
     run_montecarlo(plan, out, scheduler="serial")
@@ -65,7 +46,7 @@ def test_monte_carlo_matches_linear_covariance_for_small_errors(tmp_path):
     (p > 1e-3). At 100 m and 0.1 m/s they part: the samples spread on the curved orbit arc, so
     the full covariance test rejects (p < 1e-6) while the along-track sigma alone still agrees
     within its sampling interval (docs/montecarlo.md, the table of where they part)."""
-    sc = loads(SC.format(days=TWO_ORBITS_DAYS))
+    sc = loads(design_toml(TWO_ORBITS_DAYS))
     cov = linear_covariance(sc, loads_dispersions(_disp(0.001)))
     P, x_nom = cov["covariance_inertial"].values[-1], cov["state"].values[-1]
     x, _ = _mc_final(tmp_path, 0.001, 600)
@@ -84,7 +65,7 @@ def test_monte_carlo_matches_linear_covariance_for_small_errors(tmp_path):
 
 
 def test_covariance_file_layout_and_rtn(tmp_path):
-    sc = loads(SC.format(days=0.1))
+    sc = loads(design_toml(0.1))
     ds = linear_covariance(sc, loads_dispersions(_disp(1.0)))
     assert ds["covariance_inertial"].dims == ("time", "row", "col")
     P0_rtn = ds["covariance_rtn"].values[0]
@@ -103,10 +84,10 @@ def test_covariance_file_layout_and_rtn(tmp_path):
 def test_covariance_bad_input():
     with pytest.raises(InputError, match="flies the full model"):
         linear_covariance(
-            loads(SC.format(days=0.1).replace('"full"', '"orbit-averaged"')),
+            loads(design_toml(0.1).replace('"full"', '"orbit-averaged"')),
             loads_dispersions(_disp(1.0)),
         )
     with pytest.raises(InputError, match="needs an injection covariance"):
         linear_covariance(
-            loads(SC.format(days=0.1)), loads_dispersions("[tether]\nlength_sigma_km = 0.1\n")
+            loads(design_toml(0.1)), loads_dispersions("[tether]\nlength_sigma_km = 0.1\n")
         )

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from tests.support import design_toml
 from tetherdyn.workflows.dispersions import loads_dispersions
 from tetherdyn.workflows.montecarlo import (
     SERIES,
@@ -25,28 +26,6 @@ from tetherdyn.workflows.runner import run_scenario
 from tetherdyn.workflows.samples import draw_sample
 from tetherdyn.workflows.scenario import loads
 
-SC = """
-[primary]
-preset = "moon"
-zonal = [2.032366e-4]
-[perturber]
-preset = "earth"
-[orbit]
-a_km = 3476.0
-e = {e}
-i_deg = {i}
-argp_deg = 90.0
-[tether]
-length_km = 40.0
-spin_period_s = {spin}
-[propagation]
-model = "{model}"
-attitude = "held"
-averaging_order = 1
-duration_days = {days}
-output_step_s = {step}
-rtol = {rtol}
-"""
 DISP = """
 [injection]
 position_sigma_km = [0.1, 0.1, 0.1]
@@ -60,7 +39,7 @@ spin_axis_sigma_deg = 0.5
 
 def _sc(model="full", days=0.3, step=1800.0, e=0.1, i=51.8, spin=600.0):
     rtol = 1e-12 if model == "full" else 1e-10
-    return loads(SC.format(model=model, days=days, step=step, rtol=rtol, e=e, i=i, spin=spin))
+    return loads(design_toml(days, step, model, rtol, e, i, spin, "averaging_order = 1\n"))
 
 
 def _read(path) -> dict:

@@ -13,35 +13,16 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from tests.support import design_toml
 from tetherdyn.frozen.refine.flyable import FROZEN_ARGP_TOL_DEG, FROZEN_E_TOL
 from tetherdyn.workflows.montecarlo_stats import perturber_means, summarise_montecarlo
 from tetherdyn.workflows.scenario import dumps, loads
 
-SC = """
-[primary]
-preset = "moon"
-zonal = [2.032366e-4]
-[perturber]
-preset = "earth"
-[orbit]
-a_km = 3476.0
-e = 0.1
-i_deg = 51.8
-argp_deg = 90.0
-[tether]
-length_km = 40.0
-spin_period_s = 600.0
-[propagation]
-model = "orbit-averaged"
-attitude = "held"
-duration_days = 300
-output_step_s = 86400.0
-"""
 N = 101  # offsets -1e-3 .. 1e-3 in steps of 2e-5
 
 
 def _dataset():
-    sc = loads(SC)
+    sc = loads(design_toml(300, 86400.0, "orbit-averaged"))
     n_p = sc.system.perturber.mean_motion_rad_s
     t = 86400.0 * np.arange(301)
     K = round(2 * math.pi / n_p / 86400.0)
