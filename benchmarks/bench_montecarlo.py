@@ -9,7 +9,9 @@ averaged (``orbit-averaged``) model over 38 months. Each case draws the same sam
 one core: with :func:`tetherdyn.models.batch.propagate_many` (lanes of heyoka's batch mode,
 :data:`tetherdyn.models.batch.BATCH_SIZE` per batch) and one by one with each propagator's own
 ``propagate`` (heyoka's scalar integrator), alternated ``--repeats`` times, the best of each
-kept. Both integrators are compiled before the clock starts (the compile times are printed
+kept. Besides the whole samples (start, integration, the trajectory's elements), the
+integration alone (the runs' ``stats["wall_s"]``) is compared, and its share of a scalar
+sample: what the batch mode can speed up. Both integrators are compiled before the clock starts (the compile times are printed
 apart). The ratio is what to compare across machines;
 the machine may be shared (the load is printed).
 
@@ -66,14 +68,16 @@ def _case(model: str, days: float, step_s: float, n: int, repeats: int) -> dict:
     t0 = time.perf_counter()
     props[0].propagate(starts[0], plan.grid[:2])
     compile_scalar = time.perf_counter() - t0
-    wall_batch = wall_scalar = float("inf")
+    wall_batch = wall_scalar = integ_batch = integ_scalar = float("inf")
     for _ in range(repeats):  # alternated, best of each: the machine may be shared
         t0 = time.perf_counter()
         batch = propagate_many(plan.model, props, starts, plan.grid)
         wall_batch = min(wall_batch, time.perf_counter() - t0)
+        integ_batch = min(integ_batch, sum(b.stats["wall_s"] for b in batch))
         t0 = time.perf_counter()
         scalar = [p.propagate(s, plan.grid) for p, s in zip(props, starts)]
         wall_scalar = min(wall_scalar, time.perf_counter() - t0)
+        integ_scalar = min(integ_scalar, sum(r.stats["wall_s"] for r in scalar))
     dev = max(
         float(np.max(np.abs(b.r_km - s.r_km))) for b, s in zip(batch, scalar) if len(b) == len(s)
     )
@@ -84,6 +88,8 @@ def _case(model: str, days: float, step_s: float, n: int, repeats: int) -> dict:
         "batch_sps": n / wall_batch,
         "scalar_sps": n / wall_scalar,
         "ratio": wall_scalar / wall_batch,
+        "integration_ratio": integ_scalar / integ_batch,
+        "integration_share": integ_scalar / wall_scalar,
         "compile_batch_s": compile_batch,
         "compile_scalar_s": compile_scalar,
         "max_dr_km": dev,
@@ -121,13 +127,15 @@ def main() -> None:
     ]
     print(
         "| model | days | samples | batch [samples/s/core] | scalar [samples/s/core] | "
-        "batch / scalar | compile batch / scalar [s] | max |r_batch - r_scalar| [km] |"
+        "batch / scalar | integration only: batch / scalar | integration's share of a scalar "
+        "sample | compile batch / scalar [s] | max |r_batch - r_scalar| [km] |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
             f"| {r['model']} | {r['days']:g} | {r['n']} | {r['batch_sps']:.3g} | "
-            f"{r['scalar_sps']:.3g} | {r['ratio']:.2f} | {r['compile_batch_s']:.1f} / "
+            f"{r['scalar_sps']:.3g} | {r['ratio']:.2f} | {r['integration_ratio']:.2f} | "
+            f"{100 * r['integration_share']:.0f} % | {r['compile_batch_s']:.1f} / "
             f"{r['compile_scalar_s']:.1f} | {r['max_dr_km']:.1e} |"
         )
     if a.end_to_end:
