@@ -131,6 +131,25 @@ def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
         )
     )
     out = tmp_path / "long.nc"
+    # the start-up (imports, the compiled model from the disk cache) of the same model, timed on
+    # a short run: the signal must come during the integration however loaded the machine is
+    short = tmp_path / "short.toml"
+    short.write_text(BASE.replace("duration_days = 0.5", "duration_days = 0.01"))
+    t0 = time.monotonic()
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tetherdyn",
+            "propagate",
+            str(short),
+            "--out",
+            str(tmp_path / "w.nc"),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    startup_s = time.monotonic() - t0
     p = subprocess.Popen(
         [
             sys.executable,
@@ -146,7 +165,7 @@ def test_interrupted_run_keeps_what_it_computed(tmp_path, sig):
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(12.0)
+    time.sleep(startup_s + 8.0)
     assert p.poll() is None, "the run should still be going"
     p.send_signal(sig)
     stdout, stderr = p.communicate(timeout=120)
