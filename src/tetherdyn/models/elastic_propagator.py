@@ -362,7 +362,7 @@ class ElasticPropagator(FullPropagator):
             "_slack_time_per_segment": slack,
         }
 
-    def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
+    def _trajectory(self, t, X, termination, t_event, stats, pars=None) -> Trajectory:
         n = self.beads + 2
         m = self.chain.mass_kg
         f = m / m.sum()

@@ -123,34 +123,6 @@ class FullPropagator:
         self.pars = parameter_values(self.structure, system, tether, n_cable)
         self.integrator_name = resolve_integrator(integrator, self.structure.sh_degree)
 
-    def initial_vector(self, state0: InitialState) -> np.ndarray:
-        """The state vector of ``state0`` (the prescribed rod written into the parameters).
-
-        Parameters
-        ----------
-        state0 : InitialState
-            Osculating initial state (with u, w for a tether).
-
-        Returns
-        -------
-        numpy.ndarray
-            r, v (and u, w with a free rod), shape (n_state,).
-
-        Raises
-        ------
-        InputError
-            A tether propagation without the rod state.
-        """
-        x0 = [*state0.r_km, *state0.v_km_s]
-        if self.tether is not None:
-            if state0.u is None:
-                raise InputError("a tether propagation needs the rod state (u, w)")
-            if self.structure.kinematic:
-                kinematic_parameters(self.structure, self.pars, state0.u, state0.w)
-            else:
-                x0 += [*state0.u, *state0.w]
-        return np.array(x0, float)
-
     def integrator(self, state0: InitialState):
         """A fresh compiled integrator set to ``state0`` at t = 0 (state and parameters).
 
@@ -169,12 +141,45 @@ class FullPropagator:
         InputError
             A tether propagation without the rod state.
         """
-        x0 = self.initial_vector(state0)
         ta = compiled_integrator(self.structure, self.rtol)
+        x0, pars = self.start_vector(state0)
         ta.state[:] = x0
-        ta.pars[:] = self.pars[: len(ta.pars)]
+        ta.pars[:] = pars[: len(ta.pars)]
         ta.time = 0.0
         return ta
+
+    def start_vector(self, state0: InitialState) -> tuple[np.ndarray, np.ndarray]:
+        """The integrator's initial vector and parameter vector for a run from ``state0``.
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating initial state (with u, w for a tether).
+
+        Returns
+        -------
+        x0 : numpy.ndarray
+            r (km), v (km/s) and, with a free rod, u and w (1/s).
+        pars : numpy.ndarray
+            The runtime parameters (:func:`tetherdyn.models.full_model.parameter_values`), with
+            the held attitude's plane and rate for ``attitude = "held"`` (a new array: the
+            propagator keeps no per-run state).
+
+        Raises
+        ------
+        InputError
+            A tether propagation without the rod state.
+        """
+        x0 = [*state0.r_km, *state0.v_km_s]
+        pars = np.array(self.pars, dtype=float)
+        if self.tether is not None:
+            if state0.u is None:
+                raise InputError("a tether propagation needs the rod state (u, w)")
+            if self.structure.kinematic:
+                kinematic_parameters(self.structure, pars, state0.u, state0.w)
+            else:
+                x0 += [*state0.u, *state0.w]
+        return np.asarray(x0, dtype=float), pars
 
     def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
         """Integrate from t = 0 and sample on ``t_grid``.
@@ -207,11 +212,12 @@ class FullPropagator:
         if self.integrator_name == "dop853":
             from .rk_integration import propagate_dop853
 
-            x0 = self.initial_vector(state0)
+            x0, pars = self.start_vector(state0)
             self._check_initial(state0)
-            t, X, termination, t_event, stats = propagate_dop853(self, x0, t_grid, progress)
-            return self._trajectory(t, X, termination, t_event, stats)
+            t, X, termination, t_event, stats = propagate_dop853(self, x0, t_grid, progress, pars)
+            return self._trajectory(t, X, termination, t_event, stats, pars)
         ta = self.integrator(state0)
+        pars = np.array(ta.pars)
         self._check_initial(state0)
         names = self._event_names()
         ns = self.structure.n_state
@@ -272,7 +278,7 @@ class FullPropagator:
             "order": ta.order,
             "integrator": "taylor",
         }
-        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)})
+        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)}, pars)
 
     def _event_names(self) -> list[str]:
         """Termination name of each of the model's events, in heyoka's order."""
@@ -332,12 +338,14 @@ class FullPropagator:
                 "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)"
             )
 
-    def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
+    def _trajectory(self, t, X, termination, t_event, stats, pars=None) -> Trajectory:
+        """The run's :class:`Trajectory` from its states ``X`` (the held attitude's rod from the
+        run's parameters ``pars``)."""
         kw = {}
         if self.tether is not None and self.structure.kinematic and X.shape[1] == 6:
             u, w = (
                 np.stack(c, axis=-1)
-                for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure))
+                for c in kinematic_rod(t, pars, ParameterLayout(self.structure))
             )
             X = np.hstack([X, u, w])
         if self.tether is not None:
