@@ -722,8 +722,8 @@ CUSTOM_LINE_KEYS = {"young_modulus_gpa", "density_kg_m3"}
 FIELD_FILE = {"field_file": "f_sha.tab", "degree": 4}
 
 #: (what, section, key, value[, keys of that section set first, in place of LINE]): each must be
-#: refused, exit 2, one line. One row per nonsense; a new surface adds its rows (Monte Carlo
-#: dispersions next).
+#: refused, exit 2, one line. One row per nonsense; a new surface adds its rows (the dispersion
+#: files have theirs, DISPERSION_NONSENSE).
 NONSENSE = [
     ("end mass 1e300 kg", "tether", "mass1_kg", 1e300),
     ("end mass 9.2e18 kg", "tether", "mass2_kg", 9.2e18),
@@ -843,6 +843,56 @@ def test_fuzz_known_nonsense_is_refused(row):
         assert _listing(t) == {"s.toml", "f_sha.tab"}
 
 
+_DISPERSIONS = (
+    Path(__file__).resolve().parents[2] / "src/tetherdyn/examples/fig7_dispersions.toml"
+).read_text()
+
+
+#: (what, the dispersion file's text): Monte Carlo dispersions each refused, exit 2, one line,
+#: before any sample runs (the example file tetherdyn/examples/fig7_dispersions.toml, broken)
+DISPERSION_NONSENSE = [
+    ("a negative sigma", _DISPERSIONS.replace("length_sigma_km = 0.1", "length_sigma_km = -0.1")),
+    ("a nan sigma", _DISPERSIONS.replace("length_sigma_km = 0.1", "length_sigma_km = nan")),
+    (
+        "a length sigma of 1e300 km",
+        _DISPERSIONS.replace("length_sigma_km = 0.1", "length_sigma_km = 1e300"),
+    ),
+    (
+        "a position sigma of 1e300 km",
+        _DISPERSIONS.replace("[0.1, 0.1, 0.1]", "[1e300, 0.1, 0.1]"),
+    ),
+    (
+        "a spin-axis sigma of 1000 deg",
+        _DISPERSIONS.replace("spin_axis_sigma_deg = 0.5", "spin_axis_sigma_deg = 1e3"),
+    ),
+    ("a field sigma scaled by 1e6", _DISPERSIONS + "\n[gravity]\nsigma_scale = 1e6\n"),
+    ("an unknown table", _DISPERSIONS + "\n[bogus]\nx = 1\n"),
+    (
+        "a covariance that is not positive semi-definite",
+        _DISPERSIONS.replace(
+            "position_sigma_km = [0.1, 0.1, 0.1]\nvelocity_sigma_km_s = [1e-4, 1e-4, 1e-4]\n",
+            "covariance = [[1, 2, 0, 0, 0, 0], [2, 1, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0], "
+            "[0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 0, 0, 0, 1]]\n",
+        ),
+    ),
+]
+
+
+@pytest.mark.parametrize("what, text", DISPERSION_NONSENSE, ids=[n[0] for n in DISPERSION_NONSENSE])
+def test_fuzz_dispersion_nonsense_is_refused(what, text):
+    assert text != _DISPERSIONS, what  # the row changes the example
+    with tempfile.TemporaryDirectory() as tmp:
+        t = Path(tmp)
+        (t / "s.toml").write_text(tomli_w.dumps(BASE))
+        (t / "d.toml").write_text(text)
+        argv = ["montecarlo", "s.toml", "--dispersions", "d.toml", "--samples", "2"]
+        code, _, err = _run("nonsense", [*argv, "--out", "mc.nc", "--no-progress"], t)
+        if code != 2:
+            COUNTS["nonsense"]["accepted nonsense"] += 1
+            raise AssertionError(f"{what}: exit {code}, {err}")
+        assert _listing(t) == {"s.toml", "d.toml"}
+
+
 # ----------------------------------------------------------------------------- input files
 
 _OPM = (Path(__file__).resolve().parents[2] / "src/tetherdyn/examples/lunar_state.opm").read_text()
@@ -878,6 +928,12 @@ def _read_aem(path):
     return read_aem(path)
 
 
+def _read_dispersions(path):
+    from tetherdyn.workflows.dispersions import load_dispersions
+
+    return load_dispersions(path)
+
+
 def _read_field_table(path):
     from tetherdyn.environment.gravity_field import sha_file_field
 
@@ -891,7 +947,7 @@ def field_text():
 
 
 #: format -> (file suffix, fixture name or text of a valid file, reader): one line per format;
-#: a new reader (Monte Carlo dispersion files next) adds its row
+#: a new reader adds its row
 FILE_FORMATS = {
     "scenario": (".toml", tomli_w.dumps(BASE), _read_scenario),
     "sweep": (
@@ -903,6 +959,7 @@ FILE_FORMATS = {
     "oem": (".oem", "oem_text", _read_oem),
     "aem": (".aem", "aem_text", _read_aem),
     "field table": ("_sha.tab", "field_text", _read_field_table),
+    "dispersions": (".toml", _DISPERSIONS, _read_dispersions),
 }
 
 BYTE_EDITS = st.sampled_from(
@@ -1002,7 +1059,9 @@ def _fuzz_one_file(fmt, suffix, raw: bytes, edits, reader) -> None:
             except InputError as exc:
                 msg = str(exc)
                 assert "\n" not in one_line(msg) and msg
-                if raw[:1] in (b"\xff", b"\xfe") or b"\x00" in raw:
+                # binary from the first line on: said so (a streaming reader says the first
+                # fault it meets, which may come before a NUL further down)
+                if raw[:1] in (b"\xff", b"\xfe") or b"\x00" in raw.split(b"\n", 1)[0]:
                     said = ("not UTF-8", "NUL", "not a text", "not ASCII")
                     assert any(w in msg for w in said), msg
                 c["clean errors"] += 1
@@ -1052,6 +1111,16 @@ PATH_PLACES = {
     "opm start": ["propagate", "opm.toml", "--out", "o.nc"],
     "oem start": ["propagate", "oem.toml", "--out", "o.nc"],
     "field file": ["propagate", "field.toml", "--out", "o.nc"],
+    "dispersion file": [
+        "montecarlo",
+        "ok.toml",
+        "--dispersions",
+        "{p}",
+        "--samples",
+        "2",
+        "--out",
+        "mc.nc",
+    ],
     "plot input": ["plot", "{p}", "--out", "o.png"],
 }
 
@@ -1070,6 +1139,7 @@ def test_fuzz_hostile_paths(hostile, where):
         d = json.loads(json.dumps(BASE))
         d["primary"] = {"preset": "moon", "field_file": p, "degree": 4}
         (t / "field.toml").write_text(tomli_w.dumps(d))
+        (t / "ok.toml").write_text(tomli_w.dumps(BASE))
         before = _listing(t)
         argv = [a.format(p=p) for a in PATH_PLACES[where]]
         code, _, err = _run("hostile paths", argv, t)
