@@ -4,13 +4,13 @@ Run:  python benchmarks/bench_cost_model.py [--quick]
 
 Each case is run once after a warm-up that compiles it (heyoka's disk cache then holds it);
 "measured" is the propagation's own wall time (``Trajectory.stats["wall_s"]``) for the full
-model, the whole ``run_scenario`` call (its start conversion included) for the averaged
-models, and the whole ``run_sweep`` for sweeps. The reference case (the Fig. 7 rod, 1 day) is
-(10 days) measured just before and just after every case: its measured / estimated ratio is this
-machine's speed under its current load ("factor"), and "ratio/ref" (estimate x factor /
-measured) divides it out (the model's constants are for the reference
-machine). The check: every ratio / ref within [0.5, 2]. Cold compile times are printed beside
-(measured once per structure with the disk cache off; ``--quick`` skips degrees 120 and 165).
+model and the elastic line, the whole ``run_scenario`` call (its start conversion included) for
+the averaged models, and the whole ``run_sweep`` for sweeps. The reference case (the Fig. 7 rod,
+10 days) is measured just before and just after every case: its measured / estimated ratio is
+this machine's speed under its current load ("factor"), and "ratio/ref" (estimate x factor /
+measured) divides it out (the model's constants are for the reference machine). The check:
+every ratio / ref within [0.5, 2]. Cold compile times are printed beside (measured once per
+structure with the disk cache off; ``--quick`` skips degrees 120 and 165).
 """
 
 from __future__ import annotations
@@ -67,6 +67,9 @@ output_step_s = 600.0
 """
 
 
+TAYLOR = '[propagation]\nintegrator = "taylor"\n'
+
+
 #: the nominal line (docs/physics.md section 13) flown with the bead model
 ELASTIC = (
     ROD.replace(
@@ -91,7 +94,7 @@ def measure(text: str) -> tuple[float, float]:
     t0 = time.perf_counter()
     tr = run_scenario(sc)
     total = time.perf_counter() - t0
-    measured = tr.stats["wall_s"] if sc.propagation.model == "full" else total
+    measured = tr.stats["wall_s"] if sc.propagation.model == "full" else total  # elastic too
     return est.wall_s, measured
 
 
@@ -147,6 +150,7 @@ def cold_compile_s(text: str) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="skip degrees 120 and 165")
+    ap.add_argument("--only", help="only the cases whose name holds this text (no cold compiles)")
     args = ap.parse_args()
     print(environment_line())
     cases: list[tuple[str, str | None, tuple]] = [
@@ -158,12 +162,21 @@ def main() -> int:
         ("field degree 7, 1 day", FIELD.format(deg=7, days=1.0), ()),
         ("field degree 50, 0.2 day", FIELD.format(deg=50, days=0.2), ()),
         ("elastic line, 8 beads, 1 day", ELASTIC.replace("{days}", "1.0"), ()),
+        (
+            "elastic line, 32 beads, 0.02 day",
+            ELASTIC.replace("{days}", "0.02").replace('"elastic"', '"elastic"\nbeads = 32'),
+            (),
+        ),
     ]
     if not args.quick:
         cases += [
             ("field degree 120, 0.05 day", FIELD.format(deg=120, days=0.05), ()),
             ("field degree 165, 0.05 day", FIELD.format(deg=165, days=0.05), ()),
         ]
+    # the whole field runs DOP853 from degree 10 by default; the Taylor method on request
+    for deg, days in ((50, 0.2),) if args.quick else ((50, 0.2), (120, 0.05), (165, 0.05)):
+        text = FIELD.format(deg=deg, days=days).replace("[propagation]\n", TAYLOR)
+        cases.append((f"field degree {deg}, {days:g} day, Taylor", text, ()))
     for model in ("spin-averaged", "orbit-averaged", "perturber-averaged"):
         step = 3600.0 if model == "spin-averaged" else 86400.0
         cases.append((f"{model}, 365 days", rod(days=365.0, model=model, step=step), ()))
@@ -184,6 +197,8 @@ def main() -> int:
     rows = []
     ref_text = cases[0][1]
     for name, text, sw in cases[1:-1]:
+        if args.only and args.only not in name:
+            continue
         # the machine's speed beside each case: the reference just before and just after
         e0, m0 = measure(ref_text)
         est, meas = measure(text) if text is not None else sweep_case(*sw)
@@ -198,7 +213,7 @@ def main() -> int:
         bad += not 0.5 <= rr <= 2.0
         print(f"{name:<36} {est:11.3g} {meas:11.3g} {factor:7.2f} {rr:9.2f}")
     print()
-    for deg in (7, 50) if args.quick else (7, 50, 120, 165):
+    for deg in () if args.only else (7, 50) if args.quick else (7, 50, 120, 165):
         text = FIELD.format(deg=deg, days=1.0)
         est = scenario_cost(scn.loads(text)).compile_s
         print(

@@ -25,6 +25,8 @@ SUBCOMMANDS = [
     "tether",
     "paper",
     "sweep",
+    "montecarlo",
+    "covariance",
     "explore",
     "presets",
     "plot",

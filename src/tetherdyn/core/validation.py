@@ -49,6 +49,7 @@ __all__ = [
     "STEPS_PER_PERIOD",
     "WARN_STEPS",
     "CostWarning",
+    "MAX_SAMPLES",
     "check_count",
     "check_orbit_in_hill_sphere",
     "check_perturber",
@@ -170,6 +171,8 @@ STEPS_PER_SEGMENT_PERIOD = 0.9
 #: wall time of one elastic-model step per node [s] (measured on the shared 2-core machine)
 SECONDS_PER_NODE_STEP = 1.5e-5
 MAX_STEPS = 5e8
+#: most samples of one Monte Carlo (``tetherdyn montecarlo --samples``)
+MAX_SAMPLES = 100_000
 #: memory per output sample in a run (states, elements, derived series, netCDF buffers) [bytes]
 BYTES_PER_SAMPLE = 600
 

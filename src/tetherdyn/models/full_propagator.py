@@ -37,7 +37,7 @@ from .full_model import (
 from .terminations import termination_of
 from .trajectory import Trajectory
 
-__all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "integrator_for"]
+__all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "resolve_integrator"]
 
 #: ``integrator = "auto"`` takes DOP853 on the compiled right-hand side for the whole field from
 #: this degree on (below it heyoka's Taylor method is as fast or faster; measured in
@@ -45,24 +45,20 @@ __all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "integrator_for"]
 DOP853_FROM_DEGREE = 10
 
 
-def integrator_for(integrator: str, sh_degree: int) -> str:
-    """The integrator ``integrator`` names for a whole field of degree ``sh_degree``.
+def resolve_integrator(integrator: str, sh_degree: int) -> str:
+    """The integrator a full-model run takes: ``"auto"`` resolved by the field's degree.
 
     Parameters
     ----------
     integrator : str
-        ``"auto"``, ``"taylor"`` or ``"dop853"`` (checked by the caller).
+        ``"auto"``, ``"taylor"`` or ``"dop853"``.
     sh_degree : int
-        Degree of the whole field, 0 for the zonal list.
+        Degree of the whole field (0 without one).
 
     Returns
     -------
     str
-        ``"taylor"`` or ``"dop853"``: ``"auto"`` is DOP853 from :data:`DOP853_FROM_DEGREE` on.
-
-    References
-    ----------
-    docs/decisions.md, "GRAIL's Moon and a fast real field".
+        ``"taylor"`` or ``"dop853"``: DOP853 for ``"auto"`` from :data:`DOP853_FROM_DEGREE`.
     """
     if integrator == "auto":
         return "dop853" if sh_degree >= DOP853_FROM_DEGREE else "taylor"
@@ -125,41 +121,12 @@ class FullPropagator:
         self.structure = structure_of(
             system, tether, n_cable, kinematic=tether is not None and attitude == "held"
         )
-        integrator = integrator_for(integrator, self.structure.sh_degree)
-        self.integrator_name = integrator
-        if integrator == "dop853" and self.structure.sh_degree > 0:
-            # the field grouped by order: half the operations (environment.sh_order_sums);
+        self.integrator_name = resolve_integrator(integrator, self.structure.sh_degree)
+        if self.integrator_name == "dop853" and self.structure.sh_degree > 0:
+            # the field summed by order: half the operations (environment.sh_order_sums);
             # Taylor keeps eq. 3.33 term by term (its results unchanged)
             self.structure = dataclasses.replace(self.structure, sh_by_order=True)
         self.pars = parameter_values(self.structure, system, tether, n_cable)
-
-    def initial_vector(self, state0: InitialState) -> np.ndarray:
-        """The state vector of ``state0`` (the prescribed rod written into the parameters).
-
-        Parameters
-        ----------
-        state0 : InitialState
-            Osculating initial state (with u, w for a tether).
-
-        Returns
-        -------
-        numpy.ndarray
-            r, v (and u, w with a free rod), shape (n_state,).
-
-        Raises
-        ------
-        InputError
-            A tether propagation without the rod state.
-        """
-        x0 = [*state0.r_km, *state0.v_km_s]
-        if self.tether is not None:
-            if state0.u is None:
-                raise InputError("a tether propagation needs the rod state (u, w)")
-            if self.structure.kinematic:
-                kinematic_parameters(self.structure, self.pars, state0.u, state0.w)
-            else:
-                x0 += [*state0.u, *state0.w]
-        return np.array(x0, float)
 
     def integrator(self, state0: InitialState):
         """A fresh compiled integrator set to ``state0`` at t = 0 (state and parameters).
@@ -179,12 +146,45 @@ class FullPropagator:
         InputError
             A tether propagation without the rod state.
         """
-        x0 = self.initial_vector(state0)
         ta = compiled_integrator(self.structure, self.rtol)
+        x0, pars = self.start_vector(state0)
         ta.state[:] = x0
-        ta.pars[:] = self.pars[: len(ta.pars)]
+        ta.pars[:] = pars[: len(ta.pars)]
         ta.time = 0.0
         return ta
+
+    def start_vector(self, state0: InitialState) -> tuple[np.ndarray, np.ndarray]:
+        """The integrator's initial vector and parameter vector for a run from ``state0``.
+
+        Parameters
+        ----------
+        state0 : InitialState
+            Osculating initial state (with u, w for a tether).
+
+        Returns
+        -------
+        x0 : numpy.ndarray
+            r (km), v (km/s) and, with a free rod, u and w (1/s).
+        pars : numpy.ndarray
+            The runtime parameters (:func:`tetherdyn.models.full_model.parameter_values`), with
+            the held attitude's plane and rate for ``attitude = "held"`` (a new array: the
+            propagator keeps no per-run state).
+
+        Raises
+        ------
+        InputError
+            A tether propagation without the rod state.
+        """
+        x0 = [*state0.r_km, *state0.v_km_s]
+        pars = np.array(self.pars, dtype=float)
+        if self.tether is not None:
+            if state0.u is None:
+                raise InputError("a tether propagation needs the rod state (u, w)")
+            if self.structure.kinematic:
+                kinematic_parameters(self.structure, pars, state0.u, state0.w)
+            else:
+                x0 += [*state0.u, *state0.w]
+        return np.asarray(x0, dtype=float), pars
 
     def propagate(self, state0: InitialState, t_grid, progress: bool = False) -> Trajectory:
         """Integrate from t = 0 and sample on ``t_grid``.
@@ -217,11 +217,12 @@ class FullPropagator:
         if self.integrator_name == "dop853":
             from .rk_integration import propagate_dop853
 
-            x0 = self.initial_vector(state0)
+            x0, pars = self.start_vector(state0)
             self._check_initial(state0)
-            t, X, termination, t_event, stats = propagate_dop853(self, x0, t_grid, progress)
-            return self._trajectory(t, X, termination, t_event, stats)
+            t, X, termination, t_event, stats = propagate_dop853(self, x0, t_grid, progress, pars)
+            return self._trajectory(t, X, termination, t_event, stats, pars)
         ta = self.integrator(state0)
+        pars = np.array(ta.pars)
         self._check_initial(state0)
         names = self._event_names()
         ns = self.structure.n_state
@@ -282,7 +283,7 @@ class FullPropagator:
             "order": ta.order,
             "integrator": "taylor",
         }
-        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)})
+        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)}, pars)
 
     def _event_names(self) -> list[str]:
         """Termination name of each of the model's events, in heyoka's order."""
@@ -342,12 +343,14 @@ class FullPropagator:
                 "spin the tether faster than the tidal gradient (Omega_perp >~ 2 n)"
             )
 
-    def _trajectory(self, t, X, termination, t_event, stats) -> Trajectory:
+    def _trajectory(self, t, X, termination, t_event, stats, pars=None) -> Trajectory:
+        """The run's :class:`Trajectory` from its states ``X`` (the held attitude's rod from the
+        run's parameters ``pars``)."""
         kw = {}
         if self.tether is not None and self.structure.kinematic and X.shape[1] == 6:
             u, w = (
                 np.stack(c, axis=-1)
-                for c in kinematic_rod(t, self.pars, ParameterLayout(self.structure))
+                for c in kinematic_rod(t, pars, ParameterLayout(self.structure))
             )
             X = np.hstack([X, u, w])
         if self.tether is not None:

@@ -94,7 +94,7 @@ def _scales(y0: np.ndarray, n_state: int) -> np.ndarray:
     return s
 
 
-def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = False):
+def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = False, pars=None):
     """Integrate ``prop``'s full model from ``x0`` with DOP853 and sample it on ``t_grid``.
 
     Parameters
@@ -102,11 +102,13 @@ def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = 
     prop : FullPropagator
         Structure, system, parameters, rtol and pieces of the run.
     x0 : numpy.ndarray
-        Initial state (n_state,), with the parameters of ``prop.pars`` already set.
+        Initial state (n_state,).
     t_grid : numpy.ndarray
         Checked output times (s).
     progress : bool
         Show a progress bar.
+    pars : numpy.ndarray or None
+        The run's parameters (:meth:`FullPropagator.start_vector`; None: ``prop.pars``).
 
     Returns
     -------
@@ -138,7 +140,7 @@ def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = 
     st = prop.structure
     cf, events = compiled_rhs(st)
     n = st.n_state
-    pars = np.array(prop.pars[: cf.nparams], float)
+    pars = np.array((prop.pars if pars is None else pars)[: cf.nparams], float)
     buf = np.empty(n + len(events))
     counter = {"nfev": 0, "nsteps": 0}
     scale = _scales(x0, n)  # DOP853 integrates y / scale (one absolute tolerance for all)

@@ -160,7 +160,8 @@ def cable_from(
     ------
     InputError
         A material and a modulus both, a modulus without a density (or the reverse), a
-        material without a diameter (or the reverse), an unknown material, bad numbers.
+        material without a diameter (or the reverse), an unknown material, numbers outside
+        their rows of :data:`tetherdyn.core.validation.PHYSICAL_LIMITS`.
     """
     from .materials import custom_material
     from .materials import material as named
@@ -178,6 +179,11 @@ def cable_from(
         )
     if diameter_mm is None:
         raise InputError("a material needs diameter_mm (the cable's diameter)")
+    for key, v in (("young_modulus_gpa", young_modulus_gpa), ("density_kg_m3", density_kg_m3)):
+        if v is not None:  # a user's numbers (the classes take the tests' limits too)
+            if isinstance(v, bool):
+                raise InputError(f"{key} must be a number, got {v!r}")
+            check_limit(key, v, key)
     mat = (
         named(material)
         if material is not None
