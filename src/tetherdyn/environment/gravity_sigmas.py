@@ -150,9 +150,9 @@ def zonal_source(primary: Primary) -> str | None:
     return None
 
 
-def _no_sigmas(what: str) -> InputError:
+def _no_sigmas(what: str) -> str:
     have = ", ".join(sorted(SIGMA_SOURCES)) or "none yet"
-    return InputError(
+    return (
         f"[gravity] sigma_scale: {what} has no published sigmas in tetherdyn's data "
         f"(fields with sigmas: {have}); drop [gravity] or fly a field that has them"
     )
@@ -181,7 +181,7 @@ def gravity_dispersion(primary: Primary) -> GravityDispersion:
     if sh is not None:
         source = SIGMA_SOURCES.get(sh.name)
         if source is None:
-            raise _no_sigmas(f'the field "{sh.name}"')
+            raise InputError(_no_sigmas(f'the field "{sh.name}"'))
         from .gravity_field import coefficient_pairs
 
         _, _, sC, sS = source(sh.degree, sh.order)
@@ -194,12 +194,16 @@ def gravity_dispersion(primary: Primary) -> GravityDispersion:
     name = zonal_source(primary)
     degree = len(primary.zonal) + 1
     if name is None:
-        raise _no_sigmas(
-            f"the zonal field J2..J{degree} of the {primary.name} (not that of a known field)"
+        raise InputError(
+            _no_sigmas(
+                f"the zonal field J2..J{degree} of the {primary.name} (not that of a known field)"
+            )
         )
     source = SIGMA_SOURCES.get(name)
     if source is None:
-        raise _no_sigmas(f'the zonal field J2..J{degree} of the {primary.name} (field "{name}")')
+        raise InputError(
+            _no_sigmas(f'the zonal field J2..J{degree} of the {primary.name} (field "{name}")')
+        )
     sC = source(degree, 0)[2]
     sig = [math.sqrt(2 * n + 1) * sC[n, 0] for n in range(2, degree + 1)]
     names = tuple(f"J{n}" for n in range(2, degree + 1))

@@ -36,7 +36,7 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -488,6 +488,10 @@ def sample_runs(plan: MonteCarloPlan, ks: list[int]) -> tuple[list, list, list, 
     return samples, props, starts, where, refused
 
 
+def _reraise(exc: Exception) -> NoReturn:
+    raise exc
+
+
 def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndarray]:
     """Draw and run samples ``first .. first + count - 1`` (``first = -1``, ``count = 1``: the
     nominal); runs in the workers.
@@ -507,6 +511,11 @@ def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndar
         The series (count, time), the scalars (count,), ``initial_state`` (count, 6),
         ``spin_axis`` (count, 3), ``gravity_delta`` (count, coefficients), ``errors`` (the
         messages of failed samples).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        A run was interrupted (the chunk is not kept; the completed ones are).
     """
     from ..models.batch import propagate_many
 
@@ -520,8 +529,8 @@ def run_chunk(plan: MonteCarloPlan, first: int, count: int) -> dict[str, np.ndar
     runs = propagate_many(plan.model, props, starts, plan.grid)
     for j, tr in zip(where, runs):
         if isinstance(tr, Exception):
-            if first < 0:
-                raise tr
+            if first < 0:  # the nominal's own failure is the run's
+                _reraise(tr)
             results[j] = _failed(plan)
             errors.append(f"sample {samples[j].k}: {tr}")
         else:
