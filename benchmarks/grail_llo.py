@@ -1,7 +1,7 @@
 """Low lunar orbits in GRAIL's field against LP165P: frozen points, e and omega excursions, lifetime.
 
-Run:  python benchmarks/grail_llo.py [--days 365] [--degrees 50,100] [--full-days 365,60]
-      [--rtol 1e-10] [--cases 11,27,28,50,76,86]
+Run:  python benchmarks/grail_llo.py [--degrees 50,100] [--full-days 365,60]
+      [--rtol 1e-10] [--cases 11,27,28,50,76,86] [--fields lp165p,grgm1200a]
 
 Part 1 (averaged, seconds): the triply averaged frozen points (mean e @ omega, 100 km) of
 :func:`tetherdyn.frozen.real.llo.frozen_llo` with the zonals of LP165P and of GRGM1200A at each
@@ -50,8 +50,10 @@ def main(argv=None) -> int:
     ap.add_argument("--full-days", default="365,60", help="full-field run length per degree")
     ap.add_argument("--rtol", type=float, default=1e-10)
     ap.add_argument("--cases", default="11,27,28,50,76,86")
+    ap.add_argument("--fields", default=",".join(FIELDS), help="full-field runs of these fields")
     ap.add_argument("--skip-full", action="store_true")
     a = ap.parse_args(argv)
+    fields = [f for f in a.fields.split(",") if f]
     degrees = [int(v) for v in a.degrees.split(",")]
     days = [float(v) for v in a.full_days.split(",")]
     cases = [int(v) for v in a.cases.split(",")]
@@ -76,7 +78,7 @@ def main(argv=None) -> int:
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for N, D in zip(degrees, days):
         for i in cases:
-            for f in FIELDS:
+            for f in fields:
                 alt, e0, w0, label = start_of(i, f, N)
                 w_0 = time.perf_counter()
                 res = llo_full_model(
