@@ -34,7 +34,7 @@ from .full_model import (
     parameter_values,
     structure_of,
 )
-from .terminations import termination_of
+from .terminations import kept_samples, termination_of
 from .trajectory import Trajectory
 
 __all__ = ["DOP853_FROM_DEGREE", "FullPropagator", "resolve_integrator"]
@@ -271,11 +271,7 @@ class FullPropagator:
         finally:
             bar.close()
         wall = time.perf_counter() - wall0
-        t = t_grid[:filled]
-        X = out[:filled]
-        if event_state is not None:
-            t = np.append(t, t_event)
-            X = np.vstack([X, event_state])
+        t, X = kept_samples(t_grid, out, filled, t_event, event_state)
         stats = {
             "nsteps": nsteps,
             "wall_s": wall,

@@ -34,6 +34,7 @@ import numpy as np
 from ..core.errors import TetherdynError
 from ..core.progress import progress_bar
 from .full_model import ModelStructure, build_equations, ephemeris_segment_parameters
+from .terminations import kept_samples
 
 __all__ = ["compiled_rhs", "propagate_dop853"]
 
@@ -251,11 +252,7 @@ def propagate_dop853(prop, x0: np.ndarray, t_grid: np.ndarray, progress: bool = 
     finally:
         bar.close()
     wall = time.perf_counter() - wall0
-    tt = t_grid[:filled]
-    X = out[:filled]
-    if event_state is not None:
-        tt = np.append(tt, t_event)
-        X = np.vstack([X, event_state])
+    tt, X = kept_samples(t_grid, out, filled, t_event, event_state)
     stats = {
         "nsteps": counter["nsteps"],
         "nfev": counter["nfev"],

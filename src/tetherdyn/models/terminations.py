@@ -24,9 +24,18 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from ..core.errors import TetherdynError
 
-__all__ = ["Event", "TERMINATIONS", "POINT_TERMINATIONS", "termination_of", "heyoka_events"]
+__all__ = [
+    "Event",
+    "TERMINATIONS",
+    "POINT_TERMINATIONS",
+    "termination_of",
+    "heyoka_events",
+    "kept_samples",
+]
 
 #: how a run ends (the ``termination`` of a :class:`~tetherdyn.models.trajectory.Trajectory`)
 TERMINATIONS = ("end", "impact", "slack", "escape", "interrupted")
@@ -125,3 +134,39 @@ def termination_of(outcome, names: Sequence[str], t_s: float | None = None) -> s
         int(hy.taylor_outcome.cb_stop): "a callback stopped it",
     }.get(code, str(outcome))
     raise TetherdynError(f"integration failed{where}: {what}")
+
+
+def kept_samples(
+    t_grid: np.ndarray,
+    out: np.ndarray,
+    filled: int,
+    t_event: float | None,
+    event_state: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """What a run keeps: the output grid's first ``filled`` samples, then the state at a
+    terminal event (every integrator of the full model ends this way).
+
+    Parameters
+    ----------
+    t_grid : numpy.ndarray
+        The output grid (s).
+    out : numpy.ndarray
+        States on the grid (grid, state), the first ``filled`` rows computed.
+    filled : int
+        Rows computed.
+    t_event : float or None
+        Time of the terminal event (s), None without one.
+    event_state : numpy.ndarray or None
+        The state at the event, None without one.
+
+    Returns
+    -------
+    tuple[numpy.ndarray, numpy.ndarray]
+        Times (s) and states.
+    """
+    t = t_grid[:filled]
+    X = out[:filled]
+    if event_state is not None:
+        t = np.append(t, t_event)
+        X = np.vstack([X, event_state])
+    return t, X

@@ -23,7 +23,7 @@ import numpy as np
 from ..core.state import InitialState
 from ..core.validation import check_grid
 from .full_model import build_equations, ephemeris_segment_parameters, event_names
-from .terminations import heyoka_events, termination_of
+from .terminations import heyoka_events, kept_samples, termination_of
 from .trajectory import Trajectory
 
 __all__ = ["propagate_covariance", "state_transition"]
@@ -103,12 +103,8 @@ def state_transition(prop, state0: InitialState, t_grid) -> tuple[Trajectory, np
         out[lo:hi] = states[1 : 1 + hi - lo]
         filled = hi
     wall = time.perf_counter() - wall0
-    X = out[:filled]
-    stm = X[:, n:].reshape(filled, n, 6)[:, 0:6, :]
-    t = t_grid[:filled]
-    Xs = X[:, :n]
-    if event_state is not None:
-        t, Xs = np.append(t, t_event), np.vstack([Xs, event_state])
+    stm = out[:filled, n:].reshape(filled, n, 6)[:, 0:6, :]
+    t, Xs = kept_samples(t_grid, out[:, :n], filled, t_event, event_state)
     stats = {"nsteps": nsteps, "wall_s": wall, "rtol": prop.rtol, "order": ta.order}
     return prop._trajectory(t, Xs, termination, t_event, stats, pars), stm
 
