@@ -16,7 +16,25 @@ from __future__ import annotations
 import sys
 import time
 
-__all__ = ["Progress", "progress_bar", "format_duration"]
+__all__ = ["Progress", "progress_bar", "format_duration", "counted"]
+
+
+def counted(n: int, noun: str) -> str:
+    """``1 chunk``, ``2 chunks``: a count with its noun, for progress and log lines.
+
+    Parameters
+    ----------
+    n : int
+        The count.
+    noun : str
+        The noun in the singular (its plural adds an ``s``).
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def format_duration(seconds: float) -> str:

@@ -39,6 +39,7 @@ import warnings
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from ..core.progress import counted
 from ..core.validation import STEPS_PER_SEGMENT_PERIOD, CostWarning
 
 __all__ = [
@@ -591,7 +592,7 @@ def batch(
     wall = BATCH_FIXED_S + (WORKER_START_S if w > 1 else 0.0)
     wall += n_items * (per_item.wall_s + overhead_s) / w
     cheaper = (f"fewer {noun}", f"more workers (now {w})", *per_item.cheaper)
-    text = f"{what} on {w} worker{'s' if w > 1 else ''}, each {per_item.what}"
+    text = f"{what} on {counted(w, 'worker')}, each {per_item.what}"
     return replace(
         per_item,
         what=text,

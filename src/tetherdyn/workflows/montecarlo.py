@@ -916,7 +916,7 @@ def run_montecarlo(
         Ctrl-C or SIGTERM: the finished chunks stay in ``OUT.parts/``.
     """
     from ..core import interrupts
-    from ..core.progress import progress_bar
+    from ..core.progress import counted, progress_bar
     from ..io.output_paths import check_output_path
     from ._sweep_lock import sweep_lock
 
@@ -944,14 +944,16 @@ def run_montecarlo(
         st.n_reused = sum(c for f, c in done if f >= 0)
         st.executor = {
             "serial": "serial",
-            "local": f"local Dask cluster ({n_workers} workers)",
+            "local": f"local Dask cluster ({counted(n_workers, 'worker')})",
             "dask": f"dask {scheduler}",
         }[strategy]
         if log:
+            chunks_todo = sum(1 for first, _ in todo if first >= 0)
+            nominal = " and the nominal run" if (-1, 1) in todo else ""
             log(
                 f"montecarlo: {plan.n_samples} samples of the {plan.model} model in "
-                f"{len(tasks) - 1} chunks, {st.n_reused} samples already done in {parts}, "
-                f"{len(todo)} chunks to run ({st.executor})"
+                f"{counted(len(tasks) - 1, 'chunk')}, {st.n_reused} samples already done in "
+                f"{parts}, {counted(chunks_todo, 'chunk')}{nominal} to run ({st.executor})"
             )
         bar = progress_bar(
             progress, total=plan.n_samples, initial=st.n_reused, unit="samples", desc="montecarlo"

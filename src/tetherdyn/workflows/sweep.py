@@ -40,7 +40,7 @@ import numpy as np
 
 from ..core.errors import InputError, TetherdynError
 from ..core.input_files import read_input_text
-from ..core.progress import progress_bar
+from ..core.progress import counted, progress_bar
 from ..io.atomic import atomic_write
 from ..models.terminations import POINT_TERMINATIONS
 from ..models.trajectory import Trajectory
@@ -832,7 +832,7 @@ def run_sweep(
             strategy, n_workers = _strategy(scheduler, workers, len(todo))
         st.executor = {
             "serial": "serial",
-            "processes": f"process pool ({n_workers} workers)",
+            "processes": f"process pool ({counted(n_workers, 'worker')})",
             "dask": f"dask {scheduler}",
         }[strategy]
         if log:
