@@ -39,7 +39,10 @@ from tetherdyn.cli.errors import one_line
 from tetherdyn.core.errors import InputError
 
 _N = int(os.environ.get("TETHERDYN_FUZZ_CASES", "0") or 0)
-CASE_TIMEOUT_S = 20.0
+#: a case running longer than this is a hang (s). A case compiles a small model cold at most
+#: (5-10 s alone on the 2-core machine); 20 s was passed by a cold compile when the machine ran
+#: two other jobs beside the suite (load ~5), so the bound is 60 s: a real hang never ends.
+CASE_TIMEOUT_S = 60.0
 COUNTS: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
 
 
@@ -91,7 +94,10 @@ def _run(kind: str, argv: list[str], cwd: Path) -> tuple[int, str, str]:
     e = err.getvalue()
     c = COUNTS[kind]
     c["cases"] += 1
-    if "Traceback" in e or "internal error" in e or "_Hang" in e:
+    if "_Hang" in e:  # the alarm fired inside main(), whose one handler takes every exception
+        c["hangs"] += 1
+        raise AssertionError(f"hang (over {CASE_TIMEOUT_S:g} s): {argv}")
+    if "Traceback" in e or "internal error" in e:
         c["tracebacks"] += 1
         raise AssertionError(f"{argv}: {e[-2000:]}")
     if not all(ln.startswith("tetherdyn: ") for ln in e.splitlines()):
