@@ -5,10 +5,11 @@ Run:  python benchmarks/bench_cost_model.py [--quick]
 Each case is run once after a warm-up that compiles it (heyoka's disk cache then holds it);
 "measured" is the propagation's own wall time (``Trajectory.stats["wall_s"]``) for the full
 model and the elastic line, the whole ``run_scenario`` call (its start conversion included) for
-the averaged models, and the whole ``run_sweep`` for sweeps. The reference case (the Fig. 7 rod,
-10 days) is measured just before and just after every case: its measured / estimated ratio is
-this machine's speed under its current load ("factor"), and "ratio/ref" (estimate x factor /
-measured) divides it out (the model's constants are for the reference machine). The check:
+the averaged models, and the whole ``run_sweep`` or ``run_montecarlo`` for sweeps and Monte
+Carlo runs. The reference case (the Fig. 7 rod, 10 days) is measured just before and just after
+every case: its measured / estimated ratio is this machine's speed under its current load
+("factor"), and "ratio/ref" (estimate x factor / measured) divides it out (the model's
+constants are for the reference machine). The check:
 every ratio / ref within [0.5, 2]. Cold compile times are printed beside (measured once per
 structure with the disk cache off; ``--quick`` skips degrees 120 and 165).
 """
@@ -124,6 +125,27 @@ def sweep_case(points: int, workers: int) -> tuple[float, float]:
     return est, best
 
 
+def montecarlo_case(zonal: str, samples: int, workers: int) -> tuple[float, float]:
+    """(estimated, measured) wall of a doubly averaged Monte Carlo of the Fig. 7 design."""
+    from tetherdyn.workflows.dispersions import load_dispersions
+    from tetherdyn.workflows.montecarlo import montecarlo_cost, plan_montecarlo, run_montecarlo
+
+    examples = os.path.join(os.path.dirname(__file__), "..", "examples")
+    with open(os.path.join(examples, "fig7_doubly_averaged.toml"), encoding="utf-8") as f:
+        text = f.read()
+    if zonal == "J2..J7":  # the preset Moon's zonals in place of the example's J2
+        head, rest = text.split("zonal = [", 1)
+        text = head + rest.split("]\n", 1)[1]
+    sc = scn.loads(text)
+    spec = load_dispersions(os.path.join(examples, "fig7_dispersions.toml"))
+    plan = plan_montecarlo(sc, spec, samples, seed=1)
+    est = montecarlo_cost(plan, workers).wall_s
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        run_montecarlo(plan, os.path.join(tmp, "mc.nc"), workers=workers)
+        return est, time.perf_counter() - t0
+
+
 def cold_compile_s(text: str) -> float:
     import heyoka as hy
 
@@ -180,6 +202,10 @@ def main() -> int:
     for model in ("spin-averaged", "orbit-averaged", "perturber-averaged"):
         step = 3600.0 if model == "spin-averaged" else 86400.0
         cases.append((f"{model}, 365 days", rod(days=365.0, model=model, step=step), ()))
+    for model in ("orbit-averaged", "perturber-averaged"):  # J2 only: the closed forms
+        text = rod(days=1156.0, model=model, step=86400.0)
+        text = text.replace('preset = "moon"\n', 'preset = "moon"\nzonal = [2.032366e-4]\n', 1)
+        cases.append((f"{model}, J2 only, 1156 days", text, ()))
     for model in ("orbit-averaged-de421", "perturber-averaged-de421"):
         text = rod(days=365.0, model=model, step=86400.0).replace(
             'preset = "earth"', 'preset = "earth"\nephemeris = "de421"'
@@ -192,6 +218,9 @@ def main() -> int:
         ("sweep of 16 points, 1 worker", None, (16, 1)),
         ("sweep of 16 points, 2 workers", None, (16, 2)),
         ("sweep of 64 points, 2 workers", None, (64, 2)),
+        ("montecarlo, J2 only, 1024 samples, 1 worker", None, ("J2", 1024, 1)),
+        ("montecarlo, J2 only, 2048 samples, 2 workers", None, ("J2", 2048, 2)),
+        ("montecarlo, J2..J7, 256 samples, 2 workers", None, ("J2..J7", 256, 2)),
         ("end", None, ()),
     ]
     rows = []
@@ -201,17 +230,22 @@ def main() -> int:
             continue
         # the machine's speed beside each case: the reference just before and just after
         e0, m0 = measure(ref_text)
-        est, meas = measure(text) if text is not None else sweep_case(*sw)
+        if text is not None:
+            est, meas = measure(text)
+        elif isinstance(sw[0], str):
+            est, meas = montecarlo_case(*sw)
+        else:
+            est, meas = sweep_case(*sw)
         e1, m1 = measure(ref_text)
         factor = (m0 / e0 + m1 / e1) / 2
         rows.append((name, est, meas, factor))
         print(f"  measured {name}: {meas:.3g} s (machine factor {factor:.2f})", flush=True)
-    print(f"\n{'case':<36} {'estimate s':>11} {'measured s':>11} {'factor':>7} {'ratio/ref':>9}")
+    print(f"\n{'case':<46} {'estimate s':>11} {'measured s':>11} {'factor':>7} {'ratio/ref':>9}")
     bad = 0
     for name, est, meas, factor in rows:
         rr = est * factor / meas
         bad += not 0.5 <= rr <= 2.0
-        print(f"{name:<36} {est:11.3g} {meas:11.3g} {factor:7.2f} {rr:9.2f}")
+        print(f"{name:<46} {est:11.3g} {meas:11.3g} {factor:7.2f} {rr:9.2f}")
     print()
     for deg in () if args.only else (7, 50) if args.quick else (7, 50, 120, 165):
         text = FIELD.format(deg=deg, days=1.0)

@@ -220,3 +220,28 @@ def test_a_large_sweep_says_its_cost_before_validating_the_points(tmp_path, caps
     assert code == 130
     note = err.splitlines()[0]
     assert NOTE.match(note) and "99856 points on 2 workers" in note and "cheaper" in note
+
+
+@pytest.mark.parametrize("model", ["orbit-averaged", "perturber-averaged"])
+def test_a_j2_only_field_is_priced_as_the_closed_form_model_it_flies(model):
+    """The quadrupole numbers apply exactly where the propagator takes its closed forms."""
+    from tetherdyn.workflows.runner import scenario_propagator
+
+    base = BASE.replace('model = "full"', f'model = "{model}"').replace(
+        "duration_days = 0.2", "duration_days = 1156.0\noutput_step_s = 86400.0"
+    )
+    base = base.replace("output_step_s = 3600.0\n", "")
+    j2 = base.replace('preset = "moon"\n', 'preset = "moon"\nzonal = [2.032366e-4]\n', 1)
+    row = MODEL_COSTS[model]
+    for text, closed in ((j2, True), (base, False)):
+        sc = scn.loads(text)
+        assert (scenario_propagator(sc).method == "closed") is closed
+        setup, per_day = row.averaged(sc.propagation.averaging_order, sc.primary.degree)
+        quadrupole = row.quadrupole_setup_s, row.quadrupole_seconds_per_day
+        k = sc.propagation.averaging_order - 1
+        assert (setup, per_day) == (
+            (quadrupole[0][k], quadrupole[1][k])
+            if closed
+            else (row.setup_s[k], row.seconds_per_day[k])
+        )
+        assert scenario_cost(sc).wall_s == pytest.approx(setup + per_day * 1156.0)

@@ -17,8 +17,9 @@ pass").
   1e-3 (measured: 35, 118, 187 and 214 steps per low lunar orbit at degree 7, 50, 120 and 165).
   Per step: each mass node (a point mass 1, a rod 2, a massive cable 2 + its Gauss nodes; the
   beads of an elastic line) evaluates the field and the tides; the whole field costs
-  ``c0 + c1 N^1.6`` per node for N coefficients (measured 2.2e-5, 2.4e-3, 3.5e-2 and 0.1 s at
-  degree 7, 50, 120, 165); each DE421 body and the Moon's orientation add a fixed part; compact
+  ``c0 + c1 N^1.45`` per node for N coefficients (measured 2.2e-5, 2.4e-3, 3.5e-2 and 0.1 s at
+  degree 7, 50, 120, 165 on a machine under a load of 8-10, 1.6e-2 and 5.3e-2 s at 120 and 165
+  under 3-5: the exponent between both, each within a factor of 2); each DE421 body and the Moon's orientation add a fixed part; compact
   mode (massive cables, the whole field) is 1.8 times slower; the Taylor order p (heyoka's
   ``ceil(-ln(rtol) / 2) + 1``, 15 at 1e-12) scales it as (p / 15)^2 while the step count barely
   changes (2637, 2442, 2314 steps at rtol 1e-9, 1e-12, 1e-14). On the DOP853 path (the whole
@@ -88,6 +89,10 @@ class ModelCost:
         Full models with a motion faster than spin and orbit (the elastic line's highest axial
         mode): Taylor steps per period of it (measured 0.9-1.1 for 8 and 16 beads,
         :data:`tetherdyn.core.validation.STEPS_PER_SEGMENT_PERIOD`).
+    quadrupole_seconds_per_day, quadrupole_setup_s : tuple[float, float] or None
+        Orbit- and perturber-averaged models with a J2-only field, which fly the closed-form
+        quadrupole model (50-100 times cheaper a day than J3 and beyond, measured): as
+        ``seconds_per_day`` and ``setup_s``; None: the same as any degree.
     """
 
     steps_per_period: float = 0.0
@@ -97,6 +102,29 @@ class ModelCost:
     compile_s: float = 0.0
     cheaper: tuple[str, ...] = ()
     steps_per_fastest_period: float = STEPS_PER_SEGMENT_PERIOD
+    quadrupole_seconds_per_day: tuple[float, float] | None = None
+    quadrupole_setup_s: tuple[float, float] | None = None
+
+    def averaged(self, averaging_order: int, zonal_degree: int) -> tuple[float, float]:
+        """An averaged run's fixed start and its cost per simulated day.
+
+        Parameters
+        ----------
+        averaging_order : int
+            1 or 2.
+        zonal_degree : int
+            The primary's highest zonal degree (2: J2 only).
+
+        Returns
+        -------
+        tuple[float, float]
+            (setup, seconds per day) (s).
+        """
+        k = 0 if averaging_order == 1 else 1
+        if zonal_degree <= 2 and self.quadrupole_seconds_per_day is not None:
+            assert self.quadrupole_setup_s is not None
+            return self.quadrupole_setup_s[k], self.quadrupole_seconds_per_day[k]
+        return self.setup_s[k], self.seconds_per_day[k]
 
 
 _SHORTER = "a shorter duration_days"
@@ -128,17 +156,23 @@ MODEL_COSTS: dict[str, ModelCost] = {
         compile_s=5.0,
         cheaper=(_SHORTER, "--model orbit-averaged"),
     ),
+    # J2 only: the closed-form quadrupole model (Fig. 7 rod, circular Earth, 30 and 1156 days,
+    # best of 3, divided by the reference rod measured beside them)
     "orbit-averaged": ModelCost(
         seconds_per_day=(6e-4, 6e-4),
         setup_s=(0.15, 0.8),
         compile_s=5.0,
         cheaper=(_SHORTER, "--model perturber-averaged"),
+        quadrupole_seconds_per_day=(6e-6, 1e-5),
+        quadrupole_setup_s=(0.05, 0.26),
     ),
     "perturber-averaged": ModelCost(
         seconds_per_day=(1.3e-3, 1.3e-3),
         setup_s=(0.2, 1.6),
         compile_s=8.0,
         cheaper=(_SHORTER, "averaging_order = 1"),
+        quadrupole_seconds_per_day=(4.5e-6, 1e-5),
+        quadrupole_setup_s=(0.045, 0.2),
     ),
     "orbit-averaged-de421": ModelCost(
         seconds_per_day=(7e-3, 7e-3),
@@ -160,8 +194,8 @@ FULL_MODEL_TERMS: dict[str, float] = {
     "ephemeris_body_s": 8e-6,  # per DE421 body and node
     "orientation_s": 2.7e-5,  # the Moon's rotation (IAU or DE421 librations), per step
     "field_fixed_s": 1.2e-5,  # the whole field, per node: fixed part ...
-    "field_per_coefficient_s": 2.5e-8,  # ... and c1 of c1 N^1.6, N coefficient pairs
-    "field_exponent": 1.6,
+    "field_per_coefficient_s": 7.3e-8,  # ... and c1 of c1 N^1.45, N coefficient pairs
+    "field_exponent": 1.45,
     "field_step_degree": 1.9,  # d0 of the field's step factor (n_eff / d0)^0.6
     "field_step_exponent": 0.6,
     "field_term_floor": 1e-3,  # n_eff: the highest degree with (R / r_p)^n above this
@@ -186,6 +220,10 @@ ITEM_OVERHEAD_S = 2e-3
 BATCH_FIXED_S = 1.0
 #: starting the worker processes (spawn, imports, the compiled model from the disk cache) [s]
 WORKER_START_S = 2.0
+#: what a Monte Carlo sample costs per output time besides its run: its osculating and
+#: orbit-mean series and its share of the netCDF (measured 4 us from 1157 against 117 outputs
+#: of 1024 and 2048 doubly averaged samples) [s]
+SAMPLE_OUTPUT_S = 5e-6
 
 
 @dataclass(frozen=True)
@@ -530,9 +568,10 @@ def estimate_run(
             _cheaper_full(row, details),
             details,
         )
-    k = 0 if averaging_order == 1 else 1
-    wall = row.setup_s[k] + row.seconds_per_day[k] * duration_s / 86400.0
-    return Cost(what, wall, None, None, row.compile_s, row.cheaper, {"averaging_order": k + 1})
+    setup, per_day = row.averaged(averaging_order, system.primary.degree)
+    wall = setup + per_day * duration_s / 86400.0
+    details = {"averaging_order": 1 if averaging_order == 1 else 2, "setup_s": setup}
+    return Cost(what, wall, None, None, row.compile_s, row.cheaper, details)
 
 
 def _cheaper_full(row: ModelCost, details: dict[str, Any]) -> tuple[str, ...]:
@@ -561,6 +600,7 @@ def batch(
     what: str,
     overhead_s: float = ITEM_OVERHEAD_S,
     noun: str = "items",
+    start_s: float | None = None,
 ) -> Cost:
     """The cost of ``n_items`` runs like ``per_item`` on ``workers`` processes (sweeps, Monte Carlo).
 
@@ -582,6 +622,9 @@ def batch(
         Per item besides its run: validation and its part file (s).
     noun : str
         What the items are called in the remedy ("points", "samples").
+    start_s : float or None
+        Starting the workers (s); None: :data:`WORKER_START_S` for more than one worker (a
+        single one runs in the process).
 
     Returns
     -------
@@ -589,7 +632,9 @@ def batch(
         The batch's estimate (no step count: each item checks its own budget).
     """
     w = max(1, int(workers))
-    wall = BATCH_FIXED_S + (WORKER_START_S if w > 1 else 0.0)
+    if start_s is None:
+        start_s = WORKER_START_S if w > 1 else 0.0
+    wall = BATCH_FIXED_S + start_s
     wall += n_items * (per_item.wall_s + overhead_s) / w
     cheaper = (f"fewer {noun}", f"more workers (now {w})", *per_item.cheaper)
     text = f"{what} on {counted(w, 'worker')}, each {per_item.what}"

@@ -697,7 +697,9 @@ def montecarlo_cost(plan: MonteCarloPlan, workers: int):
     One sample is the scenario's run (:func:`tetherdyn.workflows.runner.scenario_cost`) divided
     by the batch mode's measured speed-up for a model that has a batch form
     (:data:`BATCH_SPEEDUP`), without the osculating -> mean start of a mean-start model, which
-    the linearised start map replaces: 2 conversions per dispersed direction, once.
+    the linearised start map replaces: 2 conversions per dispersed direction, once; each
+    sample's series cost :data:`tetherdyn.models.cost.SAMPLE_OUTPUT_S` per output time, and
+    the Dask cluster starts also for one worker.
 
     Parameters
     ----------
@@ -713,16 +715,13 @@ def montecarlo_cost(plan: MonteCarloPlan, workers: int):
     """
     from dataclasses import replace as _replace
 
-    from ..models.cost import MODEL_COSTS, batch
+    from ..models.cost import ITEM_OVERHEAD_S, SAMPLE_OUTPUT_S, WORKER_START_S, batch
     from ..models.registry import model_info
     from .runner import scenario_cost
 
     info = model_info(plan.model)
     one = scenario_cost(plan.scenario)
-    row = MODEL_COSTS.get(plan.model)
-    setup = 0.0
-    if plan.takes_mean and row is not None:
-        setup = row.setup_s[0 if plan.scenario.propagation.averaging_order == 1 else 1]
+    setup = float(one.details.get("setup_s", 0.0)) if plan.takes_mean else 0.0
     speedup = BATCH_SPEEDUP[info.kind] if info.batch is not None else 1.0
     per = _replace(one, wall_s=max(one.wall_s - setup, 0.0) / speedup)
     cost = batch(
@@ -730,7 +729,9 @@ def montecarlo_cost(plan: MonteCarloPlan, workers: int):
         plan.n_samples + 1,
         workers,
         f"montecarlo of {plan.n_samples} samples of the {plan.model} model",
+        overhead_s=ITEM_OVERHEAD_S + SAMPLE_OUTPUT_S * len(plan.grid),
         noun="samples",
+        start_s=WORKER_START_S,  # a Dask cluster, also of one worker
     )
     if plan.takes_mean:
         n_dir = int(
