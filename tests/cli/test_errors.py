@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 import pytest
 
@@ -75,6 +76,23 @@ def test_warnings_never_before_the_error_line(tmp_path, capsys):
     assert run_command(noisy) == 2
     err = capsys.readouterr().err
     assert err == "tetherdyn: error: bad\n"
+
+
+def test_a_library_warning_is_one_line_after_the_work_and_resource_warnings_are_not_said(capsys):
+    """A sweep cut by Ctrl-C printed an import's unclosed .pyc as a second line."""
+    import warnings
+
+    from tetherdyn.cli.errors import run_command
+
+    def noisy():
+        warnings.warn("unclosed file <_io.FileIO name='x.pyc'>", ResourceWarning, stacklevel=2)
+        warnings.warn("something odd\nover two lines", UserWarning, stacklevel=2)
+        print("done", file=sys.stderr)
+        return 0
+
+    assert run_command(noisy) == 0
+    err = capsys.readouterr().err
+    assert err == "done\ntetherdyn: warning: UserWarning: something odd over two lines\n", err
 
 
 def test_internal_errors_are_one_line_exit_1(capsys):

@@ -166,9 +166,11 @@ def test_killed_or_interrupted_run_keeps_its_chunks_and_resumes(tmp_path, how):
         os.killpg(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=120)
         assert proc.returncode == 130, err
-        assert "Traceback" not in err and "finished samples are kept" in err
+        assert "Traceback" not in err
     kept = {n: (Path(parts_dir_for(out), n).read_bytes()) for n in _chunks(out)}
     assert 1 <= len(kept) < 6 and not out.exists()
+    if how == "SIGINT":  # the line counts what it kept
+        assert f"montecarlo interrupted; {8 * len(kept)} finished sample(s) kept in " in err, err
     proc = _start(args, tmp_path)
     stdout, err = proc.communicate(timeout=600)
     assert proc.returncode == 0, err
@@ -181,6 +183,26 @@ def test_killed_or_interrupted_run_keeps_its_chunks_and_resumes(tmp_path, how):
     proc.communicate(timeout=600)
     assert proc.returncode == 0
     _same(_values(out), _values(ref))
+
+
+def test_an_interrupt_before_any_sample_finished_says_so(tmp_path, capsys, monkeypatch):
+    """It said the samples were kept in a folder that did not exist."""
+    from tetherdyn.cli import main
+    from tetherdyn.workflows import montecarlo
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(montecarlo, "run_montecarlo", interrupted)
+    sc, d = _files(tmp_path)
+    out = tmp_path / "mc.nc"
+    argv = ["montecarlo", str(sc), "--dispersions", str(d), "--samples", "8", "--out", str(out)]
+    assert main([*argv, "--workers", "1", "--no-progress"]) == 130
+    err = capsys.readouterr().err.splitlines()
+    assert err[-1] == (
+        "tetherdyn: montecarlo interrupted before any sample finished (nothing to resume)"
+    )
+    assert not Path(parts_dir_for(out)).exists() and not out.exists()
 
 
 # ----------------------------------------------------------------------------- a real cluster

@@ -148,7 +148,10 @@ def run_command(func: Callable[[], int], debug: bool = False) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
+            # as Python's own filters: a file left open by an import that a Ctrl-C cut short
+            # is no news for the user (tests and --debug still see ResourceWarning)
             if not debug:
+                warnings.simplefilter("ignore", ResourceWarning)
                 warnings.showwarning = show
             code = int(func() or 0)
     except KeyboardInterrupt:

@@ -71,6 +71,7 @@ def run(args) -> int:
     from ..workflows.dispersions import load_dispersions
     from ..workflows.montecarlo import (
         check_samples,
+        finished_samples,
         parts_dir_for,
         plan_montecarlo,
         run_montecarlo,
@@ -98,9 +99,12 @@ def run(args) -> int:
             log=lambda m: print(m, flush=True),
         )
     except KeyboardInterrupt:
+        n_kept = finished_samples(plan, out)
         print(
-            f"tetherdyn: montecarlo interrupted; finished samples are kept in {parts_dir_for(out)} "
-            "(run the same command again to resume)",
+            f"tetherdyn: montecarlo interrupted; {n_kept} finished sample(s) kept in "
+            f"{parts_dir_for(out)} (run the same command again to resume)"
+            if n_kept
+            else "tetherdyn: montecarlo interrupted before any sample finished (nothing to resume)",
             file=sys.stderr,
         )
         return 130

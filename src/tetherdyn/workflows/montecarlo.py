@@ -68,6 +68,7 @@ __all__ = [
     "read_chunk",
     "run_chunk",
     "run_montecarlo",
+    "finished_samples",
     "sample_runs",
     "with_start_map",
 ]
@@ -581,6 +582,31 @@ def parts_dir_for(out_path) -> str:
         ``OUT.parts``.
     """
     return os.fspath(out_path) + ".parts"
+
+
+def finished_samples(plan: MonteCarloPlan, out_path) -> int:
+    """Samples whose chunk is kept in ``OUT.parts/`` for this plan (what a rerun reuses).
+
+    Parameters
+    ----------
+    plan : MonteCarloPlan
+        The plan (its key names its chunks).
+    out_path : str or os.PathLike
+        The netCDF the run writes.
+
+    Returns
+    -------
+    int
+        Samples in the plan's finished chunk files (0 without the folder).
+    """
+    import re
+
+    name = re.compile(rf"c\d{{7}}-(\d+)_{re.escape(plan.key)}\.npz")
+    try:
+        files = os.listdir(parts_dir_for(out_path))
+    except OSError:
+        return 0
+    return sum(int(m.group(1)) for f in files if (m := name.fullmatch(f)))
 
 
 def _part_name(plan: MonteCarloPlan, first: int, count: int) -> str:
