@@ -216,8 +216,9 @@ FULL_MODEL_TERMS: dict[str, float] = {
 #: what one sweep point or Monte Carlo sample costs besides its run: validation and its part
 #: file (measured 1.1 ms a point to validate) [s]
 ITEM_OVERHEAD_S = 2e-3
-#: a batch's fixed work: the lock, the parts read back, the netCDF assembled and written [s]
-BATCH_FIXED_S = 1.0
+#: a batch's fixed work: the lock, the parts read back, the netCDF assembled and written
+#: (measured ~0.1 s for a sweep of 4 to 16 points; 1.0 put the 4-point sweep 2.1x over) [s]
+BATCH_FIXED_S = 0.5
 #: starting the worker processes (spawn, imports, the compiled model from the disk cache) [s]
 WORKER_START_S = 2.0
 #: what a Monte Carlo sample costs per output time besides its run: its osculating and
