@@ -62,6 +62,7 @@ def register(sub) -> None:
         help="1: the paper's first-order model (default); 2: with the perturber's second-order "
         "(Brown) term, unknown i only (tetherdyn.frozen.theory.second_order)",
     )
+    _add_line(s)
     s.set_defaults(func=run_solve)
 
     lo = fs.add_parser(
@@ -104,6 +105,7 @@ def register(sub) -> None:
         help="engine: numerical averaging, full zonal field; closed: J2 + J3 closed forms",
     )
     fd.add_argument("--zonal-degree", type=int, help="truncate the zonal field at this degree")
+    _add_line(fd)
     fd.set_defaults(func=run_find)
 
     dg = fs.add_parser(
@@ -133,9 +135,7 @@ def register(sub) -> None:
         default="held",
         help="held: spin axis held along z; orbit-plane: spin axis along the orbit normal, free",
     )
-    from .tether_cmd import add_cable_options
-
-    add_cable_options(dg)
+    _add_line(dg)
     dg.set_defaults(func=run_design)
 
     lt = fs.add_parser(
@@ -179,6 +179,7 @@ def register(sub) -> None:
     from .lifetime_real_cmd import add_ephemeris_options
 
     add_ephemeris_options(lt)
+    _add_line(lt)
     lt.set_defaults(func=run_lifetime)
 
     from .frozen_refine import register_refine
@@ -186,6 +187,72 @@ def register(sub) -> None:
     register_refine(fs, _common)
 
     p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
+
+
+def _add_line(p: argparse.ArgumentParser) -> None:
+    """An elastic line's options (:func:`tetherdyn.cli.tether_cmd.add_cable_options`) and the
+    spin that stretches it: with them ``--length-km`` is the line's cut length and the tool
+    flies the line stretched at the spin rate (docs/physics.md section 13)."""
+    from .tether_cmd import add_cable_options
+
+    add_cable_options(p)
+    p.add_argument(
+        "--spin-period-s",
+        type=float,
+        default=600.0,
+        help="spin period [s] (default 600): the spin that stretches a line",
+    )
+
+
+def _line(args):
+    """The elastic line of the options (any cut length; None without a line)."""
+    from ..tether.elastic import ElasticTether
+    from ..tether.properties import Tether
+    from .tether_cmd import cable_of
+
+    cable = cable_of(args)
+    if cable is None:
+        return None
+    base = Tether.from_period(
+        40.0, args.spin_period_s, mass1_kg=args.mass1_kg, mass2_kg=args.mass2_kg
+    )
+    return ElasticTether.from_tether(base, cable)
+
+
+def _stretched(args, line, cut_length_km: float):
+    """The rigid rod of ``line`` cut to ``cut_length_km``, stretched at the spin rate; a
+    ``--cable-mass-kg`` given too is checked against the line's to 1 %."""
+    from ..tether.elastic import ElasticTether
+    from ..tether.properties import Tether
+
+    if not cut_length_km > 0:
+        raise InputError("a line needs --length-km > 0 (its cut length)")
+    base = Tether.from_period(
+        cut_length_km, args.spin_period_s, mass1_kg=args.mass1_kg, mass2_kg=args.mass2_kg
+    )
+    return ElasticTether.from_tether(base, line.cable, args.cable_mass_kg).stretched_tether()
+
+
+def _line_record(line, rod) -> dict:
+    """What a frozen tool reports of the line it flew."""
+    return {
+        "material": line.cable.material.name,
+        "diameter_mm": line.cable.diameter_mm,
+        "length_to_cut_km": rod.cut_length_km,
+        "stretched_length_km": rod.length_km,
+        "cable_mass_kg": rod.cable_mass_kg,
+        "max_tension_n": rod.max_tension_n,
+        "sigma": rod.sigma,
+    }
+
+
+def _line_text(rec: dict) -> str:
+    return (
+        f"  line: {rec['diameter_mm']:g} mm of {rec['material']} cut to "
+        f"{rec['length_to_cut_km']:.6g} km, flown stretched at the spin rate to "
+        f"{rec['stretched_length_km']:.6g} km ({rec['cable_mass_kg']:.4g} kg, "
+        f"sigma {rec['sigma']:.6g})"
+    )
 
 
 def _system(args):
@@ -235,10 +302,12 @@ def _tether(args, length_km: float = 1.0):
     return Tether(max(length_km, 1e-9), args.mass1_kg, args.mass2_kg, args.cable_mass_kg)
 
 
-def _model(args, include_j3: bool = False):
+def _model(args, include_j3: bool = False, tether=None):
     from ..frozen import SecularModel
 
-    return SecularModel.from_system(_system(args), tether=_tether(args), include_j3=include_j3)
+    return SecularModel.from_system(
+        _system(args), tether=tether or _tether(args), include_j3=include_j3
+    )
 
 
 def _check_finite(name, v):
@@ -296,10 +365,21 @@ def run_solve(args) -> int:
         "length_km": args.length_km,
         "i_rad": None if args.i_deg is None else math.radians(args.i_deg),
     }
-    if args.order == 2:
-        roots = _solve_second_order(args, model, fam, unknown, kw)
+    line, rec, flown = _line(args), None, vals
+    if line is not None and unknown == "length_km":
+        roots, recs = _solve_line_length(args, line, fam, kw)
+        rec = recs
     else:
-        roots = solve(fam, model, **kw)
+        if line is not None:  # the given length is the cut one: fly the stretched rod
+            rod = _stretched(args, line, args.length_km)
+            model = _model(args, tether=rod)
+            kw["length_km"] = rod.length_km
+            flown = dict(vals, length_km=rod.length_km)
+            rec = _line_record(line, rod)
+        if args.order == 2:
+            roots = _solve_second_order(args, model, fam, unknown, kw)
+        else:
+            roots = solve(fam, model, **kw)
     roots = [float(r) for r in roots if math.isfinite(r)]
     if unknown == "i_deg":
         roots = [math.degrees(r) for r in roots]
@@ -320,12 +400,30 @@ def run_solve(args) -> int:
     }
     out.update({k: v for k, v in vals.items() if v is not None})
     out[unknown] = roots
-    out["validity_ratio"] = _validity_ratios(args, model, fam, vals, unknown, roots)
+    if isinstance(rec, list):  # the lengths found are the stretched ones; each its own line
+        out["line"] = rec
+        out["sigma"] = [r["sigma"] for r in rec]
+        out["validity_ratio"] = [
+            _validity_ratios(
+                args,
+                _model(args, tether=_stretched(args, line, r["length_to_cut_km"])),
+                fam,
+                vals,
+                unknown,
+                [L],
+            )[0]
+            for L, r in zip(roots, rec)
+        ]
+    else:
+        if rec is not None:
+            out["line"] = rec
+        out["validity_ratio"] = _validity_ratios(args, model, fam, flown, unknown, roots)
     if args.json:
         print(json.dumps(out))
     else:
         given = ", ".join(f"{k} = {v:g}" for k, v in vals.items() if v is not None)
-        print(f"{fam} (argp {args.argp_deg:g} deg), {given}, sigma = {model.sigma:.6g}:")
+        sig = "sigma: each line's" if isinstance(rec, list) else f"sigma = {model.sigma:.6g}"
+        print(f"{fam} (argp {args.argp_deg:g} deg), {given}, {sig}:")
         if not roots:
             print(f"  no frozen orbit: no {unknown} in its physical range")
         for r, v in zip(roots, out["validity_ratio"]):
@@ -333,7 +431,36 @@ def run_solve(args) -> int:
                 f"  {unknown} = {r:.10g}"
                 + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})")
             )
+        for one in rec if isinstance(rec, list) else [] if rec is None else [rec]:
+            print(_line_text(one))
     return 0
+
+
+def _solve_line_length(args, line, fam, kw) -> tuple[list, list]:
+    """The stretched lengths of a line that solve the family equation, each with its line
+    (sigma depends on the cable's mass, hence on the length: a fixed point per root)."""
+    from ..frozen import solve
+
+    roots0 = [float(r) for r in solve(fam, _model(args), **kw)]  # a first guess: no line
+    roots, recs = [], []
+    for L in (r for r in roots0 if math.isfinite(r) and r > 0):
+        for _ in range(20):
+            rod = _stretched(args, line, line.cut_length_for(L))
+            found = [float(r) for r in solve(fam, _model(args, tether=rod), **kw)]
+            found = [r for r in found if math.isfinite(r) and r > 0]
+            if not found:
+                L = math.nan
+                break
+            L_new = min(found, key=lambda r: abs(r - L))
+            done = abs(L_new - L) < 1e-10 * max(L, 1.0)
+            L = L_new
+            if done:
+                break
+        if math.isfinite(L):
+            rod = _stretched(args, line, line.cut_length_for(L))
+            roots.append(rod.length_km)
+            recs.append(_line_record(line, rod))
+    return roots, recs
 
 
 def _solve_second_order(args, model, fam, unknown, kw) -> list:
@@ -479,15 +606,20 @@ def run_find(args) -> int:
     if args.length_km < 0:
         raise InputError("--length-km must be >= 0")
     _check_orbit(args, args.a_km)
+    line = _line(args)
+    tether = (
+        _tether(args, args.length_km) if line is None else _stretched(args, line, args.length_km)
+    )
     sols = find_frozen(
         args.a_km,
         math.radians(args.i_deg),
-        args.length_km,
+        tether.length_km if line is not None else args.length_km,
         system=system,
-        tether=_tether(args, args.length_km),
+        tether=tether,
         backend=args.backend,
     )
     rows = [dataclasses.asdict(s) for s in sols]
+    rec = None if line is None else _line_record(line, tether)
     degree = system.primary.degree if args.backend == "engine" else min(system.primary.degree, 3)
     if args.json:
         print(
@@ -499,6 +631,7 @@ def run_find(args) -> int:
                     "zonal_degree": degree,
                     "backend": args.backend,
                     "orbits": rows,
+                    **({} if rec is None else {"line": rec}),
                 }
             )
         )
@@ -511,6 +644,8 @@ def run_find(args) -> int:
             print(
                 f"  e = {r['e']:.8g}, argp = {r['argp_deg']:.6g} deg (residual {r['residual']:.1e})"
             )
+        if rec is not None:
+            print(_line_text(rec))
     return 0
 
 
@@ -689,13 +824,25 @@ def run_lifetime(args) -> int:
 
     if (args.field or args.zonal_degree is not None) and not args.ephemeris:
         raise InputError("--field and --zonal-degree go with --ephemeris de421 (the real model)")
+    line = _line(args)
+    if line is not None and (args.map or args.ephemeris):
+        raise InputError(
+            "a line (--material or --young-modulus-gpa) goes with one --length-km and the "
+            "secular or perturber-averaged model: drop --map / --ephemeris, or give the stretched "
+            "length and its --cable-mass-kg (tetherdyn tether modes prints them)"
+        )
     if args.ephemeris:
         if args.order != 1:
             raise InputError("--ephemeris runs the first-order real model: drop --order 2")
         from .lifetime_real_cmd import run_lifetime_real
 
         return run_lifetime_real(args, _system(args).primary)
-    model = _model(args, include_j3=args.j3)
+    rod = None
+    if line is not None:
+        if len(args.length_km) != 1:
+            raise InputError("a line goes with one --length-km (its cut length)")
+        rod = _stretched(args, line, args.length_km[0])
+    model = _model(args, include_j3=args.j3, tether=rod)
     _check_orbit(args, args.a_km, args.e)
     w = math.radians(args.argp_deg)
     if args.map and args.model != "secular":
@@ -742,7 +889,7 @@ def run_lifetime(args) -> int:
         from ..frozen.maps.lifetime import lifetime_days_averaged
 
         L = args.length_km[0]
-        tether = _tether(args, L) if L > 0 else None
+        tether = rod if rod is not None else _tether(args, L) if L > 0 else None
         t = lifetime_days_averaged(
             _system(args),
             tether,
@@ -759,10 +906,11 @@ def run_lifetime(args) -> int:
             args.e,
             math.radians(args.i_deg[0]),
             w,
-            args.length_km[0],
+            args.length_km[0] if rod is None else rod.length_km,
             max_days=args.max_days,
             **okw,
         )
+    rec = None if rod is None else _line_record(line, rod)
     if args.json:
         print(
             json.dumps(
@@ -770,9 +918,12 @@ def run_lifetime(args) -> int:
                     "lifetime_days": None if math.isinf(t) else t,
                     "max_days": args.max_days,
                     "order": args.order,
+                    **({} if rec is None else {"line": rec}),
                 }
             )
         )
     else:
         print(f"lifetime: {f'> {args.max_days:g}' if math.isinf(t) else f'{t:.3f}'} days")
+        if rec is not None:
+            print(_line_text(rec))
     return 0
