@@ -337,10 +337,7 @@ def linear_start_map(plan: MonteCarloPlan) -> np.ndarray:
     InputError
         A conversion the registry refuses (the full model stops within its window).
     """
-    from ..models.registry import model_start
-
     sc, disp = plan.scenario, plan.dispersions
-    p = sc.propagation
     G = np.zeros((plan.n_normals, 12))
     for j in np.flatnonzero(dispersed_directions(disp, plan.nominal.u is not None)):
         ends = []
@@ -348,19 +345,27 @@ def linear_start_map(plan: MonteCarloPlan) -> np.ndarray:
             z = np.zeros(plan.n_normals)
             z[j] = sign
             s = sample_from_normals(disp, plan.nominal, sc, -1, z)
-            sk = sample_scenario(sc, disp, s)
-            m = model_start(
-                plan.model,
-                sk.system,
-                sk.make_tether(),
-                s.state,
-                "osculating",
-                averaging_order=p.averaging_order,
-                attitude=p.attitude,
-            )
-            ends.append(_vector(m))
+            ends.append(_vector(_exact_model_start(plan, s)))
         G[j] = 0.5 * (ends[0] - ends[1])
     return G
+
+
+def _exact_model_start(plan: MonteCarloPlan, s: Sample) -> InitialState:
+    """The model's start of sample ``s`` by the registry's own conversion of its osculating
+    state (what the linearised start map stands for)."""
+    from ..models.registry import model_start
+
+    p = plan.scenario.propagation
+    sk = sample_scenario(plan.scenario, plan.dispersions, s)
+    return model_start(
+        plan.model,
+        sk.system,
+        sk.make_tether(),
+        s.state,
+        "osculating",
+        averaging_order=p.averaging_order,
+        attitude=p.attitude,
+    )
 
 
 # ----------------------------------------------------------------------------- one chunk
@@ -857,21 +862,10 @@ def start_map_check(plan: MonteCarloPlan) -> dict[str, float]:
         elements of sample 0.
     """
     from ..core.elements import cartesian_to_kepler
-    from ..models.registry import model_start
 
-    sc, disp = plan.scenario, plan.dispersions
-    p = sc.propagation
-    s = draw_sample(disp, plan.nominal, sc, plan.seed, 0)
-    sk = sample_scenario(sc, disp, s)
-    exact = model_start(
-        plan.model,
-        sk.system,
-        sk.make_tether(),
-        s.state,
-        "osculating",
-        averaging_order=p.averaging_order,
-        attitude=p.attitude,
-    )
+    sc = plan.scenario
+    s = draw_sample(plan.dispersions, plan.nominal, sc, plan.seed, 0)
+    exact = _exact_model_start(plan, s)
     lin = _state(_vector(plan.model_nominal) + s.normals @ plan.start_map, s.state.u is not None)
     mu = sc.primary.mu_km3_s2
     a1, e1, i1, _, w1, _ = cartesian_to_kepler(lin.r_km, lin.v_km_s, mu)
