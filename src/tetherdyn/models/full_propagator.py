@@ -224,15 +224,7 @@ class FullPropagator:
         ta = self.integrator(state0)
         pars = np.array(ta.pars)
         self._check_initial(state0)
-        names = self._event_names()
-        ns = self.structure.n_state
-        out = np.empty((len(t_grid), ns))
-        out[0] = ta.state
-        filled = 1
-        termination, t_event, event_state = "end", None, None
-        nsteps = 0
         wall0 = time.perf_counter()
-        pieces = self._pieces(t_grid)
         bar = progress_bar(
             progress,
             total=float(t_grid[-1]),
@@ -241,7 +233,70 @@ class FullPropagator:
             desc=f"propagating ({self.model_name} model)",
         )
         try:
-            for t_a, t_b, seg in pieces:
+            out, filled, termination, t_event, event_state, nsteps = self._integrate_taylor(
+                ta, t_grid, self._event_names(), bar=bar, check_finite=True, interruptible=True
+            )
+        finally:
+            bar.close()
+        wall = time.perf_counter() - wall0
+        t, X = kept_samples(t_grid, out, filled, t_event, event_state)
+        stats = {
+            "nsteps": nsteps,
+            "wall_s": wall,
+            "rtol": self.rtol,
+            "order": ta.order,
+            "integrator": "taylor",
+        }
+        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)}, pars)
+
+    def _event_names(self) -> list[str]:
+        """Termination name of each of the model's events, in heyoka's order."""
+        return event_names(self.structure)
+
+    def _integrate_taylor(
+        self,
+        ta,
+        t_grid: np.ndarray,
+        names: list[str],
+        bar=None,
+        check_finite: bool = False,
+        interruptible: bool = False,
+    ) -> tuple:
+        """Integrate ``ta`` over ``t_grid`` in :meth:`_pieces` (each ephemeris segment's
+        parameters set) up to the end or a terminal event.
+
+        Parameters
+        ----------
+        ta : heyoka.taylor_adaptive
+            The integrator, set to the start.
+        t_grid : numpy.ndarray
+            Output times (s), from 0.
+        names : list[str]
+            Termination name of each of its events.
+        bar : Progress or None
+            Advanced after each piece.
+        check_finite : bool
+            Raise when the state becomes non-finite.
+        interruptible : bool
+            A KeyboardInterrupt ends the run as ``"interrupted"`` (else it is raised).
+
+        Returns
+        -------
+        tuple
+            ``(out, filled, termination, t_event, event_state, nsteps)``: the states on the grid
+            (its first ``filled`` rows computed), why the run ended, the terminal event's time
+            and whole state (None without one), the Taylor steps taken.
+
+        Raises
+        ------
+        TetherdynError
+            A non-finite state (with ``check_finite``), or heyoka failed.
+        """
+        out = np.empty((len(t_grid), len(ta.state)))
+        out[0] = ta.state
+        filled, termination, t_event, event_state, nsteps = 1, "end", None, None, 0
+        try:
+            for t_a, t_b, seg in self._pieces(t_grid):
                 if seg is not None:
                     ephemeris_segment_parameters(self.structure, self.system, ta.pars, seg)
                 lo = int(np.searchsorted(t_grid, t_a, side="right"))
@@ -263,27 +318,15 @@ class FullPropagator:
                     break
                 out[lo:hi] = states[1 : 1 + hi - lo]
                 filled = hi
-                if not np.all(np.isfinite(ta.state)):
+                if check_finite and not np.all(np.isfinite(ta.state)):
                     raise TetherdynError(f"the state became non-finite at t = {ta.time} s")
-                bar.update(float(t_b) - bar.n)
+                if bar is not None:
+                    bar.update(float(t_b) - bar.n)
         except KeyboardInterrupt:
+            if not interruptible:
+                raise
             termination = "interrupted"
-        finally:
-            bar.close()
-        wall = time.perf_counter() - wall0
-        t, X = kept_samples(t_grid, out, filled, t_event, event_state)
-        stats = {
-            "nsteps": nsteps,
-            "wall_s": wall,
-            "rtol": self.rtol,
-            "order": ta.order,
-            "integrator": "taylor",
-        }
-        return self._trajectory(t, X, termination, t_event, {**stats, **self._run_stats(ta)}, pars)
-
-    def _event_names(self) -> list[str]:
-        """Termination name of each of the model's events, in heyoka's order."""
-        return event_names(self.structure)
+        return out, filled, termination, t_event, event_state, nsteps
 
     def _run_stats(self, ta) -> dict:
         """What the finished integrator ``ta`` adds to the run's ``stats`` (none for the rod)."""

@@ -22,8 +22,8 @@ import numpy as np
 
 from ..core.state import InitialState
 from ..core.validation import check_grid
-from .full_model import build_equations, ephemeris_segment_parameters, event_names
-from .terminations import heyoka_events, kept_samples, termination_of
+from .full_model import build_equations, event_names
+from .terminations import heyoka_events, kept_samples
 from .trajectory import Trajectory
 
 __all__ = ["propagate_covariance", "state_transition"]
@@ -77,31 +77,12 @@ def state_transition(prop, state0: InitialState, t_grid) -> tuple[Trajectory, np
     ta.state[n:] = np.eye(n, 6).ravel()  # d x_i / d x0_j for the CoM's six initial values
     ta.pars[:] = pars[: len(ta.pars)]
     ta.time = 0.0
-    names = event_names(st)
-    out = np.empty((len(t_grid), len(ta.state)))
-    out[0] = ta.state
-    filled, termination, t_event, event_state, nsteps = 1, "end", None, None, 0
     wall0 = time.perf_counter()
-    for t_a, t_b, seg in prop._pieces(t_grid):
-        if seg is not None:
-            ephemeris_segment_parameters(st, prop.system, ta.pars, seg)
-        lo = int(np.searchsorted(t_grid, t_a, side="right"))
-        hi = int(np.searchsorted(t_grid, t_b, side="right"))
-        local = np.concatenate([[t_a], t_grid[lo:hi]])
-        if local[-1] != t_b:
-            local = np.append(local, t_b)
-        res = ta.propagate_grid(local)
-        nsteps += int(res[3])
-        states = res[5]
-        stop = termination_of(res[0], names, float(ta.time))
-        if stop is not None:
-            n_ok = min(len(states) - 1, hi - lo)
-            out[lo : lo + n_ok] = states[1 : 1 + n_ok]
-            filled, termination = lo + n_ok, stop
-            t_event, event_state = float(ta.time), np.array(ta.state[:n])
-            break
-        out[lo:hi] = states[1 : 1 + hi - lo]
-        filled = hi
+    out, filled, termination, t_event, event_state, nsteps = prop._integrate_taylor(
+        ta, t_grid, event_names(st)
+    )
+    if event_state is not None:
+        event_state = event_state[:n]
     wall = time.perf_counter() - wall0
     stm = out[:filled, n:].reshape(filled, n, 6)[:, 0:6, :]
     t, Xs = kept_samples(t_grid, out[:, :n], filled, t_event, event_state)
