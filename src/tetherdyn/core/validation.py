@@ -32,6 +32,7 @@ from .errors import InputError, NoteWarning
 
 __all__ = [
     "PHYSICAL_LIMITS",
+    "toml_table",
     "Limit",
     "check_limit",
     "check_spin_rate",
@@ -673,6 +674,42 @@ def parse_toml(text: str) -> dict:
     if _depth(d) > MAX_TOML_DEPTH:
         raise InputError(f"malformed TOML: nested more than {MAX_TOML_DEPTH} levels deep")
     return d
+
+
+def toml_table(d: dict, name: str, allowed) -> dict | None:
+    """Table ``[name]`` of a parsed TOML document, holding only ``allowed`` keys.
+
+    Parameters
+    ----------
+    d : dict
+        The document (:func:`parse_toml`).
+    name : str
+        The table's name.
+    allowed : Collection[str]
+        Its keys.
+
+    Returns
+    -------
+    dict or None
+        The table; None when the document has none.
+
+    Raises
+    ------
+    InputError
+        ``[name]`` is not a table, or holds a key not allowed (all named, and the allowed ones).
+    """
+    if name not in d:
+        return None
+    t = d[name]
+    if not isinstance(t, dict):
+        raise InputError(f"[{name}] must be a table")
+    unknown = set(t) - set(allowed)
+    if unknown:
+        raise InputError(
+            f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; "
+            f"allowed: {', '.join(sorted(allowed))}"
+        )
+    return t
 
 
 def check_count(n: float, limit: float, what: str, remedy: str) -> int:

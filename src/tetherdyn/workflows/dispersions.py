@@ -141,18 +141,9 @@ def _triple(where: str, v: Any) -> np.ndarray:
 
 
 def _table(d: dict, name: str) -> dict | None:
-    if name not in d:
-        return None
-    t = d[name]
-    if not isinstance(t, dict):
-        raise InputError(f"[{name}] must be a table")
-    unknown = set(t) - _KEYS[name]
-    if unknown:
-        raise InputError(
-            f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; allowed: "
-            f"{', '.join(sorted(_KEYS[name]))}"
-        )
-    return t
+    from ..core.validation import toml_table
+
+    return toml_table(d, name, _KEYS[name])
 
 
 def from_dict(d: dict, source: str = "", text: str = "") -> DispersionSpec:

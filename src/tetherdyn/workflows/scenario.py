@@ -585,20 +585,12 @@ def _str(sec: str, key: str, v, choices=None) -> str:
 
 
 def _section(d: dict, name: str, required: bool) -> dict:
-    if name not in d:
-        if required:
-            raise InputError(f"scenario has no [{name}] section")
-        return {}
-    sec = d[name]
-    if not isinstance(sec, dict):
-        raise InputError(f"[{name}] must be a table")
-    unknown = set(sec) - _ALLOWED[name]
-    if unknown:
-        raise InputError(
-            f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}; "
-            f"allowed: {', '.join(sorted(_ALLOWED[name]))}"
-        )
-    return sec
+    from ..core.validation import toml_table
+
+    if name not in d and required:
+        raise InputError(f"scenario has no [{name}] section")
+    sec = toml_table(d, name, _ALLOWED[name])
+    return {} if sec is None else sec
 
 
 def from_dict(d: dict, base_dir=None) -> Scenario:
