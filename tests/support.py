@@ -53,6 +53,18 @@ def write_scenario(tmp_path: Path, days: float = 0.2) -> Path:
     return p
 
 
+#: the dispersions of the Monte Carlo and covariance tests (as the worked case's, a tenth)
+DISPERSIONS = """
+[injection]
+position_sigma_km = [0.1, 0.1, 0.1]
+velocity_sigma_km_s = [1e-4, 1e-4, 1e-4]
+[tether]
+length_sigma_km = 0.1
+spin_period_sigma_s = 1.0
+spin_axis_sigma_deg = 0.5
+"""
+
+
 def design_toml(
     days: float,
     step_s: float = 1800.0,

@@ -19,18 +19,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from tests.support import DISPERSIONS as DISP
 from tests.support import cli, design_toml
 from tetherdyn.workflows.montecarlo import parts_dir_for
-
-DISP = """
-[injection]
-position_sigma_km = [0.1, 0.1, 0.1]
-velocity_sigma_km_s = [1e-4, 1e-4, 1e-4]
-[tether]
-length_sigma_km = 0.1
-spin_period_sigma_s = 1.0
-spin_axis_sigma_deg = 0.5
-"""
 
 
 def _files(tmp_path: Path, days: float = 0.2, disp: str = DISP) -> tuple[Path, Path]:

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from tests.support import DISPERSIONS as DISP
 from tests.support import design_toml
 from tetherdyn.workflows.dispersions import loads_dispersions
 from tetherdyn.workflows.montecarlo import (
@@ -25,16 +26,6 @@ from tetherdyn.workflows.montecarlo import (
 from tetherdyn.workflows.runner import run_scenario
 from tetherdyn.workflows.samples import draw_sample
 from tetherdyn.workflows.scenario import loads
-
-DISP = """
-[injection]
-position_sigma_km = [0.1, 0.1, 0.1]
-velocity_sigma_km_s = [1e-4, 1e-4, 1e-4]
-[tether]
-length_sigma_km = 0.1
-spin_period_sigma_s = 1.0
-spin_axis_sigma_deg = 0.5
-"""
 
 
 def _sc(model="full", days=0.3, step=1800.0, e=0.1, i=51.8, spin=600.0):
