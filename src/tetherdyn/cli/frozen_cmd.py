@@ -233,13 +233,16 @@ def _stretched(args, line, cut_length_km: float):
     return ElasticTether.from_tether(base, line.cable, args.cable_mass_kg).stretched_tether()
 
 
-def _line_record(line, rod) -> dict:
-    """What a frozen tool reports of the line it flew."""
+def _line_record(line, rod, stretched_length_km: float | None = None) -> dict:
+    """What a frozen tool reports of the line it flew (``rod``: its rigid rod; the stretched
+    length is the rod's unless the tool found it to a fixed point of its own)."""
     return {
         "material": line.cable.material.name,
         "diameter_mm": line.cable.diameter_mm,
+        "stretched_length_km": rod.length_km
+        if stretched_length_km is None
+        else stretched_length_km,
         "length_to_cut_km": rod.cut_length_km,
-        "stretched_length_km": rod.length_km,
         "cable_mass_kg": rod.cable_mass_kg,
         "max_tension_n": rod.max_tension_n,
         "sigma": rod.sigma,
@@ -365,17 +368,18 @@ def run_solve(args) -> int:
         "length_km": args.length_km,
         "i_rad": None if args.i_deg is None else math.radians(args.i_deg),
     }
-    line, rec, flown = _line(args), None, vals
+    line, flown, models = _line(args), vals, None
+    rods: list = []  # the line's rigid rods: the given length's, or one per length found
     if line is not None and unknown == "length_km":
-        roots, recs = _solve_line_length(args, line, fam, kw)
-        rec = recs
+        rods = _solve_line_length(args, line, fam, kw)
+        roots = [rod.length_km for rod in rods]
+        models = [_model(args, tether=rod) for rod in rods]
     else:
         if line is not None:  # the given length is the cut one: fly the stretched rod
-            rod = _stretched(args, line, args.length_km)
-            model = _model(args, tether=rod)
-            kw["length_km"] = rod.length_km
-            flown = dict(vals, length_km=rod.length_km)
-            rec = _line_record(line, rod)
+            rods = [_stretched(args, line, args.length_km)]
+            model = _model(args, tether=rods[0])
+            kw["length_km"] = rods[0].length_km
+            flown = dict(vals, length_km=rods[0].length_km)
         if args.order == 2:
             roots = _solve_second_order(args, model, fam, unknown, kw)
         else:
@@ -400,29 +404,21 @@ def run_solve(args) -> int:
     }
     out.update({k: v for k, v in vals.items() if v is not None})
     out[unknown] = roots
-    if isinstance(rec, list):  # the lengths found are the stretched ones; each its own line
-        out["line"] = rec
-        out["sigma"] = [r["sigma"] for r in rec]
+    if models is not None:  # the lengths found are stretched ones, each of its own line
+        out["line"] = [_line_record(line, rod) for rod in rods]
+        out["sigma"] = [m.sigma for m in models]
         out["validity_ratio"] = [
-            _validity_ratios(
-                args,
-                _model(args, tether=_stretched(args, line, r["length_to_cut_km"])),
-                fam,
-                vals,
-                unknown,
-                [L],
-            )[0]
-            for L, r in zip(roots, rec)
+            _validity_ratios(args, m, fam, vals, unknown, [L])[0] for m, L in zip(models, roots)
         ]
     else:
-        if rec is not None:
-            out["line"] = rec
+        if rods:
+            out["line"] = _line_record(line, rods[0])
         out["validity_ratio"] = _validity_ratios(args, model, fam, flown, unknown, roots)
     if args.json:
         print(json.dumps(out))
     else:
         given = ", ".join(f"{k} = {v:g}" for k, v in vals.items() if v is not None)
-        sig = "sigma: each line's" if isinstance(rec, list) else f"sigma = {model.sigma:.6g}"
+        sig = "sigma: each line's" if models is not None else f"sigma = {model.sigma:.6g}"
         print(f"{fam} (argp {args.argp_deg:g} deg), {given}, {sig}:")
         if not roots:
             print(f"  no frozen orbit: no {unknown} in its physical range")
@@ -431,18 +427,18 @@ def run_solve(args) -> int:
                 f"  {unknown} = {r:.10g}"
                 + ("" if v is None else f"  (validity ratio |dOmega/dt| / n_p = {v:.3g})")
             )
-        for one in rec if isinstance(rec, list) else [] if rec is None else [rec]:
-            print(_line_text(one))
+        for rod in rods:
+            print(_line_text(_line_record(line, rod)))
     return 0
 
 
-def _solve_line_length(args, line, fam, kw) -> tuple[list, list]:
-    """The stretched lengths of a line that solve the family equation, each with its line
+def _solve_line_length(args, line, fam, kw) -> list:
+    """The line's rigid rods whose stretched lengths solve the family equation, one per root
     (sigma depends on the cable's mass, hence on the length: a fixed point per root)."""
     from ..frozen import solve
 
     roots0 = [float(r) for r in solve(fam, _model(args), **kw)]  # a first guess: no line
-    roots, recs = [], []
+    rods = []
     for L in (r for r in roots0 if math.isfinite(r) and r > 0):
         for _ in range(20):
             rod = _stretched(args, line, line.cut_length_for(L))
@@ -457,10 +453,8 @@ def _solve_line_length(args, line, fam, kw) -> tuple[list, list]:
             if done:
                 break
         if math.isfinite(L):
-            rod = _stretched(args, line, line.cut_length_for(L))
-            roots.append(rod.length_km)
-            recs.append(_line_record(line, rod))
-    return roots, recs
+            rods.append(_stretched(args, line, line.cut_length_for(L)))
+    return rods
 
 
 def _solve_second_order(args, model, fam, unknown, kw) -> list:
@@ -690,12 +684,10 @@ def run_design(args) -> int:
             attitude=args.attitude,
         )
 
-    from .tether_cmd import cable_of
-
-    cable = cable_of(args)
+    line = _line(args)
     res = design(_model(args))
-    if cable is not None:
-        res = _design_stretched(args, cable, design, res)
+    if line is not None:
+        res = _design_stretched(args, line, design, res)
     if args.json:
         print(json.dumps(res))
     else:
@@ -752,22 +744,16 @@ def run_design(args) -> int:
     return 0
 
 
-def _design_stretched(args, cable, design, res) -> dict:
-    """``frozen design`` with a line: sigma of the stretched line at the designed length, to a
-    fixed point, and the length to cut of every length found."""
+def _design_stretched(args, line, design, res) -> dict:
+    """``frozen design`` with a line (:func:`_line`): sigma of the stretched line at the
+    designed length, to a fixed point, and the length to cut of every length found."""
     from ..frozen import SecularModel
-    from ..tether.elastic import ElasticTether
-    from ..tether.properties import Tether
 
     def primary(r):
         if "for_e_target" in r and r["for_e_target"]["length_km"]:
             return r["for_e_target"]["length_km"][0]
         return (r.get("lowest") or {}).get("length_km")
 
-    base = Tether.from_period(
-        40.0, getattr(args, "spin_period_s", 600.0), mass1_kg=args.mass1_kg, mass2_kg=args.mass2_kg
-    )
-    line = ElasticTether.from_tether(base, cable)
     L = primary(res)
     if not L:
         return res
@@ -790,15 +776,7 @@ def _design_stretched(args, cable, design, res) -> dict:
     if low and low["length_km"] > 0:
         low["length_to_cut_km"] = line.cut_length_for(low["length_km"])
     rod = line.with_cut_length(line.cut_length_for(L)).stretched_tether()
-    res["line"] = {
-        "material": cable.material.name,
-        "diameter_mm": cable.diameter_mm,
-        "stretched_length_km": L,
-        "length_to_cut_km": rod.cut_length_km,
-        "cable_mass_kg": rod.cable_mass_kg,
-        "max_tension_n": rod.max_tension_n,
-        "sigma": rod.sigma,
-    }
+    res["line"] = _line_record(line, rod, stretched_length_km=L)
     return res
 
 
