@@ -604,14 +604,12 @@ def finished_samples(plan: MonteCarloPlan, out_path) -> int:
     int
         Samples in the plan's finished chunk files (0 without the folder).
     """
-    import re
-
-    name = re.compile(rf"c\d{{7}}-(\d+)_{re.escape(plan.key)}\.npz")
-    try:
-        files = os.listdir(parts_dir_for(out_path))
-    except OSError:
-        return 0
-    return sum(int(m.group(1)) for f in files if (m := name.fullmatch(f)))
+    parts = parts_dir_for(out_path)
+    return sum(
+        count
+        for first, count in plan.chunks()
+        if os.path.exists(os.path.join(parts, _part_name(plan, first, count)))
+    )
 
 
 def _part_name(plan: MonteCarloPlan, first: int, count: int) -> str:
